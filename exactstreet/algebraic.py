@@ -494,7 +494,9 @@ def pow2(eps: Any, /) -> Any:
     scale = Q(2) ** q
     if r == 0:
         return scale
-    return scale * _node(_ROOT, (_leaf(Q(2**r)),), b)
+    # (2**(1/b))**r by squaring: O(log r) nodes; the radicand 2**r itself would have r bits,
+    # which for a drawn eps = k/2**64 cannot even be written down.
+    return scale * _node(_ROOT, (_leaf(Q(2)),), b) ** r
 
 
 def is_real(value: object) -> bool:
@@ -548,7 +550,8 @@ def _eval(x: Real, prec: int) -> Any:
                 if n._k == 2:
                     b = a.sqrt()
                 elif a > 0:
-                    b = a.root(n._k)
+                    # arb's root takes a C unsigned long; beyond it exp(log(a)/k) encloses too
+                    b = a.root(n._k) if n._k < 1 << 63 else (a.log() / n._k).exp()
                 elif a.is_finite():
                     up = a.upper()
                     b = flint.arb(0).union(up.root(n._k) if up > 0 else flint.arb(0))

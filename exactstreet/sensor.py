@@ -109,8 +109,11 @@ class MoveToward:
 
     handle: int
     length: Fraction | None
-    eps: Fraction = Fraction(0)
+    #: ``None`` when ``factor`` gives ``2^eps`` directly.
+    eps: Fraction | None = Fraction(0)
     resume: bool = False
+    #: The step factor ``2^eps`` as an exact rational (a drawn step); overrides ``eps``.
+    factor: Fraction | None = None
 
 
 @dataclass(frozen=True)

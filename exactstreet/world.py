@@ -379,8 +379,12 @@ class World:
             elif cmd.length is None:
                 length_limit = None
             else:
-                step = self.unit if cmd.eps == 0 else self.unit * pow2(Q(cmd.eps.numerator,
-                                                                        cmd.eps.denominator))
+                if cmd.factor is not None:
+                    step = self.unit * Q(cmd.factor.numerator, cmd.factor.denominator)
+                elif not cmd.eps:
+                    step = self.unit
+                else:
+                    step = self.unit * pow2(Q(cmd.eps.numerator, cmd.eps.denominator))
                 length_limit = Q(cmd.length.numerator, cmd.length.denominator) * step
         else:  # pragma: no cover - the Command union is closed
             raise TypeError(f"unknown command {cmd!r}")

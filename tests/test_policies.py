@@ -303,9 +303,19 @@ def test_seeded_randomized_is_reproducible_and_exact():
         return cmds
     a, b = draws(2024), draws(2024)
     assert a == b and a != draws(7)
-    assert all(type(c.eps) is Fraction and 0 <= c.eps < 1 and (1 << 64) % c.eps.denominator == 0
-               for c in a)
+    assert all(c.eps is None and type(c.factor) is Fraction and 1 <= c.factor < 2
+               and (1 << 64) % c.factor.denominator == 0 for c in a)
     assert {c.handle == 1 for c in a} == {True, False}  # both first directions occur
+
+
+def test_drawn_factor_follows_the_law_of_two_to_the_eps():
+    """P(2^eps < 2^(1/2)) = 1/2: the drawn factors split at sqrt 2 like eps splits at 1/2
+    (a binomial test at 4 sigma over 4000 draws; sqrt 2 compared exactly as m^2 < 2)."""
+    p = FunnelStrategy(randomized=True, seed=11)
+    below = sum(1 for _ in range(4000) if p._draw_factor() ** 2 < 2)
+    assert abs(below - 2000) < 4 * (4000 * 0.25) ** 0.5
+    # and a uniform factor would not: P(m < sqrt 2) = sqrt 2 - 1 = 0.414 (ln-law: 0.5)
+    assert below > 4000 * 0.45
 
 
 @pytest.mark.parametrize("kw", [dict(eps=0.5), dict(eps=F(1)), dict(eps=F(-1, 2)),
@@ -409,7 +419,7 @@ def rotate(o: Observation, k: int) -> Observation:
 
 def _cmd_map(c, f):
     return c if isinstance(c, MoveToTarget) else MoveToward(f(c.handle), c.length, c.eps,
-                                                            c.resume)
+                                                            c.resume, c.factor)
 
 
 # -- (g) invariance ----------------------------------------------------------------------------

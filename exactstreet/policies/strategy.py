@@ -84,8 +84,11 @@ class FunnelStage:
     """The running funnel: the current stage ``i >= 1``, its ``eps`` and the first side."""
 
     stage: int
-    eps: Fraction
+    #: ``None`` when the step factor ``2^eps`` was drawn directly (``factor``).
+    eps: Fraction | None
     first: Side
+    #: The step factor ``2^eps`` as an exact rational, when drawn (seeded runs); else ``None``.
+    factor: Fraction | None = None
 
 
 @dataclass(frozen=True)
@@ -146,9 +149,9 @@ class FunnelStrategy:
       ``schedule`` (a sequence of ``(eps, X)``, the ``k``-th funnel uses entry ``k``; a funnel
       beyond its end raises :class:`~exactstreet.errors.InputError`), or ``eps``
       (every funnel uses ``eps`` and ``first``), or ``seed`` (default): a ``random.Random(seed)``
-      held by the policy draws ``eps = k / 2^eps_bits`` with ``k`` uniform in
-      ``[0, 2^eps_bits)`` — an exact rational, uniform on that grid, not on the reals — then
-      ``X = getrandbits(1)``.
+      held by the policy draws the step factor ``2^eps`` itself (``FunnelStage.factor``, an
+      exact rational on the grid ``1 + k/2^eps_bits`` with the law of ``2^eps``, see
+      :meth:`_draw_factor`) — then ``X = getrandbits(1)``.
 
     Time: O(k + e) per observation (k gaps, e events).  Degenerate cases: module docstring.
 
@@ -156,7 +159,7 @@ class FunnelStrategy:
     >>> s = Observation((GapView(1, "R", False), GapView(2, "L", False)), False, (), False)
     >>> p = FunnelStrategy()
     >>> p.start(s)
-    MoveToward(handle=1, length=Fraction(1, 1), eps=Fraction(0, 1), resume=False)
+    MoveToward(handle=1, length=Fraction(1, 1), eps=Fraction(0, 1), resume=False, factor=None)
     >>> p.step(Observation(s.gaps, False, (), False, stop="length")).length
     Fraction(3, 1)
     """
@@ -388,17 +391,34 @@ class FunnelStrategy:
         if self.eps is not None:
             return FunnelStage(1, self.eps, self.first)
         assert self._rng is not None
-        e = Fraction(self._rng.getrandbits(self.eps_bits), 1 << self.eps_bits)
+        m = self._draw_factor()
         x = self._rng.getrandbits(1)
-        return FunnelStage(1, e, "right" if x == 1 else "left")
+        return FunnelStage(1, None, "right" if x == 1 else "left", m)
+
+    def _draw_factor(self) -> Fraction:
+        """``2^eps`` for ``eps ~ U[0, 1)``: the law of density ``1/(m ln 2)`` on ``[1, 2)``,
+        restricted to the grid ``1 + k/2^b`` (``b = eps_bits``) by rejection — a grid point
+        ``m`` is kept with probability ``ceil(2^b/m)/2^b``, which is ``1/m`` up to ``2^-b``.
+
+        The factor, not ``eps``, is what the walk uses; drawn this way it is rational, so the
+        positions stay in the square-root field of the street (a rational ``eps = k/2^64``
+        would make ``2^eps`` an algebraic number of degree ``2^64``, beyond any exact zero
+        test).  An explicit ``eps`` or ``schedule`` still walks the exact ``2^eps``."""
+        assert self._rng is not None
+        b = self.eps_bits
+        while True:
+            k = self._rng.getrandbits(b)
+            j = self._rng.getrandbits(b)
+            if j * ((1 << b) + k) < 1 << (2 * b):  # j/2^b < 1/m
+                return Fraction((1 << b) + k, 1 << b)
 
     def _stage_command(self, f: FunnelStage, *, resume: bool) -> MoveToward:
         side = f.first if f.stage % 2 == 1 else _other(f.first)
         h = self._gr if side == "right" else self._gl
         assert h is not None
         if resume:
-            return MoveToward(h, None, f.eps, resume=True)
-        return MoveToward(h, self.stage_length(f.stage), f.eps)
+            return MoveToward(h, None, f.eps, resume=True, factor=f.factor)
+        return MoveToward(h, self.stage_length(f.stage), f.eps, factor=f.factor)
 
     def _decide(self, obs: Observation, *, broken: bool) -> Command:
         running = None if broken else self._funnel
@@ -424,7 +444,7 @@ class FunnelStrategy:
                 if obs.stop != "length":
                     self.log.append(f"stop {obs.stop!r} in a funnel with both gaps observed: "
                                     "taken as the end of the stage")
-                self._funnel = FunnelStage(running.stage + 1, running.eps, running.first)
+                self._funnel = FunnelStage(running.stage + 1, running.eps, running.first, running.factor)
                 return self._stage_command(self._funnel, resume=False)
             target = next(h for h in group if h in (gl, gr))  # the nearer of the two
         else:
