@@ -15,7 +15,8 @@ from typing import Any, Literal
 from .algebraic import sign, to_decimal
 from .simulate import Walk
 
-__all__ = ["Verdict", "walk_verdicts"]
+__all__ = ["CLAIMS", "Decision", "Verdict", "WalkParams", "check_claim_id", "decide", "register",
+           "walk_for", "walk_verdicts"]
 
 Status = Literal["holds", "refuted", "undecided"]
 
@@ -165,3 +166,142 @@ def walk_verdicts(walk: Walk, *, reading: str, randomized: bool) -> list[Verdict
     out.append(update_rules(walk) if reading == "oracle" else identify(walk, reading))
     out.append(rand_ratio(walk) if randomized else ratio_at_most(walk, "det-ratio-9", 9, "9"))
     return out
+
+
+# -- one entry point per claim id (DESIGN.md section 3) ----------------------------------------
+
+
+@dataclass(frozen=True)
+class WalkParams:
+    """How the robot walks for a claim: strategy, reading and the strategy's parameters.
+
+    ``eps``/``first`` fix the randomized strategy's draw for every funnel; ``seed`` draws it
+    (:class:`~exactstreet.policies.FunnelStrategy`).  The defaults are the paper's."""
+
+    strategy: Literal["deterministic", "randomized"] = "deterministic"
+    reading: str = "oracle"
+    unit: Any = 1
+    eps: Any = None
+    first: Literal["left", "right"] = "right"
+    seed: Any = None
+    max_moves: int = 200
+
+
+@dataclass(frozen=True)
+class Decision:
+    """A claim's verdict on one instance, with the walk it was read from (``None`` when the
+    claim is not about a walk)."""
+
+    verdict: Verdict
+    walk: Walk | None = None
+
+
+#: Claim ids of DESIGN.md section 3 that :func:`decide` knows, with the paper's words.
+CLAIMS: dict[str, str] = {
+    "street-check": "the street decision agrees with an independent method",
+    "target-behind": "while t is invisible it lies in the pocket of the robot's g_l or g_r "
+                     "(Theorem 1)",
+    "update-rules": "starting from the true g_l, g_r, rules 1-3 applied to sensor events keep "
+                    "them true",
+    "identify-scan": "the reading 'scan' of the most advanced non-primitive gap equals the "
+                     "ground truth",
+    "identify-adjacent": "the reading 'adjacent' of the most advanced non-primitive gap equals "
+                         "the ground truth",
+    "terminates": "the strategy reaches t after finitely many moves",
+    "det-ratio-9": "deterministic path <= 9 x shortest path",
+    "rand-ratio-5.33": "expected randomized path <= (1 + 3/ln 2) x shortest path",
+    "lemma-angle": "in a funnel, the detour grows with the opening angle",
+    "memoryless": "the strategy's state is g_l, g_r and counters only",
+}
+
+#: Extra deciders registered by other modules (``register``): claim id -> function.
+_DECIDERS: dict[str, Any] = {}
+
+
+def register(claim: str, decider: Any, /) -> None:
+    """Let ``decider(street, params) -> Decision`` decide ``claim`` (a module above the
+    simulator, e.g. the certified expectation, wires itself in here)."""
+    if claim not in CLAIMS:
+        raise KeyError(claim)
+    _DECIDERS[claim] = decider
+
+
+def check_claim_id(claim: str, /) -> str:
+    """``claim`` if :func:`decide` knows it, else an ``InputError`` listing the known ids."""
+    from .errors import InputError
+
+    if claim not in CLAIMS:
+        raise InputError(f"unknown claim {claim!r}; known: {', '.join(CLAIMS)}", field="claim")
+    return claim
+
+
+def walk_for(street: Any, params: WalkParams, /) -> Walk:
+    """Simulate the walk ``params`` describe (the oracle reading gets the ground truth)."""
+    from .policies import FunnelStrategy
+    from .simulate import simulate
+
+    randomized = params.strategy == "randomized"
+    kw: dict[str, Any] = {}
+    if randomized:
+        if params.eps is not None:
+            kw = {"eps": params.eps, "first": params.first}
+        else:
+            kw = {"seed": 0 if params.seed is None else params.seed}
+    else:
+        kw = {"first": params.first}
+    policy = FunnelStrategy(params.reading, randomized=randomized, **kw)
+    return simulate(street, policy, unit=params.unit, max_moves=params.max_moves,
+                    oracle=params.reading == "oracle")
+
+
+def _street_check(street: Any, params: WalkParams) -> Decision:
+    from .street import decide_street
+    from .street_reference import decide_street_by_visibility
+
+    a, b = decide_street(street), decide_street_by_visibility(street)
+    figures = {"components": str(a.street).lower(), "visibility": str(b.street).lower()}
+    if a.street == b.street:
+        return Decision(Verdict("street-check", "holds",
+                                f"both methods say {'street' if a.street else 'not a street'}",
+                                figures))
+    return Decision(Verdict("street-check", "refuted",
+                            f"components: {a.reason}; direct visibility: {b.reason}", figures))
+
+
+def decide(street: Any, claim: str, params: WalkParams | None = None, /) -> Decision:
+    """Decide ``claim`` (an id of :data:`CLAIMS`) on ``street`` walked as ``params`` say.
+
+    Walk claims on a polygon that is not a street are ``undecided`` (the paper's claims are
+    about streets only).  ``det-ratio-9`` always walks the deterministic strategy and
+    ``update-rules`` the oracle reading, whatever ``params`` say of those two fields."""
+    from dataclasses import replace
+
+    from .street import decide_street
+
+    check_claim_id(claim)
+    p = params or WalkParams()
+    if claim == "street-check":
+        return _street_check(street, p)
+    if claim in _DECIDERS:
+        return _DECIDERS[claim](street, p)
+    if not decide_street(street).street:
+        return Decision(Verdict(claim, "undecided", "the polygon is not a street for (s, t)"))
+    if claim == "det-ratio-9":
+        p = replace(p, strategy="deterministic")
+    if claim == "update-rules":
+        p = replace(p, reading="oracle")
+    if claim.startswith("identify-"):
+        p = replace(p, reading=claim.removeprefix("identify-"))
+    if claim in ("rand-ratio-5.33", "lemma-angle", "memoryless"):
+        return Decision(Verdict(claim, "undecided",
+                                f"claim {claim} is not decided on a single walk yet"))
+    walk = walk_for(street, p)
+    by_id = {
+        "target-behind": target_behind,
+        "update-rules": update_rules,
+        "terminates": terminates,
+        "det-ratio-9": lambda w: ratio_at_most(w, "det-ratio-9", 9, "9"),
+    }
+    if claim.startswith("identify-"):
+        return Decision(identify(walk, p.reading), walk)
+    return Decision(by_id[claim](walk), walk)
