@@ -282,6 +282,11 @@ def decide(street: Any, claim: str, params: WalkParams | None = None, /) -> Deci
     p = params or WalkParams()
     if claim == "street-check":
         return _street_check(street, p)
+    if claim == "rand-ratio-5.33" and claim not in _DECIDERS:
+        try:  # the certified expectation registers its decider on import
+            from . import expectation  # noqa: F401
+        except ImportError:
+            pass
     if claim in _DECIDERS:
         return _DECIDERS[claim](street, p)
     if not decide_street(street).street:

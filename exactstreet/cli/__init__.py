@@ -23,7 +23,8 @@ from .common import EXIT_INVALID, error_line, handle_error
 __all__ = ["COMMANDS", "DEFAULT_ARGV", "build_parser", "main"]
 
 #: Subcommand modules of this package, in the order ``--help`` lists them.
-COMMANDS = ("check", "see", "lines", "move", "examples")
+COMMANDS = ("check", "see", "lines", "move", "walk", "expect", "search", "certify", "verify",
+            "examples")
 
 #: What bare ``exactstreet`` runs.
 DEFAULT_ARGV = ("check", DEFAULT)
