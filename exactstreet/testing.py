@@ -71,13 +71,16 @@ __all__ = [
     "degenerate_streets",
     "instance_from_json",
     "instance_to_json",
+    "monotone_polygon",
     "non_streets",
     "random_streets",
     "rooms_with_pockets",
     "simple_polygons",
     "spiral_street",
     "spirals",
+    "star_polygon",
     "streets",
+    "thicken_monotone",
     "with_flat_vertices",
     "zigzag_funnels",
     "zigzag_street",
@@ -224,7 +227,7 @@ def _corner_indices(m: int, s_left: bool, t_left: bool) -> tuple[int, int]:
     return s, t
 
 
-def _thicken_monotone(steps: Sequence[Point], a: int, b: int) -> tuple[list[Point], int]:
+def thicken_monotone(steps: Sequence[Point], a: int, b: int) -> tuple[list[Point], int]:
     """Walls of the monotone path with integer ``steps`` (each in the closed first quadrant,
     non-zero) thickened by the segment from ``(-a, b)`` to ``(a, -b)`` (``a, b > 0``).
 
@@ -352,7 +355,7 @@ def _primitive(d: Point) -> Point:
     return (d[0] // g, d[1] // g)
 
 
-def _star(dirs: Sequence[Point], radii: Sequence[Any]) -> list[Point]:
+def star_polygon(dirs: Sequence[Point], radii: Sequence[Any]) -> list[Point]:
     """Star-shaped polygon: primitive integer directions (the axes added) scaled by radii.
 
     Directions are deduplicated and sorted by exact angle; with the four axis directions present
@@ -363,7 +366,7 @@ def _star(dirs: Sequence[Point], radii: Sequence[Any]) -> list[Point]:
     return [(Q(r) * dx, Q(r) * dy) for (dx, dy), r in zip(unique, radii, strict=True)]
 
 
-def _monotone(xs_gaps: Sequence[int], heights: Sequence[tuple[bool, int]]) -> list[Point]:
+def monotone_polygon(xs_gaps: Sequence[int], heights: Sequence[tuple[bool, int]]) -> list[Point]:
     """x-monotone polygon: endpoints on ``y = 0``, upper chain above it, lower chain below."""
     x = 0
     upper: list[Point] = []
@@ -496,7 +499,7 @@ def _zigzag(draw: Any, min_teeth: int, max_teeth: int, max_step: int) -> StreetI
         hi = lo + 1 + draw(st.integers(0, max_step))  # the long one, strictly longer
         steps.append((hi, lo) if i % 2 == 0 else (lo, hi))
     a, b = 1 + draw(st.integers(0, 2)), 1 + draw(st.integers(0, 2))
-    V, m = _thicken_monotone(steps, a, b)
+    V, m = thicken_monotone(steps, a, b)
     # corners: D_0 = 0, U_0 = 2m+1, D_m = m, U_m = m+1
     s = draw(st.sampled_from((0, 2 * m + 1)))
     t = draw(st.sampled_from((m + 1, m)))
@@ -597,7 +600,7 @@ def _star_vertices(draw: Any, max_vertices: int) -> list[Point]:
     k = draw(st.integers(0, max_vertices - 4))
     dirs = [(draw(st.integers(-6, 6)), draw(st.integers(-6, 6))) for _ in range(k)]
     radii = [Q(draw(st.integers(1, 12)), draw(st.integers(1, 3))) for _ in range(len(dirs) + 4)]
-    return _star(dirs, radii)
+    return star_polygon(dirs, radii)
 
 
 @st.composite
@@ -605,7 +608,7 @@ def _monotone_vertices(draw: Any, max_vertices: int) -> list[Point]:
     k = draw(st.integers(1, max_vertices - 2))
     gaps = [1 + draw(st.integers(0, 3)) for _ in range(k)]
     heights = [(draw(st.booleans()), 1 + draw(st.integers(0, 8))) for _ in range(k)]
-    return _monotone(gaps, heights)
+    return monotone_polygon(gaps, heights)
 
 
 def _random_polygon(max_vertices: int) -> st.SearchStrategy[tuple[str, list[Point]]]:
@@ -825,7 +828,7 @@ def _regular_staircase(draw: Any) -> StreetInstance:
     h, v = 1 + draw(st.integers(0, 3)), 1 + draw(st.integers(0, 3))
     steps = [(h, 0) if i % 2 == 0 else (0, v) for i in range(2 * k + 1)]
     a = 1 + draw(st.integers(0, 1))
-    V, m = _thicken_monotone(steps, a, a)
+    V, m = thicken_monotone(steps, a, a)
     return draw(_present(V, draw(st.sampled_from((0, 2 * m + 1))),
                          draw(st.sampled_from((m + 1, m))), "degenerate-staircase"))
 
@@ -912,7 +915,7 @@ def zigzag_street(n_teeth: int) -> StreetInstance:
     """
     _checked("n_teeth", n_teeth, 1)
     steps = [(3, 1) if i % 2 == 0 else (1, 3) for i in range(2 * n_teeth)]
-    V, m = _thicken_monotone(steps, 1, 1)
+    V, m = thicken_monotone(steps, 1, 1)
     return _instance(V, 0, m + 1, "zigzag")
 
 
