@@ -18,6 +18,7 @@ the run; algebraic exposes no counters of its own.
 Timings are floats: measurements, not geometry.
 
 Usage: python benchmarks/bench_events.py [--moves 6] [--step 2] [--sizes 100,1000]
+[--families zigzag,comb]
 """
 
 from __future__ import annotations
@@ -30,11 +31,11 @@ import time
 from exactstreet import algebraic
 from exactstreet.algebraic import point_toward
 from exactstreet.critical import critical_lines
-from exactstreet.events import motion_events, param_for_length
 from exactstreet.gaps import sense_gaps
 from exactstreet.rational import Q
 from exactstreet.testing import comb_street, zigzag_street
 from exactstreet.visibility import is_visible
+from exactstreet.world import World
 
 ROUTES: collections.Counter[str] = collections.Counter()
 
@@ -63,26 +64,26 @@ def _next_vertex(P, p, s, t):  # type: ignore[no-untyped-def]
     return None if best is None else best[1]
 
 
-def walk(inst, moves: int, step: Q) -> dict[str, float]:  # type: ignore[no-untyped-def]
+def walk(inst, moves: int, step: Q, lines) -> dict[str, float]:  # type: ignore[no-untyped-def]
+    """The walk of the module docstring, through the world (the one event classifier): each
+    move is a :meth:`World.walk_toward`, stopping at every event point and going on."""
     S = inst.street()
     P = S.polygon
-    lines = critical_lines(P)
-    p = P.vertices[S.s]
-    events = readings = 0
+    world = World(S, record_truth=False, lines=list(lines))
+    events = stops = 0
     t0 = time.perf_counter()
+    i = 0
     for i in range(moves):
-        k = _next_vertex(P, p, S.s, S.t)
+        k = _next_vertex(P, world.position, S.s, S.t)
         if k is None:
             break
-        lam = Q(1) if i % 2 else param_for_length(p, P.vertices[k], step)
-        M = motion_events(P, p, k, max_param=lam, lines=lines, target=S.t)
-        events += len(M.events())
-        readings += 2 * (len(M.points) + 1)
-        p = M.end
-        if p == P.vertices[S.t]:
+        recs = world.walk_toward(k, None if i % 2 else step)
+        events += sum(len(r.events) for r in recs)
+        stops += len(recs)
+        if world.at_target():
             break
     dt = time.perf_counter() - t0
-    return {"moves": i + 1, "events": events, "seconds": dt,
+    return {"moves": i + 1, "events": events, "stops": stops, "seconds": dt,
             "events_per_s": events / dt if dt else 0.0}
 
 
@@ -110,19 +111,30 @@ def main() -> None:
     ap.add_argument("--moves", type=int, default=6)
     ap.add_argument("--step", default="2")
     ap.add_argument("--sizes", default="100,1000")
+    ap.add_argument("--families", default="zigzag,comb",
+                    help="which street families to walk (zigzag, comb)")
     args = ap.parse_args()
+    families = set(args.families.split(","))
     step = Q(args.step)
     _count_routes()
     for size in (int(x) for x in args.sizes.split(",")):
-        for inst in (zigzag_street(max(1, (size - 2) // 4)), comb_street(max(1, (size - 4) // 8))):
+        for family, make, per in (("zigzag", zigzag_street, 4), ("comb", comb_street, 8)):
+            if family not in families:
+                continue
+            inst = make(max(1, (size - 2) // per))
             n = inst.n
             tr, ta = reading_cost(inst)
+            t0 = time.perf_counter()
+            lines = critical_lines(inst.polygon())
+            tl = time.perf_counter() - t0
             ROUTES.clear()
-            w = walk(inst, args.moves, step)
+            w = walk(inst, args.moves, step, lines)
             decided = sum(ROUTES.values())
-            print(f"{inst.family:7s} n={n:5d}  reading: rational {tr * 1e3:8.1f} ms, Real "
+            print(f"{inst.family:7s} n={n:5d}  critical lines: {len(lines)} in {tl:.1f} s  "
+                  f"reading: rational {tr * 1e3:8.1f} ms, Real "
                   f"{ta * 1e3:8.1f} ms (x{ta / tr:5.1f})  walk: {w['moves']} moves, "
-                  f"{w['events']} events in {w['seconds']:.1f} s = {w['events_per_s']:.2f}/s")
+                  f"{w['stops']} stops, {w['events']} events in {w['seconds']:.1f} s = "
+                  f"{w['events_per_s']:.2f}/s")
             print(f"        sign decisions during the walk: {decided} "
                   + ", ".join(f"{k} {v}" for k, v in ROUTES.most_common()))
 

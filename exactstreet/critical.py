@@ -25,6 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from .filters import ray_first_exit_fast, ray_first_hit_fast
 from .kernel import Point, cross
 from .polygon import Hit, Polygon
 
@@ -50,10 +51,10 @@ class CriticalLine:
 
 
 def _ray(polygon: Polygon, o: Point, d: Point) -> tuple[Hit, Hit]:
-    hits = polygon.ray_hits(o, d)
-    first = hits[0]
-    exit_ = polygon.ray_exit(o, d)
-    return first, exit_
+    # the filtered ray shots (proven float bounds, exact where uncertain; same exact Hit as
+    # Polygon.ray_hits(o, d)[0] and Polygon.ray_exit, checked in tests/test_critical.py):
+    # O(n) numpy work instead of sorting every hit, the cost of critical lines in practice
+    return ray_first_hit_fast(polygon, o, d), ray_first_exit_fast(polygon, o, d)
 
 
 def inflection_rays(polygon: Polygon) -> list[CriticalLine]:
@@ -103,10 +104,24 @@ def _joined_by_straight_chain(polygon: Polygon, u: int, w: int) -> bool:
     return False
 
 
+def _sees(polygon: Polygon, u: int, w: int) -> bool:
+    """Whether vertex ``u`` sees vertex ``w`` (the closed segment lies in the closed polygon):
+    the ray from ``u`` toward ``w`` starts into the polygon and leaves it at ``w`` or beyond.
+    Same answer as ``polygon.contains_segment``, by one filtered ray shot (O(n) numpy work)."""
+    V = polygon.vertices
+    d = (V[w][0] - V[u][0], V[w][1] - V[u][1])
+    if not polygon.cone_contains(u, d):
+        return False
+    return ray_first_exit_fast(polygon, V[u], d).param >= 1
+
+
 def bitangent_lines(polygon: Polygon) -> list[CriticalLine]:
     """Both complements of every bitangent, pairs ``u < w`` in lexicographic order.
 
-    Time: O(r^2) tangency tests plus O(n k) visibility per tangent pair.
+    Time: O(r^2) tangency tests plus, per tangent pair, a filtered visibility ray shot and
+    two filtered ray shots per complement (O(n) numpy work each, exact only where the proven
+    float bound cannot certify).  The output itself can be Θ(r^2) (a zigzag's reflex vertices
+    see each other in pairs), so no enumeration can be much better in the worst case.
     """
     out = []
     V = polygon.vertices
@@ -121,7 +136,7 @@ def bitangent_lines(polygon: Polygon) -> list[CriticalLine]:
             tw = _tangent_side(polygon, w, u)
             if tw is None:
                 continue
-            if not polygon.contains_segment(V[u], V[w]):
+            if not _sees(polygon, u, w):
                 continue
             # the side at w was measured on the line w -> u: flip it to the line u -> w
             kind: Literal["same-side", "separating"] = (

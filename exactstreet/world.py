@@ -20,19 +20,29 @@ first stop.
 
 Positions are exact: rational, or :class:`~exactstreet.algebraic.Real` after a metric step (a
 stop at an event stays in the field of the previous point).  The path length is an exact sum.
+
+This is the one event classifier of exactstreet: :meth:`World.walk_toward` (and
+:func:`exactstreet.events.motion_events`, ``exactstreet move``) runs it along a whole straight
+motion.  The GNT rules for the degenerate cases — neighbours across straight-angle vertices,
+the ray along an edge of two reflex vertices, passing through a reflex vertex, degenerate
+bitangents decided by the far gap's visibility, stops on an inflection ray (*touch*) — are
+tabled, with the reasons found by the stateful property test, in ``docs/events.md``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .algebraic import distance, exact_sum, pow2, sign
+from .algebraic import distance, exact_sum, point_toward, pow2, sign
 from .critical import CriticalLine, critical_lines
+from .errors import InputError
 from .gaps import GapReading, sense_gaps
 from .gnt import GapNavigationTree, GntChange
 from .groundtruth import ground_truth
 from .kernel import Point
+from .polygon import format_point
 from .rational import Q
 from .sensor import (
     Command,
@@ -44,6 +54,7 @@ from .sensor import (
     Observation,
 )
 from .street import Street
+from .visibility import exact_point, is_visible
 
 __all__ = ["MoveRecord", "StopTruth", "World", "WorldEvent"]
 
@@ -72,9 +83,9 @@ class StopTruth:
 
 @dataclass(frozen=True)
 class MoveRecord:
-    """One executed command."""
+    """One executed command (``None`` for a stop of :meth:`World.walk_toward`)."""
 
-    command: Command
+    command: Command | None
     start: Any
     toward: int | None
     stop: Any
@@ -133,13 +144,28 @@ class World:
     #: Indices into ``segs`` of the segments the robot stands on (provenance: known from the
     #: candidate that stopped it, so no exact zero test of a constructed point is ever needed).
     on: frozenset[int] = frozenset()
+    #: The stretches ``(lam0, lam1, index)`` of :attr:`segs` the current move runs along.
+    _stretches: list[tuple[Any, Any, int]] = field(default_factory=list, repr=False)
+    #: Where the sensor state :attr:`reading` holds: ``None`` at the position itself, else
+    #: ``(o, v, a, b)``, the open piece ``o + lam (v - o)``, ``a < lam < b``, the robot has just
+    #: crossed into (it stopped on the critical line at ``lam = a``).  For the verifier.
+    sensed: tuple[Any, Any, Any, Any] | None = None
+    #: A point where :attr:`reading` holds (the position, or the sample of :attr:`sensed`).
+    state_point: Any = None
+    #: Where the robot starts: ``None`` (the street's ``s``), an internal vertex index, or a
+    #: point of the closed polygon (exact coordinates).  The tree starts from the reading there.
+    start: Any = None
+    #: Called after every classified change as ``observer(point, events, reading_after)``,
+    #: with the tree already updated (``exactstreet move`` records the tree after each event).
+    observer: Callable[[Any, list[WorldEvent], GapReading], None] | None = None
 
     def __post_init__(self) -> None:
         P = self.street.polygon
         V = P.vertices
         self.unit = Q(self.unit) if not hasattr(self.unit, "sign") else self.unit
-        self.position = V[self.street.s]
-        self.lines = critical_lines(P)
+        self.position = self._start_point(self.start)
+        if not self.lines:  # a caller with many worlds in one street passes them once
+            self.lines = critical_lines(P)
         t = V[self.street.t]
         for w in P.reflex_vertices():
             if w == self.street.t:
@@ -152,8 +178,25 @@ class World:
         self.segs += [("vertex", w, V[w], V[w]) for w in range(P.n)]
         self.on = self._segs_through_rational(self.position)
         self.reading = self._read(self.position)
+        self.state_point = self.position
         self.gnt = GapNavigationTree((g.vertex, g.label.value) for g in self.reading.gaps)
         self.path = [self.position]
+
+    def _start_point(self, start: Any) -> Point:
+        P = self.street.polygon
+        if start is None:
+            return P.vertices[self.street.s]
+        if isinstance(start, int) and not isinstance(start, bool):
+            if not 0 <= start < P.n:
+                raise InputError(f"start: vertex {start} is out of range 0..{P.n - 1}",
+                                 field="start")
+            return P.vertices[start]
+        p = exact_point(start, "start")
+        if not self._is_rational(p):
+            raise InputError("start: the world starts at a rational point", field="start")
+        if P.locate(p).name == "EXTERIOR":
+            raise InputError(f"start {format_point(p)} is outside the polygon", field="start")
+        return p
 
     def _segs_through_rational(self, q: Point) -> frozenset[int]:
         return frozenset(i for i, (_, _, a, b) in enumerate(self.segs) if _on_segment(q, a, b))
@@ -202,6 +245,20 @@ class World:
                 return self.segs[i][1]  # type: ignore[no-any-return]
         return None
 
+    def _edge_ends(self, w: int) -> tuple[int, int]:
+        """The vertices reached from ``w`` along each of its edges, passing straight-angle
+        vertices (an edge split by flat vertices is one edge for the sensor: a robot standing on
+        ``w`` sees along it the gap at its far end)."""
+        P = self.street.polygon
+        n = P.n
+        ends = []
+        for step in (1, -1):
+            k = (w + step) % n
+            while P.is_flat(k) and k != w:
+                k = (k + step) % n
+            ends.append(k)
+        return ends[0], ends[1]
+
     def _on_edge_of(self, m: Point, w: int) -> bool:
         """Whether ``m`` lies on an edge of vertex ``w`` (the robot on the boundary sees ``w``'s
         gap along that edge, the boundary part of ``w``'s critical line).  The robot is on the
@@ -219,10 +276,29 @@ class World:
         return False
 
     def _classify(self, before: GapReading, after: GapReading, m: Point,
-                  on: frozenset[int]) -> list[WorldEvent]:
+                  on: frozenset[int], before_at: Point, after_at: Point,
+                  touched: tuple[int, ...] = ()) -> list[WorldEvent]:
         """Classify the change ``before -> after`` at point ``m`` — which lies on the segments
-        ``on`` — and apply it to the tree."""
+        ``on`` — and apply it to the tree.  ``before_at`` / ``after_at``: points where the
+        readings hold (the samples of the pieces on either side).
+
+        A gap ``b`` that shows up (or vanishes) on a line through ``m`` that is both a
+        bitangent complement ``(a, b)`` and an inflection ray of ``b`` — a degenerate bitangent,
+        an edge along the line — splits off ``a`` (merges into it) only if ``b`` was hidden
+        before (is hidden after): else it was seen, not a gap, and it appears (disappears) at
+        its inflection ray.  Decided by one exact visibility test at the sample point.
+
+        ``touched``: gaps of ``after`` whose inflection ray the robot stops on (see
+        :meth:`_touched`): their pocket is empty there — seen entirely, edge-on.  One present
+        before as a non-primitive gap disappears and a new one appears, primitive, as when
+        the robot passes the ray and comes back; one new at ``m`` appears (never a split: a
+        split's part of an unseen pocket would be empty)."""
         assert self.gnt is not None
+        P = self.street.polygon
+
+        def hidden_at(q: Point, b: int) -> bool:
+            return not is_visible(P, q, P.vertices[b])
+
         bv = {g.vertex: g for g in before.gaps}
         av = {g.vertex: g for g in after.gaps}
         gone = [w for w in bv if w not in av]
@@ -230,41 +306,74 @@ class World:
         lines = self._lines_through(on)
         at = self._vertex_at(on)  # the vertex the robot stands on, if any
         out: list[WorldEvent] = []
+        # 0. a gap whose label flips: the robot passes through its vertex (the only place both
+        #    its inflection rays meet), where the vertex is no gap of itself.  The old gap
+        #    disappears and a new one appears on the other side, primitive: what it hides was
+        #    seen a moment ago (docs/events.md, "through a vertex")
+        def pair_line(c: CriticalLine) -> bool:
+            # a bitangent complement, or an inflection ray extending an edge between two
+            # reflex vertices: on it the far one is seen along the edge behind the near one,
+            # so crossing it is a merge or split of that pair (a degenerate bitangent)
+            return c.kind == "bitangent" or P.is_reflex(c.vertices[1])
+
+        def split_along(c: CriticalLine) -> bool:
+            # a splits and b shows behind it (b was hidden, and its pocket is not empty)
+            a, b = c.vertices
+            if not (a in bv and b in new and b not in touched and hidden_at(before_at, b)):
+                return False
+            new.remove(b)
+            out.append(WorldEvent("split", (a, b), m, c, self.gnt.split(a, b, av[b].label.value)))
+            return True
+
+        for w in [w for w in bv if w in av and (bv[w].label != av[w].label or (
+                w in touched and not self.gnt.nodes[w].primitive))]:
+            # what comes out from behind w as the robot passes its vertex was in the old gap's
+            # pocket: it splits off the old gap (and keeps its flag) before that one goes
+            for c in lines:
+                if c.vertices[0] == w and pair_line(c):
+                    split_along(c)
+            c = next((c for c in lines if c.kind == "inflection" and c.vertices[0] == w), None)
+            kind = "disappearance" if (c is not None or at == w) else \
+                "unexplained-disappearance"
+            out.append(WorldEvent(kind, (w,), m, c, self.gnt.disappear(w)))
+            new.append(w)
         # 1. the robot leaves the vertex it stood on and that vertex becomes a gap behind it:
         #    what it hides was seen from the vertex a moment ago (primitive)
-        n = self.street.n
         for w in [w for w in new if w == at]:
             new.remove(w)
             out.append(WorldEvent("appearance", (w,), m, None,
                                   self.gnt.appear(w, av[w].label.value)))
             # a neighbour seen along w's edge while the robot stood on w now hides behind w:
             # it merges into w (and carries its flag: what it hid is still unseen)
-            for b in [b for b in gone if b in ((w + 1) % n, (w - 1) % n)]:
+            for b in [b for b in gone if b in self._edge_ends(w) and hidden_at(after_at, b)]:
                 gone.remove(b)
                 out.append(WorldEvent("merge", (w, b), m, None, self.gnt.merge(w, b)))
         # 2. merges and splits along bitangent complements through m
-        P = self.street.polygon
         for c in lines:
-            # a bitangent complement, or an inflection ray extending an edge between two
-            # reflex vertices: on it the far one is seen along the edge behind the near one,
-            # so crossing it is a merge or split of that pair (a degenerate bitangent)
-            if c.kind != "bitangent" and not P.is_reflex(c.vertices[1]):
+            if not pair_line(c):
                 continue
             a, b = c.vertices
-            if a in self.gnt.nodes and a in av and b in gone:
+            if c.kind == "inflection" and a in new and b in gone:
+                # the ray along the edge (b, a) of two reflex vertices, crossed where b goes
+                # behind a as a's gap appears: an appearance of a and a merge of b into it,
+                # so the merged gap keeps b's flag (its pocket is b's and the sliver just seen)
+                # and a split back restores b
+                new.remove(a)
+                out.append(WorldEvent("appearance", (a,), m, c,
+                                      self.gnt.appear(a, av[a].label.value)))
+            if a in self.gnt.nodes and a in av and b in gone and hidden_at(after_at, b):
                 gone.remove(b)
                 out.append(WorldEvent("merge", (a, b), m, c, self.gnt.merge(a, b)))
-            elif a in bv and b in new:
-                # a splits and b shows behind it; when the robot stands on a itself (it has
-                # reached a: a is gone too), the region behind b is part of a's pocket, so b
-                # inherits a's flag through the split before a is removed as reached
-                new.remove(b)
-                out.append(WorldEvent("split", (a, b), m, c,
-                                      self.gnt.split(a, b, av[b].label.value)))
+            else:
+                # when the robot stands on a itself (it has reached a: a is gone too), the
+                # region behind b is part of a's pocket, so b inherits a's flag through the
+                # split before a is removed as reached
+                split_along(c)
         # 2b. the robot stands on the vertex of a gap it tracked: the gaps now shown at its
         #     neighbours (seen along its edges) were part of its pocket: they split off it
         for w in [w for w in bv if w == at and w in self.gnt.nodes]:
-            for b in [b for b in new if b in ((w + 1) % n, (w - 1) % n)]:
+            for b in [b for b in new if b in self._edge_ends(w) and b not in touched
+                      and hidden_at(before_at, b)]:
                 new.remove(b)
                 out.append(WorldEvent("split", (w, b), m, None,
                                       self.gnt.split(w, b, av[b].label.value)))
@@ -292,7 +401,26 @@ class World:
         if bool(before.target_visible) != bool(after.target_visible):
             kind = "target-seen" if after.target_visible else "target-lost"
             out.append(WorldEvent(kind, (self.street.t,), m, None, None))
+        if self.observer is not None:
+            self.observer(m, out, after)
         return out
+
+    def _touched(self, at: GapReading, m: Point, on: frozenset[int]) -> tuple[int, ...]:
+        """The gaps seen at the stop ``m`` (reading ``at``) where ``m`` lies on one of their
+        inflection rays beyond the vertex: the robot sees that gap's edge edge-on and its
+        pocket is empty (the window runs along the edge; what lies beyond is the next gap's),
+        so nothing it hides is unseen.  A straight motion meets such a ray without crossing it
+        only where it stops (or runs along it)."""
+        V = self.street.polygon.vertices
+        out = []
+        for g in at.gaps:
+            w = g.vertex
+            if V[w] == m:
+                continue
+            if any(c.kind == "inflection" and c.vertices[0] == w
+                   for c in self._lines_through(on)):
+                out.append(w)
+        return tuple(out)
 
     def _candidates(self, o: Point, v: Point, vertex: int | None, lo: Any, max_param: Any,
                     on: frozenset[int]) -> list[tuple[Any, frozenset[int]]]:
@@ -321,7 +449,9 @@ class World:
         for i, (kind, payload, a, b) in enumerate(self.segs):
             if i in on:
                 if kind != "vertex" and along(a, b):
-                    found += [(proj(q), i) for q in (a, b)]
+                    ends = sorted((proj(q) for q in (a, b)), key=lambda t: t)
+                    found += [(t, i) for t in ends]
+                    self._stretches.append((ends[0], ends[1], i))
                 continue
             if kind == "vertex":
                 if payload == vertex:
@@ -363,17 +493,13 @@ class World:
     def execute(self, cmd: Command) -> Observation:
         """Carry out one command and return what the robot sees at the stop."""
         assert self.gnt is not None and self.reading is not None
-        P = self.street.polygon
-        V = P.vertices
-        p = self.position
         if isinstance(cmd, MoveToTarget):
-            target, length_limit, vertex = V[self.street.t], None, self.street.t
+            length_limit, vertex = None, self.street.t
         elif isinstance(cmd, MoveToward):
             node = self.gnt.by_handle(cmd.handle)
             if node is None:
                 raise ValueError(f"no gap with handle {cmd.handle}")
             vertex = node.vertex
-            target = V[vertex]
             if cmd.resume:
                 length_limit = self.remaining
             elif cmd.length is None:
@@ -388,6 +514,54 @@ class World:
                 length_limit = Q(cmd.length.numerator, cmd.length.denominator) * step
         else:  # pragma: no cover - the Command union is closed
             raise TypeError(f"unknown command {cmd!r}")
+        return self._move(cmd, vertex, length_limit)
+
+    def walk_toward(self, vertex: int, length: Any = None) -> list[MoveRecord]:
+        """Walk straight toward internal vertex ``vertex`` for the exact Euclidean ``length``
+        (``None``: until the vertex), stopping at every event point and going on from it, until
+        the motion ends; the records of the stops, in order.  The straight motion of
+        ``exactstreet move``: the same stops, classification and tree as :meth:`execute`
+        (its records carry ``command=None``), for any vertex the robot sees, not only a gap.
+
+        Raises :class:`~exactstreet.errors.InputError` when the robot stands on ``vertex``, does
+        not see the stop (the motion would leave the polygon: ``vertex`` itself, or the end of
+        a shorter metric step toward it) or ``length`` is negative.
+        """
+        P = self.street.polygon
+        V = P.vertices
+        if not 0 <= vertex < P.n:
+            raise InputError(f"toward: vertex {vertex} is out of range 0..{P.n - 1}",
+                             field="toward")
+        if self.position == V[vertex]:
+            raise InputError(f"the robot stands on vertex {vertex}: no motion", field="toward")
+        if length is not None:
+            length = exact_point((length, 0), "length")[0]
+            if sign(length) < 0:
+                raise InputError(f"length: must be >= 0, got {length}", field="length")
+        stop = V[vertex]
+        if length is not None and sign(length - distance(self.position, stop)) < 0:
+            stop = point_toward(self.position, stop, length)  # a metric step short of it
+        if not is_visible(P, self.position, stop):
+            raise InputError(f"the motion from {format_point(self.position)} toward vertex "
+                             f"{vertex} {format_point(V[vertex])} leaves the polygon",
+                             field="toward")
+        first = len(self.trace)
+        limit = length
+        while True:
+            self._move(None, vertex, limit)
+            rec = self.trace[-1]
+            if limit is not None:
+                limit = self.remaining
+            if rec.reason != "event" or (limit is not None and sign(limit) == 0):
+                return self.trace[first:]
+
+    def _move(self, cmd: Command | None, vertex: int, length_limit: Any) -> Observation:
+        """The motion primitive: from the position toward ``vertex`` for ``length_limit``
+        (``None``: until reached), stopping at the first event point."""
+        P = self.street.polygon
+        V = P.vertices
+        p = self.position
+        target = V[vertex]
         if self._vertex_at(self.on) == vertex:
             return self._arrive_in_place(cmd, vertex)
         # the motion is m(lam) = o + lam (target - o) for lam from lam0 on
@@ -399,6 +573,7 @@ class World:
         max_param: Any = Q(1)
         if length_limit is not None and sign(lam0 + length_limit / full - 1) < 0:
             max_param = lam0 + length_limit / full
+        self._stretches = []
         cands = self._candidates(o, target, vertex, lam0, max_param, self.on)
         bounds: list[tuple[Any, frozenset[int]]] = [(lam0, self.on), *cands]
         if not cands or not (cands[-1][0] is max_param or sign(cands[-1][0] - max_param) == 0):
@@ -408,17 +583,22 @@ class World:
         stop: tuple[Any, frozenset[int]] | None = None
         reason = ""
         truth_at: Any = None
+        before_at = self.state_point  # where the reading before the next change holds
         for i in range(len(bounds) - 1):
             (lo, lo_on), (hi, _) = bounds[i], bounds[i + 1]
             mid = _point_at(o, target, (lo + hi) / 2)
             piece = self._read(mid)
             if _signature(piece) != _signature(current):
                 events += self._classify(current, piece, self._exact_point(o, target, lo, lo_on),
-                                         lo_on)
+                                         lo_on, before_at, mid)
                 current = piece
                 if i > 0:  # a change at the start is the turn itself: report it with the stop
                     stop, reason, truth_at = (lo, lo_on), "event", mid
+                    self.sensed, before_at = (o, target, lo, hi), mid
                     break
+            # the same gaps: keep the newest reading all the same (its order and collinear
+            # groups are what the robot sees now; the signature leaves them out)
+            current, before_at = piece, mid
         if stop is None:  # no event on the way: the move ends at max_param
             end_on = bounds[-1][1]
             stop = (max_param, end_on)
@@ -426,14 +606,28 @@ class World:
             at_end: list[WorldEvent] = []
             if end_on:
                 final = self._read(end)  # the end is a vertex (rational) or lies on a line
-                if _signature(final) != _signature(current):
-                    at_end = self._classify(current, final, end, end_on)
+                touched = self._touched(final, end, end_on)
+                if _signature(final) != _signature(current) or any(
+                        self.gnt.nodes.get(w) is None or not self.gnt.nodes[w].primitive
+                        for w in touched):
+                    at_end = self._classify(current, final, end, end_on, before_at, end,
+                                            touched)
                     current = final
             events += at_end
             reached = max_param == 1
             reason = "reached" if reached else ("event" if at_end else "length")
             truth_at = end if (reached or not end_on) else None
+            # the sensor state is the last piece's when the robot stops on a segment that
+            # changes nothing; else the reading at the stop itself
+            self.sensed = (o, target, bounds[-2][0], max_param) if (
+                end_on and not at_end and not reached) else None
+        self.state_point = before_at if self.sensed is not None else (
+            self._exact_point(o, target, stop[0], stop[1]))
         stop_param, stop_on = stop
+        # a stop inside a stretch the motion runs along (an inflection ray walked toward its
+        # vertex, say) stays on that segment: provenance for the next move's first change
+        stop_on = stop_on | {i for lo_s, hi_s, i in self._stretches
+                             if sign(stop_param - lo_s) >= 0 and sign(hi_s - stop_param) >= 0}
         walked = full * (stop_param - lam0)
         if length_limit is not None:
             self.remaining = length_limit - walked
@@ -461,15 +655,21 @@ class World:
         views = _event_views(events)
         return self.observe(reason, views)
 
-    def _arrive_in_place(self, cmd: Command, vertex: int) -> Observation:
+    def _arrive_in_place(self, cmd: Command | None, vertex: int) -> Observation:
         """The robot already stands on the commanded vertex (it passed through it and the gap
         showed in the piece beyond): a move of length 0 that reaches it."""
         assert self.reading is not None
         here = self.street.polygon.vertices[vertex]
         final = self._read(here)
-        events = self._classify(self.reading, final, here, self.on) if (
-            _signature(final) != _signature(self.reading)) else []
+        touched = self._touched(final, here, self.on)
+        events = self._classify(self.reading, final, here, self.on, self.state_point, here,
+                                touched) if (
+            _signature(final) != _signature(self.reading) or any(
+                not self.gnt.nodes[w].primitive for w in touched if w in self.gnt.nodes)
+        ) else []
         self.reading = final
+        self.sensed = None
+        self.state_point = here
         self.anchor = self.anchor_vertex = self.anchor_param = None
         self.segments.append(Q(0))
         self.path.append(here)

@@ -274,3 +274,22 @@ def test_flat_vertex_does_not_change_the_critical_rays():
     flat, n_flat = rays(U_TURN[:6] + [(6, 4)] + U_TURN[6:])
     assert plain == flat
     assert n_plain == n_flat  # fails: 4 inflection rays, plus 2 duplicate bitangent rays
+
+
+@SETTINGS
+@given(simple_polygons(max_vertices=12))
+def test_alternatives_filtered_visibility_of_vertex_pairs(pts):
+    # bitangent_lines decides "u sees w" by one filtered ray shot; the reference is the exact
+    # closed-segment test
+    from exactstreet.critical import _ray, _sees
+
+    P = Polygon.from_points(pts)
+    V = P.vertices
+    for u in range(P.n):
+        for w in range(P.n):
+            if u != w:
+                assert _sees(P, u, w) == P.contains_segment(V[u], V[w]), (u, w)
+    for r in P.reflex_vertices():
+        d = (V[r][0] - V[r - 1][0], V[r][1] - V[r - 1][1])
+        first, exit_ = _ray(P, V[r], d)
+        assert first == P.ray_hits(V[r], d)[0] and exit_ == P.ray_exit(V[r], d)

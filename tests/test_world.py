@@ -1,64 +1,141 @@
 """The world and the Gap Navigation Tree: random legal motions in generated streets, with the
-ground-truth cross-checks as invariants (a hypothesis state machine), and named degenerate moves.
+ground-truth cross-checks of issue 4 as invariants (a hypothesis state machine), and named
+degenerate moves.
 
-Invariants after every move:
+Invariants after every move, evaluated at a point ``x`` where the robot's sensor state holds
+(the stop itself, or a point of the open piece it has just crossed into, chosen apart from the
+world's own sample point):
 * the tree tracks exactly the gaps of the world's reading, and that reading equals a fresh
-  exact reading at a point of the open piece the robot has just crossed into (recomputed here
-  independently of the world's bookkeeping);
+  exact reading at ``x`` (vertices, labels and cyclic order);
 * every event's kind matches the critical line that explains it (inflection ray <-> appearance /
-  disappearance of its vertex, bitangent complement <-> merge / split of its pair);
-* a primitive gap hides nothing the robot has never seen: every hidden vertex of its pocket is
-  visible from some point of the path walked so far (checked exactly, point by point of the
-  path's vertices and of its segments' visibility).  The converse (a non-primitive gap hides an
-  unseen point) is not asserted: its exact check needs the swept visibility of segments, which
-  exactstreet does not compute yet; the test counts how often it is witnessed by a vertex.
+  disappearance of its vertex, bitangent complement <-> merge / split of its pair), and no
+  change is unexplained;
+* the primitive flag has its geometric meaning (DESIGN.md section 2.6): a gap is primitive iff
+  its pocket at ``x`` holds no point never seen along the path walked so far (the stops, then
+  ``x``).  The seen region is the exact swept visibility of the path
+  (:func:`exactstreet.groundtruth.swept_pieces`), the pocket an exact polygon, and
+  :func:`exactstreet.groundtruth.unseen_point` decides coverage by a vertical decomposition.
+
+``HYPOTHESIS_PROFILE=deep`` (or ``WORLD_EXAMPLES=N``) runs long; the counts of what was checked
+are in ``STATS``.
 """
 
+import collections
+import os
 from fractions import Fraction
 
 from hypothesis import note, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
 
-from exactstreet.algebraic import sign
+from exactstreet.algebraic import enclosure, is_real
+from exactstreet.errors import UndecidedError
 from exactstreet.gaps import sense_gaps
-from exactstreet.groundtruth import pocket_of
+from exactstreet.groundtruth import pocket_of, pocket_region, swept_pieces, unseen_point
+from exactstreet.polygon import Polygon
 from exactstreet.rational import Q
 from exactstreet.sensor import MoveToTarget, MoveToward
-from exactstreet.testing import degenerate_streets, streets
-from exactstreet.visibility import is_visible
+from exactstreet.street import Street
+from exactstreet.testing import StreetInstance, degenerate_streets, streets
 from exactstreet.world import World
 
-STATS = {"moves": 0, "events": 0, "primitive_checked": 0}
+STATS: collections.Counter = collections.Counter()
 
 
-def _seen_from_path(world, x):
-    """Whether point ``x`` is visible from some vertex of the robot's path or some point of one
-    of its segments.  Exact for the path's vertices; for segments, x sees some point of the
-    segment iff it sees an endpoint or the segment crosses the visibility region of x, which we
-    test at the segment's crossings with the rays from x through polygon vertices (the region's
-    boundary changes only there) and at its midpoint."""
+def _between(a, b):
+    """A rational a third of the way from ``a`` to ``b`` when both are rational; else a
+    rational strictly between them."""
+    if not is_real(a) and not is_real(b):
+        return a + (b - a) / 3
+    prec = 16
+    while True:
+        _, a_hi = enclosure(a, prec)
+        b_lo, _ = enclosure(b, prec)
+        if a_hi < b_lo:
+            return (Q(a_hi) * 2 + Q(b_lo)) / 3
+        prec *= 2
+
+
+def sensed_point(world):
+    """A point where the world's sensor state holds, apart from the world's own sample when
+    the piece is rational.  On an algebraic piece the world's own sample is taken: a new
+    algebraic point costs the sensor exact zero tests (sympy) that can run for minutes."""
+    if world.sensed is None:
+        return world.position
+    o, v, a, b = world.sensed
+    if any(is_real(c) for c in (*o, *v, a, b)):
+        return world.state_point
+    lam = _between(a, b)
+    return (o[0] + lam * (v[0] - o[0]), o[1] + lam * (v[1] - o[1]))
+
+
+def _cyclic(vertices):
+    if not vertices:
+        return ()
+    k = vertices.index(min(vertices))
+    return tuple(vertices[k:] + vertices[:k])
+
+
+def degenerate_start_handles(world, cache):
+    """The handles of the gaps at the start whose pocket holds nothing unseen from the start:
+    the robot starts on a critical line of theirs (an inflection ray: the pocket has no area).
+    They are non-primitive by the GNT's rule (DESIGN.md section 2.5: every gap at the start)
+    although they hide nothing: the converse check exempts them and what only they made
+    non-primitive (see :func:`follow_exemptions`)."""
     P = world.street.polygon
-    path = world.path
-    if any(is_visible(P, p, x) for p in path):
-        return True
-    for a, b in zip(path, path[1:], strict=False):
-        ts = []
-        for w in P.vertices:
-            d = (w[0] - x[0], w[1] - x[1])
-            den = d[0] * (b[1] - a[1]) - d[1] * (b[0] - a[0])
-            if sign(den) == 0:
-                continue
-            lam = (d[0] * (a[1] - x[1]) - d[1] * (a[0] - x[0])) / den
-            if sign(lam) > 0 and sign(lam - 1) < 0:
-                ts.append(lam)
-        ts = sorted(ts)
-        probes = ts + [(u + v) / 2 for u, v in zip([Q(0), *ts], [*ts, Q(1)], strict=False)]
-        for lam in probes:
-            q = (a[0] + lam * (b[0] - a[0]), a[1] + lam * (b[1] - a[1]))
-            if is_visible(P, q, x):
-                return True
-    return False
+    x = world.position
+    pieces = swept_pieces(P, [x], cache)
+    return {world.gnt.nodes[g.vertex].handle for g in world.reading.gaps
+            if unseen_point(P, pocket_region(P, pocket_of(P, x, g)), pieces) is None}
+
+
+def follow_exemptions(world, exempt, events):
+    """Carry the exempt handles through a move's events: a merged gap is exempt when each of
+    its children is primitive or exempt; a split's new gap inherits the parent's status
+    (restored children keep their own)."""
+    for e in events:
+        ch = e.change
+        if ch is None:
+            continue
+        if e.kind == "merge" and ch.after:
+            node = world.gnt.by_handle(ch.after[0])
+            if node is not None and node.children and all(
+                    k.primitive or k.handle in exempt for k in node.children):
+                exempt.add(node.handle)
+        elif e.kind == "split" and ch.before and ch.before[0] in exempt:
+            exempt.update(h for h in ch.after if h not in ch.before)
+
+
+def check_flags(world, x, cache, exempt=frozenset()):
+    """The primitive flag of every tracked gap against the swept visibility of the path to
+    ``x``; returns the violations (empty when all agree).  ``exempt``: handles of
+    non-primitive gaps that may hide nothing (:func:`degenerate_start_handles`)."""
+    P = world.street.polygon
+    reading = sense_gaps(P, x)
+    try:
+        pieces = swept_pieces(P, [*world.path, x], cache)
+    except UndecidedError:
+        STATS["flag-undecided"] += len(reading.gaps)
+        return []
+    bad = []
+    for g in reading.gaps:
+        node = world.gnt.nodes[g.vertex]
+        try:
+            region = pocket_region(P, pocket_of(P, x, g))
+            u = unseen_point(P, region, pieces)
+        except UndecidedError:
+            # two algebraic coordinates beyond the exact budget: reported, never guessed
+            STATS["flag-undecided"] += 1
+            continue
+        STATS["primitive" if node.primitive else "non-primitive"] += 1
+        if node.primitive and u is not None:
+            bad.append(f"primitive gap {g.vertex} hides {u}, never seen")
+        if not node.primitive and u is None:
+            if node.handle in exempt:
+                STATS["non-primitive-exempt"] += 1
+            else:
+                bad.append(f"non-primitive gap {g.vertex}: its pocket was seen entirely")
+    return bad
 
 
 class WalkMachine(RuleBasedStateMachine):
@@ -69,6 +146,9 @@ class WalkMachine(RuleBasedStateMachine):
         self.world = None if self.skip else World(street)
         self.obs = None if self.skip else self.world.observe()
         self.done = False
+        self.cache = {}
+        self.exempt = set() if self.skip else degenerate_start_handles(self.world, self.cache)
+        STATS["examples"] += 1
 
     @rule(pick=st.integers(0, 50), length=st.sampled_from([None, 1, 2, 3, Fraction(1, 2)]))
     def move(self, pick, length):
@@ -83,31 +163,39 @@ class WalkMachine(RuleBasedStateMachine):
             g = self.obs.gaps[pick % len(self.obs.gaps)]
             cmd = MoveToward(g.handle, None if length is None else Fraction(length))
         note(f"{cmd}")
-        self.obs = self.world.execute(cmd)
+        try:
+            self.obs = self.world.execute(cmd)
+        except UndecidedError:
+            # an exact predicate beyond the algebraic budget after chained metric steps (the
+            # known defect of tests/test_simulate.py::test_a_six_stage_zigzag_is_decided): the
+            # walk ends undecided, as the simulator reports it (the move was cut short
+            # inside, so this world is checked no further)
+            STATS["walk-undecided"] += 1
+            self.done = self.skip = True
+            return
         STATS["moves"] += 1
-        STATS["events"] += len(self.world.trace[-1].events)
+        for e in self.world.trace[-1].events:
+            STATS[f"event:{e.kind}"] += 1
+        follow_exemptions(self.world, self.exempt, self.world.trace[-1].events)
         if self.world.at_target():
             self.done = True
 
     @invariant()
-    def tree_matches_reading(self):
+    def tree_matches_a_fresh_reading(self):
         if self.skip:
             return
         w = self.world
         assert set(w.gnt.nodes) == {g.vertex for g in w.reading.gaps}
-
-    @invariant()
-    def reading_is_fresh(self):
-        if self.skip or not self.world.trace:
-            return
-        w = self.world
-        rec = w.trace[-1]
+        x = sensed_point(w)
         P = w.street.polygon
-        if rec.reason in ("length", "reached"):
-            fresh = sense_gaps(P, w.position, target=P.vertices[w.street.t])
-            if rec.reason == "length" and not rec.events:
-                got = {(g.vertex, g.label) for g in w.reading.gaps}
-                assert got == {(g.vertex, g.label) for g in fresh.gaps}
+        fresh = sense_gaps(P, x)
+        assert {(g.vertex, g.label) for g in fresh.gaps} == {
+            (g.vertex, g.label) for g in w.reading.gaps}
+        assert _cyclic([g.vertex for g in fresh.gaps]) == _cyclic(
+            [g.vertex for g in w.reading.gaps])
+        labels = {g.vertex: g.label.value for g in fresh.gaps}
+        assert all(n.label == labels[v] for v, n in w.gnt.nodes.items())
+        STATS["readings_checked"] += 1
 
     @invariant()
     def every_change_is_explained(self):
@@ -130,26 +218,120 @@ class WalkMachine(RuleBasedStateMachine):
                 assert e.line.vertices == e.vertices
                 assert e.line.kind == "bitangent" or (
                     self.world.street.polygon.is_reflex(e.vertices[1]))
+            STATS["lines_checked"] += 1
 
     @invariant()
-    def primitive_gaps_hide_only_seen_points(self):
+    def primitive_flags_mean_seen_pockets(self):
         if self.skip:
             return
-        w = self.world
-        P = w.street.polygon
-        for g in w.reading.gaps:
-            if not w.gnt.nodes[g.vertex].primitive:
-                continue
-            pk = pocket_of(P, w.position, g)
-            if pk.hidden is None:
-                continue
-            first, last = pk.hidden
-            for i in range((last - first) % P.n + 1):
-                k = (first + i) % P.n
-                STATS["primitive_checked"] += 1
-                assert _seen_from_path(w, P.vertices[k]), (
-                    f"primitive gap {g.vertex} hides vertex {k}, never seen")
+        bad = check_flags(self.world, sensed_point(self.world), self.cache, self.exempt)
+        assert not bad, bad
 
 
-WalkMachine.TestCase.settings = settings(max_examples=25, stateful_step_count=8, deadline=None)
+#: 25 walks in the ci profile (about 10 s); 200 under HYPOTHESIS_PROFILE=deep (a walk costs
+#: about a second: the exact coverage decisions); WORLD_EXAMPLES=N for any other number
+_DEEP = os.environ.get("HYPOTHESIS_PROFILE") == "deep"
+WalkMachine.TestCase.settings = settings(
+    settings.default, max_examples=int(os.environ.get("WORLD_EXAMPLES", 200 if _DEEP else 25)),
+    stateful_step_count=8, deadline=None)
 test_walks = WalkMachine.TestCase
+
+
+# -- named regressions found by the machine ---------------------------------------------------
+
+
+def _world(points, s, t):
+    inst = StreetInstance(vertices=tuple((Q(a), Q(b)) for a, b in points), s=s, t=t,
+                          family="regression")
+    return World(inst.street())
+
+
+def test_arrival_sees_past_a_flat_vertex():
+    # a corridor whose reflex corner (3, -1) is joined to the reflex corner (3, -3) by an edge
+    # split by the flat vertex (3, -2).  Reaching (3, -1) the robot sees along that edge the gap
+    # at (3, -3), which hides t: it splits off the reached gap and keeps its flag
+    # (non-primitive).  It was an appearance (primitive) when only direct neighbours counted.
+    w = _world([(0, -1), (3, -1), (3, -2), (3, -3), (-4, -3), (-4, -5), (5, -5), (5, 1), (0, 1)],
+               0, 4)
+    w.execute(MoveToward(w.observe().gaps[0].handle, None))
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [("split", (1, 3)),
+                                                                   ("reached", (1,))]
+    assert not w.gnt.nodes[3].primitive
+    assert check_flags(w, sensed_point(w), {}) == []
+
+
+def test_crossing_the_ray_along_an_edge_of_two_reflex_vertices():
+    # (-1, 0) and (0, -1) are reflex and joined by an edge.  Crossing the ray that extends that
+    # edge beyond (-1, 0), the gap at (0, -1) goes behind (-1, 0) as the gap at (-1, 0) appears:
+    # an appearance and a merge (the merged gap keeps the flag of (0, -1)); it was an
+    # unexplained disappearance.
+    w = _world([(1, 0), (0, 1), (-3, 1), (-1, 0), (0, -1), (1, -3)], 0, 2)
+    w.execute(MoveToTarget())
+    w.execute(MoveToTarget())
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [("appearance", (3,)),
+                                                                   ("merge", (3, 4))]
+    assert not w.unexplained()
+    node = w.gnt.nodes[3]
+    assert [k.vertex for k in node.children] == [3, 4]
+    assert check_flags(w, sensed_point(w), {}) == []
+
+
+def test_passing_through_a_reflex_vertex_flips_its_gap():
+    # the L-shape's diagonal grazes the reflex corner (2, 2): the gap there disappears and a new
+    # one appears on the other side, primitive (its label flips; the tree follows)
+    P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    w = World(Street(P, 5, 1))
+    assert not w.gnt.nodes[3].primitive and w.gnt.nodes[3].label == "L"
+    recs = w.walk_toward(1)
+    assert [(e.kind, e.vertices) for e in recs[0].events] == [("disappearance", (3,)),
+                                                               ("appearance", (3,))]
+    assert recs[0].stop == (2, 2)
+    assert w.gnt.nodes[3].primitive and w.gnt.nodes[3].label == "R"
+
+
+def test_non_primitive_pocket_is_unseen_and_primitive_pocket_seen():
+    # the L-shape from (3, 1): the gap at (2, 2) hides the top arm; from (1, 1) all is seen
+    P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    x = (Q(3), Q(1))
+    region = pocket_region(P, pocket_of(P, x, sense_gaps(P, x).gaps[0]))
+    assert region == [(2, 2), (2, 4), (0, 4)]
+    assert unseen_point(P, region, swept_pieces(P, [x])) == (1, Q(7, 2))
+    assert unseen_point(P, region, swept_pieces(P, [(Q(1), Q(1)), x])) is None
+    # along a segment the sweep sees what neither end sees: from (4, 1) and (3, 0)... use the
+    # segment (3, 1) -> (1, 3): its ends see the arm only in part, the swept cones of (2, 2)
+    # cover the rest
+    a, b = (Q(3), Q(1)), (Q(1), Q(3))
+    assert unseen_point(P, region, swept_pieces(P, [a, b])) is None
+
+
+def test_a_stop_inside_a_stretch_run_along_stays_on_its_line():
+    # s = (-7, -7) lies on the inflection ray of (-9, -11) (the extension of the wall from
+    # (-11, -15)); a metric step toward (-9, -11) runs along that ray and stops inside it at an
+    # algebraic point.  Turning there, the gap at (-9, -11) vanishes: explained by the ray
+    # the robot still stands on (it was an unexplained disappearance: provenance was lost)
+    w = _world([(-5, -9), (-7, -7), (-11, -9), (-13, -13), (-20, -16), (-23, -24), (-27, -26),
+                (-29, -29), (-34, -32), (-32, -34), (-27, -31), (-25, -28), (-21, -26),
+                (-18, -18), (-11, -15), (-9, -11)], 1, 9)
+    handles = {n.vertex: n.handle for n in w.gnt.nodes.values()}
+    w.execute(MoveToward(handles[15], Fraction(1, 2)))
+    assert is_real(w.position[0])
+    assert any(w.segs[i][0] == "line" and w.segs[i][1].vertices == (15, 14) for i in w.on)
+    w.execute(MoveToward(handles[3], Fraction(1, 2)))
+    assert [(e.kind, e.vertices, e.line.vertices) for e in w.trace[-1].events] == [
+        ("disappearance", (15,), (15, 14))]
+    assert not w.unexplained()
+
+
+def test_reading_order_is_the_newest_along_a_complement():
+    # after a split the robot walks along the complement (2, 10) toward 2: the gaps stay the
+    # same, but on the line 2 and 10 are seen collinear; the world kept the older reading (its
+    # order and collinear groups stale, since the stop signature leaves them out)
+    w = _world([(6, 31), (1, 28), (0, 24), (-4, 22), (2, 16), (6, 18), (7, 22), (12, 25),
+                (15, 30), (17, 30), (17, 34), (19, 34), (16, 37), (13, 40), (11, 40), (11, 36),
+                (9, 36), ("15/2", "67/2")], 3, 13)
+    obs = w.observe()
+    obs = w.execute(MoveToward(obs.gaps[22 % len(obs.gaps)].handle, Fraction(3)))
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [("split", (2, 10))]
+    w.execute(MoveToward(obs.gaps[10 % len(obs.gaps)].handle, Fraction(1)))
+    fresh = sense_gaps(w.street.polygon, sensed_point(w))
+    assert [(g.vertex, g.ray) for g in w.reading.gaps] == [(g.vertex, g.ray) for g in fresh.gaps]

@@ -1,5 +1,6 @@
 """``exactstreet move FILE --from X,Y --toward I [--length Q|all] [--json]``: the critical events
-met by one straight motion, in order, at exact positions, with the gaps after each.
+met by one straight motion, in order, at exact positions, with the gaps and the Gap Navigation
+Tree after each (the world's classifier: :mod:`exactstreet.events`, ``docs/events.md``).
 
 ``--from`` is a point ``X,Y`` (exact numbers: ``3``, ``7/2``, ``-0.25``) or ``vN`` for input
 vertex ``N``; ``--toward`` an input vertex index; ``--length`` an exact rational length (the
@@ -15,10 +16,11 @@ from typing import Any
 
 from ..algebraic import is_real, to_decimal
 from ..errors import InputError
-from ..events import motion_events, param_for_length
+from ..events import motion_events
+from ..gnt import GapNode
 from ..polygon import Polygon, format_point
 from ..rational import parse_rational, rational_to_str
-from .common import EXIT_OK, add_input_arguments, emit_json, load_input
+from .common import EXIT_OK, add_input_arguments, emit_json, input_header, load_input
 
 __all__ = ["register", "run"]
 
@@ -27,7 +29,8 @@ def register(sub: Any) -> None:
     p = sub.add_parser("move", help="critical events along one straight motion",
                        description="Walk from a point toward a vertex and list the critical "
                                    "events met (appearance, disappearance, merge, split, "
-                                   "reached, target sightings), exactly.")
+                                   "reached, target sightings), exactly, with the gaps and "
+                                   "the Gap Navigation Tree after each.")
     add_input_arguments(p)
     p.add_argument("--from", dest="start", required=True, metavar="X,Y",
                    help="start point 'X,Y' (exact numbers) or 'vN' for input vertex N")
@@ -66,58 +69,86 @@ def _start(text: str, polygon: Polygon) -> Any:
     return (parse_rational(parts[0], "--from x"), parse_rational(parts[1], "--from y"))
 
 
+def _gap_json(P: Polygon, g: Any, node: GapNode) -> dict[str, Any]:
+    return {"vertex": P.input_index(g.vertex), "label": g.label.value, "handle": node.handle,
+            "primitive": node.primitive}
+
+
+def _tree_json(P: Polygon, node: GapNode) -> dict[str, Any]:
+    """A tracked gap with the children a split would restore (merges remembered)."""
+    return {"handle": node.handle, "vertex": P.input_index(node.vertex), "label": node.label,
+            "primitive": node.primitive,
+            "children": [_tree_json(P, k) for k in node.children]}
+
+
+def _tree_text(P: Polygon, node: GapNode) -> str:
+    flag = "p" if node.primitive else "n"
+    kids = "(" + " ".join(_tree_text(P, k) for k in node.children) + ")" if node.children else ""
+    return f"#{node.handle}:{P.input_index(node.vertex)}{node.label}{flag}{kids}"
+
+
 def run(args: argparse.Namespace) -> int:
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
     P = inp.polygon
     p = _start(args.start, P)
     v = P.internal_index(_index(args.toward, P.n, "--toward"))
-    target = P.internal_index(inp.t) if inp.t is not None else None
     if P.vertices[v] == p:
         raise InputError(f"--from {format_point(p)} is the vertex walked to: no motion",
                          field="--from")
-    if args.length.strip().lower() in ("all", ""):
-        lam: Any = 1
-    else:
-        d = parse_rational(args.length, "--length")
-        if d < 0:
-            raise InputError(f"--length: must be >= 0, got {rational_to_str(d)}",
+    length: Any = None
+    if args.length.strip().lower() not in ("all", ""):
+        length = parse_rational(args.length, "--length")
+        if length < 0:
+            raise InputError(f"--length: must be >= 0, got {rational_to_str(length)}",
                              field="--length")
-        lam = param_for_length(p, P.vertices[v], d)
-    M = motion_events(P, p, v, max_param=lam, target=target)
+    if P.locate(p).name == "EXTERIOR":
+        raise InputError(f"--from {format_point(p)} is outside the polygon", field="--from")
+    M = motion_events(inp.street(), p, v, length=length)
     rows = []
     for ep in M.points:
-        gaps_after = [{"vertex": P.input_index(g.vertex), "label": g.label.value}
-                      for g in ep.reading_after.gaps]
+        gaps_after = [_gap_json(P, g, node)
+                      for g, node in zip(ep.reading_after.gaps, ep.tree_after, strict=True)]
         for e in ep.events:
             rows.append({
-                "at": [_number_json(ep.point[0]), _number_json(ep.point[1])],
-                "param": _exact(ep.param),
+                "at": [_number_json(e.point[0]), _number_json(e.point[1])],
                 "kind": e.kind,
                 "vertices": [P.input_index(k) for k in e.vertices],
-                "labels": list(e.labels),
+                "handles": None if e.change is None else {
+                    "before": list(e.change.before), "after": list(e.change.after)},
+                "line": None if e.line is None else {
+                    "kind": e.line.kind,
+                    "vertices": [P.input_index(k) for k in e.line.vertices]},
                 "gaps_after": gaps_after,
+                "gnt_after": [_tree_json(P, node) for node in ep.tree_after],
             })
     end = M.end
     if args.json:
         emit_json({
+            **input_header(inp),
             "from": [_number_json(p[0]), _number_json(p[1])],
             "toward": P.input_index(v),
+            "gaps_at_start": [_gap_json(P, g, node) for g, node in
+                              zip(M.start_reading.gaps, M.start_tree, strict=True)],
             "events": rows,
             "stopped_at": [_number_json(end[0]), _number_json(end[1])],
             "stop_reason": M.stop_reason,
-            "gaps_at_stop": [{"vertex": P.input_index(g.vertex), "label": g.label.value}
-                             for g in M.final_reading.gaps],
+            "gaps_at_stop": [_gap_json(P, g, node) for g, node in
+                             zip(M.final_reading.gaps, M.final_tree, strict=True)],
+            "gnt_at_stop": [_tree_json(P, node) for node in M.final_tree],
         })
         return EXIT_OK
     print(f"from {format_point(p)} toward vertex {P.input_index(v)} "
           f"{format_point(P.vertices[v])}:")
+    print("  gaps at start: " + (" ".join(_tree_text(P, n) for n in M.start_tree) or "-"))
     if not rows:
         print("  no event")
-    for r in rows:
-        x, y = r["at"]
-        gaps = " ".join(f"{g['vertex']}{g['label']}" for g in r["gaps_after"]) or "-"
-        print(f"  at ({x['exact']}, {y['exact']}) ~ ({x['decimal']}, {y['decimal']}): "
-              f"{r['kind']} {r['vertices']}; gaps after: {gaps}")
+    for ep in M.points:
+        for e in ep.events:
+            x, y = e.point
+            print(f"  at ({_exact(x)}, {_exact(y)}) ~ ({to_decimal(x, 12)}, {to_decimal(y, 12)})"
+                  f": {e.kind} {[P.input_index(k) for k in e.vertices]}")
+        print("    gaps after (#handle:vertex label p=primitive/n, children): "
+              + (" ".join(_tree_text(P, n) for n in ep.tree_after) or "-"))
     print(f"stopped at ({_exact(end[0])}, {_exact(end[1])}) ~ "
           f"({to_decimal(end[0], 12)}, {to_decimal(end[1], 12)}): {M.stop_reason}")
     return EXIT_OK
