@@ -5,7 +5,8 @@ of the picture: every decision (what is drawn, in which colour, with which label
 caller from exact values before anything reaches this module.  A picture is a plain SVG 1.1
 document; every element carries a ``class`` naming what it shows (``polygon``, ``chain-L``,
 ``chain-R``, ``visibility``, ``pocket``, ``gap``, ``gap-label``, ``window``, ``point``, ``s``,
-``t``, ``critical-inflection``, ``critical-bitangent``), so scripts and tests can find them.
+``t``, ``critical-inflection``, ``critical-bitangent``, ``path``, ``stop``, ``shortest``),
+so scripts and tests can find them.
 
 The picture's ``y`` axis points up, as in the input: the page transform flips it.
 """
@@ -19,7 +20,7 @@ from xml.sax.saxutils import escape, quoteattr
 from .polygon import Polygon
 from .street import Street
 
-__all__ = ["COLOURS", "Svg", "outline"]
+__all__ = ["COLOURS", "Svg", "outline", "walk_picture"]
 
 #: Colours by role (CSS colour names or hex), shared by the pictures of every command.
 COLOURS = {
@@ -35,6 +36,8 @@ COLOURS = {
     "t": "#9467bd",
     "inflection": "#ff7f0e",
     "bitangent": "#17becf",
+    "path": "#000000",
+    "shortest": "#8c564b",
 }
 
 
@@ -155,3 +158,23 @@ def outline(svg: Svg, polygon: Polygon, s: int | None, t: int | None) -> None:
             p = V[polygon.internal_index(idx)]
             svg.circle(p, 6, key, fill=COLOURS[key], stroke="none")
             svg.text(p, key, f"{key}-label", fill=COLOURS[key], font_weight="bold")
+
+
+def walk_picture(polygon: Polygon, s: int | None, t: int | None, path: Sequence[Sequence[Any]],
+                 shortest: Sequence[Sequence[Any]], *, title: str | None = None) -> str:
+    """The SVG picture of a walk: the street, the shortest path (dashed, class ``shortest``),
+    the robot's path (class ``path``) and its stops (class ``stop``, numbered in order).
+
+    ``s``, ``t`` are input indices; ``path`` and ``shortest`` are exact points (algebraic
+    coordinates are turned into floats here, for drawing only)."""
+    svg = Svg(list(polygon.vertices), title=title)
+    outline(svg, polygon, s, t)
+    if len(shortest) >= 2:
+        svg.polyline(shortest, "shortest", stroke=COLOURS["shortest"], stroke_width=2,
+                     stroke_dasharray="6,4")
+    if len(path) >= 2:
+        svg.polyline(path, "path", stroke=COLOURS["path"], stroke_width=1.5)
+    for i, p in enumerate(path[1:-1], start=1):
+        svg.circle(p, 3, "stop", fill=COLOURS["path"], stroke="none")
+        svg.text(p, str(i), "stop-label", fill=COLOURS["path"], font_size=9, dx=4, dy=-4)
+    return svg.render()

@@ -181,9 +181,12 @@ def _cone_allows(polygon: Polygon, feat: tuple[str, int] | None, d: Point) -> bo
 # -- exact ray exit, O(n) ---------------------------------------------------------------------
 
 
-def _exit_param(polygon: Polygon, o: Point, d: Point) -> Any:
+def _exit_param(polygon: Polygon, o: Point, d: Point, on_ray: int | None = None) -> Any:
     """Parameter ``lam > 0`` of the first point where the ray ``o + lam*d`` leaves the closed
-    polygon; precondition: the ray starts into the closed polygon.
+    polygon; precondition: the ray starts into the closed polygon.  ``on_ray``: the index of a
+    vertex known to lie on the ray (the target ``o + d`` itself), whose side is 0 by
+    construction — for an algebraic ``o`` the expression ``d x (v - o)`` would otherwise need
+    an exact zero test, which deep positions make too costly to decide.
 
     Why it suffices to look at two kinds of candidates: until it leaves, the ray is inside; it
     leaves either by crossing an edge at a point interior to that edge (transversally: the other
@@ -195,7 +198,8 @@ def _exit_param(polygon: Polygon, o: Point, d: Point) -> Any:
     best = None
     pts = polygon.vertices
     n = len(pts)
-    side = [dx * (y - oy) - dy * (x - ox) for x, y in pts]
+    side = [Q(0) if k == on_ray else dx * (y - oy) - dy * (x - ox)
+            for k, (x, y) in enumerate(pts)]
     for k in range(n):
         s0, s1 = side[k], side[(k + 1) % n]
         if (s0 > 0 and s1 < 0) or (s0 < 0 and s1 > 0):
@@ -247,7 +251,18 @@ def is_visible(polygon: Polygon, p: Any, q: Any, /) -> bool:
     if not _cone_allows(polygon, feat, d):
         return False
     # q sits at lam = 1 on the ray p + lam*d
-    return bool(_exit_param(polygon, p, d) >= 1)
+    return bool(_exit_param(polygon, p, d, _rational_vertex_index(polygon, q)) >= 1)
+
+
+def _rational_vertex_index(polygon: Polygon, q: Any) -> int | None:
+    """The index of the vertex equal to ``q`` when ``q`` is a rational point, else ``None``
+    (an algebraic point is compared with no vertex: that would be an exact zero test)."""
+    if any(is_real(c) for c in q):
+        return None
+    for k, v in enumerate(polygon.vertices):
+        if v[0] == q[0] and v[1] == q[1]:
+            return k
+    return None
 
 
 # -- the rotational sweep ---------------------------------------------------------------------

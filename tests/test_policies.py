@@ -228,6 +228,50 @@ def test_rule3_reached_vertex_then_the_other_gap():
     assert p.log == []  # a reached vertex is an ordinary end of its gap
 
 
+def test_arrival_names_the_empty_role_from_the_opened_pocket():
+    # walking toward the only gap g_l = 1 the robot reaches its vertex; the gaps behind it come
+    # as splits of 1 (an L gap 3 and an R gap 4).  Rules 1-2 would give 4 the role g_r (an R
+    # gap split off g_l), so the empty role g_r is named again with the reading, like the lost
+    # g_l (exploration: zig-zag streets where t hid behind that R gap, found by target-behind)
+    p = FunnelStrategy("oracle")
+    p.start(obs("L1", stop="start", oracle_=(1, None)))
+    cmd = p.step(obs("L3 R4", stop="reached", events=[split(1, 1, 3), split(1, 1, 4)],
+                     oracle_=(3, 4)))
+    assert (p.state().g_l, p.state().g_r) == (3, 4)
+    assert cmd == toward(4, 1)  # a fresh funnel, stage 1 toward g_r
+
+
+def test_arrival_names_the_other_role_only_from_the_opened_pocket():
+    # the reading names an R gap 5 that was seen before the arrival (not behind the reached
+    # vertex): the empty role stays empty, as the rules keep it
+    p = FunnelStrategy("oracle")
+    p.start(obs("L1 r5", stop="start", oracle_=(1, None)))
+    p.step(obs("L3 r5", stop="reached", events=[split(1, 1, 3)], oracle_=(3, 5)))
+    assert (p.state().g_l, p.state().g_r) == (3, None)
+
+
+def test_arrival_rule2_replaces_a_held_g_r():
+    # g_l = 1 reached while g_r = 2 is held; an R gap 4 opens behind 1: rule 2 sets it as g_r
+    p = FunnelStrategy("oracle")
+    p.start(obs("L1 R2", stop="start", oracle_=(1, 2)))
+    p.step(obs("L3 R4 R2", stop="reached", events=[split(1, 1, 3), split(1, 1, 4)],
+               oracle_=(3, 4)))
+    assert (p.state().g_l, p.state().g_r) == (3, 4)
+
+
+def test_two_splits_of_g_l_at_one_point():
+    # the robot passes through g_l's vertex: g_l = 1 splits into 1 and the L gap 3 (rule 1:
+    # g_l = 3) and, at the same point, into 1 and the R gap 4: rule 2 still applies to the
+    # gap that held g_l there, so 4 is set as g_r (exploration: a zig-zag street where t hid
+    # behind 4, found by target-behind)
+    p = FunnelStrategy()
+    p.start(obs("R2 L1", stop="start"))
+    p.step(obs("R2 L1", stop="length"))
+    p.step(obs("R2 L3 R4 l5", events=[split(1, 1, 3), split(1, 1, 4), gone(1), appear(5)]))
+    assert (p.state().g_l, p.state().g_r) == (3, 4)
+    assert p.state().funnel is not None and p.state().funnel.stage == 1  # a fresh funnel
+
+
 def test_concurrent_split_and_disappearance():
     # point 3 of the paper's figure: g_r splits (rule 1) and its near part vanishes at once
     p = FunnelStrategy()

@@ -28,6 +28,7 @@ DEFAULT = "funnel"
 STREETS = (
     "straight-corridor", "l-turn", "u-turn", "funnel", "zigzag", "spiral", "notch",
     "appearance", "disappearance", "merge", "split", "degenerate-collinear",
+    "wide-funnel", "narrow-funnel", "funnel-split", "lopsided-funnel",
 )
 
 #: Examples built to be valid simple polygons that are not streets for their ``s``, ``t``.

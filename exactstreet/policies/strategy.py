@@ -33,6 +33,14 @@ behind a new one).
   still a funnel (``L`` symmetric);
 * rule 3 — ``g_l`` or ``g_r`` disappears, or is no longer observed (its vertex was reached): it is
   gone; the funnel ends (the other is walked toward).
+* arrival (outside the paper's words) — at the reached vertex of a tracked gap the gaps of its
+  pocket show at once, as splits of it.  The reached gap's role is named again with the reading,
+  and so is the other role, but only with one of those opened gaps: they split off a tracked
+  gap, so rules 1-2 hand each the role of its label (rule 2: an ``R`` gap split off ``g_l`` is
+  set as ``g_r``).
+* several splits of one gap at one point (the robot passes through its vertex) — each is read
+  against the roles held before the point's events: after rule 1 replaced ``g_l`` by one child,
+  a second split of the old ``g_l`` into an ``R`` gap still sets ``g_r`` (rule 2).
 
 "Itself" of a split is the handle that stays (``(m,) -> (m, b)``) or, for a split restoring a
 merged node's children, the near child, which :mod:`exactstreet.gnt` lists first.  The label of
@@ -295,11 +303,17 @@ class FunnelStrategy:
                    if obs.stop == "reached" and ev.kind == EventKind.SPLIT
                    and len(ev.before) == 1 and obs.by_handle(ev.before[0]) is None}
         lost_roles = [r for r in ("_gl", "_gr") if getattr(self, r) in arrival]
+        # the gaps shown behind the reached one are splits of a tracked gap, so rules 1-2 hand
+        # each the role of its label (rule 2: an R gap split off g_l is set as g_r, even when
+        # g_r is held); the other role is therefore named again too, but only with one of them
+        opened = {h for ev in obs.events if ev.kind == EventKind.SPLIT and ev.before
+                  and ev.before[0] in arrival for h in ev.after}
+        held = {"_gl": self._gl, "_gr": self._gr}
         for ev in obs.events:
             if ev.kind == EventKind.SPLIT and ev.before and ev.before[0] in arrival:
                 continue
             if ev.kind == EventKind.SPLIT:
-                broken |= self._split(obs, ev)
+                broken |= self._split(obs, ev, held)
             elif ev.kind == EventKind.DISAPPEAR:
                 for h in ev.before:
                     gone_by_event.add(h)
@@ -320,34 +334,54 @@ class FunnelStrategy:
         if lost_roles and not obs.target_visible:
             gl, gr = self._reading(obs, heading=None)
             for role, value in (("_gl", gl), ("_gr", gr)):
-                if role in lost_roles and value not in (self._gl, self._gr):
+                if value in (self._gl, self._gr):
+                    continue
+                if role in lost_roles or value in opened:
                     setattr(self, role, value)
             broken = True
         return broken
 
-    def _split(self, obs: Observation, ev: EventView) -> bool:
+    def _split(self, obs: Observation, ev: EventView,
+               held: dict[str, int | None] | None = None) -> bool:
+        """One split (rules 1, 2).  ``held``: the roles as they were before this observation's
+        events, so that a second split of a gap at the same point still counts after the first
+        one replaced it by rule 1 (the paper: events at one point may occur concurrently)."""
         if len(ev.before) != 1 or len(ev.after) != 2:
             raise InputError(f"a split must be (m,) -> (a, b), got {ev.before} -> {ev.after}",
                              field="events")
         (m,) = ev.before
-        if m != self._gr and m != self._gl:
+        replaced = False
+        if m == self._gr:
+            role, other = "_gr", "_gl"
+        elif m == self._gl:
+            role, other = "_gl", "_gr"
+        elif held is not None and m in (held["_gl"], held["_gr"]):
+            # m held a role at this point and an earlier split here replaced it (rule 1)
+            role, other = ("_gr", "_gl") if m == held["_gr"] else ("_gl", "_gr")
+            replaced = True
+        else:
             return False
         if m in ev.after:
             near, far = m, ev.after[1] if ev.after[0] == m else ev.after[0]
         else:  # a merged node restores its children, the near one first (exactstreet.gnt)
             near, far = ev.after
-        own = "R" if m == self._gr else "L"
+        own = "R" if role == "_gr" else "L"
         far_label = self._label(obs, far)
-        role, other = ("_gr", "_gl") if own == "R" else ("_gl", "_gr")
         if far_label is None:
             self.log.append(f"split of {role[1:]} = {m} into {near}, {far}: {far} is no longer "
                             f"observed; {near} keeps the role")
-            setattr(self, role, near)
+            if not replaced:
+                setattr(self, role, near)
             return False
         if far_label == own:  # rule 1
+            if replaced:
+                self.log.append(f"{m} split twice at one point into gaps of its own label; "
+                                f"{role[1:]} stays {getattr(self, role)}")
+                return False
             setattr(self, role, far)
             return False
-        setattr(self, role, near)  # rule 2: a critical point, the funnel ends
+        if not replaced:
+            setattr(self, role, near)  # rule 2: a critical point, the funnel ends
         setattr(self, other, far)
         return True
 
@@ -444,7 +478,8 @@ class FunnelStrategy:
                 if obs.stop != "length":
                     self.log.append(f"stop {obs.stop!r} in a funnel with both gaps observed: "
                                     "taken as the end of the stage")
-                self._funnel = FunnelStage(running.stage + 1, running.eps, running.first, running.factor)
+                self._funnel = FunnelStage(running.stage + 1, running.eps, running.first,
+                                           running.factor)
                 return self._stage_command(self._funnel, resume=False)
             target = next(h for h in group if h in (gl, gr))  # the nearer of the two
         else:

@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""Time whole exact walks of the paper's strategy, and the shortest path (funnel algorithm
+against the visibility-graph + Dijkstra reference of ``tests/test_shortest_path.py``).
+
+Streets (deterministic builders of :mod:`exactstreet.testing`): ``spiral`` (``2k + 4``
+vertices; the walk turns at every corner, one gap at a time, so its stops are vertices and
+stay rational) and ``zigzag`` (``4k + 2`` vertices; funnels at every turn, so the stops are
+towers of square roots: a hard case for the exact arithmetic, which decides it only for small
+``k`` today).  For each size n = 10, 100, 1000 it prints, per family, the median time of a full
+walk (deterministic strategy, oracle reading), the moves, the walks per second and the moves
+per second.  When the predicted time of a full walk exceeds ``--budget`` seconds, only the first
+``--moves`` moves are timed (printed as ``partial``, with moves per second; the walk's outcome
+is then ``max-moves``).  The shortest path: the median time of ``shortest_path`` +
+``shortest_path_length``, and of the reference while its predicted time (it is O(n^3)) stays
+within the budget; the ratio reference / fast.  Timings are floats: measurements, not geometry.
+
+Usage: python benchmarks/bench_walk.py [--sizes 10,100,1000] [--repeat 3] [--budget 30]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))  # the shortest-path reference lives with the tests
+
+from exactstreet.policies import FunnelStrategy  # noqa: E402
+from exactstreet.shortest_path import shortest_path, shortest_path_length  # noqa: E402
+from exactstreet.simulate import simulate  # noqa: E402
+from exactstreet.testing import spiral_street, zigzag_street  # noqa: E402
+
+
+def _spiral(n: int):  # 2k + 4 vertices
+    return spiral_street(max(1, (n - 4) // 2))
+
+
+def _zigzag(n: int):  # 4k + 2 vertices
+    return zigzag_street(max(1, (n - 2) // 4))
+
+
+FAMILIES = {"spiral": _spiral, "zigzag": _zigzag}
+
+
+def _median(f, repeat: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def _walk(street, max_moves: int):
+    return simulate(street, FunnelStrategy("oracle"), oracle=True, max_moves=max_moves)
+
+
+def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int) -> None:
+    print("walks (deterministic strategy, oracle reading)")
+    print(f"{'family':8} {'n':>5} {'moves':>6} {'median s':>10} {'walks/s':>9} {'moves/s':>9}"
+          "  outcome")
+    for fam, build in FAMILIES.items():
+        prev_t = None  # the full-walk time measured (or predicted) at the previous size
+        prev_n = None
+        undecided_at = None
+        for n in sizes:
+            inst = build(n)
+            if undecided_at is not None:  # a larger street of the family only gets deeper
+                print(f"{fam:8} {inst.n:>5} {'-':>6} {'skipped':>10} {'-':>9} {'-':>9}  "
+                      f"(the walk at n = {undecided_at} ended undecided)")
+                continue
+            street = inst.street()
+            # predicted full-walk time: the moves grow like n for these families and a move's
+            # cost at least like n (one O(n log n) reading per crossed critical line)
+            predicted = None if prev_t is None else prev_t * (inst.n / prev_n) ** 2
+            partial = predicted is not None and predicted > budget
+            limit = moves if partial else 5000
+            t, w = _median(lambda s=street, m=limit: _walk(s, m), 1 if partial else repeat)
+            k = max(len(w.steps), 1)
+            prev_t, prev_n = (predicted if partial else t), inst.n
+            tag = f"partial (full walk predicted {predicted:.0f} s) " if partial else ""
+            wps = "-" if partial else f"{1 / t:9.3f}"
+            print(f"{fam:8} {inst.n:>5} {len(w.steps):>6} {t:>10.3f} {wps:>9} {k / t:>9.2f}  "
+                  f"{tag}{w.outcome[:60]}", flush=True)
+            if w.outcome.startswith("undecided"):
+                undecided_at = inst.n
+
+
+def bench_shortest(sizes: list[int], repeat: int, budget: float) -> None:
+    from test_shortest_path import _reference_path
+
+    print("\nshortest path: funnel algorithm vs visibility graph + Dijkstra (reference)")
+    print(f"{'family':8} {'n':>5} {'fast s':>10} {'reference s':>12} {'ratio':>8}")
+    for fam, build in FAMILIES.items():
+        ref_time, ref_n = None, None
+        for n in sizes:
+            inst = build(n)
+            street = inst.street()
+            P, s, t = street.polygon, street.s, street.t
+            fast, path = _median(
+                lambda P=P, s=s, t=t: shortest_path_length(P, shortest_path(P, s, t)), repeat)
+            predicted = None if ref_time is None else ref_time * (inst.n / ref_n) ** 3
+            if predicted is not None and predicted > budget:
+                print(f"{fam:8} {inst.n:>5} {fast:>10.4f} {'skipped':>12} {'-':>8}  "
+                      f"(reference predicted {predicted:.0f} s)")
+                continue
+            ref, (chain, length) = _median(lambda P=P, s=s, t=t: _reference_path(P, s, t), 1)
+            assert chain == shortest_path(P, s, t) and length == path  # same answer, exactly
+            ref_time, ref_n = ref, inst.n
+            print(f"{fam:8} {inst.n:>5} {fast:>10.4f} {ref:>12.4f} {ref / fast:>8.1f}",
+                  flush=True)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", default="10,100,1000")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--budget", type=float, default=30.0,
+                    help="seconds a single measurement may be predicted to take")
+    ap.add_argument("--moves", type=int, default=10,
+                    help="moves timed when a full walk is over budget")
+    args = ap.parse_args()
+    sizes = [int(x) for x in args.sizes.split(",")]
+    bench_walks(sizes, args.repeat, args.budget, args.moves)
+    bench_shortest(sizes, args.repeat, args.budget)
+
+
+if __name__ == "__main__":
+    main()
