@@ -98,8 +98,7 @@ def test_policies_see_only_the_sensor():
 
 def test_checker_uses_only_the_standard_library():
     path = PACKAGE / "checker.py"
-    if not path.exists():
-        return  # the checker arrives with the certificates; this test then guards it
+    assert path.exists(), "the independent checker is exactstreet/checker.py"
     stdlib = set(sys.stdlib_module_names)
     bad = [n for n in _imports(path) if n.split(".")[0] not in stdlib]
     assert not bad, f"checker.py imports outside the standard library: {bad}"

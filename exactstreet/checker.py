@@ -1,0 +1,1249 @@
+"""The independent certificate checker: re-derives a certificate's verdicts from the instance.
+
+Based on: DESIGN.md sections 1 ("certificates that anyone can re-check"), 2.9, 2.10 and 5 (this
+module imports **only the Python standard library** — nothing of exactstreet, no numpy, gmpy2
+or flint — so that a bug in the pipeline cannot hide in the checker; ``tests/test_layers.py``
+enforces it).  The certificate format is ``docs/certificates.md`` and
+``exactstreet/schemas/certificate-1.schema.json``.
+
+What it proves, with its own code and its own certified arithmetic:
+
+* the polygon (input vertices, exact rationals) is simple: an O(n^2) exact test;
+* every path vertex is *re-constructed* from its construction (a polygon vertex; a metric step
+  of a stated length toward a vertex; the crossing of the motion toward a vertex with a stated
+  rational line), so a point on a line is on it by construction, never by a zero test;
+* every path segment lies in the closed polygon (own exact segment-in-polygon test);
+* the path starts at ``s`` and, when the walk reached ``t``, ends at ``t``;
+* the shortest path: its vertices are polygon vertices, its segments are inside, and it is
+  *locally taut* at every bend, which in a simple polygon (a CAT(0) length space: Bridson and
+  Haefliger, *Metric spaces of non-positive curvature*, II.1.4 and II.5) makes it the unique
+  shortest path — no Dijkstra, so no ties to break by a zero test;
+* lengths and the ratio are recomputed, checked against the stated enclosures and figures, and
+  compared with the claim's bound (9; ``1 + 3/ln 2`` with its own ``ln 2`` series and tail bound).
+
+Numbers: :class:`fractions.Fraction` for rationals; for square and ``k``-th roots a rigorous
+interval arithmetic on Fractions with outward rounding to a ``2^-p`` grid (``math.isqrt`` and an
+integer ``k``-th root), at rising precision ``p``; a sign is decided when the interval excludes
+0.  A sign that stays undecided up to :data:`MAX_PRECISION` bits (a true zero not known by
+construction) fails the check with the step named ("could not decide ..."), never guessed.
+
+Time: O(n^2) for the polygon, O(m n) interval signs for ``m`` path segments, O(k n) for a
+shortest path of ``k`` vertices; each sign costs O(size of the expression) at each precision.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+__all__ = ["MAX_PRECISION", "CheckResult", "check", "check_file", "ln2_enclosure",
+           "parse_rational"]
+
+#: The certificate format this checker reads.
+FORMAT = "exactstreet-certificate"
+VERSION = 1
+#: First and last working precision (bits) of an interval sign decision.
+START_PRECISION = 64
+MAX_PRECISION = 1 << 12
+#: Largest ``k`` of ``root(x, k)`` evaluated by an integer k-th root (powers of 2 use square
+#: roots, any size).
+MAX_ROOT_INDEX = 4096
+#: Claim ids of DESIGN.md section 3 (and the per-draw randomized claim).
+KNOWN_CLAIMS = ("street-check", "target-behind", "update-rules", "identify-scan",
+                "identify-adjacent", "terminates", "det-ratio-9", "rand-ratio-5.33",
+                "rand-ratio-5.33-draw", "lemma-angle", "memoryless")
+#: Claims whose verdict this checker re-derives from a walk.
+WALK_CLAIMS = ("det-ratio-9", "rand-ratio-5.33-draw", "terminates", "target-behind",
+               "update-rules", "identify-scan", "identify-adjacent")
+
+
+@dataclass
+class CheckResult:
+    """The outcome of a check: ``valid``; the first failing step (``None`` when valid); the
+    verdict of each claim entry as re-derived by the checker."""
+
+    valid: bool
+    failing_step: str | None = None
+    verdicts: list[tuple[str, str]] = field(default_factory=list)
+
+
+class _Fail(Exception):
+    """A failing step: ``where`` (a JSON path) and why."""
+
+    def __init__(self, where: str, why: str) -> None:
+        super().__init__(f"{where}: {why}")
+
+
+class _Undecided(Exception):
+    pass
+
+
+class _NeedMore(Exception):
+    """An interval operation needs a higher precision (a divisor interval holds 0)."""
+
+
+# -- numbers -------------------------------------------------------------------------------
+
+
+def parse_rational(text: Any, where: str) -> Fraction:
+    """An exact rational from a certificate string: ``"3"``, ``"-7/2"``, ``"0.125"`` (the
+    format's only spelling of a number; a JSON number is refused)."""
+    if not isinstance(text, str) or not text or len(text) > 4000:
+        raise _Fail(where, "expected an exact rational string")
+    t = text.strip()
+    if any(c not in "0123456789+-/." for c in t) or t.count("/") > 1:
+        raise _Fail(where, f"not an exact rational: {text!r}")
+    try:
+        q = Fraction(t)
+    except (ValueError, ZeroDivisionError):
+        raise _Fail(where, f"not an exact rational: {text!r}") from None
+    return q
+
+
+class Num:
+    """An interval-evaluable expression node (a rational stays a :class:`Fraction`)."""
+
+    __slots__ = ("op", "args", "k", "prec", "lo", "hi")
+
+    def __init__(self, op: str, args: tuple[Any, ...], k: int = 0) -> None:
+        self.op, self.args, self.k = op, args, k
+        self.prec, self.lo, self.hi = 0, Fraction(0), Fraction(0)
+
+    def __add__(self, o: Any) -> Any:
+        return add(self, o)
+
+    def __radd__(self, o: Any) -> Any:
+        return add(o, self)
+
+    def __sub__(self, o: Any) -> Any:
+        return sub(self, o)
+
+    def __rsub__(self, o: Any) -> Any:
+        return sub(o, self)
+
+    def __mul__(self, o: Any) -> Any:
+        return mul(self, o)
+
+    def __rmul__(self, o: Any) -> Any:
+        return mul(o, self)
+
+    def __truediv__(self, o: Any) -> Any:
+        return div(self, o)
+
+    def __rtruediv__(self, o: Any) -> Any:
+        return div(o, self)
+
+    def __neg__(self) -> Any:
+        return Num("neg", (self,))
+
+
+def _is_q(x: Any) -> bool:
+    return isinstance(x, Fraction)
+
+
+def add(a: Any, b: Any) -> Any:
+    a, b = _lift(a), _lift(b)
+    if _is_q(a) and _is_q(b):
+        return a + b
+    if _is_q(b) and b == 0:
+        return a
+    if _is_q(a) and a == 0:
+        return b
+    return Num("+", (_lift(a), _lift(b)))
+
+
+def sub(a: Any, b: Any) -> Any:
+    a, b = _lift(a), _lift(b)
+    if _is_q(a) and _is_q(b):
+        return a - b
+    if a is b:
+        return Fraction(0)
+    if _is_q(b) and b == 0:
+        return a
+    return Num("-", (_lift(a), _lift(b)))
+
+
+def mul(a: Any, b: Any) -> Any:
+    a, b = _lift(a), _lift(b)
+    if _is_q(a) and _is_q(b):
+        return a * b
+    for x, y in ((a, b), (b, a)):
+        if _is_q(x):
+            if x == 0:
+                return Fraction(0)
+            if x == 1:
+                return y
+    return Num("*", (_lift(a), _lift(b)))
+
+
+def div(a: Any, b: Any) -> Any:
+    a, b = _lift(a), _lift(b)
+    if _is_q(b):
+        if b == 0:
+            raise ZeroDivisionError("division by zero")
+        if _is_q(a):
+            return a / b
+        return mul(1 / b, a)
+    if sign(b) == 0:  # pragma: no cover - sign() never returns 0 for a Num
+        raise ZeroDivisionError("division by zero")
+    return Num("/", (_lift(a), b))
+
+
+def root(a: Any, k: int) -> Any:
+    """The real ``k``-th root (``k >= 2``) of ``a >= 0``; exact when ``a`` is a rational power."""
+    if _is_q(a):
+        if a < 0:
+            raise ValueError("root of a negative number")
+        if a == 0:
+            return Fraction(0)
+        n, d = _iroot(a.numerator, k), _iroot(a.denominator, k)
+        if n ** k == a.numerator and d ** k == a.denominator:
+            return Fraction(n, d)
+        return Num("root", (a,), k)
+    if sign(a) < 0:
+        raise ValueError("root of a negative number")
+    return Num("root", (a,), k)
+
+
+def sqrt(a: Any) -> Any:
+    return root(a, 2)
+
+
+def _lift(a: Any) -> Any:
+    return Fraction(a) if isinstance(a, int) else a
+
+
+def _iroot(n: int, k: int) -> int:
+    """``floor(n ** (1/k))`` for an integer ``n >= 0`` (Newton's method on integers)."""
+    if n < 2:
+        return n
+    if k >= n.bit_length():  # 1 <= n < 2^k
+        return 1
+    if k == 2:
+        return math.isqrt(n)
+    x = 1 << -(-n.bit_length() // k)  # >= the root
+    while True:
+        y = ((k - 1) * x + n // x ** (k - 1)) // k
+        if y >= x:
+            break
+        x = y
+    while x ** k > n:  # pragma: no cover - Newton from above lands on the floor
+        x -= 1
+    return x
+
+
+def _down(q: Fraction, p: int) -> Fraction:
+    return Fraction(math.floor(q * (1 << p)), 1 << p)
+
+
+def _up(q: Fraction, p: int) -> Fraction:
+    return Fraction(math.ceil(q * (1 << p)), 1 << p)
+
+
+def _root_iv(lo: Fraction, hi: Fraction, k: int, p: int) -> tuple[Fraction, Fraction]:
+    if lo < 0:
+        if hi < 0 or k % 2 == 0:
+            if hi < 0:
+                raise ValueError("root of a negative interval")
+            lo = Fraction(0)  # the radicand is known >= 0 (decided when the node was built)
+    if k & (k - 1) == 0 and k > 2:  # a power of two: repeated square roots
+        for _ in range(k.bit_length() - 1):
+            lo, hi = _root_iv(lo, hi, 2, p + 4)
+        return _down(lo, p), _up(hi, p)
+    if k > MAX_ROOT_INDEX:
+        raise _Undecided(f"root index {k} is too large for this checker")
+    scale = 1 << (p * k)
+    if lo < 0:  # odd k, negative part: the root is odd, so work on -hi..-lo
+        a, b = _root_iv(-hi, -lo, k, p) if hi < 0 else (Fraction(0), Fraction(0))
+        if hi < 0:
+            return -b, -a
+        nlo = -Fraction(_iroot(math.ceil(-lo * scale), k) + 1, 1 << p)
+        nhi = Fraction(_iroot(math.ceil(hi * scale), k) + 1, 1 << p)
+        return nlo, nhi
+    r_lo = Fraction(_iroot(math.floor(lo * scale), k), 1 << p)
+    r_hi = Fraction(_iroot(math.ceil(hi * scale), k) + 1, 1 << p)
+    return r_lo, r_hi
+
+
+def _interval(x: Any, p: int) -> tuple[Fraction, Fraction]:
+    """An interval ``[lo, hi]`` (Fractions) containing ``x``, computed at grid ``2^-p``."""
+    if _is_q(x):
+        return x, x
+    if x.prec >= p:
+        return x.lo, x.hi
+    # iterative post-order: certificates chain points, so expressions are deep
+    stack: list[tuple[Any, bool]] = [(x, False)]
+    while stack:
+        n, ready = stack.pop()
+        if _is_q(n) or n.prec >= p:
+            continue
+        if not ready:
+            stack.append((n, True))
+            stack.extend((a, False) for a in n.args if not _is_q(a) and a.prec < p)
+            continue
+        iv = [(a, a) if _is_q(a) else (a.lo, a.hi) for a in n.args]
+        op = n.op
+        if op == "+":
+            lo, hi = iv[0][0] + iv[1][0], iv[0][1] + iv[1][1]
+        elif op == "-":
+            lo, hi = iv[0][0] - iv[1][1], iv[0][1] - iv[1][0]
+        elif op == "neg":
+            lo, hi = -iv[0][1], -iv[0][0]
+        elif op == "*":
+            c = [a * b for a in iv[0] for b in iv[1]]
+            lo, hi = min(c), max(c)
+        elif op == "/":
+            b0, b1 = iv[1]
+            if b0 <= 0 <= b1:
+                raise _NeedMore
+            c = [a / b for a in iv[0] for b in iv[1]]
+            lo, hi = min(c), max(c)
+        elif op == "root":
+            lo, hi = _root_iv(iv[0][0], iv[0][1], n.k, p)
+        else:  # pragma: no cover - nodes are built by this module only
+            raise ValueError(op)
+        n.lo, n.hi, n.prec = _down(lo, p), _up(hi, p), p
+    return x.lo, x.hi
+
+
+def sign(x: Any, what: str = "a sign") -> int:
+    """The certified sign of ``x``: exact for a Fraction; by intervals at rising precision for
+    an expression.  Raises ``_Undecided`` when no interval up to :data:`MAX_PRECISION` bits
+    excludes 0 (a zero the certificate does not make known by construction)."""
+    if _is_q(x):
+        return (x > 0) - (x < 0)
+    p = START_PRECISION
+    while p <= MAX_PRECISION:
+        try:
+            lo, hi = _interval(x, p)
+        except _NeedMore:
+            p *= 2
+            continue
+        if lo > 0:
+            return 1
+        if hi < 0:
+            return -1
+        p *= 2
+    raise _Undecided(f"could not decide {what} within {MAX_PRECISION} bits")
+
+
+def enclosure(x: Any, bits: int) -> tuple[Fraction, Fraction]:
+    """An interval of width at most ``2^-bits`` holding ``x``."""
+    p = max(START_PRECISION, bits + 16)
+    while p <= 4 * MAX_PRECISION:
+        try:
+            lo, hi = _interval(x, p)
+        except _NeedMore:
+            p *= 2
+            continue
+        if hi - lo <= Fraction(1, 1 << bits):
+            return lo, hi
+        p *= 2
+    raise _Undecided(f"no enclosure of width 2^-{bits}")
+
+
+def ln2_enclosure(bits: int) -> tuple[Fraction, Fraction]:
+    """``ln 2`` in ``[S_N, S_N + 1/((N+1) 2^N)]`` with ``S_N = sum_{k=1}^{N} 1/(k 2^k)`` (the
+    series of ``-ln(1 - 1/2)``; its tail after ``N`` terms is below ``1/((N+1) 2^N)``), with
+    ``N = bits``: width at most ``2^-bits``.
+
+    >>> lo, hi = ln2_enclosure(30)
+    >>> float(lo) <= 0.6931471805599453 <= float(hi)
+    True
+    """
+    s = Fraction(0)
+    for k in range(1, bits + 1):
+        s += Fraction(1, k << k)
+    return s, s + Fraction(1, (bits + 1) << bits)
+
+
+def compare_randomized_bound(x: Any, what: str) -> int:
+    """Sign of ``x - (1 + 3/ln 2)`` (never 0: the bound is transcendental, ``x`` algebraic)."""
+    bits = 64
+    while bits <= MAX_PRECISION:
+        l0, l1 = ln2_enclosure(bits)
+        c_lo, c_hi = 1 + 3 / l1, 1 + 3 / l0
+        lo, hi = enclosure(x, bits)
+        if hi < c_lo:
+            return -1
+        if lo > c_hi:
+            return 1
+        bits *= 2
+    raise _Undecided(f"could not compare {what} with 1 + 3/ln 2")
+
+
+# -- expressions of the certificate ----------------------------------------------------------
+
+_BINARY = {"+": add, "-": sub, "*": mul, "/": div}
+
+
+def parse_exprs(raw: Any, where: str) -> list[Any]:
+    """The expression table: node ``i`` is ``["q", "p/q"]``, ``[op, i, j]`` for op in
+    ``+ - * /``, ``["neg", i]``, ``["root", i, k]`` or ``["pow", i, n]``; operands refer to
+    earlier nodes only (so the table is acyclic by construction)."""
+    if not isinstance(raw, list):
+        raise _Fail(where, "expected a list of expression nodes")
+    out: list[Any] = []
+    for i, node in enumerate(raw):
+        w = f"{where}[{i}]"
+        if not isinstance(node, list) or not node or not isinstance(node[0], str):
+            raise _Fail(w, "expected [op, ...]")
+        op = node[0]
+
+        def ref(j: Any, w: str = w, i: int = i) -> Any:
+            if isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < i:
+                raise _Fail(w, f"operand {j!r} is not an earlier node")
+            return out[j]
+
+        try:
+            if op == "q" and len(node) == 2:
+                out.append(parse_rational(node[1], w))
+            elif op in _BINARY and len(node) == 3:
+                out.append(_BINARY[op](ref(node[1]), ref(node[2])))
+            elif op == "neg" and len(node) == 2:
+                a = ref(node[1])
+                out.append(-a)
+            elif op in ("root", "pow") and len(node) == 3:
+                k = node[2]
+                if isinstance(k, bool) or not isinstance(k, int):
+                    raise _Fail(w, "the index must be an integer")
+                if op == "root":
+                    if k < 2:
+                        raise _Fail(w, "root index must be >= 2")
+                    out.append(root(ref(node[1]), k))
+                else:
+                    if not 0 <= k <= 1 << 70:
+                        raise _Fail(w, "power out of range")
+                    out.append(_power(ref(node[1]), k))
+            else:
+                raise _Fail(w, f"unknown expression node {op!r} (or wrong arity)")
+        except ZeroDivisionError:
+            raise _Fail(w, "division by zero") from None
+        except ValueError as exc:
+            raise _Fail(w, str(exc)) from None
+        except _Undecided as exc:
+            raise _Fail(w, str(exc)) from None
+    return out
+
+
+def _power(a: Any, n: int) -> Any:
+    result: Any = Fraction(1)
+    base = a
+    while n:
+        if n & 1:
+            result = mul(result, base)
+        n >>= 1
+        if n:
+            base = mul(base, base)
+    return result
+
+
+# -- points with provenance --------------------------------------------------------------------
+
+
+@dataclass
+class Pt:
+    """A point; ``lines`` are rational lines ``(A, B)`` it lies on *by construction*."""
+
+    x: Any
+    y: Any
+    lines: list[tuple[tuple[Fraction, Fraction], tuple[Fraction, Fraction]]] = field(
+        default_factory=list)
+    #: ``(start, vertex)`` when the point was built as ``start + f (vertex - start)``: it lies
+    #: on the line of those two points by construction (that line need not be rational).
+    on2: tuple[Any, Any] | None = None
+
+    @property
+    def rational(self) -> bool:
+        return _is_q(self.x) and _is_q(self.y)
+
+    def q(self) -> tuple[Fraction, Fraction]:
+        return (self.x, self.y)
+
+
+def _cross_q(a: Any, b: Any, c: Any) -> Any:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _on_line_q(line: Any, c: Any) -> bool:
+    return _cross_q(line[0], line[1], c) == 0
+
+
+def _known_on(p: Pt, line: Any) -> bool:
+    """``p`` lies on the rational line ``line``, exactly or by construction."""
+    if p.rational:
+        return _on_line_q(line, p.q())
+    return any(_on_line_q(line, k[0]) and _on_line_q(line, k[1]) for k in p.lines)
+
+
+def orient(a: Pt, b: Pt, c: Pt, what: str) -> int:
+    """Sign of ``cross(b - a, c - a)``: exact, zero by construction, or by intervals."""
+    pts = (a, b, c)
+    if all(p.rational for p in pts):
+        return sign(_cross_q(a.q(), b.q(), c.q()))
+    if _same(a, b) or _same(b, c) or _same(a, c):
+        return 0
+    for i, x in enumerate(pts):
+        if x.on2 is not None:
+            y, z = (p for j, p in enumerate(pts) if j != i)
+            if (_same(x.on2[0], y) and _same(x.on2[1], z)) or \
+                    (_same(x.on2[0], z) and _same(x.on2[1], y)):
+                return 0
+    cands = [k for p in pts if not p.rational for k in p.lines]
+    rat = [p.q() for p in pts if p.rational]
+    if len(rat) >= 2 and rat[0] != rat[1]:
+        cands.append((rat[0], rat[1]))
+    for line in cands:
+        if line[0] != line[1] and all(_known_on(p, line) for p in pts):
+            return 0
+    val = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
+    return sign(val, what)
+
+
+def _same(a: Pt, b: Pt) -> bool:
+    """The same point: the same construction, or equal rational points."""
+    return a is b or (a.rational and b.rational and a.q() == b.q())
+
+
+def _dot(a: Pt, b: Pt, c: Pt) -> Any:
+    """``(b - a) . (c - a)``."""
+    return (b.x - a.x) * (c.x - a.x) + (b.y - a.y) * (c.y - a.y)
+
+
+def dist(a: Pt, b: Pt) -> Any:
+    dx, dy = b.x - a.x, b.y - a.y
+    return sqrt(dx * dx + dy * dy)
+
+
+# -- the polygon -------------------------------------------------------------------------------
+
+
+class Poly:
+    """The instance's polygon: input vertices, with its own exact tests (counter-clockwise
+    internally; indices stay input indices)."""
+
+    def __init__(self, verts: list[tuple[Fraction, Fraction]]) -> None:
+        self.v = verts
+        self.n = len(verts)
+        area2 = sum(verts[i][0] * verts[(i + 1) % self.n][1]
+                    - verts[(i + 1) % self.n][0] * verts[i][1] for i in range(self.n))
+        self.ccw = area2 > 0
+        self.pts = [Pt(x, y) for x, y in verts]
+
+    def succ(self, i: int) -> int:
+        """The next vertex counter-clockwise."""
+        return (i + 1) % self.n if self.ccw else (i - 1) % self.n
+
+    def pred(self, i: int) -> int:
+        return (i - 1) % self.n if self.ccw else (i + 1) % self.n
+
+    def edges(self) -> list[tuple[int, int]]:
+        """Edges as ``(a, b)`` with the interior to the left of ``a -> b``."""
+        return [(i, self.succ(i)) for i in range(self.n)]
+
+    def reflex(self, i: int) -> bool:
+        a, b, c = self.v[self.pred(i)], self.v[i], self.v[self.succ(i)]
+        return _cross_q(a, b, c) < 0
+
+
+def _seg_rel_q(a: Any, b: Any, c: Any, d: Any) -> bool:
+    """Whether closed segments ``ab`` and ``cd`` (rational) meet."""
+    def o(p: Any, q: Any, r: Any) -> int:
+        v = _cross_q(p, q, r)
+        return (v > 0) - (v < 0)
+
+    def within(p: Any, q: Any, r: Any) -> bool:  # r on line pq: inside the closed box
+        return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and \
+            min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+
+    o1, o2, o3, o4 = o(a, b, c), o(a, b, d), o(c, d, a), o(c, d, b)
+    if o1 * o2 < 0 and o3 * o4 < 0:
+        return True
+    return (o1 == 0 and within(a, b, c)) or (o2 == 0 and within(a, b, d)) or \
+        (o3 == 0 and within(c, d, a)) or (o4 == 0 and within(c, d, b))
+
+
+def check_simple(verts: list[Any], where: str) -> None:
+    """O(n^2) exact simplicity: >= 3 distinct vertices, non-zero area, non-adjacent edges
+    disjoint, adjacent edges meeting only at their common vertex."""
+    n = len(verts)
+    if n < 3:
+        raise _Fail(where, f"a polygon needs at least 3 vertices, got {n}")
+    seen: dict[Any, int] = {}
+    for i, p in enumerate(verts):
+        if p in seen:
+            raise _Fail(f"{where}[{i}]", f"repeats vertex {seen[p]}")
+        seen[p] = i
+    if all(_cross_q(verts[0], verts[1], p) == 0 for p in verts[2:]):
+        raise _Fail(where, "zero area: all vertices are collinear")
+    for i in range(n):
+        a, b, c = verts[i - 1], verts[i], verts[(i + 1) % n]
+        ab = (a[0] - b[0], a[1] - b[1])
+        cb = (c[0] - b[0], c[1] - b[1])
+        if ab[0] * cb[1] - ab[1] * cb[0] == 0 and ab[0] * cb[0] + ab[1] * cb[1] > 0:
+            raise _Fail(f"{where}[{i}]", "a spike: its two edges overlap")
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue
+            if _seg_rel_q(verts[i], verts[(i + 1) % n], verts[j], verts[(j + 1) % n]):
+                raise _Fail(where, f"edges {i} and {j} meet: the polygon is not simple")
+
+
+def _in_cone(P: Poly, w: int, p: Pt, q: Pt, what: str) -> bool:
+    """Does the segment from the vertex ``w`` (on line ``pq``) in direction ``q - p`` start in
+    the closed polygon?  Signs ``cross(e, d)`` are written as orientations of ``p, q`` and the
+    edge's far end, so a direction along an edge is zero by construction."""
+    a, b = P.pts[P.succ(w)], P.pts[P.pred(w)]  # e_out = a - w, e_in = b - w
+    # sign(cross(x - w, q - p)) = -orient(p, q, x) because w lies on line pq
+    c_out = -orient(p, q, a, what)  # cross(e_out, d)
+    c_in = -orient(p, q, b, what)   # cross(e_in, d)
+    turn = _cross_q(P.v[P.pred(w)], P.v[w], P.v[P.succ(w)])
+    if turn > 0:  # convex: d between e_out and e_in counter-clockwise
+        return c_out >= 0 and c_in <= 0
+    if turn == 0:  # straight angle: the left half-plane of the edge
+        return c_out >= 0
+    # reflex: not strictly inside the exterior wedge from e_in to e_out
+    return not (c_in > 0 and c_out < 0)
+
+
+def segment_inside(P: Poly, p: Pt, q: Pt, where: str) -> None:
+    """Fail unless the closed segment ``pq`` lies in the closed polygon.  Precondition: ``p``
+    is in it (a vertex, or the end of a segment an earlier step proved inside).
+
+    Method: a proper crossing of an edge fails; otherwise the segment meets the boundary only
+    at vertices on it (and along edges between such vertices), so it is cut there into pieces
+    that are each entirely inside, on the boundary or outside; each piece is classified by the
+    direction at its start (interior cone at a vertex, side of an edge, or an interior point).
+    """
+    if p is q or (p.rational and q.rational and p.q() == q.q()):
+        return
+    what = f"a sign on {where}"
+    verts = P.pts
+    for (ia, ib) in P.edges():
+        A, B = verts[ia], verts[ib]
+        s1, s2 = orient(p, q, A, what), orient(p, q, B, what)
+        if s1 * s2 < 0:
+            s3, s4 = orient(A, B, p, what), orient(A, B, q, what)
+            if s3 * s4 < 0:
+                raise _Fail(where, f"the segment crosses edge ({ia}, {ib}): it leaves the "
+                                   f"polygon")
+    d2 = _dot(p, q, q)
+    contacts: list[int] = []
+    start_vertex: int | None = None
+    for w in range(P.n):
+        W = verts[w]
+        if p.rational and p.q() == W.q():
+            start_vertex = w
+            continue
+        if q.rational and q.q() == W.q():
+            continue
+        if orient(p, q, W, what) != 0:
+            continue
+        t = _dot(p, q, W)
+        if sign(t, what) > 0 and sign(t - d2, what) < 0:
+            contacts.append(w)
+    # sort the contacts along the segment (distinct vertices on one line: never equal)
+    def cmp(a: int, b: int) -> int:
+        return sign(_dot(p, q, verts[a]) - _dot(p, q, verts[b]), what)
+
+    contacts.sort(key=functools.cmp_to_key(cmp))
+    # the first piece, from p
+    if start_vertex is not None:
+        if not _in_cone(P, start_vertex, p, q, what):
+            raise _Fail(where, f"the segment leaves the polygon at vertex {start_vertex}")
+    else:
+        for (ia, ib) in P.edges():
+            A, B = verts[ia], verts[ib]
+            if orient(A, B, p, what) != 0:
+                continue
+            ta = _dot(A, B, p)
+            if sign(ta, what) < 0 or sign(ta - _dot(A, B, B), what) > 0:
+                continue
+            # p on edge (A, B): the direction must not point to its right (outside)
+            if orient(A, B, q, what) < 0:
+                raise _Fail(where, f"the segment leaves the polygon across edge ({ia}, {ib})")
+    for w in contacts:
+        if not _in_cone(P, w, p, q, what):
+            raise _Fail(where, f"the segment leaves the polygon at vertex {w}")
+
+
+# -- critical segments, re-derived -----------------------------------------------------------
+
+
+def _locate_q(P: Poly, m: Any) -> int:
+    """Closed point location of a rational point: 1 inside or on the boundary, 0 outside."""
+    inside = False
+    for ia, ib in P.edges():
+        a, b = P.v[ia], P.v[ib]
+        if _cross_q(a, b, m) == 0 and min(a[0], b[0]) <= m[0] <= max(a[0], b[0]) and \
+                min(a[1], b[1]) <= m[1] <= max(a[1], b[1]):
+            return 1
+        if (a[1] > m[1]) != (b[1] > m[1]):
+            x = a[0] + (m[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+            if x > m[0]:
+                inside = not inside
+    return 1 if inside else 0
+
+
+def ray_exit(P: Poly, o: Any, d: Any) -> Any:
+    """Where the ray ``o + lam d`` (``o`` a vertex, rational ``d``) first leaves the closed
+    polygon; ``o`` itself when it starts outside.  Grazing contacts do not stop it (the pieces
+    between boundary contacts are located by their midpoints)."""
+    params: set[Fraction] = set()
+    for ia, ib in P.edges():
+        a, b = P.v[ia], P.v[ib]
+        e = (b[0] - a[0], b[1] - a[1])
+        den = d[0] * e[1] - d[1] * e[0]
+        oa = (a[0] - o[0], a[1] - o[1])
+        if den == 0:
+            if oa[0] * d[1] - oa[1] * d[0] == 0:  # collinear: both ends are contacts
+                dd = d[0] * d[0] + d[1] * d[1]
+                for x in (a, b):
+                    lam = ((x[0] - o[0]) * d[0] + (x[1] - o[1]) * d[1]) / dd
+                    if lam > 0:
+                        params.add(lam)
+            continue
+        lam = (oa[0] * e[1] - oa[1] * e[0]) / den
+        mu = (oa[0] * d[1] - oa[1] * d[0]) / den
+        if lam > 0 and 0 <= mu <= 1:
+            params.add(lam)
+    prev = Fraction(0)
+    for lam in sorted(params):
+        mid = (prev + lam) / 2
+        if not _locate_q(P, (o[0] + mid * d[0], o[1] + mid * d[1])):
+            return (o[0] + prev * d[0], o[1] + prev * d[1])
+        prev = lam
+    return (o[0] + prev * d[0], o[1] + prev * d[1])
+
+
+def _tangent_at(P: Poly, x: int, u: Any, w: Any) -> bool:
+    """No edge of vertex ``x`` strictly crosses the line ``u w``."""
+    s1 = _cross_q(u, w, P.v[P.pred(x)])
+    s2 = _cross_q(u, w, P.v[P.succ(x)])
+    return not (s1 * s2 < 0)
+
+
+def _critical_ok(P: Poly, t: int, kind: str, verts: list[int], a: Any, b: Any) -> str | None:
+    """``None`` if ``[a, b]`` is the critical segment an event of ``kind`` at ``verts`` needs,
+    else why not.  Inflection ray of reflex ``r`` (appearance/disappearance of ``r``): from
+    ``r`` along an edge of ``r`` extended, to the exit.  Merge/split of ``(u, w)``: the ray
+    beyond ``u`` away from ``w`` to the exit, ``u w`` a bitangent (mutually visible reflex
+    vertices, tangent at both) or an edge between two reflex vertices.  Target seen/lost: the
+    ray beyond a reflex ``r != t`` away from ``t``, to the exit."""
+    def ray_from(r: int, away: Any) -> str | None:
+        if not P.reflex(r):
+            return f"vertex {r} is not reflex"
+        o = P.v[r]
+        if a != o:
+            return f"the line does not start at vertex {r}"
+        d = (o[0] - away[0], o[1] - away[1])
+        x = ray_exit(P, o, d)
+        if x == o:
+            return "the ray starts outside the polygon"
+        return None if x == b else "the line does not end where its ray leaves the polygon"
+
+    if kind in ("appearance", "disappearance"):
+        if len(verts) != 1:
+            return "expected one vertex"
+        r = verts[0]
+        for q in (P.pred(r), P.succ(r)):
+            if ray_from(r, P.v[q]) is None:
+                return None
+        return f"not an inflection ray of vertex {r}"
+    if kind in ("merge", "split"):
+        if len(verts) != 2:
+            return "expected two vertices"
+        u, w = verts
+        why = ray_from(u, P.v[w])
+        if why:
+            return why
+        if w in (P.pred(u), P.succ(u)):
+            return None if P.reflex(w) else f"vertex {w} is not reflex"
+        if not P.reflex(w):
+            return f"vertex {w} is not reflex"
+        if not (_tangent_at(P, u, P.v[u], P.v[w]) and _tangent_at(P, w, P.v[u], P.v[w])):
+            return f"the line of {u} and {w} is not tangent at both"
+        try:
+            segment_inside(P, P.pts[u], P.pts[w], "bitangent")
+        except _Fail:
+            return f"vertices {u} and {w} do not see each other"
+        return None
+    if kind in ("target-seen", "target-lost"):
+        for r in range(P.n):
+            if r != t and P.v[r] == a:
+                return ray_from(r, P.v[t])
+        return "the line does not start at a vertex"
+    return f"an event of kind {kind!r} has no critical line"
+
+
+def check_events(P: Poly, t: int, W: Any, moves: list[Any], where: str) -> None:
+    """Every event names where it happened (the move's start or stop); an event with a line
+    lies on it (exactly or by construction), and the line is the critical segment its kind
+    needs, re-derived by :func:`_critical_ok`."""
+    for i, m in enumerate(moves):
+        evs = _get(m, "events", f"{where}.moves[{i}]", list)
+        if m.get("reason") == "event" and not any(
+                isinstance(ev, dict) and ev.get("at") == "stop" for ev in evs):
+            raise _Fail(f"{where}.moves[{i}].events", "the move stopped at an event, but no "
+                                                      "event is listed at its stop")
+        for j, ev in enumerate(evs):
+            w = f"{where}.moves[{i}].events[{j}]"
+            kind = _get(ev, "kind", w, str)
+            at = _get(ev, "at", w, str)
+            if at not in ("start", "stop"):
+                raise _Fail(f"{w}.at", "expected 'start' or 'stop'")
+            vs = [_index(v, P.n, f"{w}.vertices[{k}]")
+                  for k, v in enumerate(_get(ev, "vertices", w, list))]
+            line = ev.get("line")
+            if line is None:
+                continue
+            if not isinstance(line, list) or len(line) != 2:
+                raise _Fail(f"{w}.line", "expected two points")
+            a, b = _point_q(line[0], f"{w}.line[0]"), _point_q(line[1], f"{w}.line[1]")
+            if a == b:
+                raise _Fail(f"{w}.line", "a single point is not a line")
+            pt = W.pts[i + 1] if at == "stop" else W.pts[i]
+            if orient(Pt(*a), Pt(*b), pt, f"the event point at {w}") != 0:
+                raise _Fail(w, f"the event's point (path[{i + 1 if at == 'stop' else i}]) is "
+                               "not on its line")
+            why = _critical_ok(P, t, kind, vs, a, b)
+            if why:
+                raise _Fail(f"{w}.line", f"not a critical segment of a {kind}: {why}")
+
+
+# -- the certificate -------------------------------------------------------------------------
+
+
+def _get(d: Any, key: str, where: str, kind: Any = None) -> Any:
+    if not isinstance(d, dict) or key not in d:
+        raise _Fail(where, f"missing field {key!r}")
+    v = d[key]
+    if kind is not None and (not isinstance(v, kind) or isinstance(v, bool) and kind is not bool):
+        raise _Fail(f"{where}.{key}", f"expected {getattr(kind, '__name__', kind)}")
+    return v
+
+
+def _point_q(raw: Any, where: str) -> tuple[Fraction, Fraction]:
+    if not isinstance(raw, list) or len(raw) != 2:
+        raise _Fail(where, "expected a point [x, y]")
+    return (parse_rational(raw[0], f"{where}[0]"), parse_rational(raw[1], f"{where}[1]"))
+
+
+def _index(raw: Any, n: int, where: str) -> int:
+    if isinstance(raw, bool) or not isinstance(raw, int) or not 0 <= raw < n:
+        raise _Fail(where, f"expected a vertex index in 0..{n - 1}")
+    return raw
+
+
+def _within(x: Any, enc: Any, where: str, what: str) -> None:
+    """``x`` lies strictly inside the stated enclosure ``[lo, hi]``."""
+    if not isinstance(enc, list) or len(enc) != 2:
+        raise _Fail(where, "expected an enclosure [lo, hi]")
+    lo, hi = parse_rational(enc[0], f"{where}[0]"), parse_rational(enc[1], f"{where}[1]")
+    if not lo <= hi:
+        raise _Fail(where, "the enclosure is empty")
+    if _is_q(x):
+        ok = lo <= x <= hi
+    else:
+        ok = sign(x - lo, what) > 0 and sign(hi - x, what) > 0
+    if not ok:
+        raise _Fail(where, f"the recomputed {what} is not in the stated enclosure")
+
+
+#: How far a stated decimal (a figure, an ``approx`` coordinate; written to 15 digits) may be
+#: from the recomputed value.
+DECIMAL_TOLERANCE = Fraction(1, 10**12)
+
+
+def _decimal_close(x: Any, text: Any, where: str, what: str) -> None:
+    """The stated decimal is within :data:`DECIMAL_TOLERANCE` of the recomputed value: an
+    enclosure of width below a quarter of it must lie in ``[d - tol, d + tol]`` (a figure
+    rounded to 15 digits is off by far less, so no zero test is ever needed)."""
+    d = parse_rational(text, where)
+    tol = DECIMAL_TOLERANCE
+    lo, hi = enclosure(x, 44)  # 2^-44 < 10^-12 / 4
+    if not (d - tol <= lo and hi <= d + tol):
+        raise _Fail(where, f"the stated {what} {text} disagrees with the recomputed value")
+
+
+@dataclass
+class _Walk:
+    pts: list[Pt]
+    seg_len: list[Any]
+    reached: bool
+
+
+def _event_line(moves: list[Any], i: int, node: Any, w: str) -> tuple[Any, Any]:
+    """The rational line of the event that a crossing stop names (an event at the stop)."""
+    j = _get(node, "event", w)
+    evs = _get(moves[i - 1], "events", f"{w}: its move", list) if i - 1 < len(moves) else []
+    if isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < len(evs):
+        raise _Fail(f"{w}.event", f"the crossing names event {j!r}, which move {i - 1} does "
+                                  "not list")
+    ev = evs[j]
+    if not isinstance(ev, dict):
+        raise _Fail(f"{w}.event", "the named event is not an object")
+    line = ev.get("line")
+    if ev.get("at") != "stop" or not isinstance(line, list) or len(line) != 2:
+        raise _Fail(f"{w}.event", "the named event has no critical line at the stop")
+    a = _point_q(line[0], f"{w}: event line[0]")
+    b = _point_q(line[1], f"{w}: event line[1]")
+    if a == b:
+        raise _Fail(f"{w}.event", "the event's line is a single point")
+    return a, b
+
+
+def _build_path(P: Poly, s: int, t: int, walk: Any, exprs: list[Any], where: str) -> _Walk:
+    """Re-construct every path vertex from its construction and check every segment."""
+    raw = _get(walk, "path", where, list)
+    moves = _get(walk, "moves", where, list)
+    if len(moves) != len(raw) - 1:
+        raise _Fail(f"{where}.moves", f"{len(moves)} moves for {len(raw) - 1} path segments")
+    if not raw:
+        raise _Fail(f"{where}.path", "the path is empty")
+    pts: list[Pt] = []
+    seg_len: list[Any] = []
+    n = P.n
+    for i, node in enumerate(raw):
+        w = f"{where}.path[{i}]"
+        at = _get(node, "at", w, str)
+        if i == 0:
+            if at != "vertex" or _index(_get(node, "vertex", w), n, f"{w}.vertex") != s:
+                raise _Fail(w, "the path does not start at s")
+            pts.append(P.pts[s])
+            continue
+        prev = pts[-1]
+        if at == "vertex":
+            pt = P.pts[_index(_get(node, "vertex", w), n, f"{w}.vertex")]
+        else:
+            v = _index(_get(node, "toward", w), n, f"{w}.toward")
+            V = P.pts[v]
+            if prev.rational and prev.q() == V.q():
+                raise _Fail(w, "a move toward the vertex the robot stands on")
+            lines = [k for k in prev.lines if _known_on(V, k)]
+            if prev.rational:
+                lines.append((prev.q(), V.q()))
+            full = dist(prev, V)
+            try:
+                if at == "step":
+                    lim = _get(node, "limit", w)
+                    if isinstance(lim, bool) or not isinstance(lim, int) or \
+                            not 0 <= lim < len(exprs):
+                        raise _Fail(f"{w}.limit", "expected an expression index")
+                    spent = _get(node, "spent", w, list)
+                    d = exprs[lim]
+                    for j in spent:
+                        if isinstance(j, bool) or not isinstance(j, int) or \
+                                not 0 <= j < len(seg_len):
+                            raise _Fail(f"{w}.spent", f"{j!r} is not an earlier segment")
+                        d = sub(d, seg_len[j])
+                    if sign(d, f"the step length at {w}") <= 0:
+                        raise _Fail(w, "the step length left is not positive")
+                    if sign(d - full, f"the step length at {w}") >= 0:
+                        raise _Fail(w, "the step reaches or passes the vertex (a stop at the "
+                                       "vertex is written as the vertex)")
+                    f = div(d, full)
+                elif at == "cross":
+                    a, b = _event_line(moves, i, node, w)
+                    A, B = Pt(*a), Pt(*b)
+                    e = (b[0] - a[0], b[1] - a[1])
+                    wx, wy = V.x - prev.x, V.y - prev.y
+                    den = e[0] * wy - e[1] * wx
+                    if sign(den, f"the crossing at {w}") == 0:
+                        raise _Fail(w, "the motion is parallel to the stated line")
+                    f = div(e[0] * (a[1] - prev.y) - e[1] * (a[0] - prev.x), den)
+                    if sign(f, f"the crossing at {w}") <= 0 or \
+                            sign(f - 1, f"the crossing at {w}") >= 0:
+                        raise _Fail(w, "the crossing is not strictly between the start and "
+                                       "the vertex")
+                    lines.append((a, b))
+                else:
+                    raise _Fail(f"{w}.at", f"unknown construction {at!r}")
+                pt = Pt(prev.x + f * (V.x - prev.x), prev.y + f * (V.y - prev.y), lines,
+                        (prev, V))
+                if at == "cross":
+                    tt = _dot(A, B, pt)
+                    if sign(tt, f"the crossing at {w}") < 0 or \
+                            sign(tt - _dot(A, B, B), f"the crossing at {w}") > 0:
+                        raise _Fail(w, "the crossing is not on the stated critical segment")
+            except ZeroDivisionError:
+                raise _Fail(w, "division by zero") from None
+        if "approx" in node:
+            ap = node["approx"]
+            if not isinstance(ap, list) or len(ap) != 2:
+                raise _Fail(f"{w}.approx", "expected [x, y]")
+            for k, c in enumerate((pt.x, pt.y)):
+                _decimal_close(c, ap[k], f"{w}.approx[{k}]", "coordinate")
+        segment_inside(P, prev, pt, f"{w} (segment from path[{i - 1}])")
+        seg_len.append(dist(prev, pt))
+        pts.append(pt)
+    last = pts[-1]
+    reached = last.rational and last.q() == P.v[t]
+    return _Walk(pts, seg_len, reached)
+
+
+def _sum(xs: list[Any]) -> Any:
+    # balanced, so intervals stay narrow
+    xs = list(xs) or [Fraction(0)]
+    while len(xs) > 1:
+        xs = [add(xs[i], xs[i + 1]) if i + 1 < len(xs) else xs[i] for i in range(0, len(xs), 2)]
+    return xs[0]
+
+
+def check_shortest(P: Poly, s: int, t: int, raw: Any, where: str) -> Any:
+    """The stated shortest path: polygon vertices from ``s`` to ``t``, inside, taut at every
+    vertex; returns its length."""
+    vs = _get(raw, "vertices", where, list)
+    idx = [_index(v, P.n, f"{where}.vertices[{i}]") for i, v in enumerate(vs)]
+    if len(idx) < 2 or idx[0] != s or idx[-1] != t:
+        raise _Fail(f"{where}.vertices", "the shortest path must run from s to t")
+    for i in range(len(idx) - 1):
+        if idx[i] == idx[i + 1]:
+            raise _Fail(f"{where}.vertices[{i + 1}]", "repeats the previous vertex")
+        segment_inside(P, P.pts[idx[i]], P.pts[idx[i + 1]],
+                       f"{where}.vertices[{i}..{i + 1}]")
+    for i in range(1, len(idx) - 1):
+        a, w, b = P.v[idx[i - 1]], P.v[idx[i]], P.v[idx[i + 1]]
+        turn = _cross_q(a, w, b)
+        wa = (a[0] - w[0], a[1] - w[1])
+        wb = (b[0] - w[0], b[1] - w[1])
+        if turn == 0:
+            if wa[0] * wb[0] + wa[1] * wb[1] < 0:
+                continue  # straight through w
+            raise _Fail(f"{where}.vertices[{i}]", "the path turns back")
+        # taut: the exterior wedge at w (between its edges) lies in the convex side of the turn
+        e1, e2 = P.v[P.succ(idx[i])], P.v[P.pred(idx[i])]
+
+        def in_wedge(x: Any, w: Any = w, wa: Any = wa, wb: Any = wb, turn: Any = turn) -> bool:
+            d = (x[0] - w[0], x[1] - w[1])
+            c1 = wa[0] * d[1] - wa[1] * d[0]  # cross(wa, d)
+            c2 = d[0] * wb[1] - d[1] * wb[0]  # cross(d, wb)
+            return (c1 >= 0 and c2 >= 0) if turn < 0 else (c1 <= 0 and c2 <= 0)
+
+        if not (P.reflex(idx[i]) and in_wedge(e1) and in_wedge(e2)):
+            raise _Fail(f"{where}.vertices[{i}]",
+                        f"the path is not taut at vertex {idx[i]}: it can be shortened")
+    return _sum([dist(P.pts[idx[i]], P.pts[idx[i + 1]]) for i in range(len(idx) - 1)])
+
+
+def _pair(raw: Any, n: int, where: str) -> tuple[int | None, int | None]:
+    if not isinstance(raw, list) or len(raw) != 2:
+        raise _Fail(where, "expected [g_l, g_r]")
+    return tuple(None if v is None else _index(v, n, f"{where}[{k}]")  # type: ignore[return-value]
+                 for k, v in enumerate(raw))
+
+
+#: The text of the randomized bound in verdict figures (``claims.RANDOMIZED_BOUND_TEXT``).
+RANDOMIZED_BOUND_TEXT = "1 + 3/ln 2 (= 5.32808...)"
+
+
+def check_params(claim: str, params: Any, where: str) -> None:
+    """The walk parameters a claim needs (DESIGN.md section 3): the ratio claims fix the
+    strategy, ``update-rules`` the oracle reading, ``identify-<r>`` the reading ``r``."""
+    if not isinstance(params, dict):
+        raise _Fail(where, "expected an object")
+    need = {"det-ratio-9": ("strategy", "deterministic"),
+            "rand-ratio-5.33-draw": ("strategy", "randomized"),
+            "update-rules": ("reading", "oracle")}.get(claim)
+    if claim.startswith("identify-"):
+        need = ("reading", claim.removeprefix("identify-"))
+    if need and params.get(need[0]) != need[1]:
+        raise _Fail(f"{where}.{need[0]}", f"{claim} is about the {need[1]} {need[0]}, the "
+                                          f"certificate says {params.get(need[0])!r}")
+
+
+def _walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
+                  verdict: Any) -> str:
+    exprs = parse_exprs(_get(walk, "exprs", where), f"{where}.exprs")
+    W = _build_path(P, s, t, walk, exprs, where)
+    check_events(P, t, W, walk["moves"], where)
+    stated_reached = _get(walk, "reached", where, bool)
+    if stated_reached and not W.reached:
+        raise _Fail(f"{where}.reached", "stated true, but the path does not end at t")
+    if W.reached and not stated_reached:
+        # the pipeline withheld judgement (e.g. a change no critical line explains): the walk
+        # is then treated as not reached, and its claims re-derive as undecided
+        W.reached = False
+    L = _sum(W.seg_len)
+    _within(L, _get(walk, "length", where), f"{where}.length", "path length")
+    figures = verdict.get("figures", {}) if isinstance(verdict, dict) else {}
+    if not isinstance(figures, dict):
+        raise _Fail(f"{where}.verdict.figures", "expected an object")
+    bound = {"det-ratio-9": "9", "rand-ratio-5.33-draw": RANDOMIZED_BOUND_TEXT}.get(claim)
+    if "bound" in figures and figures["bound"] != bound:
+        raise _Fail(f"{where}.verdict.figures.bound",
+                    f"the bound of {claim} is {bound!r}, not {figures['bound']!r}")
+    if claim in ("terminates",):
+        return "holds" if W.reached else "undecided"
+    if claim in ("det-ratio-9", "rand-ratio-5.33-draw"):
+        if not W.reached:
+            return "undecided"
+        S = check_shortest(P, s, t, _get(walk, "shortest", where), f"{where}.shortest")
+        _within(S, _get(walk["shortest"], "length", f"{where}.shortest"),
+                f"{where}.shortest.length", "shortest path length")
+        ratio = div(L, S)
+        _within(ratio, _get(walk, "ratio", where), f"{where}.ratio", "ratio")
+        for key, val in (("ratio", ratio), ("path_length", L), ("shortest_length", S)):
+            if key in figures:
+                _decimal_close(val, figures[key], f"{where}.verdict.figures.{key}", key)
+        if claim == "det-ratio-9":
+            return "holds" if sign(L - 9 * S, "ratio - 9") <= 0 else "refuted"
+        return "holds" if compare_randomized_bound(ratio, "the ratio") < 0 else "refuted"
+    return _behaviour_verdict(claim, P, t, walk, W, where)
+
+
+def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: _Walk, where: str) -> str:
+    """Strategy-behaviour claims, re-derived from the stated stop facts; the facts that the
+    checker can recompute (t's visibility at a stop, the named gaps being visible reflex
+    vertices) are recomputed, the rest is consistency-checked (see docs/certificates.md)."""
+    n = P.n
+    moves = _get(walk, "moves", where, list)
+    start = _get(walk, "start", where, dict)
+    facts: list[tuple[Any, Any]] = []
+    for i, m in enumerate([start, *moves]):
+        w = f"{where}.start" if i == 0 else f"{where}.moves[{i - 1}]"
+        after = _pair(_get(m, "g", w), n, f"{w}.g")
+        truth = _get(m, "truth", w)
+        if truth is None:
+            facts.append((after, None))
+            continue
+        tv = _get(truth, "target_visible", f"{w}.truth", bool)
+        hv = truth.get("hiding")
+        hv = None if hv is None else _index(hv, n, f"{w}.truth.hiding")
+        ext = _pair(_get(truth, "extremes", f"{w}.truth"), n, f"{w}.truth.extremes")
+        if tv and hv is not None:
+            raise _Fail(f"{w}.truth", "t is visible but a gap is said to hide it")
+        if not tv and hv is None:
+            raise _Fail(f"{w}.truth", "t is hidden but no gap is said to hide it")
+        for v in (hv, *ext):
+            if v is not None and not P.reflex(v):
+                raise _Fail(f"{w}.truth", f"vertex {v} is not reflex: it cannot be a gap")
+        at_stop = truth.get("at_stop", False)
+        if at_stop is True:
+            pt = W.pts[i]
+            T = P.pts[t]
+            visible = True
+            try:
+                segment_inside(P, pt, T, f"{w}.truth (sight line to t)")
+            except _Fail:
+                visible = False
+            if visible != tv:
+                raise _Fail(f"{w}.truth.target_visible",
+                            f"stated {tv}, recomputed {visible} from the stop point")
+            if hv is not None and not (pt.rational and pt.q() == P.v[hv]):
+                segment_inside(P, pt, P.pts[hv], f"{w}.truth (sight line to the hiding gap)")
+        facts.append((after, (tv, hv, ext)))
+    if claim == "target-behind":
+        checked = 0
+        for after, tr in facts[1:]:
+            if tr is None or tr[0]:
+                continue
+            checked += 1
+            if tr[1] not in after:
+                return "refuted"
+        return "holds" if (W.reached or checked) else "undecided"
+    if claim == "update-rules":
+        s_after, s_tr = facts[0]
+        if s_tr is None or s_after != s_tr[2]:
+            return "undecided"
+        for after, tr in facts[1:]:
+            if tr is None or tr[0]:
+                continue
+            if after != tr[2]:
+                return "refuted"
+        return "holds"
+    # identify-<reading>: at s the reading names v_l, v_r
+    s_after, s_tr = facts[0]
+    if s_tr is None:
+        raise _Fail(f"{where}.start.truth", "the truth at s is needed")
+    if s_tr[0]:
+        return "holds"
+    return "holds" if s_after == s_tr[2] else "refuted"
+
+
+def check(cert: Any) -> CheckResult:
+    """Check a certificate (the parsed JSON object).  Never raises on bad input: a malformed
+    field is the failing step."""
+    verdicts: list[tuple[str, str]] = []
+    try:
+        if not isinstance(cert, dict):
+            raise _Fail("$", "a certificate is a JSON object")
+        if cert.get("format") != FORMAT:
+            raise _Fail("format", f"expected {FORMAT!r}")
+        if cert.get("version") != VERSION:
+            raise _Fail("version", f"this checker reads version {VERSION}, got "
+                                   f"{cert.get('version')!r}")
+        inst = _get(cert, "instance", "$", dict)
+        raw_v = _get(inst, "vertices", "instance", list)
+        verts = [_point_q(p, f"instance.vertices[{i}]") for i, p in enumerate(raw_v)]
+        check_simple(verts, "instance.vertices")
+        P = Poly(verts)
+        s = _index(_get(inst, "s", "instance"), P.n, "instance.s")
+        t = _index(_get(inst, "t", "instance"), P.n, "instance.t")
+        if s == t:
+            raise _Fail("instance.t", "s and t must be distinct")
+        entries = _get(cert, "claims", "$", list)
+        if not entries:
+            raise _Fail("claims", "no claim entries")
+        for i, e in enumerate(entries):
+            where = f"claims[{i}]"
+            claim = _get(e, "claim", where, str)
+            verdict = _get(e, "verdict", where, dict)
+            status = _get(verdict, "status", f"{where}.verdict", str)
+            if status not in ("holds", "refuted", "undecided"):
+                raise _Fail(f"{where}.verdict.status", f"unknown status {status!r}")
+            if _get(verdict, "claim", f"{where}.verdict") != claim:
+                raise _Fail(f"{where}.verdict.claim", "differs from the entry's claim")
+            if claim not in KNOWN_CLAIMS:
+                raise _Fail(f"{where}.claim", f"unknown claim {claim!r}")
+            if claim not in WALK_CLAIMS and (status != "undecided" or "walk" in e):
+                raise _Fail(f"{where}.claim", f"claim {claim!r} cannot be re-derived by this "
+                                              "checker (only an undecided verdict may name it)")
+            check_params(claim, _get(e, "params", where), f"{where}.params")
+            walk = e.get("walk")
+            if walk is None:
+                if status != "undecided":
+                    raise _Fail(f"{where}.walk", f"a {status} verdict needs its walk")
+                verdicts.append((claim, "undecided"))
+                continue
+            try:
+                got = _walk_verdict(claim, P, s, t, walk, f"{where}.walk", verdict)
+            except _Undecided as exc:
+                raise _Fail(where, str(exc)) from None
+            if got != status and status != "undecided":
+                raise _Fail(f"{where}.verdict.status",
+                            f"stated {status}, re-derived {got}")
+            if status == "undecided" and got != "undecided":
+                raise _Fail(f"{where}.verdict.status",
+                            f"stated undecided, but the certificate decides it: {got}")
+            verdicts.append((claim, got))
+    except _Fail as exc:
+        return CheckResult(False, str(exc), verdicts)
+    except RecursionError:  # pragma: no cover - evaluation is iterative
+        return CheckResult(False, "$: the certificate is too deeply nested", verdicts)
+    except (TypeError, AttributeError, KeyError, IndexError, ValueError,
+            ZeroDivisionError) as exc:
+        # malformed data that no named step caught: still never accepted, never a crash
+        return CheckResult(False, f"$: malformed certificate ({type(exc).__name__}: {exc})",
+                           verdicts)
+    return CheckResult(True, None, verdicts)
+
+
+def check_file(path: Any) -> CheckResult:
+    """Read and check a certificate file.  Raises ``OSError`` or ``ValueError`` (bad JSON) when
+    the file cannot be read; everything after parsing is a :class:`CheckResult`."""
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    return check(loads(text))
+
+
+def loads(text: str) -> Any:
+    """Parse certificate JSON text; a float literal is refused (certificates are exact)."""
+    def no_float(s: str) -> Any:
+        raise ValueError(f"float literal {s} in a certificate (exact numbers are strings)")
+    return json.loads(text, parse_float=no_float, parse_constant=no_float)

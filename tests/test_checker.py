@@ -1,0 +1,511 @@
+"""The independent checker: its own arithmetic and geometry, and certificates that it must reject.
+
+Certificates are built from real walks of bundled examples; each mutation (a moved vertex, a
+dropped event, an altered length or ratio, a flipped verdict, a changed claim, s or t, a wrong
+version) must be rejected with a named failing step, and the unmutated certificate accepted.
+Hypothesis draws further mutations of the checked numbers.
+"""
+
+import copy
+import json
+import subprocess
+import sys
+from fractions import Fraction
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from exactstreet import certificates, checker, claims, examples, formats, testing
+
+# -- fixtures ---------------------------------------------------------------------------------
+
+
+def _street(name):
+    return formats.parse_json(examples.load(name)).street()
+
+
+def _cert(name, ids=("det-ratio-9", "target-behind", "terminates")):
+    street = _street(name)
+    p = claims.WalkParams()
+    return certificates.certificate_for(street, [(c, p, claims.decide(street, c)) for c in ids])
+
+
+@pytest.fixture(scope="module")
+def funnel():
+    return json.loads(certificates.dumps(_cert("funnel")))
+
+
+@pytest.fixture(scope="module")
+def narrow():
+    return json.loads(certificates.dumps(_cert("narrow-funnel", ("det-ratio-9",
+                                                                  "update-rules"))))
+
+
+def _rejected(cert, *needles):
+    r = checker.check(cert)
+    assert not r.valid, "the mutated certificate was accepted"
+    assert r.failing_step
+    for n in needles:
+        assert n in r.failing_step, r.failing_step
+    return r.failing_step
+
+
+# -- the unmutated certificates ---------------------------------------------------------------
+
+
+def test_funnel_certificate_is_valid_and_verdicts_rederived(funnel):
+    r = checker.check(funnel)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("det-ratio-9", "holds"), ("target-behind", "holds"),
+                          ("terminates", "holds")]
+
+
+@pytest.mark.parametrize("name", examples.STREETS)
+def test_every_bundled_street_certifies(name):
+    street = _street(name)
+    d = claims.decide(street, "det-ratio-9")
+    cert = json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", claims.WalkParams(), d)])))
+    r = checker.check(cert)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("det-ratio-9", d.verdict.status)]
+
+
+def test_refuted_update_rules_rederived(narrow):
+    r = checker.check(narrow)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("det-ratio-9", "holds"), ("update-rules", "refuted")]
+
+
+def test_randomized_draw_certifies():
+    street = _street("funnel")
+    p = claims.WalkParams(strategy="randomized", seed=3)
+    w = claims.walk_for(street, p)
+    v = claims.rand_ratio(w)
+    cert = certificates.certificate_for(street, [("rand-ratio-5.33-draw", p,
+                                                  claims.Decision(v, w))])
+    r = checker.check(json.loads(certificates.dumps(cert)))
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("rand-ratio-5.33-draw", v.status)]
+
+
+# -- named mutations -------------------------------------------------------------------------
+
+
+def _walk(cert, k=0):
+    return cert["claims"][k]["walk"]
+
+
+def _first(cert, at):
+    return next(i for i, n in enumerate(_walk(cert)["path"]) if n["at"] == at)
+
+
+def _shift(text, delta):
+    return str(Fraction(text) + delta).replace(" ", "")
+
+
+def _mut_move_t(c):
+    t = c["instance"]["t"]
+    x, y = c["instance"]["vertices"][t]
+    c["instance"]["vertices"][t] = [_shift(x, Fraction(1, 10)), y]
+
+
+def _mut_move_shortest_vertex(c):
+    v = _walk(c)["shortest"]["vertices"][1]
+    x, y = c["instance"]["vertices"][v]
+    c["instance"]["vertices"][v] = [x, _shift(y, Fraction(1, 1000))]
+
+
+def _mut_path_approx(c):
+    node = _walk(c)["path"][_first(c, "step")]
+    node["approx"][0] = _shift(node["approx"][0], Fraction(1, 10**9))
+
+
+def _mut_path_toward(c):
+    node = _walk(c)["path"][_first(c, "step")]
+    node["toward"] = (node["toward"] + 1) % len(c["instance"]["vertices"])
+
+
+def _mut_step_length(c):
+    w = _walk(c)
+    node = w["path"][_first(c, "step")]
+    w["exprs"][node["limit"]] = ["q", "11/10"]
+
+
+def _mut_drop_crossing_event(c):
+    w = _walk(c)
+    i = _first(c, "cross")
+    evs = w["moves"][i - 1]["events"]
+    del evs[w["path"][i]["event"]]
+
+
+def _mut_event_line(c):
+    w = _walk(c)
+    i = _first(c, "cross")
+    ev = w["moves"][i - 1]["events"][w["path"][i]["event"]]
+    ev["line"][1] = [_shift(ev["line"][1][0], 1), ev["line"][1][1]]
+
+
+def _mut_length(c):
+    w = _walk(c)
+    w["length"] = [_shift(x, Fraction(1, 2**40)) for x in w["length"]]
+
+
+def _mut_length_figure(c):
+    f = c["claims"][0]["verdict"]["figures"]
+    f["path_length"] = _shift(f["path_length"], Fraction(1, 10**6))
+
+
+def _mut_shortest_length(c):
+    sp = _walk(c)["shortest"]
+    sp["length"] = [_shift(x, -Fraction(1, 2**40)) for x in sp["length"]]
+
+
+def _mut_ratio(c):
+    w = _walk(c)
+    w["ratio"] = [_shift(x, Fraction(1, 2**40)) for x in w["ratio"]]
+
+
+def _mut_ratio_figure(c):
+    f = c["claims"][0]["verdict"]["figures"]
+    f["ratio"] = "9.5"
+
+
+def _mut_flip(c):
+    c["claims"][0]["verdict"]["status"] = "refuted"
+
+
+def _mut_undecided(c):
+    c["claims"][0]["verdict"]["status"] = "undecided"
+
+
+def _mut_claim_entry(c):
+    c["claims"][0]["claim"] = "terminates"
+
+
+def _mut_claim_both(c):
+    c["claims"][0]["claim"] = c["claims"][0]["verdict"]["claim"] = "rand-ratio-5.33-draw"
+
+
+def _mut_claim_unknown(c):
+    c["claims"][0]["claim"] = c["claims"][0]["verdict"]["claim"] = "street-check"
+
+
+def _mut_s(c):
+    c["instance"]["s"] = (c["instance"]["s"] + 1) % len(c["instance"]["vertices"])
+
+
+def _mut_t(c):
+    c["instance"]["t"] = (c["instance"]["t"] + 1) % len(c["instance"]["vertices"])
+
+
+def _mut_version(c):
+    c["version"] = 2
+
+
+def _mut_reached(c):
+    _walk(c)["reached"] = False
+
+
+def _mut_drop_path_vertex(c):
+    w = _walk(c)
+    del w["path"][1]
+    del w["moves"][0]
+
+
+def _mut_hidden_gap(c):
+    # target-behind: at a stop where t is hidden, the robot's (g_l, g_r) no longer name the gap
+    w = _walk(c, 1)
+    m = next(m for m in w["moves"] if m["truth"] and not m["truth"]["target_visible"])
+    m["g"] = [None, None]
+
+
+def _mut_hiding_not_reflex(c):
+    w = _walk(c, 1)
+    m = next(m for m in w["moves"] if m["truth"] and not m["truth"]["target_visible"])
+    m["truth"]["hiding"] = c["instance"]["s"]
+
+
+def _mut_shortcut_shortest(c):
+    sp = _walk(c)["shortest"]
+    sp["vertices"] = [sp["vertices"][0], sp["vertices"][-1]]
+
+
+MUTATIONS = {
+    "move t": (_mut_move_t, ()),
+    "move a shortest-path vertex": (_mut_move_shortest_vertex, ()),
+    "move a path vertex (approx)": (_mut_path_approx, ("approx",)),
+    "move a path vertex (toward)": (_mut_path_toward, ()),
+    "alter a step length": (_mut_step_length, ()),
+    "drop an event": (_mut_drop_crossing_event, ("event",)),
+    "alter an event line": (_mut_event_line, ()),
+    "alter the path length": (_mut_length, ("length",)),
+    "alter the path length figure": (_mut_length_figure, ("path_length",)),
+    "alter the shortest length": (_mut_shortest_length, ("shortest",)),
+    "alter the ratio": (_mut_ratio, ("ratio",)),
+    "alter the ratio figure": (_mut_ratio_figure, ("ratio",)),
+    "flip the verdict": (_mut_flip, ("stated refuted, re-derived holds",)),
+    "verdict undecided": (_mut_undecided, ("stated undecided",)),
+    "change the claim id": (_mut_claim_entry, ("claim",)),
+    "change claim and verdict claim": (_mut_claim_both, ("strategy",)),
+    "claim the checker cannot re-derive": (_mut_claim_unknown, ("cannot be re-derived",)),
+    "change s": (_mut_s, ()),
+    "change t": (_mut_t, ()),
+    "wrong version": (_mut_version, ("version",)),
+    "reached flipped": (_mut_reached, ()),
+    "drop a path vertex": (_mut_drop_path_vertex, ()),
+    "robot's gaps miss the hiding gap": (_mut_hidden_gap, ("claims[1]",)),
+    "hiding gap not reflex": (_mut_hiding_not_reflex, ("reflex",)),
+    "shortest path through the wall": (_mut_shortcut_shortest, ("shortest",)),
+}
+
+
+@pytest.mark.parametrize("name", MUTATIONS)
+def test_mutation_rejected(funnel, name):
+    mutate, needles = MUTATIONS[name]
+    c = copy.deepcopy(funnel)
+    mutate(c)
+    _rejected(c, *needles)
+
+
+def test_mutations_leave_the_original_valid(funnel):
+    assert checker.check(funnel).valid
+
+
+def test_not_an_object_and_missing_fields():
+    assert "format" in checker.check({"version": 1}).failing_step
+    assert checker.check([]).failing_step.startswith("$")
+    assert not checker.check({"format": "exactstreet-certificate", "version": 1}).valid
+
+
+def test_a_non_taut_shortest_path_is_rejected(funnel):
+    # a detour through a visible vertex is inside the polygon but not taut
+    c = copy.deepcopy(funnel)
+    sp = _walk(c)["shortest"]["vertices"]
+    n = len(c["instance"]["vertices"])
+    s = c["instance"]["s"]
+    for extra in range(n):
+        if extra in sp:
+            continue
+        cand = copy.deepcopy(c)
+        _walk(cand)["shortest"]["vertices"] = [s, extra, *sp[1:]]
+        step = checker.check(cand).failing_step
+        assert step and "shortest" in step
+
+
+# -- hypothesis: mutations of checked numbers -------------------------------------------------
+
+
+def _checked_leaves(cert):
+    """(container, key) of numbers the checker must depend on."""
+    w = _walk(cert)
+    out = []
+    for node in w["path"]:
+        if "approx" in node and node["at"] != "vertex":
+            out += [(node["approx"], 0), (node["approx"], 1)]
+    for e in w["exprs"]:
+        if e[0] == "q":
+            out.append((e, 1))
+    named = {n["vertex"] for n in w["path"] if n["at"] == "vertex"}
+    named |= {n["toward"] for n in w["path"] if n["at"] != "vertex"}
+    named |= set(w["shortest"]["vertices"])
+    for v in sorted(named):
+        out += [(cert["instance"]["vertices"][v], 0), (cert["instance"]["vertices"][v], 1)]
+    return out
+
+
+@settings(max_examples=25)
+@given(data=st.data())
+def test_hypothesis_mutations_rejected(funnel, data):
+    c = copy.deepcopy(funnel)
+    kind = data.draw(st.sampled_from(["leaf", "enclosure", "figure"]))
+    delta = data.draw(st.fractions(min_value=Fraction(-10), max_value=Fraction(10),
+                                   max_denominator=10**9).filter(lambda d: abs(d) >= 1e-9))
+    if kind == "leaf":
+        leaves = _checked_leaves(c)
+        box, key = leaves[data.draw(st.integers(0, len(leaves) - 1))]
+        box[key] = _shift(box[key], delta)
+    elif kind == "enclosure":
+        w = _walk(c)
+        which = data.draw(st.sampled_from(["length", "ratio", "shortest"]))
+        holder, key = (w["shortest"], "length") if which == "shortest" else (w, which)
+        holder[key] = [_shift(x, delta) for x in holder[key]]
+    else:
+        f = c["claims"][0]["verdict"]["figures"]
+        key = data.draw(st.sampled_from(["ratio", "path_length", "shortest_length"]))
+        f[key] = str(float(Fraction(f[key]) + delta))
+    _rejected(c)
+
+
+# -- the checker's own arithmetic and geometry --------------------------------------------------
+
+
+def test_interval_square_roots_decide_signs():
+    r2 = checker.sqrt(Fraction(2))
+    assert checker.sign(r2 - Fraction(141421, 100000)) == 1
+    assert checker.sign(r2 - Fraction(141422, 100000)) == -1
+    assert checker.sqrt(Fraction(9, 4)) == Fraction(3, 2)
+    assert checker.sign(checker.sqrt(Fraction(3)) + r2 - checker.sqrt(Fraction(10))) == -1
+    lo, hi = checker.enclosure(checker.root(Fraction(2), 3), 80)
+    assert lo ** 3 <= 2 <= hi ** 3 and hi - lo <= Fraction(1, 2**80)
+    lo, hi = checker.enclosure(checker.root(Fraction(2), 1 << 64), 100)
+    assert lo <= 1 + Fraction(1, 2**64) and hi >= 1  # 2^(2^-64) by 64 square roots
+
+
+def test_a_true_zero_is_undecided_not_guessed():
+    r2 = checker.sqrt(Fraction(2))
+    with pytest.raises(checker._Undecided):
+        checker.sign(r2 * r2 - 2)
+
+
+def test_ln2_enclosure_is_rigorous():
+    import math
+
+    for bits in (8, 30, 64):
+        lo, hi = checker.ln2_enclosure(bits)
+        assert lo < Fraction(math.log(2)) < hi or abs(float(lo) - math.log(2)) < 1e-15
+        assert hi - lo <= Fraction(1, 2**bits)
+    lo, hi = checker.ln2_enclosure(200)
+    assert Fraction(6931471805599453094, 10**19) < hi
+    assert lo < Fraction(6931471805599453095, 10**19)
+    assert checker.compare_randomized_bound(Fraction(5328, 1000), "x") == -1
+    assert checker.compare_randomized_bound(Fraction(5329, 1000), "x") == 1
+
+
+@pytest.mark.parametrize("verts, ok", [
+    ([(0, 0), (2, 0), (2, 2), (0, 2)], True),
+    ([(0, 0), (2, 2), (2, 0), (0, 2)], False),            # bow tie
+    ([(0, 0), (2, 0), (4, 0)], False),                     # zero area
+    ([(0, 0), (2, 0), (2, 2), (0, 0)], False),             # repeated vertex
+    ([(0, 0), (4, 0), (4, 2), (2, 0), (0, 2)], False),    # touches an edge
+    ([(0, 0), (1, 0), (2, 0), (2, 2), (0, 2)], True),     # collinear vertex kept
+])
+def test_simplicity(verts, ok):
+    vs = [(Fraction(x), Fraction(y)) for x, y in verts]
+    if ok:
+        checker.check_simple(vs, "v")
+    else:
+        with pytest.raises(checker._Fail):
+            checker.check_simple(vs, "v")
+
+
+def test_segment_inside_on_a_notch():
+    # a U: the segment across the notch leaves the polygon, one along the wall grazes it
+    P = checker.Poly([(Fraction(x), Fraction(y)) for x, y in
+                      [(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)]])
+    inside = [((0, 0), (3, 0)), ((0, 3), (1, 1)), ((1, 1), (2, 1)), ((0, 1), (3, 1)),
+              ((1, 3), (1, 1))]
+    outside = [((0, 3), (3, 3)), ((1, 3), (2, 3)), ((0, 2), (3, 2)), ((1, 1), (2, 3))]
+    for a, b in inside:
+        checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
+                               checker.Pt(*map(Fraction, b)), "s")
+    for a, b in outside:
+        with pytest.raises(checker._Fail):
+            checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
+                                   checker.Pt(*map(Fraction, b)), "s")
+
+
+def test_expression_table_refuses_forward_references():
+    with pytest.raises(checker._Fail):
+        checker.parse_exprs([["+", 0, 1]], "e")
+    with pytest.raises(checker._Fail):
+        checker.parse_exprs([["q", "1.5e3"]], "e")
+    vals = checker.parse_exprs([["q", "2"], ["root", 0, 2], ["*", 1, 1]], "e")
+    assert checker.enclosure(vals[2], 40)[0] <= 2 <= checker.enclosure(vals[2], 40)[1]
+
+
+def test_loads_refuses_floats():
+    with pytest.raises(ValueError):
+        checker.loads('{"version": 1.0}')
+
+
+def test_checker_runs_without_the_rest_of_the_package(tmp_path, funnel):
+    # the checker alone, in a fresh interpreter: no other exactstreet module, no gmpy2/flint
+    path = tmp_path / "c.json"
+    path.write_text(json.dumps(funnel))
+    code = (
+        "import sys, importlib.util\n"
+        f"spec = importlib.util.spec_from_file_location('chk', {str(checker.__file__)!r})\n"
+        "m = importlib.util.module_from_spec(spec); sys.modules['chk'] = m\n"
+        "spec.loader.exec_module(m)\n"
+        f"r = m.check_file({str(path)!r})\n"
+        "bad = [k for k in sys.modules if k.split('.')[0] in "
+        "('exactstreet', 'gmpy2', 'flint', 'numpy', 'sympy')]\n"
+        "print(r.valid, bad)\n")
+    out = subprocess.run([sys.executable, "-I", "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "True []"
+
+
+def _leaf_paths(o, path=()):
+    if isinstance(o, dict):
+        for k, v in o.items():
+            yield from _leaf_paths(v, (*path, k))
+    elif isinstance(o, list):
+        for i, v in enumerate(o):
+            yield from _leaf_paths(v, (*path, i))
+    yield path
+
+
+_JUNK = st.one_of(st.none(), st.booleans(), st.integers(-3, 30), st.text(max_size=4),
+                  st.just([]), st.just({}), st.just(["q", "1"]), st.just("1/0"))
+
+
+@settings(max_examples=40)
+@given(data=st.data())
+def test_structural_junk_never_crashes_and_is_never_accepted_silently(data):
+    c = json.loads(certificates.dumps(_small_cert()))
+    paths = [p for p in _leaf_paths(c) if p]
+    path = data.draw(st.sampled_from(paths))
+    holder = c
+    for k in path[:-1]:
+        holder = holder[k]
+    junk = data.draw(_JUNK)
+    deleted = data.draw(st.booleans()) and isinstance(holder, dict)
+    if deleted:
+        del holder[path[-1]]
+        changed = True
+    else:
+        changed = holder[path[-1]] != junk
+        holder[path[-1]] = junk
+    r = checker.check(c)  # never raises
+    assert isinstance(r, checker.CheckResult)
+    if r.valid:
+        assert changed is False or _informational(path, deleted), path
+
+
+def _informational(path, deleted):
+    """Fields the checker does not depend on, or (``deleted``) checks only when present
+    (documented in docs/certificates.md)."""
+    if deleted and {"figures", "approx"} & set(path):
+        return True
+    inform = {"detail", "policy", "outcome", "g_before", "command", "extra", "approx",
+              "unit", "seed", "max_moves", "first", "eps", "toward"}
+    return bool(inform & {k for k in path if isinstance(k, str)}) or \
+        path[:3] == ("claims", 0, "params") or "moves" in path or "start" in path
+
+
+_SMALL = []
+
+
+def _small_cert():
+    if not _SMALL:
+        _SMALL.append(_cert("l-turn", ("det-ratio-9",)))
+    return _SMALL[0]
+
+
+# -- no false rejections: certificates of generated streets check -----------------------------
+
+
+@settings(max_examples=8)
+@given(inst=st.one_of(testing.zigzag_funnels(max_teeth=3), testing.corridors(max_turns=4),
+                      testing.degenerate_streets()))
+def test_generated_streets_certify(inst):
+    street = inst.street()
+    p = claims.WalkParams()
+    entries = [(c, p, claims.decide(street, c)) for c in ("det-ratio-9", "target-behind")]
+    r = checker.check(json.loads(certificates.dumps(certificates.certificate_for(street,
+                                                                                 entries))))
+    assert r.valid, r.failing_step
+    assert [s for _, s in r.verdicts] == [d.verdict.status for _, _, d in entries]

@@ -1,0 +1,83 @@
+"""``exactstreet verify CERT [--json]``: exit 0 valid, 1 invalid (failing step named), 2
+unreadable; no traceback."""
+
+import copy
+import json
+
+import pytest
+
+from exactstreet import certificates, claims, examples, formats
+from exactstreet.cli import main
+
+
+@pytest.fixture(scope="module")
+def cert():
+    street = formats.parse_json(examples.load("l-turn")).street()
+    ids = ("det-ratio-9", "terminates")
+    return json.loads(certificates.dumps(certificates.certificate_for(
+        street, [(c, claims.WalkParams(), claims.decide(street, c)) for c in ids])))
+
+
+def _write(tmp_path, obj, name="c.json"):
+    p = tmp_path / name
+    p.write_text(obj if isinstance(obj, str) else json.dumps(obj))
+    return str(p)
+
+
+def test_valid(tmp_path, capsys, cert):
+    path = _write(tmp_path, cert)
+    assert main(["verify", path]) == 0
+    out, err = capsys.readouterr()
+    assert "valid" in out and "det-ratio-9: holds" in out and err == ""
+
+
+def test_valid_json(tmp_path, capsys, cert):
+    assert main(["verify", _write(tmp_path, cert), "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["valid"] is True and obj["failing_step"] is None
+    assert obj["verdicts"] == [{"claim": "det-ratio-9", "status": "holds"},
+                               {"claim": "terminates", "status": "holds"}]
+
+
+def test_invalid_names_the_step(tmp_path, capsys, cert):
+    bad = copy.deepcopy(cert)
+    bad["claims"][0]["verdict"]["status"] = "refuted"
+    assert main(["verify", _write(tmp_path, bad)]) == 1
+    out, err = capsys.readouterr()
+    assert "claims[0].verdict.status: stated refuted, re-derived holds" in err
+    assert "Traceback" not in err
+    assert main(["verify", _write(tmp_path, bad), "--json"]) == 1
+    obj = json.loads(capsys.readouterr().out)
+    assert obj["valid"] is False and obj["failing_step"].startswith("claims[0].verdict")
+
+
+def test_wrong_version_is_invalid(tmp_path, capsys, cert):
+    bad = {**cert, "version": 2}
+    assert main(["verify", _write(tmp_path, bad)]) == 1
+    assert "version" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("content", ["", "{\"format\": ", "\u00ff not json", "[1, 2.5]"])
+def test_unreadable(tmp_path, capsys, content):
+    assert main(["verify", _write(tmp_path, content)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("exactstreet: error:") and "Traceback" not in err
+
+
+def test_truncated(tmp_path, capsys, cert):
+    text = json.dumps(cert)
+    assert main(["verify", _write(tmp_path, text[: len(text) // 2])]) == 2
+    assert "not a readable certificate" in capsys.readouterr().err
+
+
+def test_missing_file_json(tmp_path, capsys):
+    assert main(["verify", str(tmp_path / "nope.json"), "--json"]) == 2
+    out, err = capsys.readouterr()
+    assert json.loads(out)["valid"] is False and "file not found" in err
+
+
+def test_not_utf8(tmp_path, capsys):
+    p = tmp_path / "b.json"
+    p.write_bytes(b"\xff\xfe\x00")
+    assert main(["verify", str(p)]) == 2
+    assert "UTF-8" in capsys.readouterr().err
