@@ -1,16 +1,147 @@
-"""PLACEHOLDER being built (replace this whole module): ``exactstreet search``."""
+"""``exactstreet search --claim ID``: search for counterexamples to a claim of DESIGN.md
+section 3, writing each one at once as an instance and a certificate.
+
+Based on: :mod:`exactstreet.search` (candidate stream, guided search, minimiser, checkpoint,
+executors).  Output and exit codes are listed in ``docs/search.md``:
+
+* 0 — the run completed (budget, or time limit) and found no counterexample;
+* 1 — the run completed and found counterexamples (the claim is refuted on them);
+* 2 — bad input or usage: an unknown claim id, a bad option, an unreadable checkpoint;
+* 4 — the run did not complete: a batch failed (a worker died twice) or a write failed (a full
+  disk); everything written is kept and ``--resume`` continues;
+* 130 / 143 — interrupted by SIGINT / SIGTERM; resume with ``--resume``.
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from typing import Any
 
-from ..errors import InputError
+from ..claims import CLAIMS, check_claim_id
+from ..search import EXECUTORS, SearchConfig, SearchSummary, make_executor, run_search
+from .common import EXIT_NOT_STREET, EXIT_OK, emit_json
+
+__all__ = ["EXIT_INCOMPLETE", "format_summary", "register", "run"]
+
+#: The run did not complete (failed batches, a write error); results so far are kept.
+EXIT_INCOMPLETE = 4
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("search", help="(being built)")
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "search", help="search for counterexamples to a claim",
+        description="Search for streets that refute a claim (random generation, plus guided "
+                    "search for det-ratio-9), minimise and de-duplicate each counterexample "
+                    "and write it at once to OUT/counterexamples/ as an instance and a "
+                    "certificate. Ctrl-C or kill loses nothing already found; --resume "
+                    f"continues. Claims: {', '.join(CLAIMS)}.")
+    p.add_argument("--claim", required=True, metavar="ID", help="claim id (DESIGN.md section 3)")
+    p.add_argument("--budget", type=int, default=None, metavar="N",
+                   help="evaluate candidates 0..N-1 (same results for any executor)")
+    p.add_argument("--time", type=float, default=None, metavar="S",
+                   help="stop submitting after S seconds (default 60 when no --budget)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="candidate stream seed")
+    p.add_argument("--workers", type=int, default=1, metavar="K", help="parallel workers")
+    p.add_argument("--executor", choices=EXECUTORS, default="local",
+                   help="local process pool (default), dask.distributed or ray")
+    p.add_argument("--scheduler", default=None, metavar="ADDR",
+                   help="dask scheduler or ray cluster address (default: start a local one)")
+    p.add_argument("--out", default="search-out", metavar="DIR",
+                   help="checkpoint and counterexample directory (default: search-out)")
+    p.add_argument("--resume", action="store_true", help="continue the run in --out")
+    p.add_argument("--batch", type=int, default=1, metavar="B", help="candidates per task")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run)
 
 
+class _Progress:
+    """A one-line progress bar on standard error, drawn only when it is a terminal."""
+
+    def __init__(self, budget: int | None, time_limit: float | None) -> None:
+        self.budget, self.time_limit = budget, time_limit
+        self.on = sys.stderr.isatty()
+
+    def __call__(self, s: SearchSummary, in_flight: int, elapsed: float) -> None:
+        if not self.on:
+            return
+        if self.budget:
+            frac = min(1.0, s.evaluated / self.budget)
+        elif self.time_limit:
+            frac = min(1.0, elapsed / self.time_limit)
+        else:
+            frac = 0.0
+        width = 24
+        bar = "#" * int(frac * width) + "." * (width - int(frac * width))
+        total = f"/{self.budget}" if self.budget else ""
+        print(f"\r[{bar}] {s.evaluated}{total} candidates, {s.refuted} refuted, "
+              f"{s.written} written, {in_flight} running, {elapsed:.0f}s ",
+              end="", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self.on:
+            print(file=sys.stderr)
+
+
+def format_summary(s: SearchSummary, out: str) -> list[str]:
+    """The closing table (one row: the claim searched)."""
+    head = ("claim", "candidates", "holds", "refuted", "undecided", "failed", "written", "time")
+    row = (s.claim, str(s.evaluated), str(s.holds), str(s.refuted), str(s.undecided),
+           str(s.failed), str(s.written), f"{s.seconds:.1f}s")
+    widths = [max(len(a), len(b)) for a, b in zip(head, row, strict=True)]
+    lines = ["  ".join(a.ljust(w) for a, w in zip(head, widths, strict=True)),
+             "  ".join(b.ljust(w) for b, w in zip(row, widths, strict=True))]
+    searched = ", ".join(f"{k} {v}" for k, v in sorted(s.origins.items()))
+    if s.evaluated:
+        lines.append(f"searched candidates {s.span} ({searched})")
+    if s.written:
+        lines.append(f"{s.written} distinct counterexample{'s' * (s.written != 1)} in "
+                     f"{out}/counterexamples/ (instance .json + certificate .cert.json)")
+    elif s.ending in ("complete", "time"):
+        lines.append(f"no counterexample found to {s.claim}")
+    lines.extend(s.notes)
+    return lines
+
+
 def run(args: argparse.Namespace) -> int:
-    raise InputError("exactstreet search is being built")
+    check_claim_id(args.claim)
+    if args.workers < 1:
+        from ..errors import InputError
+
+        raise InputError(f"--workers must be at least 1, got {args.workers}", field="--workers")
+    time_limit = args.time
+    if args.budget is None and time_limit is None:
+        time_limit = 60.0
+    cfg = SearchConfig(args.claim, seed=args.seed, budget=args.budget, time_limit=time_limit,
+                       batch=args.batch)
+    executor = make_executor(args.executor, args.workers, args.scheduler)
+    bar = _Progress(args.budget, time_limit)
+    try:
+        s = run_search(cfg, executor, args.out, resume=args.resume, progress=bar)
+    finally:
+        bar.close()
+    if args.json:
+        emit_json({"claim": s.claim, "evaluated": s.evaluated, "holds": s.holds,
+                   "refuted": s.refuted, "undecided": s.undecided, "failed": s.failed,
+                   "written": s.written, "seconds": f"{s.seconds:.3f}", "ending": s.ending,
+                   "files": s.files, "notes": s.notes, "error": s.error, "out": args.out})
+    else:
+        for line in format_summary(s, args.out):
+            print(line)
+    if s.ending == "interrupted":
+        name = "SIGTERM" if s.signal == 15 else "SIGINT"
+        print(f"exactstreet: {name}: interrupted; resume with --resume --out {args.out}",
+              file=sys.stderr)
+        return 143 if s.signal == 15 else 130
+    if s.error is not None:
+        print(f"exactstreet: error: {s.error}; results already written are kept in "
+              f"{args.out}; free space and continue with --resume", file=sys.stderr)
+        return EXIT_INCOMPLETE
+    if s.ending == "incomplete":
+        print(f"exactstreet: error: {s.failed} candidates failed (a worker died twice); the "
+              f"run is incomplete; --resume --out {args.out} tries them again", file=sys.stderr)
+        return EXIT_INCOMPLETE
+    return EXIT_NOT_STREET if s.written else EXIT_OK
+
+
+

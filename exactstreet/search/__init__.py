@@ -1,0 +1,19 @@
+"""Counterexample search (DESIGN.md section 1, the second front door; layer 9 of section 5).
+
+``run_search(SearchConfig(claim, seed=, budget=, time_limit=), executor, out)`` evaluates the
+candidate stream of :mod:`.candidates` (a pure function of ``(seed, index)``) on an executor of
+:mod:`.executors` (local process pool, dask, ray), minimises and de-duplicates every
+counterexample (:mod:`.minimise`), certifies it (:mod:`.worker`) and writes it at once
+(:mod:`.store`: an fsynced journal and atomic files, resumable).  The command line is
+``exactstreet search`` (:mod:`exactstreet.cli.search`); ``docs/search.md`` describes the
+output.
+"""
+
+from .executors import EXECUTORS, DaskExecutor, LocalExecutor, RayExecutor, make_executor
+from .loop import SearchConfig, SearchSummary, run_search
+from .store import CheckpointError, Disk, RunStore, StoreError
+from .worker import Task, evaluate_batch
+
+__all__ = ["EXECUTORS", "CheckpointError", "DaskExecutor", "Disk", "LocalExecutor",
+           "RayExecutor", "RunStore", "SearchConfig", "SearchSummary", "StoreError", "Task",
+           "evaluate_batch", "make_executor", "run_search"]
