@@ -3,8 +3,12 @@ exact figures that refute it) or ``undecided`` (with why).
 
 Based on: Tabatabaei and Ghodsi, Theorem 1 (``target-behind``), section 2.3 (``update-rules``),
 section 3.1 (``identify-<reading>``, ``terminates``, ``det-ratio-9``), Theorem 2 for a fixed
-``eps`` and coin (``rand-ratio-5.33`` per draw; the expectation is a separate computation).
-Every comparison with a constant is exact (:mod:`exactstreet.algebraic`).
+``eps`` and coin (``rand-ratio-5.33`` per draw; the expectation is a separate computation,
+:mod:`exactstreet.expectation`, registered here), Lemma 3 (``lemma-angle``: per funnel against
+the line search of angle pi, and :func:`lemma_angle_family` over a family), the abstract and
+section 2.3 (``memoryless``: a restored twin policy at every observation).  Corrected statements
+where a claim fails are in :data:`CORRECTED` (``det-ratio-9-additive``), kept apart from the
+paper's ids.  Every comparison with a constant is exact (:mod:`exactstreet.algebraic`).
 """
 
 from __future__ import annotations
@@ -15,8 +19,10 @@ from typing import Any, Literal
 from .algebraic import sign, to_decimal
 from .simulate import Walk
 
-__all__ = ["CLAIMS", "Decision", "Verdict", "WalkParams", "check_claim_id", "decide", "register",
-           "walk_for", "walk_verdicts"]
+__all__ = ["CLAIMS", "CORRECTED", "Decision", "FunnelRun", "Verdict", "WalkParams",
+           "check_claim_id", "decide", "det_ratio_additive", "funnel_runs", "lemma_angle",
+           "lemma_angle_family", "line_search_length", "memoryless", "policy_factory",
+           "recorded_walk", "register", "walk_for", "walk_verdicts"]
 
 Status = Literal["holds", "refuted", "undecided"]
 
@@ -235,10 +241,10 @@ def check_claim_id(claim: str, /) -> str:
     return claim
 
 
-def walk_for(street: Any, params: WalkParams, /) -> Walk:
-    """Simulate the walk ``params`` describe (the oracle reading gets the ground truth)."""
+def policy_factory(params: WalkParams, /) -> Any:
+    """A function building fresh :class:`~exactstreet.policies.FunnelStrategy` policies with the
+    parameters ``params`` describe (every call gives an equal, independent policy)."""
     from .policies import FunnelStrategy
-    from .simulate import simulate
 
     randomized = params.strategy == "randomized"
     kw: dict[str, Any] = {}
@@ -249,9 +255,105 @@ def walk_for(street: Any, params: WalkParams, /) -> Walk:
             kw = {"seed": 0 if params.seed is None else params.seed}
     else:
         kw = {"first": params.first}
-    policy = FunnelStrategy(params.reading, randomized=randomized, **kw)
-    return simulate(street, policy, unit=params.unit, max_moves=params.max_moves,
+    return lambda: FunnelStrategy(params.reading, randomized=randomized, **kw)
+
+
+def walk_for(street: Any, params: WalkParams, /) -> Walk:
+    """Simulate the walk ``params`` describe (the oracle reading gets the ground truth)."""
+    return recorded_walk(street, params)[0]
+
+
+class _Recorder:
+    """A policy wrapper that records ``(command, state after it)`` for every command and, with
+    ``twin=True``, checks claim ``memoryless`` at every observation: a *fresh* policy with the
+    same parameters, restored to the original's ``state()``, must answer the observation with
+    the same command (or the same exception) and end in the same state."""
+
+    def __init__(self, factory: Any, twin: bool) -> None:
+        self.factory = factory
+        self.policy = factory()
+        self.name = self.policy.name
+        self.twin = twin
+        self.records: list[tuple[Any, Any]] = []
+        self.checked = 0
+        self.mismatch: str | None = None
+
+    def state(self) -> Any:
+        return self.policy.state()
+
+    def start(self, obs: Any) -> Any:
+        cmd = self.policy.start(obs)
+        self.records.append((cmd, self.policy.state()))
+        return cmd
+
+    def step(self, obs: Any) -> Any:
+        if not self.twin:
+            cmd = self.policy.step(obs)
+            self.records.append((cmd, self.policy.state()))
+            return cmd
+        before = self.policy.state()
+        fresh = self.factory()
+        fresh.restore(before)
+        try:
+            twin_cmd, twin_exc = fresh.step(obs), None
+        except Exception as exc:  # compared with the original's behaviour below
+            twin_cmd, twin_exc = None, exc
+        self.checked += 1
+        try:
+            cmd = self.policy.step(obs)
+        except Exception as exc:
+            if self.mismatch is None and type(exc) is not type(twin_exc):
+                other = (f"answered {twin_cmd!r}" if twin_exc is None
+                         else f"raised {type(twin_exc).__name__}")
+                self.mismatch = (f"observation {self.checked}: the policy raised "
+                                 f"{type(exc).__name__}, the restored twin {other}")
+            raise
+        if self.mismatch is None:
+            if twin_exc is not None or twin_cmd != cmd:
+                other = repr(twin_cmd) if twin_exc is None else repr(twin_exc)
+                self.mismatch = (f"observation {self.checked}: the policy answered {cmd!r}, the "
+                                 f"restored twin {other}")
+            elif fresh.state() != self.policy.state():
+                self.mismatch = (f"observation {self.checked}: same command, but the states "
+                                 f"differ afterwards: {self.policy.state()} vs {fresh.state()}")
+            else:
+                hidden = _hidden_memory(self.policy, fresh)
+                if hidden:
+                    self.mismatch = (f"observation {self.checked}: attributes {hidden} differ "
+                                     "between the policy and its restored twin (memory "
+                                     "outside state())")
+        self.records.append((cmd, self.policy.state()))
+        return cmd
+
+
+def _hidden_memory(a: Any, b: Any) -> list[str]:
+    """Instance attributes of ``a`` and ``b`` that differ, ignoring the write-only ``log`` and
+    comparing random generators by their state."""
+    import random
+
+    out = []
+    for k in sorted(set(vars(a)) | set(vars(b))):
+        if k == "log":
+            continue
+        x, y = vars(a).get(k), vars(b).get(k)
+        if isinstance(x, random.Random) and isinstance(y, random.Random):
+            if x.getstate() != y.getstate():
+                out.append(k)
+        elif x != y:
+            out.append(k)
+    return out
+
+
+def recorded_walk(street: Any, params: WalkParams, /, *, twin: bool = False
+                  ) -> tuple[Walk, _Recorder]:
+    """:func:`walk_for` that also returns the recorder (commands and states per move; the
+    ``memoryless`` check when ``twin``)."""
+    from .simulate import simulate
+
+    rec = _Recorder(policy_factory(params), twin)
+    walk = simulate(street, rec, unit=params.unit, max_moves=params.max_moves,  # type: ignore[arg-type]
                     oracle=params.reading == "oracle")
+    return walk, rec
 
 
 def _street_check(street: Any, params: WalkParams) -> Decision:
@@ -310,3 +412,242 @@ def decide(street: Any, claim: str, params: WalkParams | None = None, /) -> Deci
     if claim.startswith("identify-"):
         return Decision(identify(walk, p.reading), walk)
     return Decision(by_id[claim](walk), walk)
+
+
+# -- memoryless (paper abstract and section 2.3: "without memorizing any portion of the scene") --
+
+
+def memoryless(street: Any, params: WalkParams, /) -> Decision:
+    """Claim ``memoryless`` on the walk ``params`` describe.
+
+    Checked at every observation of the walk: a fresh policy built with the same parameters and
+    ``restore``-d to the original's ``state()`` (``g_l``, ``g_r``, the running funnel's stage,
+    ``eps`` and side, the funnel count and the RNG state — nothing else) answers with the same
+    command, or raises the same exception, ends in the same state, and holds no instance
+    attribute that differs from the original's (the write-only diagnostic ``log`` aside).  So
+    every decision is a function of the observation and that state.  Time: twice the walk's
+    policy work.  A walk that ends early is checked on the observations it had.
+    """
+    from .street import decide_street
+
+    claim = "memoryless"
+    if not decide_street(street).street:
+        return Decision(Verdict(claim, "undecided", "the polygon is not a street for (s, t)"))
+    walk, rec = recorded_walk(street, params, twin=True)
+    figures = {"observations": str(rec.checked), "outcome": walk.outcome}
+    if rec.mismatch is not None:
+        return Decision(Verdict(claim, "refuted", rec.mismatch, figures), walk)
+    if rec.checked == 0 and not walk.reached:
+        return Decision(Verdict(claim, "undecided", f"no observation checked; the walk ended "
+                                f"{walk.outcome}", figures), walk)
+    return Decision(Verdict(claim, "holds", f"{rec.checked} observations answered alike by a "
+                            "restored twin", figures), walk)
+
+
+# -- funnels of a recorded walk --------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FunnelRun:
+    """One funnel of a walk: the moves ``first..last`` (indices into ``walk.steps``) made while
+    it ran, where it started and where it ended (the critical point, or ``t``), the path walked
+    in it, the side of its last stage and its step factor (``u`` times ``2^eps``)."""
+
+    index: int
+    first: int
+    last: int
+    start: Any
+    end: Any
+    length: Any
+    last_side_is_first: bool
+    factor: Any
+
+
+def funnel_runs(walk: Walk, rec: _Recorder, params: WalkParams, /) -> list[FunnelRun]:
+    """The funnels of a recorded walk, from the policy's states (which move ran in which
+    funnel, and at which stage).  Time O(moves)."""
+    from .algebraic import pow2
+
+    runs: list[FunnelRun] = []
+    cur: list[int] = []
+    key = None
+
+    def close() -> None:
+        if not cur:
+            return
+        i0, i1 = cur[0], cur[-1]
+        f = rec.records[i0][1].funnel
+        last = rec.records[i1][1].funnel
+        if f.factor is not None:
+            factor = params.unit * f.factor
+        else:
+            factor = params.unit * pow2(f.eps) if f.eps else params.unit
+        length = sum((walk.steps[i].record.length for i in cur), 0)
+        runs.append(FunnelRun(len(runs), i0, i1, walk.steps[i0].record.start,
+                              walk.steps[i1].record.stop, length, last.stage % 2 == 1, factor))
+        cur.clear()
+
+    for i in range(len(walk.steps)):
+        st = rec.records[i][1] if i < len(rec.records) else None
+        f = None if st is None else st.funnel
+        k = None if f is None else st.funnels
+        if f is None or k != key:
+            close()
+        if f is not None:
+            cur.append(i)
+        key = k
+    close()
+    return runs
+
+
+def line_search_length(x: Any, on_first_side: bool, factor: Any, /, *, a1: Any = 1,
+                       a2: Any = 3, ratio: Any = 2) -> Any:
+    """Length of the paper's zig-zag on a line (opening angle pi) until it reaches the point at
+    distance ``x > 0`` on the first side (``on_first_side``) or the other one: stage ``i`` walks
+    ``factor * a_i`` (``a_1``, ``a_2``, ``a_i = ratio * a_{i-1}``), odd stages toward the first
+    side.  Exact (:func:`~exactstreet.algebraic.sign`).  Based on: Baeza-Yates, Culberson and
+    Rawlins' doubling walk, as the proof of the paper's Theorem 2 uses it."""
+    pos, walked, i = 0, 0, 1
+    target = x if on_first_side else -x
+    while True:
+        step = factor * (a1 if i == 1 else a2 * ratio ** (i - 2))
+        d = 1 if i % 2 == 1 else -1
+        ahead = d * (target - pos)
+        if sign(ahead) >= 0 and sign(ahead - step) <= 0:
+            return walked + ahead
+        walked, pos, i = walked + step, pos + d * step, i + 1
+
+
+def _distance(p: Any, q: Any) -> Any:
+    from .algebraic import sqrt
+
+    return sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
+
+
+# -- lemma-angle (paper Lemma 3 and its use in the proof of Theorem 4) -------------------------
+
+
+def lemma_angle(street: Any, params: WalkParams, /) -> Decision:
+    """Claim ``lemma-angle`` in the form the proof of the paper's Theorem 4 uses it: *the
+    opening angle never exceeds pi, so the detour is at most the one at angle pi*.
+
+    Checked on every funnel of the walk: the path the robot walks while the funnel runs is at
+    most :func:`line_search_length` of the same zig-zag on a line (angle pi) for a target at the
+    straight distance from the funnel's start to where it ends, on the side of its last stage.
+    The monotone form (detour non-decreasing in the angle, over a family of streets) is
+    :func:`lemma_angle_family`.  A walk without a funnel holds vacuously (said so)."""
+    from .street import decide_street
+
+    claim = "lemma-angle"
+    if not decide_street(street).street:
+        return Decision(Verdict(claim, "undecided", "the polygon is not a street for (s, t)"))
+    walk, rec = recorded_walk(street, params)
+    if not walk.reached:
+        return Decision(Verdict(claim, "undecided", f"the walk ended {walk.outcome}"), walk)
+    runs = funnel_runs(walk, rec, params)
+    p = rec.policy
+    for r in runs:
+        x = _distance(r.start, r.end)
+        line = line_search_length(x, r.last_side_is_first, r.factor, a1=p.a1, a2=p.a2,
+                                  ratio=p.ratio)
+        if sign(r.length - line) > 0:
+            return Decision(Verdict(claim, "refuted",
+                                    f"funnel {r.index + 1} (moves {r.first + 1}-{r.last + 1}): "
+                                    f"the robot walks {to_decimal(r.length, 12)} where the line "
+                                    f"search (angle pi) walks {to_decimal(line, 12)} for the "
+                                    f"same distance {to_decimal(x, 12)}",
+                                    {"funnel": str(r.index + 1),
+                                     "path_in_funnel": to_decimal(r.length, 15),
+                                     "line_search": to_decimal(line, 15),
+                                     "distance": to_decimal(x, 15)}), walk)
+    return Decision(Verdict(claim, "holds", f"{len(runs)} funnels, each within the line "
+                            "search's path for its distance" if runs else
+                            "no funnel on this walk (holds vacuously)",
+                            {"funnels": str(len(runs))}), walk)
+
+
+def opening_angle_cos(street: Any, gl: int, gr: int, at: Any, /) -> Any:
+    """``cos`` of the opening angle at point ``at`` between the vertices ``gl`` and ``gr``
+    (internal indices), exact (a quotient of square roots)."""
+    V = street.polygon.vertices
+    u = (V[gl][0] - at[0], V[gl][1] - at[1])
+    w = (V[gr][0] - at[0], V[gr][1] - at[1])
+    return (u[0] * w[0] + u[1] * w[1]) / (_distance(at, V[gl]) * _distance(at, V[gr]))
+
+
+def lemma_angle_family(members: Any, params: WalkParams | None = None, /) -> Verdict:
+    """Lemma 3 as a monotonicity over a family: ``members`` are streets that differ (by the
+    caller's construction) only in the opening angle at ``s``; sorted by that angle, exactly
+    (via its cosine at ``s`` between the robot's first ``g_l``, ``g_r``), the detours
+    ``path - shortest`` must be non-decreasing.  Exact comparisons throughout; ``undecided`` if a
+    walk does not reach ``t`` or ``s`` is not in a funnel."""
+    import functools
+
+    p = params or WalkParams()
+    claim = "lemma-angle"
+    rows = []
+    for street in members:
+        walk = walk_for(street, p)
+        gl, gr = walk.start_policy
+        if not walk.reached or gl is None or gr is None:
+            return Verdict(claim, "undecided", f"a member's walk ended {walk.outcome} or s is "
+                           "not in a funnel")
+        at = street.polygon.vertices[street.s]
+        rows.append((opening_angle_cos(street, gl, gr, at), walk.length - walk.shortest_length))
+    # larger angle = smaller cosine
+    rows.sort(key=functools.cmp_to_key(lambda a, b: -sign(a[0] - b[0])))
+    for (c0, d0), (c1, d1) in zip(rows, rows[1:], strict=False):
+        if sign(c0 - c1) != 0 and sign(d1 - d0) < 0:
+            return Verdict(claim, "refuted",
+                           f"opening angle arccos({to_decimal(c1, 8)}) > arccos("
+                           f"{to_decimal(c0, 8)}) but the detour drops from "
+                           f"{to_decimal(d0, 12)} to {to_decimal(d1, 12)}",
+                           {"cos_small_angle": to_decimal(c0, 15),
+                            "cos_large_angle": to_decimal(c1, 15),
+                            "detour_small_angle": to_decimal(d0, 15),
+                            "detour_large_angle": to_decimal(d1, 15)})
+    return Verdict(claim, "holds", f"detour non-decreasing in the opening angle over "
+                   f"{len(rows)} members", {"members": str(len(rows))})
+
+
+# -- corrected statements (not the paper's; checked as their own properties) -------------------
+
+#: Statements exactstreet checks where a claim of the paper fails (see proofs/README.md).
+CORRECTED: dict[str, str] = {
+    "det-ratio-9-additive": "deterministic path <= 9 x shortest path + 2u x (number of funnels)",
+}
+
+
+def det_ratio_additive(street: Any, params: WalkParams | None = None, /) -> Decision:
+    """``det-ratio-9-additive``: path <= 9 * shortest + 2 * u * F (F = funnels started).
+
+    Why 2u: on a line, the zig-zag 1, 3, 6, 12, ... (units u) reaching a point at distance
+    ``x < u`` behind its first move walks ``2u + x <= 9x + 2u``, and ``2u - 8x -> 2u`` as
+    ``x -> 0``, so no smaller additive constant per funnel works; for ``x >= u`` the path is
+    below ``9x`` (proofs/derivations/line_search.py).  That this carries over to streets, one
+    term per funnel, is *tested, not proved*."""
+    from dataclasses import replace
+
+    from .street import decide_street
+
+    claim = "det-ratio-9-additive"
+    p = replace(params or WalkParams(), strategy="deterministic")
+    if not decide_street(street).street:
+        return Decision(Verdict(claim, "undecided", "the polygon is not a street for (s, t)"))
+    walk, rec = recorded_walk(street, p)
+    if not walk.reached:
+        return Decision(_undecided(claim, walk), walk)
+    F = rec.policy.state().funnels
+    bound = 9 * walk.shortest_length + 2 * p.unit * F
+    figures = {"path_length": to_decimal(walk.length, 15),
+               "shortest_length": to_decimal(walk.shortest_length, 15),
+               "funnels": str(F), "unit": str(p.unit), "bound": to_decimal(bound, 15)}
+    if sign(walk.length - bound) <= 0:
+        return Decision(Verdict(claim, "holds", f"path {figures['path_length']} <= 9 x "
+                                f"{figures['shortest_length']} + 2u x {F}", figures), walk)
+    return Decision(Verdict(claim, "refuted", f"path {figures['path_length']} > 9 x "
+                            f"{figures['shortest_length']} + 2u x {F}", figures), walk)
+
+
+register("memoryless", memoryless)
+register("lemma-angle", lemma_angle)

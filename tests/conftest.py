@@ -1,9 +1,19 @@
-"""Hypothesis settings profiles (STYLE.md item 10): ``ci`` (default: fast, derandomized, no
-database, so CI is deterministic and never relies on ``.hypothesis/``) and ``deep`` (long runs),
-chosen by ``HYPOTHESIS_PROFILE``."""
+"""Hypothesis settings profiles (STYLE.md item 10) and the claims verdict table.
+
+Profiles: ``ci`` (default: fast, derandomized, no database, so CI is deterministic and never
+relies on ``.hypothesis/``) and ``deep`` (long runs), chosen by ``HYPOTHESIS_PROFILE``.
+
+Verdict table: a test of the claims suite (marker ``claims``) records every verdict it checks
+through the ``verdicts`` fixture (``verdicts.record(verdict)``, one call per instance and claim);
+at the end of the run ``pytest_terminal_summary`` prints, per claim id, the instances checked
+and how many held, were refuted, or stayed undecided.  Undecided verdicts are counted and
+printed, never dropped.  ``pytest -m claims`` runs the suite alone.
+"""
 
 import os
+from collections import Counter, defaultdict
 
+import pytest
 from hypothesis import HealthCheck, settings
 
 settings.register_profile(
@@ -23,3 +33,56 @@ settings.register_profile(
 )
 settings.register_profile("dev", deadline=None, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+#: claim id -> Counter of statuses, filled by the ``verdicts`` fixture during the run.
+VERDICTS: dict[str, Counter] = defaultdict(Counter)
+#: claim id -> one undecided reason (the first met), printed under the table.
+UNDECIDED_WHY: dict[str, str] = {}
+
+
+class VerdictLog:
+    """What a claims test hands to the table: ``record(verdict)`` with an
+    :class:`exactstreet.claims.Verdict` (or a ``Decision``); returns the verdict."""
+
+    def record(self, verdict, /):
+        v = getattr(verdict, "verdict", verdict)
+        if v.status not in ("holds", "refuted", "undecided"):
+            raise ValueError(f"unknown verdict status {v.status!r}")
+        VERDICTS[v.claim][v.status] += 1
+        if v.status == "undecided":
+            UNDECIDED_WHY.setdefault(v.claim, v.detail)
+        return v
+
+
+@pytest.fixture(scope="session")
+def verdicts():
+    # session scope: the log is stateless (it writes to VERDICTS), so hypothesis may reuse it
+    # across the inputs of one test
+    return VerdictLog()
+
+
+def verdict_table() -> list[str]:
+    """The table's lines (claim, instances, holds, refuted, undecided)."""
+    rows = [("claim", "instances", "holds", "refuted", "undecided")]
+    for claim in sorted(VERDICTS):
+        c = VERDICTS[claim]
+        rows.append((claim, str(sum(c.values())), str(c["holds"]), str(c["refuted"]),
+                     str(c["undecided"])))
+    widths = [max(len(r[i]) for r in rows) for i in range(5)]
+    out = ["  ".join(cell.ljust(w) if i == 0 else cell.rjust(w)
+                     for i, (cell, w) in enumerate(zip(row, widths, strict=True)))
+           for row in rows]
+    out.insert(1, "  ".join("-" * w for w in widths))
+    return out
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if not VERDICTS:
+        return
+    tr = terminalreporter
+    tr.section("claims verdict table")
+    tr.write_line(f"hypothesis profile: {os.environ.get('HYPOTHESIS_PROFILE', 'ci')}")
+    for line in verdict_table():
+        tr.write_line(line)
+    for claim, why in sorted(UNDECIDED_WHY.items()):
+        tr.write_line(f"undecided {claim}: {why[:200]}")

@@ -1,0 +1,124 @@
+"""(Re)create the committed counterexamples of ``proofs/instances/``: each instance in the
+exactstreet file format (:func:`exactstreet.testing.instance_to_json`) and a verdict JSON (the
+claim, the parameters of the walk, the verdict exactstreet gives, with exact figures).
+
+Run from the project root: ``python3 -m proofs.make_instances``.  The instances are built by
+the T-funnel family (``tests/claims/funnels.py``) or, for shrunk hypothesis counterexamples,
+read back from the instance files themselves (their verdicts are recomputed).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+INSTANCES = ROOT / "proofs" / "instances"
+
+
+def _params_json(params: Any) -> dict[str, Any]:
+    return {k: (None if v is None else str(v)) if not isinstance(v, int) else v
+            for k, v in asdict(params).items()}
+
+
+def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str) -> None:
+    from exactstreet.cli.common import write_atomic  # nothing half-written on disk
+    from exactstreet.testing import instance_to_json
+
+    INSTANCES.mkdir(parents=True, exist_ok=True)
+    data = instance_to_json(inst)
+    write_atomic(INSTANCES / f"{name}.json", json.dumps(data, indent=1) + "\n")
+    out = {"claim": claim, "params": _params_json(params), "status": verdict.status,
+           "detail": verdict.detail, "figures": verdict.figures, "family": inst.family,
+           "note": note}
+    write_atomic(INSTANCES / f"{name}.verdict.json", json.dumps(out, indent=1) + "\n")
+
+
+def t_funnel_small() -> None:
+    sys.path.insert(0, str(ROOT))
+    from exactstreet.claims import WalkParams, decide
+    from exactstreet.rational import Q
+    from tests.claims.funnels import t_funnel
+
+    inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
+    p = WalkParams()
+    v = decide(inst.street(), "det-ratio-9", p).verdict
+    write("det-ratio-9-t-funnel-small", inst, "det-ratio-9", p, v,
+          "T-funnel with the near corner 1/20 from s, the far one 10 away, unit 1: the first "
+          "stage walks the full unit the wrong way (the line-search ratio is unbounded below "
+          "the unit)")
+
+
+#: Shrunk by ``hypothesis.find`` from the claims suite's streets (deep run): a regular
+#: staircase, s = (-1, -1) on one line with the reflex vertices (-2, 0) and (-3, 1).
+STAIRCASE = {"vertices": [[-1, -1], [-2, -1], [-2, 0], [-3, 0], [-3, 1], [-4, 1], [-2, 3],
+                          [-1, 3], [-1, 2], [0, 2], [0, 1], [1, 1]], "s": 0, "t": 5}
+
+
+def identify_staircase() -> None:
+    from exactstreet.claims import WalkParams, decide
+    from exactstreet.testing import instance_from_json
+
+    inst = instance_from_json(STAIRCASE, "degenerate-staircase")
+    note = ("two L gaps on one ray from s (a collinear group): the sensor-only readings name the "
+            "nearer, Klein's v_l is the farther")
+    for claim, p in (("identify-scan", WalkParams(reading="scan")),
+                     ("identify-adjacent", WalkParams(reading="adjacent")),
+                     ("target-behind", WalkParams(reading="scan"))):
+        v = decide(inst.street(), claim, p).verdict
+        write(f"{claim}-staircase", inst, claim, p, v, note)
+
+
+#: Shrunk by the deep run from zigzag_funnels (exactstreet.testing), oracle reading.
+ZIGZAG = {"vertices": [[1, -3], [2, -3], [2, -2], [4, -2], [6, 5], [9, 6], [7, 12], [4, 11],
+                       [2, 4], [0, 4], [0, 3], [-1, 3]], "s": 11, "t": 6}
+
+
+def update_rules_zigzag() -> None:
+    from exactstreet.claims import WalkParams, decide
+    from exactstreet.testing import instance_from_json
+
+    inst = instance_from_json(ZIGZAG, "zigzag")
+    p = WalkParams(reading="oracle")
+    v = decide(inst.street(), "update-rules", p).verdict
+    write("update-rules-zigzag", inst, "update-rules", p, v,
+          "from the true (v_l, v_r) at s, after move 1 the rules have lost g_r while Klein's "
+          "v_r is vertex 4 (t stays behind g_l: target-behind holds)")
+
+
+def rand_small() -> None:
+    sys.path.insert(0, str(ROOT))
+    from exactstreet.claims import WalkParams, decide
+    from exactstreet.rational import Q
+    from tests.claims.funnels import t_funnel
+
+    inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
+    p = WalkParams(strategy="randomized")
+    v = decide(inst.street(), "rand-ratio-5.33", p).verdict
+    write("rand-ratio-5.33-t-funnel-small", inst, "rand-ratio-5.33", p, v,
+          "the certified expectation (exactstreet.expectation) on the det-ratio-9 T-funnel; an "
+          "independent lower bound E >= u/L = 9.90... is in proofs/claims/rand-ratio-5.33.md")
+
+
+def recompute(name: str, claim: str, params: Any, note: str) -> None:
+    from exactstreet.claims import decide
+    from exactstreet.testing import instance_from_json
+
+    inst = instance_from_json(json.loads((INSTANCES / f"{name}.json").read_text()), name)
+    v = decide(inst.street(), claim, params).verdict
+    write(name, inst, claim, params, v, note)
+
+
+def main() -> None:
+    t_funnel_small()
+    rand_small()
+    identify_staircase()
+    update_rules_zigzag()
+    print(f"wrote {sorted(p.name for p in INSTANCES.glob('*.json'))}")
+
+
+if __name__ == "__main__":
+    main()

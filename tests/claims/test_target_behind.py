@@ -1,0 +1,59 @@
+"""Claim ``target-behind`` (the paper's Theorem 1 for the robot's own ``g_l``/``g_r``), per
+reading: at every stop with ``t`` hidden, the gap hiding ``t`` is the robot's ``g_l`` or
+``g_r``.
+
+Oracle reading: a plain property.  Readings ``scan`` and ``adjacent``: REFUTED by the committed
+staircase ``proofs/instances/target-behind-staircase`` (the start names the nearer gap of a
+collinear pair, see test_identify.py; after move 1 the robot has no ``g_l`` while ``t`` hides
+behind vertex 4); over the generators they are a census.
+"""
+
+from dataclasses import replace
+
+import pytest
+from hypothesis import example, given
+from hypothesis import strategies as st
+
+from exactstreet.claims import WalkParams, decide
+from exactstreet.testing import instance_from_json
+
+from ._common import budget, load_instance, walk_streets
+
+pytestmark = pytest.mark.claims
+
+
+#: Refuted both claims with an earlier world (2026-12-14, during parallel work on the world's
+#: events); holds now.  Kept as a regression (STYLE.md item 8).
+STAIRCASE = instance_from_json({"vertices": [[1, -1], [2, -1], [2, 1], [3, 1], [3, 3], [4, 3],
+                                             [2, 5], [1, 5], [1, 3], [0, 3], [0, 1], [-1, 1]],
+                                "s": 11, "t": 5}, "degenerate-staircase")
+
+
+def _per_reading(decision, reading):
+    """Each reading is its own claim (DESIGN.md section 2.8): its own row in the table."""
+    return replace(decision.verdict, claim=f"target-behind ({reading})")
+
+
+@budget(10)
+@given(walk_streets())
+@example(STAIRCASE)
+def test_target_behind_oracle(verdicts, inst):
+    v = verdicts.record(_per_reading(decide(inst.street(), "target-behind",
+                                            WalkParams(reading="oracle")), "oracle"))
+    assert v.status != "refuted", v.detail
+
+
+def test_counterexample_still_refutes(verdicts):
+    inst, recorded = load_instance("target-behind-staircase")
+    for reading in ("scan", "adjacent"):
+        v = verdicts.record(_per_reading(decide(inst.street(), "target-behind",
+                                                WalkParams(reading=reading)), reading))
+        assert v.status == "refuted", v.detail
+    assert recorded["params"]["reading"] == "scan"
+
+
+@budget(10)
+@given(walk_streets(), st.sampled_from(["scan", "adjacent"]))
+def test_target_behind_sensor_readings_census(verdicts, inst, reading):
+    verdicts.record(_per_reading(decide(inst.street(), "target-behind",
+                                        WalkParams(reading=reading)), reading))

@@ -1,0 +1,42 @@
+"""Claim ``update-rules``: from the true ``g_l``/``g_r`` at ``s`` (oracle start), the paper's
+rules 1-3 applied to the sensor's events keep them equal to Klein's ``v_l``/``v_r``.
+
+REFUTED by the committed zig-zag ``proofs/instances/update-rules-zigzag`` (found by the deep
+run): after move 1 the rules have no ``g_r`` while Klein's ``v_r`` is input vertex 4.  Over the
+generators the claim is a census; the weaker statement the strategy needs, that ``t`` stays
+behind the maintained ``g_l`` or ``g_r`` (``target-behind``, oracle reading), is asserted in
+test_target_behind.py.
+"""
+
+import pytest
+from hypothesis import example, given
+
+from exactstreet.claims import decide
+from exactstreet.testing import instance_from_json
+
+from ._common import budget, load_instance, walk_streets
+
+pytestmark = pytest.mark.claims
+
+
+#: Refuted both claims with an earlier world (2026-12-14, during parallel work on the world's
+#: events); holds now.  Kept as a regression (STYLE.md item 8).
+STAIRCASE = instance_from_json({"vertices": [[1, -1], [2, -1], [2, 1], [3, 1], [3, 3], [4, 3],
+                                             [2, 5], [1, 5], [1, 3], [0, 3], [0, 1], [-1, 1]],
+                                "s": 11, "t": 5}, "degenerate-staircase")
+
+
+@budget(15)
+@given(walk_streets())
+@example(STAIRCASE)
+def test_update_rules_census(verdicts, inst):
+    verdicts.record(decide(inst.street(), "update-rules"))
+
+
+def test_counterexample_still_refutes(verdicts):
+    inst, recorded = load_instance("update-rules-zigzag")
+    v = verdicts.record(decide(inst.street(), "update-rules"))
+    assert v.status == "refuted", v.detail
+    assert v.detail == recorded["detail"]
+    t = decide(inst.street(), "target-behind")  # the weaker statement still holds here
+    assert t.verdict.status == "holds", t.verdict.detail
