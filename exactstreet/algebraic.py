@@ -52,6 +52,20 @@ except ImportError:  # pragma: no cover - exercised only without gmpy2
     _gmpy_iroot = None
 
 __all__ = [
+    "PIECE_PRECISIONS",
+    "ZERO_TEST_MAX_POINTS",
+    "ForkNeeded",
+    "ParamInfo",
+    "PieceContext",
+    "SplitNeeded",
+    "depends_on_parameters",
+    "param",
+    "param_info",
+    "parameters",
+    "sign_if_constant",
+    "substitute",
+    "taylor",
+    "zero_count_bound",
     "LINEAR_MAX_TERMS",
     "LINEAR_MAX_TESTS",
     "MAX_PRECISION",
@@ -92,6 +106,8 @@ _ROUTES = ("ball", "linear", "bound", "sympy")
 _EXACT = 1 << 62  # precision of a ball that is exact (a dyadic leaf, a collapsed zero)
 
 _LEAF, _ADD, _SUB, _MUL, _DIV, _NEG, _ROOT = range(7)
+#: A parameter leaf (:func:`param`): a real variable ranging over a rational interval.
+_PARAM = 7
 _OPS = {_ADD: "+", _SUB: "-", _MUL: "*", _DIV: "/"}
 
 
@@ -125,7 +141,7 @@ class Real:
     (True, True)
     """
 
-    __slots__ = ("_op", "_args", "_k", "_q", "_sign", "_ball", "_prec", "_bits")
+    __slots__ = ("_op", "_args", "_k", "_q", "_sign", "_ball", "_prec", "_bits", "_dep")
     __hash__ = None  # type: ignore[assignment]  # == is value equality; see the module docstring
 
     def __new__(cls, value: Any = 0, /) -> Real:
@@ -393,7 +409,7 @@ def _leaf(q: Any) -> Real:
     n = object.__new__(Real)
     n._op, n._args, n._k, n._q = _LEAF, (), 0, q
     n._sign = (q > 0) - (q < 0)
-    n._ball, n._prec, n._bits = None, 0, None
+    n._ball, n._prec, n._bits, n._dep = None, 0, None, 0
     return n
 
 
@@ -401,6 +417,8 @@ def _node(op: int, args: tuple[Real, ...], k: int = 0) -> Real:
     n = object.__new__(Real)
     n._op, n._args, n._k, n._q = op, args, k, None
     n._ball, n._prec, n._bits = None, 0, None
+    # the parameters (bit mask of their ids) the value depends on; 0 for a constant
+    n._dep = args[0]._dep | args[1]._dep if len(args) == 2 else args[0]._dep
     # signs implied by the operands' known signs: free decisions (a length sum is positive)
     s = None
     if op == _ROOT:
@@ -529,6 +547,11 @@ def _eval(x: Real, prec: int) -> Any:
                 n._ball, n._prec = b, (_EXACT if b.rad() == 0 else prec)
                 stack.pop()
                 continue
+            if op == _PARAM:
+                b = _param_ball(n._q)
+                n._ball, n._prec = b, (_EXACT if _param_exact(n._q) else prec)
+                stack.pop()
+                continue
             pending = [c for c in n._args if c._prec < prec]
             if pending:
                 stack.extend(pending)
@@ -627,11 +650,14 @@ def _bound_info(x: Real) -> _BoundInfo:
     radicals: dict[int, int] = {}  # structural id of a radical -> its index
     for n in order:
         i, op = id(n), n._op
-        if op == _LEAF:
-            q = n._q
+        if op == _LEAF or op == _PARAM:
+            # a parameter is bounded by its interval's end of largest magnitude (summary only:
+            # no bound is used to decide a parameter-dependent sign)
+            q = n._q if op == _LEAF else max(n._q.lo, n._q.hi, key=abs)
             lu[i] = _log2_ceil(abs(int(q.numerator)))
             ll[i] = _log2_ceil(int(q.denominator))
-            skey: tuple[Any, ...] = (op, q.numerator, q.denominator)
+            skey: tuple[Any, ...] = (op, q.numerator, q.denominator) if op == _LEAF else (
+                op, n._q.ident)
         else:
             a = id(n._args[0])
             skey = (op, n._k, *(key[id(c)] for c in n._args))
@@ -683,12 +709,14 @@ def separation_bits(x: Any, /) -> int:
 def _collapse_to_zero(x: Real) -> None:
     # value preserving: x is exactly 0, and every cached ball of an ancestor still holds
     x._op, x._args, x._k, x._q = _LEAF, (), 0, Q(0)
-    x._sign, x._ball, x._prec, x._bits = 0, flint.arb(0), _EXACT, None
+    x._sign, x._ball, x._prec, x._bits, x._dep = 0, flint.arb(0), _EXACT, None, 0
 
 
 def _decide(x: Real, routes: tuple[str, ...] = _ROUTES) -> SignDecision:
     if x._sign is not None:
         return SignDecision(x._sign, "cached", 0)
+    if x._dep:
+        return _decide_piece(x)
     for r in routes:
         if r not in _ROUTES:
             raise ValueError(f"unknown route {r!r}; choose from {_ROUTES}")
@@ -976,6 +1004,7 @@ def enclosure(x: Any, /, prec_bits: int) -> tuple[Any, Any]:
     v = _num(x, "enclosure")
     if type(v) is not Real:
         return v, v
+    _no_parameters(v, "enclosure")
     width = Q(1, 1 << max(prec_bits, 0)) if prec_bits >= 0 else Q(1 << -prec_bits)
     prec = max(START_PRECISION, prec_bits + 32)
     while prec <= MAX_PRECISION:
@@ -1004,6 +1033,7 @@ def to_decimal(x: Any, /, digits: int = 12) -> str:
     v = _num(x, "to_decimal")
     if type(v) is not Real:
         return rational_to_decimal(v, digits)
+    _no_parameters(v, "to_decimal")
     s = v.sign()
     if s == 0:
         return "0"
@@ -1057,7 +1087,9 @@ def _text(x: Real, width: int) -> str:
             cut[0] = True
             return
         op = n._op
-        if op == _LEAF:
+        if op == _PARAM:
+            put(n._q.name)
+        elif op == _LEAF:
             t = rational_to_str(n._q)
             put(t if top or (n._q >= 0 and "/" not in t) else f"({t})")
         elif op == _NEG:
@@ -1217,3 +1249,563 @@ def orientation(a: Any, b: Any, c: Any, /) -> int:
     bx, by = _point(b, "b")
     cx, cy = _point(c, "c")
     return sign((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
+
+
+# -- parameters: signs over a whole interval ("piece mode") ------------------------------------
+#
+# Based on: DESIGN.md section 2.11 (the expected ratio over eps, subdivided) and
+# docs/expect.md (the proofs).  A parameter is a real variable ranging over a rational
+# interval; expressions built from it are functions of it.  A sign of such an expression is
+# decided only when it is *constant over the whole box* of its parameters:
+#
+# * a ball evaluated with every parameter replaced by its interval encloses the function's range
+#   (arb arithmetic is an inclusion function; radicands and divisors were decided positive,
+#   respectively non-zero, over the box when their nodes were built), so a ball that excludes 0
+#   proves the sign on the whole box; so does the mean value form (:func:`_mean_value_ball`),
+#   much tighter on a narrow box;
+# * an expression that is the zero polynomial formally (:func:`_formally_zero`) is zero;
+# * otherwise the expression may vanish identically on the box: it does iff it vanishes at the
+#   points of a grid of ``prod(N_i + 1)`` rational points, ``N_i`` the zero-count bound of
+#   :func:`zero_count_bound` for parameter ``i`` (an algebraic function of one variable that is
+#   not identically zero has at most ``N_i`` zeros; docs/expect.md derives the bound from
+#   Bezout's theorem); each point is decided with the exact routes above;
+# * otherwise the sign changes on the box, or the ball is too wide to show it does not:
+#   :class:`SplitNeeded` is raised so that the caller subdivides the box, or, when a
+#   :class:`PieceContext` allows it, the decision *forks* (the caller runs every outcome).
+
+#: Largest number of exact grid evaluations an identically-zero test makes.
+ZERO_TEST_MAX_POINTS = 64
+#: Working precisions (bits) of the balls of a parameter-dependent sign.
+PIECE_PRECISIONS = (64, 128, 256)
+
+
+class ParamInfo(NamedTuple):
+    """A parameter leaf's data: its name, the interval ``[lo, hi]`` it ranges over, its id."""
+
+    name: str
+    lo: Any
+    hi: Any
+    #: The bit of the parameter in the dependency mask (``1 << ident``).
+    ident: int
+
+
+_PARAM_COUNTER = [0]
+
+
+def param(name: str, lo: Any, hi: Any, /) -> Real:
+    """A parameter: a :class:`Real` that stands for *every* value of the interval ``[lo, hi]``
+    (``lo < hi`` rationals; dyadic ends make its ball exact).
+
+    Signs of expressions built from parameters are decided over the whole box (see the section
+    comment above): constant sign, identically zero, or :class:`SplitNeeded`.  Each call makes
+    a new, independent parameter (a fresh dependency bit); use one per piece of a subdivision.
+
+    >>> m = param("m", 1, 2)
+    >>> (m * m - 1 + m).sign(), ((m + 1) * (m - 1) - m * m + 1).sign()
+    (1, 0)
+    >>> try:
+    ...     (m - Q(3, 2)).sign()
+    ... except SplitNeeded as exc:
+    ...     exc.params == (m,)
+    True
+    """
+    a, b = _rational(lo), _rational(hi)
+    if a is None or b is None:
+        raise TypeError("param: the interval ends must be rationals")
+    if not a < b:
+        raise ValueError(f"param: empty interval [{a}, {b}]")
+    ident = _PARAM_COUNTER[0]
+    _PARAM_COUNTER[0] += 1
+    n = object.__new__(Real)
+    n._op, n._args, n._k, n._q = _PARAM, (), ident, ParamInfo(str(name), a, b, ident)
+    n._sign = 1 if a > 0 else (-1 if b < 0 else None)
+    n._ball, n._prec, n._bits, n._dep = None, 0, None, 1 << ident
+    return n
+
+
+def param_info(x: Any, /) -> ParamInfo | None:
+    """The :class:`ParamInfo` of a parameter leaf, else ``None``."""
+    return x._q if type(x) is Real and x._op == _PARAM else None
+
+
+def parameters(x: Any, /) -> tuple[Real, ...]:
+    """The parameter leaves ``x`` depends on, in order of creation (empty for a constant)."""
+    if type(x) is not Real or not x._dep:
+        return ()
+    found = [n for n in _postorder(x) if n._op == _PARAM]
+    return tuple(sorted(found, key=lambda n: n._q.ident))
+
+
+def depends_on_parameters(x: Any, /) -> bool:
+    """Whether ``x`` is an expression in at least one :func:`param`."""
+    return type(x) is Real and bool(x._dep)
+
+
+def _param_ball(info: ParamInfo) -> Any:
+    lo, hi = _to_arb(info.lo), _to_arb(info.hi)
+    return lo.union(hi)
+
+
+def _param_exact(info: ParamInfo) -> bool:
+    # the ball [lo, hi] is held exactly when its midpoint and radius are dyadic
+    d = (info.lo + info.hi) / 2
+    return _is_dyadic(d) and _is_dyadic(info.hi - d)
+
+
+def _is_dyadic(q: Any) -> bool:
+    den = int(q.denominator)
+    return den & (den - 1) == 0
+
+
+def _no_parameters(x: Real, what: str) -> None:
+    if x._dep:
+        raise UndecidedError(f"{what}: the value depends on parameters "
+                             f"{[p._q.name for p in parameters(x)]}, it is a function, not a "
+                             f"number (substitute them first): {x.summary()}")
+
+
+class SplitNeeded(Exception):  # noqa: N818 - it is a request, not an error
+    """A parameter-dependent sign is not constant on the box, or balls cannot show it is.
+
+    ``params``: the parameters the expression depends on (split one of them); ``expr``: the
+    expression.  Deliberately not an :class:`~exactstreet.errors.UndecidedError` (nor any
+    error a caller might catch): it must reach the subdivision loop."""
+
+    def __init__(self, expr: Real, params: tuple[Real, ...]) -> None:
+        super().__init__(f"sign not constant (or not shown constant) over "
+                         f"{', '.join(f'{p._q.name} in [{p._q.lo}, {p._q.hi}]' for p in params)}"
+                         f": {expr.summary(120)}")
+        self.expr = expr
+        self.params = params
+
+
+class ForkNeeded(Exception):  # noqa: N818 - a request to the caller
+    """Raised inside a :class:`PieceContext` that allows forking: the caller must run the
+    computation once for each sign in ``outcomes`` (appended to the context's ``choices``)."""
+
+    def __init__(self, expr: Real, outcomes: tuple[int, ...]) -> None:
+        super().__init__(f"fork on the sign of {expr.summary(80)} into {outcomes}")
+        self.expr = expr
+        self.outcomes = outcomes
+
+
+class PieceContext:
+    """How undecided parameter-dependent signs are handled while the context is active
+    (``with PieceContext(...):``; not re-entrant, not thread-safe).
+
+    ``fork=False``: raise :class:`SplitNeeded` (the default without a context).
+    ``fork=True``: the ``k``-th undecided sign takes ``choices[k]`` if given, else
+    :class:`ForkNeeded` is raised with the outcomes the caller must try: ``(-1, 1)`` for the
+    first fork when the expression was shown *not* identically zero (its zeros are finitely
+    many, a set of measure zero), ``(-1, 0, 1)`` otherwise.  After the first fork the
+    identically-zero test is skipped: the branch's expressions need not be defined on the whole
+    box any more, and the balls are valid only on the part of the box the branch describes."""
+
+    _active: PieceContext | None = None
+
+    def __init__(self, *, fork: bool = False, choices: tuple[int, ...] = ()) -> None:
+        self.fork = fork
+        self.choices = tuple(choices)
+        self.used = 0
+        #: Signs chosen so far, by normalised formal polynomial (see ``_normal_key``).
+        self.forced: dict[Any, int] = {}
+        self.intern: dict[Any, int] = {}
+        #: Counters for reports: ball decisions, identically-zero proofs, exact grid points.
+        self.stats = {"ball": 0, "zero": 0, "grid_points": 0, "split": 0}
+
+    def __enter__(self) -> PieceContext:
+        if PieceContext._active is not None:
+            raise RuntimeError("PieceContext is not re-entrant")
+        PieceContext._active = self
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        PieceContext._active = None
+
+    @property
+    def forked(self) -> bool:
+        return self.used > 0
+
+
+def _decide_piece(x: Real) -> SignDecision:
+    """The sign of a parameter-dependent ``x``, constant over its box (section comment)."""
+    ctx = PieceContext._active
+    for prec in PIECE_PRECISIONS:
+        ball = _eval(x, prec)
+        if ball > 0 or ball < 0:
+            x._sign = 1 if ball > 0 else -1
+            if ctx is not None:
+                ctx.stats["ball"] += 1
+            return SignDecision(x._sign, "ball", prec)
+        # a ball whose radius comes from the parameters' widths does not shrink with more
+        # bits (nor one whose divisor's ball holds 0): go on only while precision matters
+        if not ball.is_finite() or ball.rad() > flint.arb(2) ** (-prec // 2):
+            break
+    mv = _mean_value_ball(x, PIECE_PRECISIONS[0])
+    if mv > 0 or mv < 0:
+        x._sign = 1 if mv > 0 else -1
+        if ctx is not None:
+            ctx.stats["ball"] += 1
+        return SignDecision(x._sign, "mean-value", PIECE_PRECISIONS[0])
+    zero: bool | None = None
+    if _formally_zero(x):
+        # an identity of the ring: valid on the whole box, in any fork branch
+        _collapse_to_zero(x)
+        if ctx is not None:
+            ctx.stats["zero"] += 1
+        return SignDecision(0, "zero-formal", 0)
+    if ctx is None or not ctx.forked:
+        zero = _identically_zero(x, ctx)
+        if zero:
+            _collapse_to_zero(x)
+            if ctx is not None:
+                ctx.stats["zero"] += 1
+            return SignDecision(0, "zero-grid", 0)
+    if ctx is not None and ctx.fork:
+        # one choice per distinct expression: the same value rebuilt (or a rational multiple
+        # of it) takes the sign already chosen, so a branch never contradicts itself there
+        key, s0 = _normal_key(x, ctx.intern)
+        if key in ctx.forced:
+            x._sign = s0 * ctx.forced[key]
+            return SignDecision(x._sign, "fork", 0)
+        if ctx.used < len(ctx.choices):
+            s = ctx.choices[ctx.used]
+            ctx.used += 1
+            ctx.forced[key] = s * s0
+            x._sign = s
+            return SignDecision(s, "fork", 0)
+        outcomes = (-1, 1) if (zero is False and not ctx.forked) else (-1, 0, 1)
+        raise ForkNeeded(x, outcomes)
+    if ctx is not None:
+        ctx.stats["split"] += 1
+    raise SplitNeeded(x, parameters(x))
+
+
+def sign_if_constant(x: Any, /) -> int | None:
+    """The sign of ``x`` when balls prove it constant over the box (plain or mean value
+    form), else ``None`` — no zero test, no split, no fork, nothing cached on failure.
+    A rational or constant ``x`` gets its exact sign.
+
+    >>> m = param("m", 1, 2)
+    >>> sign_if_constant(m - Q(1, 2)), sign_if_constant(m - Q(3, 2))
+    (1, None)
+    """
+    v = _num(x, "sign_if_constant")
+    if type(v) is not Real:
+        return (v > 0) - (v < 0)
+    if v._sign is not None:
+        return v._sign
+    if not v._dep:
+        return _decide(v).sign
+    ball = _eval(v, PIECE_PRECISIONS[0])
+    if not (ball > 0 or ball < 0):
+        ball = _mean_value_ball(v, PIECE_PRECISIONS[0])
+    if ball > 0 or ball < 0:
+        v._sign = 1 if ball > 0 else -1
+        return v._sign
+    return None
+
+
+def zero_count_bound(x: Any, p: Real, /) -> int:
+    """``N`` such that ``x``, as a function of the parameter ``p`` alone (every other parameter
+    fixed at any value of its interval), has at most ``N`` zeros on ``p``'s interval unless it
+    vanishes identically there.
+
+    Based on: docs/expect.md, "identically zero".  Every node gets degree bounds ``(dP, dQ)``
+    of a representation ``P/Q`` by polynomials in ``p`` and the ``p``-dependent radicals
+    ``y_j``: a node not depending on ``p`` is a constant ``(0, 0)``, ``p`` and each ``y_j`` are
+    ``(1, 0)``, ``f +- g: (max(dPf + dQg, dPg + dQf), dQf + dQg)``, ``f*g: (dPf + dPg,
+    dQf + dQg)``, ``f/g: (dPf + dQg, dQf + dPg)``.  A radical ``y = h**(1/k)`` satisfies
+    ``y**k Q_h - P_h = 0`` of degree ``e = max(k + dQ_h, dP_h)``.  The function's graph lies on a
+    curve of degree at most ``prod e_j`` (refined Bezout), which meets ``P_x = 0`` in at most
+    ``dP_x * prod e_j`` points unless it lies in it: that is ``N``.  Time: O(nodes).
+
+    >>> m = param("m", 1, 2)
+    >>> zero_count_bound(m * m - 2, m), zero_count_bound(sqrt(m) - 1, m)
+    (2, 2)
+    """
+    if type(x) is not Real:
+        return 0
+    bit = 1 << p._q.ident
+    deg: dict[int, tuple[int, int]] = {}
+    prod_e = 1
+    for n in _postorder(x):
+        i = id(n)
+        if not n._dep & bit:
+            deg[i] = (0, 0)
+            continue
+        op = n._op
+        if op == _PARAM:
+            deg[i] = (1, 0)
+        elif op == _NEG:
+            deg[i] = deg[id(n._args[0])]
+        elif op == _ROOT:
+            ph, qh = deg[id(n._args[0])]
+            prod_e *= max(n._k + qh, ph)
+            deg[i] = (1, 0)
+        else:
+            pf, qf = deg[id(n._args[0])]
+            pg, qg = deg[id(n._args[1])]
+            if op in (_ADD, _SUB):
+                deg[i] = (max(pf + qg, pg + qf), qf + qg)
+            elif op == _MUL:
+                deg[i] = (pf + pg, qf + qg)
+            else:
+                deg[i] = (pf + qg, qf + pg)
+    return deg[id(x)][0] * prod_e
+
+
+def substitute(x: Any, values: Any, /) -> Any:
+    """``x`` with parameters replaced: ``values`` is an iterable of pairs ``(parameter leaf,
+    value)``, a value being a rational or a :class:`Real` (for instance another parameter).
+    Rebuilt with the ordinary operations, so radicands and divisors are decided again at the
+    substituted values (they
+    were decided over the box, hence hold at any point of it).  Time: O(nodes).
+
+    >>> m = param("m", 1, 2)
+    >>> substitute(sqrt(m * m + 1), [(m, 2)]) == sqrt(5)
+    True
+    """
+    if type(x) is not Real or not x._dep:
+        return x
+    by_id = {k._q.ident: v for k, v in values}
+    memo: dict[int, Any] = {}
+    for n in _postorder(x):
+        op = n._op
+        if not n._dep:
+            memo[id(n)] = n._q if op == _LEAF else n
+            continue
+        if op == _PARAM:
+            v = by_id.get(n._q.ident, n)
+            memo[id(n)] = _num(v, "substitute") if v is not n else n
+            continue
+        a = memo[id(n._args[0])]
+        if op == _NEG:
+            memo[id(n)] = -a
+        elif op == _ROOT:
+            memo[id(n)] = root(a, n._k)
+        else:
+            b = memo[id(n._args[1])]
+            memo[id(n)] = a + b if op == _ADD else a - b if op == _SUB else a * b \
+                if op == _MUL else a / b
+    return memo[id(x)]
+
+
+#: Largest number of terms of a formal expansion (:func:`_formally_zero`).
+FORMAL_MAX_TERMS = 64
+
+
+def _formally_zero(x: Real) -> bool:
+    """Whether ``x`` is zero as a *formal polynomial* in atoms (parameters, radicals, quotients
+    by non-rational divisors, and sums too large to expand): products are expanded while the
+    expansion stays below :data:`FORMAL_MAX_TERMS` terms, monomials are sorted multisets of
+    atoms, equal atoms are interned by structure.  ``True`` is a proof (every step is an
+    identity of the ring); ``False`` proves nothing.  It catches the identically-zero signs of
+    the walk, which come from constructions collinear by provenance (a cross product of
+    ``p + lam (v - p)`` with ``v - p``).  Time: O(nodes * FORMAL_MAX_TERMS**2)."""
+    return not _formal(x, {})
+
+
+def _formal(x: Real, intern: dict[Any, int]) -> dict[tuple[int, ...], Any]:
+    """The formal polynomial of :func:`_formally_zero`, atoms interned in ``intern`` (share it
+    to compare the forms of several expressions)."""
+    forms: dict[int, dict[tuple[int, ...], Any]] = {}
+
+    def atom(key: Any) -> dict[tuple[int, ...], Any]:
+        return {(intern.setdefault(key, len(intern)),): Q(1)}
+
+    def frozen(f: dict[tuple[int, ...], Any]) -> Any:
+        return frozenset(f.items())
+
+    for n in _postorder(x):
+        op = n._op
+        if op == _LEAF:
+            f = {(): n._q} if n._q else {}
+        elif op == _PARAM:
+            f = atom(("p", n._q.ident))
+        elif op == _ROOT:
+            f = atom(("r", n._k, frozen(forms[id(n._args[0])])))
+        elif op == _NEG:
+            f = {m: -c for m, c in forms[id(n._args[0])].items()}
+        else:
+            fa, fb = forms[id(n._args[0])], forms[id(n._args[1])]
+            if op in (_ADD, _SUB):
+                f = dict(fa)
+                sgn = 1 if op == _ADD else -1
+                for m, c in fb.items():
+                    v = f.get(m, 0) + sgn * c
+                    if v:
+                        f[m] = v
+                    else:
+                        f.pop(m, None)
+            elif op == _MUL:
+                if len(fa) * len(fb) > FORMAL_MAX_TERMS:
+                    fa = fa if len(fa) <= 1 else atom(("s", frozen(fa)))
+                    fb = fb if len(fb) <= 1 else atom(("s", frozen(fb)))
+                f = {}
+                for m1, c1 in fa.items():
+                    for m2, c2 in fb.items():
+                        m = tuple(sorted(m1 + m2))
+                        v = f.get(m, 0) + c1 * c2
+                        if v:
+                            f[m] = v
+                        else:
+                            f.pop(m, None)
+            else:
+                if len(fb) == 1 and () in fb:
+                    inv = 1 / Q(fb[()])
+                    f = {m: c * inv for m, c in fa.items()}
+                elif not fa:
+                    f = {}
+                else:
+                    f = atom(("/", frozen(fa), frozen(fb)))
+            if len(f) > FORMAL_MAX_TERMS:
+                f = atom(("s", frozen(f)))
+        forms[id(n)] = f
+    return forms[id(x)]
+
+
+def _normal_key(x: Real, intern: dict[Any, int]) -> tuple[Any, int]:
+    """``(key, s)``: ``x = c * N`` for the formal polynomial ``N`` of leading coefficient 1
+    (monomials sorted), ``key`` naming ``N`` and ``s = sign(c)``; positive rational multiples
+    of one expression share a key (``s`` flips for negative multiples)."""
+    form = _formal(x, intern)
+    items = sorted(form.items())
+    c0 = items[0][1]
+    return tuple((m, c / c0) for m, c in items), (1 if c0 > 0 else -1)
+
+
+def _grid(info: ParamInfo, count: int) -> list[Any]:
+    """``count`` distinct rationals inside ``(lo, hi)``, the midpoint first."""
+    pts = [info.lo + (info.hi - info.lo) * Q(k + 1, count + 1) for k in range(count)]
+    mid = (info.lo + info.hi) / 2
+    if count % 2 == 1:  # the midpoint is one of them: test it first (the common early exit)
+        pts.remove(mid)
+    return [mid, *pts] if count % 2 == 1 else pts
+
+
+def _identically_zero(x: Real, ctx: PieceContext | None) -> bool | None:
+    """``True``: ``x`` vanishes on its whole box (proved on a grid, docs/expect.md);
+    ``False``: it does not (a grid point where it is not zero); ``None``: not shown either way
+    (more than :data:`ZERO_TEST_MAX_POINTS` points needed, or an exact sign undecided)."""
+    import itertools
+
+    params = parameters(x)
+    counts = [zero_count_bound(x, p) + 1 for p in params]
+    total = math.prod(counts)
+    # the grid's first point (all midpoints) is tested in any case: a non-zero value there
+    # proves x is not identically zero, whatever the bound
+    grids = [_grid(p._q, c if total <= ZERO_TEST_MAX_POINTS else 1)
+             for p, c in zip(params, counts, strict=True)]
+    for point in itertools.product(*grids):
+        if ctx is not None:
+            ctx.stats["grid_points"] += 1
+        try:
+            v = substitute(x, zip(params, point, strict=True))
+            s = sign(v)
+        except (UndecidedError, ZeroDivisionError, ValueError):
+            return None
+        if s != 0:
+            return False
+    return True if total <= ZERO_TEST_MAX_POINTS else None
+
+
+def taylor(x: Any, p: Real, center: Any, order: int, /, *, prec: int = 128) -> Any:
+    """The Taylor series of ``x`` in the parameter ``p`` around ``center``, to ``order`` terms,
+    as an ``arb_series`` (coefficient ``k`` encloses ``x^(k)(c)/k!`` for every ``c`` in the
+    ball ``center``, every other parameter ranging over its interval).
+
+    ``center`` is a rational (coefficients at that point) or a pair ``(lo, hi)`` (a ball over
+    the interval: the Lagrange remainder's enclosure).  A root or divisor whose constant term
+    is not positive (respectively non-zero) over the ball gives non-finite coefficients.
+    Time: O(nodes * order**2) ball operations.
+
+    >>> m = param("m", 1, 2)
+    >>> s = taylor(m * m, m, 1, 3)
+    >>> [str(c) for c in s.coeffs()]
+    ['1.00000000000000', '2.00000000000000', '1.00000000000000']
+    """
+    if isinstance(center, tuple):
+        c = _to_arb(_num(center[0], "center")).union(_to_arb(_num(center[1], "center")))
+    else:
+        c = _to_arb(_num(center, "center"))
+    return _series(x, {}, p, c, order, prec)
+
+
+def _series(x: Any, assign: dict[int, Any], var: Real | None, center: Any, order: int,
+            prec: int) -> Any:
+    """``x`` as an ``arb_series`` in ``var`` (``center + t``; ``None``: a constant series) with
+    the parameters of ids in ``assign`` replaced by the given balls and every other parameter by
+    its interval.  Nodes independent of both use the cached ball."""
+    import flint as _fl
+
+    v = _coerce(x)
+    # python-flint truncates every series at ctx.cap terms (default 10), whatever prec= says
+    cap = _fl.ctx.cap
+    _fl.ctx.cap = max(cap, order)
+    try:
+        return _series_at(v, assign, var, center, order, prec)
+    finally:
+        _fl.ctx.cap = cap
+
+
+def _series_at(v: Any, assign: dict[int, Any], var: Real | None, center: Any, order: int,
+               prec: int) -> Any:
+    import flint as _fl
+
+    with _fl.ctx.workprec(prec):
+        if type(v) is not Real:
+            return _fl.arb_series([_to_arb(v)], prec=order)
+        bit = 0 if var is None else 1 << var._q.ident
+        for ident in assign:
+            bit |= 1 << ident
+        memo: dict[int, Any] = {}
+        for n in _postorder(v):
+            if not n._dep & bit:
+                memo[id(n)] = _fl.arb_series([_eval(n, prec)], prec=order)
+                continue
+            op = n._op
+            if op == _PARAM:
+                if var is not None and n._q.ident == var._q.ident:
+                    memo[id(n)] = _fl.arb_series([center, 1], prec=order)
+                else:
+                    memo[id(n)] = _fl.arb_series([assign[n._q.ident]], prec=order)
+                continue
+            a = memo[id(n._args[0])]
+            try:
+                if op == _NEG:
+                    r = -a
+                elif op == _ROOT:
+                    r = a.sqrt() if n._k == 2 else (a.log() / n._k).exp()
+                else:
+                    b = memo[id(n._args[1])]
+                    r = a + b if op == _ADD else a - b if op == _SUB else a * b \
+                        if op == _MUL else a / b
+            except (ValueError, ZeroDivisionError):
+                r = _fl.arb_series([_fl.arb.nan()] * order, prec=order)
+            memo[id(n)] = r
+        return memo[id(v)]
+
+
+def _mean_value_ball(x: Real, prec: int) -> Any:
+    """The mean value form ``x(c) + sum_i d_i x(B) * [-h_i, h_i]`` over the box ``B`` of ``x``'s
+    parameters (centre ``c``, half widths ``h_i``): an enclosure of the range of ``x`` on ``B``
+    (mean value theorem, one parameter at a time), much tighter than the plain ball on a
+    narrow box.  ``x`` is differentiable on ``B``: its radicands are positive and its divisors
+    non-zero there."""
+    import flint as _fl
+
+    params = parameters(x)
+    with _fl.ctx.workprec(prec):
+        centre = {p._q.ident: _to_arb((p._q.lo + p._q.hi) / 2) for p in params}
+        total = _series(x, centre, None, None, 1, prec).coeffs()
+        if not total:
+            return _fl.arb(0)
+        out = total[0]
+        for p in params:
+            d = _series(x, {}, p, _param_ball(p._q), 2, prec).coeffs()
+            if len(d) < 2:
+                continue  # the derivative is 0 on the box
+            h = _to_arb((p._q.hi - p._q.lo) / 2)
+            out += d[1] * _fl.arb(0, 1) * h
+        return out

@@ -1,0 +1,877 @@
+"""The certified expected ratio of the randomized strategy: an enclosure ``[lo, hi]`` of
+``E[path length] / shortest path`` over ``eps ~ U[0, 1)`` and the coin ``X``, fresh per funnel.
+
+Based on: Tabatabaei and Ghodsi, section 3.2 (the randomized strategy) and its second theorem
+(expected ratio at most ``1 + 3/ln 2``, the Kao-Reif-Tate ratio ``1 + (1 + r)/ln r`` at
+``r = 2``); DESIGN.md sections 2.8, 2.10, 2.11; claim ``rand-ratio-5.33``.  The argument, with
+every bound proved, is in ``docs/expect.md``; in short:
+
+* **Change of variable.**  The walk depends on ``eps`` only through the step factor
+  ``m = 2^eps``, whose law on ``[1, 2)`` has density ``1/(m ln 2)``.  So
+  ``E[R] = sum over coins (1/2 each) of integral of R(m, X) dm/(m ln 2)``, nested per funnel.
+  ``m`` enters the geometry algebraically (a stage is ``a_i * u * m`` long).
+* **Parametric walk.**  A *box* fixes the coins of the first ``j`` funnels and an interval for
+  each ``m_k``.  The walk runs once for the whole box: ``m_k`` is an
+  :func:`~exactstreet.algebraic.param` leaf, every sign the world takes is decided over the box
+  (constant sign by a ball, or identically zero by an exact grid test), else
+  :class:`~exactstreet.algebraic.SplitNeeded` and the box is halved.  The policy is the
+  paper's, unchanged: it gets a schedule of placeholder ``eps`` values that the world of this
+  module (:class:`_ParamWorld`) recognises and turns into the step factor ``m_k``.  A walk that
+  needs a funnel beyond the box's ``j`` makes ``2 x 2^initial`` child boxes.
+* **Integration.**  On a decided box the ratio ``R(m)`` is one algebraic function; its
+  integral against the density is enclosed by a Taylor expansion at the box's centre (arb
+  series) with a Lagrange remainder bounded over the whole box.
+* **Forks.**  A box narrower than ``fork_width`` whose sign stays undecided is not split
+  further: every sign outcome is run (a fork), and the box's contribution is bounded by the
+  smallest and largest ratio ball of its branches times its probability.  The first fork on an
+  expression proved not identically zero skips the outcome ``0`` (its zeros are finitely many:
+  probability 0).  Forked boxes are refined (halved) until the enclosure is narrower than
+  ``tol``.
+
+Complexity: one exact walk per box and per fork branch; the number of boxes grows with the
+number of funnels (``2 x 2^initial`` per funnel level) and with the number of combinatorial
+transitions (``O(log(1/tol))`` boxes each).  Degenerate cases: a street whose walk starts no
+funnel is one box, its exact ratio (no randomness is consulted: proved by the walk itself);
+a walk that is lost, undecided or longer than ``max_moves`` makes its box *undecided* and the
+enclosure's upper end infinite (reported, never guessed).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+from typing import Any, Literal
+
+import flint
+
+from .algebraic import (
+    ForkNeeded,
+    PieceContext,
+    SplitNeeded,
+    depends_on_parameters,
+    is_real,
+    param,
+    sign_if_constant,
+    substitute,
+    taylor,
+    to_decimal,
+)
+from .claims import (
+    RANDOMIZED_BOUND_TEXT,
+    Decision,
+    Verdict,
+    WalkParams,
+    register,
+    walk_for,
+)
+from .errors import InputError, UndecidedError
+from .policies import FunnelStrategy
+from .policies.strategy import LostTarget
+from .rational import Q
+from .sensor import MoveToward
+from .shortest_path import shortest_path, shortest_path_length
+from .street import Street, decide_street
+from .world import World
+
+__all__ = [
+    "Box",
+    "Expectation",
+    "MonteCarlo",
+    "Piece",
+    "compare_enclosure",
+    "decimal_down",
+    "decimal_up",
+    "expected_ratio",
+    "line_search_ratio",
+    "monte_carlo",
+    "rand_ratio_decider",
+]
+
+#: Working precision (bits) of the integration balls.
+PREC = 128
+#: Taylor terms per box (the remainder is the term of this order, bounded over the box).
+ORDER = 10
+#: Default width of the enclosure.
+DEFAULT_TOL = Q(1, 10**6)
+#: Boxes at most this wide are forked rather than split when a sign stays undecided.
+FORK_WIDTH = Q(1, 1 << 30)
+#: Denominator of the placeholder eps values the policy is given (funnel k gets (k+1)/2^80).
+_PLACEHOLDER = 1 << 80
+
+
+# -- boxes -------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Box:
+    """Coins ``X_1..X_j`` and intervals ``[lo_k, hi_k] ⊂ [1, 2]`` of the step factors
+    ``m_k = 2^eps_k`` of the first ``j`` funnels (dyadic ends)."""
+
+    coins: tuple[int, ...] = ()
+    lo: tuple[Any, ...] = ()
+    hi: tuple[Any, ...] = ()
+
+    @property
+    def depth(self) -> int:
+        return len(self.coins)
+
+    def eps_mass(self) -> Any:
+        """``prod_k log2(hi_k/lo_k)``: the box's measure in eps-space (an arb ball)."""
+        out = flint.arb(1)
+        for a, b in zip(self.lo, self.hi, strict=True):
+            out *= (_arb(b) / _arb(a)).log() / flint.arb(2).log()
+        return out
+
+    def probability(self) -> Any:
+        """``2^-j * eps_mass``: the probability of the box (an arb ball)."""
+        return self.eps_mass() / flint.arb(2) ** self.depth
+
+    def widest(self, among: tuple[int, ...] | None = None) -> int:
+        ks = range(self.depth) if among is None else among
+        return max(ks, key=lambda k: (self.hi[k] - self.lo[k], -k))
+
+    def halves(self, k: int) -> tuple[Box, Box]:
+        mid = (self.lo[k] + self.hi[k]) / 2
+        return (replace(self, hi=self.hi[:k] + (mid,) + self.hi[k + 1:]),
+                replace(self, lo=self.lo[:k] + (mid,) + self.lo[k + 1:]))
+
+    def extend(self, coin: int, lo: Any, hi: Any) -> Box:
+        return Box(self.coins + (coin,), self.lo + (Q(lo),), self.hi + (Q(hi),))
+
+    def width(self) -> Any:
+        return max((self.hi[k] - self.lo[k] for k in range(self.depth)), default=Q(0))
+
+    def to_json(self) -> dict[str, Any]:
+        return {"coins": list(self.coins),
+                "m": [[_qs(a), _qs(b)] for a, b in zip(self.lo, self.hi, strict=True)]}
+
+
+@dataclass
+class Piece:
+    """One box of the final subdivision and its proved contribution ``[lo, hi]`` to
+    ``E[R]`` (exact dyadic rationals; ``hi = None``: unbounded)."""
+
+    box: Box
+    #: ``"exact"`` (no funnel: one walk for all draws), ``"taylor"`` (decided walk, integrated),
+    #: ``"forked"`` (bounded over its fork branches) or ``"undecided"``.
+    kind: Literal["exact", "taylor", "forked", "undecided"]
+    lo: Any
+    hi: Any | None
+    #: Ratio range over the box (rational ends, ``None`` when unknown).
+    ratio_lo: Any = None
+    ratio_hi: Any = None
+    #: Walk runs (fork branches) spent on this piece.
+    runs: int = 1
+    detail: str = ""
+    #: For drawing: the box centre and the float Taylor coefficients of ``R`` in the last ``m``.
+    curve: tuple[float, list[float]] | None = None
+    #: The exact ratio (``kind == "exact"`` only).
+    exact: Any = None
+
+    @property
+    def width(self) -> Any:
+        return None if self.hi is None else self.hi - self.lo
+
+
+@dataclass
+class Expectation:
+    """The certified expected ratio of one street."""
+
+    street: Street
+    reading: str
+    unit: Any
+    tol: Any
+    #: The proved enclosure of ``E[R]`` (exact rationals; ``hi = None``: unbounded).
+    lo: Any
+    hi: Any | None
+    #: ``E[R]`` exactly, when no walk consults the randomness (a single exact piece).
+    exact: Any
+    pieces: list[Piece]
+    shortest_length: Any
+    walks: int
+    seconds: float
+    #: Why the enclosure is wider than ``tol`` (empty when it is not).
+    undecided: str = ""
+    stats: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def width(self) -> Any:
+        return None if self.hi is None else self.hi - self.lo
+
+    @property
+    def funnels(self) -> int:
+        """The deepest funnel level of the subdivision."""
+        return max((p.box.depth for p in self.pieces), default=0)
+
+    def split_mass(self) -> Any:
+        """Probability mass of the boxes that had to be split below the initial grid or forked
+        (an upper bound, as an exact rational)."""
+        total = flint.arb(0)
+        for p in self.pieces:
+            if p.kind == "forked" or (p.box.depth and p.box.width() < Q(1, 1 << _INITIAL_LEVEL)):
+                total += p.box.probability()
+        return _upper(total)
+
+    def forked_mass(self) -> Any:
+        total = flint.arb(0)
+        for p in self.pieces:
+            if p.kind in ("forked", "undecided"):
+                total += p.box.probability()
+        return _upper(total)
+
+    def bounded_hi(self) -> Any:
+        """Sum of the upper ends of the bounded pieces (the enclosure's upper end when every
+        piece is bounded)."""
+        return sum((p.hi for p in self.pieces if p.hi is not None), Q(0))
+
+    def unbounded_mass(self) -> Any:
+        """Probability (upper bound) of the boxes with no proved upper bound."""
+        total = flint.arb(0)
+        for p in self.pieces:
+            if p.hi is None:
+                total += p.box.probability()
+        return _upper(total)
+
+    def verdict(self) -> Verdict:
+        return _verdict(self)
+
+    def subdivision_json(self) -> dict[str, Any]:
+        """The subdivision as exact JSON (for a certificate): each box's coins and ``m``
+        intervals, its kind and its proved contribution ``[lo, hi]`` (exact rationals,
+        ``hi`` ``null`` when unbounded); the enclosure is the sum of the contributions and the
+        boxes tile the probability space (each funnel level splits ``[1, 2]`` into intervals
+        for both coins).  A checker re-verifies a box by re-running its walk over the box and
+        re-integrating (docs/expect.md)."""
+        return {
+            "reading": self.reading, "unit": _qs(self.unit),
+            "shortest_length": to_decimal(self.shortest_length, 20),
+            "enclosure": [_qs(self.lo), None if self.hi is None else _qs(self.hi)],
+            "pieces": [{**p.box.to_json(), "kind": p.kind, "lo": _qs(p.lo),
+                        "hi": None if p.hi is None else _qs(p.hi),
+                        **({"detail": p.detail} if p.detail else {})} for p in self.pieces],
+        }
+
+
+_INITIAL_LEVEL = 3
+
+
+# -- numbers -----------------------------------------------------------------------------------
+
+
+def _arb(q: Any) -> Any:
+    q = Q(q)
+    return flint.arb(flint.fmpq(int(q.numerator), int(q.denominator)))
+
+
+def _qs(q: Any) -> str:
+    from .rational import rational_to_str
+
+    return rational_to_str(Q(q))
+
+
+def _dyadic(x: Any) -> Any:
+    m, e = x.man_exp()
+    m, e = int(m), int(e)
+    return Q(m * (1 << e)) if e >= 0 else Q(m, 1 << -e)
+
+
+def _lower(b: Any) -> Any:
+    """An exact rational ``<=`` every point of the finite ball ``b``."""
+    with flint.ctx.workprec(PREC):
+        return _dyadic(b.mid()) - _dyadic(b.rad())
+
+
+def _upper(b: Any) -> Any:
+    with flint.ctx.workprec(PREC):
+        return _dyadic(b.mid()) + _dyadic(b.rad())
+
+
+def decimal_down(q: Any, digits: int = 12) -> str:
+    """``q`` rounded toward ``-inf`` to ``digits`` places (a certified lower end)."""
+    n = math.floor(Q(q) * 10**digits)
+    return _decimal(n, digits)
+
+
+def decimal_up(q: Any, digits: int = 12) -> str:
+    """``q`` rounded toward ``+inf`` to ``digits`` places (a certified upper end)."""
+    n = math.ceil(Q(q) * 10**digits)
+    return _decimal(n, digits)
+
+
+def _decimal(n: int, digits: int) -> str:
+    from .rational import rational_to_decimal
+
+    return rational_to_decimal(Q(n, 10**digits), digits)
+
+
+def _bound() -> Any:
+    with flint.ctx.workprec(PREC):
+        return 1 + 3 / flint.arb(2).log()
+
+
+def compare_enclosure(lo: Any, hi: Any | None, /) -> Literal["holds", "refuted", "undecided"]:
+    """``holds`` when ``hi < 1 + 3/ln 2``, ``refuted`` when ``lo > 1 + 3/ln 2`` (both proved
+    with an arb ball of the transcendental constant, which no rational equals), else
+    ``undecided``."""
+    c = _bound()
+    if hi is not None and (_arb(hi) < c) is True:
+        return "holds"
+    if (_arb(lo) > c) is True:
+        return "refuted"
+    return "undecided"
+
+
+# -- the parametric walk -----------------------------------------------------------------------
+
+
+class _ParamWorld(World):
+    """The world with the step factor of funnel ``k`` replaced by the parameter ``m_k``: a stage
+    command carrying the placeholder ``eps`` of funnel ``k`` walks ``length * unit * m_k``."""
+
+    factors: dict[Fraction, Any]
+    #: Readings and truths taken at a point moved to its box centre (a count for reports).
+    centred: int = 0
+
+    def _cell_point(self, p: Any) -> Any:
+        """``p`` at the box centre when ``p(m)`` lies, for every ``m`` of the box, off every
+        line through two vertices of the polygon; else ``None``.
+
+        Then ``p(m)`` traces a continuous path inside one open cell of the arrangement of
+        those lines, on which the combinatorial visibility — which vertices are seen, which
+        are gaps with which labels in which angular order, whether ``t`` is seen — is constant
+        (docs/expect.md, "readings"), so the reading at the centre is the reading for every
+        ``m``: the walk's branches inside the sensor's sweep, which depend on where in the cell
+        the point is, cannot split the box any more."""
+        if not any(depends_on_parameters(c) for c in p):
+            return None
+        V = self.street.polygon.vertices
+        px, py = p
+        for i in range(len(V)):
+            for j in range(i + 1, len(V)):
+                (ax, ay), (bx, by) = V[i], V[j]
+                # a sign proved constant over the box by balls alone (no split, no fork)
+                if not sign_if_constant((bx - ax) * (py - ay) - (by - ay) * (px - ax)):
+                    return None
+        centre = [(m, (m._q.lo + m._q.hi) / 2) for m in self.factors.values()]
+        self.centred += 1
+        return (substitute(p[0], centre), substitute(p[1], centre))
+
+    def _read(self, p: Any) -> Any:
+        q = self._cell_point(p)
+        if q is None:
+            return super()._read(p)
+        return replace(super()._read(q), point=p)
+
+    def truth(self, at: Any = None) -> Any:
+        q = None if at is None else self._cell_point(at)
+        return super().truth(at if q is None else q)
+
+    def execute(self, cmd: Any) -> Any:
+        f = self.factors.get(cmd.eps) if isinstance(cmd, MoveToward) else None
+        if f is None or cmd.resume or cmd.length is None:
+            # a resumed stage walks the world's exact remainder, already in terms of m_k
+            return super().execute(cmd)
+        base = self.unit
+        self.unit = base * f
+        try:
+            return super().execute(replace(cmd, eps=Fraction(0), factor=None))
+        finally:
+            self.unit = base
+
+
+class _NeedFunnel(Exception):  # noqa: N818 - a request to the subdivision loop
+    pass
+
+
+class _Inconsistent(Exception):  # noqa: N818 - a fork branch no draw follows (premise P)
+    pass
+
+
+@dataclass
+class _Run:
+    outcome: Literal["reached", "undecided"]
+    ratio: Any = None
+    params: tuple[Any, ...] = ()
+    detail: str = ""
+
+
+def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_moves: int,
+              extra: tuple[tuple[int, Any], ...] = ()) -> _Run:
+    """One walk over the whole box (``extra``: further funnels as full-range parameters, used
+    by fork branches).  Raises SplitNeeded / ForkNeeded / _NeedFunnel."""
+    ms: list[Any] = [param(f"m{k + 1}", a, b)
+                     for k, (a, b) in enumerate(zip(box.lo, box.hi, strict=True))]
+    coins = list(box.coins)
+    for coin, m in extra:
+        coins.append(coin)
+        ms.append(m)
+    schedule = [(Fraction(k + 1, _PLACEHOLDER), coins[k]) for k in range(len(coins))]
+    policy = FunnelStrategy(reading, randomized=True, schedule=schedule)
+    world = _ParamWorld(street, unit=unit, oracle=reading == "oracle",
+                        record_truth=reading == "oracle")
+    world.factors = {e: m for (e, _), m in zip(schedule, ms, strict=True)}
+    try:
+        obs = world.observe()
+        cmd = policy.start(obs)
+        for _ in range(max_moves):
+            obs = world.execute(cmd)
+            if world.at_target():
+                break
+            cmd = policy.step(obs)
+        else:
+            return _Run("undecided", detail=f"t not reached within {max_moves} moves")
+    except InputError as exc:
+        if exc.field == "schedule":
+            raise _NeedFunnel() from None
+        raise
+    except LostTarget as exc:
+        return _Run("undecided", detail=f"the robot is lost: {exc}")
+    except UndecidedError as exc:
+        return _Run("undecided", detail=f"undecided predicate: {exc}")
+    odd = world.unexplained()
+    if odd:
+        if PieceContext._active is not None and PieceContext._active.forked:
+            raise _Inconsistent(f"a change no critical line explains ({odd[0].kind})")
+        return _Run("undecided", detail=f"a change no critical line explains ({odd[0].kind})")
+    return _Run("reached", world.path_length() / sp, tuple(ms))
+
+
+# -- integration -------------------------------------------------------------------------------
+
+
+def _ratio_range(ratio: Any, ms: tuple[Any, ...]) -> Any:
+    """A ball enclosing the ratio over the whole box."""
+    if not is_real(ratio) or not ms:
+        return _arb(ratio) if not is_real(ratio) else _exact_ball(ratio)
+    p = ms[-1]
+    info = p._q
+    return taylor(ratio, p, (info.lo, info.hi), 1, prec=PREC).coeffs()[0]
+
+
+def _rational_if_exact(x: Any) -> Any:
+    """``x`` as a rational when it equals the simplest rational near it (decided exactly: a
+    ratio of sums of square roots is often exactly 1), else ``x`` unchanged."""
+    if not is_real(x):
+        return x
+    from .algebraic import enclosure, sign
+
+    lo, hi = enclosure(x, 64)
+    mid = Fraction((lo + hi) / 2)
+    cand = mid.limit_denominator(1 << 20)
+    q = Q(cand.numerator, cand.denominator)
+    try:
+        return q if sign(x - q) == 0 else x
+    except UndecidedError:
+        return x
+
+
+def _exact_ball(x: Any) -> Any:
+    from .algebraic import enclosure
+
+    lo, hi = enclosure(x, PREC - 8)
+    return _arb(lo).union(_arb(hi))
+
+
+def _integrate(ratio: Any, box: Box, ms: tuple[Any, ...]) -> tuple[Any, tuple[float, list[float]]]:
+    """A ball enclosing ``2^-j * integral over the box of R(m) prod dm_k/(m_k ln 2)``.
+
+    Taylor in the last factor ``m_j`` (the inner integral, docs/expect.md): with
+    ``F(m) = R(m)/m_j``, ``c`` the centre and ``h`` the half width,
+    ``integral F = sum_{k < n, k even} F_k(c) 2h^{k+1}/(k+1) + E``,
+    ``|E| <= sup|F_n| 2h^{n+1}/(n+1)``,
+    ``F_n`` enclosed over the whole interval (Lagrange).  The outer factors ``m_1..m_{j-1}``
+    range over their intervals inside the coefficients' balls; their density integrates
+    exactly to ``log2(hi/lo)`` each."""
+    j = box.depth
+    p = ms[-1]
+    a, b = box.lo[-1], box.hi[-1]
+    c = (a + b) / 2
+    f = ratio / p if is_real(ratio) else Q(ratio) / p
+    with flint.ctx.workprec(PREC):
+        h = _arb((b - a) / 2)
+        at_c = taylor(f, p, c, ORDER, prec=PREC).coeffs()
+        over = taylor(f, p, (a, b), ORDER + 1, prec=PREC).coeffs()
+        total = flint.arb(0)
+        for k, coef in enumerate(at_c[:ORDER]):
+            if k % 2 == 0:
+                total += coef * 2 * h ** (k + 1) / (k + 1)
+        # arb_series drops trailing exact zeros (ctx.cap was raised to the order in _series,
+        # so nothing is truncated): a missing coefficient is exactly 0
+        rem = over[ORDER] if len(over) > ORDER else flint.arb(0)
+        if not rem.is_finite() or not total.is_finite():
+            return flint.arb.nan(), (0.0, [])
+        err = rem.abs_upper() * 2 * h ** (ORDER + 1) / (ORDER + 1)
+        total += flint.arb(0, err)
+        # the density's 1/ln 2 and the coin of the inner funnel, then the outer funnels
+        total = total / flint.arb(2).log() / 2
+        outer = Box(box.coins[:-1], box.lo[:-1], box.hi[:-1])
+        total *= outer.probability() if j > 1 else 1
+        # the curve for drawing: R's Taylor coefficients at c (floats: drawing only)
+        rc = taylor(ratio, p, c, ORDER, prec=PREC).coeffs() if is_real(ratio) else [
+            _arb(ratio)]
+        curve = (float(c), [float(x.mid()) for x in rc])
+    return total, curve
+
+
+# -- the subdivision ---------------------------------------------------------------------------
+
+
+def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
+              ) -> Piece | list[Box]:
+    """The piece of ``box``, or the boxes to evaluate instead (a split or the next funnel)."""
+    stats["walks"] += 1
+    try:
+        with PieceContext(fork=False) as ctx:
+            run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
+                            cfg["max_moves"])
+        stats["zero_proofs"] += ctx.stats["zero"]
+    except _NeedFunnel:
+        if box.depth >= cfg["max_funnels"]:
+            return [_unbounded(box, f"more than {cfg['max_funnels']} funnels")]
+        n = 1 << cfg["initial"]
+        return [box.extend(coin, 1 + Q(i, n), 1 + Q(i + 1, n))
+                for coin in (0, 1) for i in range(n)]
+    except SplitNeeded as exc:
+        stats["splits"] += 1
+        names = {m._q.name for m in exc.params}
+        among = tuple(k for k, name in enumerate(_box_params(box)) if name in names) or None
+        k = box.widest(among)
+        if box.hi[k] - box.lo[k] <= cfg["fork_width"]:
+            return _forked(street, box, cfg, stats)
+        return list(box.halves(k))
+    if run.outcome != "reached":
+        return _unbounded(box, run.detail)
+    if box.depth == 0:
+        r = _rational_if_exact(run.ratio)
+        if not is_real(r):
+            return Piece(box, "exact", r, r, r, r, exact=r)
+        ball = _exact_ball(r)
+        return Piece(box, "exact", _lower(ball), _upper(ball), _lower(ball), _upper(ball),
+                     exact=r)
+    ball, curve = _integrate(run.ratio, box, run.params)
+    rng = _ratio_range(run.ratio, run.params)
+    if not ball.is_finite():
+        return _forked(street, box, cfg, stats) if box.width() <= cfg["fork_width"] else list(
+            box.halves(box.widest()))
+    return Piece(box, "taylor", _lower(ball), _upper(ball),
+                 _lower(rng) if rng.is_finite() else None,
+                 _upper(rng) if rng.is_finite() else None, curve=curve)
+
+
+def _box_params(box: Box) -> list[Any]:
+    # parameters are fresh per run; SplitNeeded names them by name m1, m2, ...
+    return [f"m{k + 1}" for k in range(box.depth)]
+
+
+def _unbounded(box: Box, why: str) -> Piece:
+    with flint.ctx.workprec(PREC):
+        lo = _lower(box.probability())  # R >= 1: the walk is a path from s to t
+    return Piece(box, "undecided", max(lo, Q(0)), None, detail=why)
+
+
+def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]) -> Piece:
+    """Bound the box over every sign outcome of its undecided predicates (docs/expect.md,
+    "forks"): each branch is one walk with the parameters over the whole box; the branches a
+    draw of the box can take are among them, so the ratio lies in the hull of their balls."""
+    stack: list[tuple[tuple[int, ...], tuple[tuple[int, Any], ...]]] = [((), ())]
+    lo_r: Any = None
+    hi_r: Any = None
+    runs = 0
+    while stack:
+        choices, extra = stack.pop()
+        runs += 1
+        stats["walks"] += 1
+        if runs > cfg["max_fork_runs"]:
+            return _unbounded(box, f"more than {cfg['max_fork_runs']} fork branches")
+        try:
+            with PieceContext(fork=True, choices=choices):
+                run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
+                                cfg["max_moves"], extra)
+        except ForkNeeded as exc:
+            stack.extend((choices + (o,), extra) for o in exc.outcomes)
+            continue
+        except _NeedFunnel:
+            if box.depth + len(extra) >= cfg["max_funnels"]:
+                return _unbounded(box, f"more than {cfg['max_funnels']} funnels")
+            # a later funnel inside a fork: its factor ranges over all of [1, 2), either coin
+            stack.extend((choices, extra + ((coin, param(f"m{box.depth + len(extra) + 1}",
+                                                          1, 2)),)) for coin in (0, 1))
+            continue
+        except (UndecidedError, LostTarget):
+            raise
+        except Exception:  # noqa: BLE001 - see below
+            # the branch's signs are inconsistent (no draw follows it): a draw whose true signs
+            # are the branch's choices runs the very same computation as the exact walk, which
+            # raises no internal error (docs/expect.md, "forks": the premise is stated there)
+            stats["inconsistent"] += 1
+            continue
+        if run.outcome != "reached":
+            return _unbounded(box, run.detail)
+        rng = _ratio_range(run.ratio, run.params)
+        if not rng.is_finite():
+            return _unbounded(box, "a fork branch's ratio ball is not finite")
+        lo_r = rng if lo_r is None else lo_r.union(rng)
+        hi_r = lo_r
+    if lo_r is None:
+        return _unbounded(box, "every fork branch was inconsistent (the premise of the forks "
+                               "fails: see docs/expect.md)")
+    with flint.ctx.workprec(PREC):
+        prob = box.probability()
+        lo = _lower(_arb(_lower(lo_r)) * prob)
+        hi = _upper(_arb(_upper(hi_r)) * prob)
+    return Piece(box, "forked", lo, hi, _lower(lo_r), _upper(hi_r), runs=runs)
+
+
+def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
+                   tol: Any = None, max_pieces: int = 4000, max_funnels: int = 3,
+                   initial: int = _INITIAL_LEVEL, fork_width: Any = None,
+                   max_fork_runs: int = 24, max_moves: int = 200,
+                   stop: Any = None) -> Expectation:
+    """The proved enclosure of ``E[R]``, ``R = path length / shortest path``, for the randomized
+    strategy with ``reading`` on ``street`` (step unit ``unit``).
+
+    Boxes are refined, widest contribution first, until the enclosure is at most ``tol`` wide,
+    ``max_pieces`` boxes are reached, or ``stop(lo, hi)`` (if given) returns true.  Time: one
+    exact walk per box and fork branch (see the module docstring).
+
+    Raises :class:`~exactstreet.errors.InputError` when ``street`` is not a street for its
+    ``s``, ``t`` (the paper's claims are about streets only) or ``tol`` is not positive.
+    """
+    tol = DEFAULT_TOL if tol is None else Q(tol) if not isinstance(tol, str) else Q(Fraction(tol))
+    fork_width = FORK_WIDTH if fork_width is None else fork_width
+    if tol <= 0:
+        raise InputError(f"tol must be positive, got {tol}", field="tol")
+    if not decide_street(street).street:
+        raise InputError("the polygon is not a street for its s, t: the expected ratio is "
+                         "about streets only", field="street")
+    t0 = time.perf_counter()
+    P = street.polygon
+    sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
+    cfg = {"reading": reading, "unit": unit, "sp": sp, "max_moves": max_moves,
+           "max_funnels": max_funnels, "initial": initial, "fork_width": Q(fork_width),
+           "max_fork_runs": max_fork_runs}
+    stats = {"walks": 0, "splits": 0, "zero_proofs": 0, "refinements": 0, "inconsistent": 0}
+    pieces: list[Piece] = []
+    todo = [Box()]
+    while todo:
+        out = _evaluate(street, todo.pop(), cfg, stats)
+        if isinstance(out, Piece):
+            pieces.append(out)
+        else:
+            todo.extend(reversed(out))
+    why = ""
+
+    def total() -> tuple[Any, Any | None]:
+        lo = sum((p.lo for p in pieces), Q(0))
+        if any(p.hi is None for p in pieces):
+            return lo, None
+        return lo, sum((p.hi for p in pieces), Q(0))
+
+    # refinement: halve the bounded piece of widest contribution until the bounded part of
+    # the enclosure is narrow enough (unbounded boxes cannot be narrowed: they are reported)
+    heap = [(-p.width, i) for i, p in enumerate(pieces) if p.hi is not None and p.width > 0]
+    heapq.heapify(heap)
+    alive = set(range(len(pieces)))
+
+    def bounded_width() -> Any:
+        return sum((pieces[k].hi - pieces[k].lo for k in alive if pieces[k].hi is not None),
+                   Q(0))
+
+    def ends() -> tuple[Any, Any | None]:
+        lo = sum((pieces[k].lo for k in alive), Q(0))
+        if any(pieces[k].hi is None for k in alive):
+            return lo, None
+        return lo, sum((pieces[k].hi for k in alive), Q(0))
+
+    while bounded_width() > tol and not (stop and stop(*ends())):
+        if not heap or len(alive) >= max_pieces:
+            why = (f"stopped at {len(alive)} pieces (max_pieces {max_pieces})" if heap else
+                   "no piece can be refined further")
+            break
+        _, i = heapq.heappop(heap)
+        p = pieces[i]
+        if p.box.depth == 0 or p.box.width() <= Q(1, 1 << 60):
+            continue
+        alive.discard(i)
+        stats["refinements"] += 1
+        todo = list(p.box.halves(p.box.widest()))
+        while todo:
+            out = _evaluate(street, todo.pop(), cfg, stats)
+            if isinstance(out, Piece):
+                pieces.append(out)
+                alive.add(len(pieces) - 1)
+                if out.hi is not None and out.width > 0:
+                    heapq.heappush(heap, (-out.width, len(pieces) - 1))
+            else:
+                todo.extend(reversed(out))
+    final = [pieces[k] for k in sorted(alive)]
+    lo, hi = ends()
+    unbounded = [p for p in final if p.hi is None]
+    if unbounded:
+        mass = _upper(sum((p.box.probability() for p in unbounded), flint.arb(0)))
+        why = (f"{len(unbounded)} box(es) of total probability <= {decimal_up(mass, 12)}"
+               f" are not bounded above: {unbounded[0].detail}")
+    elif hi - lo > tol and not why:
+        why = "stopped early"
+    exact = final[0].exact if len(final) == 1 and final[0].kind == "exact" else None
+    return Expectation(street, reading, Q(unit), tol, lo, hi, exact, final, sp,
+                       stats["walks"], time.perf_counter() - t0, why, stats)
+
+
+# -- verdict -----------------------------------------------------------------------------------
+
+
+def _verdict(e: Expectation) -> Verdict:
+    claim = "rand-ratio-5.33"
+    status = compare_enclosure(e.lo, e.hi)
+    figures = {"enclosure_lo": decimal_down(e.lo, 15),
+               "enclosure_hi": "inf" if e.hi is None else decimal_up(e.hi, 15),
+               "pieces": str(len(e.pieces)), "bound": RANDOMIZED_BOUND_TEXT,
+               "funnels": str(e.funnels)}
+    if e.exact is not None:
+        figures["exact"] = to_decimal(e.exact, 15)
+    enc = f"[{figures['enclosure_lo']}, {figures['enclosure_hi']}]"
+    if status == "holds":
+        detail = f"E[ratio] in {enc} < {RANDOMIZED_BOUND_TEXT}"
+    elif status == "refuted":
+        detail = f"E[ratio] in {enc} > {RANDOMIZED_BOUND_TEXT}"
+    elif e.hi is None:
+        # what is proved: E <= bounded_hi + mass * S, S the unknown sup of the ratio on the
+        # unbounded boxes; so the claim holds unless S exceeds this threshold
+        mass = e.unbounded_mass()
+        with flint.ctx.workprec(PREC):
+            room = (_bound() - _arb(e.bounded_hi())) / _arb(mass)
+        figures["unbounded_mass"] = decimal_up(mass, 15)
+        figures["bounded_part_hi"] = decimal_up(e.bounded_hi(), 15)
+        if room > 0:
+            figures["holds_unless_sup_ratio_above"] = decimal_down(_lower(room), 3)
+        detail = (f"E[ratio] >= {figures['enclosure_lo']}; no proved upper end ({e.undecided})"
+                  + (f"; it is below {RANDOMIZED_BOUND_TEXT} unless the ratio exceeds "
+                     f"{figures['holds_unless_sup_ratio_above']} there"
+                     if "holds_unless_sup_ratio_above" in figures else ""))
+    else:
+        detail = f"E[ratio] in {enc} straddles {RANDOMIZED_BOUND_TEXT}" + (
+            f" ({e.undecided})" if e.undecided else "")
+    return Verdict(claim, status, detail, figures)
+
+
+def rand_ratio_decider(street: Street, params: WalkParams, /) -> Decision:
+    """Claim ``rand-ratio-5.33`` from the enclosure: refine only until it is decided (the
+    enclosure's ends on one side of ``1 + 3/ln 2``), down to ``tol = 1e-9``; a box with no
+    proved upper end stops the refinement (``undecided``, with the proved conditional bound).
+    Time: the initial subdivision always runs (one exact walk per box: minutes on ``funnel``,
+    one walk on a street without funnel)."""
+    if not decide_street(street).street:
+        return Decision(Verdict("rand-ratio-5.33", "undecided",
+                                "the polygon is not a street for (s, t)"))
+
+    def decided(lo: Any, hi: Any) -> bool:
+        # an unbounded box cannot be narrowed by refining the others: stop there too
+        return hi is None or compare_enclosure(lo, hi) != "undecided"
+
+    e = expected_ratio(street, reading=params.reading, unit=params.unit, tol=Q(1, 10**9),
+                       max_moves=params.max_moves, stop=decided)
+    return Decision(e.verdict())
+
+
+register("rand-ratio-5.33", rand_ratio_decider)
+
+
+# -- cross-checks ------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class MonteCarlo:
+    """A Monte Carlo estimate of ``E[R]`` (a cross-check, never the answer): the sample mean and
+    a two-sided CLT interval at confidence ``1 - alpha`` (``z`` standard deviations), all exact
+    rationals but the interval's half width, rounded up to a rational."""
+
+    samples: int
+    mean: Any
+    lo: Any
+    hi: Any
+    z: Any
+    failed: int
+
+    def overlaps(self, lo: Any, hi: Any | None) -> bool:
+        return self.lo <= (hi if hi is not None else self.hi) and lo <= self.hi
+
+
+def monte_carlo(street: Street, /, *, samples: int = 64, seed: int = 0, reading: str = "oracle",
+                unit: Any = 1, z: Any = None, max_moves: int = 200) -> MonteCarlo:
+    """Walk ``samples`` independent draws of the policy's own seeded law (``FunnelStrategy``
+    with seeds ``seed, seed+1, ...``: factor ``2^eps`` and coin per funnel) with the ordinary
+    simulator and return the mean with a CLT interval (``z = 3.29``: 99.9 %).  Each ratio is
+    exact; the mean uses 2^-60-enclosures of them (that error is added to the interval)."""
+    from .algebraic import enclosure
+
+    if samples < 2:
+        raise InputError("samples must be at least 2", field="samples")
+    vals: list[Any] = []
+    failed = 0
+    for k in range(samples):
+        w = walk_for(street, WalkParams(strategy="randomized", reading=reading, unit=unit,
+                                        seed=seed + k, max_moves=max_moves))
+        if not w.reached:
+            failed += 1
+            continue
+        lo, hi = enclosure(w.ratio, 60)
+        vals.append((lo + hi) / 2)
+    if len(vals) < 2:
+        raise UndecidedError(f"only {len(vals)} of {samples} Monte Carlo walks reached t")
+    n = len(vals)
+    mean = sum(vals, Q(0)) / n
+    var = sum(((v - mean) ** 2 for v in vals), Q(0)) / (n - 1)
+    z = Q(329, 100) if z is None else Q(z)
+    half = _sqrt_up(var / n) * z + Q(1, 1 << 59)
+    return MonteCarlo(n, mean, mean - half, mean + half, z, failed)
+
+
+def _sqrt_up(q: Any) -> Any:
+    """A rational ``>= sqrt(q)`` within ``2^-40`` relative."""
+    q = Q(q)
+    if q <= 0:
+        return Q(0)
+    scale = 1 << 80
+    return Q(math.isqrt(int(q * scale * scale)) + 1, scale)
+
+
+def line_search_ratio(r: Any = 2, /) -> Any:
+    """Kao, Reif and Tate's randomized ratio for search on a line, ``1 + (1 + r)/ln r``, as an
+    arb ball (``r = 2``: the paper's ``5.33``)."""
+    with flint.ctx.workprec(PREC):
+        rr = _arb(r)
+        return 1 + (1 + rr) / rr.log()
+
+
+# -- drawing data ------------------------------------------------------------------------------
+
+
+def curve_points(e: Expectation, /, per_piece: int = 6) -> dict[int, list[tuple[float, float]]]:
+    """For drawing only (floats): ``(eps, ratio)`` points of the first funnel's pieces, per
+    coin ``X_1``; later funnels (if any) at their pieces' centres."""
+    out: dict[int, list[tuple[float, float]]] = {0: [], 1: []}
+    for p in e.pieces:
+        if p.box.depth == 0:
+            if p.exact is not None or p.ratio_lo is not None:
+                v = float(p.ratio_lo)
+                for x in (0, 1):
+                    out[x] += [(0.0, v), (1.0, v)]
+            continue
+        a, b = float(p.box.lo[0]), float(p.box.hi[0])
+        coin = p.box.coins[0]
+        if p.curve is not None and p.box.depth == 1 and p.curve[1]:
+            c, coeffs = p.curve
+            for i in range(per_piece + 1):
+                m = a + (b - a) * i / per_piece
+                out[coin].append((math.log2(m), sum(cf * (m - c) ** k
+                                                    for k, cf in enumerate(coeffs))))
+        elif p.ratio_lo is not None:
+            mid = (float(p.ratio_lo) + float(p.ratio_hi)) / 2
+            out[coin].append((math.log2((a + b) / 2), mid))
+    for x in out:
+        out[x].sort()
+    return out
