@@ -53,9 +53,12 @@ def test_human_output(capsys):
     assert len(out) == 2
 
 
-def test_bare_command_runs_the_default_example(capsys):
+def test_bare_command_runs_the_default_example(capsys, tmp_path, monkeypatch):
+    # the main job: certify the default example into ./exactstreet-out/
+    monkeypatch.chdir(tmp_path)
     assert main([]) == 0
-    assert capsys.readouterr().out.startswith(f"example {examples.DEFAULT}:")
+    assert capsys.readouterr().out.startswith(f"{examples.DEFAULT}:")
+    assert (tmp_path / "exactstreet-out" / f"{examples.DEFAULT}.cert.json").is_file()
 
 
 def test_version(capsys):

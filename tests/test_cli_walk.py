@@ -61,7 +61,10 @@ def test_every_bundled_street_is_walked(capsys, name, strategy):
     claims = {c["claim"]: c["status"] for c in obj["claims"]}
     last = "det-ratio-9" if strategy == "deterministic" else "rand-ratio-5.33-draw"
     assert set(claims) == {"target-behind", "terminates", "update-rules", last}
-    assert claims["terminates"] == "holds" and claims[last] == "holds"
+    # t-funnel is the bundled counterexample to det-ratio-9 (proofs/README.md); every other
+    # bundled street keeps the ratio at most 9
+    expected_last = "refuted" if (name, last) == ("t-funnel", "det-ratio-9") else "holds"
+    assert claims["terminates"] == "holds" and claims[last] == expected_last
     assert claims["target-behind"] == "holds"  # Theorem 1 on every bundled street
     # the path starts at s and ends at t; the shortest path too
     P = [(p[0]["exact"], p[1]["exact"]) for p in obj["path"]]

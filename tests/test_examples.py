@@ -1,6 +1,7 @@
 """The bundled examples: well formed, and each has the verdict it was built to have."""
 
 import json
+import re
 
 import pytest
 
@@ -28,7 +29,9 @@ def test_well_formed(name):
     data = json.loads(examples.load(name))
     assert data["name"] == name
     assert isinstance(data["description"], str) and len(data["description"]) > 40
-    assert all(type(c) is int for v in data["vertices"] for c in v), "integer coordinates"
+    # integers, or exact rational strings where the street must be small against the unit
+    assert all(type(c) is int or (type(c) is str and re.fullmatch(r"-?\d+/\d+", c))
+               for v in data["vertices"] for c in v), "exact coordinates"
     assert isinstance(data["s"], int) and isinstance(data["t"], int)
 
 

@@ -27,7 +27,7 @@ COMMANDS = ("check", "see", "lines", "move", "walk", "expect", "search", "certif
             "examples")
 
 #: What bare ``exactstreet`` runs.
-DEFAULT_ARGV = ("check", DEFAULT)
+DEFAULT_ARGV = ("certify", DEFAULT)
 
 
 def _version() -> str:

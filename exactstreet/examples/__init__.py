@@ -22,13 +22,13 @@ from importlib.abc import Traversable
 __all__ = ["DEFAULT", "NON_STREETS", "STREETS", "load", "names", "path"]
 
 #: The example ``exactstreet`` runs on when given no arguments.
-DEFAULT = "funnel"
+DEFAULT = "t-funnel"
 
 #: Examples built to be streets.
 STREETS = (
     "straight-corridor", "l-turn", "u-turn", "funnel", "zigzag", "spiral", "notch",
     "appearance", "disappearance", "merge", "split", "degenerate-collinear",
-    "wide-funnel", "narrow-funnel", "funnel-split", "lopsided-funnel",
+    "wide-funnel", "narrow-funnel", "funnel-split", "lopsided-funnel", "t-funnel",
 )
 
 #: Examples built to be valid simple polygons that are not streets for their ``s``, ``t``.
