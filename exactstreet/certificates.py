@@ -167,7 +167,10 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
             return None
         return {"target_visible": bool(tr.target_visible),
                 "hiding": None if tr.target_vertex is None else inp(tr.target_vertex),
-                "extremes": pair((tr.v_l, tr.v_r)), "at_stop": at_stop}
+                "extremes": pair((tr.v_l, tr.v_r)),
+                # the paper's g_l, g_r: Klein's ranking over the non-primitive gaps (update-rules)
+                "non_primitive": pair((tr.g_l, tr.g_r)) if tr.paper_known else None,
+                "at_stop": at_stop}
 
     for i, step in enumerate(walk.steps):
         r = step.record

@@ -1116,11 +1116,13 @@ def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: _Walk, where: 
         hv = truth.get("hiding")
         hv = None if hv is None else _index(hv, n, f"{w}.truth.hiding")
         ext = _pair(_get(truth, "extremes", f"{w}.truth"), n, f"{w}.truth.extremes")
+        npr = truth.get("non_primitive")
+        npr = None if npr is None else _pair(npr, n, f"{w}.truth.non_primitive")
         if tv and hv is not None:
             raise _Fail(f"{w}.truth", "t is visible but a gap is said to hide it")
         if not tv and hv is None:
             raise _Fail(f"{w}.truth", "t is hidden but no gap is said to hide it")
-        for v in (hv, *ext):
+        for v in (hv, *ext, *(npr or ())):
             if v is not None and not P.reflex(v):
                 raise _Fail(f"{w}.truth", f"vertex {v} is not reflex: it cannot be a gap")
         at_stop = truth.get("at_stop", False)
@@ -1137,7 +1139,7 @@ def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: _Walk, where: 
                             f"stated {tv}, recomputed {visible} from the stop point")
             if hv is not None and not (pt.rational and pt.q() == P.v[hv]):
                 segment_inside(P, pt, P.pts[hv], f"{w}.truth (sight line to the hiding gap)")
-        facts.append((after, (tv, hv, ext)))
+        facts.append((after, (tv, hv, ext, npr)))
     if claim == "target-behind":
         checked = 0
         for after, tr in facts[1:]:
@@ -1151,12 +1153,16 @@ def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: _Walk, where: 
         s_after, s_tr = facts[0]
         if s_tr is None or s_after != s_tr[2]:
             return "undecided"
+        unknown = False
         for after, tr in facts[1:]:
             if tr is None or tr[0]:
                 continue
-            if after != tr[2]:
+            if tr[3] is None:  # the non-primitive extremes were not known at that stop
+                unknown = True
+                continue
+            if after != tr[3]:
                 return "refuted"
-        return "holds"
+        return "undecided" if unknown else "holds"
     # identify-<reading>: at s the reading names v_l, v_r
     s_after, s_tr = facts[0]
     if s_tr is None:

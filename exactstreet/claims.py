@@ -63,20 +63,33 @@ def target_behind(walk: Walk) -> Verdict:
 
 def update_rules(walk: Walk) -> Verdict:
     """Starting from the true ``g_l``/``g_r`` (the oracle reading at ``s``), rules 1-3 keep them
-    equal to Klein's ``v_l``/``v_r`` at every stop where ``t`` is hidden."""
+    equal to the paper's ``g_l``/``g_r`` — "the most advanced non-primitive" ``L``/``R`` gap
+    (section 2.2; :attr:`~exactstreet.world.StopTruth.g_l`) — at every stop where ``t`` is
+    hidden.  Klein's extremes ``v_l``/``v_r`` are not the reference: an appeared (primitive) gap
+    can be Klein's ``v_r`` although it hides only what the robot has seen, and the paper's rules
+    rightly ignore it.  At ``s`` every gap is non-primitive, so both agree there."""
     st = walk.start_truth
     if walk.start_policy != (st.v_l, st.v_r):
         return Verdict("update-rules", "undecided",
                        "the walk did not start from the true g_l, g_r (use the oracle reading)")
+    unknown = 0
     for i, step in enumerate(walk.steps):
         tr = step.record.truth
         if tr is None or tr.target_visible:
             continue
-        if step.policy_after != (tr.v_l, tr.v_r):
+        if not tr.paper_known:
+            unknown += 1
+            continue
+        if step.policy_after != (tr.g_l, tr.g_r):
             return Verdict("update-rules", "refuted",
                            f"after move {i + 1} the rules give (g_l, g_r) at vertices "
-                           f"{_inputs(walk, step.policy_after)}, the truth is "
-                           f"{_inputs(walk, (tr.v_l, tr.v_r))}", {"move": str(i + 1)})
+                           f"{_inputs(walk, step.policy_after)}, the most advanced non-primitive "
+                           f"gaps are {_inputs(walk, (tr.g_l, tr.g_r))}",
+                           {"move": str(i + 1)})
+    if unknown:
+        return Verdict("update-rules", "undecided",
+                       f"at {unknown} stops a visible gap had no tree node where the truth was "
+                       "taken: the non-primitive extremes are unknown there")
     return Verdict("update-rules", "holds", f"{len(walk.steps)} moves checked")
 
 

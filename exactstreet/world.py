@@ -38,7 +38,7 @@ from typing import Any
 from .algebraic import distance, exact_sum, point_toward, pow2, sign
 from .critical import CriticalLine, critical_lines
 from .errors import InputError
-from .gaps import GapReading, sense_gaps
+from .gaps import GapLabel, GapReading, sense_gaps
 from .gnt import GapNavigationTree, GntChange
 from .groundtruth import ground_truth
 from .kernel import Point
@@ -79,6 +79,13 @@ class StopTruth:
     target_vertex: int | None
     v_l: int | None
     v_r: int | None
+    #: The paper's g_l, g_r (section 2.2: "the most advanced non-primitive" L / R gap): Klein's
+    #: ranking restricted to the gaps the Gap Navigation Tree holds non-primitive (flags whose
+    #: geometric meaning the stateful test checks both ways).  ``paper_known`` is False when a
+    #: visible gap had no tree node at the point the truth was taken (then both are ``None``).
+    g_l: int | None = None
+    g_r: int | None = None
+    paper_known: bool = True
 
 
 @dataclass(frozen=True)
@@ -211,7 +218,31 @@ class World:
         G = ground_truth(self.street, self.position if at is None else at)
         def vertex(i: int | None) -> int | None:
             return None if i is None else G.pockets[i].gap.vertex
-        return StopTruth(G.target_visible, vertex(G.target_gap), vertex(G.v_l), vertex(G.v_r))
+        g_l, g_r, known = self._most_advanced_non_primitive(G)
+        return StopTruth(G.target_visible, vertex(G.target_gap), vertex(G.v_l), vertex(G.v_r),
+                         g_l, g_r, known)
+
+    def _most_advanced_non_primitive(self, G: Any) -> tuple[int | None, int | None, bool]:
+        """The paper's ``g_l``/``g_r`` at the reading of ``G``: among the non-primitive ``L``
+        gaps on ``L`` (``R`` on ``R``), the one closest to ``t`` along its chain — Klein's
+        ranking (:mod:`exactstreet.groundtruth`) over the gaps the tree holds non-primitive."""
+        if G.target_visible:
+            return None, None, True
+        left = {k: i for i, k in enumerate(self.street.left_chain())}
+        right = {k: i for i, k in enumerate(self.street.right_chain())}
+        best: dict[str, tuple[int, int | None]] = {"L": (-1, None), "R": (-1, None)}
+        for pk in G.pockets:
+            g = pk.gap
+            node = None if self.gnt is None else self.gnt.nodes.get(g.vertex)
+            label = "L" if g.label == GapLabel.L else "R"
+            rank = (left if label == "L" else right).get(g.vertex)
+            if rank is None:
+                continue
+            if node is None:
+                return None, None, False
+            if not node.primitive and rank > best[label][0]:
+                best[label] = (rank, g.vertex)
+        return best["L"][1], best["R"][1], True
 
     def observe(self, stop: str = "start", events: tuple[EventView, ...] = ()) -> Observation:
         """The robot's view: handles, labels, order, collinear groups, target flag."""

@@ -72,21 +72,24 @@ def identify_staircase() -> None:
         write(f"{claim}-staircase", inst, claim, p, v, note)
 
 
-#: Shrunk by the deep run from zigzag_funnels (exactstreet.testing), oracle reading.
-ZIGZAG = {"vertices": [[1, -3], [2, -3], [2, -2], [4, -2], [6, 5], [9, 6], [7, 12], [4, 11],
-                       [2, 4], [0, 4], [0, 3], [-1, 3]], "s": 11, "t": 6}
+#: Found by the walk triage over generated streets (tests/data/findings/, oracle reading): rule 1
+#: replaces g_r by the R gap split off it; that gap then disappears, and the old g_r is again
+#: the most advanced non-primitive R gap, but no rule gives it back.
+REPLACED = {"vertices": [["5/2", "-8"], ["-17/2", "-16"], ["7/3", "-1/6"], ["7/2", "-3"],
+                         ["7", "-5/2"], ["9/2", "-16/3"], ["11/2", "-15/2"]], "s": 6, "t": 1}
 
 
-def update_rules_zigzag() -> None:
+def update_rules_replaced() -> None:
     from exactstreet.claims import WalkParams, decide
     from exactstreet.testing import instance_from_json
 
-    inst = instance_from_json(ZIGZAG, "zigzag")
+    inst = instance_from_json(REPLACED, "replaced-g_r")
     p = WalkParams(reading="oracle")
     v = decide(inst.street(), "update-rules", p).verdict
-    write("update-rules-zigzag", inst, "update-rules", p, v,
-          "from the true (v_l, v_r) at s, after move 1 the rules have lost g_r while Klein's "
-          "v_r is vertex 4 (t stays behind g_l: target-behind holds)")
+    write("update-rules-replaced-g_r", inst, "update-rules", p, v,
+          "rule 1 replaced g_r (input vertex 5) by the R gap split off it, which then "
+          "disappeared; vertex 5 is again the most advanced non-primitive R gap, but rules 1-3 "
+          "give no g_r (t stays behind g_l: target-behind holds)")
 
 
 def rand_small() -> None:
@@ -116,7 +119,7 @@ def main() -> None:
     t_funnel_small()
     rand_small()
     identify_staircase()
-    update_rules_zigzag()
+    update_rules_replaced()
     print(f"wrote {sorted(p.name for p in INSTANCES.glob('*.json'))}")
 
 

@@ -8,6 +8,7 @@ Hypothesis draws further mutations of the checked numbers.
 
 import copy
 import json
+from pathlib import Path
 import subprocess
 import sys
 from fractions import Fraction
@@ -72,10 +73,22 @@ def test_every_bundled_street_certifies(name):
     assert r.verdicts == [("det-ratio-9", d.verdict.status)]
 
 
-def test_refuted_update_rules_rederived(narrow):
+def test_update_rules_rederived_against_the_non_primitive_extremes(narrow):
+    # narrow-funnel: Klein's v_r becomes an appeared (primitive) gap; the paper's g_r is not it
     r = checker.check(narrow)
     assert r.valid, r.failing_step
-    assert r.verdicts == [("det-ratio-9", "holds"), ("update-rules", "refuted")]
+    assert r.verdicts == [("det-ratio-9", "holds"), ("update-rules", "holds")]
+
+
+def test_refuted_update_rules_rederived():
+    cert = json.loads((Path(__file__).parents[1] / "proofs" / "certificates"
+                       / "update-rules-replaced-g_r.cert.json").read_text())
+    r = checker.check(cert)
+    assert r.valid, r.failing_step
+    assert ("update-rules", "refuted") in r.verdicts
+    entry = next(e for e in cert["claims"] if e["claim"] == "update-rules")
+    stops = [m for m in entry["walk"]["moves"] if m.get("truth") and m["truth"]["non_primitive"]]
+    assert stops, "the certificate carries the non-primitive extremes"
 
 
 def test_randomized_draw_certifies():

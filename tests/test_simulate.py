@@ -32,7 +32,8 @@ def test_bundled_walks(name, reading):
     assert sign(w.length - w.shortest_length) >= 0  # never shorter than the shortest path
     verdicts = {v.claim: v for v in walk_verdicts(w, reading=reading, randomized=False)}
     assert verdicts["terminates"].status == "holds"
-    assert verdicts["det-ratio-9"].status == "holds"
+    # t-funnel is the bundled counterexample to det-ratio-9 (proofs/README.md)
+    assert verdicts["det-ratio-9"].status == ("refuted" if name == "t-funnel" else "holds")
     assert verdicts["target-behind"].status == "holds"
     # the path starts at s, ends at t and every stop lies in the closed polygon
     V = S.polygon.vertices
