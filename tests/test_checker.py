@@ -8,10 +8,10 @@ Hypothesis draws further mutations of the checked numbers.
 
 import copy
 import json
-from pathlib import Path
 import subprocess
 import sys
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
