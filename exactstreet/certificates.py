@@ -313,24 +313,10 @@ def dumps(cert: dict[str, Any]) -> str:
 
 
 def write_certificate(path: str | os.PathLike[str], cert: dict[str, Any]) -> None:
-    """Write ``cert`` atomically (a temporary file in the same directory, then ``os.replace``)."""
-    import tempfile
-    from pathlib import Path
+    """Write ``cert`` atomically (:func:`exactstreet.files.write_atomic`)."""
+    from .files import write_atomic
 
-    text = dumps(cert)
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
-                               dir=str(target.parent) if str(target.parent) else ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    write_atomic(path, dumps(cert))
 
 
 def load_certificate(path: str | os.PathLike[str]) -> dict[str, Any]:

@@ -19,13 +19,11 @@ import argparse
 import json
 import os
 import sys
-import tempfile
-from collections.abc import Callable, Iterable
-from pathlib import Path
 from typing import Any
 
 from .. import examples
 from ..errors import ExactStreetError, InputError, InvalidPolygonError, UndecidedError
+from ..files import write_atomic  # noqa: F401 - re-exported for the subcommands
 from ..formats import FORMATS, StreetInput, parse_text, read_street_file
 from ..kernel import Point
 from ..rational import Q, rational_to_str
@@ -160,28 +158,3 @@ def handle_error(exc: ExactStreetError, *, prog: str = "exactstreet",
         emit_json(out)
     print(f"{prog}: {'undecided' if undecided else 'error'}: {msg}", file=sys.stderr)
     return EXIT_UNDECIDED if undecided else EXIT_INVALID
-
-
-# -- files ---------------------------------------------------------------------------------
-
-
-def write_atomic(path: str | os.PathLike[str], text: str | Callable[[], Iterable[str]]) -> None:
-    """Write ``text`` to ``path`` so that nothing half-written is ever left: a temporary file in
-    the same directory, renamed over ``path`` only once complete (removed on any failure)."""
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
-                               dir=target.parent if str(target.parent) else ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            if isinstance(text, str):
-                fh.write(text)
-            else:
-                for chunk in text():
-                    fh.write(chunk)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise

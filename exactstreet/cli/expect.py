@@ -16,9 +16,7 @@ from __future__ import annotations
 
 import argparse
 import io
-import os
 import sys
-import tempfile
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -223,20 +221,6 @@ def write_plot(e: Any, path: str) -> None:
     bbuf = io.BytesIO()
     fig.savefig(bbuf, format="png", dpi=120)
     plt.close(fig)
-    _write_bytes_atomic(path, bbuf.getvalue())
+    write_atomic(path, bbuf.getvalue())
 
 
-def _write_bytes_atomic(path: str, data: bytes) -> None:
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
-                               dir=target.parent if str(target.parent) else ".")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
