@@ -24,6 +24,7 @@ import collections
 import os
 from fractions import Fraction
 
+import pytest
 from hypothesis import note, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
@@ -335,3 +336,37 @@ def test_reading_order_is_the_newest_along_a_complement():
     w.execute(MoveToward(obs.gaps[10 % len(obs.gaps)].handle, Fraction(1)))
     fresh = sense_gaps(w.street.polygon, sensed_point(w))
     assert [(g.vertex, g.ray) for g in w.reading.gaps] == [(g.vertex, g.ray) for g in fresh.gaps]
+
+
+#: Found by the deep run of this stop (2026-12-14, 844th example of a fresh run on the final
+#: code): after five full moves in a zig-zag, gap 4 is primitive although its pocket holds
+#: (31/3, 85/24), never seen.  A known defect of the GNT flags, kept strict so that the fix
+#: turns it into a plain regression.
+_ZIGZAG_FLAG = [("16/3", "-1/3"), ("22/3", "1/3"), ("22/3", "4/3"), ("28/3", "5/3"),
+                (10, "10/3"), ("32/3", "11/3"), (11, "17/3"), (12, "19/3"), ("34/3", 7),
+                ("31/3", "19/3"), (10, "13/3"), ("28/3", 4), ("26/3", "7/3"), ("20/3", 2),
+                ("20/3", 1), ("14/3", "1/3")]
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="GNT: a primitive gap whose pocket holds a never-seen point "
+                          "(deep run, issue 4 left open)")
+def test_deep_run_primitive_flag_in_a_zigzag(monkeypatch):
+    from exactstreet.rational import parse_rational
+
+    monkeypatch.setitem(globals(), "note", lambda *_: None)  # outside hypothesis: no notes
+    from exactstreet.testing import StreetInstance
+
+    inst = StreetInstance(tuple((parse_rational(str(x)), parse_rational(str(y)))
+                                for x, y in _ZIGZAG_FLAG), 0, 8, "zigzag")
+    state = WalkMachine()
+    state.start(inst=inst)
+    for pick in (1, 2, 1, 3, 0):
+        state.events_match_their_lines()
+        state.every_change_is_explained()
+        state.primitive_flags_mean_seen_pockets()
+        state.tree_matches_a_fresh_reading()
+        state.move(length=None, pick=pick)
+    state.events_match_their_lines()
+    state.every_change_is_explained()
+    state.primitive_flags_mean_seen_pockets()
