@@ -18,21 +18,13 @@ import argparse
 import json
 import statistics
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from timing import median_time  # benchmarks/timing.py (the script directory is on sys.path)
+
 from exactstreet import certificates, checker, claims, examples, formats  # noqa: E402
-
-
-def _median_time(fn, repeats: int):  # type: ignore[no-untyped-def]
-    times, result = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), result
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -49,13 +41,13 @@ def main(argv: list[str] | None = None) -> int:
     ratios, checks = [], []
     for name in examples.STREETS:
         street = formats.parse_json(examples.load(name)).street()
-        t_pipe, decision = _median_time(lambda s=street: claims.decide(s, args.claim), repeats)
+        t_pipe, decision = median_time(lambda s=street: claims.decide(s, args.claim), repeats)
         entries = [(args.claim, claims.WalkParams(), decision)]
-        t_build, text = _median_time(
+        t_build, text = median_time(
             lambda s=street, e=entries: certificates.dumps(certificates.certificate_for(s, e)),
             repeats)
         # each check parses afresh: the checker caches intervals on its own expression nodes
-        t_check, result = _median_time(lambda t=text: checker.check(json.loads(t)), repeats)
+        t_check, result = median_time(lambda t=text: checker.check(json.loads(t)), repeats)
         if not result.valid:
             print(f"{name:22s} INVALID: {result.failing_step}")
             continue

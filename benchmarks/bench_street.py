@@ -20,10 +20,11 @@ import argparse
 import math
 import statistics
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from timing import median_time  # benchmarks/timing.py (the script directory is on sys.path)
 
 from exactstreet import polygon as _polygon  # noqa: E402
 from exactstreet import street as _street  # noqa: E402
@@ -37,15 +38,6 @@ def zigzag_street(n: int) -> tuple[list[tuple[int, int]], int, int]:
     lower = [(4 * k, 4 * (k % 2)) for k in range(m)]
     upper = [(x, y + 3) for x, y in reversed(lower)]
     return lower + upper, 0, m  # s: lower-left corner, t: upper-right corner
-
-
-def _time(fn, repeats: int) -> tuple[float, object]:
-    times, result = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), result
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,9 +62,9 @@ def main(argv: list[str] | None = None) -> int:
         verts, s, t = zigzag_street(n)
         text = dump_json(verts, s=s, t=t)
         repeats = 1 if args.quick else (20 if n <= 100 else 5 if n <= 1000 else 3)
-        t_read, inp = _time(lambda text=text: parse_json(text), repeats)
+        t_read, inp = median_time(lambda text=text: parse_json(text), repeats)
         street = inp.street()  # type: ignore[attr-defined]
-        t_dec, dec = _time(lambda street=street: decide_street(street), repeats)
+        t_dec, dec = median_time(lambda street=street: decide_street(street), repeats)
         if not dec.street:  # type: ignore[attr-defined]
             print(f"generator bug: the n = {n} zig-zag is not a street: {dec.reason}")
             return 1
@@ -108,8 +100,8 @@ def main(argv: list[str] | None = None) -> int:
         repeats = 1 if args.quick else 5
         inp = parse_json(text)
         street = inp.street()
-        t_fast, _ = _time(lambda text=text: decide_street(parse_json(text).street()), repeats)
-        t_ref, ref = _time(lambda street=street: decide_street_by_visibility(street), repeats)
+        t_fast, _ = median_time(lambda text=text: decide_street(parse_json(text).street()), repeats)
+        t_ref, ref = median_time(lambda street=street: decide_street_by_visibility(street), repeats)
         if not ref.street:  # type: ignore[attr-defined]
             print(f"DISAGREEMENT at n = {n}: the reference says not a street: {ref.reason}")
             return 1
