@@ -14,8 +14,16 @@ coordinates are kept only as 15-digit decimals (``approx``) that the checker com
 own construction.  Lengths and the ratio are stated as rational enclosures (strictly containing
 the value) and as the verdict's figures.
 
+``rand-ratio-5.33`` (the certified expectation, :mod:`exactstreet.expectation`) is certified by
+its subdivision instead of one walk: every box (coins and step-factor intervals) with its
+probability and proved contribution and, for a decided box, its walk re-run over the whole box
+and written as constructions in the step factors ``m_k`` (a metric step's length is its funnel
+stage's ``a_i u m_k``, which the checker derives itself); docs/certificates.md, "The certified
+expectation".
+
 Time: O(m) records for a walk of ``m`` moves, plus one exact line search per event stop (over
-the O(n + r^2) critical and target segments).
+the O(n + r^2) critical and target segments); for ``rand-ratio-5.33`` one parametric walk per
+decided box (and the expectation itself again when the decision does not carry it).
 """
 
 from __future__ import annotations
@@ -23,6 +31,7 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Sequence
+from fractions import Fraction
 from typing import Any
 
 from .algebraic import enclosure, is_real, orientation, to_decimal
@@ -42,7 +51,9 @@ CERT_VERSION = 1
 FORMAT = "exactstreet-certificate"
 #: Claims whose entries the checker re-derives (any claim may be certified ``undecided``).
 CERTIFIABLE = ("det-ratio-9", "rand-ratio-5.33-draw", "terminates", "target-behind",
-               "update-rules", "identify-scan", "identify-adjacent")
+               "update-rules", "identify-scan", "identify-adjacent", "rand-ratio-5.33")
+#: The claim certified by its expectation's subdivision, not by one walk.
+EXPECTATION_CLAIM = "rand-ratio-5.33"
 
 #: Bits of the stated enclosures of lengths and ratios.
 _ENCLOSURE_BITS = 64
@@ -100,7 +111,7 @@ def effective_params(claim: str, p: WalkParams) -> WalkParams:
 
     if claim == "det-ratio-9":
         return replace(p, strategy="deterministic")
-    if claim == "rand-ratio-5.33-draw":
+    if claim in ("rand-ratio-5.33-draw", "rand-ratio-5.33"):
         return replace(p, strategy="randomized")
     if claim == "update-rules":
         return replace(p, reading="oracle")
@@ -255,14 +266,194 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
     return out
 
 
+# -- the certified expectation (rand-ratio-5.33) ------------------------------------------
+
+
+def _arb_ends(b: Any) -> tuple[Any, Any]:
+    """Exact dyadic rationals below and above every point of the finite arb ball ``b``."""
+    def dyadic(x: Any) -> Any:
+        m, e = x.man_exp()
+        m, e = int(m), int(e)
+        return Q(m * (1 << e)) if e >= 0 else Q(m, 1 << -e)
+    return dyadic(b.mid()) - dyadic(b.rad()), dyadic(b.mid()) + dyadic(b.rad())
+
+
+def _expectation_for(street: Any, params: WalkParams, decision: Decision) -> Any:
+    """The :class:`~exactstreet.expectation.Expectation` the verdict was read from: the
+    decision's own when it carries one (``decision.expectation``), else computed again exactly
+    as :func:`~exactstreet.expectation.rand_ratio_decider` does (refined until decided, down to
+    ``tol = 1e-9``)."""
+    from . import expectation
+
+    e = getattr(decision, "expectation", None)
+    if e is not None:
+        return e
+
+    def decided(lo: Any, hi: Any) -> bool:
+        return hi is None or expectation.compare_enclosure(lo, hi) != "undecided"
+
+    return expectation.expected_ratio(street, reading=params.reading, unit=params.unit,
+                                      tol=Q(1, 10**9), max_moves=params.max_moves,
+                                      stop=decided)
+
+
+def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
+               inp: Any) -> dict[str, Any]:
+    """The walk of one decided box, written as constructions in the step factors ``m_k``.
+
+    The walk is run again over the whole box exactly as the expectation runs it
+    (:func:`exactstreet.expectation._walk_box`: the paper's policy with placeholder ``eps`` per
+    funnel, the world :class:`~exactstreet.expectation._ParamWorld` that walks a stage of
+    funnel ``k`` as ``a_i u m_k``), keeping each command and the policy's funnel stage.
+    Raises :class:`~exactstreet.errors.InputError` when the box's walk no longer decides (the
+    expectation changed under the certificate)."""
+    from . import expectation as ex
+    from .algebraic import PieceContext, SplitNeeded, param, substitute
+    from .policies import FunnelStrategy
+
+    world_cls = getattr(ex, "_ParamWorld", None)
+    placeholder = getattr(ex, "_PLACEHOLDER", None)
+    if world_cls is None or placeholder is None:
+        raise InputError("exactstreet.expectation no longer exposes its parametric world "
+                         "(_ParamWorld, _PLACEHOLDER): the expectation cannot be certified",
+                         field="claim")
+    ms = [param(f"m{k + 1}", a, b) for k, (a, b) in enumerate(zip(box.lo, box.hi,
+                                                                  strict=True))]
+    schedule = [(Fraction(k + 1, placeholder), c) for k, c in enumerate(box.coins)]
+    funnel_of = {e: k for k, (e, _) in enumerate(schedule)}
+    policy = FunnelStrategy(reading, randomized=True, schedule=schedule)
+    world = world_cls(street, unit=unit, oracle=reading == "oracle",
+                      record_truth=reading == "oracle")
+    world.factors = {e: m for (e, _), m in zip(schedule, ms, strict=True)}
+    centre = [(m, (a + b) / 2) for m, a, b in zip(ms, box.lo, box.hi, strict=True)]
+    P = street.polygon
+    try:
+        with PieceContext(fork=False):
+            steps: list[tuple[Any, Any, Any, frozenset[int]]] = []
+            obs = world.observe()
+            cmd = policy.start(obs)
+            for _ in range(max_moves):
+                stage = policy.state().funnel
+                obs = world.execute(cmd)
+                steps.append((cmd, stage, world.trace[-1], world.on))
+                if world.at_target():
+                    break
+                cmd = policy.step(obs)
+            else:
+                raise InputError(f"a box's walk does not reach t within {max_moves} moves",
+                                 field="claim")
+            path: list[dict[str, Any]] = [{"at": "vertex", "vertex": inp(street.s)}]
+            moves: list[dict[str, Any]] = []
+            for i, (cmd, stage, r, on) in enumerate(steps):
+                events, lines = [], []
+                for e in r.events:
+                    line = None
+                    if e.line is not None:
+                        line = (e.line.origin, e.line.exit.point)
+                    elif e.kind in ("target-seen", "target-lost") and \
+                            _vertex_of(P, e.point) is None:
+                        line = _line_through(world, e.point, [
+                            (world.segs[j][2], world.segs[j][3]) for j in sorted(on)
+                            if world.segs[j][0] == "target"])
+                    lines.append(line)
+                    where = "stop" if _same_point(e.point, r.stop) else \
+                        "start" if _same_point(e.point, r.start) else None
+                    if where is None:
+                        raise InputError(f"move {i + 1}: an event at neither end of the move",
+                                         field="walk")
+                    events.append({"kind": e.kind, "at": where,
+                                   "vertices": [inp(v) for v in e.vertices],
+                                   "line": None if line is None else
+                                   [[_q(line[0][0]), _q(line[0][1])],
+                                    [_q(line[1][0]), _q(line[1][1])]]})
+                is_stage = isinstance(cmd, MoveToward) and cmd.eps in funnel_of
+                k = _vertex_of(P, r.stop)
+                node: dict[str, Any] = {}
+                if k is not None:
+                    node = {"at": "vertex", "vertex": inp(k)}
+                elif r.reason == "event":
+                    for j, line in enumerate(lines):
+                        if line is not None and events[j]["at"] == "stop" and \
+                                orientation(line[0], line[1], r.stop) == 0 and \
+                                orientation(line[0], line[1], r.start) != 0:
+                            node = {"at": "cross", "toward": inp(r.toward), "event": j}
+                            break
+                if not node:
+                    if not is_stage:
+                        raise InputError(f"move {i + 1}: a stop that is neither a vertex, a "
+                                         "crossing nor a funnel stage's metric step",
+                                         field="walk")
+                    node = {"at": "step", "toward": inp(r.toward)}
+                if node["at"] != "vertex":
+                    node["approx"] = [to_decimal(substitute(c, centre), _DIGITS)
+                                      for c in r.stop]
+                path.append(node)
+                move: dict[str, Any] = {
+                    "command": "to-target" if isinstance(cmd, MoveToTarget) else "toward",
+                    "toward": None if r.toward is None else inp(r.toward),
+                    "reason": r.reason, "events": events, "stage": None}
+                if is_stage:
+                    assert stage is not None
+                    side = stage.first if stage.stage % 2 == 1 else (
+                        "left" if stage.first == "right" else "right")
+                    move["stage"] = {"funnel": funnel_of[cmd.eps], "index": int(stage.stage),
+                                     "side": side, "resume": bool(cmd.resume)}
+                moves.append(move)
+    except SplitNeeded as exc:
+        raise InputError(f"the walk of box {box.to_json()} does not decide over the box "
+                         f"({exc})", field="claim") from None
+    return {"reached": True, "path": path, "moves": moves}
+
+
+def _expectation_json(street: Any, params: WalkParams, decision: Decision) -> dict[str, Any]:
+    """The entry's ``expectation``: the subdivision (each box's coins, ``m`` intervals, kind,
+    probability, proved contribution and ratio range) and, for every decided box, its walk
+    as constructions in the step factors; the shortest path once (docs/certificates.md, "The
+    certified expectation")."""
+    import flint
+
+    from .expectation import PREC
+    from .shortest_path import shortest_path
+
+    e = _expectation_for(street, params, decision)
+    if e.verdict().status != decision.verdict.status:
+        raise InputError(f"the expectation computed again says {e.verdict().status}, the "
+                         f"verdict {decision.verdict.status}", field="claim")
+    if is_real(e.unit):
+        raise InputError("a certificate needs a rational step unit", field="unit")
+    P = street.polygon
+    inp = P.input_index
+    sp = shortest_path(P, street.s, street.t)
+    pieces = []
+    for p in e.pieces:
+        with flint.ctx.workprec(PREC):
+            plo, phi = _arb_ends(p.box.probability())
+        rec: dict[str, Any] = {**p.box.to_json(), "kind": p.kind, "lo": _q(p.lo),
+                               "hi": None if p.hi is None else _q(p.hi),
+                               "probability": [_q(plo), _q(phi)],
+                               "ratio": None if p.ratio_lo is None or p.ratio_hi is None
+                               else [_q(p.ratio_lo), _q(p.ratio_hi)]}
+        if p.kind in ("exact", "taylor"):
+            rec["walk"] = _box_trace(street, p.box, e.reading, e.unit, params.max_moves, inp)
+        pieces.append(rec)
+    return {"reading": e.reading, "unit": _q(e.unit),
+            "enclosure": [_q(e.lo), None if e.hi is None else _q(e.hi)],
+            "shortest": {"vertices": [inp(v) for v in sp],
+                         "length": _enclosure(e.shortest_length)},
+            "pieces": pieces}
+
+
 def certificate_for(street: Any, entries: Sequence[tuple[str, WalkParams, Decision]], *,
                     extra: dict[str, Any] | None = None) -> dict[str, Any]:
     """One certificate for ``street`` and its claim entries ``(claim_id, params, decision)``.
 
-    A claim of :data:`CERTIFIABLE` with a walk gets the walk's constructions; an ``undecided``
-    verdict of any claim is written without a walk (it asserts nothing to check).  Any other
-    entry raises :class:`~exactstreet.errors.InputError` naming ``claim``: the checker could
-    not re-derive it, and a certificate that cannot be checked is not issued.
+    A claim of :data:`CERTIFIABLE` with a walk gets the walk's constructions; a decided
+    ``rand-ratio-5.33`` gets its expectation's subdivision (``expectation``: the decision's
+    ``expectation`` attribute when present, else computed again as its decider does); an
+    ``undecided`` verdict of any claim is written without a walk (it asserts nothing to
+    check).  Any other entry raises :class:`~exactstreet.errors.InputError` naming
+    ``claim``: the checker could not re-derive it, and a certificate that cannot be checked is
+    not issued.
     ``extra`` (JSON-ready, exact strings) is stored unchecked under ``"extra"``.
     """
     P = street.polygon
@@ -285,7 +476,10 @@ def certificate_for(street: Any, entries: Sequence[tuple[str, WalkParams, Decisi
         if v.claim != claim:
             raise InputError(f"entries[{idx}]: the verdict is for {v.claim!r}, not {claim!r}",
                              field="claim")
-        if decision.walk is not None and claim in CERTIFIABLE:
+        if claim == EXPECTATION_CLAIM and v.status != "undecided":
+            entry["expectation"] = _expectation_json(street, effective_params(claim, params),
+                                                     decision)
+        elif decision.walk is not None and claim in CERTIFIABLE:
             entry["walk"] = _walk_json(street, params, decision.walk)
         elif v.status != "undecided":
             raise InputError(f"entries[{idx}]: claim {claim!r} with a {v.status} verdict "

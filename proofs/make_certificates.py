@@ -4,14 +4,15 @@ For every ``proofs/instances/<name>.json`` with its ``<name>.verdict.json`` (cla
 parameters), decide the claim again with :func:`exactstreet.claims.decide` and, when
 :mod:`exactstreet.certificates` is importable and the claim is certifiable there, write the
 certificate with ``certificate_for(street, [(claim, params, decision)])`` and
-``write_certificate``.  A claim the checker cannot re-derive (the certified expectation of
-``rand-ratio-5.33``) is reported and skipped; its verdict JSON keeps the enclosure.  A verdict
-that no longer matches the committed one stops the script with exit 1 (the dossier would be
-stale).
+``write_certificate``.  ``rand-ratio-5.33`` (the certified expectation) is certified by its
+subdivision: every box with its probability, its proved contribution and its walk as
+constructions in the step factors, which the checker re-verifies over the whole box
+(docs/certificates.md, "The certified expectation").  A claim the checker cannot re-derive is
+reported and skipped.  A verdict that no longer matches the committed one stops the script
+with exit 1 (the dossier would be stale).
 
 Run from the project root: ``python3 -m proofs.make_certificates``.  Check the results with
-the independent checker (``exactstreet verify proofs/certificates/*.cert.json`` once the CLI
-has it).
+the independent checker: ``exactstreet verify proofs/certificates/<name>.cert.json``.
 """
 
 from __future__ import annotations

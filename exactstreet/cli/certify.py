@@ -220,11 +220,14 @@ def decide_all(street: Any, todo: list[tuple[str, WalkParams]], *,
 def certifiable(entries: list[tuple[str, WalkParams, Decision]], names: tuple[str, ...]
                 ) -> list[tuple[str, WalkParams, Decision]]:
     """The entries a certificate holds: the claims the checker re-derives (``names``), with
-    their walks (or ``undecided``, asserting nothing).  The others are reported, not certified
+    their walks (``rand-ratio-5.33``: with its expectation's subdivision, which
+    :func:`exactstreet.certificates.certificate_for` writes), or ``undecided``, asserting
+    nothing.  The others are reported, not certified
     (:func:`exactstreet.certificates.certificate_for` refuses a decided one, and the checker
     refuses any entry of a claim it cannot re-derive)."""
     return [e for e in entries if e[0] in names
-            and (e[2].walk is not None or e[2].verdict.status == "undecided")]
+            and (e[2].walk is not None or e[2].verdict.status == "undecided"
+                 or e[0] == "rand-ratio-5.33")]
 
 
 # -- output -------------------------------------------------------------------------------------
@@ -294,7 +297,9 @@ def run(args: argparse.Namespace) -> int:
     in_cert = certifiable(entries, certificates.CERTIFIABLE)
     cert = certificates.certificate_for(street, in_cert, extra={
         "command": "certify", "source": inp.source, "name": inp.name})
-    checked = {(c, p.strategy) for c, p, d in in_cert if d.walk is not None}
+    checked = {(c, p.strategy) for c, p, d in in_cert
+               if d.walk is not None or (c == "rand-ratio-5.33"
+                                         and d.verdict.status != "undecided")}
     report_html = None
     if not args.no_report:
         # the report is built before anything is written: a failure leaves no file behind
