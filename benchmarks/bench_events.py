@@ -15,9 +15,18 @@ Sign decisions: every decision of :mod:`exactstreet.algebraic` is counted by rou
 ``ball`` by precision, ``linear``, ``bound``, ``sympy``) by wrapping its decision function for
 the run; algebraic exposes no counters of its own.
 
-Timings are floats: measurements, not geometry.
+Timings are floats: measurements, not geometry.  ``--baseline`` walks again with
+``filters.FAST_PATHS`` off (the exact path the filters replace; the grouping of crossing
+parameters is the new sort in both) and checks the same stops and events.
 
-Usage: python benchmarks/bench_events.py [--moves 6] [--step 2] [--sizes 100,1000]
+Measured (2 noisy cores shared with other helpers, tests running beside; one walk each):
+zigzag n=98, 4 moves, 7 events: 3.4 s = 2.08 events/s, baseline 18.5 s = 0.38/s (x5.5);
+comb n=100, 2 moves, 26 stops, 72 events: 5.0 s = 14.3/s, baseline 9.4 s = 7.7/s (x1.9).
+comb n=996 (154,012 critical lines, 29-76 s to build): the first move (126 events) took
+14 s with the fast paths against 114 s before (under cProfile); later moves from Real
+points were dominated, before the grouping fix, by O(k^2) exact equality tests.
+
+Usage: python benchmarks/bench_events.py [--moves 3] [--baseline] [--step 2] [--sizes 100,1000]
 [--families zigzag,comb]
 """
 
@@ -28,7 +37,7 @@ import collections
 import statistics
 import time
 
-from exactstreet import algebraic
+from exactstreet import algebraic, filters
 from exactstreet.algebraic import point_toward
 from exactstreet.critical import critical_lines
 from exactstreet.gaps import sense_gaps
@@ -108,11 +117,14 @@ def reading_cost(inst, repeat: int = 3) -> tuple[float, float]:  # type: ignore[
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--moves", type=int, default=6)
+    ap.add_argument("--moves", type=int, default=3)
     ap.add_argument("--step", default="2")
     ap.add_argument("--sizes", default="100,1000")
     ap.add_argument("--families", default="zigzag,comb",
                     help="which street families to walk (zigzag, comb)")
+    ap.add_argument("--baseline", action="store_true",
+                    help="also walk with the filtered fast paths off (filters.FAST_PATHS) and "
+                         "print the speed-up; the walks must agree")
     args = ap.parse_args()
     families = set(args.families.split(","))
     step = Q(args.step)
@@ -128,15 +140,28 @@ def main() -> None:
             lines = critical_lines(inst.polygon())
             tl = time.perf_counter() - t0
             ROUTES.clear()
+            filters.STATS.reset()
             w = walk(inst, args.moves, step, lines)
             decided = sum(ROUTES.values())
+            routes = ROUTES.most_common()
             print(f"{inst.family:7s} n={n:5d}  critical lines: {len(lines)} in {tl:.1f} s  "
                   f"reading: rational {tr * 1e3:8.1f} ms, Real "
                   f"{ta * 1e3:8.1f} ms (x{ta / tr:5.1f})  walk: {w['moves']} moves, "
                   f"{w['stops']} stops, {w['events']} events in {w['seconds']:.1f} s = "
                   f"{w['events_per_s']:.2f}/s")
-            print(f"        sign decisions during the walk: {decided} "
-                  + ", ".join(f"{k} {v}" for k, v in ROUTES.most_common()))
+            print(f"        exact sign decisions (algebraic) during the walk: {decided} "
+                  + ", ".join(f"{k} {v}" for k, v in routes)
+                  + f"; float-filter fallbacks to exact: {filters.STATS.exact_sides} sides")
+            if args.baseline:
+                filters.FAST_PATHS = False
+                try:
+                    b = walk(inst, args.moves, step, lines)
+                finally:
+                    filters.FAST_PATHS = True
+                assert b["events"] == w["events"] and b["stops"] == w["stops"], (b, w)
+                print(f"        baseline (FAST_PATHS off): {b['seconds']:.1f} s, "
+                      f"{b['events_per_s']:.2f} events/s; speed-up x"
+                      f"{b['seconds'] / w['seconds']:.1f}")
 
 
 if __name__ == "__main__":

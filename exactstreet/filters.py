@@ -101,6 +101,12 @@ class FilterStats:
 #: Module-wide counters; reset with ``STATS.reset()``.
 STATS = FilterStats()
 
+#: The filtered fast paths for moves and Real query points (:func:`segments_maybe_meeting`,
+#: :func:`point_sides`, :func:`locate_ball`).  Set to ``False`` only to measure or test the
+#: exact path they replace (``benchmarks/bench_events.py --baseline``, tests/test_perf_*.py):
+#: the results are the same either way.
+FAST_PATHS = True
+
 
 # -- conversion --------------------------------------------------------------------------------
 
@@ -699,3 +705,246 @@ def ray_exits_fast(polygon: Polygon, origins: Sequence[Point],
     if len(origins) != len(directions):
         raise ValueError(f"{len(origins)} origins but {len(directions)} directions")
     return [ray_first_exit_fast(polygon, o, d) for o, d in zip(origins, directions, strict=True)]
+
+
+# -- points known to a radius: motions and Real query points (Lemma 4) ------------------------
+
+
+def point_ball(p: Point, /, bits: int = 96) -> tuple[float, float, float] | None:
+    """Doubles ``(fx, fy)`` and a float ``r`` with ``|p_x - fx| <= r`` and ``|p_y - fy| <= r``
+    for an exact point ``p`` (rational or :class:`~exactstreet.algebraic.Real` coordinates),
+    or ``None`` when a centre falls outside range (R) or no enclosure is available (a Real
+    depending on free parameters).
+
+    A rational coordinate is converted correctly rounded and its error computed exactly; a
+    Real one is enclosed by certified ball arithmetic to width ``2**-bits``
+    (:func:`~exactstreet.algebraic.enclosure`).  ``r`` is rounded up: a proven radius.
+
+    >>> point_ball((1, Q(1, 3)))[2] > 0
+    True
+    """
+    from .algebraic import enclosure, is_real  # layer 0; imported here to keep import cheap
+
+    out: list[float] = []
+    err = Q(0)
+    for c in p:
+        try:
+            if is_real(c) and not c.is_rational():
+                lo, hi = enclosure(c, bits)
+                mid = (lo + hi) / 2
+                half = (hi - lo) / 2
+            else:
+                mid = Q(enclosure(c, 0)[0]) if is_real(c) else Q(c)
+                half = Q(0)
+            f = _to_float(mid)
+        except (OverflowError, ArithmeticError, ValueError):
+            return None
+        except Exception:  # noqa: BLE001 - parameters, undecided: no filter, the exact path
+            return None
+        if not _in_range(f) or (f == 0.0 and mid != 0):
+            return None
+        e = abs(mid - Q(f)) + half  # Q(float) is exact
+        if e > err:
+            err = e
+        out.append(f)
+    r = _float_above(err) if err else 0.0
+    return out[0], out[1], r
+
+
+@dataclass(frozen=True)
+class SegmentArrays:
+    """Doubles of the end points of many closed segments with rational end points, for
+    :func:`segments_maybe_meeting` (``ok``: both ends converted within range (R))."""
+
+    ax: np.ndarray
+    ay: np.ndarray
+    bx: np.ndarray
+    by: np.ndarray
+    m: np.ndarray
+    ok: np.ndarray
+
+
+def segment_arrays(segments: Sequence[tuple[Point, Point]], /) -> SegmentArrays:
+    """The :class:`SegmentArrays` of ``segments`` (each ``(a, b)``, rational, ``a == b``
+    allowed).  Time: O(len(segments)) conversions."""
+    k = len(segments)
+    vals = np.zeros((k, 4), dtype=np.float64)
+    ok = np.ones(k, dtype=bool)
+    for i, (a, b) in enumerate(segments):
+        try:
+            row = [_to_float(Q(c)) for c in (a[0], a[1], b[0], b[1])]
+        except (OverflowError, TypeError, ValueError):
+            ok[i] = False
+            continue
+        if all(_in_range(f) and (f != 0.0 or c == 0)
+               for f, c in zip(row, (a[0], a[1], b[0], b[1]), strict=True)):
+            vals[i] = row
+        else:
+            ok[i] = False
+    ax, ay, bx, by = (vals[:, j].copy() for j in range(4))
+    m = np.maximum.reduce([np.abs(ax), np.abs(ay), np.abs(bx), np.abs(by)])
+    return SegmentArrays(ax, ay, bx, by, m, ok)
+
+
+def _ball_orientation(px: Any, py: Any, qx: Any, qy: Any, sx: Any, sy: Any, m: Any,
+                      r: float) -> np.ndarray:
+    """Certified signs of ``orientation(p, q, s)`` where the exact points are within ``r``
+    (max norm) of doubles given, or are rationals whose doubles are given (Lemma 4 of
+    ``docs/filters.md``): ``m`` bounds the doubles' magnitudes; 0 where uncertain."""
+    det = (qx - px) * (sy - py) - (qy - py) * (sx - px)
+    bound = (m * m) * _ORIENT_FACTOR + 32.0 * r * (m + r)
+    return _certified_sign(det, bound)
+
+
+def segments_maybe_meeting(arrs: SegmentArrays, a: Point, b: Point, /) -> np.ndarray:
+    """Indices (increasing) of the segments of ``arrs`` that may meet the closed segment
+    ``ab`` (exact end points, rational or Real; ``a != b``): every segment left out is proven
+    disjoint from it.  A segment is left out when its end points are certified strictly on
+    one side of the line ``ab``, or ``a`` and ``b`` strictly on one side of its line, or the
+    bounding boxes are certified disjoint (Lemma 4); everything else is kept, so the caller
+    decides it exactly as before.  All indices when ``a`` or ``b`` has no ball.
+
+    Time: O(k) numpy work for k segments, plus two enclosures.
+    """
+    k = len(arrs.ok)
+    if not FAST_PATHS:
+        return np.arange(k)
+    ba, bb = point_ball(a), point_ball(b)
+    if ba is None or bb is None:
+        return np.arange(k)
+    Ax, Ay, ra = ba
+    Bx, By, rb = bb
+    r = max(ra, rb)
+    mm = max(abs(Ax), abs(Ay), abs(Bx), abs(By))
+    m = np.maximum(arrs.m, mm)
+    s1 = _ball_orientation(Ax, Ay, Bx, By, arrs.ax, arrs.ay, m, r)
+    s2 = _ball_orientation(Ax, Ay, Bx, By, arrs.bx, arrs.by, m, r)
+    s3 = _ball_orientation(arrs.ax, arrs.ay, arrs.bx, arrs.by, Ax, Ay, m, r)
+    s4 = _ball_orientation(arrs.ax, arrs.ay, arrs.bx, arrs.by, Bx, By, m, r)
+    # boxes: rounding to nearest is monotone; the margin covers the conversion of the
+    # segment's ends (2u of their magnitude), the ball radius and the roundings of the test
+    e = 2.0**-50 * m + 2.0 * r
+    sx_lo, sx_hi = np.minimum(arrs.ax, arrs.bx), np.maximum(arrs.ax, arrs.bx)
+    sy_lo, sy_hi = np.minimum(arrs.ay, arrs.by), np.maximum(arrs.ay, arrs.by)
+    apart = ((sx_hi < min(Ax, Bx) - e) | (sx_lo > max(Ax, Bx) + e)
+             | (sy_hi < min(Ay, By) - e) | (sy_lo > max(Ay, By) + e))
+    missed = arrs.ok & (((s1 * s2) > 0) | ((s3 * s4) > 0) | apart)
+    return np.flatnonzero(~missed)
+
+
+def _ball_margin(arr: _Arrays, ball: tuple[float, float, float]) -> np.ndarray:
+    # per-vertex margin of Lemma 4's box tests: conversion of the vertex (2u of its
+    # magnitude), the ball radius, and the roundings of the test itself
+    px, py, r = ball
+    return 2.0**-50 * np.maximum(arr.mv, max(abs(px), abs(py))) + 2.0 * r
+
+
+def locate_ball(polygon: Polygon, p: Point, /) -> tuple[Location, tuple[str, int] | None] | None:
+    """``(location, feature)`` of the exact point ``p`` (rational or
+    :class:`~exactstreet.algebraic.Real` coordinates): the feature is
+    :meth:`Polygon.boundary_feature`'s answer (the first vertex equal to ``p``, else the first
+    edge containing it), the location :meth:`Polygon.locate`'s.  ``None`` when ``p`` has no
+    ball or the polygon is outside range (R) (the caller runs the exact methods).
+
+    Method (Lemma 4 of ``docs/filters.md``): a vertex can equal ``p`` only if its double lies
+    within the margin of ``p``'s ball; ``p`` can lie on an edge only if the edge's box meets
+    the ball and the orientation is not certified nonzero; the winding number's half-open
+    comparisons and crossing signs are certified from the floats where the margin allows.
+    Every uncertain case is decided by the same exact comparisons as the reference, in the
+    same order.  Time: O(n) numpy work plus exact work on the uncertain vertices and edges.
+    """
+    if not FAST_PATHS:
+        return None
+    arr = _arrays(polygon)
+    ball = point_ball(p)
+    if arr is None or ball is None:
+        return None
+    px, py, r = ball
+    V, n = polygon.vertices, polygon.n
+    e = _ball_margin(arr, ball)
+    near_x = np.abs(arr.xs - px) <= e
+    near_y = np.abs(arr.ys - py) <= e
+    for k in np.flatnonzero(near_x & near_y).tolist():
+        v = V[k]
+        if v[0] == p[0] and v[1] == p[1]:
+            return Location.BOUNDARY, ("vertex", k)
+    ee = np.maximum(e, np.roll(e, -1))
+    box = ((arr.xlo - ee <= px) & (px <= arr.xhi + ee)
+           & (arr.ylo - ee <= py) & (py <= arr.yhi + ee))
+    cand = np.flatnonzero(box)
+    if len(cand):
+        nx = (cand + 1) % n
+        m = np.maximum(arr.me[cand], max(abs(px), abs(py)))
+        s = _ball_orientation(arr.xs[cand], arr.ys[cand], arr.xs[nx], arr.ys[nx], px, py, m, r)
+        for k in cand[s == 0].tolist():
+            STATS.exact_sides += 1
+            if on_segment(p, *polygon.edge(k)):
+                return Location.BOUNDARY, ("edge", k)
+    # winding number, half-open rule of Polygon.locate; p is on no edge
+    cmp = (arr.ys > py + e).astype(np.int8) - (arr.ys < py - e).astype(np.int8)
+    for k in np.flatnonzero(cmp == 0).tolist():
+        vy = V[k][1]
+        cmp[k] = 1 if vy > p[1] else (-1 if vy < p[1] else 0)
+    cnext = np.roll(cmp, -1)
+    up = (cmp <= 0) & (cnext > 0)
+    down = (cnext <= 0) & (cmp > 0)
+    cand = np.flatnonzero(up | down)
+    winding = 0
+    if len(cand):
+        nx = (cand + 1) % n
+        m = np.maximum(arr.me[cand], max(abs(px), abs(py)))
+        s = _ball_orientation(arr.xs[cand], arr.ys[cand], arr.xs[nx], arr.ys[nx], px, py, m, r)
+        for pos in np.flatnonzero(s == 0).tolist():
+            STATS.exact_sides += 1
+            c = cross(*polygon.edge(int(cand[pos])), p)
+            s[pos] = 1 if c > 0 else (-1 if c < 0 else 0)
+        is_up = up[cand]
+        winding = int(np.count_nonzero(is_up & (s > 0)) - np.count_nonzero(~is_up & (s < 0)))
+    return (Location.INTERIOR if winding else Location.EXTERIOR), None
+
+
+def point_sides(polygon: Polygon, o: Point, d: Point, /
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """Certified signs of ``dx (vy - oy) - dy (vx - ox)`` for every vertex ``v`` (the side of
+    ``v`` with respect to the line through ``o`` along ``d``), ``0`` where the filter cannot
+    certify (the caller decides those exactly), with certified enclosures ``lo < t < hi`` of
+    the projections ``t = dx (vx - ox) + dy (vy - oy)``; ``None`` without balls for ``o`` and
+    ``d``.  ``o`` and ``d`` may have :class:`~exactstreet.algebraic.Real` coordinates.
+
+    Bound (Lemma 4 of ``docs/filters.md``): Lemma 2's ``32 u D M`` for the balls' centres plus
+    ``8 (r_d + r_o)(M + D + r_d + r_o)`` for their radii.  Time: O(n) numpy work.
+    """
+    if not FAST_PATHS:
+        return None
+    arr = _arrays(polygon)
+    bo, bd = point_ball(o), point_ball(d)
+    if arr is None or bo is None or bd is None:
+        return None
+    ox, oy, ro = bo
+    dx, dy, rd = bd
+    big_d = max(abs(dx), abs(dy))
+    if big_d == 0.0:
+        return None
+    m = np.maximum(arr.mv, max(abs(ox), abs(oy)))
+    side = dx * (arr.ys - oy) - dy * (arr.xs - ox)
+    rr = rd + ro
+    bound = (big_d * m) * _RAY_FACTOR + 8.0 * rr * (m + big_d + rr)
+    proj = dx * (arr.xs - ox) + dy * (arr.ys - oy)
+    # interval ends: twice the bound survives the rounding of proj -+ bound (Lemma 2)
+    return _certified_sign(side, bound), proj - 2.0 * bound, proj + 2.0 * bound
+
+
+def real_interval(x: Any, /, bits: int = 64) -> tuple[float, float] | None:
+    """Doubles ``lo <= x <= hi`` for an exact number ``x`` (rational or
+    :class:`~exactstreet.algebraic.Real`), or ``None`` (no enclosure, or beyond the double
+    range).  Certified: a ball enclosure rounded outward by one ulp each way."""
+    from .algebraic import enclosure, is_real
+
+    if not FAST_PATHS:
+        return None
+    try:
+        lo, hi = enclosure(x, bits) if is_real(x) else (Q(x), Q(x))
+        return (float(np.nextafter(_to_float(Q(lo)), -np.inf)),
+                float(np.nextafter(_to_float(Q(hi)), np.inf)))
+    except Exception:  # noqa: BLE001 - parameters, undecided, overflow: the exact path
+        return None

@@ -42,6 +42,7 @@ from typing import Any
 
 from .algebraic import enclosure, is_real
 from .errors import InputError
+from .filters import locate_ball, point_sides
 from .kernel import Point, cross, exact_div
 from .polygon import Location, Polygon, format_point
 from .rational import Q, parse_rational
@@ -165,6 +166,15 @@ def exact_point(p: Any, name: str, /) -> Point:
 
 
 def _locate(polygon: Polygon, p: Point, name: str) -> tuple[Location, tuple[str, int] | None]:
+    # the filtered location gives the same feature and location as the exact methods
+    # (:func:`~exactstreet.filters.locate_ball`); O(n) numpy work instead of O(n) exact
+    # decisions, which at a Real point are ball evaluations each
+    fast = locate_ball(polygon, p)
+    if fast is not None:
+        location, feat = fast
+        if location == Location.EXTERIOR:
+            raise InputError(f"{name} {format_point(p)} lies outside the polygon", field=name)
+        return location, feat
     feat = polygon.boundary_feature(p)
     if feat is not None:
         return Location.BOUNDARY, feat
@@ -198,26 +208,60 @@ def _exit_param(polygon: Polygon, o: Point, d: Point, on_ray: int | None = None)
     best = None
     pts = polygon.vertices
     n = len(pts)
-    side = [Q(0) if k == on_ray else dx * (y - oy) - dy * (x - ox)
-            for k, (x, y) in enumerate(pts)]
+    # signs of the sides: certified by the float filter where it can (point_sides, exact
+    # signs), the exact expression elsewhere; only the signs are used below
+    fast = point_sides(polygon, o, d)
+    side: list[Any] = []
+    for k, (x, y) in enumerate(pts):
+        if k == on_ray:
+            side.append(0)
+        elif fast is not None and fast[0][k]:
+            side.append(int(fast[0][k]))
+        else:
+            s = dx * (y - oy) - dy * (x - ox)
+            side.append(1 if s > 0 else (-1 if s < 0 else 0))
+    # the candidates: edges crossed at an interior point, vertices on the line.  With the
+    # filter, each has a certified enclosure [lo, hi] of its projection along d (an edge's
+    # crossing lies between its ends' projections): an edge crossed behind o (hi < 0) is
+    # skipped, and the rest are taken by increasing lo until lo exceeds the best's hi (then it
+    # is certainly farther: same minimum, decided by the same exact comparisons)
+    cands: list[tuple[float, float, int, bool]] = []
     for k in range(n):
         s0, s1 = side[k], side[(k + 1) % n]
-        if (s0 > 0 and s1 < 0) or (s0 < 0 and s1 > 0):
+        if s0 * s1 < 0:
+            if fast is None:
+                cands.append((0.0, 0.0, k, True))
+            else:
+                k1 = (k + 1) % n
+                hi = max(fast[2][k], fast[2][k1])
+                if hi >= 0:
+                    cands.append((min(fast[1][k], fast[1][k1]), hi, k, True))
+        if s0 == 0:
+            cands.append((0.0, 0.0, k, False) if fast is None else
+                         (fast[1][k], fast[2][k], k, False))
+    if fast is not None:
+        cands.sort(key=lambda c: (c[0], c[2], c[3]))
+    best_hi = None
+    for low, high, k, is_edge in cands:
+        if best_hi is not None and low > best_hi:
+            break
+        lam = None
+        if is_edge:
             (ax, ay), (bx, by) = pts[k], pts[(k + 1) % n]
             ex, ey = bx - ax, by - ay
             den = dx * ey - dy * ex
             num = (ax - ox) * ey - (ay - oy) * ex
             if (num > 0) == (den > 0) and num != 0:
                 lam = exact_div(num, den)
-                if best is None or lam < best:
-                    best = lam
-        if s0 == 0:
+        else:
             x, y = pts[k]
             t = (x - ox) * dx + (y - oy) * dy
             if t > 0 and not polygon.cone_contains(k, d):
                 lam = exact_div(t, dx * dx + dy * dy)
-                if best is None or lam < best:
-                    best = lam
+        if lam is not None and (best is None or lam < best):
+            best = lam
+            if fast is not None:
+                best_hi = high
     if best is None:  # pragma: no cover - a ray from inside a bounded polygon must leave it
         raise AssertionError("a ray from inside a bounded polygon must leave it")
     return best

@@ -346,14 +346,16 @@ def test_out_of_range_goes_to_the_reference():
 
 
 def test_batched_rays_and_cache_is_weak():
-    P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    # an L-shape no other test builds (other modules keep their own polygons alive, and those
+    # may sit in the cache legitimately)
+    P = Polygon.from_points([(0, 0), (28, 0), (28, 14), (14, 14), (14, 28), (0, 28)])
     rays = _rays_for(P)
     got = filters.ray_exits_fast(P, [o for o, _ in rays], [d for _, d in rays])
     assert got == [P.ray_exit(o, d) for o, d in rays]
     assert P in filters._CACHE
     del P, got
     gc.collect()
-    assert len([k for k in filters._CACHE.keys() if k.n == 6 and k.vertices[2] == (4, 2)]) == 0
+    assert len([k for k in filters._CACHE.keys() if k.n == 6 and k.vertices[2] == (28, 14)]) == 0
 
 
 def test_locate_fast_agrees():
