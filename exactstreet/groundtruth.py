@@ -225,7 +225,9 @@ def swept_pieces(polygon: Polygon, path: Sequence[Any], /,
     ``q`` (the segment ``qy`` is ``qr`` followed by ``ry``).  *Complete*: let ``y`` be seen from a
     point of ``ab`` but from neither end; walking from such a point toward ``a``, the last point
     ``q*`` that sees ``y`` has its sight line ``q* y`` blocked just beyond by a reflex vertex ``r``
-    on it, which is a gap of the points just before ``q*``; the world stops at every change of
+    on it, which is a gap of the points just before ``q*`` (with several vertices on ``q* y``,
+    the nearest to ``q*`` of those blocking the sight lines just past it: one between ``q*``
+    and ``r`` blocking ``q r`` would block ``q y`` too); the world stops at every change of
     the gaps, so along the open segment the gap vertices are constant and ``r`` sees all of
     ``ab``; ``y = r + t (r - q*)`` lies in ``V(r) ∩ C_r``.  (A path segment with a change of the
     gaps inside it is not covered by this argument: callers split paths at their event points.)

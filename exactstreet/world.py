@@ -31,6 +31,7 @@ tabled, with the reasons found by the stateful property test, in ``docs/events.m
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -38,9 +39,10 @@ from typing import Any
 from .algebraic import distance, exact_sum, point_toward, pow2, sign
 from .critical import CriticalLine, critical_lines
 from .errors import InputError
+from .filters import real_interval, segment_arrays, segments_maybe_meeting
 from .gaps import GapLabel, GapReading, sense_gaps
 from .gnt import GapNavigationTree, GntChange
-from .groundtruth import ground_truth
+from .groundtruth import ground_truth, pocket_of
 from .kernel import Point
 from .polygon import format_point
 from .rational import Q
@@ -153,6 +155,10 @@ class World:
     on: frozenset[int] = frozenset()
     #: The stretches ``(lam0, lam1, index)`` of :attr:`segs` the current move runs along.
     _stretches: list[tuple[Any, Any, int]] = field(default_factory=list, repr=False)
+    #: Float arrays of the end points of :attr:`segs` (built on the first move), for the
+    #: proven prefilter of :meth:`_candidates` (:func:`~exactstreet.filters.
+    #: segments_maybe_meeting`).
+    _seg_arrays: Any = field(default=None, repr=False, compare=False)
     #: Where the sensor state :attr:`reading` holds: ``None`` at the position itself, else
     #: ``(o, v, a, b)``, the open piece ``o + lam (v - o)``, ``a < lam < b``, the robot has just
     #: crossed into (it stopped on the critical line at ``lam = a``).  For the verifier.
@@ -319,6 +325,13 @@ class World:
         before (is hidden after): else it was seen, not a gap, and it appears (disappears) at
         its inflection ray.  Decided by one exact visibility test at the sample point.
 
+        A split ``(a, b)`` also needs ``b`` in the pocket of ``a`` before (a merge: after),
+        decided exactly at the sample point (:func:`~exactstreet.groundtruth.pocket_of`).
+        With collinear reflex vertices several pair lines sharing ``b`` pass through ``m``
+        (``a1, a2, b`` on one line: the robot standing on ``a1`` sees ``b`` grazing ``a2``),
+        and only the line of the gap whose pocket held ``b`` explains it: ``b``'s pocket is a
+        part of that gap's, so it must carry that gap's flag (the GNT split rule).
+
         ``touched``: gaps of ``after`` whose inflection ray the robot stops on (see
         :meth:`_touched`): their pocket is empty there — seen entirely, edge-on.  One present
         before as a non-primitive gap disappears and a new one appears, primitive, as when
@@ -329,6 +342,14 @@ class World:
 
         def hidden_at(q: Point, b: int) -> bool:
             return not is_visible(P, q, P.vertices[b])
+
+        def held(q: Point, gaps: dict[int, Any], a: int, b: int) -> bool:
+            # whether the pocket of gap a at q (a sample of a piece) holds vertex b: the gap
+            # that splits off b is the one whose pocket held it (and b merges into the one
+            # whose pocket holds it after).  Several pair lines (a, b) sharing b pass through m
+            # when reflex vertices are collinear (a1, a2, b on one line, the robot on it or
+            # standing on a1); only the holder's line explains the change.  O(n log n).
+            return pocket_of(P, q, gaps[a]).hides_vertex(b, P.n)
 
         bv = {g.vertex: g for g in before.gaps}
         av = {g.vertex: g for g in after.gaps}
@@ -350,7 +371,8 @@ class World:
         def split_along(c: CriticalLine) -> bool:
             # a splits and b shows behind it (b was hidden, and its pocket is not empty)
             a, b = c.vertices
-            if not (a in bv and b in new and b not in touched and hidden_at(before_at, b)):
+            if not (a in bv and b in new and b not in touched and hidden_at(before_at, b)
+                    and held(before_at, bv, a, b)):
                 return False
             new.remove(b)
             out.append(WorldEvent("split", (a, b), m, c, self.gnt.split(a, b, av[b].label.value)))
@@ -392,7 +414,8 @@ class World:
                 new.remove(a)
                 out.append(WorldEvent("appearance", (a,), m, c,
                                       self.gnt.appear(a, av[a].label.value)))
-            if a in self.gnt.nodes and a in av and b in gone and hidden_at(after_at, b):
+            if a in self.gnt.nodes and a in av and b in gone and hidden_at(after_at, b) and (
+                    held(after_at, av, a, b)):
                 gone.remove(b)
                 out.append(WorldEvent("merge", (a, b), m, c, self.gnt.merge(a, b)))
             else:
@@ -477,7 +500,15 @@ class World:
         def proj(q: Point) -> Any:
             return ((q[0] - o[0]) * w[0] + (q[1] - o[1]) * w[1]) / dd
 
-        for i, (kind, payload, a, b) in enumerate(self.segs):
+        if self._seg_arrays is None:
+            self._seg_arrays = segment_arrays([(a, b) for _, _, a, b in self.segs])
+        # only segments that may meet the closed piece m(lo)..m(max_param) of the motion: the
+        # others are proven disjoint from it (float filter with a proven bound), so the exact
+        # tests below would drop them too; the segments through the start are always tested
+        near = set(segments_maybe_meeting(self._seg_arrays, _point_at(o, v, lo),
+                                          _point_at(o, v, max_param)).tolist())
+        for i in sorted(near | on):
+            kind, payload, a, b = self.segs[i]
             if i in on:
                 if kind != "vertex" and along(a, b):
                     ends = sorted((proj(q) for q in (a, b)), key=lambda t: t)
@@ -506,17 +537,40 @@ class World:
             if ms < 0 or sign(abs(mu_num) - abs(den)) > 0:
                 continue
             found.append((lam, i))
-        groups: list[tuple[Any, set[int]]] = []
+        # keep lo < lam <= max_param, sort (stably: the first found of equal parameters is
+        # the group's representative) and group equal ones.  Certified float enclosures
+        # decide every comparison of disjoint intervals; the rest are exact signs, as before
+        # (the old pairwise grouping made O(k^2) exact tests, zero tests among them)
+        box = {}
+        for key, x in (("lo", lo), ("hi", max_param)):
+            box[key] = real_interval(x)
+
+        def cmp(a: tuple[Any, Any], b: tuple[Any, Any]) -> int:
+            if a[0] is b[0]:
+                return 0
+            ia, ib = a[1], b[1]
+            if ia is not None and ib is not None:
+                if ia[1] < ib[0]:
+                    return -1
+                if ib[1] < ia[0]:
+                    return 1
+            return sign(a[0] - b[0])
+
+        kept: list[tuple[tuple[Any, Any], int]] = []
         for lam, i in found:
-            if sign(lam - lo) <= 0 or sign(lam - max_param) > 0:
+            iv = real_interval(lam)
+            if cmp((lam, iv), (lo, box["lo"])) <= 0 or cmp((lam, iv), (max_param, box["hi"])) > 0:
                 continue
-            for g in groups:
-                if g[0] is lam or sign(g[0] - lam) == 0:
-                    g[1].add(i)
-                    break
+            kept.append(((lam, iv), i))
+        kept.sort(key=functools.cmp_to_key(lambda a, b: cmp(a[0], b[0])))
+        groups: list[tuple[Any, set[int]]] = []
+        last: tuple[Any, Any] | None = None
+        for li, i in kept:
+            if last is not None and cmp(last, li) == 0:
+                groups[-1][1].add(i)
             else:
-                groups.append((lam, {i}))
-        groups.sort(key=lambda g: g[0])
+                groups.append((li[0], {i}))
+                last = li
         return [(lam, frozenset(ix)) for lam, ix in groups]
 
     # -- commands -------------------------------------------------------------------------------
@@ -643,6 +697,11 @@ class World:
                         for w in touched):
                     at_end = self._classify(current, final, end, end_on, before_at, end,
                                             touched)
+                    current = final
+                elif max_param == 1:
+                    # reached a vertex with the same gaps: the robot's sensor state is now the
+                    # vertex's own reading, whose cyclic order can differ from the last piece's
+                    # (gaps on one ray through the vertex collapse into its collinear groups)
                     current = final
             events += at_end
             reached = max_param == 1

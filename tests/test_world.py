@@ -24,7 +24,6 @@ import collections
 import os
 from fractions import Fraction
 
-import pytest
 from hypothesis import note, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
@@ -338,30 +337,28 @@ def test_reading_order_is_the_newest_along_a_complement():
     assert [(g.vertex, g.ray) for g in w.reading.gaps] == [(g.vertex, g.ray) for g in fresh.gaps]
 
 
-#: Found by the deep run of this stop (2026-12-14, 844th example of a fresh run on the final
-#: code): after five full moves in a zig-zag, gap 4 is primitive although its pocket holds
-#: (31/3, 85/24), never seen.  A known defect of the GNT flags, kept strict so that the fix
-#: turns it into a plain regression.
+#: Found by the deep run of this stop (2026-12-14, 844th example of a fresh run): a zig-zag in
+#: which the reflex vertices 2 = (22/3, 4/3), 12 = (26/3, 7/3) and 4 = (10, 10/3) lie on one
+#: line.  After five full moves the robot reaches 2 from 14; at 2 it sees 4 along the line,
+#: grazing 12.  Just before, 4 was in the pocket of 12 (non-primitive), not of 2 (primitive,
+#: its pocket the triangle 2, 3, (29/3, 5/2)), but the split was attributed to the first pair
+#: line through the stop, (2, 4), so 4 came out primitive although its pocket holds
+#: (31/3, 85/24), seen from no point of the path (checked exactly in
+#: test_collinear_reflex_vertices_split_off_the_holder).
 _ZIGZAG_FLAG = [("16/3", "-1/3"), ("22/3", "1/3"), ("22/3", "4/3"), ("28/3", "5/3"),
                 (10, "10/3"), ("32/3", "11/3"), (11, "17/3"), (12, "19/3"), ("34/3", 7),
                 ("31/3", "19/3"), (10, "13/3"), ("28/3", 4), ("26/3", "7/3"), ("20/3", 2),
                 ("20/3", 1), ("14/3", "1/3")]
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="GNT: a primitive gap whose pocket holds a never-seen point "
-                          "(deep run, issue 4 left open)")
-def test_deep_run_primitive_flag_in_a_zigzag(monkeypatch):
+def _zigzag_machine(picks):
     from exactstreet.rational import parse_rational
-
-    monkeypatch.setitem(globals(), "note", lambda *_: None)  # outside hypothesis: no notes
-    from exactstreet.testing import StreetInstance
 
     inst = StreetInstance(tuple((parse_rational(str(x)), parse_rational(str(y)))
                                 for x, y in _ZIGZAG_FLAG), 0, 8, "zigzag")
     state = WalkMachine()
     state.start(inst=inst)
-    for pick in (1, 2, 1, 3, 0):
+    for pick in picks:
         state.events_match_their_lines()
         state.every_change_is_explained()
         state.primitive_flags_mean_seen_pockets()
@@ -370,3 +367,71 @@ def test_deep_run_primitive_flag_in_a_zigzag(monkeypatch):
     state.events_match_their_lines()
     state.every_change_is_explained()
     state.primitive_flags_mean_seen_pockets()
+    state.tree_matches_a_fresh_reading()
+    return state
+
+
+def test_deep_run_primitive_flag_in_a_zigzag(monkeypatch):
+    monkeypatch.setitem(globals(), "note", lambda *_: None)  # outside hypothesis: no notes
+    w = _zigzag_machine((1, 2, 1, 3, 0)).world
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [
+        ("appearance", (14,)), ("split", (12, 4)), ("reached", (2,))]
+    assert not w.gnt.nodes[4].primitive
+
+
+def test_collinear_reflex_vertices_split_off_the_holder(monkeypatch):
+    # the degenerate case behind the zig-zag above, on both sides of the stop at vertex 2:
+    # arriving, 4 splits off 12 (whose pocket held it), not off 2 (the pair line (2, 4) passes
+    # through the stop too); leaving toward 14, 4 merges into 12 (not into 2, which appears
+    # there), and coming back the split restores the merged children
+    monkeypatch.setitem(globals(), "note", lambda *_: None)
+    state = _zigzag_machine((1, 2, 1, 3, 0))
+    w = state.world
+    P = w.street.polygon
+    V = P.vertices
+    a, mid, b = V[2], V[12], V[4]
+    assert (mid[0] - a[0]) * (b[1] - a[1]) == (mid[1] - a[1]) * (b[0] - a[0])
+    # the point the old classification called seen: no point of the path sees it (along each
+    # segment visibility of u changes only where a line through u and a vertex crosses it)
+    from exactstreet.visibility import is_visible
+
+    u = (Q(31, 3), Q(85, 24))
+    assert pocket_of(P, w.position, next(g for g in w.reading.gaps if g.vertex == 4)
+                     ).hidden == (5, 5)  # the triangle 4, 5, (674/63, 27/7), holding u
+    for p, q in zip(w.path, w.path[1:], strict=False):
+        d = (q[0] - p[0], q[1] - p[1])
+        ts = {Q(0), Q(1)}
+        for x in V:
+            c0 = (x[0] - u[0]) * (p[1] - u[1]) - (x[1] - u[1]) * (p[0] - u[0])
+            c1 = (x[0] - u[0]) * d[1] - (x[1] - u[1]) * d[0]
+            if c1 != 0 and 0 <= -c0 / c1 <= 1:
+                ts.add(-c0 / c1)
+        ts = sorted(ts)
+        for t in ts + [(s + r) / 2 for s, r in zip(ts, ts[1:], strict=False)]:
+            assert not is_visible(P, (p[0] + t * d[0], p[1] + t * d[1]), u)
+    h12 = w.gnt.nodes[12].handle
+    w.execute(MoveToward(w.gnt.nodes[14].handle, None))
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [
+        ("appearance", (2,)), ("merge", (12, 4)), ("reached", (14,))]
+    merged = w.gnt.nodes[12]
+    assert [k.vertex for k in merged.children] == [12, 4] and not merged.primitive
+    assert check_flags(w, sensed_point(w), state.cache, state.exempt) == []
+    w.execute(MoveToward(w.gnt.nodes[2].handle, None))
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [
+        ("appearance", (14,)), ("split", (12, 4)), ("reached", (2,))]
+    assert w.gnt.nodes[12].handle == h12 and not w.gnt.nodes[4].primitive
+    assert check_flags(w, sensed_point(w), state.cache, state.exempt) == []
+
+
+def test_reaching_t_with_no_event_reads_at_t():
+    # found by a deep run (2026-12-15): a degenerate staircase; the fifth move reaches t with
+    # no event, and the reading kept was the last piece's (gap order 2, 4, 10) although the
+    # robot stands on t, where the order is 2, 10, 4
+    w = _world([(-2, -2), (-5, -2), (-5, 1), (-8, 1), (-8, 4), (-11, 4), (-7, 8), (-4, 8),
+                (-4, 5), (-1, 5), (-1, 2), (2, 2)], 0, 6)
+    for _ in range(5):
+        if w.at_target():
+            break
+        w.execute(MoveToTarget())
+    fresh = sense_gaps(w.street.polygon, sensed_point(w))
+    assert [g.vertex for g in w.reading.gaps] == [g.vertex for g in fresh.gaps]
