@@ -139,6 +139,9 @@ def _floats(values: Sequence[Any]) -> np.ndarray | None:
     a = np.abs(arr)
     if not bool(np.all((a == 0.0) | ((a >= _LOW) & (a <= _HIGH)))):
         return None
+    # a non-zero rational that rounds to 0.0 has underflowed: outside range (R) too
+    if any(f == 0.0 and v != 0 for f, v in zip(arr.tolist(), values, strict=True)):
+        return None
     return arr
 
 
@@ -341,7 +344,8 @@ def _point_floats(p: Point) -> tuple[float, float] | None:
         fx, fy = _to_float(Q(p[0])), _to_float(Q(p[1]))
     except OverflowError:
         return None
-    if _in_range(fx) and _in_range(fy):
+    if _in_range(fx) and _in_range(fy) and (fx != 0.0 or p[0] == 0) and (
+            fy != 0.0 or p[1] == 0):  # a non-zero coordinate rounded to 0.0 has underflowed
         return fx, fy
     return None
 

@@ -416,3 +416,11 @@ def test_conversion_is_correctly_rounded():
         for g in (np.nextafter(f, np.inf), np.nextafter(f, -np.inf)):
             assert err <= abs(Fraction(float(g)) - Fraction(int(q.numerator),
                                                            int(q.denominator)))
+
+
+def test_an_underflowed_coordinate_is_outside_the_range():
+    # 2^-1100 rounds to 0.0: the filters must not treat it as the exact 0 of Lemma 1
+    tiny = Q(1, 2**1100)
+    assert filters._floats([Q(1), tiny]) is None
+    assert filters._point_floats((tiny, Q(1))) is None
+    assert filters._point_floats((Q(0), Q(1))) == (0.0, 1.0)
