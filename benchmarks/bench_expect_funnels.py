@@ -1,0 +1,76 @@
+"""Benchmark: how the certified expected ratio's piece count and time grow with the number of
+funnels (issue 8, item 5; docs/expect-line.md section 5).
+
+Run: ``python benchmarks/bench_expect_funnels.py [--tol 1e-6] [--k 1 2 3 4] [--runs 3]
+[--max-pieces 4000]``.
+
+For ``k`` funnels in sequence (``tests/line_streets.funnel_chain(k)``, a thick zig-zag) the
+script runs :func:`exactstreet.expectation.expected_ratio` to ``--tol`` ``--runs`` times and
+prints the median time, the pieces (by kind), the deepest funnel level met, the enclosure, and
+the growth ratios of pieces and time between successive ``k``.  Baseline measured in the same
+run: one exact deterministic walk (:func:`exactstreet.simulate.simulate` through
+``claims.walk_for``) on the same street, median of 3, and the ratio ``time / walk``.  Numbers
+to read, never a timed assertion.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from fractions import Fraction
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+from line_streets import funnel_chain  # noqa: E402
+
+from exactstreet.claims import WalkParams, walk_for  # noqa: E402
+from exactstreet.expectation import decimal_down, decimal_up, expected_ratio  # noqa: E402
+
+
+def _walk_time(street) -> float:
+    times = []
+    for _ in range(3):
+        t = time.perf_counter()
+        walk_for(street, WalkParams(strategy="deterministic"))
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tol", default="1e-6")
+    ap.add_argument("--k", nargs="*", type=int, default=[1, 2, 3])
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--max-pieces", type=int, default=4000)
+    args = ap.parse_args()
+    tol = Fraction(args.tol)
+    prev = None
+    for k in args.k:
+        street = funnel_chain(k)
+        base = _walk_time(street)
+        times, e = [], None
+        for _ in range(args.runs):
+            t = time.perf_counter()
+            e = expected_ratio(street, tol=tol, max_pieces=args.max_pieces)
+            times.append(time.perf_counter() - t)
+        dt = statistics.median(times)
+        kinds: dict[str, int] = {}
+        for p in e.pieces:
+            kinds[p.kind] = kinds.get(p.kind, 0) + 1
+        hi = "inf" if e.hi is None else decimal_up(e.hi, 9)
+        grow = "" if prev is None else (f"  growth: pieces x{len(e.pieces) / prev[0]:.2f},"
+                                        f" time x{dt / prev[1]:.2f}")
+        print(f"k={k}: {dt:8.2f} s median of {args.runs} ({dt / base:8.0f} walks of "
+              f"{base:.4f} s)  pieces {len(e.pieces)} {kinds}  funnel levels {e.funnels}"
+              f"  [{decimal_down(e.lo, 9)}, {hi}]  walks {e.walks}"
+              + (f"  undecided: {e.undecided[:80]}" if e.undecided else "") + grow, flush=True)
+        prev = (len(e.pieces), dt)
+
+
+if __name__ == "__main__":
+    main()
