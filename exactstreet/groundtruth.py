@@ -35,7 +35,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 from .gaps import Gap, GapLabel, GapReading, sense_gaps
 from .polygon import Polygon
@@ -52,6 +52,7 @@ __all__ = [
     "pocket_region",
     "swept_pieces",
     "unseen_point",
+    "unseen_point_cached",
 ]
 
 
@@ -211,6 +212,25 @@ def _windows(polygon: Polygon, q: Any) -> list[tuple[Any, Any]]:
     return [(w.point, w.exit) for w in windows_of(polygon, q)[2]]
 
 
+def _point_key(q: Any) -> tuple[Any, ...]:
+    """A cache key for the point ``q``: its value when rational, else the identity of the
+    point object (:class:`~exactstreet.algebraic.Real` is not hashable and its ``==`` is an
+    exact zero test).  Identical objects are equal; a caller keying on identity must keep the
+    object alive as long as the key (see :func:`_memo`), so that its id is never reused."""
+    if _rational_point(q):
+        return ("q", q[0], q[1])
+    return ("id", id(q))
+
+
+def _memo(cache: dict[Any, Any], key: Any, keep: Any, build: Any) -> Any:
+    """``cache[key]``, built by ``build()`` on first use; ``keep`` (the objects whose ids are in
+    ``key``) is stored with the value so those ids stay unique while the entry lives."""
+    hit = cache.get(key)
+    if hit is None:
+        hit = cache[key] = (keep, build())
+    return hit[1]
+
+
 def swept_pieces(polygon: Polygon, path: Sequence[Any], /,
                  cache: dict[Any, Any] | None = None) -> list[SeenPiece]:
     """The region seen along the polyline ``path`` (the robot sees from every point of it), as
@@ -233,33 +253,55 @@ def swept_pieces(polygon: Polygon, path: Sequence[Any], /,
     gaps inside it is not covered by this argument: callers split paths at their event points.)
 
     ``path`` points may be rational or algebraic.  ``cache``: a dict the caller keeps per
-    polygon for the vertex pieces (``V(r)`` depends on ``r`` only).  Time: O(k r n log n) for
-    ``k`` path points and ``r`` reflex vertices.
+    polygon (per walk) so that every piece is computed once: ``V(r)`` of a vertex depends on
+    ``r`` only, the piece of a path point on that point only, the pieces of a segment on its
+    two ends only (all pure functions of the polygon and exact points; points are keyed by
+    value when rational and by identity otherwise, see :func:`_point_key`).  A walk's path
+    only grows, so with the cache each check computes the pieces of its new points and
+    segments only, and returns the *same* piece objects as before for the old ones
+    (:func:`unseen_point_cached` relies on that).  ``cache=None`` computes everything afresh
+    (the reference).  Time: O(k r n log n) for ``k`` new path points and ``r`` reflex vertices.
     """
     from .visibility import is_visible
 
     cache = {} if cache is None else cache
-    out: list[SeenPiece] = []
-    for p in path:
-        out.append(SeenPiece(p, None, tuple(_windows(polygon, p))))
     V = polygon.vertices
-    for a, b in zip(path, path[1:], strict=False):
-        if a == b:
-            continue
-        for r in polygon.reflex_vertices():
+    reflex = polygon.reflex_vertices()
+
+    def vertex_windows(r: int) -> tuple[tuple[Any, Any], ...]:
+        if r not in cache:
+            cache[r] = tuple(_windows(polygon, V[r]))
+        return cache[r]  # type: ignore[no-any-return]
+
+    def point_piece(p: Any) -> SeenPiece:
+        return _memo(cache, ("piece", _point_key(p)), p,
+                     lambda: SeenPiece(p, None, tuple(_windows(polygon, p))))
+
+    def sees(r: int, q: Any) -> bool:
+        return _memo(cache, ("sees", r, _point_key(q)), q,  # type: ignore[no-any-return]
+                     lambda: is_visible(polygon, V[r], q))
+
+    def segment_pieces(a: Any, b: Any) -> tuple[SeenPiece, ...]:
+        out: list[SeenPiece] = []
+        for r in reflex:
             rv = V[r]
-            if rv == a or rv == b or not is_visible(polygon, rv, a) or not is_visible(
-                    polygon, rv, b):
+            if rv == a or rv == b or not sees(r, a) or not sees(r, b):
                 continue
-            if r not in cache:
-                cache[r] = tuple(_windows(polygon, rv))
             d1 = (rv[0] - a[0], rv[1] - a[1])
             d2 = (rv[0] - b[0], rv[1] - b[1])
-            segs = list(cache[r])
+            segs = list(vertex_windows(r))
             for d in (d1, d2):  # the cone's sides, up to where they leave the polygon
                 if polygon.cone_contains(r, d):
                     segs.append((rv, polygon.ray_exit(rv, d).point))
             out.append(SeenPiece(rv, (d1, d2), tuple(segs)))
+        return tuple(out)
+
+    out: list[SeenPiece] = [point_piece(p) for p in path]
+    for a, b in zip(path, path[1:], strict=False):
+        if a == b:
+            continue
+        out += _memo(cache, ("segment", _point_key(a), _point_key(b)), (a, b),
+                     lambda a=a, b=b: segment_pieces(a, b))
     return out
 
 
@@ -275,16 +317,28 @@ def _in_cone(cone: tuple[Any, Any], v: Any) -> bool:
 
 def is_seen(polygon: Polygon, pieces: Sequence[SeenPiece], y: Any, /) -> bool:
     """Whether point ``y`` lies in the union of ``pieces`` (exact).  O(len(pieces) n)."""
+    return _seen_by(polygon, pieces, y) is not None
+
+
+def _seen_by(polygon: Polygon, pieces: Sequence[SeenPiece], y: Any, /) -> int | None:
+    """The index of the first of ``pieces`` that contains ``y``, or ``None`` (exact; what
+    :func:`is_seen` decides)."""
     from .visibility import is_visible
 
-    for pc in pieces:
+    for k, pc in enumerate(pieces):
         if pc.cone is not None:
             v = (y[0] - pc.source[0], y[1] - pc.source[1])
             if not _in_cone(pc.cone, v):
                 continue
         if is_visible(polygon, pc.source, y):
-            return True
-    return False
+            return k
+    return None
+
+
+def _real_interval(x: Any) -> tuple[float, float] | None:
+    from .filters import real_interval
+
+    return real_interval(x, 48)
 
 
 def pocket_region(polygon: Polygon, pk: PocketedGap, /) -> list[Any]:
@@ -389,8 +443,34 @@ def _sorted_groups(values: list[Any]) -> tuple[list[Any], bool]:
     return out, ambiguous
 
 
-def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenPiece], /
-                 ) -> Any | None:
+class _FloatBox(NamedTuple):
+    """Certified doubles ``(lo, hi)`` around the least and the greatest ``x`` and ``y`` of a
+    set of exact points (a proven filter: ``lo <= value <= hi``)."""
+
+    min_x: tuple[float, float]
+    max_x: tuple[float, float]
+    min_y: tuple[float, float]
+    max_y: tuple[float, float]
+
+
+def _float_box(points: Sequence[Any]) -> _FloatBox | None:
+    """The :class:`_FloatBox` of ``points``, or ``None`` when a coordinate has no certified
+    double enclosure (then the callers decide exactly)."""
+    xs, ys = [], []
+    for q in points:
+        ix, iy = _real_interval(q[0]), _real_interval(q[1])
+        if ix is None or iy is None:
+            return None
+        xs.append(ix)
+        ys.append(iy)
+    return _FloatBox((min(i[0] for i in xs), min(i[1] for i in xs)),
+                     (max(i[0] for i in xs), max(i[1] for i in xs)),
+                     (min(i[0] for i in ys), min(i[1] for i in ys)),
+                     (max(i[0] for i in ys), max(i[1] for i in ys)))
+
+
+def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenPiece], /, *,
+                 exhaustive: bool = False, cache: dict[Any, Any] | None = None) -> Any | None:
     """A rational point strictly inside the polygon ``region`` that no piece contains, or
     ``None`` when the pieces cover it (exact).
 
@@ -405,6 +485,24 @@ def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenP
     slab, each tested against the pieces.  Raises
     :class:`~exactstreet.errors.UndecidedError` when two algebraic coordinates cannot be told
     apart (an exact zero test beyond the budget): reported, never guessed.
+
+    Proven filters (certified double enclosures, :func:`~exactstreet.filters.real_interval`)
+    skip work that cannot change the answer: a segment's box test against the region's box is
+    decided by the doubles when they are conclusive (else exactly, as before); a pair of
+    segments whose boxes are proven apart does not cross, and a crossing, which lies in both
+    boxes, is dropped when their common part is proven outside the region's box (so outside
+    the closed region); a slab proven outside the region's ``x`` range is skipped (no region
+    edge spans it: nothing is sampled there, nothing found ambiguous).  Dropping critical
+    ``x`` outside the closed region keeps the decomposition's argument: in a slab free of
+    segment ends and of the arrangement's vertices that lie *in the closed region*, every
+    segment piece inside the region spans the slab (it cannot end, cross a segment or leave
+    the region there), so each face of the region still meets the sampled vertical line.
+    The samples are tested against the pieces in move-to-front order (a union: same answer).
+    The filters never change a decided answer's kind; with other slabs, an algebraic
+    near-tie may be decided where it was not, or the reverse (whether the budget decides a
+    tie also depends on what earlier decisions left cached on the expressions).
+    ``exhaustive=True`` turns the filters off (the reference the tests compare with);
+    ``cache`` (a walk's dict, see :func:`swept_pieces`) keeps the segments' double boxes.
 
     >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
     >>> x = (Q(3), Q(1))  # in the lower arm; the gap at (2, 2) hides part of the upper arm
@@ -423,10 +521,32 @@ def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenP
     lo_x, hi_x = min(xs_r), max(xs_r)
     lo_y, hi_y = min(ys_r), max(ys_r)
 
-    def meets_box(s: tuple[Any, Any]) -> bool:
+    def meets_box_exact(s: tuple[Any, Any]) -> bool:
         (ax, ay), (bx, by) = s
         return not (max(ax, bx) <= lo_x or min(ax, bx) >= hi_x or max(ay, by) <= lo_y
                     or min(ay, by) >= hi_y)
+
+    box = None if exhaustive else _float_box(region)
+
+    boxes: dict[Any, Any] = {} if cache is None else cache
+
+    def seg_box(s: tuple[Any, Any]) -> _FloatBox | None:
+        if box is None:
+            return None
+        return _memo(boxes, ("box", id(s)), s, lambda: _float_box(s))  # type: ignore[no-any-return]
+
+    def meets_box(s: tuple[Any, Any]) -> bool:
+        sb = seg_box(s)
+        if sb is not None:
+            # the exact test's four conditions, each decided by certified doubles when they
+            # are conclusive (hi < lo' proves value < value'), else exactly as before
+            if (sb.max_x[1] < box.min_x[0] or sb.min_x[0] > box.max_x[1]
+                    or sb.max_y[1] < box.min_y[0] or sb.min_y[0] > box.max_y[1]):
+                return False
+            if (sb.max_x[0] > box.min_x[1] and sb.min_x[1] < box.max_x[0]
+                    and sb.max_y[0] > box.min_y[1] and sb.min_y[1] < box.max_y[0]):
+                return True
+        return meets_box_exact(s)
 
     segs = [(s, True) for s in edges]
     seen_segs: set[tuple[Any, Any]] = set()
@@ -441,14 +561,27 @@ def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenP
             seen_segs.add(key)
             segs.append((s, False))
     ambiguous = False
+
+    sboxes = [seg_box(sg) for sg, _ in segs]
     xs = list(xs_r)
     for (a, b), _ in segs:
-        xs += [a[0], b[0]]
+        xs += [a[0], b[0]]  # every end stays critical: xm is never an end's x
     for i in range(len(segs)):
         (a, b), _ = segs[i]
         e = (b[0] - a[0], b[1] - a[1])
+        bi = sboxes[i]
         for j in range(i + 1, len(segs)):
             (c, d), _ = segs[j]
+            bj = sboxes[j]
+            if bi is not None and bj is not None and box is not None:
+                # a crossing lies in both segments' boxes: none if they are apart, and none
+                # in the closed region if their common part is outside the region's box
+                lo_cx, hi_cx = max(bi.min_x[0], bj.min_x[0]), min(bi.max_x[1], bj.max_x[1])
+                lo_cy, hi_cy = max(bi.min_y[0], bj.min_y[0]), min(bi.max_y[1], bj.max_y[1])
+                if (hi_cx < lo_cx or hi_cy < lo_cy or hi_cx < box.min_x[0]
+                        or lo_cx > box.max_x[1] or hi_cy < box.min_y[0]
+                        or lo_cy > box.max_y[1]):
+                    continue
             if _same(a, c) or _same(a, d) or _same(b, c) or _same(b, d):
                 continue  # they meet at a shared end, already a critical x
             f = (d[0] - c[0], d[1] - c[1])
@@ -470,7 +603,10 @@ def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenP
             xs.append(a[0] + e[0] * s_num / den)
     xs, tie = _sorted_groups(xs)
     ambiguous = ambiguous or tie
+    order = list(pieces)  # move-to-front: the piece that saw the last sample is tried first
     for x1, x2 in zip(xs, xs[1:], strict=False):
+        if box is not None and (_compare(x2, lo_x) in (-1, 0) or _compare(x1, hi_x) in (0, 1)):
+            continue  # outside the region's x range: no region edge spans this slab
         xm = _rational_between(x1, x2)
         ys: list[tuple[Any, bool]] = []
         for (a, b), is_edge in segs:
@@ -490,11 +626,83 @@ def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenP
             if c != -1:
                 continue
             pt = (xm, _rational_between(y1, y2))
-            if not is_seen(polygon, pieces, pt):
+            k = _seen_by(polygon, order, pt)
+            if k is None:
                 return pt
+            if k and not exhaustive:
+                order.insert(0, order.pop(k))
     if ambiguous:
         from .errors import UndecidedError
 
         raise UndecidedError("coverage of a pocket: two algebraic coordinates of the seen "
                              "region's boundary could not be told apart within the budget")
     return None
+
+
+def _strictly_inside(region: Sequence[Any], u: Any, /) -> bool | None:
+    """Whether the rational point ``u`` lies strictly inside the polygon ``region`` (the
+    even-odd rule of :func:`unseen_point`'s sweep, exact): ``False`` on its boundary, ``None``
+    when a sign could not be decided within the budget."""
+    inside = False
+    k = len(region)
+    for i in range(k):
+        p, q = region[i], region[(i + 1) % k]
+        o = _compare(_cross2((q[0] - p[0], q[1] - p[1]), (u[0] - p[0], u[1] - p[1])), 0)
+        cp, cq = _compare(p[1], u[1]), _compare(q[1], u[1])
+        if o is None or cp is None or cq is None:
+            return None
+        if o == 0:
+            cx1, cx2 = _compare(p[0], u[0]), _compare(q[0], u[0])
+            if cx1 is None or cx2 is None:
+                return None
+            if cx1 * cx2 <= 0 and cp * cq <= 0:
+                return False  # on the edge
+            continue
+        if (cp > 0) != (cq > 0):  # the edge straddles the horizontal line through u
+            if (o > 0) == (cq > 0):  # upward with u on its left, or downward with u right
+                inside = not inside
+    return inside
+
+
+def unseen_point_cached(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenPiece],
+                        cache: dict[Any, Any], /, *, hint: Any = None) -> Any | None:
+    """:func:`unseen_point` with what a walk's earlier checks proved, kept in ``cache`` (the
+    dict given to :func:`swept_pieces` for the same polygon; ``pieces`` should come from it,
+    so that old pieces are the same objects).  Decides the same question:
+
+    * the same ``region`` (points equal by value, or identical) and the same pieces
+      (identical objects, same order): the stored answer (the function is deterministic);
+    * the same region, proven covered by pieces that are all among the current ones: covered
+      (a union only grows);
+    * a point found unseen by an earlier check under the same ``hint`` (the caller's label,
+      e.g. the gap vertex) that is strictly inside the current region (exact even-odd test)
+      and in no current piece (exact :func:`is_seen`): that point, a proof by itself;
+    * else the full decomposition.  Coverage (``None``) is only ever returned with a proof:
+      a full decomposition of this region by these pieces or by a subset of them.
+
+    An earlier witness may differ from the one the full decomposition would find (any point
+    answers), and may answer where the decomposition would be undecided.
+    """
+    rkey = tuple(_point_key(q) for q in region)
+    pcs = tuple(pieces)
+    ids = tuple(id(pc) for pc in pcs)
+    exact_key = ("unseen", rkey, ids)
+    if exact_key in cache:
+        return cache[exact_key][1]
+    keep = (tuple(region), pcs)  # keeps the ids in the keys unique while the entries live
+    idset = frozenset(ids)
+    covered = cache.setdefault(("covered", rkey), [])
+    if any(old <= idset for _, old in covered):
+        return None
+    witnesses = cache.setdefault(("witness", hint), [])
+    for u in reversed(witnesses[-4:]):
+        if _strictly_inside(region, u) and not is_seen(polygon, pcs, u):
+            cache[exact_key] = (keep, u)
+            return u
+    u = unseen_point(polygon, region, pcs, cache=cache)
+    cache[exact_key] = (keep, u)
+    if u is None:
+        covered.append((keep, idset))
+    else:
+        witnesses.append(u)
+    return u

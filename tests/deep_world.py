@@ -40,9 +40,8 @@ def _instance(world) -> dict:  # type: ignore[no-untyped-def]
 
 
 def _machine(out: str, k: int):  # type: ignore[no-untyped-def]
-    from hypothesis.stateful import invariant
-
     import test_world as W
+    from hypothesis.stateful import invariant
 
     def guarded(name):  # type: ignore[no-untyped-def]
         inner = getattr(W.WalkMachine, name)

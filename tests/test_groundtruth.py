@@ -3,6 +3,8 @@ and the paper's Theorem 1 in geometric form — the gap hiding ``t`` is ``v_l(p)
 on many points of many streets (vertices, edge midpoints, triangle centroids, points on critical
 lines).  A failure here would be a finding about the paper, kept as an instance."""
 
+import os
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -87,3 +89,57 @@ def test_theorem_1_geometric_form(inst):
         return
     for p in sample_points(street.polygon):
         _check_at(street, p)
+
+
+# -- the flag check's caches decide what the full computation decides -------------------------
+
+
+def _witness_free(bad):
+    # a violation names the unseen point found; an earlier witness may be another point
+    return [b.split(" hides ")[0] + " hides a point" if " hides " in b else b for b in bad]
+
+
+@settings(max_examples=int(os.environ.get("FLAG_CACHE_EXAMPLES", 20)), deadline=None)
+@given(st.one_of(streets(), degenerate_streets()),
+       st.lists(st.tuples(st.integers(0, 50), st.sampled_from([None, 1, 2, 3, Q(1, 2)])),
+                max_size=6))
+def test_cached_flag_check_equals_the_reference(inst, moves):
+    """``check_flags`` with the walk's cache (pieces computed once, stored answers, witnesses
+    reused, proven filters in the decomposition) against the reference (``cache=None``:
+    everything recomputed, the exhaustive decomposition), at every stop of generated walks,
+    each check twice (a walk that has stopped is checked again unchanged).  The same covered
+    or not per gap wherever both decide, and then the same violations (up to the witness
+    named).  Undecided (an algebraic tie beyond the budget) may differ either way: a reused
+    witness or coverage is a proof by itself, other slabs meet other near-ties, and whether
+    the budget decides a tie depends on what earlier decisions cached on the expressions."""
+    import test_world as W
+
+    if inst.street().n > 14:
+        return
+    state = W.WalkMachine()
+    state.start(inst=inst)
+    if state.skip:
+        return
+    w = state.world
+    assert state.exempt == W.degenerate_start_handles(w, None)
+    for pick, length in [(None, None), *moves]:
+        if pick is not None:
+            state.move(pick, length)
+            if state.skip:
+                return
+        x = W.sensed_point(w)
+        ref: list = []
+        ref_bad = _witness_free(W.check_flags(w, x, None, state.exempt, ref))
+        for _ in range(2):
+            got = []
+            bad = _witness_free(W.check_flags(w, x, state.cache, state.exempt, got))
+            assert [v for v, _ in got] == [v for v, _ in ref]
+            assert all(c is None or d is None or c == d
+                       for (_, c), (_, d) in zip(ref, got, strict=True))
+            if all(c is not None for _, c in ref + got):
+                assert bad == ref_bad
+            CHECKED["undecided"] += sum(c is None for _, c in ref + got)
+        CHECKED["stops"] += 1
+
+
+CHECKED: dict = {"stops": 0, "undecided": 0}

@@ -31,7 +31,13 @@ from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, ru
 from exactstreet.algebraic import enclosure, is_real
 from exactstreet.errors import UndecidedError
 from exactstreet.gaps import sense_gaps
-from exactstreet.groundtruth import pocket_of, pocket_region, swept_pieces, unseen_point
+from exactstreet.groundtruth import (
+    pocket_of,
+    pocket_region,
+    swept_pieces,
+    unseen_point,
+    unseen_point_cached,
+)
 from exactstreet.polygon import Polygon
 from exactstreet.rational import Q
 from exactstreet.sensor import MoveToTarget, MoveToward
@@ -86,7 +92,31 @@ def degenerate_start_handles(world, cache):
     x = world.position
     pieces = swept_pieces(P, [x], cache)
     return {world.gnt.nodes[g.vertex].handle for g in world.reading.gaps
-            if unseen_point(P, pocket_region(P, pocket_of(P, x, g)), pieces) is None}
+            if _unseen(P, pocket_region(P, pocket_of(P, x, g)), pieces, cache, g.vertex)
+            is None}
+
+
+def _memo(cache, key, build):
+    """``build()``, kept in the walk's ``cache`` under ``key`` and the point ``key[1]`` (by value
+    when rational, else by identity; the point is kept alive with the entry so that its id is
+    not reused); no caching when ``cache`` is ``None``."""
+    if cache is None:
+        return build()
+    q = key[1]
+    pk = ("q", q[0], q[1]) if not (is_real(q[0]) or is_real(q[1])) else ("id", id(q))
+    k = (key[0], pk, *key[2:])
+    if k not in cache:
+        cache[k] = (q, build())
+    return cache[k][1]
+
+
+def _unseen(P, region, pieces, cache, hint):
+    """:func:`unseen_point` with the walk's ``cache`` (what earlier checks proved, see
+    :func:`~exactstreet.groundtruth.unseen_point_cached`), or the plain exhaustive
+    decomposition when ``cache`` is ``None`` (the reference)."""
+    if cache is None:
+        return unseen_point(P, region, pieces, exhaustive=True)
+    return unseen_point_cached(P, region, pieces, cache, hint=hint)
 
 
 def follow_exemptions(world, exempt, events):
@@ -106,27 +136,40 @@ def follow_exemptions(world, exempt, events):
             exempt.update(h for h in ch.after if h not in ch.before)
 
 
-def check_flags(world, x, cache, exempt=frozenset()):
+def check_flags(world, x, cache, exempt=frozenset(), answers=None):
     """The primitive flag of every tracked gap against the swept visibility of the path to
     ``x``; returns the violations (empty when all agree).  ``exempt``: handles of
-    non-primitive gaps that may hide nothing (:func:`degenerate_start_handles`)."""
+    non-primitive gaps that may hide nothing (:func:`degenerate_start_handles`).
+
+    ``cache``: the walk's dict (pieces computed once per walk, and what earlier checks proved:
+    :func:`~exactstreet.groundtruth.unseen_point_cached`); ``None`` recomputes everything with
+    the exhaustive decomposition (the reference, compared in tests/test_groundtruth.py).
+    ``answers``: a list that receives ``(gap vertex, covered)`` per gap (``covered`` is
+    ``None`` when undecided)."""
     P = world.street.polygon
-    reading = sense_gaps(P, x)
+    reading = _memo(cache, ("reading", x), lambda: sense_gaps(P, x))
     try:
         pieces = swept_pieces(P, [*world.path, x], cache)
     except UndecidedError:
         STATS["flag-undecided"] += len(reading.gaps)
+        if answers is not None:
+            answers += [(g.vertex, None) for g in reading.gaps]
         return []
     bad = []
     for g in reading.gaps:
         node = world.gnt.nodes[g.vertex]
         try:
-            region = pocket_region(P, pocket_of(P, x, g))
-            u = unseen_point(P, region, pieces)
+            region = _memo(cache, ("region", x, g.vertex, g.label),
+                           lambda g=g: pocket_region(P, pocket_of(P, x, g)))
+            u = _unseen(P, region, pieces, cache, g.vertex)
         except UndecidedError:
             # two algebraic coordinates beyond the exact budget: reported, never guessed
             STATS["flag-undecided"] += 1
+            if answers is not None:
+                answers.append((g.vertex, None))
             continue
+        if answers is not None:
+            answers.append((g.vertex, u is None))
         STATS["primitive" if node.primitive else "non-primitive"] += 1
         if node.primitive and u is not None:
             bad.append(f"primitive gap {g.vertex} hides {u}, never seen")
