@@ -5,8 +5,9 @@ Run: ``python benchmarks/bench_expect.py [--tol 1e-6] [--examples funnel l-turn 
 
 For each bundled example (default: all of :data:`exactstreet.examples.STREETS`) the script
 runs :func:`exactstreet.expectation.expected_ratio` to ``--tol`` and prints the wall time, the
-enclosure, its width, the number of pieces (by kind), walks, boxes not bounded above, and the
-deepest funnel level.  Baseline measured in the same run: one ordinary exact walk of the
+enclosure, its width, the number of pieces (by kind), walks, transitions bounded by one-sided
+walks (and their probability), boxes not bounded above, and the deepest funnel level.
+Baseline measured in the same run: one ordinary exact walk of the
 randomized strategy with a fixed ``eps`` (:func:`exactstreet.claims.walk_for`), median of 3;
 the ratio ``time / walk`` says how many walks' worth the certificate costs.  ``--initial``
 repeats the funnel example with initial grids of ``2^k`` boxes per coin and funnel, showing how
@@ -56,6 +57,8 @@ def _run(name: str, tol: Fraction, initial: int) -> None:
     print(f"{name:22s} init 2^{initial}: {dt:8.2f} s ({dt / base:8.0f} walks of {base:.3f} s)"
           f"  [{decimal_down(e.lo, 9)}, {hi}] width {width}  pieces {len(e.pieces)} {kinds}"
           f"  per level {dict(sorted(levels.items()))}  walks {e.walks}"
+          f"  transitions {e.stats.get('transitions', 0)}"
+          f" (one-sided mass {decimal_up(e.transition_mass(), 9)})"
           f"  unbounded mass {decimal_up(e.unbounded_mass(), 12)}", flush=True)
 
 

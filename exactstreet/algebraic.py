@@ -57,8 +57,12 @@ __all__ = [
     "ForkNeeded",
     "ParamInfo",
     "PieceContext",
+    "Side",
+    "SideUndecided",
+    "clear_zero_cache",
     "SplitNeeded",
     "depends_on_parameters",
+    "exact_root",
     "param",
     "param_info",
     "parameters",
@@ -1372,6 +1376,8 @@ class SplitNeeded(Exception):  # noqa: N818 - it is a request, not an error
     error a caller might catch): it must reach the subdivision loop."""
 
     def __init__(self, expr: Real, params: tuple[Real, ...]) -> None:
+        #: Whether the sign is proved to change exactly once on the box (a transition).
+        self.transition = False
         super().__init__(f"sign not constant (or not shown constant) over "
                          f"{', '.join(f'{p._q.name} in [{p._q.lo}, {p._q.hi}]' for p in params)}"
                          f": {expr.summary(120)}")
@@ -1403,15 +1409,22 @@ class PieceContext:
 
     _active: PieceContext | None = None
 
-    def __init__(self, *, fork: bool = False, choices: tuple[int, ...] = ()) -> None:
-        self.fork = fork
+    def __init__(self, *, fork: bool = False, choices: tuple[int, ...] = (),
+                 side: Side | None = None) -> None:
+        self.fork = fork or side is not None
         self.choices = tuple(choices)
+        #: A one-sided walk (:class:`Side`): signs of the cut parameter alone that no ball
+        #: decides go to :func:`_decide_side`; nothing forks beyond ``choices``.
+        self.side = side
+        #: The first expression that took a choice (a one-sided walk's pivot).
+        self.pivot: Real | None = None
         self.used = 0
         #: Signs chosen so far, by normalised formal polynomial (see ``_normal_key``).
         self.forced: dict[Any, int] = {}
         self.intern: dict[Any, int] = {}
         #: Counters for reports: ball decisions, identically-zero proofs, exact grid points.
-        self.stats = {"ball": 0, "zero": 0, "grid_points": 0, "split": 0}
+        self.stats = {"ball": 0, "zero": 0, "grid_points": 0, "split": 0, "monotone": 0,
+                      "side": 0}
 
     def __enter__(self) -> PieceContext:
         if PieceContext._active is not None:
@@ -1448,19 +1461,45 @@ def _decide_piece(x: Real) -> SignDecision:
             ctx.stats["ball"] += 1
         return SignDecision(x._sign, "mean-value", PIECE_PRECISIONS[0])
     zero: bool | None = None
-    if _formally_zero(x):
+    side = ctx.side if ctx is not None else None
+    mono = _monotone_sign(x)
+    if mono is None and (ctx is None or not ctx.forked):
+        # not after a fork or a side's pivot: its denominator argument needs every divisor
+        # decided on the whole box
+        mono = _rational_sign(x)
+    if mono is not None:
+        if mono[0] is not None:
+            x._sign = mono[0]
+            if ctx is not None:
+                ctx.stats["monotone"] += 1
+            return SignDecision(x._sign, "monotone", 0)
+        zero = False  # strictly monotone: not identically zero
+    if zero is None and _formally_zero(x):
         # an identity of the ring: valid on the whole box, in any fork branch
         _collapse_to_zero(x)
         if ctx is not None:
             ctx.stats["zero"] += 1
         return SignDecision(0, "zero-formal", 0)
-    if ctx is None or not ctx.forked:
+    if zero is None and (ctx is None or not ctx.forked or side is not None):
         zero = _identically_zero(x, ctx)
         if zero:
             _collapse_to_zero(x)
             if ctx is not None:
                 ctx.stats["zero"] += 1
             return SignDecision(0, "zero-grid", 0)
+    if side is not None and ctx.used >= len(ctx.choices):
+        # beyond the pivot: the sign on the side is proved or the side walk fails
+        key, s0 = _normal_key(x, ctx.intern)
+        if key in ctx.forced:
+            x._sign = s0 * ctx.forced[key]
+            return SignDecision(x._sign, "fork", 0)
+        if parameters(x) == (side.param,):
+            s = _decide_side(x, side, ctx.pivot)
+            ctx.stats["side"] += 1
+            x._sign = s
+            return SignDecision(s, "side", 0)
+        ctx.stats["split"] += 1
+        raise SplitNeeded(x, parameters(x))
     if ctx is not None and ctx.fork:
         # one choice per distinct expression: the same value rebuilt (or a rational multiple
         # of it) takes the sign already chosen, so a branch never contradicts itself there
@@ -1471,6 +1510,8 @@ def _decide_piece(x: Real) -> SignDecision:
         if ctx.used < len(ctx.choices):
             s = ctx.choices[ctx.used]
             ctx.used += 1
+            if ctx.pivot is None:
+                ctx.pivot = x
             ctx.forced[key] = s * s0
             x._sign = s
             return SignDecision(s, "fork", 0)
@@ -1478,7 +1519,10 @@ def _decide_piece(x: Real) -> SignDecision:
         raise ForkNeeded(x, outcomes)
     if ctx is not None:
         ctx.stats["split"] += 1
-    raise SplitNeeded(x, parameters(x))
+    exc = SplitNeeded(x, parameters(x))
+    # proved: one parameter, strictly monotone (or its cleared numerator), opposite end signs
+    exc.transition = mono == (None,)
+    raise exc
 
 
 def sign_if_constant(x: Any, /) -> int | None:
@@ -1695,8 +1739,22 @@ def _identically_zero(x: Real, ctx: PieceContext | None) -> bool | None:
     total = math.prod(counts)
     # the grid's first point (all midpoints) is tested in any case: a non-zero value there
     # proves x is not identically zero, whatever the bound
-    grids = [_grid(p._q, c if total <= ZERO_TEST_MAX_POINTS else 1)
-             for p, c in zip(params, counts, strict=True)]
+    side = ctx.side if ctx is not None else None
+    # in a one-sided walk the cut parameter's grid lies in the side's rational part, where
+    # every node of x is defined and analytic (docs/expect.md section 5)
+    infos = [p._q._replace(lo=side.zone[0], hi=side.zone[1])
+             if side is not None and p._q.ident == side.param._q.ident else p._q
+             for p in params]
+    key = _structure_key(x)
+    for known in _ZERO_CACHE.get(key, ()):
+        # the same expression (structure, parameters by name) was proved identically zero on
+        # a box overlapping this one in positive length: it vanishes on the overlap, and x is
+        # real-analytic on its (connected) box, so it vanishes on all of it (identity theorem)
+        if all(info.name == k[0] and max(info.lo, k[1]) < min(info.hi, k[2])
+               for info, k in zip(infos, known, strict=True)):
+            return True
+    grids = [_grid(info, c if total <= ZERO_TEST_MAX_POINTS else 1)
+             for info, c in zip(infos, counts, strict=True)]
     for point in itertools.product(*grids):
         if ctx is not None:
             ctx.stats["grid_points"] += 1
@@ -1707,7 +1765,42 @@ def _identically_zero(x: Real, ctx: PieceContext | None) -> bool | None:
             return None
         if s != 0:
             return False
-    return True if total <= ZERO_TEST_MAX_POINTS else None
+    if total > ZERO_TEST_MAX_POINTS:
+        return None
+    known_boxes = _ZERO_CACHE.setdefault(key, [])
+    if len(known_boxes) < 64:
+        known_boxes.append(tuple((i.name, i.lo, i.hi) for i in infos))
+    return True
+
+
+#: Expressions proved identically zero: structure key -> boxes ``((name, lo, hi), ...)``.
+_ZERO_CACHE: dict[int, list[tuple[Any, ...]]] = {}
+_STRUCTURE: dict[Any, int] = {}
+
+
+def clear_zero_cache() -> None:
+    """Forget the identically-zero proofs kept across walks (memory only: they stay true)."""
+    _ZERO_CACHE.clear()
+    _STRUCTURE.clear()
+
+
+def _structure_key(x: Real) -> int:
+    """An integer naming ``x``'s expression structurally (rational leaves by value, parameters
+    by name, operations with their operands' keys): equal keys, equal functions of the
+    parameters' names.  Time: O(nodes)."""
+    keys: dict[int, int] = {}
+    for n in _postorder(x):
+        op = n._op
+        if op == _LEAF:
+            t: Any = (op, n._q)
+        elif op == _PARAM:
+            t = (op, n._q.name)
+        elif op in (_ROOT, _NEG):
+            t = (op, n._k, keys[id(n._args[0])])
+        else:
+            t = (op, keys[id(n._args[0])], keys[id(n._args[1])])
+        keys[id(n)] = _STRUCTURE.setdefault(t, len(_STRUCTURE))
+    return keys[id(x)]
 
 
 def taylor(x: Any, p: Real, center: Any, order: int, /, *, prec: int = 128) -> Any:
@@ -1809,3 +1902,582 @@ def _mean_value_ball(x: Real, prec: int) -> Any:
             h = _to_arb((p._q.hi - p._q.lo) / 2)
             out += d[1] * _fl.arb(0, 1) * h
         return out
+
+
+# -- monotone signs and one-sided walks (docs/expect.md sections 2 and 5) ---------------------
+
+
+def _slope_over(x: Real, p: Real, lo: Any, hi: Any, prec: int = 128) -> Any:
+    got = _range_over(x, p, lo, hi, prec)
+    return None if got is None else got[1]
+
+
+def _range_over(x: Real, p: Real, lo: Any, hi: Any, prec: int = 128) -> Any:
+    """A ball of ``dx/dp`` over ``p in [lo, hi]`` when ``x`` (a function of ``p`` alone) is
+    *proved* differentiable there, else ``None``: the series ``x(B + t)`` is evaluated node by
+    node and every radicand's constant term must be a ball ``> 0`` and every divisor's a ball
+    excluding 0 (each ball encloses the node's range over ``[lo, hi]`` by induction), so every
+    node is defined and real-analytic on the closed interval.  Time: O(nodes) series ops."""
+    import flint as _fl
+
+    bit = 1 << p._q.ident
+    cap = _fl.ctx.cap
+    _fl.ctx.cap = max(cap, 2)
+    try:
+        with _fl.ctx.workprec(prec):
+            c = _to_arb(_num(lo, "lo")).union(_to_arb(_num(hi, "hi")))
+            memo: dict[int, Any] = {}
+            for n in _postorder(x):
+                if not n._dep & bit:
+                    memo[id(n)] = _fl.arb_series([_eval(n, prec)], prec=2)
+                    continue
+                op = n._op
+                if op == _PARAM:
+                    memo[id(n)] = _fl.arb_series([c, 1], prec=2)
+                    continue
+                a = memo[id(n._args[0])]
+                if op == _NEG:
+                    r = -a
+                elif op == _ROOT:
+                    a0 = a.coeffs()[0] if a.coeffs() else _fl.arb(0)
+                    if not a0 > 0:
+                        return None
+                    r = a.sqrt() if n._k == 2 else (a.log() / n._k).exp()
+                else:
+                    b = memo[id(n._args[1])]
+                    if op == _DIV:
+                        b0 = b.coeffs()[0] if b.coeffs() else _fl.arb(0)
+                        if not (b0 > 0 or b0 < 0):
+                            return None
+                    r = a + b if op == _ADD else a - b if op == _SUB else a * b \
+                        if op == _MUL else a / b
+                memo[id(n)] = r
+            coeffs = memo[id(x)].coeffs()
+            v = coeffs[0] if coeffs else _fl.arb(0)
+            d = coeffs[1] if len(coeffs) > 1 else _fl.arb(0)
+            return (v, d) if d.is_finite() and all(k.is_finite() for k in coeffs) else None
+    finally:
+        _fl.ctx.cap = cap
+
+
+def _exact_sign_at(x: Real, p: Real, value: Any) -> int | None:
+    """The exact sign of ``x`` at ``p = value`` (a rational or a constant Real), or ``None``
+    when the substituted expression is not defined or its sign is undecided."""
+    try:
+        return sign(substitute(x, [(p, value)]))
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+
+
+def _monotone_sign(x: Real) -> tuple[int | None] | None:
+    """The *monotone rule*.  For ``x`` a function of one parameter ``p`` over ``[lo, hi]``: if
+    :func:`_slope_over` proves ``x`` differentiable with a derivative ball excluding 0 there,
+    ``x`` is strictly monotone, so its sign on the box is decided by its exact signs at the two
+    (rational) ends: equal, or one of them 0 (then the sign holds on the box but that end
+    point, a set of measure zero), gives ``(sign,)``; opposite signs give ``(None,)`` (one
+    simple root inside: a transition).  ``None``: the rule does not apply."""
+    params = parameters(x)
+    if len(params) != 1:
+        return None
+    (p,) = params
+    lo, hi = p._q.lo, p._q.hi
+    d = _slope_over(x, p, lo, hi)
+    if d is None or not (d > 0 or d < 0):
+        return None
+    s_lo, s_hi = _exact_sign_at(x, p, lo), _exact_sign_at(x, p, hi)
+    if s_lo is None or s_hi is None:
+        return None
+    if s_lo == s_hi or s_lo == 0 or s_hi == 0:
+        return (s_lo or s_hi,)
+    return (None,)
+
+
+class Side(NamedTuple):
+    """A one-sided walk over a transition box (docs/expect.md section 5): the cut parameter
+    ``param`` ranges over ``[lo, hi]``; the pivot, strictly monotone with its only root ``m*``
+    in ``(alpha, beta)`` (``lo < alpha < beta < hi``), has taken the sign ``s`` of the side
+    ``[lo, m*)`` (``s = -1``) or ``(m*, hi]`` (``s = 1``), and ``mu`` is ``m*`` as an exact
+    constant (or ``None`` when only the isolating interval is known)."""
+
+    param: Real
+    s: int
+    alpha: Any
+    beta: Any
+    mu: Any = None
+
+    @property
+    def zone(self) -> tuple[Any, Any]:
+        """The rational part of the side: ``[lo, alpha]`` or ``[beta, hi]``."""
+        info = self.param._q
+        return (info.lo, self.alpha) if self.s < 0 else (self.beta, info.hi)
+
+
+class SideUndecided(Exception):  # noqa: N818 - a request to the caller, like SplitNeeded
+    """A sign on the side of a one-sided walk that the side rule cannot prove."""
+
+    def __init__(self, expr: Real, why: str) -> None:
+        super().__init__(f"{why}: {expr.summary(100)}")
+        self.expr = expr
+
+
+def _decide_side(x: Real, side: Side, pivot: Real | None = None) -> int:
+    """The sign of ``x`` (a function of the cut parameter alone) on the open side, or
+    :class:`SideUndecided`.
+
+    Proof (docs/expect.md section 5).  Let ``J`` be the side with its sliver (``[lo, beta]``
+    or ``[alpha, hi]``), ``e`` the side's outer (rational) end and ``f`` the other end of ``J``.
+    If :func:`_slope_over` proves ``x`` differentiable on ``J`` with ``x' != 0``, ``x`` is
+    strictly monotone on ``J``: equal signs at ``e`` and ``f`` (or ``x(f) = 0``) give the sign
+    on all of the side; ``x(e) = 0`` gives the sign of ``x'`` times the direction from ``e``
+    into the side.  If the signs at ``e`` and ``f`` are opposite, the root ``r`` of ``x`` lies
+    in ``J``; with ``m*`` exact, ``x(m*) = 0`` means ``r = m*`` and ``x(m) = x'(xi)(m - m*)``
+    has the sign ``s * sign(x')`` on the side; ``x(m*)`` of the sign of ``x(e)`` means ``r`` is
+    beyond ``m*``: the sign of ``x(e)``.  Anything else (a second transition inside the side,
+    or ``r`` and ``m*`` not separated) is not decided."""
+    p = side.param
+    info = p._q
+    lo, hi = (info.lo, side.beta) if side.s < 0 else (side.alpha, info.hi)
+    e, f = (lo, hi) if side.s < 0 else (hi, lo)
+    d = _slope_over(x, p, lo, hi)
+    if d is None or not (d > 0 or d < 0):
+        if side.mu is not None:
+            got = _side_sign_rational(x, side)
+            if got is not None:
+                return got
+        elif pivot is not None:
+            got = _side_sign_radical(x, side, pivot)
+            if got is not None:
+                return got
+        raise SideUndecided(x, "not proved monotone on the side")
+    ds = 1 if d > 0 else -1
+    s_e, s_f = _exact_sign_at(x, p, e), _exact_sign_at(x, p, f)
+    if s_e is None or s_f is None:
+        raise SideUndecided(x, "an end sign is undecided")
+    if s_e == 0:
+        return ds * (1 if side.s < 0 else -1)
+    if s_e == s_f or s_f == 0:
+        return s_e
+    if side.mu is not None:
+        s_mu = _exact_sign_at(x, p, side.mu)
+        if s_mu == 0:
+            return side.s * ds
+        if s_mu == s_e:
+            return s_e
+    elif pivot is not None:
+        got = _side_sign_radical(x, side, pivot)
+        if got is not None:
+            return got
+    raise SideUndecided(x, "a root on the side not proved equal to the transition")
+
+
+def exact_root(x: Any, p: Real, lo: Any, hi: Any, /) -> Any | None:
+    """An exact constant ``mu`` with ``lo < mu < hi`` and ``x(mu) = 0``, when ``x`` is, after
+    clearing denominators, ``N(p)/D(p)`` with ``N`` a polynomial of degree 1 or 2 in ``p``
+    whose coefficients are constants (no radical or divisor depends on ``p``); ``None``
+    otherwise.  The root is checked exactly: ``lo < mu < hi`` and ``x(mu) == 0`` (substituted
+    and decided), so a returned ``mu`` is proved.  Time: O(nodes) polynomial operations."""
+    form = _rational_form(x, p, 3)
+    if form is None:
+        return None
+    num = list(form[0])
+    try:
+        while num and sign(num[-1]) == 0:
+            num.pop()
+        if len(num) == 2:
+            cands = [-num[0] / num[1]]
+        elif len(num) == 3:
+            c0, c1, c2 = num
+            disc = c1 * c1 - 4 * c2 * c0
+            if sign(disc) < 0:
+                return None
+            r = sqrt(disc)
+            cands = [(-c1 - r) / (2 * c2), (-c1 + r) / (2 * c2)]
+        else:
+            return None
+        for mu in cands:
+            if sign(mu - lo) > 0 and sign(hi - mu) > 0 and _exact_sign_at(x, p, mu) == 0:
+                return mu
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+    return None
+
+
+def _rational_form(x: Any, p: Real, max_degree: int) -> tuple[list[Any], list[Any]] | None:
+    """``(N, D)``: coefficient lists (constants) of polynomials in ``p`` with ``x = N/D``
+    identically where ``x`` is defined (an identity of rational functions), when no radical
+    depends on ``p`` and the degrees stay at most ``max_degree + 3``; else ``None``."""
+    if type(x) is not Real:
+        return None
+    bit = 1 << p._q.ident
+    memo: dict[int, tuple[list[Any], list[Any]]] = {}
+
+    def add(u: list[Any], v: list[Any], sg: int) -> list[Any]:
+        n = max(len(u), len(v))
+        return [(u[i] if i < len(u) else 0) + sg * (v[i] if i < len(v) else 0) for i in range(n)]
+
+    def mul(u: list[Any], v: list[Any]) -> list[Any]:
+        out: list[Any] = [0] * (len(u) + len(v) - 1)
+        for i, a in enumerate(u):
+            for j, b in enumerate(v):
+                out[i + j] = out[i + j] + a * b
+        return out
+
+    for n in _postorder(x):
+        op = n._op
+        if not n._dep & bit:
+            memo[id(n)] = ([n._q if op == _LEAF else n], [Q(1)])
+            continue
+        if op == _PARAM:
+            memo[id(n)] = ([Q(0), Q(1)], [Q(1)])
+            continue
+        if op == _ROOT:
+            return None
+        pn, pd = memo[id(n._args[0])]
+        if op == _NEG:
+            memo[id(n)] = ([-c for c in pn], pd)
+            continue
+        qn, qd = memo[id(n._args[1])]
+        if op in (_ADD, _SUB):
+            sg = 1 if op == _ADD else -1
+            memo[id(n)] = (add(mul(pn, qd), mul(qn, pd), sg), mul(pd, qd))
+        elif op == _MUL:
+            memo[id(n)] = (mul(pn, qn), mul(pd, qd))
+        else:
+            memo[id(n)] = (mul(pn, qd), mul(pd, qn))
+        if len(memo[id(n)][0]) > max_degree + 4 or len(memo[id(n)][1]) > max_degree + 4:
+            return None
+    return memo[id(x)]
+
+
+def _side_sign_poly(coeffs: list[Any], side: Side) -> int | None:
+    """The sign of the polynomial ``sum c_i p^i`` on the open side, ``m*`` exact: divide out
+    ``(p - m*)`` while ``m*`` is a root (synthetic division, remainders decided exactly), so
+    ``P = (p - m*)^k Q`` with ``Q(m*) != 0``; on the side ``sign(p - m*) = s``; ``Q`` must be
+    proved of constant sign on the side and its sliver by its ball or by the monotone rule
+    with exact signs at the outer end and at ``m*``.  ``None``: not proved."""
+    p, mu = side.param, side.mu
+    c = list(coeffs)
+    while c and sign(c[-1]) == 0:
+        c.pop()
+    if not c:
+        return 0
+    k = 0
+    while len(c) > 1:
+        # synthetic division by (p - mu): quotient q, remainder r = P(mu)
+        q: list[Any] = [c[-1]]
+        for a in reversed(c[1:-1]):
+            q.append(a + mu * q[-1])
+        r = c[0] + mu * q[-1]
+        if sign(r) != 0:
+            break
+        c = list(reversed(q))
+        k += 1
+    if len(c) == 1:
+        return sign(c[0]) * side.s**k
+    poly: Any = Q(0)
+    for a in reversed(c):
+        poly = poly * p + a
+    info = p._q
+    lo, hi = (info.lo, side.beta) if side.s < 0 else (side.alpha, info.hi)
+    e = lo if side.s < 0 else hi
+    got = _range_over(poly, p, lo, hi)
+    if got is None:
+        return None
+    v, d = got
+    if v > 0 or v < 0:
+        sq = 1 if v > 0 else -1
+    elif d > 0 or d < 0:
+        s_e, s_mu = _exact_sign_at(poly, p, e), _exact_sign_at(poly, p, mu)
+        if s_e is None or s_e == 0 or s_e != s_mu:
+            return None
+        sq = s_e
+    else:
+        return None
+    return sq * side.s**k
+
+
+def _side_sign_denominator(d: Any, side: Side) -> int:
+    """The sign on the open side of a denominator ``D`` of :func:`_rational_form` or
+    :func:`_ry_form`: ``D`` is a product of the numerators of the divisors of ``x`` (and of
+    constants), each divisor decided non-zero on the side when its node was built, so by
+    induction ``D != 0`` on the (connected) side, and its sign is its exact sign at one
+    rational point of the side: the midpoint of the side's rational part."""
+    z0, z1 = side.zone
+    v = _exact_sign_at(d, side.param, (z0 + z1) / 2) if type(d) is Real else sign(d)
+    if not v:
+        raise UndecidedError("a denominator's sign on the side is undecided")
+    return v
+
+
+def _side_sign_rational(x: Real, side: Side) -> int | None:
+    """The sign of ``x = N/D`` (:func:`_rational_form`) on the open side: ``sign N * sign D``,
+    each by :func:`_side_sign_poly` (both non-zero there: ``D`` is a divisor's product, ``x``
+    is defined on the side)."""
+    form = _rational_form(x, side.param, 12)
+    if form is None:
+        return None
+    try:
+        sn = _side_sign_poly(form[0], side)
+        poly: Any = Q(0)
+        for a in reversed(form[1]):
+            poly = poly * side.param + a
+        sd = _side_sign_denominator(poly, side)
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+    if sn is None or sd is None or sd == 0:
+        return None
+    return sn * sd
+
+
+# -- the side rule with m* known only as a root of the pivot (one radical of the parameter) ---
+#
+# docs/expect.md section 5.  Elements of K[p][y]/(y^2 - C) (K: the constants; y = sqrt(C),
+# the one radical that depends on p, C a polynomial) are pairs (A, B), A + B y, of polynomials
+# (coefficient lists of constants).  A pivot g = N/D with N = A + B y vanishes at m*, so m* is a
+# root of P_g = A^2 - B^2 C; if P_g' excludes 0 on [alpha, beta], m* is its only root there.
+# An element E = A_E + B_E y that changes sign on the side's interval J vanishes at m* exactly
+# when m* is a root of G = gcd(P_g, A_E^2 - B_E^2 C) (Euclid over K, each leading coefficient
+# decided zero or not exactly), i.e. G changes sign (or vanishes) on [alpha, beta], and the
+# conjugate A_E - B_E y does not vanish there (its ball over [alpha, beta] excludes 0).
+
+_RY_MAX_DEGREE = 16
+
+
+def _p_trim(a: list[Any]) -> list[Any]:
+    a = list(a)
+    while a and sign(a[-1]) == 0:
+        a.pop()
+    return a
+
+
+def _p_add(u: list[Any], v: list[Any], sg: int = 1) -> list[Any]:
+    n = max(len(u), len(v))
+    return [(u[i] if i < len(u) else 0) + sg * (v[i] if i < len(v) else 0) for i in range(n)]
+
+
+def _p_mul(u: list[Any], v: list[Any]) -> list[Any]:
+    if not u or not v:
+        return []
+    out: list[Any] = [0] * (len(u) + len(v) - 1)
+    for i, a in enumerate(u):
+        for j, b in enumerate(v):
+            out[i + j] = out[i + j] + a * b
+    return out
+
+
+def _p_rem(a: list[Any], b: list[Any]) -> list[Any]:
+    """``a mod b`` (``b`` trimmed, non-zero leading coefficient)."""
+    a = _p_trim(a)
+    while len(a) >= len(b):
+        q = a[-1] / b[-1]
+        k = len(a) - len(b)
+        a = [a[i] - (q * b[i - k] if i >= k else 0) for i in range(len(a) - 1)]
+        a = _p_trim(a)
+    return a
+
+
+def _p_gcd(a: list[Any], b: list[Any]) -> list[Any]:
+    a, b = _p_trim(a), _p_trim(b)
+    for _ in range(2 * _RY_MAX_DEGREE + 4):
+        if not b:
+            return a
+        a, b = b, _p_rem(a, b)
+        if b:
+            lc = b[-1]
+            b = [c / lc for c in b]  # monic: keeps the expressions from growing as fast
+    raise UndecidedError("gcd did not terminate")
+
+
+def _p_sign_at(a: list[Any], q: Any) -> int:
+    v: Any = Q(0)
+    for c in reversed(a):
+        v = v * q + c
+    return sign(v)
+
+
+def _ry_form(x: Real, p: Real) -> tuple[Any, Any, list[Any], Real] | None:
+    """``(N, D, C, y)``: ``x = N/D`` with ``N, D`` elements ``(A, B)`` of ``K[p][y]/(y^2 - C)``,
+    ``y`` the only radical of ``x`` that depends on ``p`` (a square root of a polynomial
+    ``C``); ``None`` when ``x`` is not of that form or the degrees exceed
+    :data:`_RY_MAX_DEGREE`."""
+    bit = 1 << p._q.ident
+    memo: dict[int, tuple[Any, Any]] = {}
+    ycell: list[Any] = []
+
+    def emul(e: Any, f: Any) -> Any:
+        (a1, b1), (a2, b2) = e, f
+        c = ycell[0][1] if ycell else []
+        return (_p_add(_p_mul(a1, a2), _p_mul(_p_mul(b1, b2), c)),
+                _p_add(_p_mul(a1, b2), _p_mul(a2, b1)))
+
+    one = ([Q(1)], [])
+    for n in _postorder(x):
+        op = n._op
+        if not n._dep & bit:
+            memo[id(n)] = (([n._q if op == _LEAF else n], []), one)
+            continue
+        if op == _PARAM:
+            memo[id(n)] = (([Q(0), Q(1)], []), one)
+            continue
+        if op == _ROOT:
+            (na, nb), (da, db) = memo[id(n._args[0])]
+            if n._k != 2 or nb or db or len(da) != 1:
+                return None
+            c = [a / da[0] for a in na]
+            if ycell:
+                if len(c) != len(ycell[0][1]) or any(
+                        sign(u - v) != 0 for u, v in zip(c, ycell[0][1], strict=True)):
+                    return None
+            else:
+                ycell.append((n, c))
+            memo[id(n)] = (([], [Q(1)]), one)
+            continue
+        en, ed = memo[id(n._args[0])]
+        if op == _NEG:
+            memo[id(n)] = (([-c for c in en[0]], [-c for c in en[1]]), ed)
+            continue
+        fn, fd = memo[id(n._args[1])]
+        if op in (_ADD, _SUB):
+            sg = 1 if op == _ADD else -1
+            u, v = emul(en, fd), emul(fn, ed)
+            memo[id(n)] = ((_p_add(u[0], v[0], sg), _p_add(u[1], v[1], sg)), emul(ed, fd))
+        elif op == _MUL:
+            memo[id(n)] = (emul(en, fn), emul(ed, fd))
+        else:
+            memo[id(n)] = (emul(en, fd), emul(ed, fn))
+        (a, b), (c, d) = memo[id(n)]
+        if max(len(a), len(b), len(c), len(d)) > _RY_MAX_DEGREE + 1:
+            return None
+    if not ycell:
+        return None
+    num, den = memo[id(x)]
+    return num, den, ycell[0][1], ycell[0][0]
+
+
+def _ry_real(e: Any, p: Real, y: Real) -> Any:
+    a, b = e
+    out: Any = Q(0)
+    for c in reversed(a):
+        out = out * p + c
+    bb: Any = Q(0)
+    for c in reversed(b):
+        bb = bb * p + c
+    return out + bb * y
+
+
+def _side_sign_radical(x: Real, side: Side, pivot: Real) -> int | None:
+    """The sign of ``x`` on the open side when ``m*`` is known only as the pivot's root
+    (section comment above); ``None`` when not proved."""
+    p = side.param
+    try:
+        g = _ry_form(pivot, p)
+        f = _ry_form(x, p)
+        if g is None or f is None or len(g[2]) != len(f[2]) or any(
+                sign(u - v) != 0 for u, v in zip(g[2], f[2], strict=True)):
+            return None
+        (ga, gb), _, c, _ = g
+        pg = _p_trim(_p_add(_p_mul(ga, ga), _p_mul(_p_mul(gb, gb), c), -1))
+        if len(pg) < 2:
+            return None
+        dpg = [i * pg[i] for i in range(1, len(pg))]
+        dball = _range_over(_ry_real((dpg, []), p, Q(0)), p, side.alpha, side.beta)
+        if dball is None or not (dball[0] > 0 or dball[0] < 0):
+            return None  # m* is not proved the only root of P_g in [alpha, beta]
+        got = _side_sign_elem(f[0], side, pg, c, f[3])
+        if got is None or got == 0:
+            return None
+        return got * _side_sign_denominator(_ry_real(f[1], p, f[3]), side)
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+
+
+def _side_sign_elem(e: Any, side: Side, pg: list[Any], c: list[Any], y: Real) -> int | None:
+    p = side.param
+    info = p._q
+    lo, hi = (info.lo, side.beta) if side.s < 0 else (side.alpha, info.hi)
+    end, far = (lo, hi) if side.s < 0 else (hi, lo)
+    ex = _ry_real(e, p, y)
+    if type(ex) is not Real or not ex._dep:
+        return sign(ex)
+    got = _range_over(ex, p, lo, hi)
+    if got is None:
+        return None
+    v, d = got
+    if v > 0 or v < 0:
+        return 1 if v > 0 else -1
+    if not (d > 0 or d < 0):
+        return None
+    s_e, s_f = _exact_sign_at(ex, p, end), _exact_sign_at(ex, p, far)
+    if s_e is None or s_f is None:
+        return None
+    if s_e == 0:
+        return (1 if d > 0 else -1) * (1 if side.s < 0 else -1)
+    if s_e == s_f or s_f == 0:
+        return s_e
+    # one root in J: is it m*?
+    a, b = e
+    pe = _p_add(_p_mul(a, a), _p_mul(_p_mul(b, b), c), -1)
+    gg = _p_gcd(pg, pe)
+    if len(gg) < 2:
+        return None
+    sa, sb = _p_sign_at(gg, side.alpha), _p_sign_at(gg, side.beta)
+    if not (sa == 0 or sb == 0 or sa != sb):
+        return None  # m* is not a root of E: a second transition, not handled
+    if _p_trim(b):
+        conj = _ry_real((a, [-k for k in b]), p, y)
+        cb = _range_over(conj, p, side.alpha, side.beta)
+        if cb is None or not (cb[0] > 0 or cb[0] < 0):
+            return None
+    return side.s * (1 if d > 0 else -1)
+
+
+def _rational_numerator(x: Real) -> tuple[Real, Any] | None:
+    """``(N, D)`` as expressions: ``x = N/D`` (:func:`_rational_form`) for ``x`` of one parameter
+    with a non-constant denominator (poles near the box), else ``None``."""
+    params = parameters(x)
+    if len(params) != 1:
+        return None
+    (p,) = params
+    form = _rational_form(x, p, 12)
+    if form is None or len(form[1]) < 2:
+        return None
+    num: Any = Q(0)
+    for a in reversed(form[0]):
+        num = num * p + a
+    den: Any = Q(0)
+    for a in reversed(form[1]):
+        den = den * p + a
+    return num, den
+
+
+def _rational_sign(x: Real) -> tuple[int | None] | None:
+    """The *rational rule*: for ``x = N/D`` (one parameter, denominators cleared), ``D`` is a
+    product of numerators of divisors of ``x``, each decided non-zero on the box (but possibly
+    at an end point) when its node was built, so ``D != 0`` on the open box and its sign is its
+    exact sign at the midpoint; ``N`` has no pole and is decided by its ball, mean value form
+    or the monotone rule.  ``(sign,)``, ``(None,)`` (``N`` strictly monotone with one simple root
+    inside: a transition) or ``None``.  It undoes the dependency problem of balls on a sum of
+    quotients with a common small divisor (a sweep's slope comparisons near a pole)."""
+    got = _rational_numerator(x)
+    if got is None:
+        return None
+    num, den = got
+    (p,) = parameters(x)
+    try:
+        sd = _exact_sign_at(den, p, (p._q.lo + p._q.hi) / 2) if type(den) is Real else sign(den)
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+    if not sd:
+        return None
+    if type(num) is not Real or not num._dep:
+        sn = sign(num)
+        return (sn * sd,) if sn else None
+    ball = _eval(num, PIECE_PRECISIONS[0])
+    if not (ball > 0 or ball < 0):
+        ball = _mean_value_ball(num, PIECE_PRECISIONS[0])
+    if ball > 0 or ball < 0:
+        return ((1 if ball > 0 else -1) * sd,)
+    mono = _monotone_sign(num)
+    if mono is None:
+        return None
+    return mono if mono[0] is None else (mono[0] * sd,)

@@ -213,6 +213,9 @@ class Decision:
 
     verdict: Verdict
     walk: Walk | None = None
+    #: the :class:`exactstreet.expectation.Expectation` a ``rand-ratio-5.33`` verdict was read
+    #: from (its subdivision is what the certificate carries); ``None`` for walk claims
+    expectation: Any = None
 
 
 #: Claim ids of DESIGN.md section 3 that :func:`decide` knows, with the paper's words.

@@ -21,6 +21,12 @@ every bound proved, is in ``docs/expect.md``; in short:
 * **Integration.**  On a decided box the ratio ``R(m)`` is one algebraic function; its
   integral against the density is enclosed by a Taylor expansion at the box's centre (arb
   series) with a Lagrange remainder bounded over the whole box.
+* **Transitions.**  A box whose undecided sign (the pivot) is proved to change exactly once
+  (monotone or rational rule of :mod:`~exactstreet.algebraic`) is cut at the pivot's root
+  ``m*`` (isolated to ``2^-200``, exact when the cleared numerator has degree <= 2): each side
+  is a box with a :class:`Cut`, walked with the pivot's sign and every later sign proved on
+  the side (``algebraic._decide_side``); tried at a few widths and at ``fork_width``
+  (docs/expect.md section 5).
 * **Forks.**  A box narrower than ``fork_width`` whose sign stays undecided is not split
   further: every sign outcome is run (a fork), and the box's contribution is bounded by the
   smallest and largest ratio ball of its branches times its probability.  The first fork on an
@@ -50,10 +56,15 @@ import flint
 from .algebraic import (
     ForkNeeded,
     PieceContext,
+    Side,
+    SideUndecided,
     SplitNeeded,
+    clear_zero_cache,
     depends_on_parameters,
+    exact_root,
     is_real,
     param,
+    parameters,
     sign_if_constant,
     substitute,
     taylor,
@@ -78,6 +89,7 @@ from .world import World
 
 __all__ = [
     "Box",
+    "Cut",
     "Expectation",
     "MonteCarlo",
     "Piece",
@@ -105,14 +117,40 @@ _PLACEHOLDER = 1 << 80
 # -- boxes -------------------------------------------------------------------------------------
 
 
+@dataclass(frozen=True, eq=False)
+class Cut:
+    """One side of a transition of coordinate ``k`` (docs/expect.md section 5): the pivot (a
+    sign strictly monotone over ``[lo_k, hi_k]`` with opposite signs at the ends, so with one
+    simple root ``m*``, ``alpha <= m* <= beta``) takes the sign ``s``; the box stands for
+    ``m_k in [lo_k, m*)`` (``s = -1``) or ``(m*, hi_k]`` (``s = 1``).  ``mu``: ``m*`` as an
+    exact constant (:func:`~exactstreet.algebraic.exact_root`) or ``None``."""
+
+    k: int
+    s: int
+    alpha: Any
+    beta: Any
+    mu: Any = None
+    pivot: str = ""
+
+    def zone(self, lo: Any, hi: Any) -> tuple[Any, Any]:
+        """The rational part of the side (``[lo, alpha]`` or ``[beta, hi]``)."""
+        return (lo, self.alpha) if self.s < 0 else (self.beta, hi)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"k": self.k, "side": self.s, "isolation": [_qs(self.alpha), _qs(self.beta)],
+                "exact": None if self.mu is None else str(self.mu), "pivot": self.pivot}
+
+
 @dataclass(frozen=True)
 class Box:
     """Coins ``X_1..X_j`` and intervals ``[lo_k, hi_k] ⊂ [1, 2]`` of the step factors
-    ``m_k = 2^eps_k`` of the first ``j`` funnels (dyadic ends)."""
+    ``m_k = 2^eps_k`` of the first ``j`` funnels (dyadic ends); ``cut``: the box is one side
+    of a transition of one coordinate (:class:`Cut`), else ``None``."""
 
     coins: tuple[int, ...] = ()
     lo: tuple[Any, ...] = ()
     hi: tuple[Any, ...] = ()
+    cut: Cut | None = None
 
     @property
     def depth(self) -> int:
@@ -121,7 +159,14 @@ class Box:
     def eps_mass(self) -> Any:
         """``prod_k log2(hi_k/lo_k)``: the box's measure in eps-space (an arb ball)."""
         out = flint.arb(1)
-        for a, b in zip(self.lo, self.hi, strict=True):
+        for k, (a, b) in enumerate(zip(self.lo, self.hi, strict=True)):
+            if self.cut is not None and self.cut.k == k:
+                # one side of m*: its mass lies between those with m* at alpha and at beta
+                c = self.cut
+                ends = [(a, c.alpha), (a, c.beta)] if c.s < 0 else [(c.beta, b), (c.alpha, b)]
+                lo_m, hi_m = ((_arb(y) / _arb(x)).log() for x, y in ends)
+                out *= lo_m.union(hi_m) / flint.arb(2).log()
+                continue
             out *= (_arb(b) / _arb(a)).log() / flint.arb(2).log()
         return out
 
@@ -139,14 +184,17 @@ class Box:
                 replace(self, lo=self.lo[:k] + (mid,) + self.lo[k + 1:]))
 
     def extend(self, coin: int, lo: Any, hi: Any) -> Box:
-        return Box(self.coins + (coin,), self.lo + (Q(lo),), self.hi + (Q(hi),))
+        return Box(self.coins + (coin,), self.lo + (Q(lo),), self.hi + (Q(hi),), self.cut)
 
     def width(self) -> Any:
         return max((self.hi[k] - self.lo[k] for k in range(self.depth)), default=Q(0))
 
     def to_json(self) -> dict[str, Any]:
-        return {"coins": list(self.coins),
-                "m": [[_qs(a), _qs(b)] for a, b in zip(self.lo, self.hi, strict=True)]}
+        out = {"coins": list(self.coins),
+               "m": [[_qs(a), _qs(b)] for a, b in zip(self.lo, self.hi, strict=True)]}
+        if self.cut is not None:
+            out["cut"] = self.cut.to_json()
+        return out
 
 
 @dataclass
@@ -156,8 +204,10 @@ class Piece:
 
     box: Box
     #: ``"exact"`` (no funnel: one walk for all draws), ``"taylor"`` (decided walk, integrated),
-    #: ``"forked"`` (bounded over its fork branches) or ``"undecided"``.
-    kind: Literal["exact", "taylor", "forked", "undecided"]
+    #: ``"transition"`` (one side of a transition box, integrated on its rational part plus
+    #: its sliver, docs/expect.md section 5), ``"forked"`` (bounded over its fork branches) or
+    #: ``"undecided"``.
+    kind: Literal["exact", "taylor", "transition", "forked", "undecided"]
     lo: Any
     hi: Any | None
     #: Ratio range over the box (rational ends, ``None`` when unknown).
@@ -211,7 +261,8 @@ class Expectation:
         (an upper bound, as an exact rational)."""
         total = flint.arb(0)
         for p in self.pieces:
-            if p.kind == "forked" or (p.box.depth and p.box.width() < Q(1, 1 << _INITIAL_LEVEL)):
+            if p.kind in ("forked", "transition") or p.box.cut is not None or (
+                    p.box.depth and p.box.width() < Q(1, 1 << _INITIAL_LEVEL)):
                 total += p.box.probability()
         return _upper(total)
 
@@ -219,6 +270,14 @@ class Expectation:
         total = flint.arb(0)
         for p in self.pieces:
             if p.kind in ("forked", "undecided"):
+                total += p.box.probability()
+        return _upper(total)
+
+    def transition_mass(self) -> Any:
+        """Probability (upper bound) of the one-sided boxes of transitions (section 5)."""
+        total = flint.arb(0)
+        for p in self.pieces:
+            if p.box.cut is not None:
                 total += p.box.probability()
         return _upper(total)
 
@@ -256,6 +315,9 @@ class Expectation:
 
 
 _INITIAL_LEVEL = 3
+#: Widths at which a box whose undecided sign is a proved transition tries its one-sided walks
+#: before the fork width (each try costs up to three walks).
+_EARLY_TRANSITION_WIDTHS = frozenset(Q(1, 1 << k) for k in (6, 10, 14, 18, 22, 26))
 
 
 # -- numbers -----------------------------------------------------------------------------------
@@ -355,7 +417,10 @@ class _ParamWorld(World):
                 # a sign proved constant over the box by balls alone (no split, no fork)
                 if not sign_if_constant((bx - ax) * (py - ay) - (by - ay) * (px - ax)):
                     return None
-        centre = [(m, (m._q.lo + m._q.hi) / 2) for m in self.factors.values()]
+        # the centre of the part of the box the walk describes (a side's rational part)
+        zones = getattr(self, "zones", {})
+        centre = [(m, sum(zones.get(m._q.ident, (m._q.lo, m._q.hi))) / 2)
+                  for m in self.factors.values()]
         self.centred += 1
         return (substitute(p[0], centre), substitute(p[1], centre))
 
@@ -408,11 +473,23 @@ def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mo
     for coin, m in extra:
         coins.append(coin)
         ms.append(m)
+    zones: dict[int, tuple[Any, Any]] = {}
+    if box.cut is not None:
+        # a one-sided walk: the pivot takes the side's sign, later signs of the cut factor
+        # alone go to the side rule (algebraic._decide_side)
+        c = box.cut
+        ctx = PieceContext._active
+        if ctx is None:
+            raise RuntimeError("a one-sided walk needs an active PieceContext")
+        ctx.side = Side(ms[c.k], c.s, c.alpha, c.beta, c.mu)
+        ctx.fork, ctx.choices = True, (c.s,)
+        zones[ms[c.k]._q.ident] = c.zone(box.lo[c.k], box.hi[c.k])
     schedule = [(Fraction(k + 1, _PLACEHOLDER), coins[k]) for k in range(len(coins))]
     policy = FunnelStrategy(reading, randomized=True, schedule=schedule)
     world = _ParamWorld(street, unit=unit, oracle=reading == "oracle",
                         record_truth=reading == "oracle")
     world.factors = {e: m for (e, _), m in zip(schedule, ms, strict=True)}
+    world.zones = zones
     try:
         obs = world.observe()
         cmd = policy.start(obs)
@@ -433,7 +510,8 @@ def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mo
         return _Run("undecided", detail=f"undecided predicate: {exc}")
     odd = world.unexplained()
     if odd:
-        if PieceContext._active is not None and PieceContext._active.forked:
+        ctx = PieceContext._active
+        if ctx is not None and ctx.forked and ctx.side is None:
             raise _Inconsistent(f"a change no critical line explains ({odd[0].kind})")
         return _Run("undecided", detail=f"a change no critical line explains ({odd[0].kind})")
     return _Run("reached", world.path_length() / sp, tuple(ms))
@@ -507,7 +585,8 @@ def _integrate(ratio: Any, box: Box, ms: tuple[Any, ...]) -> tuple[Any, tuple[fl
         total += flint.arb(0, err)
         # the density's 1/ln 2 and the coin of the inner funnel, then the outer funnels
         total = total / flint.arb(2).log() / 2
-        outer = Box(box.coins[:-1], box.lo[:-1], box.hi[:-1])
+        cut = box.cut if box.cut is not None and box.cut.k < j - 1 else None
+        outer = Box(box.coins[:-1], box.lo[:-1], box.hi[:-1], cut)
         total *= outer.probability() if j > 1 else 1
         # the curve for drawing: R's Taylor coefficients at c (floats: drawing only)
         rc = taylor(ratio, p, c, ORDER, prec=PREC).coeffs() if is_real(ratio) else [
@@ -520,14 +599,21 @@ def _integrate(ratio: Any, box: Box, ms: tuple[Any, ...]) -> tuple[Any, tuple[fl
 
 
 def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
-              ) -> Piece | list[Box]:
-    """The piece of ``box``, or the boxes to evaluate instead (a split or the next funnel)."""
+              ) -> Piece | list[Any]:
+    """The piece of ``box``, or what to evaluate instead: boxes (a split, the next funnel, the
+    two sides of a transition) and pieces."""
     stats["walks"] += 1
     try:
         with PieceContext(fork=False) as ctx:
             run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
                             cfg["max_moves"])
         stats["zero_proofs"] += ctx.stats["zero"]
+        stats["monotone"] += ctx.stats["monotone"]
+        stats["side_rule"] += ctx.stats["side"]
+    except SideUndecided as exc:
+        return _unbounded(box, f"one-sided walk: {exc}")
+    except _Inconsistent as exc:
+        return _unbounded(box, f"one-sided walk: {exc}")
     except _NeedFunnel:
         if box.depth >= cfg["max_funnels"]:
             return [_unbounded(box, f"more than {cfg['max_funnels']} funnels")]
@@ -539,9 +625,25 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
         names = {m._q.name for m in exc.params}
         among = tuple(k for k, name in enumerate(_box_params(box)) if name in names) or None
         k = box.widest(among)
-        if box.hi[k] - box.lo[k] <= cfg["fork_width"]:
-            return _forked(street, box, cfg, stats)
+        if box.cut is not None and (k == box.cut.k or box.hi[k] - box.lo[k] <= cfg["fork_width"]):
+            return _unbounded(box, f"a sign of a one-sided box stays undecided: {exc}")
+        width = box.hi[k] - box.lo[k]
+        if width <= cfg["fork_width"]:
+            sides = _transition(street, box, cfg, stats)
+            return sides if sides is not None else _forked(street, box, cfg, stats)
+        if exc.transition and box.cut is None and width in _EARLY_TRANSITION_WIDTHS:
+            # a proved single root: the one-sided walks may already succeed on this wider box
+            # (saving the bisection down to fork_width); if not, the box is halved as usual
+            sides = _transition(street, box, cfg, stats)
+            if sides is not None:
+                return sides
         return list(box.halves(k))
+    except Exception as exc:
+        if box.cut is None:
+            raise
+        # a one-sided walk's signs are all proved, so the exact walk of a draw of the side
+        # runs the same computation; an internal error here is reported, never absorbed
+        return _unbounded(box, f"one-sided walk raised {type(exc).__name__}: {exc}")
     if run.outcome != "reached":
         return _unbounded(box, run.detail)
     if box.depth == 0:
@@ -551,14 +653,139 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
         ball = _exact_ball(r)
         return Piece(box, "exact", _lower(ball), _upper(ball), _lower(ball), _upper(ball),
                      exact=r)
+    if box.cut is not None and box.cut.k == box.depth - 1:
+        return _integrate_side(run, box)
     ball, curve = _integrate(run.ratio, box, run.params)
     rng = _ratio_range(run.ratio, run.params)
+    if not ball.is_finite() and box.cut is not None:
+        return _unbounded(box, "a one-sided box's integral is not finite")
     if not ball.is_finite():
         return _forked(street, box, cfg, stats) if box.width() <= cfg["fork_width"] else list(
             box.halves(box.widest()))
     return Piece(box, "taylor", _lower(ball), _upper(ball),
                  _lower(rng) if rng.is_finite() else None,
                  _upper(rng) if rng.is_finite() else None, curve=curve)
+
+
+def _integrate_side(run: _Run, box: Box) -> Piece:
+    """One side of a transition in the innermost factor: the Taylor integral over the side's
+    rational part (``[lo, alpha]`` or ``[beta, hi]``) plus the sliver between it and ``m*``,
+    whose contribution lies in ``[0, P(alpha <= m <= beta) * sup R]``, ``R`` bounded by its ball
+    over the side and the sliver (docs/expect.md section 5)."""
+    c = box.cut
+    assert c is not None
+    a, b = box.lo[-1], box.hi[-1]
+    z0, z1 = c.zone(a, b)
+    m = run.params[-1]
+    plain = Box(box.coins, box.lo[:-1] + (z0,), box.hi[:-1] + (z1,))
+    with flint.ctx.workprec(PREC):
+        if z1 > z0:
+            ball, curve = _integrate(run.ratio, plain, run.params)
+        else:
+            ball, curve = flint.arb(0), (0.0, [])
+        j0, j1 = (a, c.beta) if c.s < 0 else (c.alpha, b)
+        rng = (taylor(run.ratio, m, (j0, j1), 1, prec=PREC).coeffs()[0]
+               if is_real(run.ratio) else _arb(run.ratio))
+        sliver = Box(box.coins, box.lo[:-1] + (c.alpha,), box.hi[:-1] + (c.beta,)).probability()
+        if not (ball.is_finite() and rng.is_finite() and sliver.is_finite()):
+            return _unbounded(box, "a one-sided box's integral or ratio ball is not finite")
+        lo = _lower(ball)
+        hi = _upper(ball) + _upper(_arb(_upper(rng)) * _arb(_upper(sliver)))
+    return Piece(box, "transition", lo, hi, _lower(rng), _upper(rng), curve=curve,
+                 detail=f"side {c.s:+d} of the root of {c.pivot}")
+
+
+def _isolate(g: Any, p: Any, a: Any, b: Any, bits: int = 200) -> tuple[Any, Any]:
+    """Rationals ``alpha <= m* <= beta`` around the only root ``m*`` of ``g`` in ``[a, b]``
+    (``g`` proved strictly monotone there with opposite end signs), ``beta - alpha <= 2^-bits``
+    when the iteration converges.  Interval Newton: for the root ``r`` and any ``c``,
+    ``g(c) = g'(xi)(c - r)``, so ``r in c - g(c)/g'([lo, hi])``; intersected with the current
+    interval it stays an enclosure; a step that does not halve the width bisects instead
+    (on the exact sign at the midpoint)."""
+    from .algebraic import _exact_sign_at, _slope_over
+
+    lo, hi = Q(a), Q(b)
+    s_lo = _exact_sign_at(g, p, lo)
+    prec = bits + 64
+    for _ in range(60):
+        if hi - lo <= Q(1, 1 << bits):
+            break
+        width = hi - lo
+        c = (lo + hi) / 2
+        with flint.ctx.workprec(prec):
+            d = _slope_over(g, p, lo, hi, prec)
+            gc = taylor(g, p, c, 1, prec=prec).coeffs()
+            gc = gc[0] if gc else flint.arb(0)
+            if d is not None and (d > 0 or d < 0) and gc.is_finite():
+                step = _arb(c) - gc / d
+                if step.is_finite():
+                    n_lo, n_hi = max(lo, _lower(step)), min(hi, _upper(step))
+                    if n_lo <= n_hi and n_hi - n_lo <= width / 2:
+                        lo, hi = n_lo, n_hi
+                        continue
+        sc = _exact_sign_at(g, p, c)
+        if sc is None:
+            break
+        if sc == 0:
+            return c, c
+        lo, hi = (c, hi) if sc == s_lo else (lo, c)
+    return lo, hi
+
+
+def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
+                ) -> list[Any] | None:
+    """The two one-sided boxes of a transition box, or ``None`` (then the box is forked).
+
+    The first undecided sign of the box's walk (the *pivot* ``g``) must be a function of one
+    factor ``m_k`` that the monotone rule proves strictly monotone over ``[lo_k, hi_k]`` with
+    opposite exact signs at the ends: ``g`` has exactly one root ``m*`` there, and every draw
+    with ``m_k != m*`` (almost every draw) lies on one side.  Each side's walk takes the
+    pivot's sign and decides the later signs of ``m_k`` alone by the side rule
+    (:func:`~exactstreet.algebraic._decide_side`); both must succeed, else ``None``."""
+    from .algebraic import _monotone_sign, _rational_numerator, _rational_sign
+
+    if box.cut is not None or box.depth == 0:
+        return None
+    stats["walks"] += 1
+    try:
+        with PieceContext(fork=True):
+            _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"], cfg["max_moves"])
+        return None
+    except ForkNeeded as exc:
+        g = exc.expr
+    except Exception:  # noqa: BLE001 - no pivot: the fork handles (or reports) the box
+        return None
+    ps = parameters(g)
+    if len(ps) != 1:
+        return None
+    # the root is that of g itself (strictly monotone) or of its cleared numerator N (g = N/D,
+    # D != 0 on the box: the rational rule of algebraic)
+    if _monotone_sign(g) == (None,):
+        root_of = g
+    elif _rational_sign(g) == (None,):
+        nd = _rational_numerator(g)
+        assert nd is not None
+        root_of = nd[0]
+    else:
+        return None
+    names = _box_params(box)
+    k = names.index(ps[0]._q.name)
+    a, b = box.lo[k], box.hi[k]
+    alpha, beta = _isolate(root_of, ps[0], a, b)
+    mu = exact_root(root_of, ps[0], a, b)
+    out: list[Any] = []
+    for s in (-1, 1):
+        side = replace(box, cut=Cut(k, s, alpha, beta, mu, g.summary(60)))
+        try:
+            got = _evaluate(street, side, cfg, stats)
+        except Exception:  # noqa: BLE001 - a side that fails is not used: the box is forked
+            return None
+        items = [got] if isinstance(got, Piece) else got
+        if any(isinstance(i, Piece) and i.hi is None for i in items):
+            return None
+        out.extend(items)
+    stats["transitions"] += 1
+    return out
 
 
 def _box_params(box: Box) -> list[Any]:
@@ -648,16 +875,19 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
         raise InputError("the polygon is not a street for its s, t: the expected ratio is "
                          "about streets only", field="street")
     t0 = time.perf_counter()
+    clear_zero_cache()  # memory only: the proofs it keeps hold for any street
     P = street.polygon
     sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
     cfg = {"reading": reading, "unit": unit, "sp": sp, "max_moves": max_moves,
            "max_funnels": max_funnels, "initial": initial, "fork_width": Q(fork_width),
            "max_fork_runs": max_fork_runs}
-    stats = {"walks": 0, "splits": 0, "zero_proofs": 0, "refinements": 0, "inconsistent": 0}
+    stats = {"walks": 0, "splits": 0, "zero_proofs": 0, "refinements": 0, "inconsistent": 0,
+             "monotone": 0, "side_rule": 0, "transitions": 0}
     pieces: list[Piece] = []
-    todo = [Box()]
+    todo: list[Any] = [Box()]
     while todo:
-        out = _evaluate(street, todo.pop(), cfg, stats)
+        item = todo.pop()
+        out = item if isinstance(item, Piece) else _evaluate(street, item, cfg, stats)
         if isinstance(out, Piece):
             pieces.append(out)
         else:
@@ -693,13 +923,15 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
             break
         _, i = heapq.heappop(heap)
         p = pieces[i]
-        if p.box.depth == 0 or p.box.width() <= Q(1, 1 << 60):
-            continue
+        if p.box.depth == 0 or p.box.width() <= Q(1, 1 << 60) or (
+                p.box.cut is not None and p.box.widest() == p.box.cut.k):
+            continue  # a one-sided box is not halved along its cut factor
         alive.discard(i)
         stats["refinements"] += 1
         todo = list(p.box.halves(p.box.widest()))
         while todo:
-            out = _evaluate(street, todo.pop(), cfg, stats)
+            item = todo.pop()
+            out = item if isinstance(item, Piece) else _evaluate(street, item, cfg, stats)
             if isinstance(out, Piece):
                 pieces.append(out)
                 alive.add(len(pieces) - 1)
@@ -774,7 +1006,7 @@ def rand_ratio_decider(street: Street, params: WalkParams, /) -> Decision:
 
     e = expected_ratio(street, reading=params.reading, unit=params.unit, tol=Q(1, 10**9),
                        max_moves=params.max_moves, stop=decided)
-    return Decision(e.verdict())
+    return Decision(e.verdict(), expectation=e)
 
 
 register("rand-ratio-5.33", rand_ratio_decider)

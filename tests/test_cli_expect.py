@@ -9,7 +9,7 @@ from exactstreet.cli import main
 KEYS = {"valid", "street", "enclosure", "enclosure_exact", "width", "exact", "verdict",
         "bound", "pieces", "piece_kinds", "funnels", "split_mass", "forked_mass", "walks",
         "undecided", "monte_carlo", "tol", "reading", "unit", "bounded_part_hi",
-        "unbounded_mass"}
+        "unbounded_mass", "transition_mass"}
 
 
 def _run(capsys, *argv):

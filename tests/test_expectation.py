@@ -1,8 +1,9 @@
 """The certified expected ratio (exactstreet.expectation) and the parameter layer it stands on
 (exactstreet.algebraic: param, piece-mode signs, zero tests, Taylor series).
 
-Fast tests only in the default run; the full funnel enclosure with its Monte Carlo cross-check
-is ``test_funnel_enclosure_contains_monte_carlo``, run when ``EXACTSTREET_SLOW=1`` (minutes).
+Fast tests only in the default run; the full funnel enclosures with their Monte Carlo and
+exact-walk cross-checks are ``test_funnel_enclosure_contains_monte_carlo`` (marker ``slow``),
+run when ``EXACTSTREET_SLOW=1`` (minutes each).
 """
 
 import os
@@ -17,7 +18,11 @@ from exactstreet import claims, examples
 from exactstreet.algebraic import (
     ForkNeeded,
     PieceContext,
+    Side,
+    SideUndecided,
     SplitNeeded,
+    _decide_side,
+    exact_root,
     param,
     sign_if_constant,
     sqrt,
@@ -28,6 +33,7 @@ from exactstreet.algebraic import (
 from exactstreet.expectation import (
     Box,
     _integrate,
+    _transition,
     _walk_box,
     compare_enclosure,
     decimal_down,
@@ -116,6 +122,101 @@ def test_taylor_series_of_sqrt():
     s = taylor(sqrt(m), m, 1, 4).coeffs()
     for c, exact in zip(s, [1, Fraction(1, 2), Fraction(-1, 8), Fraction(1, 16)], strict=True):
         assert c.contains(flint.arb(flint.fmpq(exact.numerator, exact.denominator)))
+
+
+def test_monotone_rule_decides_a_sign_vanishing_at_an_end():
+    # m^2 - 1 on [1, 2]: the ball and the mean value form touch 0, the derivative [2, 4] does
+    # not, and the exact end signs are 0 and 3: positive on the box but its end point
+    m = param("m", 1, 2)
+    assert (m * m - 1).sign() == 1
+    # a genuine sign change stays undecided
+    with pytest.raises(SplitNeeded):
+        (param("m", 1, 2) ** 2 - 2).sign()
+
+
+def _sqrt2_side(s):
+    m = param("m", 1, 2)
+    return m, Side(m, s, Q(1414213, 10**6), Q(1414214, 10**6), sqrt(2))
+
+
+def test_side_rule_signs_at_an_exact_transition():
+    for s in (-1, 1):
+        m, side = _sqrt2_side(s)
+        # vanishes at m* = sqrt 2 exactly: the sign of the side times that of the derivative
+        assert _decide_side((m - sqrt(2)) * (m + 3), side) == s
+        # a pole at m*: the rational form's numerator and denominator are signed separately
+        # (building the quotient decides its divisor by the side rule: the context)
+        with PieceContext(side=side):
+            x = 1 / (m - sqrt(2)) + 3 * s  # no root on the side: 1/(m - sqrt 2) has sign s
+        assert _decide_side(x, side) == s
+    m, side = _sqrt2_side(-1)
+    # a second root inside the side (5/4 < sqrt 2): not decided
+    with pytest.raises(SideUndecided):
+        _decide_side(m - Q(5, 4), side)
+
+
+def test_exact_root_of_an_affine_pivot():
+    m = param("m", 1, 2)
+    mu = exact_root(5 * m - sqrt(26), m, 1, 2)
+    assert mu == sqrt(26) / 5
+    assert exact_root(m * m - 3, m, 1, 2) == sqrt(3)
+    assert exact_root(m * m + 1, m, 1, 2) is None
+
+
+def _exact_walk_ratio(street, coin, point):
+    # the ordinary simulator with the drawn step factor replaced by the rational ``point``
+    policy = FunnelStrategy("oracle", randomized=True, schedule=[(Fraction(1, 3), coin)])
+    fresh = policy._fresh
+
+    def drawn(fresh=fresh, point=point):
+        from exactstreet.policies.strategy import FunnelStage
+
+        f = fresh()
+        return FunnelStage(f.stage, None, f.first,
+                           Fraction(int(point.numerator), int(point.denominator)))
+    policy._fresh = drawn
+    walk = simulate(street, policy, oracle=True)
+    assert walk.reached
+    return walk.ratio
+
+
+def test_transition_box_bounded_and_checked_against_exact_walks():
+    # lopsided-funnel, coin 0: a transition at m* = sqrt(5)/2 (the robot's stop crosses a
+    # vertical line through two vertices).  The box of width 2^-30 around it is not decided
+    # by balls; its two one-sided walks are, and their ratio balls contain the exact walks'
+    # ratios at rational points of each side (an independent computation)
+    street = _street("lopsided-funnel")
+    P = street.polygon
+    sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
+    n = 1 << 30
+    lo = Q(int(Q(1118033988749894848, 10**18) * n), n)
+    box = Box((0,), (lo,), (lo + Q(1, n),))
+    cfg = {"reading": "oracle", "unit": 1, "sp": sp, "max_moves": 200, "max_funnels": 3,
+           "initial": 3, "fork_width": Q(1, n), "max_fork_runs": 24}
+    stats = {k: 0 for k in ("walks", "splits", "zero_proofs", "refinements", "inconsistent",
+                            "monotone", "side_rule", "transitions")}
+    out = _transition(street, box, cfg, stats)
+    assert out is not None and len(out) == 2
+    for piece in out:
+        assert piece.kind == "transition" and piece.hi is not None
+        cut = piece.box.cut
+        assert cut.mu == sqrt(5) / 2 and cut.alpha <= cut.mu <= cut.beta
+        z0, z1 = cut.zone(box.lo[0], box.hi[0])
+        for point in (z0 + (z1 - z0) / 3, (z0 + z1) / 2):
+            r = _exact_walk_ratio(street, 0, point)
+            assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
+        # the contribution is the side's probability times a ratio in its range
+        with flint.ctx.workprec(128):
+            prob = piece.box.probability()
+            assert _arb_q(piece.lo) <= prob * _arb_q(piece.ratio_hi) + 1e-30
+            assert _arb_q(piece.hi) >= prob * _arb_q(piece.ratio_lo) - 1e-30
+    # the sides tile the box: one below m*, one above
+    assert sorted(p.box.cut.s for p in out) == [-1, 1]
+
+
+def _arb_q(q):
+    q = Q(q)
+    return flint.arb(flint.fmpq(int(q.numerator), int(q.denominator)))
 
 
 # -- integration -----------------------------------------------------------------------------
@@ -217,11 +318,33 @@ def test_not_a_street_is_refused():
         expected_ratio(_street("l-pocket"))
 
 
+def test_t_funnel_enclosure_is_narrow_and_refutes():
+    # the bundled T-funnel: one funnel, every box decided (no transition); the enclosure is
+    # finite, within tol, and above the claim's bound (the committed dossier's verdict)
+    e = expected_ratio(_street("t-funnel"))
+    assert e.hi is not None and e.hi - e.lo <= Q(1, 10**6)
+    assert Q(15) < e.lo <= e.hi < Q(16)
+    assert e.verdict().status == "refuted"
+    assert all(p.hi is not None for p in e.pieces)
+
+
+FUNNELS = ["funnel", "wide-funnel", "narrow-funnel", "funnel-split", "lopsided-funnel"]
+
+
+@pytest.mark.slow
 @pytest.mark.skipif(not os.environ.get("EXACTSTREET_SLOW"), reason="minutes: EXACTSTREET_SLOW=1")
-def test_funnel_enclosure_contains_monte_carlo():
-    street = _street("funnel")
-    e = expected_ratio(street, tol=Q(1, 100))
+@pytest.mark.parametrize("name", FUNNELS)
+def test_funnel_enclosure_contains_monte_carlo(name):
+    street = _street(name)
+    e = expected_ratio(street)
+    assert e.hi is not None, e.undecided  # every box bounded: transitions by one-sided walks
+    assert e.hi - e.lo <= Q(1, 10**6)
     mc = monte_carlo(street, samples=40)
-    assert e.lo <= mc.hi
-    if e.hi is not None:
-        assert mc.lo <= e.hi
+    assert mc.overlaps(e.lo, e.hi)
+    # every transition piece's ratio range contains the exact walk's ratio at a point of its
+    # side (an independent computation: the ordinary simulator with that step factor)
+    for p in e.pieces:
+        if p.kind == "transition" and p.box.depth == 1:
+            z0, z1 = p.box.cut.zone(p.box.lo[0], p.box.hi[0])
+            r = _exact_walk_ratio(street, p.box.coins[0], (z0 + z1) / 2)
+            assert Q(p.ratio_lo) <= r <= Q(p.ratio_hi)

@@ -130,6 +130,7 @@ def run(args: argparse.Namespace) -> int:
             "funnels": e.funnels,
             "split_mass": decimal_up(e.split_mass(), 12),
             "forked_mass": decimal_up(e.forked_mass(), 12),
+            "transition_mass": decimal_up(e.transition_mass(), 12),
             "walks": e.walks,
             "stats": {k: int(x) for k, x in e.stats.items()},
             "undecided": e.undecided or None,
@@ -153,6 +154,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"  pieces: {len(e.pieces)} ({', '.join(f'{n} {k}' for k, n in sorted(kinds.items()))})"
           f", funnels {e.funnels}, walks {e.walks}")
     print(f"  eps-space that needed splitting: probability <= {decimal_up(e.split_mass(), 6)}"
+          f"; one-sided transition boxes: <= {decimal_up(e.transition_mass(), 9)}"
           f"; bounded by forks: <= {decimal_up(e.forked_mass(), 9)}")
     if e.undecided:
         print(f"  not within tol: {e.undecided}")
