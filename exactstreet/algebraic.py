@@ -1071,6 +1071,18 @@ def _short_int(n: int) -> str:
     return str(n) if n < 10**12 else f"~2^{n.bit_length()}"
 
 
+def _short_rational(q: Any, room: int) -> str:
+    """``q`` in full when it fits the room left, else by its sizes (``~2^a/2^b``): printing a
+    rational of a million bits would exceed Python's integer-to-text limit (a ValueError in
+    the middle of reporting an undecided sign) and the width anyway."""
+    num, den = int(q.numerator), int(q.denominator)
+    if max(abs(num).bit_length(), den.bit_length()) <= 3 * max(room, 16):
+        return rational_to_str(q)
+    sign = "-" if num < 0 else ""
+    mag = f"~2^{abs(num).bit_length()}"
+    return sign + (mag if den == 1 else f"{mag}/2^{den.bit_length()}")
+
+
 def _text(x: Real, width: int) -> str:
     out: list[str] = []
     room = [width]
@@ -1094,7 +1106,7 @@ def _text(x: Real, width: int) -> str:
         if op == _PARAM:
             put(n._q.name)
         elif op == _LEAF:
-            t = rational_to_str(n._q)
+            t = _short_rational(n._q, room[0])
             put(t if top or (n._q >= 0 and "/" not in t) else f"({t})")
         elif op == _NEG:
             if put("-("):

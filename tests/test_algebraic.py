@@ -481,3 +481,14 @@ def test_separation_bound_holds_on_non_zero_values(a, b):
 def test_float_is_for_drawing_only():
     assert abs(float(sqrt(2)) - 2**0.5) < 1e-15
     assert float(sqrt(2) * sqrt(2)) == 2.0
+
+
+def test_summary_of_a_huge_rational_stays_short():
+    # 3^(2^17) has about 62,500 digits: beyond Python's default integer-to-text limit, which
+    # made the undecided message itself raise ValueError
+    from exactstreet.algebraic import sqrt
+
+    huge = Q(3) ** (2**17)
+    x = sqrt(Q(2)) + huge / (huge + 1)
+    text = x.summary(80)  # the sizes' prefix, then at most 80 characters of the expression
+    assert "~2^" in text and len(text.split(": ", 1)[1]) <= 80
