@@ -362,17 +362,39 @@ class World:
         #    its inflection rays meet), where the vertex is no gap of itself.  The old gap
         #    disappears and a new one appears on the other side, primitive: what it hides was
         #    seen a moment ago (docs/events.md, "through a vertex")
+        def pair_of(c: CriticalLine) -> tuple[int, int]:
+            # the pair a line explains: a bitangent's two vertices; for an inflection ray of a
+            # along its edge, a and the edge's far end, passing straight-angle vertices (an
+            # edge split by flat vertices is one edge for the sensor, see _edge_ends)
+            a, nb = c.vertices
+            if c.kind != "inflection":
+                return a, nb
+            step = 1 if nb == (a + 1) % P.n else -1
+            k = nb
+            while P.is_flat(k) and k != a:
+                k = (k + step) % P.n
+            return a, k
+
         def pair_line(c: CriticalLine) -> bool:
             # a bitangent complement, or an inflection ray extending an edge between two
             # reflex vertices: on it the far one is seen along the edge behind the near one,
             # so crossing it is a merge or split of that pair (a degenerate bitangent)
-            return c.kind == "bitangent" or P.is_reflex(c.vertices[1])
+            return c.kind == "bitangent" or P.is_reflex(pair_of(c)[1])
+
+        def edge_on(b: int) -> bool:
+            # m lies on b's own inflection ray, along b's edge (b, k), k convex: just past the
+            # line b's pocket is the wedge between that edge and the sight line, swept (seen)
+            # as the robot crosses; in the limit it is empty.  So b appears (primitive) even
+            # when the line is also a pair line (a, b) with b hidden behind a before: nothing
+            # of a's unseen pocket goes with it.  (With k reflex the pocket goes on past k.)
+            return any(c2.kind == "inflection" and c2.vertices[0] == b
+                       and not P.is_reflex(pair_of(c2)[1]) for c2 in lines)
 
         def split_along(c: CriticalLine) -> bool:
             # a splits and b shows behind it (b was hidden, and its pocket is not empty)
-            a, b = c.vertices
+            a, b = pair_of(c)
             if not (a in bv and b in new and b not in touched and hidden_at(before_at, b)
-                    and held(before_at, bv, a, b)):
+                    and held(before_at, bv, a, b)) or (c.kind == "bitangent" and edge_on(b)):
                 return False
             new.remove(b)
             out.append(WorldEvent("split", (a, b), m, c, self.gnt.split(a, b, av[b].label.value)))
@@ -401,11 +423,24 @@ class World:
             for b in [b for b in gone if b in self._edge_ends(w) and hidden_at(after_at, b)]:
                 gone.remove(b)
                 out.append(WorldEvent("merge", (w, b), m, None, self.gnt.merge(w, b)))
-        # 2. merges and splits along bitangent complements through m
-        for c in lines:
+        # 2. merges and splits along bitangent complements through m.  Several splits off one
+        #    gap at one point undo its merges last-in first-out: the split that restores the
+        #    node's remembered children goes first, so the next one finds its own merge (in
+        #    index order the inner split would come first and restore nothing)
+        def restores(c: CriticalLine) -> bool:
+            if not pair_line(c):
+                return False
+            a, b = pair_of(c)
+            node = self.gnt.nodes.get(a)
+            return node is not None and {k.vertex for k in node.children} == {a, b}
+
+        pending = list(lines)
+        while pending:
+            c = next((c for c in pending if restores(c)), pending[0])
+            pending.remove(c)
             if not pair_line(c):
                 continue
-            a, b = c.vertices
+            a, b = pair_of(c)
             if c.kind == "inflection" and a in new and b in gone:
                 # the ray along the edge (b, a) of two reflex vertices, crossed where b goes
                 # behind a as a's gap appears: an appearance of a and a merge of b into it,

@@ -9,6 +9,7 @@ import os
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from test_world import _across_flat
 
 from exactstreet.algebraic import is_real, sqrt
 from exactstreet.cli.common import load_input
@@ -272,7 +273,10 @@ def _check_motion(S, p, j, length):
             if e.kind in ("merge", "split"):
                 # a bitangent complement, or the inflection ray along an edge of two reflex
                 # vertices (the degenerate bitangent)
-                assert e.line.vertices == e.vertices
+                # (across straight-angle vertices: the edge 8-9-10 with 9 flat explains (8, 10))
+                assert e.line.vertices == e.vertices or (
+                    e.line.kind == "inflection" and e.line.vertices[0] == e.vertices[0]
+                    and _across_flat(P, *e.line.vertices) == e.vertices[1])
                 assert e.line.kind == "bitangent" or P.is_reflex(e.vertices[1])
         # the gap sets change as the events say, and the tree tracks the reading after
         gaps = _apply(gaps, ep.events)

@@ -181,6 +181,16 @@ def check_flags(world, x, cache, exempt=frozenset(), answers=None):
     return bad
 
 
+def _across_flat(P, a, nb):
+    """The far end of the edge from ``a`` through its neighbour ``nb``, passing straight-angle
+    vertices (the pair an inflection ray along that edge explains)."""
+    step = 1 if nb == (a + 1) % P.n else -1
+    k = nb
+    while P.is_flat(k) and k != a:
+        k = (k + step) % P.n
+    return k
+
+
 class WalkMachine(RuleBasedStateMachine):
     @initialize(inst=st.one_of(streets(), degenerate_streets()))
     def start(self, inst):
@@ -258,7 +268,10 @@ class WalkMachine(RuleBasedStateMachine):
             elif e.kind in ("merge", "split"):
                 # a bitangent complement, or the inflection ray of an edge joining two reflex
                 # vertices (a degenerate bitangent)
-                assert e.line.vertices == e.vertices
+                assert e.line.vertices == e.vertices or (
+                    e.line.kind == "inflection" and e.line.vertices[0] == e.vertices[0]
+                    and _across_flat(self.world.street.polygon, *e.line.vertices)
+                    == e.vertices[1])
                 assert e.line.kind == "bitangent" or (
                     self.world.street.polygon.is_reflex(e.vertices[1]))
             STATS["lines_checked"] += 1
@@ -478,3 +491,53 @@ def test_reaching_t_with_no_event_reads_at_t():
         w.execute(MoveToTarget())
     fresh = sense_gaps(w.street.polygon, sensed_point(w))
     assert [g.vertex for g in w.reading.gaps] == [g.vertex for g in fresh.gaps]
+
+
+def test_an_edge_through_a_flat_vertex_explains_a_merge():
+    # found by the deep run of 2026-12-15: 8, 9, 10 collinear (9 flat), 8 and 10 reflex.
+    # Crossing the ray that extends the edge 10-9-8 beyond 8, the gap at 10 goes behind 8 as
+    # 8's gap appears: appearance of 8 and a merge of 10 into it (it was an unexplained
+    # disappearance: the ray's second vertex is the flat 9, not 10)
+    w = _world([("1/6", "-11/6"), ("10/3", -3), ("7/2", -1), ("13/3", "-1/6"), ("14/3", "1/2"),
+                (4, "5/3"), ("14/3", 3), ("23/6", "14/3"), ("25/6", "16/3"), ("31/6", "13/2"),
+                ("37/6", "23/3"), ("20/3", "47/6"), ("11/2", "53/6"), ("11/3", "41/6"),
+                ("-7/6", "1/2"), (-2, "1/2"), ("-1/2", "-2/3")], 10, 15)
+    for h, length in ((1, None), (3, 3), (1, None), (1, None), (8, None)):
+        w.execute(MoveToward(h, None if length is None else Fraction(length)))
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [("appearance", (8,)),
+                                                                   ("merge", (8, 10))]
+    assert not w.unexplained()
+    assert check_flags(w, sensed_point(w), {}) == []
+
+
+def test_two_splits_at_one_point_undo_the_merges_last_in_first_out():
+    # found by the deep run of 2026-12-15: 9 merged into 8 (both primitive), then 4 into that
+    # node; reaching 8 both split off at once.  In index order split (8, 9) came first, found
+    # no merge of its own and gave 9 the outer node's flag (non-primitive, though its pocket
+    # was seen); the outer merge's split must go first and restore the children
+    w = _world([("16/5", "11/5"), ("7/5", "19/5"), ("-1/5", "17/5"), (0, "16/5"), ("6/5", 3),
+                ("7/5", 0), (3, "1/5"), ("12/5", "3/5"), ("9/5", "7/5"), (2, "8/5")], 5, 3)
+    for h, length in ((2, None), (3, None), (2, None), (5, 2), (5, 3), (5, 3), (9, None)):
+        w.execute(MoveToward(h, None if length is None else Fraction(length)))
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [
+        ("appearance", (7,)), ("split", (8, 4)), ("split", (8, 9)), ("reached", (8,))]
+    assert w.gnt.nodes[9].primitive and not w.gnt.nodes[4].primitive
+    assert w.gnt.nodes[4].handle == 2  # restored: the gap tracked since the start
+    assert check_flags(w, sensed_point(w), {}) == []
+
+
+def test_a_gap_shown_edge_on_along_its_own_edge_appears():
+    # found by the deep run of 2026-12-15: the robot walks from s = (1, -4/3) toward t and
+    # crosses the line through 8 = (3, -11/3), 2 = (16/3, -6) and 3 = (19/3, -7): the
+    # bitangent complement (8, 2) and 2's own inflection ray along its edge to the convex 3.
+    # 2 was hidden behind 8, but what it hides just past the line is the wedge between its
+    # edge and the sight line, swept as the robot crosses: an appearance (primitive), not a
+    # split of 8 (which made 2 non-primitive with its pocket seen entirely)
+    w = _world([(2, "-14/3"), ("13/3", "-20/3"), ("16/3", -6), ("19/3", -7), ("23/3", -6),
+                (9, "-14/3"), ("28/3", -4), (8, "-8/3"), (3, "-11/3"), (1, "-4/3"),
+                ("-1/3", "-7/3"), ("-4/3", -4), ("1/3", "-16/3"), ("2/3", "-14/3"),
+                ("4/3", -5), ("5/3", "-16/3")], 9, 1)
+    w.execute(MoveToTarget())
+    assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [("appearance", (2,))]
+    assert w.gnt.nodes[2].primitive
+    assert check_flags(w, sensed_point(w), {}) == []
