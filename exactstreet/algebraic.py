@@ -11,6 +11,10 @@ acyclic graph over exact rationals with the operations ``+ - * /``, integer powe
   the first ball that excludes 0 decides;
 * a rational combination of square roots of rationals (path lengths through rational
   vertices) is tested for zero exactly by Besicovitch's linear independence theorem;
+* a zero by construction (a point built on a line, tested against that line) is proved by
+  expanding the expression as a quotient of polynomials in its radicals, reduced by
+  ``r**k = radicand``: a zero numerator is an identity of the ring (the "formal" route, tried
+  where the separation bound below would be expensive);
 * while the balls keep containing 0, the BFMSS separation bound (Burnikel, Fleischer, Mehlhorn,
   Schirra; the k-th root rule that keeps the degree at ``D``, see ``docs/algebraic.md``) gives a
   number ``B`` of bits such that a non-zero value has ``|E| >= 2**-B``: a ball inside
@@ -70,6 +74,9 @@ __all__ = [
     "substitute",
     "taylor",
     "zero_count_bound",
+    "FORMAL_MAX_POLY_TERMS",
+    "FORMAL_MAX_WORK",
+    "FORMAL_MIN_BITS",
     "LINEAR_MAX_TERMS",
     "LINEAR_MAX_TESTS",
     "MAX_PRECISION",
@@ -106,7 +113,7 @@ SYMPY_MAX_DEGREE = 16
 #: ... and the expression has at most this many distinct nodes (sympy has no time-out).
 SYMPY_MAX_NODES = 40
 
-_ROUTES = ("ball", "linear", "bound", "sympy")
+_ROUTES = ("ball", "linear", "formal", "bound", "sympy")
 _EXACT = 1 << 62  # precision of a ball that is exact (a dyadic leaf, a collapsed zero)
 
 _LEAF, _ADD, _SUB, _MUL, _DIV, _NEG, _ROOT = range(7)
@@ -122,7 +129,8 @@ class SignDecision(NamedTuple):
     sign: int
     #: ``"rational"``, ``"cached"`` (decided before, or implied by the signs of the operands),
     #: ``"ball"``, ``"linear"`` (a combination of square roots of rationals, decided by
-    #: Besicovitch's theorem), ``"bound"`` (separation bound proved zero) or ``"sympy"``.
+    #: Besicovitch's theorem), ``"formal"`` (zero as a polynomial in its radicals),
+    #: ``"bound"`` (separation bound proved zero) or ``"sympy"``.
     route: str
     #: Working precision (bits) of the deciding ball; 0 when no ball was needed.
     precision: int
@@ -727,6 +735,7 @@ def _decide(x: Real, routes: tuple[str, ...] = _ROUTES) -> SignDecision:
     bits = None  # None: not computed; -1: beyond the budget
     nonzero = False  # proved by the linear route: only the balls' sign is missing
     linear_tried = "linear" not in routes
+    formal_tried = "formal" not in routes
     prec = START_PRECISION
     if routes != ("sympy",):
         while prec <= MAX_PRECISION:
@@ -744,17 +753,26 @@ def _decide(x: Real, routes: tuple[str, ...] = _ROUTES) -> SignDecision:
                     _collapse_to_zero(x)
                     return SignDecision(0, "linear", prec)
                 nonzero = zero is False
-            if bits is None and "bound" in routes and not nonzero:
+            if bits is None and ("bound" in routes or not formal_tried) and not nonzero:
                 # a ball of radius below 2**-B needs about B bits beyond the magnitude of x
                 bits = _bound_info(x).bits
                 if bits >= MAX_PRECISION:
                     bits = -1
-            if bits is not None and bits >= 0 and not nonzero:
+            if not formal_tried and not nonzero:
+                formal_tried = True
+                # only where the bound is expensive (or not allowed): a small bound decides a
+                # zero at about B bits, more cheaply than the expansion
+                if (bits < 0 or bits > FORMAL_MIN_BITS or "bound" not in routes) \
+                        and _formal_zero(x):
+                    _collapse_to_zero(x)
+                    return SignDecision(0, "formal", prec)
+            bound_usable = "bound" in routes and bits is not None and bits >= 0
+            if bound_usable and not nonzero:
                 iv = _interval(ball)
                 if iv is not None and max(-iv[0], iv[1]) < Q(1, 1 << bits):
                     _collapse_to_zero(x)
                     return SignDecision(0, "bound", prec)
-            if "ball" not in routes and not nonzero and (bits is None or bits < 0):
+            if "ball" not in routes and not nonzero and not bound_usable:
                 break
             prec *= 2
     if "sympy" in routes and not nonzero:
@@ -875,6 +893,267 @@ def _linear_zero(x: Real) -> bool | None:
     return True
 
 
+# -- the formal route: the value as a quotient of polynomials in its radicals ------------------
+#
+# Every node ``E`` is written ``E = N / D`` with ``N``, ``D`` polynomials over Q in *atoms*, the
+# distinct radical nodes (interned by the form of their radicand), such that substituting the
+# atoms' values gives ``E`` exactly and ``D``'s value is not 0.  The steps are identities of real
+# numbers: ``a/b + c/d = (ad + cb)/(bd)``, ``(a/b)(c/d) = ac/(bd)``, ``(a/b)/(c/d) = ad/(bc)``
+# (``b, d != 0`` by induction, ``c != 0`` since every divisor was decided non-zero when its node
+# was built), and for an atom ``r = root_k(N_a / D_a)`` the defining identity ``r**k = N_a / D_a``
+# lowers every exponent of ``r`` below ``k`` (``D_a != 0``).  A zero polynomial ``N`` then proves
+# ``E = 0``: evaluation at the atoms' values is a ring homomorphism ``Q[atoms] -> R``.  A non-zero
+# ``N`` proves nothing (the atoms may be algebraically dependent: ``sqrt(2)*sqrt(3)`` and
+# ``sqrt(6)``, or ``sqrt(x*x)`` and ``x``) and the decision falls through to the other routes.
+
+#: Total work (monomial operations) of one formal expansion, and the largest number of terms of
+#: one of its polynomials; beyond either the formal route gives up.
+FORMAL_MAX_WORK = 1 << 18
+FORMAL_MAX_POLY_TERMS = 1 << 12
+#: The formal route is tried only for zero tests whose separation bound needs more bits than
+#: this: smaller bounds are decided cheaply by a ball at about that precision.
+FORMAL_MIN_BITS = 1 << 12
+
+_Mono = tuple  # sorted atom indices, with repetition (the exponents)
+_ONE: dict[Any, Any] = {(): 1}
+
+
+class _FormalBudget(Exception):  # noqa: N818 - internal control flow, never escapes
+    """The expansion exceeded :data:`FORMAL_MAX_WORK` or :data:`FORMAL_MAX_POLY_TERMS`."""
+
+
+class _FormalRing:
+    """Quotients of polynomials over Z in interned radical atoms, reduced by ``r**k = N_a/D_a``.
+
+    A polynomial is a dict monomial -> non-zero int; a quotient a pair ``(N, D)`` without
+    common integer content and with ``D``'s first coefficient (monomials sorted) positive, so
+    that equal quotients of one shape compare equal."""
+
+    def __init__(self) -> None:
+        self.intern: dict[Any, int] = {}
+        self.index: list[int] = []  # atom -> its root index k
+        self.radicand: list[tuple[dict, dict]] = []  # atom -> (N_a, D_a), reduced
+        self.rational: list[bool] = []  # atom -> whether its radicand is rational
+        self.work = 0
+
+    def _spend(self, n: int) -> None:
+        self.work += n
+        if self.work > FORMAL_MAX_WORK:
+            raise _FormalBudget
+
+    def add(self, p: dict, q: dict, sgn: int = 1) -> dict:
+        self._spend(len(q))
+        f = dict(p)
+        for m, c in q.items():
+            v = f.get(m, 0) + (c if sgn > 0 else -c)
+            if v:
+                f[m] = v
+            else:
+                f.pop(m, None)
+        if len(f) > FORMAL_MAX_POLY_TERMS:
+            raise _FormalBudget
+        return f
+
+    def mul(self, p: dict, q: dict) -> dict:
+        if p is _ONE:
+            return q
+        if q is _ONE:
+            return p
+        self._spend(len(p) * len(q))
+        f: dict = {}
+        for m1, c1 in p.items():
+            for m2, c2 in q.items():
+                m = tuple(sorted(m1 + m2)) if m1 and m2 else m1 or m2
+                v = f.get(m, 0) + c1 * c2
+                if v:
+                    f[m] = v
+                else:
+                    f.pop(m, None)
+        if len(f) > FORMAL_MAX_POLY_TERMS:
+            raise _FormalBudget
+        return f
+
+    def power(self, p: dict, e: int) -> dict:
+        out = _ONE
+        for _ in range(e):
+            out = self.mul(out, p)
+        return out
+
+    def _lower(self, p: dict, t: int) -> tuple[dict, int]:
+        """``(P', q)`` with ``p = P' / D_t**q`` and ``t``'s exponents in ``P'`` below its index
+        (``p = sum c m' (N_t/D_t)**q_m``; ``N_t, D_t`` involve older atoms only)."""
+        if not p:
+            return p, 0
+        k = self.index[t]
+        na, da = self.radicand[t]
+        split = []
+        for m, c in p.items():
+            e = m.count(t)
+            if e >= k:
+                rest = list(m)
+                for _ in range(e // k * k):
+                    rest.remove(t)
+                split.append((e // k, tuple(rest), c))
+            else:
+                split.append((0, m, c))
+        qmax = max(q for q, _, _ in split)
+        self._spend(len(split))
+        factors: dict[int, dict] = {}
+        out: dict = {}
+        for q, m, c in split:
+            factor = factors.get(q)
+            if factor is None:
+                factor = factors[q] = self.mul(self.power(na, q), self.power(da, qmax - q))
+            self._spend(len(factor))
+            for m2, c2 in factor.items():  # out += c m factor, in place
+                mm = tuple(sorted(m + m2)) if m and m2 else m or m2
+                v = out.get(mm, 0) + c * c2
+                if v:
+                    out[mm] = v
+                else:
+                    out.pop(mm, None)
+        if len(out) > FORMAL_MAX_POLY_TERMS:
+            raise _FormalBudget
+        return out, qmax
+
+    def reduce(self, n: dict, d: dict) -> tuple[dict, dict]:
+        """The quotient ``n / d`` with every atom's exponent below its index, and integer
+        coefficients without common content, ``d``'s first one positive.
+
+        Atoms are lowered from the newest down: lowering ``t`` multiplies by polynomials in
+        older atoms only, so ``t`` never comes back in excess and the loop ends."""
+        while n:
+            top = -1
+            for p in (n, d):
+                for m in p:
+                    for t in m:
+                        if t > top and m.count(t) >= self.index[t]:
+                            top = t
+            if top < 0:
+                break
+            n, qn = self._lower(n, top)
+            d, qd = self._lower(d, top)
+            da = self.radicand[top][1]
+            # (n / D**qn) / (d / D**qd) = n D**qd / (d D**qn): cancel the common power
+            if qn > qd:
+                d = self.mul(d, self.power(da, qn - qd))
+            elif qd > qn:
+                n = self.mul(n, self.power(da, qd - qn))
+        if not n:
+            return {}, _ONE
+        if not d:  # pragma: no cover - impossible: d's value is not 0 (defensive: give up)
+            raise _FormalBudget
+        if len(d) == 1:
+            (m,) = d
+            if m and all(self.rational[t] for t in m):
+                # rationalise a monomial denominator of roots of rationals: times
+                # prod t**(k - e) it becomes a rational (cheaper sums later)
+                extra = tuple(sorted(t for t in set(m)
+                                     for _ in range(-m.count(t) % self.index[t])))
+                return self.reduce(self.mul(n, {extra: 1}), self.mul(d, {extra: 1}))
+        # integer coefficients without common content, d's first one positive
+        g = 0
+        for p in (n, d):
+            for v in p.values():
+                g = math.gcd(g, v)
+                if g == 1:
+                    break
+        if d[min(d)] < 0:
+            g = -g
+        if g != 1:
+            n = {m: v // g for m, v in n.items()}
+            d = {m: v // g for m, v in d.items()}
+        if n == d:
+            return _ONE, _ONE
+        if d == _ONE:
+            d = _ONE
+        return n, d
+
+    def atom(self, k: int, n: dict, d: dict) -> tuple[dict, dict]:
+        """The quotient of the real ``k``-th root of ``n / d`` (a positive value)."""
+        if all(not m for m in n) and all(not m for m in d):
+            # a rational radicand a/b: root_k(a/b) = root_k(a b**(k-1)) / b, small squares out
+            a = Q(n[()], d[()])
+            num, den = int(a.numerator), int(a.denominator)
+            m, s = num * den ** (k - 1), 1
+            if k == 2:
+                s, core, rest = _square_free_small(m)
+                m = core * rest
+            if m == 1:
+                return self.reduce({(): s}, {(): den})
+            key: Any = (k, m)
+            n, d = {(): m}, _ONE
+        else:
+            # equal radicand quotients (same shape) have equal values, hence equal roots
+            key, s, den = (k, frozenset(n.items()), frozenset(d.items())), 1, 1
+        t = self.intern.get(key)
+        if t is None:
+            t = self.intern[key] = len(self.index)
+            self.index.append(k)
+            self.radicand.append((n, d))
+            self.rational.append(type(key[1]) is int)
+        return self.reduce({(t,): s}, {(): den})
+
+
+def _formal_fraction(x: Real) -> tuple[dict, dict] | None:
+    """``(N, D)`` with ``x = N / D`` over the radical atoms (section comment), or None beyond
+    :data:`FORMAL_MAX_WORK` / :data:`FORMAL_MAX_POLY_TERMS`.  Time: O(``FORMAL_MAX_WORK``)."""
+    ring = _FormalRing()
+    forms: dict[int, tuple[dict, dict]] = {}
+    try:
+        for n in _postorder(x):
+            op = n._op
+            if op == _LEAF:
+                num, den = int(n._q.numerator), int(n._q.denominator)
+                f = ({(): num} if num else {}), ({(): den} if den != 1 else _ONE)
+            elif op == _PARAM:
+                return None  # parameter-dependent signs are decided by pieces
+            elif op == _ROOT:
+                f = ring.atom(n._k, *forms[id(n._args[0])])
+            elif op == _NEG:
+                na, da = forms[id(n._args[0])]
+                f = {m: -c for m, c in na.items()}, da
+            else:
+                (na, da), (nb, db) = forms[id(n._args[0])], forms[id(n._args[1])]
+                if op in (_ADD, _SUB):
+                    sgn = 1 if op == _ADD else -1
+                    if da == db:
+                        f = ring.reduce(ring.add(na, nb, sgn), da)
+                    else:
+                        f = ring.reduce(ring.add(ring.mul(na, db), ring.mul(nb, da), sgn),
+                                        ring.mul(da, db))
+                elif op == _MUL:
+                    f = ring.reduce(ring.mul(na, nb), ring.mul(da, db))
+                else:
+                    if not nb:  # pragma: no cover - a divisor was decided non-zero
+                        return None
+                    f = ring.reduce(ring.mul(na, db), ring.mul(da, nb))
+            forms[id(n)] = f
+    except _FormalBudget:
+        return None
+    return forms[id(x)]
+
+
+#: Outcomes of :func:`_formal_zero` by structure key (:func:`_structure_key`): a walk asks the
+#: same zero test, rebuilt, at every step.  Equal structure means equal value, so a proof is
+#: reused; a failure only skips a route.  Cleared by :func:`clear_zero_cache`.
+_FORMAL_CACHE: dict[int, bool] = {}
+
+
+def _formal_zero(x: Real) -> bool:
+    """Whether the numerator of :func:`_formal_fraction` is the zero polynomial: a proof that
+    ``x == 0``; ``False`` proves nothing."""
+    key = _structure_key(x)
+    known = _FORMAL_CACHE.get(key)
+    if known is None:
+        f = _formal_fraction(x)
+        known = f is not None and not f[0]
+        if len(_FORMAL_CACHE) >= 1 << 12:
+            _FORMAL_CACHE.clear()
+        _FORMAL_CACHE[key] = known
+    return known
+
+
 def decide_sign(x: Any, /, *, routes: tuple[str, ...] = _ROUTES) -> SignDecision:
     """Decide the exact sign of ``x`` and say how.
 
@@ -882,7 +1161,11 @@ def decide_sign(x: Any, /, *, routes: tuple[str, ...] = _ROUTES) -> SignDecision
     128, 256, ... bits until one excludes 0), ``"linear"`` (when ``x`` is a rational
     combination of square roots of rationals, such as a difference of path lengths through
     rational vertices: exactly zero iff the coefficients of its square-ratio classes vanish,
-    by Besicovitch's theorem; non-zero leaves the sign to the balls), ``"bound"`` (the same
+    by Besicovitch's theorem; non-zero leaves the sign to the balls), ``"formal"`` (tried once
+    when the first ball fails and the separation bound needs more than
+    :data:`FORMAL_MIN_BITS`: the numerator of ``x`` as a quotient of polynomials in its
+    radicals, reduced by ``r**k = radicand``, is the zero polynomial, which proves ``x == 0``;
+    otherwise it proves nothing and the other routes go on), ``"bound"`` (the same
     balls, and a ball inside ``(-2**-B, 2**-B)`` with ``B`` = :func:`separation_bits` proves
     zero) and ``"sympy"`` (minimal polynomial, for expressions within :data:`SYMPY_MAX_DEGREE` and
     :data:`SYMPY_MAX_NODES`).  A sign known before (decided, or implied by the operands' signs
@@ -1794,6 +2077,7 @@ def clear_zero_cache() -> None:
     """Forget the identically-zero proofs kept across walks (memory only: they stay true)."""
     _ZERO_CACHE.clear()
     _STRUCTURE.clear()
+    _FORMAL_CACHE.clear()
 
 
 def _structure_key(x: Real) -> int:

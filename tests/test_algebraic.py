@@ -492,3 +492,119 @@ def test_summary_of_a_huge_rational_stays_short():
     x = sqrt(Q(2)) + huge / (huge + 1)
     text = x.summary(80)  # the sizes' prefix, then at most 80 characters of the expression
     assert "~2^" in text and len(text.split(": ", 1)[1]) <= 80
+
+
+# -- the formal route: identically-zero constructions of the walk ---------------------------------
+
+
+def _chained_position(steps):
+    # a robot position after `steps` metric steps: coordinates in an iterated sqrt field
+    p = (Q(0), Q(0))
+    for i, v in enumerate([(7, 3), (1, 9), (-4, 5), (11, 2)][:steps]):
+        p = point_toward(p, v, Q(2 + i, 1 + i % 2))
+    return p
+
+
+def _orientation_det(a, b, c):
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _two_crossings(p, v):
+    # the crossing parameter of one line, built from two different pairs of its points
+    a, b = (Q(5), Q(-1)), (Q(-2), Q(8))
+    b2 = (2 * b[0] - a[0], 2 * b[1] - a[1])
+    return crossing_parameter(p, v, a, b), crossing_parameter(p, v, b2, a)
+
+
+@pytest.mark.parametrize("steps", [1, 2, 3, 4])
+def test_formal_route_proves_a_constructed_point_on_its_line(steps):
+    # c is built on the line p -> v; the orientation of (p, v, c) is 0 by construction, and its
+    # separation bound grows about twelvefold per step (2^-480597 after four)
+    p, v = _chained_position(steps), (Q(11), Q(-2))
+    c = point_toward(p, v, Q(7, 3))
+    x = _orientation_det(p, v, c)
+    assert decide_sign(x, routes=("formal",)) == (0, "formal", 64)
+    assert x.is_rational() and x == 0  # collapsed like the other zero routes
+    y = _orientation_det(p, v, point_toward(p, v, Q(7, 3)))  # rebuilt: default routes
+    expected = "formal" if separation_bits(y) > algebraic.FORMAL_MIN_BITS else "bound"
+    assert decide_sign(y).route == expected
+    assert orientation(p, v, point_toward(p, v, Q(7, 3))) == 0
+
+
+@pytest.mark.parametrize("steps", [3, 4])
+def test_formal_route_proves_a_crossing_parameter_built_two_ways(steps):
+    p, v = _chained_position(steps), (Q(11), Q(-2))
+    l1, l2 = _two_crossings(p, v)
+    x = l1 - l2
+    assert separation_bits(x) > algebraic.FORMAL_MIN_BITS  # the bound would need > 4096 bits
+    assert decide_sign(x) == (0, "formal", 64)
+    assert decide_sign(l1 - l2, routes=("formal",)).sign == 0
+
+
+@pytest.mark.parametrize("steps", [1, 3, 4])
+@pytest.mark.parametrize("gap", [Q(1, 2**200), -Q(1, 2**200)])
+def test_formal_route_near_misses_are_decided_non_zero(steps, gap):
+    # 2^-200 off an identically-zero construction: the expansion is not the zero polynomial
+    # (proves nothing), the decision falls through and a 256-bit ball finds the sign
+    p, v = _chained_position(steps), (Q(11), Q(-2))
+    c = point_toward(p, v, Q(7, 3))
+    s = 1 if gap > 0 else -1
+    d = decide_sign(_orientation_det(p, v, c) + gap)
+    assert d.sign == s and d.route == "ball" and d.precision == 256
+    l1, l2 = _two_crossings(p, v)
+    with pytest.raises(UndecidedError):  # formal alone proves only zeros (64-bit ball fails)
+        decide_sign(l1 - l2 + gap, routes=("formal",))
+    assert decide_sign(l1 - l2 + gap).sign == s
+
+
+def test_formal_route_reduces_radicals_and_falls_through_on_dependent_atoms():
+    r = sqrt(5 + sqrt(3))
+    # r*r = its radicand, 1/r = r/(5 + sqrt 3), sqrt(8) = 2 sqrt(2): identities of the reduction
+    for x in (r * r - 5 - sqrt(3), 1 / r - r / (5 + sqrt(3)), sqrt(8) * r - 2 * sqrt(2) * r,
+              root(2, 3) ** 4 - 2 * root(2, 3), (1 / sqrt(Q(7, 3))) ** 2 - Q(3, 7)):
+        assert decide_sign(x, routes=("formal",)) == (0, "formal", 64), x
+    # sqrt(2) sqrt(3) and sqrt(6) are independent atoms formally, though dependent: the formal
+    # route proves nothing and the other routes decide
+    x = sqrt(2) * sqrt(3) * r - sqrt(6) * r
+    with pytest.raises(UndecidedError):
+        decide_sign(x, routes=("formal",))
+    assert sign(sqrt(2) * sqrt(3) * r - sqrt(6) * r) == 0
+
+
+def test_formal_route_gives_up_beyond_its_budget(monkeypatch):
+    p, v = _chained_position(3), (Q(11), Q(-2))
+    monkeypatch.setattr(algebraic, "FORMAL_MAX_WORK", 50)
+    algebraic.clear_zero_cache()
+    l1, l2 = _two_crossings(p, v)
+    assert algebraic._formal_fraction(l1 - l2) is None
+    # ... and the decision falls through to the bound (10,095 bits, within the budget)
+    assert decide_sign(l1 - l2) == (0, "bound", 16384)
+    algebraic.clear_zero_cache()
+
+
+@settings(max_examples=30, deadline=None)
+@given(exprs, exprs, st.sampled_from([0, 1, -1]))
+def test_formal_route_vs_sympy(a, b, shift):
+    # identities of the ring (a difference of squares, a radical squared) are zero formally;
+    # shifted by +-2^-100 they are not.  sympy's expansion is the oracle.
+    (x, sx), (y, sy) = a, b
+    gap = shift * Q(1, 2**100)
+    e = (x + y) * (x - y) - (x * x - y * y) + sqrt(x * x + 1) ** 2 - x * x - 1 + gap
+    se = (sx + sy) * (sx - sy) - (sx * sx - sy * sy) + sympy.sqrt(sx * sx + 1) ** 2 - sx * sx - 1
+    assert sympy.expand(se) == 0
+    if not is_real(e):
+        assert (e > 0) - (e < 0) == shift
+    elif shift == 0:
+        assert decide_sign(e, routes=("formal",)) == (0, "formal", 64)
+    else:
+        assert decide_sign(e, routes=("ball", "formal")).sign == shift
+
+
+@settings(max_examples=60)
+@given(exprs, exprs)
+def test_formal_zero_is_sound_on_random_differences(a, b):
+    # whenever the expansion claims zero, sympy agrees
+    (x, sx), (y, sy) = a, b
+    e = x * y - y * x + x - y
+    if is_real(e) and algebraic._formal_zero(e):
+        assert sympy_sign(sx - sy) == 0

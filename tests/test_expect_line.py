@@ -80,10 +80,7 @@ def test_expectation_general_r():
 # -- 2. the slot funnel, draw by draw ----------------------------------------------------------
 
 
-@pytest.mark.parametrize("a", [3, pytest.param(12, marks=pytest.mark.xfail(
-    strict=True, reason="the exact walk stops undecided (a sign with separation bound "
-    "2^-2436735 at 2^20 bits: an identically-zero predicate the world does not recognise; "
-    "docs/expect-line.md section 4)"))])
+@pytest.mark.parametrize("a", [3, 12])
 def test_slot_walk_below_line_search_bound(a):
     """R(draw) <= (line path to D = |sA| + |At|)/(D + |At|), decided exactly, and within
     1e-4 relative of it (observed; the slant of the slot is h = 1/100)."""
