@@ -130,6 +130,23 @@ def _params_json(p: WalkParams) -> dict[str, Any]:
             "max_moves": p.max_moves}
 
 
+def _stop_node(P: Any, r: Any, lines: Sequence[Any], events: Sequence[dict[str, Any]],
+               inp: Any) -> dict[str, Any]:
+    """The construction of the move ``r``'s stop when it is a polygon vertex or the crossing
+    of the line of one of its events; ``{}`` otherwise (a metric step, which the caller
+    writes).  A line the motion runs along does not cut it: its crossing is undefined."""
+    k = _vertex_of(P, r.stop)
+    if k is not None:
+        return {"at": "vertex", "vertex": inp(k)}
+    if r.reason == "event":
+        for j, line in enumerate(lines):  # the event whose line passes through the stop
+            if line is not None and events[j]["at"] == "stop" and \
+                    orientation(line[0], line[1], r.stop) == 0 and \
+                    orientation(line[0], line[1], r.start) != 0:
+                return {"at": "cross", "toward": inp(r.toward), "event": j}
+    return {}
+
+
 def _vertex_of(P: Any, point: Any) -> int | None:
     if any(is_real(c) for c in point):
         return None
@@ -213,19 +230,7 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
                            "vertices": [inp(v) for v in e.vertices],
                            "line": None if line is None else
                            [[_q(line[0][0]), _q(line[0][1])], [_q(line[1][0]), _q(line[1][1])]]})
-        k = _vertex_of(P, r.stop)
-        node: dict[str, Any] = {}
-        if k is not None:
-            node = {"at": "vertex", "vertex": inp(k)}
-        elif r.reason == "event":
-            # the event whose line passes through the stop explains it
-            for j, line in enumerate(lines):
-                # (a line the motion runs along does not cut it: the crossing is undefined)
-                if line is not None and events[j]["at"] == "stop" and \
-                        orientation(line[0], line[1], r.stop) == 0 and \
-                        orientation(line[0], line[1], r.start) != 0:
-                    node = {"at": "cross", "toward": inp(r.toward), "event": j}
-                    break
+        node = _stop_node(P, r, lines, events, inp)
         if not node:
             if not limited or limit is None:
                 raise InputError(f"move {i + 1}: a stop that is neither a vertex, a crossing "
@@ -367,17 +372,7 @@ def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
                                    [[_q(line[0][0]), _q(line[0][1])],
                                     [_q(line[1][0]), _q(line[1][1])]]})
                 is_stage = isinstance(cmd, MoveToward) and cmd.eps in funnel_of
-                k = _vertex_of(P, r.stop)
-                node: dict[str, Any] = {}
-                if k is not None:
-                    node = {"at": "vertex", "vertex": inp(k)}
-                elif r.reason == "event":
-                    for j, line in enumerate(lines):
-                        if line is not None and events[j]["at"] == "stop" and \
-                                orientation(line[0], line[1], r.stop) == 0 and \
-                                orientation(line[0], line[1], r.start) != 0:
-                            node = {"at": "cross", "toward": inp(r.toward), "event": j}
-                            break
+                node = _stop_node(P, r, lines, events, inp)
                 if not node:
                     if not is_stage:
                         raise InputError(f"move {i + 1}: a stop that is neither a vertex, a "
