@@ -433,10 +433,12 @@ def test_loads_refuses_floats():
         checker.loads('{"version": 1.0}')
 
 
-def test_checker_runs_without_the_rest_of_the_package(tmp_path, funnel):
-    # the checker alone, in a fresh interpreter: no other exactstreet module, no gmpy2/flint
+def check_alone(tmp_path, cert):
+    """checker.py alone on ``cert``, in a fresh interpreter (``python -I``): the printed
+    ``valid verdicts imported`` line, where ``imported`` lists the modules of the rest of the
+    package or of gmpy2/flint/numpy/sympy that got loaded (must be none)."""
     path = tmp_path / "c.json"
-    path.write_text(json.dumps(funnel))
+    path.write_text(json.dumps(cert))
     code = (
         "import sys, importlib.util\n"
         f"spec = importlib.util.spec_from_file_location('chk', {str(checker.__file__)!r})\n"
@@ -445,10 +447,15 @@ def test_checker_runs_without_the_rest_of_the_package(tmp_path, funnel):
         f"r = m.check_file({str(path)!r})\n"
         "bad = [k for k in sys.modules if k.split('.')[0] in "
         "('exactstreet', 'gmpy2', 'flint', 'numpy', 'sympy')]\n"
-        "print(r.valid, bad)\n")
-    out = subprocess.run([sys.executable, "-I", "-c", code], capture_output=True, text=True,
-                         check=True).stdout
-    assert out.strip() == "True []"
+        "print(r.valid, r.verdicts, bad)\n")
+    return subprocess.run([sys.executable, "-I", "-c", code], capture_output=True, text=True,
+                          check=True).stdout.strip()
+
+
+def test_checker_runs_without_the_rest_of_the_package(tmp_path, funnel):
+    # the checker alone, in a fresh interpreter: no other exactstreet module, no gmpy2/flint
+    out = check_alone(tmp_path, funnel)
+    assert out.startswith("True [") and out.endswith("] []")
 
 
 def _leaf_paths(o, path=()):

@@ -10,12 +10,11 @@ flipped, and more — is rejected with its failing step named.
 
 import copy
 import json
-import subprocess
-import sys
 from fractions import Fraction
 from importlib import resources
 
 import pytest
+from test_checker import check_alone
 
 from exactstreet import certificates, checker, claims, examples, formats
 
@@ -137,20 +136,7 @@ def test_unbounded_piece_makes_holds_impossible(lturn):
 
 def test_checker_alone_verifies_it(tmp_path, tfunnel):
     # checker.py alone in a fresh interpreter (python -I): no exactstreet, gmpy2, flint
-    path = tmp_path / "c.json"
-    path.write_text(json.dumps(tfunnel))
-    code = (
-        "import sys, importlib.util\n"
-        f"spec = importlib.util.spec_from_file_location('chk', {str(checker.__file__)!r})\n"
-        "m = importlib.util.module_from_spec(spec); sys.modules['chk'] = m\n"
-        "spec.loader.exec_module(m)\n"
-        f"r = m.check_file({str(path)!r})\n"
-        "bad = [k for k in sys.modules if k.split('.')[0] in "
-        "('exactstreet', 'gmpy2', 'flint', 'numpy', 'sympy')]\n"
-        "print(r.valid, r.verdicts, bad)\n")
-    out = subprocess.run([sys.executable, "-I", "-c", code], capture_output=True, text=True,
-                         check=True).stdout
-    assert out.strip() == "True [('rand-ratio-5.33', 'refuted')] []"
+    assert check_alone(tmp_path, tfunnel) == "True [('rand-ratio-5.33', 'refuted')] []"
 
 
 # -- the checker's own numbers ------------------------------------------------------------------
