@@ -1069,6 +1069,16 @@ class _FormalRing:
             d = _ONE
         return n, d
 
+    def free(self, key: Any) -> tuple[dict, dict]:
+        """A free atom (a parameter): no relation, never lowered."""
+        t = self.intern.get(key)
+        if t is None:
+            t = self.intern[key] = len(self.index)
+            self.index.append(1 << 62)
+            self.radicand.append((_ONE, _ONE))
+            self.rational.append(False)
+        return {(t,): 1}, _ONE
+
     def atom(self, k: int, n: dict, d: dict) -> tuple[dict, dict]:
         """The quotient of the real ``k``-th root of ``n / d`` (a positive value)."""
         if all(not m for m in n) and all(not m for m in d):
@@ -1095,9 +1105,11 @@ class _FormalRing:
         return self.reduce({(t,): s}, {(): den})
 
 
-def _formal_fraction(x: Real) -> tuple[dict, dict] | None:
+def _formal_fraction(x: Real, params: bool = False) -> tuple[dict, dict] | None:
     """``(N, D)`` with ``x = N / D`` over the radical atoms (section comment), or None beyond
-    :data:`FORMAL_MAX_WORK` / :data:`FORMAL_MAX_POLY_TERMS`.  Time: O(``FORMAL_MAX_WORK``)."""
+    :data:`FORMAL_MAX_WORK` / :data:`FORMAL_MAX_POLY_TERMS`, or when ``x`` depends on a
+    parameter and ``params`` is false (with ``params``, a parameter is a free atom: see
+    :func:`_formal_zero`).  Time: O(``FORMAL_MAX_WORK``)."""
     ring = _FormalRing()
     forms: dict[int, tuple[dict, dict]] = {}
     try:
@@ -1107,7 +1119,9 @@ def _formal_fraction(x: Real) -> tuple[dict, dict] | None:
                 num, den = int(n._q.numerator), int(n._q.denominator)
                 f = ({(): num} if num else {}), ({(): den} if den != 1 else _ONE)
             elif op == _PARAM:
-                return None  # parameter-dependent signs are decided by pieces
+                if not params:
+                    return None  # parameter-dependent signs are decided by pieces
+                f = ring.free(("p", n._q.ident))
             elif op == _ROOT:
                 f = ring.atom(n._k, *forms[id(n._args[0])])
             elif op == _NEG:
@@ -1140,13 +1154,22 @@ def _formal_fraction(x: Real) -> tuple[dict, dict] | None:
 _FORMAL_CACHE: dict[int, bool] = {}
 
 
-def _formal_zero(x: Real) -> bool:
+def _formal_zero(x: Real, params: bool = False) -> bool:
     """Whether the numerator of :func:`_formal_fraction` is the zero polynomial: a proof that
-    ``x == 0``; ``False`` proves nothing."""
-    key = _structure_key(x)
+    ``x == 0``; ``False`` proves nothing.
+
+    ``params``: parameters are free atoms (no relation).  Every step of the expansion is then
+    an identity of functions on the whole box — each radicand was decided positive and each
+    divisor non-zero over the box when its node was built, so ``r**k = radicand`` and every
+    quotient hold at every point, and the denominator ``D`` is non-zero at every point (a
+    product of denominators and of divisors' numerators) — so a zero numerator proves ``x``
+    identically zero on the box.  This is what decides the coincidences of a parametric walk
+    that hold only through a radical's square (two critical lines crossed at one point of a
+    step of length ``u * m``)."""
+    key = _structure_key(x) * 2 + params
     known = _FORMAL_CACHE.get(key)
     if known is None:
-        f = _formal_fraction(x)
+        f = _formal_fraction(x, params)
         known = f is not None and not f[0]
         if len(_FORMAL_CACHE) >= 1 << 12:
             _FORMAL_CACHE.clear()
@@ -1769,7 +1792,7 @@ def _decide_piece(x: Real) -> SignDecision:
                 ctx.stats["monotone"] += 1
             return SignDecision(x._sign, "monotone", 0)
         zero = False  # strictly monotone: not identically zero
-    if zero is None and _formally_zero(x):
+    if zero is None and (_formally_zero(x) or _formal_zero(x, params=True)):
         # an identity of the ring: valid on the whole box, in any fork branch
         _collapse_to_zero(x)
         if ctx is not None:
@@ -2536,7 +2559,7 @@ def _side_sign_rational(x: Real, side: Side) -> int | None:
 # decided zero or not exactly), i.e. G changes sign (or vanishes) on [alpha, beta], and the
 # conjugate A_E - B_E y does not vanish there (its ball over [alpha, beta] excludes 0).
 
-_RY_MAX_DEGREE = 16
+_RY_MAX_DEGREE = 48
 
 
 def _p_trim(a: list[Any]) -> list[Any]:
@@ -2679,7 +2702,11 @@ def _side_sign_radical(x: Real, side: Side, pivot: Real) -> int | None:
         dball = _range_over(_ry_real((dpg, []), p, Q(0)), p, side.alpha, side.beta)
         if dball is None or not (dball[0] > 0 or dball[0] < 0):
             return None  # m* is not proved the only root of P_g in [alpha, beta]
-        got = _side_sign_elem(f[0], side, pg, c, f[3])
+        lo, hi = (p._q.lo, side.beta) if side.s < 0 else (side.alpha, p._q.hi)
+        jball = _poly_range(dpg, lo, hi)
+        # P_g' != 0 on J: m* is the only root of P_g on all of J (the deflated rule's premise)
+        simple_on_j = jball is not None and (jball > 0 or jball < 0)
+        got = _side_sign_elem(f[0], side, pg, c, f[3], simple_on_j)
         if got is None or got == 0:
             return None
         return got * _side_sign_denominator(_ry_real(f[1], p, f[3]), side)
@@ -2687,7 +2714,8 @@ def _side_sign_radical(x: Real, side: Side, pivot: Real) -> int | None:
         return None
 
 
-def _side_sign_elem(e: Any, side: Side, pg: list[Any], c: list[Any], y: Real) -> int | None:
+def _side_sign_elem(e: Any, side: Side, pg: list[Any], c: list[Any], y: Real,
+                    simple_on_j: bool = False) -> int | None:
     p = side.param
     info = p._q
     lo, hi = (info.lo, side.beta) if side.s < 0 else (side.alpha, info.hi)
@@ -2701,6 +2729,10 @@ def _side_sign_elem(e: Any, side: Side, pg: list[Any], c: list[Any], y: Real) ->
     v, d = got
     if v > 0 or v < 0:
         return 1 if v > 0 else -1
+    if simple_on_j:
+        got_sign = _side_sign_deflated(e, ex, side, pg, c, end)
+        if got_sign is not None:
+            return got_sign
     if not (d > 0 or d < 0):
         return None
     s_e, s_f = _exact_sign_at(ex, p, end), _exact_sign_at(ex, p, far)
@@ -2727,15 +2759,96 @@ def _side_sign_elem(e: Any, side: Side, pg: list[Any], c: list[Any], y: Real) ->
     return side.s * (1 if d > 0 else -1)
 
 
+def _p_divexact(a: list[Any], b: list[Any]) -> list[Any] | None:
+    """``a / b`` when ``b`` divides ``a`` exactly (every remainder coefficient decided 0),
+    else ``None`` (``b`` trimmed, of degree >= 1)."""
+    a = _p_trim(a)
+    if len(a) < len(b):
+        return None
+    q: list[Any] = [Q(0)] * (len(a) - len(b) + 1)
+    while len(a) >= len(b):
+        k = len(a) - len(b)
+        q[k] = a[-1] / b[-1]
+        a = _p_trim([a[i] - (q[k] * b[i - k] if i >= k else 0) for i in range(len(a) - 1)])
+    return None if a else q
+
+
+def _poly_range(coeffs: list[Any], lo: Any, hi: Any, prec: int = 256) -> Any:
+    """A ball enclosing the polynomial ``sum coeffs[i] m^i`` (constant coefficients) over
+    ``m in [lo, hi]``: the centred form ``P(c) + P'([lo, hi]) [-r, r]`` (mean value theorem),
+    tight on the narrow intervals of a transition; ``None`` when a coefficient's ball is not
+    finite."""
+    if not coeffs:
+        return flint.arb(0)
+    with flint.ctx.workprec(prec):
+        cs = [_to_arb(k) if type(k) is not Real else _eval(k, prec) for k in coeffs]
+        if not all(k.is_finite() for k in cs):
+            return None
+        poly = flint.arb_poly(cs)
+        c = _to_arb((lo + hi) / 2)
+        r = _to_arb((hi - lo) / 2)
+        ball = _to_arb(lo).union(_to_arb(hi))
+        return poly(c) + poly.derivative()(ball) * flint.arb(0, r.abs_upper())
+
+
+def _side_sign_deflated(e: Any, ex: Real, side: Side, pg: list[Any], c: list[Any],
+                        end: Any) -> int | None:
+    """The *deflated norm rule*: the sign of ``E = A + B y`` on the open side when ``E``'s only
+    possible zero on ``J`` is ``m*``.
+
+    Proof.  On ``J`` (where ``y^2 = C``) every zero of ``E`` is a zero of its norm
+    ``P_E = A^2 - B^2 C = E (A - B y)``.  Write ``P_E = P_g^k H`` (exact division, every
+    remainder coefficient decided 0).  The caller proved ``P_g' != 0`` on ``J``, so ``P_g``'s
+    only zero on ``J`` is ``m*`` (``g(m*) = 0`` makes ``P_g(m*) = 0``); if ``H``'s ball over
+    ``J`` excludes 0, ``E`` has no zero on ``J`` but possibly ``m*``.  ``E`` is continuous on
+    the connected side (which excludes ``m*``), so its sign there is its exact sign at the
+    side's rational outer end ``e`` (not 0: ``e`` is neither ``m*`` nor a zero of ``H``).  No
+    monotonicity of ``E`` is needed — the rule decides the high-degree forms whose derivative
+    ball does not exclude 0."""
+    p = side.param
+    a, b = e
+    h = _p_trim(_p_add(_p_mul(a, a), _p_mul(_p_mul(b, b), c), -1))
+    if not h:
+        return None
+    for _ in range(len(h)):
+        if len(h) < len(pg):
+            break
+        q = _p_divexact(h, pg)
+        if q is None:
+            break
+        h = _p_trim(q)
+    lo, hi = (p._q.lo, side.beta) if side.s < 0 else (side.alpha, p._q.hi)
+    hb = _poly_range(h, lo, hi)
+    if hb is None or not (hb > 0 or hb < 0):
+        return None
+    s_e = _exact_sign_at(ex, p, end)
+    return s_e or None
+
+
 def _rational_numerator(x: Real) -> tuple[Real, Any] | None:
-    """``(N, D)`` as expressions: ``x = N/D`` (:func:`_rational_form`) for ``x`` of one parameter
-    with a non-constant denominator (poles near the box), else ``None``."""
+    """``(N, D)`` as expressions: ``x = N/D`` (:func:`_rational_form`, or :func:`_ry_form` when one
+    radical depends on the parameter) for ``x`` of one parameter with a non-constant
+    denominator (poles near the box), else ``None``."""
     params = parameters(x)
     if len(params) != 1:
         return None
     (p,) = params
     form = _rational_form(x, p, 12)
-    if form is None or len(form[1]) < 2:
+    if form is None:
+        # one radical y of p: x = (A + B y)/(D_A + D_B y) in K[p][y]/(y^2 - C) (_ry_form);
+        # the denominator is again a product of divisors' numerators, the numerator has no
+        # pole (a polynomial in p and y, y^2 = C > 0 on the box)
+        try:
+            ry = _ry_form(x, p)
+        except (UndecidedError, ZeroDivisionError, ValueError):
+            return None
+        if ry is None:
+            return None
+        (da, db) = ry[1]
+        if len(_p_trim(da)) < 2 and not _p_trim(db):
+            return None
+        return _ry_real(ry[0], p, ry[3]), _ry_real(ry[1], p, ry[3])
+    if len(form[1]) < 2:
         return None
     num: Any = Q(0)
     for a in reversed(form[0]):

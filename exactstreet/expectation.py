@@ -630,7 +630,15 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
         width = box.hi[k] - box.lo[k]
         if width <= cfg["fork_width"]:
             sides = _transition(street, box, cfg, stats)
-            return sides if sides is not None else _forked(street, box, cfg, stats)
+            if sides is not None:
+                return sides
+            if width > cfg["fork_width"] * _DEEP_SPLIT and _constant_candidate(exc.expr):
+                # the sign looks constant (equal exact signs at both ends and the centre) but
+                # balls overestimate it (a large value with a larger slope near a pole just
+                # outside the box): halving decides it by the mean value form, a fork would not
+                stats["deep_splits"] = stats.get("deep_splits", 0) + 1
+                return list(box.halves(k))
+            return _forked(street, box, cfg, stats)
         if exc.transition and box.cut is None and width in _EARLY_TRANSITION_WIDTHS:
             # a proved single root: the one-sided walks may already succeed on this wider box
             # (saving the bisection down to fork_width); if not, the box is halved as usual
@@ -665,6 +673,25 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
     return Piece(box, "taylor", _lower(ball), _upper(ball),
                  _lower(rng) if rng.is_finite() else None,
                  _upper(rng) if rng.is_finite() else None, curve=curve)
+
+
+#: Boxes are halved below ``fork_width`` down to ``fork_width * _DEEP_SPLIT`` when the undecided
+#: sign looks constant (:func:`_constant_candidate`).
+_DEEP_SPLIT = Q(1, 1 << 12)
+
+
+def _constant_candidate(g: Any) -> bool:
+    """Whether ``g``, a function of one parameter, has the same non-zero exact sign at both ends
+    and the centre of its interval: a heuristic for *where to split* only (every sign used is
+    still proved on the smaller boxes)."""
+    from .algebraic import _exact_sign_at
+
+    ps = parameters(g)
+    if len(ps) != 1:
+        return False
+    info = ps[0]._q
+    signs = {_exact_sign_at(g, ps[0], v) for v in (info.lo, (info.lo + info.hi) / 2, info.hi)}
+    return len(signs) == 1 and signs != {0} and signs != {None}
 
 
 def _integrate_side(run: _Run, box: Box) -> Piece:

@@ -214,6 +214,63 @@ def test_transition_box_bounded_and_checked_against_exact_walks():
     assert sorted(p.box.cut.s for p in out) == [-1, 1]
 
 
+def _transition_cfg(street, width):
+    P = street.polygon
+    sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
+    cfg = {"reading": "oracle", "unit": 1, "sp": sp, "max_moves": 200, "max_funnels": 3,
+           "initial": 3, "fork_width": width, "max_fork_runs": 24}
+    stats = {k: 0 for k in ("walks", "splits", "zero_proofs", "refinements", "inconsistent",
+                            "monotone", "side_rule", "transitions")}
+    return cfg, stats
+
+
+def test_radical_transition_decided_by_the_deflated_norm_rule(monkeypatch):
+    # funnel, coin 0: a transition at m* ~ 1.0738589 known only as the root of a pivot with one
+    # radical of m1; a later sign's numerator has a norm of degree 44 (P_g^k times a cofactor)
+    # and a derivative ball containing 0, so only the deflated norm rule decides it.  Both
+    # sides' ratio balls must contain the exact walks' ratios at rational points of the side.
+    from exactstreet import algebraic
+
+    calls = []
+    real = algebraic._side_sign_deflated
+    monkeypatch.setattr(algebraic, "_side_sign_deflated",
+                        lambda *a: calls.append(1) or real(*a))
+    street = _street("funnel")
+    n = 1 << 30
+    lo = Q(1153047266, n)
+    box = Box((0,), (lo,), (lo + Q(1, n),))
+    cfg, stats = _transition_cfg(street, Q(1, n))
+    out = _transition(street, box, cfg, stats)
+    assert out is not None and sorted(p.box.cut.s for p in out) == [-1, 1]
+    assert calls, "the deflated rule was not needed: the test no longer covers it"
+    for piece in out:
+        assert piece.kind == "transition" and piece.hi is not None
+        cut = piece.box.cut
+        assert cut.mu is None and cut.alpha < cut.beta
+        z0, z1 = cut.zone(box.lo[0], box.hi[0])
+        r = _exact_walk_ratio(street, 0, (z0 + z1) / 2)
+        assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
+
+
+def test_formal_zero_with_parameters_as_free_atoms():
+    from exactstreet.algebraic import _formal_zero, _formally_zero, decide_sign
+
+    m = param("m", 1, 2)
+    # a nested radical of m over a radical constant: zero only through y^2 = radicand, which
+    # the plain expansion (radicals as opaque atoms) does not know
+    c = m / sqrt(26) + 1
+    y = sqrt(c * c + (4 - 5 * m / sqrt(26)) ** 2)
+    x = (y * y - c * c) * 3 / (c + 2) - 3 * (4 - 5 * m / sqrt(26)) ** 2 / (c + 2)
+    assert not _formally_zero(x)
+    assert _formal_zero(x, params=True)
+    with PieceContext(fork=False):
+        assert decide_sign(x).route == "zero-formal"
+    # not identically zero: the expansion proves nothing, the sign is decided otherwise
+    assert not _formal_zero(y * y - c * c, params=True)
+    with pytest.raises(SplitNeeded):
+        (y - 2 * m).sign()
+
+
 def _arb_q(q):
     q = Q(q)
     return flint.arb(flint.fmpq(int(q.numerator), int(q.denominator)))
