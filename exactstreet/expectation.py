@@ -882,7 +882,7 @@ def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
 def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
                    tol: Any = None, max_pieces: int = 4000, max_funnels: int = 3,
                    initial: int = _INITIAL_LEVEL, fork_width: Any = None,
-                   max_fork_runs: int = 24, max_moves: int = 200,
+                   max_fork_runs: int = 128, max_moves: int = 200,
                    stop: Any = None) -> Expectation:
     """The proved enclosure of ``E[R]``, ``R = path length / shortest path``, for the randomized
     strategy with ``reading`` on ``street`` (step unit ``unit``).
