@@ -310,19 +310,7 @@ def test_parametric_walk_matches_exact_walks():
     assert run.outcome == "reached"
     (m,) = run.params
     for point in (Q(3, 2), Q(49, 32), Q(25, 16)):
-        policy = FunnelStrategy("oracle", randomized=True, schedule=[(Fraction(1, 3), 1)])
-        fresh = policy._fresh
-
-        def drawn(fresh=fresh, point=point):
-            from exactstreet.policies.strategy import FunnelStage
-
-            f = fresh()
-            return FunnelStage(f.stage, None, f.first,
-                               Fraction(int(point.numerator), int(point.denominator)))
-        policy._fresh = drawn
-        walk = simulate(street, policy, oracle=True)
-        assert walk.reached
-        assert substitute(run.ratio, [(m, point)]) == walk.ratio
+        assert substitute(run.ratio, [(m, point)]) == _exact_walk_ratio(street, 1, point)
 
 
 # -- enclosures and verdicts -----------------------------------------------------------------
