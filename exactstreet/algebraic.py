@@ -922,6 +922,26 @@ class _FormalBudget(Exception):  # noqa: N818 - internal control flow, never esc
     """The expansion exceeded :data:`FORMAL_MAX_WORK` or :data:`FORMAL_MAX_POLY_TERMS`."""
 
 
+def _add_term(f: dict, m: Any, c: Any) -> None:
+    """``f += c * m`` in place, a zero coefficient removed (polynomials stay canonical)."""
+    v = f.get(m, 0) + c
+    if v:
+        f[m] = v
+    else:
+        f.pop(m, None)
+
+
+def _mono_mul(m1: Any, m2: Any) -> Any:
+    """The product of two monomials (sorted atom multisets)."""
+    return tuple(sorted(m1 + m2)) if m1 and m2 else m1 or m2
+
+
+def _capped(f: dict) -> dict:
+    if len(f) > FORMAL_MAX_POLY_TERMS:
+        raise _FormalBudget
+    return f
+
+
 class _FormalRing:
     """Quotients of polynomials over Z in interned radical atoms, reduced by ``r**k = N_a/D_a``.
 
@@ -945,14 +965,8 @@ class _FormalRing:
         self._spend(len(q))
         f = dict(p)
         for m, c in q.items():
-            v = f.get(m, 0) + (c if sgn > 0 else -c)
-            if v:
-                f[m] = v
-            else:
-                f.pop(m, None)
-        if len(f) > FORMAL_MAX_POLY_TERMS:
-            raise _FormalBudget
-        return f
+            _add_term(f, m, c if sgn > 0 else -c)
+        return _capped(f)
 
     def mul(self, p: dict, q: dict) -> dict:
         if p is _ONE:
@@ -963,15 +977,8 @@ class _FormalRing:
         f: dict = {}
         for m1, c1 in p.items():
             for m2, c2 in q.items():
-                m = tuple(sorted(m1 + m2)) if m1 and m2 else m1 or m2
-                v = f.get(m, 0) + c1 * c2
-                if v:
-                    f[m] = v
-                else:
-                    f.pop(m, None)
-        if len(f) > FORMAL_MAX_POLY_TERMS:
-            raise _FormalBudget
-        return f
+                _add_term(f, _mono_mul(m1, m2), c1 * c2)
+        return _capped(f)
 
     def power(self, p: dict, e: int) -> dict:
         out = _ONE
@@ -1006,15 +1013,8 @@ class _FormalRing:
                 factor = factors[q] = self.mul(self.power(na, q), self.power(da, qmax - q))
             self._spend(len(factor))
             for m2, c2 in factor.items():  # out += c m factor, in place
-                mm = tuple(sorted(m + m2)) if m and m2 else m or m2
-                v = out.get(mm, 0) + c * c2
-                if v:
-                    out[mm] = v
-                else:
-                    out.pop(mm, None)
-        if len(out) > FORMAL_MAX_POLY_TERMS:
-            raise _FormalBudget
-        return out, qmax
+                _add_term(out, _mono_mul(m, m2), c * c2)
+        return _capped(out), qmax
 
     def reduce(self, n: dict, d: dict) -> tuple[dict, dict]:
         """The quotient ``n / d`` with every atom's exponent below its index, and integer
@@ -2584,15 +2584,21 @@ def _p_mul(u: list[Any], v: list[Any]) -> list[Any]:
     return out
 
 
+def _p_divmod(a: list[Any], b: list[Any]) -> tuple[list[Any], list[Any]]:
+    """``(a div b, a mod b)`` (``b`` trimmed, non-zero leading coefficient); every leading
+    coefficient of a remainder is decided exactly by the trim."""
+    a = _p_trim(a)
+    q: list[Any] = [Q(0)] * max(len(a) - len(b) + 1, 0)
+    while len(a) >= len(b):
+        k = len(a) - len(b)
+        q[k] = a[-1] / b[-1]
+        a = _p_trim([a[i] - (q[k] * b[i - k] if i >= k else 0) for i in range(len(a) - 1)])
+    return q, a
+
+
 def _p_rem(a: list[Any], b: list[Any]) -> list[Any]:
     """``a mod b`` (``b`` trimmed, non-zero leading coefficient)."""
-    a = _p_trim(a)
-    while len(a) >= len(b):
-        q = a[-1] / b[-1]
-        k = len(a) - len(b)
-        a = [a[i] - (q * b[i - k] if i >= k else 0) for i in range(len(a) - 1)]
-        a = _p_trim(a)
-    return a
+    return _p_divmod(a, b)[1]
 
 
 def _p_gcd(a: list[Any], b: list[Any]) -> list[Any]:
@@ -2762,15 +2768,10 @@ def _side_sign_elem(e: Any, side: Side, pg: list[Any], c: list[Any], y: Real,
 def _p_divexact(a: list[Any], b: list[Any]) -> list[Any] | None:
     """``a / b`` when ``b`` divides ``a`` exactly (every remainder coefficient decided 0),
     else ``None`` (``b`` trimmed, of degree >= 1)."""
-    a = _p_trim(a)
-    if len(a) < len(b):
+    if len(_p_trim(a)) < len(b):
         return None
-    q: list[Any] = [Q(0)] * (len(a) - len(b) + 1)
-    while len(a) >= len(b):
-        k = len(a) - len(b)
-        q[k] = a[-1] / b[-1]
-        a = _p_trim([a[i] - (q[k] * b[i - k] if i >= k else 0) for i in range(len(a) - 1)])
-    return None if a else q
+    q, r = _p_divmod(a, b)
+    return None if r else q
 
 
 def _poly_range(coeffs: list[Any], lo: Any, hi: Any, prec: int = 256) -> Any:
