@@ -61,3 +61,68 @@ def test_plot_is_written(tmp_path, capsys, suffix):
     head = target.read_bytes()[:8]
     assert head.startswith(b"\x89PNG") if suffix == ".png" else b"<" in head
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+# -- long runs: --checkpoint, --time-limit, --jobs (docs/expect.md section 9) ----------------
+
+
+def test_checkpoint_twice_second_run_reuses(tmp_path, capsys):
+    cp = tmp_path / "t.json"
+    argv = ["t-funnel", "--tol", "1e-2", "--checkpoint", str(cp), "--json"]
+    code, out, err = _run(capsys, *argv)
+    first = json.loads(out)
+    assert code == 1 and err == "" and first["walks"] > 0 and first["resumed_pieces"] == 0
+    assert first["stopped"] is None and first["checkpoint"] == str(cp) and cp.exists()
+    code, out, _ = _run(capsys, *argv)
+    second = json.loads(out)
+    assert code == 1 and second["walks"] == 0 and second["resumed_pieces"] == first["pieces"]
+    assert second["enclosure_exact"] == first["enclosure_exact"]
+    assert [p.name for p in tmp_path.iterdir()] == ["t.json"]
+
+
+def test_checkpoint_of_another_street_exit_2(tmp_path, capsys):
+    cp = tmp_path / "t.json"
+    _run(capsys, "t-funnel", "--tol", "1e-2", "--checkpoint", str(cp), "--json")
+    code, out, err = _run(capsys, "l-turn", "--checkpoint", str(cp))
+    assert code == 2 and err.count("\n") == 1 and "street" in err and "Traceback" not in err
+
+
+def test_interrupt_exit_130_then_resume(tmp_path, capsys, monkeypatch):
+    import exactstreet.expectation as ex
+
+    calls = {"n": 0}
+    real = ex._evaluate
+
+    def flaky(*a, **k):
+        calls["n"] += 1
+        if calls["n"] == 6:
+            raise KeyboardInterrupt  # Ctrl-C inside a box's walk
+        return real(*a, **k)
+
+    monkeypatch.setattr(ex, "_evaluate", flaky)
+    cp = tmp_path / "t.json"
+    code, out, err = _run(capsys, "t-funnel", "--tol", "1e-2", "--checkpoint", str(cp))
+    assert code == 130 and err.count("\n") == 1
+    assert str(cp) in err and "resume" in err
+    assert [p.name for p in tmp_path.iterdir()] == ["t.json"]
+    code, out, _ = _run(capsys, "t-funnel", "--tol", "1e-2", "--checkpoint", str(cp), "--json")
+    obj = json.loads(out)
+    assert code == 1 and obj["resumed_pieces"] > 0 and obj["walks"] < 17
+
+
+def test_time_limit_zero_is_undecided_with_stopped(capsys):
+    code, out, _ = _run(capsys, "t-funnel", "--time-limit", "0", "--json")
+    obj = json.loads(out)
+    assert code == 3 and obj["stopped"] == "time limit" and obj["enclosure"][1] == "inf"
+    assert obj["verdict"]["status"] == "undecided" and obj["unbounded_mass"] == "1"
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["t-funnel", "--time-limit", "-1"], "--time-limit"),
+    (["t-funnel", "--time-limit", "soon"], "--time-limit"),
+    (["t-funnel", "--jobs", "0"], "--jobs"),
+    (["t-funnel", "--checkpoint", "/no/such/dir/x.json"], "--checkpoint"),
+])
+def test_bad_long_run_options_exit_2(capsys, argv, option):
+    code, out, err = _run(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1 and option in err and "Traceback" not in err

@@ -8,7 +8,17 @@ adds a Monte Carlo cross-check (``N`` walks of the policy's own seeded draw; a 9
 interval, which must overlap the enclosure).  ``--plot FILE.png|FILE.svg`` draws the path ratio
 as a function of ``eps`` for both coins (floats for the drawing only).
 
-Exit codes: 0 the claim holds, 1 refuted, 2 invalid input (or not a street), 3 undecided.
+Long runs (docs/expect.md section 9): ``--checkpoint F.json`` keeps every evaluated box in
+``F.json`` (rewritten atomically every few seconds, at the end and on Ctrl-C) and resumes from
+it when it exists (same street and options, else exit 2 naming the option); ``--time-limit S``
+stops evaluating boxes after ``S`` seconds and reports the ones left as unbounded (a proved
+``[lo, inf)``; ``"stopped": "time limit"`` in the JSON; the checkpoint keeps them pending);
+``--jobs N`` evaluates boxes in ``N`` worker processes (same pieces and enclosure as one job).
+
+Exit codes: 0 the claim holds, 1 refuted, 2 invalid input (or not a street, or a checkpoint of
+another run or corrupt), 3 undecided (also after a time limit that leaves it open), 130
+interrupted (Ctrl-C; with ``--checkpoint`` the message says where the run is kept and how to
+resume it).
 The method and its proofs: ``docs/expect.md``.
 """
 
@@ -16,6 +26,8 @@ from __future__ import annotations
 
 import argparse
 import io
+import math
+import os
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -34,7 +46,10 @@ from .common import (
     write_atomic,
 )
 
-__all__ = ["parse_tol", "register", "run", "write_plot"]
+__all__ = ["EXIT_INTERRUPTED", "parse_seconds", "parse_tol", "register", "run", "write_plot"]
+
+#: Interrupted by Ctrl-C (as ``exactstreet search`` and the top-level handler).
+EXIT_INTERRUPTED = 130
 
 
 def register(sub: Any) -> None:
@@ -56,8 +71,39 @@ def register(sub: Any) -> None:
     p.add_argument("--seed", type=int, default=0, help="first seed of the Monte Carlo walks")
     p.add_argument("--plot", default=None, metavar="FILE",
                    help="draw the ratio against eps for both coins (.png or .svg)")
+    p.add_argument("--checkpoint", default=None, metavar="F.json",
+                   help="keep the evaluated boxes in F.json and resume from it if it exists")
+    p.add_argument("--time-limit", default=None, metavar="SECONDS",
+                   help="stop evaluating boxes after SECONDS (the rest reported unbounded)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="evaluate boxes in N worker processes (default 1)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
+
+
+def parse_seconds(text: str | None) -> float | None:
+    """``--time-limit``: a finite number of seconds ``>= 0`` (a duration, not geometry: a
+    float is fine), or ``None``."""
+    if text is None:
+        return None
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not (math.isfinite(v) and v >= 0):
+        raise InputError(f"--time-limit must be a number of seconds >= 0, got {text!r}",
+                         field="time-limit")
+    return v
+
+
+def _check_checkpoint(path: str | None) -> None:
+    if path is None:
+        return
+    parent = os.path.dirname(path) or "."
+    if not os.path.isdir(parent):
+        raise InputError(f"--checkpoint: no such directory: {parent!r}", field="checkpoint")
+    if os.path.isdir(path):
+        raise InputError(f"--checkpoint: {path!r} is a directory", field="checkpoint")
 
 
 def parse_tol(text: str, what: str = "tol") -> Any:
@@ -86,6 +132,10 @@ def run(args: argparse.Namespace) -> int:
                          field="plot")
     if args.max_pieces < 1:
         raise InputError("--max-pieces must be at least 1", field="max-pieces")
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {args.jobs}", field="jobs")
+    seconds = parse_seconds(args.time_limit)
+    _check_checkpoint(args.checkpoint)
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
     street = inp.street()
     if not decide_street(street).street:
@@ -94,8 +144,22 @@ def run(args: argparse.Namespace) -> int:
             emit_json({**input_header(inp), "street": False, "error": msg})
         print(f"exactstreet: {msg}", file=sys.stderr)
         return EXIT_NOT_STREET
-    e = expected_ratio(street, reading=args.reading, unit=unit, tol=tol,
-                       max_pieces=args.max_pieces)
+    try:
+        e = expected_ratio(street, reading=args.reading, unit=unit, tol=tol,
+                           max_pieces=args.max_pieces, checkpoint=args.checkpoint,
+                           deadline_seconds=seconds, jobs=args.jobs)
+    except KeyboardInterrupt as exc:
+        how = ("" if args.checkpoint is None else
+               f"; resume with the same command (it reads --checkpoint {args.checkpoint})")
+        print(f"exactstreet: {str(exc) or 'interrupted'}{how}"
+              + ("" if args.checkpoint else " (nothing kept: give --checkpoint F.json)"),
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except OSError as exc:
+        # only the checkpoint is written during the run
+        raise InputError(f"--checkpoint: cannot write {args.checkpoint!r}: "
+                         f"{exc.strerror or exc}", field="checkpoint") from None
+    stopped = "time limit" if e.stats.get("time_limit") else None
     v = e.verdict()
     mc = None
     if args.mc:
@@ -134,6 +198,10 @@ def run(args: argparse.Namespace) -> int:
             "walks": e.walks,
             "stats": {k: int(x) for k, x in e.stats.items()},
             "undecided": e.undecided or None,
+            "stopped": stopped,
+            "checkpoint": args.checkpoint,
+            "resumed_pieces": int(e.stats.get("resumed_pieces", 0)),
+            "jobs": args.jobs,
             "monte_carlo": None if mc is None else {
                 "samples": mc.samples, "failed": mc.failed,
                 "mean": decimal_up(mc.mean, 12), "interval": [decimal_down(mc.lo, 12),
@@ -158,6 +226,10 @@ def run(args: argparse.Namespace) -> int:
           f"; bounded by forks: <= {decimal_up(e.forked_mass(), 9)}")
     if e.undecided:
         print(f"  not within tol: {e.undecided}")
+    if args.checkpoint is not None:
+        print(f"  checkpoint: {args.checkpoint} ({e.stats.get('resumed_pieces', 0)} pieces "
+              f"resumed, {e.stats.get('earlier_walks', 0)} earlier walks)"
+              + ("; run again to continue" if stopped else ""))
     if e.hi is None:
         print(f"  proved: E <= {decimal_up(e.bounded_hi(), 12)} + "
               f"{decimal_up(e.unbounded_mass(), 12)} * (sup of the ratio on the unbounded boxes)")
