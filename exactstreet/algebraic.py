@@ -1728,12 +1728,16 @@ class PieceContext:
     _active: PieceContext | None = None
 
     def __init__(self, *, fork: bool = False, choices: tuple[int, ...] = (),
-                 side: Side | None = None) -> None:
+                 side: Side | None = None, side_fork: bool = False) -> None:
         self.fork = fork or side is not None
         self.choices = tuple(choices)
         #: A one-sided walk (:class:`Side`): signs of the cut parameter alone that no ball
         #: decides go to :func:`_decide_side`; nothing forks beyond ``choices``.
         self.side = side
+        #: A *forked* one-sided walk: a sign after the pivot that neither the ball tests nor
+        #: the side rule prove takes the next of ``choices`` (or raises :class:`ForkNeeded`)
+        #: instead of failing the side; every sign the side rule proves stays proved.
+        self.side_fork = side_fork
         #: The first expression that took a choice (a one-sided walk's pivot).
         self.pivot: Real | None = None
         self.used = 0
@@ -1805,19 +1809,35 @@ def _decide_piece(x: Real) -> SignDecision:
             if ctx is not None:
                 ctx.stats["zero"] += 1
             return SignDecision(0, "zero-grid", 0)
-    if side is not None and ctx.used >= len(ctx.choices):
-        # beyond the pivot: the sign on the side is proved or the side walk fails
+    if side is not None and (ctx.pivot is not None or ctx.used >= len(ctx.choices)):
+        # beyond the pivot: the sign on the side is proved, or the side walk fails (a plain
+        # one-sided walk) or forks on it (a forked one, ``side_fork``)
         key, s0 = _normal_key(x, ctx.intern)
         if key in ctx.forced:
             x._sign = s0 * ctx.forced[key]
             return SignDecision(x._sign, "fork", 0)
         if parameters(x) == (side.param,):
-            s = _decide_side(x, side, ctx.pivot)
-            ctx.stats["side"] += 1
+            try:
+                s = _decide_side(x, side, ctx.pivot)
+            except SideUndecided:
+                if not ctx.side_fork:
+                    raise
+            else:
+                ctx.stats["side"] += 1
+                x._sign = s
+                return SignDecision(s, "side", 0)
+        elif not ctx.side_fork:
+            ctx.stats["split"] += 1
+            raise SplitNeeded(x, parameters(x))
+        if ctx.used < len(ctx.choices):
+            s = ctx.choices[ctx.used]
+            ctx.used += 1
+            ctx.forced[key] = s * s0
             x._sign = s
-            return SignDecision(s, "side", 0)
-        ctx.stats["split"] += 1
-        raise SplitNeeded(x, parameters(x))
+            return SignDecision(s, "fork", 0)
+        # zero False: a non-zero point of the side (the grid lies in its rational part), and x
+        # is analytic on the open side, so its zeros there have measure zero
+        raise ForkNeeded(x, (-1, 1) if zero is False else (-1, 0, 1))
     if ctx is not None and ctx.fork:
         # one choice per distinct expression: the same value rebuilt (or a rational multiple
         # of it) takes the sign already chosen, so a branch never contradicts itself there
@@ -2559,7 +2579,7 @@ def _side_sign_rational(x: Real, side: Side) -> int | None:
 # decided zero or not exactly), i.e. G changes sign (or vanishes) on [alpha, beta], and the
 # conjugate A_E - B_E y does not vanish there (its ball over [alpha, beta] excludes 0).
 
-_RY_MAX_DEGREE = 48
+_RY_MAX_DEGREE = 128
 
 
 def _p_trim(a: list[Any]) -> list[Any]:
@@ -2776,20 +2796,28 @@ def _p_divexact(a: list[Any], b: list[Any]) -> list[Any] | None:
 
 def _poly_range(coeffs: list[Any], lo: Any, hi: Any, prec: int = 256) -> Any:
     """A ball enclosing the polynomial ``sum coeffs[i] m^i`` (constant coefficients) over
-    ``m in [lo, hi]``: the centred form ``P(c) + P'([lo, hi]) [-r, r]`` (mean value theorem),
-    tight on the narrow intervals of a transition; ``None`` when a coefficient's ball is not
-    finite."""
+    ``m in [lo, hi]``: the *Taylor form* at the centre ``c``, ``P(c + t) = sum b_k t^k`` (the
+    Taylor shift, an identity of polynomials, computed in balls), so for ``|t| <= r``
+    ``P in b_0 + [-1, 1] sum_{k >= 1} |b_k| r^k``.  Tight on the narrow intervals of a
+    transition, where the centred form ``P(c) + P'([lo, hi]) [-r, r]`` is not: Horner on an
+    interval overestimates ``P'`` by the size of the terms, not of their sum (on ``funnel`` a
+    cofactor of degree 84 with coefficients ~1e80: ``-1.5e156 +/- 3e148`` against
+    ``+/- 3.1e156``).  ``None`` when a coefficient's ball is not finite."""
     if not coeffs:
         return flint.arb(0)
     with flint.ctx.workprec(prec):
         cs = [_to_arb(k) if type(k) is not Real else _eval(k, prec) for k in coeffs]
         if not all(k.is_finite() for k in cs):
             return None
-        poly = flint.arb_poly(cs)
         c = _to_arb((lo + hi) / 2)
-        r = _to_arb((hi - lo) / 2)
-        ball = _to_arb(lo).union(_to_arb(hi))
-        return poly(c) + poly.derivative()(ball) * flint.arb(0, r.abs_upper())
+        r = _to_arb((hi - lo) / 2).abs_upper()
+        shifted = flint.arb_poly(cs)(flint.arb_poly([c, 1])).coeffs()
+        if not shifted:
+            return flint.arb(0)
+        tail = flint.arb(0)
+        for k in range(len(shifted) - 1, 0, -1):  # Horner in r on the absolute values
+            tail = (tail + abs(shifted[k])) * r
+        return shifted[0] + flint.arb(0, tail.abs_upper())
 
 
 def _side_sign_deflated(e: Any, ex: Real, side: Side, pg: list[Any], c: list[Any],
@@ -2819,11 +2847,16 @@ def _side_sign_deflated(e: Any, ex: Real, side: Side, pg: list[Any], c: list[Any
             break
         h = _p_trim(q)
     lo, hi = (p._q.lo, side.beta) if side.s < 0 else (side.alpha, p._q.hi)
-    hb = _poly_range(h, lo, hi)
-    if hb is None or not (hb > 0 or hb < 0):
-        return None
-    s_e = _exact_sign_at(ex, p, end)
-    return s_e or None
+    for prec in (256, 1024, 4096):
+        # H's coefficients are large and cancel (degree 224, ~1e400 on funnel): the ball of
+        # the Taylor form narrows with the precision until it is the range's own width
+        hb = _poly_range(h, lo, hi, prec)
+        if hb is None:
+            return None
+        if hb > 0 or hb < 0:
+            s_e = _exact_sign_at(ex, p, end)
+            return s_e or None
+    return None
 
 
 def _rational_numerator(x: Real) -> tuple[Real, Any] | None:

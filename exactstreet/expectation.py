@@ -489,11 +489,21 @@ class _ParamWorld(World):
             return None
         V = self.street.polygon.vertices
         px, py = p
+        ctx = PieceContext._active
+        side = ctx.side if ctx is not None and ctx.pivot is not None else None
         for i in range(len(V)):
             for j in range(i + 1, len(V)):
                 (ax, ay), (bx, by) = V[i], V[j]
+                o = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
                 # a sign proved constant over the box by balls alone (no split, no fork)
-                if not sign_if_constant((bx - ax) * (py - ay) - (by - ay) * (px - ax)):
+                if sign_if_constant(o):
+                    continue
+                # on a side of a transition the point crosses a line through two vertices
+                # at m*, not on the side: the side rule proves the sign on the open side
+                # (that orientation has a low degree, unlike the sweep's slope comparisons
+                # at the point, which all have a pole at m*)
+                if side is None or parameters(o) != (side.param,) or not _side_sign(o, side,
+                                                                                     ctx.pivot):
                     return None
         # the centre of the part of the box the walk describes (a side's rational part)
         zones = getattr(self, "zones", {})
@@ -523,6 +533,16 @@ class _ParamWorld(World):
             return super().execute(replace(cmd, eps=Fraction(0), factor=None))
         finally:
             self.unit = base
+
+
+def _side_sign(x: Any, side: Side, pivot: Any) -> int:
+    """The sign of ``x`` on the open side by the side rule, 0 when it is not proved."""
+    from .algebraic import _decide_side
+
+    try:
+        return _decide_side(x, side, pivot)
+    except (SideUndecided, UndecidedError):
+        return 0
 
 
 class _NeedFunnel(Exception):  # noqa: N818 - a request to the subdivision loop
@@ -560,7 +580,8 @@ def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mo
         if ctx is None:
             raise RuntimeError("a one-sided walk needs an active PieceContext")
         ctx.side = Side(ms[c.k], c.s, c.alpha, c.beta, c.mu)
-        ctx.fork, ctx.choices = True, (c.s,)
+        # a forked one-sided walk (_forked on a side) appends its branch's choices
+        ctx.fork, ctx.choices = True, (c.s,) + (ctx.choices if ctx.side_fork else ())
         zones[ms[c.k]._q.ident] = c.zone(box.lo[c.k], box.hi[c.k])
     schedule = [(Fraction(k + 1, _PLACEHOLDER), coins[k]) for k in range(len(coins))]
     policy = FunnelStrategy(reading, randomized=True, schedule=schedule)
@@ -589,7 +610,7 @@ def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mo
     odd = world.unexplained()
     if odd:
         ctx = PieceContext._active
-        if ctx is not None and ctx.forked and ctx.side is None:
+        if ctx is not None and ctx.forked and (ctx.side is None or ctx.used > 1):
             raise _Inconsistent(f"a change no critical line explains ({odd[0].kind})")
         return _Run("undecided", detail=f"a change no critical line explains ({odd[0].kind})")
     return _Run("reached", world.path_length() / sp, tuple(ms))
@@ -598,13 +619,26 @@ def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mo
 # -- integration -------------------------------------------------------------------------------
 
 
-def _ratio_range(ratio: Any, ms: tuple[Any, ...]) -> Any:
-    """A ball enclosing the ratio over the whole box."""
+def _ratio_range(ratio: Any, ms: tuple[Any, ...], cut: Cut | None = None) -> Any:
+    """A ball enclosing the ratio over the whole box; with ``cut``, over its side with the
+    sliver (``J``: the cut factor ranges over ``[lo, beta]`` or ``[alpha, hi]`` only, where the
+    one-sided walk's nodes are defined)."""
     if not is_real(ratio) or not ms:
         return _arb(ratio) if not is_real(ratio) else _exact_ball(ratio)
     p = ms[-1]
     info = p._q
-    return taylor(ratio, p, (info.lo, info.hi), 1, prec=PREC).coeffs()[0]
+    if cut is None:
+        return taylor(ratio, p, (info.lo, info.hi), 1, prec=PREC).coeffs()[0]
+    q = ms[cut.k]._q
+    j0, j1 = (q.lo, cut.beta) if cut.s < 0 else (cut.alpha, q.hi)
+    from .algebraic import _series
+
+    with flint.ctx.workprec(PREC):
+        ball_j = _arb(j0).union(_arb(j1))
+        if p is ms[cut.k]:
+            return _series(ratio, {}, p, ball_j, 1, PREC).coeffs()[0]
+        return _series(ratio, {q.ident: ball_j}, p, _arb(info.lo).union(_arb(info.hi)), 1,
+                       PREC).coeffs()[0]
 
 
 def _rational_if_exact(x: Any) -> Any:
@@ -688,9 +722,9 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
         stats["zero_proofs"] += ctx.stats["zero"]
         stats["monotone"] += ctx.stats["monotone"]
         stats["side_rule"] += ctx.stats["side"]
-    except SideUndecided as exc:
-        return _unbounded(box, f"one-sided walk: {exc}")
-    except _Inconsistent as exc:
+    except (SideUndecided, _Inconsistent) as exc:
+        if _side_forkable(box, cfg):
+            return _forked(street, box, cfg, stats)
         return _unbounded(box, f"one-sided walk: {exc}")
     except _NeedFunnel:
         if box.depth >= cfg["max_funnels"]:
@@ -704,6 +738,8 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
         among = tuple(k for k, name in enumerate(_box_params(box)) if name in names) or None
         k = box.widest(among)
         if box.cut is not None and (k == box.cut.k or box.hi[k] - box.lo[k] <= cfg["fork_width"]):
+            if _side_forkable(box, cfg):
+                return _forked(street, box, cfg, stats)
             return _unbounded(box, f"a sign of a one-sided box stays undecided: {exc}")
         width = box.hi[k] - box.lo[k]
         if width <= cfg["fork_width"]:
@@ -904,10 +940,22 @@ def _unbounded(box: Box, why: str) -> Piece:
     return Piece(box, "undecided", max(lo, Q(0)), None, detail=why)
 
 
+def _side_forkable(box: Box, cfg: dict[str, Any]) -> bool:
+    """Whether a one-sided box whose walk failed is forked on the signs its side rule cannot
+    prove (a *forked side*): only at ``fork_width`` in the cut factor, where halving has
+    stopped; a wider side is given up so that its transition box is halved instead."""
+    c = box.cut
+    return c is not None and box.hi[c.k] - box.lo[c.k] <= cfg["fork_width"]
+
+
 def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]) -> Piece:
     """Bound the box over every sign outcome of its undecided predicates (docs/expect.md,
     "forks"): each branch is one walk with the parameters over the whole box; the branches a
-    draw of the box can take are among them, so the ratio lies in the hull of their balls."""
+    draw of the box can take are among them, so the ratio lies in the hull of their balls.
+
+    A one-sided box (``box.cut``) is a *forked side*: the pivot keeps its side's sign and every
+    sign the side rule proves stays proved; only the others fork, and the ratio balls are taken
+    over the side with its sliver (the nodes of the branch are defined there, not beyond m*)."""
     stack: list[tuple[tuple[int, ...], tuple[tuple[int, Any], ...]]] = [((), ())]
     lo_r: Any = None
     hi_r: Any = None
@@ -919,7 +967,7 @@ def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
         if runs > cfg["max_fork_runs"]:
             return _unbounded(box, f"more than {cfg['max_fork_runs']} fork branches")
         try:
-            with PieceContext(fork=True, choices=choices):
+            with PieceContext(fork=True, choices=choices, side_fork=box.cut is not None):
                 run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
                                 cfg["max_moves"], extra)
         except ForkNeeded as exc:
@@ -942,7 +990,7 @@ def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
             continue
         if run.outcome != "reached":
             return _unbounded(box, run.detail)
-        rng = _ratio_range(run.ratio, run.params)
+        rng = _ratio_range(run.ratio, run.params, box.cut)
         if not rng.is_finite():
             return _unbounded(box, "a fork branch's ratio ball is not finite")
         lo_r = rng if lo_r is None else lo_r.union(rng)

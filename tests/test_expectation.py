@@ -155,6 +155,34 @@ def test_side_rule_signs_at_an_exact_transition():
         _decide_side(m - Q(5, 4), side)
 
 
+def test_forked_side_forks_only_what_the_side_rule_cannot_prove():
+    m, side = _sqrt2_side(-1)  # m in [1, sqrt 2)
+    pivot, proved, second = m - sqrt(2), (m - sqrt(2)) * (m + 3), m - Q(5, 4)
+    # a plain one-sided walk: a second root inside the side (5/4) fails the side
+    with PieceContext(side=side, choices=(-1,)):
+        assert pivot.sign() == -1  # the pivot takes the side's sign
+        assert proved.sign() == -1  # the side rule: s * sign of the derivative
+        with pytest.raises(SideUndecided):
+            second.sign()
+    # a forked side: that sign forks (not identically zero on the side: outcomes -1, 1)
+    m, side = _sqrt2_side(-1)
+    pivot, proved, second = m - sqrt(2), (m - sqrt(2)) * (m + 3), m - Q(5, 4)
+    with PieceContext(side=side, choices=(-1,), side_fork=True):
+        assert pivot.sign() == -1
+        assert proved.sign() == -1
+        with pytest.raises(ForkNeeded) as exc:
+            second.sign()
+        assert exc.value.outcomes == (-1, 1)
+    m, side = _sqrt2_side(-1)
+    pivot, proved, second = m - sqrt(2), (m - sqrt(2)) * (m + 3), m - Q(5, 4)
+    with PieceContext(side=side, choices=(-1, 1), side_fork=True) as ctx:
+        assert pivot.sign() == -1
+        assert proved.sign() == -1  # still proved: it takes no choice
+        assert second.sign() == 1
+        assert (2 * m - Q(5, 2)).sign() == 1  # the same sign up to a rational factor
+        assert ctx.used == 2
+
+
 def test_exact_root_of_an_affine_pivot():
     m = param("m", 1, 2)
     mu = exact_root(5 * m - sqrt(26), m, 1, 2)
@@ -250,6 +278,38 @@ def test_radical_transition_decided_by_the_deflated_norm_rule(monkeypatch):
         z0, z1 = cut.zone(box.lo[0], box.hi[0])
         r = _exact_walk_ratio(street, 0, (z0 + z1) / 2)
         assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
+
+
+def test_polynomial_range_taylor_form_is_sound_and_tight():
+    # P(m) = (m - a)^20 + d, expanded: coefficients up to ~1e6 that cancel to d near a.  The
+    # centred form (Horner's P' on an interval) cannot show P > 0 on [a - r, a + r]; the Taylor
+    # form at the centre gives d +/- r^20.  Soundness: every exact value at rational points of
+    # the interval lies in the ball; a sign change inside is never excluded.
+    from math import comb
+
+    from exactstreet.algebraic import _poly_range
+
+    a, d, r = Q(13, 10), Q(1, 10**9), Q(1, 1 << 10)
+    coeffs = [comb(20, k) * (-a) ** (20 - k) for k in range(21)]
+    coeffs[0] += d
+
+    def value(m):
+        return sum((c * m ** k for k, c in enumerate(coeffs)), Q(0))
+
+    ball = _poly_range(coeffs, a - r, a + r)
+    assert ball > 0 and ball.rad() < 1e-12
+    with flint.ctx.workprec(400):
+        for k in range(-8, 9):
+            assert ball.contains(_arb_q(value(a + r * Q(k, 8))))
+    with flint.ctx.workprec(256):
+        cs = [_arb_q(c) for c in coeffs]
+        poly = flint.arb_poly(cs)
+        centred = poly(_arb_q(a)) + poly.derivative()(_arb_q(a - r).union(_arb_q(a + r))) * \
+            flint.arb(0, float(r))
+    assert not (centred > 0), "the centred form decides it: the test no longer shows the gain"
+    # a sign change inside ((m - a)^21): 0 stays in the ball
+    odd = [comb(21, k) * (-a) ** (21 - k) for k in range(22)]
+    assert _poly_range(odd, a - r, a + r).contains(0)
 
 
 def test_formal_zero_with_parameters_as_free_atoms():
