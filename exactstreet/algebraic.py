@@ -262,8 +262,12 @@ class Real:
         if type(o) is Real:
             if o._op == _LEAF:
                 return self.__truediv__(o._q)
-            if o is self:
-                # self is a divisor-to-be: it must be non-zero
+            if o is self or (self._dep and o._dep and _structure_key(self) == _structure_key(o)):
+                # self is a divisor-to-be: it must be non-zero.  Two copies of one expression
+                # of the parameters (built twice by the world: a crossing parameter whose
+                # intersection is the segment's end) are one function, so the quotient is 1:
+                # as a node its ball over a box where the divisor's ball holds 0 is not finite,
+                # and every later sign of the box would split (wide-funnel: ~2,000 boxes)
                 if _decide(self).sign == 0:
                     raise ZeroDivisionError(f"division by an expression equal to zero: {o}")
                 return Q(1)

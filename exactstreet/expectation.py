@@ -684,27 +684,75 @@ def _integrate(ratio: Any, box: Box, ms: tuple[Any, ...]) -> tuple[Any, tuple[fl
         h = _arb((b - a) / 2)
         at_c = taylor(f, p, c, ORDER, prec=PREC).coeffs()
         over = taylor(f, p, (a, b), ORDER + 1, prec=PREC).coeffs()
-        total = flint.arb(0)
+        # the leading term F_0(c) 2h apart: a later funnel's box integrates it in the next
+        # outer factor too (_outer_leading_term)
+        first = at_c[0] * 2 * h if at_c else flint.arb(0)
+        rest = flint.arb(0)
         for k, coef in enumerate(at_c[:ORDER]):
-            if k % 2 == 0:
-                total += coef * 2 * h ** (k + 1) / (k + 1)
+            if k % 2 == 0 and k > 0:
+                rest += coef * 2 * h ** (k + 1) / (k + 1)
         # arb_series drops trailing exact zeros (ctx.cap was raised to the order in _series,
         # so nothing is truncated): a missing coefficient is exactly 0
         rem = over[ORDER] if len(over) > ORDER else flint.arb(0)
-        if not rem.is_finite() or not total.is_finite():
+        if not (rem.is_finite() and first.is_finite() and rest.is_finite()):
             return flint.arb.nan(), (0.0, [])
         err = rem.abs_upper() * 2 * h ** (ORDER + 1) / (ORDER + 1)
-        total += flint.arb(0, err)
-        # the density's 1/ln 2 and the coin of the inner funnel, then the outer funnels
-        total = total / flint.arb(2).log() / 2
+        rest += flint.arb(0, err)
+        total = first + rest
         cut = box.cut if box.cut is not None and box.cut.k < j - 1 else None
         outer = Box(box.coins[:-1], box.lo[:-1], box.hi[:-1], cut)
-        total *= outer.probability() if j > 1 else 1
+        if j > 1:
+            lead = _outer_leading_term(f, box, ms, c, h, outer)
+            if lead is not None:
+                total = (lead + rest * outer.probability()) / flint.arb(2).log() / 2
+            else:
+                total = total / flint.arb(2).log() / 2 * outer.probability()
+        else:
+            # the density's 1/ln 2 and the coin of the inner funnel
+            total = total / flint.arb(2).log() / 2
         # the curve for drawing: R's Taylor coefficients at c (floats: drawing only)
         rc = taylor(ratio, p, c, ORDER, prec=PREC).coeffs() if is_real(ratio) else [
             _arb(ratio)]
         curve = (float(c), [float(x.mid()) for x in rc])
     return total, curve
+
+
+def _outer_leading_term(f: Any, box: Box, ms: tuple[Any, ...], c: Any, h: Any, outer: Box
+                        ) -> Any | None:
+    """``2h * integral of F(m', c) over the outer factors' law`` as a ball, Taylor-integrated in
+    the next outer factor ``q = m_{j-1}`` (the others, if any, stay balls over their
+    intervals): ``F(m', c)`` is the inner Taylor expansion's leading coefficient, whose ball
+    over ``q``'s interval is ``O(width of q)`` wide — the reason a box of a later funnel
+    narrowed only linearly in the outer widths (docs/expect.md section 4).  With
+    ``G(q) = F(q, c)/q`` (``q``'s density is ``1/(q ln 2)``), ``integral G = sum_{k even}
+    G_k(c_q) 2h_q^{k+1}/(k+1) + E``, ``|E| <= sup|G_n| 2h_q^{n+1}/(n+1)``; the result is that
+    integral over ``ln 2``, times the coins and the other outer factors' probability, times
+    ``2h``.  ``None`` (the caller keeps the plain ball) when ``q`` carries the box's cut or
+    the substitution ``m_j = c`` cannot be rebuilt."""
+    k1 = box.depth - 2
+    if box.cut is not None and box.cut.k == k1 or not is_real(f):
+        return None
+    q = ms[k1]
+    a1, b1 = box.lo[k1], box.hi[k1]
+    try:
+        g = substitute(f, [(ms[-1], c)]) / q
+    except (SplitNeeded, UndecidedError, ZeroDivisionError, ValueError):
+        return None
+    c1 = (a1 + b1) / 2
+    h1 = _arb((b1 - a1) / 2)
+    at = taylor(g, q, c1, ORDER, prec=PREC).coeffs()
+    over = taylor(g, q, (a1, b1), ORDER + 1, prec=PREC).coeffs()
+    total = flint.arb(0)
+    for k, coef in enumerate(at[:ORDER]):
+        if k % 2 == 0:
+            total += coef * 2 * h1 ** (k + 1) / (k + 1)
+    rem = over[ORDER] if len(over) > ORDER else flint.arb(0)
+    if not (rem.is_finite() and total.is_finite()):
+        return None
+    total += flint.arb(0, rem.abs_upper() * 2 * h1 ** (ORDER + 1) / (ORDER + 1))
+    # the outer probability without q's own mass log2(b1/a1), which the integral replaced
+    mass_q = (_arb(b1) / _arb(a1)).log() / flint.arb(2).log()
+    return total / flint.arb(2).log() * (outer.probability() / mass_q) * 2 * h
 
 
 # -- the subdivision ---------------------------------------------------------------------------

@@ -155,6 +155,24 @@ def test_side_rule_signs_at_an_exact_transition():
         _decide_side(m - Q(5, 4), side)
 
 
+def test_quotient_of_two_copies_of_one_parametric_expression_is_one():
+    # the world builds some expressions twice (a crossing parameter whose intersection is the
+    # segment's end); as a node, copy / copy has no finite ball where the divisor's ball holds
+    # 0, so every later sign of the box split (wide-funnel near m = 1.95: 15 walks for one box
+    # of width 2^-12, 1 walk now)
+    m = param("m", Q(1), Q(1) + Q(1, 1 << 12))
+
+    def copy():
+        return -26 * (1 - (sqrt(m * m + 1) - m + Q(1, 10**6)))
+
+    with PieceContext(fork=False):
+        q = copy() / copy()
+        assert type(q).__name__ != "Real" and q == 1  # an exact rational, no node
+    # a different function is still a quotient node
+    other = -26 * (1 - (sqrt(m * m + 1) - m + Q(2, 10**6)))
+    assert type(copy() / other).__name__ == "Real"
+
+
 def test_forked_side_forks_only_what_the_side_rule_cannot_prove():
     m, side = _sqrt2_side(-1)  # m in [1, sqrt 2)
     pivot, proved, second = m - sqrt(2), (m - sqrt(2)) * (m + 3), m - Q(5, 4)
@@ -337,6 +355,35 @@ def _arb_q(q):
 
 
 # -- integration -----------------------------------------------------------------------------
+
+
+def test_integrate_a_later_funnel_in_the_outer_factor_too(monkeypatch):
+    # two funnels, coins fixed: the contribution is 1/4 * integral R dm1 dm2 / (m1 m2 ln^2 2).
+    # The inner expansion's leading term is integrated in m1 by Taylor as well; before, its
+    # ball over m1 made the width linear in the *outer* width, whatever the inner one (measured
+    # at m2 in [1, 257/256]: 7.0e-4 before, 1.8e-7 now)
+    from exactstreet import expectation
+
+    def both(R, box, ms):
+        new, _ = _integrate(R, box, ms)
+        with monkeypatch.context() as mp:
+            mp.setattr(expectation, "_outer_leading_term", lambda *a: None)
+            old, _ = _integrate(R, box, ms)
+        return new, old
+
+    with flint.ctx.workprec(200):
+        ln2 = flint.arb(2).log()
+        m1, m2 = param("m1", 1, 2), param("m2", 1, 2)
+        box = Box((0, 1), (Q(1), Q(1)), (Q(2), Q(2)))
+        # (2 sqrt 2 - 2) ln 2 + 3/4: the double integral of (sqrt m1 + m2^2/m1)/(m1 m2)
+        exact = ((2 * flint.arb(2).sqrt() - 2) * ln2 + flint.arb(3) / 4) / (4 * ln2 * ln2)
+        new, old = both(sqrt(m1) + m2 * m2 / m1, box, (m1, m2))
+        assert new.contains(exact) and old.contains(exact) and new.rad() < old.rad() / 4
+        n2 = param("m2", 1, Q(257, 256))
+        narrow = Box((0, 1), (Q(1), Q(1)), (Q(2), Q(257, 256)))
+        new, old = both(m1 * n2, narrow, (m1, n2))
+        assert new.contains(1 / (1024 * ln2 * ln2)) and old.contains(1 / (1024 * ln2 * ln2))
+        assert new.rad() < old.rad() / 1000
 
 
 def test_integrate_known_functions():
