@@ -2383,6 +2383,9 @@ def _decide_side(x: Real, side: Side, pivot: Real | None = None) -> int:
     e, f = (lo, hi) if side.s < 0 else (hi, lo)
     d = _slope_over(x, p, lo, hi)
     if d is None or not (d > 0 or d < 0):
+        got = _side_sign_cleared(x, side)
+        if got is not None:
+            return got
         if side.mu is not None:
             got = _side_sign_rational(x, side)
             if got is not None:
@@ -2550,6 +2553,57 @@ def _side_sign_denominator(d: Any, side: Side) -> int:
     if not v:
         raise UndecidedError("a denominator's sign on the side is undecided")
     return v
+
+
+def _cleared(x: Real, p: Real) -> tuple[Any, Any]:
+    """``(N, D)``, expressions with ``x = N/D`` wherever ``x`` is defined: quotients of ``p``
+    cleared (``a/b -> N_a D_b / (D_a N_b)``, sums over the common denominator), radicals kept
+    as atoms.  Only ``+ - *`` are built, so nothing is decided.  ``D`` is a product of the
+    cleared numerators of ``x``'s divisors: each divisor was decided non-zero where ``x`` is
+    defined, and by induction so are ``N_b = b D_b`` and ``D``."""
+    bit = 1 << p._q.ident
+    memo: dict[int, tuple[Any, Any]] = {}
+    for n in _postorder(x):
+        op = n._op
+        if not n._dep & bit or op in (_PARAM, _ROOT):
+            memo[id(n)] = (n, Q(1))
+            continue
+        na, da = memo[id(n._args[0])]
+        if op == _NEG:
+            memo[id(n)] = (-na, da)
+            continue
+        nb, db = memo[id(n._args[1])]
+        if op == _ADD:
+            memo[id(n)] = (na * db + nb * da, da * db)
+        elif op == _SUB:
+            memo[id(n)] = (na * db - nb * da, da * db)
+        elif op == _MUL:
+            memo[id(n)] = (na * nb, da * db)
+        else:
+            memo[id(n)] = (na * db, da * nb)
+    return memo[id(x)]
+
+
+def _side_sign_cleared(x: Real, side: Side) -> int | None:
+    """The *cleared rule*: ``x = N/D`` (:func:`_cleared`) on the open side, any number of
+    radicals.  ``D != 0`` there (a product of divisors' cleared numerators, each non-zero on
+    the side), so its sign is its exact sign at one rational point of the side; ``N`` has no
+    quotient of the parameter outside its radicals, so where ``x`` has a pole at ``m*`` (a
+    crossing parameter whose divisor is the pivot's line) ``N`` stays finite, and a ball of
+    ``N`` excluding 0 gives its sign.  The ball is taken over the whole box with each radicand
+    clamped to its non-negative part (each was decided positive on the side), so it encloses
+    ``N``'s range over the side.  ``None`` when not proved."""
+    try:
+        n, d = _cleared(x, side.param)
+        for prec in (128, 512):
+            ball = _eval(n, prec) if type(n) is Real else _to_arb(n)
+            if ball > 0 or ball < 0:
+                return (1 if ball > 0 else -1) * _side_sign_denominator(d, side)
+            if not ball.is_finite():
+                return None
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+    return None
 
 
 def _side_sign_rational(x: Real, side: Side) -> int | None:

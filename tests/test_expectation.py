@@ -201,6 +201,28 @@ def test_forked_side_forks_only_what_the_side_rule_cannot_prove():
         assert ctx.used == 2
 
 
+def test_cleared_rule_signs_a_pole_at_an_inexact_transition():
+    # m* = sqrt 2 known only by its isolation (mu None, no pivot form): x = 1/(m - m*) - 3 has
+    # a pole at m*, so no derivative ball exists on the side; cleared, x = N/D with
+    # N = 1 - 3 (m - sqrt 2) > 0 on the box and D = m - sqrt 2 < 0 on the side [lo, m*)
+    m = param("m", Q(14, 10), Q(143, 100))
+    side = Side(m, -1, Q(1414213, 10**6), Q(1414214, 10**6), None)
+    with PieceContext(side=side, choices=(-1,)):
+        assert (m - sqrt(2)).sign() == -1  # the pivot: the divisor below takes its sign
+        x = 1 / (m - sqrt(2)) - 3
+    assert _decide_side(x, side) == -1
+    up = Side(m, 1, Q(1414213, 10**6), Q(1414214, 10**6), None)
+    with PieceContext(side=up, choices=(1,)):
+        assert (m - sqrt(2)).sign() == 1
+        y = 1 / (m - sqrt(2)) + 3
+        # a numerator that vanishes at m* as well: the cleared rule does not decide it
+        z = (m - sqrt(2)) * (m - 1) / (m - sqrt(2)) - Q(2, 5)
+    assert _decide_side(y, up) == 1
+    from exactstreet.algebraic import _side_sign_cleared
+
+    assert _side_sign_cleared(z, up) is None
+
+
 def test_exact_root_of_an_affine_pivot():
     m = param("m", 1, 2)
     mu = exact_root(5 * m - sqrt(26), m, 1, 2)
