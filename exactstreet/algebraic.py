@@ -2638,6 +2638,11 @@ def _side_sign_rational(x: Real, side: Side) -> int | None:
 # conjugate A_E - B_E y does not vanish there (its ball over [alpha, beta] excludes 0).
 
 _RY_MAX_DEGREE = 128
+#: The cap of the rational rule's forms (:func:`_rational_numerator`), which is tried on every
+#: undecided sign of an ordinary box: with the cap at 128 a run of ``funnel`` made 39 pieces in
+#: its first 15 minutes (240 in 14 minutes with 48), its time in the forms' exact end signs;
+#: the side rules, tried only at transitions, keep the larger cap.
+_RY_RATIONAL_DEGREE = 48
 
 
 def _p_trim(a: list[Any]) -> list[Any]:
@@ -2698,7 +2703,8 @@ def _p_sign_at(a: list[Any], q: Any) -> int:
     return sign(v)
 
 
-def _ry_form(x: Real, p: Real) -> tuple[Any, Any, list[Any], Real] | None:
+def _ry_form(x: Real, p: Real, cap: int | None = None
+             ) -> tuple[Any, Any, list[Any], Real] | None:
     """``(N, D, C, y)``: ``x = N/D`` with ``N, D`` elements ``(A, B)`` of ``K[p][y]/(y^2 - C)``,
     ``y`` the only radical of ``x`` that depends on ``p`` (a square root of a polynomial
     ``C``); ``None`` when ``x`` is not of that form or the degrees exceed
@@ -2749,7 +2755,7 @@ def _ry_form(x: Real, p: Real) -> tuple[Any, Any, list[Any], Real] | None:
         else:
             memo[id(n)] = (emul(en, fd), emul(ed, fn))
         (a, b), (c, d) = memo[id(n)]
-        if max(len(a), len(b), len(c), len(d)) > _RY_MAX_DEGREE + 1:
+        if max(len(a), len(b), len(c), len(d)) > (cap or _RY_MAX_DEGREE) + 1:
             return None
     if not ycell:
         return None
@@ -2931,7 +2937,7 @@ def _rational_numerator(x: Real) -> tuple[Real, Any] | None:
         # the denominator is again a product of divisors' numerators, the numerator has no
         # pole (a polynomial in p and y, y^2 = C > 0 on the box)
         try:
-            ry = _ry_form(x, p)
+            ry = _ry_form(x, p, _RY_RATIONAL_DEGREE)
         except (UndecidedError, ZeroDivisionError, ValueError):
             return None
         if ry is None:
