@@ -2363,7 +2363,8 @@ class SideUndecided(Exception):  # noqa: N818 - a request to the caller, like Sp
         self.expr = expr
 
 
-def _decide_side(x: Real, side: Side, pivot: Real | None = None) -> int:
+def _decide_side(x: Real, side: Side, pivot: Real | None = None, cap: int | None = None
+                 ) -> int:
     """The sign of ``x`` (a function of the cut parameter alone) on the open side, or
     :class:`SideUndecided`.
 
@@ -2391,7 +2392,7 @@ def _decide_side(x: Real, side: Side, pivot: Real | None = None) -> int:
             if got is not None:
                 return got
         elif pivot is not None:
-            got = _side_sign_radical(x, side, pivot)
+            got = _side_sign_radical(x, side, pivot, cap)
             if got is not None:
                 return got
         raise SideUndecided(x, "not proved monotone on the side")
@@ -2410,7 +2411,7 @@ def _decide_side(x: Real, side: Side, pivot: Real | None = None) -> int:
         if s_mu == s_e:
             return s_e
     elif pivot is not None:
-        got = _side_sign_radical(x, side, pivot)
+        got = _side_sign_radical(x, side, pivot, cap)
         if got is not None:
             return got
     raise SideUndecided(x, "a root on the side not proved equal to the transition")
@@ -2774,13 +2775,14 @@ def _ry_real(e: Any, p: Real, y: Real) -> Any:
     return out + bb * y
 
 
-def _side_sign_radical(x: Real, side: Side, pivot: Real) -> int | None:
+def _side_sign_radical(x: Real, side: Side, pivot: Real, cap: int | None = None
+                       ) -> int | None:
     """The sign of ``x`` on the open side when ``m*`` is known only as the pivot's root
     (section comment above); ``None`` when not proved."""
     p = side.param
     try:
-        g = _ry_form(pivot, p)
-        f = _ry_form(x, p)
+        g = _ry_form(pivot, p, cap)
+        f = _ry_form(x, p, cap)
         if g is None or f is None or len(g[2]) != len(f[2]) or any(
                 sign(u - v) != 0 for u, v in zip(g[2], f[2], strict=True)):
             return None

@@ -535,12 +535,18 @@ class _ParamWorld(World):
             self.unit = base
 
 
+#: The form degree cap of the side rule in the reading cell test: an orientation of the point
+#: with two vertices has a low degree; a larger form means an expensive proof (minutes on
+#: funnel-split) for a shortcut the parametric reading can do without.
+_CELL_FORM_DEGREE = 16
+
+
 def _side_sign(x: Any, side: Side, pivot: Any) -> int:
     """The sign of ``x`` on the open side by the side rule, 0 when it is not proved."""
     from .algebraic import _decide_side
 
     try:
-        return _decide_side(x, side, pivot)
+        return _decide_side(x, side, pivot, _CELL_FORM_DEGREE)
     except (SideUndecided, UndecidedError):
         return 0
 
