@@ -688,22 +688,11 @@ def _integrate(ratio: Any, box: Box, ms: tuple[Any, ...]) -> tuple[Any, tuple[fl
     f = ratio / p if is_real(ratio) else Q(ratio) / p
     with flint.ctx.workprec(PREC):
         h = _arb((b - a) / 2)
-        at_c = taylor(f, p, c, ORDER, prec=PREC).coeffs()
-        over = taylor(f, p, (a, b), ORDER + 1, prec=PREC).coeffs()
         # the leading term F_0(c) 2h apart: a later funnel's box integrates it in the next
         # outer factor too (_outer_leading_term)
-        first = at_c[0] * 2 * h if at_c else flint.arb(0)
-        rest = flint.arb(0)
-        for k, coef in enumerate(at_c[:ORDER]):
-            if k % 2 == 0 and k > 0:
-                rest += coef * 2 * h ** (k + 1) / (k + 1)
-        # arb_series drops trailing exact zeros (ctx.cap was raised to the order in _series,
-        # so nothing is truncated): a missing coefficient is exactly 0
-        rem = over[ORDER] if len(over) > ORDER else flint.arb(0)
-        if not (rem.is_finite() and first.is_finite() and rest.is_finite()):
+        first, rest = _taylor_integral(f, p, a, b)
+        if not (first.is_finite() and rest.is_finite()):
             return flint.arb.nan(), (0.0, [])
-        err = rem.abs_upper() * 2 * h ** (ORDER + 1) / (ORDER + 1)
-        rest += flint.arb(0, err)
         total = first + rest
         cut = box.cut if box.cut is not None and box.cut.k < j - 1 else None
         outer = Box(box.coins[:-1], box.lo[:-1], box.hi[:-1], cut)
@@ -721,6 +710,30 @@ def _integrate(ratio: Any, box: Box, ms: tuple[Any, ...]) -> tuple[Any, tuple[fl
             _arb(ratio)]
         curve = (float(c), [float(x.mid()) for x in rc])
     return total, curve
+
+
+def _taylor_integral(f: Any, p: Any, a: Any, b: Any) -> tuple[Any, Any]:
+    """``integral_a^b f dp`` as two balls, the leading term ``f(c) 2h`` and the rest: with
+    ``c`` the centre and ``h`` the half width, ``sum_{k < n, k even} f_k(c) 2h^{k+1}/(k+1)``
+    plus the Lagrange remainder ``[-1, 1] sup|f_n| 2h^{n+1}/(n+1)`` (``f_n`` enclosed over
+    ``[a, b]``), ``n = ORDER``; other parameters range over their intervals.  Non-finite
+    balls when a node is not defined over the interval."""
+    c = (a + b) / 2
+    h = _arb((b - a) / 2)
+    at_c = taylor(f, p, c, ORDER, prec=PREC).coeffs()
+    over = taylor(f, p, (a, b), ORDER + 1, prec=PREC).coeffs()
+    first = at_c[0] * 2 * h if at_c else flint.arb(0)
+    rest = flint.arb(0)
+    for k, coef in enumerate(at_c[:ORDER]):
+        if k % 2 == 0 and k > 0:
+            rest += coef * 2 * h ** (k + 1) / (k + 1)
+    # arb_series drops trailing exact zeros (ctx.cap was raised to the order in _series, so
+    # nothing is truncated): a missing coefficient is exactly 0
+    rem = over[ORDER] if len(over) > ORDER else flint.arb(0)
+    if not rem.is_finite():
+        return flint.arb.nan(), flint.arb.nan()
+    rest += flint.arb(0, rem.abs_upper() * 2 * h ** (ORDER + 1) / (ORDER + 1))
+    return first, rest
 
 
 def _outer_leading_term(f: Any, box: Box, ms: tuple[Any, ...], c: Any, h: Any, outer: Box
@@ -744,18 +757,10 @@ def _outer_leading_term(f: Any, box: Box, ms: tuple[Any, ...], c: Any, h: Any, o
         g = substitute(f, [(ms[-1], c)]) / q
     except (SplitNeeded, UndecidedError, ZeroDivisionError, ValueError):
         return None
-    c1 = (a1 + b1) / 2
-    h1 = _arb((b1 - a1) / 2)
-    at = taylor(g, q, c1, ORDER, prec=PREC).coeffs()
-    over = taylor(g, q, (a1, b1), ORDER + 1, prec=PREC).coeffs()
-    total = flint.arb(0)
-    for k, coef in enumerate(at[:ORDER]):
-        if k % 2 == 0:
-            total += coef * 2 * h1 ** (k + 1) / (k + 1)
-    rem = over[ORDER] if len(over) > ORDER else flint.arb(0)
-    if not (rem.is_finite() and total.is_finite()):
+    first, rest = _taylor_integral(g, q, a1, b1)
+    total = first + rest
+    if not total.is_finite():
         return None
-    total += flint.arb(0, rem.abs_upper() * 2 * h1 ** (ORDER + 1) / (ORDER + 1))
     # the outer probability without q's own mass log2(b1/a1), which the integral replaced
     mass_q = (_arb(b1) / _arb(a1)).log() / flint.arb(2).log()
     return total / flint.arb(2).log() * (outer.probability() / mass_q) * 2 * h
