@@ -72,6 +72,7 @@ __all__ = [
     "parameters",
     "sign_if_constant",
     "substitute",
+    "to_dag",
     "taylor",
     "zero_count_bound",
     "FORMAL_MAX_POLY_TERMS",
@@ -1765,6 +1766,27 @@ class PieceContext:
     def forked(self) -> bool:
         return self.used > 0
 
+    def forced_sign(self, x: Real, key: Any, s0: int) -> SignDecision | None:
+        """The sign already chosen for ``x``'s normalised expression ``key`` (``x = s0 *``
+        that expression), so a branch never contradicts itself; else ``None``."""
+        if key not in self.forced:
+            return None
+        x._sign = s0 * self.forced[key]
+        return SignDecision(x._sign, "fork", 0)
+
+    def next_choice(self, x: Real, key: Any, s0: int) -> SignDecision | None:
+        """``x`` takes the next of ``choices`` (the first one taken is the pivot), or
+        ``None`` when they are used up (the caller forks)."""
+        if self.used >= len(self.choices):
+            return None
+        s = self.choices[self.used]
+        self.used += 1
+        if self.pivot is None:
+            self.pivot = x
+        self.forced[key] = s * s0
+        x._sign = s
+        return SignDecision(s, "fork", 0)
+
 
 def _decide_piece(x: Real) -> SignDecision:
     """The sign of a parameter-dependent ``x``, constant over its box (section comment)."""
@@ -1817,9 +1839,9 @@ def _decide_piece(x: Real) -> SignDecision:
         # beyond the pivot: the sign on the side is proved, or the side walk fails (a plain
         # one-sided walk) or forks on it (a forked one, ``side_fork``)
         key, s0 = _normal_key(x, ctx.intern)
-        if key in ctx.forced:
-            x._sign = s0 * ctx.forced[key]
-            return SignDecision(x._sign, "fork", 0)
+        got = ctx.forced_sign(x, key, s0)
+        if got is not None:
+            return got
         if parameters(x) == (side.param,):
             try:
                 s = _decide_side(x, side, ctx.pivot)
@@ -1833,12 +1855,9 @@ def _decide_piece(x: Real) -> SignDecision:
         elif not ctx.side_fork:
             ctx.stats["split"] += 1
             raise SplitNeeded(x, parameters(x))
-        if ctx.used < len(ctx.choices):
-            s = ctx.choices[ctx.used]
-            ctx.used += 1
-            ctx.forced[key] = s * s0
-            x._sign = s
-            return SignDecision(s, "fork", 0)
+        got = ctx.next_choice(x, key, s0)
+        if got is not None:
+            return got
         # zero False: a non-zero point of the side (the grid lies in its rational part), and x
         # is analytic on the open side, so its zeros there have measure zero
         raise ForkNeeded(x, (-1, 1) if zero is False else (-1, 0, 1))
@@ -1846,17 +1865,9 @@ def _decide_piece(x: Real) -> SignDecision:
         # one choice per distinct expression: the same value rebuilt (or a rational multiple
         # of it) takes the sign already chosen, so a branch never contradicts itself there
         key, s0 = _normal_key(x, ctx.intern)
-        if key in ctx.forced:
-            x._sign = s0 * ctx.forced[key]
-            return SignDecision(x._sign, "fork", 0)
-        if ctx.used < len(ctx.choices):
-            s = ctx.choices[ctx.used]
-            ctx.used += 1
-            if ctx.pivot is None:
-                ctx.pivot = x
-            ctx.forced[key] = s * s0
-            x._sign = s
-            return SignDecision(s, "fork", 0)
+        got = ctx.forced_sign(x, key, s0) or ctx.next_choice(x, key, s0)
+        if got is not None:
+            return got
         outcomes = (-1, 1) if (zero is False and not ctx.forked) else (-1, 0, 1)
         raise ForkNeeded(x, outcomes)
     if ctx is not None:
@@ -1939,6 +1950,38 @@ def zero_count_bound(x: Any, p: Real, /) -> int:
             else:
                 deg[i] = (pf + qg, qf + pg)
     return deg[id(x)][0] * prod_e
+
+
+def to_dag(x: Real, /) -> list[list[Any]] | None:
+    """A constant ``x`` as its expression DAG, children before parents, the last node the
+    value: ``["q", "p/q"]`` (a rational leaf), ``[op, i, j]`` (``op`` one of ``+ - * /``),
+    ``["neg", i]``, ``["root", k, i]``; ``None`` when ``x`` depends on a parameter.  Rebuilding
+    it with the ordinary operations gives the same number (and, the operators keeping their
+    argument order, the same structure).  Time: O(nodes)."""
+    if x._dep:
+        return None
+    index: dict[int, int] = {}
+    nodes: list[list[Any]] = []
+    stack: list[tuple[Any, bool]] = [(x, False)]
+    while stack:
+        n, ready = stack.pop()
+        if id(n) in index:
+            continue
+        if not ready:
+            stack.append((n, True))
+            stack.extend((a, False) for a in reversed(n._args) if id(a) not in index)
+            continue
+        if n._op == _LEAF:
+            spec: list[Any] = ["q", rational_to_str(n._q)]
+        elif n._op in _OPS:
+            spec = [_OPS[n._op], index[id(n._args[0])], index[id(n._args[1])]]
+        elif n._op == _NEG:
+            spec = ["neg", index[id(n._args[0])]]
+        else:
+            spec = ["root", int(n._k), index[id(n._args[0])]]
+        index[id(n)] = len(nodes)
+        nodes.append(spec)
+    return nodes
 
 
 def substitute(x: Any, values: Any, /) -> Any:

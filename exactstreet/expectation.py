@@ -1124,39 +1124,14 @@ _REAL_OPS = ("q", "+", "-", "*", "/", "neg", "root")
 
 def _real_to_json(x: Any) -> dict[str, Any] | None:
     """``{"q": "p/q"}`` for a rational, ``{"nodes": [...]}`` for a constant :class:`Real`
-    (``["q", "p/q"]``, ``[op, i, j]``, ``["neg", i]``, ``["root", k, i]``; the last node is the
-    value), ``None`` for an expression of a parameter (never stored)."""
-    from . import algebraic as alg
+    (:func:`~exactstreet.algebraic.to_dag`), ``None`` for an expression of a parameter (never
+    stored)."""
+    from .algebraic import to_dag
 
-    if type(x) is not alg.Real:
+    if not is_real(x):
         return {"q": _qs(x)}
-    if x._dep:
-        return None
-    names = {alg._ADD: "+", alg._SUB: "-", alg._MUL: "*", alg._DIV: "/"}
-    index: dict[int, int] = {}
-    nodes: list[list[Any]] = []
-    stack: list[tuple[Any, bool]] = [(x, False)]
-    while stack:
-        n, ready = stack.pop()
-        if id(n) in index:
-            continue
-        if not ready:
-            stack.append((n, True))
-            stack.extend((a, False) for a in reversed(n._args) if id(a) not in index)
-            continue
-        if n._op == alg._LEAF:
-            spec: list[Any] = ["q", _qs(n._q)]
-        elif n._op in names:
-            spec = [names[n._op], index[id(n._args[0])], index[id(n._args[1])]]
-        elif n._op == alg._NEG:
-            spec = ["neg", index[id(n._args[0])]]
-        elif n._op == alg._ROOT:
-            spec = ["root", int(n._k), index[id(n._args[0])]]
-        else:
-            return None
-        index[id(n)] = len(nodes)
-        nodes.append(spec)
-    return {"nodes": nodes}
+    nodes = to_dag(x)
+    return None if nodes is None else {"nodes": nodes}
 
 
 def _real_from_json(obj: Any, where: str) -> Any:
