@@ -47,6 +47,7 @@ from typing import Any, NamedTuple
 
 import flint
 
+from . import realroots
 from .errors import UndecidedError
 from .rational import Q, rational_to_decimal, rational_to_str
 
@@ -2435,6 +2436,9 @@ def _decide_side(x: Real, side: Side, pivot: Real | None = None, cap: int | None
             if got is not None:
                 return got
         elif pivot is not None:
+            got = _side_sign_norm(x, side, pivot)
+            if got is not None:
+                return got
             got = _side_sign_radical(x, side, pivot, cap)
             if got is not None:
                 return got
@@ -2454,6 +2458,9 @@ def _decide_side(x: Real, side: Side, pivot: Real | None = None, cap: int | None
         if s_mu == s_e:
             return s_e
     elif pivot is not None:
+        got = _side_sign_norm(x, side, pivot)
+        if got is not None:
+            return got
         got = _side_sign_radical(x, side, pivot, cap)
         if got is not None:
             return got
@@ -2668,6 +2675,222 @@ def _side_sign_rational(x: Real, side: Side) -> int | None:
     if sn is None or sd is None or sd == 0:
         return None
     return sn * sd
+
+
+# -- the integer norm rule (session 6): any number of radicals, m* a root of an integer poly ---
+#
+# docs/expect.md section 5.  Every node of ``x`` is replaced by a polynomial over the rationals
+# in the parameter ``m`` and one variable per *atom*: a radical ``r = root_k(a)`` with its
+# relation ``r^k - A`` and a quotient ``w = a/b`` (``b`` not a rational constant) with
+# ``B w - A`` (``A``, ``B`` the operands' polynomials; structurally equal nodes share one atom).
+# Eliminating the atoms, last first, by resultants (``Res_y(F, R) = U F + V R`` as polynomials)
+# leaves ``P(m)`` over the integers with ``P(m) = U N(m)`` wherever the relations hold, i.e.
+# wherever ``x`` is defined: every zero of ``x`` is a root of ``P``.  Each intermediate ``F``
+# is replaced by its square-free part (same zeros).  Exact real-root isolation of ``P``'s
+# irreducible factors (:mod:`exactstreet.realroots`) then shows whether ``x`` can vanish on the
+# open side; ``m*`` itself is the one root, in its isolating interval, of one irreducible
+# factor ``q*`` of the pivot's own polynomial, so a factor of ``P`` other than ``q*`` never
+# vanishes at ``m*`` and ``q*``'s only root there is ``m*``.  No ball of a sign that vanishes
+# at ``m*`` is needed, and the proof does not depend on the number of radicals.
+
+#: At most this many atoms (radicals and quotients) per norm: each radical can double the degree.
+_NORM_MAX_ATOMS = 24
+#: The largest total degree of an intermediate polynomial of the elimination.
+_NORM_MAX_DEGREE = 768
+#: Bisections of ``m*``'s isolating interval to separate it from a root of another factor.
+_NORM_MAX_REFINE = 2000
+
+
+def _norm_polynomial(x: Real, p: Real) -> Any | None:
+    """A non-zero ``fmpz_poly`` ``P`` with ``P(m) = 0`` wherever ``x(m) = 0`` (``x`` a
+    function of ``p`` alone; section comment above), or ``None`` (another parameter, over the
+    budget, or an elimination that degenerates to 0)."""
+    order = _postorder(x)
+    keys: dict[int, int] = {}
+    atoms: set[int] = set()
+    for n in order:
+        op = n._op
+        if op == _LEAF:
+            t: Any = (op, n._q)
+        elif op == _PARAM:
+            if n._q.ident != p._q.ident:
+                return None
+            t = (op, n._q.name)
+        elif op in (_ROOT, _NEG):
+            t = (op, n._k, keys[id(n._args[0])])
+        else:
+            t = (op, keys[id(n._args[0])], keys[id(n._args[1])])
+        k = keys[id(n)] = _STRUCTURE.setdefault(t, len(_STRUCTURE))
+        if op in (_ROOT, _DIV):
+            atoms.add(k)
+    ctx = flint.fmpq_mpoly_ctx.get(("z", 1 + len(atoms)), "lex")
+    gens = ctx.gens()
+    names = ctx.names()
+    img: dict[int, Any] = {}
+    relations: list[tuple[str, Any]] = []
+    for n in order:
+        k = keys[id(n)]
+        if k in img:
+            continue
+        op = n._op
+        if op == _LEAF:
+            img[k] = gens[0] * 0 + flint.fmpq(int(n._q.numerator), int(n._q.denominator))
+            continue
+        if op == _PARAM:
+            img[k] = gens[0]
+            continue
+        a = img[keys[id(n._args[0])]]
+        if op == _NEG:
+            img[k] = -a
+            continue
+        if op == _ROOT:
+            y = gens[1 + len(relations)]
+            relations.append((names[1 + len(relations)], y ** n._k - a))
+            img[k] = y
+        else:
+            b = img[keys[id(n._args[1])]]
+            if op == _ADD:
+                img[k] = a + b
+            elif op == _SUB:
+                img[k] = a - b
+            elif op == _MUL:
+                img[k] = a * b
+            elif b.is_constant():
+                (c,) = b.coeffs()
+                img[k] = a * (1 / c)
+            else:
+                w = gens[1 + len(relations)]
+                relations.append((names[1 + len(relations)], b * w - a))
+                img[k] = w
+        if len(relations) > _NORM_MAX_ATOMS:
+            return None
+    f = img[keys[id(x)]]
+    for name, rel in reversed(relations):
+        if f.degrees()[names.index(name)] == 0:
+            continue
+        f = f.resultant(rel, name)
+        if f.is_zero() or f.total_degree() > _NORM_MAX_DEGREE:
+            return None
+        f = _square_free_part(f)
+    if f.is_constant():
+        return flint.fmpz_poly([1])
+    dense = [flint.fmpq(0)] * (f.degrees()[0] + 1)
+    for mono, c in f.to_dict().items():
+        dense[mono[0]] = c
+    return flint.fmpq_poly(dense).numer()
+
+
+def _square_free_part(f: Any) -> Any:
+    _, factors = f.factor_squarefree()
+    out = f * 0 + 1
+    for g, _e in factors:
+        out = out * g
+    return out
+
+
+class _Root(NamedTuple):
+    """``m*`` exactly: the one root of the irreducible ``poly`` in ``[a, b]`` (``a == b`` for a
+    rational root; else ``poly(a) poly(b) < 0``)."""
+
+    poly: Any
+    a: Any
+    b: Any
+
+
+_ROOTS: dict[tuple[int, Any, Any], _Root | None] = {}
+
+
+def _transition_root(pivot: Real, side: Side) -> _Root | None:
+    """``m*``, the pivot's root in ``(alpha, beta)``, as a root of an irreducible factor of the
+    pivot's norm polynomial (cached).  Every root of every factor in ``[alpha, beta]`` is a
+    candidate (``m*`` is one: the pivot's zeros are roots of its norm); the candidates' intervals
+    are refined until disjoint, and ``m*`` is the one across which the pivot (strictly monotone
+    there) changes sign, decided exactly at the interval's rational ends."""
+    p = side.param
+    key = (_structure_key(pivot), side.alpha, side.beta)
+    if key in _ROOTS:
+        return _ROOTS[key]
+    got = None
+    try:
+        got = _find_transition_root(pivot, p, side.alpha, side.beta)
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        got = None
+    _ROOTS[key] = got
+    return got
+
+
+def _find_transition_root(pivot: Real, p: Real, alpha: Any, beta: Any) -> _Root | None:
+    pg = _norm_polynomial(pivot, p)
+    if pg is None or pg.degree() < 1:
+        return None
+    cands: list[list[Any]] = []
+    for f, _e in pg.factor()[1]:
+        if f.degree() >= 1:
+            cands.extend([f, a, b] for a, b in realroots.isolate(f, alpha, beta))
+    for _ in range(_NORM_MAX_REFINE):
+        cands.sort(key=lambda c: c[1])
+        clash = [i for i in range(len(cands) - 1) if cands[i][2] >= cands[i + 1][1]]
+        if not clash:
+            break
+        for j in {k for i in clash for k in (i, i + 1)}:
+            f, a, b = cands[j]
+            if a != b:
+                cands[j][1:] = realroots.refine(f, a, b)
+    else:
+        return None
+    found = []
+    for f, a, b in cands:
+        if a == b:
+            if _exact_sign_at(pivot, p, a) == 0:
+                found.append(_Root(f, a, b))
+            continue
+        sa, sb = _exact_sign_at(pivot, p, a), _exact_sign_at(pivot, p, b)
+        if sa is None or sb is None:
+            return None
+        if sa * sb < 0:
+            found.append(_Root(f, a, b))
+    return found[0] if len(found) == 1 else None
+
+
+def _side_sign_norm(x: Real, side: Side, pivot: Real | None) -> int | None:
+    """The *integer norm rule*: the sign of ``x`` on the open side when no root of ``x``'s norm
+    polynomial lies there (section comment above); then ``x``, continuous and non-zero on the
+    connected open side, has the sign of its exact value at one rational point of the side.
+    ``None`` when not proved."""
+    p = side.param
+    try:
+        root = _transition_root(pivot, side) if pivot is not None else None
+        if root is None:
+            return None
+        px = _norm_polynomial(x, p)
+        if px is None or px.degree() < 0:
+            return None
+        info = p._q
+        for f, _e in px.factor()[1]:
+            if f.degree() < 1:
+                continue
+            a, b = root.a, root.b
+            if f != root.poly and f != -root.poly:
+                # no common root with q*: shrink m*'s interval until f has no root in it
+                for _ in range(_NORM_MAX_REFINE):
+                    if not realroots.isolate(f, a, b):
+                        break
+                    if a == b:
+                        return None
+                    a, b = realroots.refine(root.poly, a, b)
+                else:
+                    return None
+            # the rest of the open side, beyond m*'s interval, must hold no root of f (a
+            # rational m* is an end of that part but not on the open side)
+            beyond = (realroots.isolate(f, b, info.hi) if side.s > 0
+                      else realroots.isolate(f, info.lo, a))
+            if any(r != (root.a, root.a) or root.a != root.b for r in beyond):
+                return None
+        z0, z1 = side.zone
+        got = _exact_sign_at(x, p, (z0 + z1) / 2)
+        return got or None
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
 
 
 # -- the side rule with m* known only as a root of the pivot (one radical of the parameter) ---

@@ -1,0 +1,137 @@
+"""The integer norm rule of one-sided walks (algebraic._side_sign_norm, docs/expect.md section 5):
+a later sign that vanishes at an irrational transition m* together with the pivot, with several
+radicals of the parameter, is signed on each side; a sign with another root on the side is not.
+References: exact signs at rational points of the side (slow and obviously correct), and, for
+the norm polynomial itself, its exact value at planted zeros."""
+
+import flint
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from exactstreet.algebraic import (
+    PieceContext,
+    Side,
+    SideUndecided,
+    _decide_side,
+    _exact_sign_at,
+    _norm_polynomial,
+    _side_sign_norm,
+    _side_sign_radical,
+    _transition_root,
+    param,
+    sqrt,
+    substitute,
+)
+from exactstreet.rational import Q
+
+# the pivot g = sqrt(m) + sqrt(2m + 1) - 3 has its root at m* = 26 - 6 sqrt(17) = 1.26137...
+ALPHA, BETA = Q(1261366, 10**6), Q(1261367, 10**6)
+LO, HI = Q(126, 100), Q(127, 100)
+
+
+def _pivot(m):
+    return sqrt(m) + sqrt(2 * m + 1) - 3
+
+
+def _side(s):
+    m = param("m", LO, HI)
+    side = Side(m, s, ALPHA, BETA, None)
+    return m, side
+
+
+def _reference_sign(x, m, side, count=12):
+    """The sign of x at `count` rational points of the side's rational part, all equal."""
+    z0, z1 = side.zone
+    signs = {_exact_sign_at(x, m, z0 + (z1 - z0) * Q(k, count)) for k in range(1, count + 1)}
+    assert len(signs) == 1, signs
+    return signs.pop()
+
+
+def test_transition_root_is_m_star_exactly():
+    m, side = _side(1)
+    with PieceContext(side=side, choices=(1,)):
+        g = _pivot(m)
+        assert g.sign() == 1
+    root = _transition_root(g, side)
+    # m* = 26 - 6 sqrt 17 is a root of m^2 - 52 m + 64 (both sides of sqrt(m) = (8 - m)/6 squared)
+    assert root is not None
+    assert root.poly == flint.fmpz_poly([64, -52, 1]) or root.poly == -flint.fmpz_poly([64, -52, 1])
+    assert ALPHA <= root.a < root.b <= BETA
+
+
+@pytest.mark.parametrize("s", [-1, 1])
+def test_a_later_sign_with_three_radicals_vanishing_at_m_star(s):
+    m, side = _side(s)
+    with PieceContext(side=side, choices=(s,)):
+        g = _pivot(m)
+        assert g.sign() == s
+        h = sqrt(m + 5) - 2  # positive on the box
+        # g * h written out, so no product's sign is implied: it vanishes at m* with g
+        f = sqrt(m) * h + sqrt(2 * m + 1) * h - 3 * h
+    assert _side_sign_radical(f, side, g) is None  # one radical only: the old rule cannot
+    assert _side_sign_norm(f, side, g) == s
+    assert _decide_side(f, side, g) == s
+    assert _reference_sign(f, m, side) == s
+
+
+def test_a_second_root_on_the_side_is_not_signed():
+    m, side = _side(1)
+    z0, z1 = side.zone
+    c = (z0 + z1) / 2  # a root of f strictly inside the side: its sign changes there
+    with PieceContext(side=side, choices=(1,)):
+        g = _pivot(m)
+        assert g.sign() == 1
+        f = (sqrt(m) + sqrt(2 * m + 1)) * (m - c)
+    assert _side_sign_norm(f, side, g) is None
+    with pytest.raises(SideUndecided):
+        _decide_side(f, side, g)
+
+
+@pytest.mark.parametrize("s", [-1, 1])
+def test_a_root_within_2_to_the_minus_300_of_m_star_is_separated(s):
+    # f = g + 2^-300 vanishes just below m*: on the side above f > 0 (proved after isolating m*
+    # away from f's root); on the side below f changes sign, so it must not be signed
+    m, side = _side(s)
+    with PieceContext(side=side, choices=(s,)):
+        g = _pivot(m)
+        assert g.sign() == s
+        f = g + Q(1, 2**300)
+    got = _side_sign_norm(f, side, g)
+    if s == 1:
+        assert got == 1 == _reference_sign(f, m, side)
+    else:
+        assert got is None
+
+
+def _expression(m, script):
+    """A random expression of m on [1, 2] from a list of small integer instructions: every
+    radicand and divisor is positive on the box, so it is built without a split."""
+    x = m
+    for op, c in script:
+        if op == 0:
+            x = x + c
+        elif op == 1:
+            x = x * (m + c)
+        elif op == 2:
+            x = sqrt(x * x + c + 1)
+        elif op == 3:
+            x = x / (m + c + 1)
+        else:
+            x = x - sqrt(m + c) * (x + 2)
+    return x
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 4), st.integers(0, 5)), min_size=1, max_size=6),
+       st.integers(0, 8))
+def test_the_norm_polynomial_vanishes_at_a_planted_zero(script, k):
+    m = param("m", 1, 2)
+    m0 = 1 + Q(k, 8)
+    x = _expression(m, script)
+    planted = x - substitute(x, [(m, m0)])  # zero at m0, with constant radicals as atoms
+    poly = _norm_polynomial(planted, m)
+    if poly is None:  # over the elimination budget: nothing claimed
+        return
+    assert poly != 0
+    assert flint.fmpq_poly(poly)(flint.fmpq(int(m0.numerator), int(m0.denominator))) == 0
