@@ -98,6 +98,7 @@ __all__ = [
     "point_toward",
     "pow2",
     "root",
+    "norm_zero_bound",
     "separation_bits",
     "sign",
     "sqrt",
@@ -2122,6 +2123,11 @@ def _identically_zero(x: Real, ctx: PieceContext | None) -> bool | None:
 
     params = parameters(x)
     counts = [zero_count_bound(x, p) + 1 for p in params]
+    if len(params) == 1 and counts[0] > ZERO_TEST_MAX_POINTS:
+        # the degree bound is a Bezout product; the norm's degree is often far smaller
+        tight = norm_zero_bound(x, params[0])
+        if tight is not None:
+            counts = [min(counts[0], tight + 1)]
     total = math.prod(counts)
     # the grid's first point (all midpoints) is tested in any case: a non-zero value there
     # proves x is not identically zero, whatever the bound
@@ -2705,6 +2711,44 @@ def _norm_polynomial(x: Real, p: Real) -> Any | None:
     """A non-zero ``fmpz_poly`` ``P`` with ``P(m) = 0`` wherever ``x(m) = 0`` (``x`` a
     function of ``p`` alone; section comment above), or ``None`` (another parameter, over the
     budget, or an elimination that degenerates to 0)."""
+    got = _eliminate(x, p, shift=False)
+    if got is None:
+        return None
+    f, _names = got
+    if f.is_constant():
+        return flint.fmpz_poly([1])
+    dense = [flint.fmpq(0)] * (int(f.degrees()[0]) + 1)
+    for mono, c in f.to_dict().items():
+        dense[mono[0]] = c
+    return flint.fmpq_poly(dense).numer()
+
+
+def norm_zero_bound(x: Any, p: Real, /) -> int | None:
+    """``N`` such that ``x``, a function of the parameter ``p`` alone, real-analytic on ``p``'s
+    interval, has at most ``N`` zeros there unless it vanishes identically; ``None`` when the
+    elimination is over budget.  Often far below :func:`zero_count_bound` (1240 against 24 on a
+    108-node sweep comparison of ``funnel-split``).
+
+    Proof: eliminate the atoms of ``x - t``, ``t`` a new variable (section comment above), to a
+    polynomial ``P(m, t) != 0`` (the relations do not contain ``t`` and ``x - t`` has the
+    coefficient ``-1`` in ``t``, so no resultant degenerates to 0); every zero of ``x - t`` is a
+    root of ``P(., t)``.  Write ``P = t^j P_j`` with ``P_j(m, 0) != 0``.  An isolated zero
+    ``m_0`` of ``x`` is a limit of zeros of ``x - t`` as ``t -> 0`` with the sign of ``x`` near
+    ``m_0`` (continuity), which are roots of ``P_j(., t)`` for ``t != 0``, so
+    ``P_j(m_0, 0) = 0``; and if ``x`` is not identically zero, every zero is isolated.  So
+    ``N = deg_m P``."""
+    if type(x) is not Real or not x._dep:
+        return 0
+    got = _eliminate(x, p, shift=True)
+    if got is None:
+        return None
+    f, _names = got
+    return int(f.degrees()[0])
+
+
+def _eliminate(x: Real, p: Real, shift: bool) -> tuple[Any, tuple[str, ...]] | None:
+    """The elimination of :func:`_norm_polynomial` (of ``x - t`` with ``shift``, ``t`` the
+    last variable): an ``fmpq_mpoly`` in ``m`` (and ``t``) and the context's names."""
     order = _postorder(x)
     keys: dict[int, int] = {}
     atoms: set[int] = set()
@@ -2723,9 +2767,9 @@ def _norm_polynomial(x: Real, p: Real) -> Any | None:
         k = keys[id(n)] = _STRUCTURE.setdefault(t, len(_STRUCTURE))
         if op in (_ROOT, _DIV):
             atoms.add(k)
-    ctx = flint.fmpq_mpoly_ctx.get(("z", 1 + len(atoms)), "lex")
+    ctx = flint.fmpq_mpoly_ctx.get(("z", 2 + len(atoms)), "lex")
     gens = ctx.gens()
-    names = ctx.names()
+    names = ctx.names()  # z0 = m, z1 ... = atoms, the last = t
     img: dict[int, Any] = {}
     relations: list[tuple[str, Any]] = []
     for n in order:
@@ -2765,19 +2809,16 @@ def _norm_polynomial(x: Real, p: Real) -> Any | None:
         if len(relations) > _NORM_MAX_ATOMS:
             return None
     f = img[keys[id(x)]]
+    if shift:
+        f = f - gens[-1]
     for name, rel in reversed(relations):
-        if f.degrees()[names.index(name)] == 0:
+        if int(f.degrees()[names.index(name)]) == 0:
             continue
         f = f.resultant(rel, name)
         if f.is_zero() or f.total_degree() > _NORM_MAX_DEGREE:
             return None
         f = _square_free_part(f)
-    if f.is_constant():
-        return flint.fmpz_poly([1])
-    dense = [flint.fmpq(0)] * (f.degrees()[0] + 1)
-    for mono, c in f.to_dict().items():
-        dense[mono[0]] = c
-    return flint.fmpq_poly(dense).numer()
+    return f, names
 
 
 def _square_free_part(f: Any) -> Any:

@@ -19,9 +19,11 @@ from exactstreet.algebraic import (
     _side_sign_norm,
     _side_sign_radical,
     _transition_root,
+    norm_zero_bound,
     param,
     sqrt,
     substitute,
+    zero_count_bound,
 )
 from exactstreet.rational import Q
 
@@ -135,3 +137,42 @@ def test_the_norm_polynomial_vanishes_at_a_planted_zero(script, k):
         return
     assert poly != 0
     assert flint.fmpq_poly(poly)(flint.fmpq(int(m0.numerator), int(m0.denominator))) == 0
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 4), st.integers(0, 5)), min_size=1, max_size=5),
+       st.sets(st.integers(0, 16), min_size=1, max_size=5))
+def test_norm_zero_bound_counts_planted_zeros(script, planted):
+    # x = E(m) * prod (m - r): at least len(planted) zeros in [1, 2] (more if E vanishes)
+    m = param("m", 1, 2)
+    x = _expression(m, script)
+    for r in sorted(planted):
+        x = x * (m - (1 + Q(r, 16)))
+    bound = norm_zero_bound(x, m)
+    if bound is None:
+        return
+    assert bound >= len(planted)
+
+
+def _nested_identity(m, depth):
+    """(a + b)(a - b) - 1 with a = sqrt(m + 1), b = sqrt(m), behind ``depth`` quotients that
+    cancel: identically zero on [1, 2], with a large Bezout bound."""
+    a, b = sqrt(m + 1), sqrt(m)
+    u, v = a + b, a - b
+    for j in range(depth):
+        u, v = u / (m + j + 2), v * (m + j + 2)
+    return u * v - 1
+
+
+def test_identically_zero_proved_by_the_norm_zero_bound():
+    from exactstreet.algebraic import _identically_zero
+
+    m = param("m", 1, 2)
+    x = _nested_identity(m, 16)
+    assert zero_count_bound(x, m) > 64  # the grid of the Bezout bound is too large to run
+    tight = norm_zero_bound(x, m)
+    assert tight is not None and tight < 64
+    assert _identically_zero(x, None) is True
+    # a perturbation that vanishes at one point only is not identically zero
+    y = x + (m - Q(3, 2)) / 2**100
+    assert _identically_zero(y, None) is False
