@@ -1,16 +1,20 @@
 """Benchmark: how the certified expected ratio's piece count and time grow with the number of
 funnels (issue 8, item 5; docs/expect-line.md section 5).
 
-Run: ``python benchmarks/bench_expect_funnels.py [--tol 1e-6] [--k 1 2 3 4] [--runs 3]
-[--max-pieces 4000]``.
+Run: ``python benchmarks/bench_expect_funnels.py [--tol 1e-6] [--k 1 2 3] [--runs 3]
+[--max-pieces 4000] [--time-limit S] [--family tower|chain]``.
 
-For ``k`` funnels in sequence (``tests/line_streets.funnel_chain(k)``, a thick zig-zag) the
-script runs :func:`exactstreet.expectation.expected_ratio` to ``--tol`` ``--runs`` times and
-prints the median time, the pieces (by kind), the deepest funnel level met, the enclosure, and
-the growth ratios of pieces and time between successive ``k``.  Baseline measured in the same
-run: one exact deterministic walk (:func:`exactstreet.simulate.simulate` through
-``claims.walk_for``) on the same street, median of 3, and the ratio ``time / walk``.  Numbers
-to read, never a timed assertion.
+For ``k`` funnels in sequence the script runs :func:`exactstreet.expectation.expected_ratio`
+to ``--tol`` ``--runs`` times and prints the median time, the pieces (by kind), the deepest
+funnel level met, the enclosure, the probability evaluated (below 1 when ``--time-limit`` ran
+out: the boxes left are reported unbounded), the pieces per unit of evaluated probability, and
+the growth ratios of that figure and of time between successive ``k``.  The family is
+``tests/line_streets.t_tower(k)`` (``k`` stacked T-junctions, each a funnel the walk meets);
+``--family chain`` is ``funnel_chain(k)``, the thick zig-zag, which measuring showed meets *no*
+funnel (one exact piece for every ``k``).  Baseline measured in the same run: one exact
+deterministic walk (:func:`exactstreet.simulate.simulate` through ``claims.walk_for``) on the
+same street, median of 3, and the ratio ``time / walk``.  Numbers to read, never a timed
+assertion.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from line_streets import funnel_chain  # noqa: E402
+from line_streets import funnel_chain, t_tower  # noqa: E402
 
 from exactstreet.claims import WalkParams, walk_for  # noqa: E402
 from exactstreet.expectation import decimal_down, decimal_up, expected_ratio  # noqa: E402
@@ -47,29 +51,36 @@ def main() -> None:
     ap.add_argument("--k", nargs="*", type=int, default=[1, 2, 3])
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--max-pieces", type=int, default=4000)
+    ap.add_argument("--time-limit", type=float, default=None,
+                    help="seconds per run; boxes left are reported unbounded")
+    ap.add_argument("--family", choices=["tower", "chain"], default="tower")
     args = ap.parse_args()
     tol = Fraction(args.tol)
     prev = None
     for k in args.k:
-        street = funnel_chain(k)
+        street = t_tower(k) if args.family == "tower" else funnel_chain(k)
         base = _walk_time(street)
         times, e = [], None
         for _ in range(args.runs):
             t = time.perf_counter()
-            e = expected_ratio(street, tol=tol, max_pieces=args.max_pieces)
+            e = expected_ratio(street, tol=tol, max_pieces=args.max_pieces,
+                               deadline_seconds=args.time_limit)
             times.append(time.perf_counter() - t)
         dt = statistics.median(times)
         kinds: dict[str, int] = {}
         for p in e.pieces:
             kinds[p.kind] = kinds.get(p.kind, 0) + 1
         hi = "inf" if e.hi is None else decimal_up(e.hi, 9)
-        grow = "" if prev is None else (f"  growth: pieces x{len(e.pieces) / prev[0]:.2f},"
-                                        f" time x{dt / prev[1]:.2f}")
+        done = 1 - float(e.unbounded_mass())  # drawing only: a figure to read
+        density = len(e.pieces) / done if done > 0 else float("inf")
+        grow = "" if prev is None else (f"  growth: pieces per probability"
+                                        f" x{density / prev[0]:.2f}, time x{dt / prev[1]:.2f}")
         print(f"k={k}: {dt:8.2f} s median of {args.runs} ({dt / base:8.0f} walks of "
               f"{base:.4f} s)  pieces {len(e.pieces)} {kinds}  funnel levels {e.funnels}"
-              f"  [{decimal_down(e.lo, 9)}, {hi}]  walks {e.walks}"
+              f"  [{decimal_down(e.lo, 9)}, {hi}]  walks {e.walks}  evaluated {done:.3f}"
+              f" ({density:.0f} pieces per unit probability)"
               + (f"  undecided: {e.undecided[:80]}" if e.undecided else "") + grow, flush=True)
-        prev = (len(e.pieces), dt)
+        prev = (density, dt)
 
 
 if __name__ == "__main__":

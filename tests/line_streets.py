@@ -12,8 +12,10 @@
   so that no critical line through ``B`` runs along the slot's mouth to ``A``.
 * :func:`line_upper_bound` — the proved upper bound of ``E[R]`` on that family in terms of the
   line-search closed form (docs/expect-line.md, section 2).
-* :func:`funnel_chain` — ``k`` funnels in sequence (a thick zig-zag corridor), for the
-  benchmark of the piece count.
+* :func:`funnel_chain` — a thick zig-zag corridor of ``k`` turns; measured in session 5, its
+  expectation meets *no* funnel (one exact piece for every ``k``).
+* :func:`t_tower` — ``k`` stacked T-junctions, each a funnel the walk meets
+  (``tests/test_t_tower.py``): the family of the benchmark of the piece count.
 
 All vertices are exact rationals.  ``b`` defaults to ``9 a + 8``: the robot never walks that
 far before reaching ``A`` (path ``<= 9 D + 4u`` with ``u = 1``; docs/expect-line.md), so it
@@ -118,4 +120,37 @@ def funnel_chain(k: int, *, run: int = 6, rise: int = 1, width: int = 1) -> Stre
     steps = [(run, rise) if i % 2 == 0 else (rise, run) for i in range(2 * k + 1)]
     V, m = thicken_monotone(steps, width, width)
     doc = {"vertices": [[str(x), str(y)] for x, y in V], "s": 0, "t": m + 1}
+    return parse_json(json.dumps(doc)).street()
+
+
+def t_tower(k: int, *, stem: int = 8, arm: int = 8) -> Street:
+    """``k`` T-junctions stacked up and to the left: a stem of width 2 and length ``stem`` rises
+    into a bar of height 2 with arms of length ``arm`` to both sides; the left arm's end carries
+    the next stem, and ``t`` is the left end of the last bar, ``s`` the middle of the first
+    stem's foot.  Unlike :func:`funnel_chain`, every junction is a funnel the robot meets (both
+    arms' ends are gaps, one hiding ``t``): the expectation's funnel depth is ``k`` on most of
+    the draw.  ``t_tower(2, arm=8)`` is the double T of docs/expect.md section 8 but for its
+    first bar, whose arms there are 9 long."""
+    if k < 1:
+        raise ValueError("k >= 1")
+    xl = [-1 - arm * j for j in range(k)]
+    y = [(stem + 2) * j for j in range(k)]
+    up = [(-1, 0), (0, 0)]
+    for j in range(k):
+        xr = xl[j] + 2
+        if j == 0:
+            up.append((xr, y[j]))
+        up += [(xr, y[j] + stem), (xr + arm, y[j] + stem), (xr + arm, y[j] + stem + 2)]
+        if j < k - 1:
+            up.append((xl[j + 1] + 2, y[j] + stem + 2))  # the next stem's right side
+    end = xl[-1] - arm
+    top = y[-1] + stem
+    up += [(end, top + 2), (end, top + 1), (end, top)]
+    t_index = len(up) - 2
+    down = []
+    for j in range(k - 1, 0, -1):
+        down += [(xl[j], y[j] + stem), (xl[j], y[j - 1] + stem)]
+    down.append((xl[0], y[0] + stem))
+    V = up[1:] + down + [up[0]]  # s = (0, 0) first
+    doc = {"vertices": [[x, yy] for x, yy in V], "s": 0, "t": t_index - 1}
     return parse_json(json.dumps(doc)).street()

@@ -292,17 +292,30 @@ def _transition_cfg(street, width):
     return cfg, stats
 
 
-def test_radical_transition_decided_by_the_deflated_norm_rule(monkeypatch):
+@pytest.mark.parametrize("rule", ["integer norm", "deflated norm"])
+def test_radical_transition_decided_by_a_norm_rule(monkeypatch, rule):
     # funnel, coin 0: a transition at m* ~ 1.0738589 known only as the root of a pivot with one
     # radical of m1; a later sign's numerator has a norm of degree 44 (P_g^k times a cofactor)
-    # and a derivative ball containing 0, so only the deflated norm rule decides it.  Both
-    # sides' ratio balls must contain the exact walks' ratios at rational points of the side.
+    # and a derivative ball containing 0, so only a norm rule decides it: the integer norm rule
+    # (tried first), or with it switched off the deflated norm rule.  Both sides' ratio balls
+    # must contain the exact walks' ratios at rational points of the side.
     from exactstreet import algebraic
 
     calls = []
-    real = algebraic._side_sign_deflated
-    monkeypatch.setattr(algebraic, "_side_sign_deflated",
-                        lambda *a: calls.append(1) or real(*a))
+    if rule == "deflated norm":
+        monkeypatch.setattr(algebraic, "_side_sign_norm", lambda *a: None)
+        real = algebraic._side_sign_deflated
+        monkeypatch.setattr(algebraic, "_side_sign_deflated",
+                            lambda *a: calls.append(1) or real(*a))
+    else:
+        real_norm = algebraic._side_sign_norm
+
+        def norm(*a):
+            got = real_norm(*a)
+            calls.append(got)
+            return got
+
+        monkeypatch.setattr(algebraic, "_side_sign_norm", norm)
     street = _street("funnel")
     n = 1 << 30
     lo = Q(1153047266, n)
@@ -310,7 +323,7 @@ def test_radical_transition_decided_by_the_deflated_norm_rule(monkeypatch):
     cfg, stats = _transition_cfg(street, Q(1, n))
     out = _transition(street, box, cfg, stats)
     assert out is not None and sorted(p.box.cut.s for p in out) == [-1, 1]
-    assert calls, "the deflated rule was not needed: the test no longer covers it"
+    assert any(c is not None for c in calls), f"the {rule} rule decided nothing: not covered"
     for piece in out:
         assert piece.kind == "transition" and piece.hi is not None
         cut = piece.box.cut
