@@ -116,7 +116,7 @@ SYMPY_MAX_DEGREE = 16
 #: ... and the expression has at most this many distinct nodes (sympy has no time-out).
 SYMPY_MAX_NODES = 40
 
-_ROUTES = ("ball", "linear", "formal", "bound", "sympy")
+_ROUTES = ("ball", "linear", "formal", "norm", "bound", "sympy")
 _EXACT = 1 << 62  # precision of a ball that is exact (a dyadic leaf, a collapsed zero)
 
 _LEAF, _ADD, _SUB, _MUL, _DIV, _NEG, _ROOT = range(7)
@@ -133,6 +133,7 @@ class SignDecision(NamedTuple):
     #: ``"rational"``, ``"cached"`` (decided before, or implied by the signs of the operands),
     #: ``"ball"``, ``"linear"`` (a combination of square roots of rationals, decided by
     #: Besicovitch's theorem), ``"formal"`` (zero as a polynomial in its radicals),
+    #: ``"norm"`` (the roots of a polynomial multiple of ``x - t`` in ``x``'s ball),
     #: ``"bound"`` (separation bound proved zero) or ``"sympy"``.
     route: str
     #: Working precision (bits) of the deciding ball; 0 when no ball was needed.
@@ -743,6 +744,7 @@ def _decide(x: Real, routes: tuple[str, ...] = _ROUTES) -> SignDecision:
     nonzero = False  # proved by the linear route: only the balls' sign is missing
     linear_tried = "linear" not in routes
     formal_tried = "formal" not in routes
+    norm_tried = "norm" not in routes
     prec = START_PRECISION
     if routes != ("sympy",):
         while prec <= MAX_PRECISION:
@@ -765,6 +767,17 @@ def _decide(x: Real, routes: tuple[str, ...] = _ROUTES) -> SignDecision:
                 bits = _bound_info(x).bits
                 if bits >= MAX_PRECISION:
                     bits = -1
+            # where the bound is expensive: the roots of a polynomial multiple, isolated
+            if not norm_tried and not nonzero and (bits is not None and (
+                    bits < 0 or bits > FORMAL_MIN_BITS) or "bound" not in routes):
+                norm_tried = True
+                got = _norm_sign(x, ball)
+                if got is not None:
+                    if got == 0:
+                        _collapse_to_zero(x)
+                    else:
+                        x._sign = got
+                    return SignDecision(got, "norm", prec)
             if not formal_tried and not nonzero:
                 formal_tried = True
                 # only where the bound is expensive (or not allowed): a small bound decides a
@@ -1811,12 +1824,24 @@ def _decide_piece(x: Real) -> SignDecision:
             ctx.stats["ball"] += 1
         return SignDecision(x._sign, "mean-value", PIECE_PRECISIONS[0])
     zero: bool | None = None
+    grid_tried = False
     side = ctx.side if ctx is not None else None
     mono = _monotone_sign(x)
     if mono is None and (ctx is None or not ctx.forked):
-        # not after a fork or a side's pivot: its denominator argument needs every divisor
+        # not after a fork or a side's pivot: these rules need every radicand and divisor
         # decided on the whole box
-        mono = _rational_sign(x)
+        mono = _box_sign_norm(x)
+        if mono is _DEGENERATE:
+            mono = None
+            zero = _identically_zero(x, ctx, cached=False)
+            if zero:
+                _collapse_to_zero(x)
+                if ctx is not None:
+                    ctx.stats["zero"] += 1
+                return SignDecision(0, "zero-grid", 0)
+            grid_tried = True
+        if mono is None:
+            mono = _rational_sign(x)
     if mono is not None:
         if mono[0] is not None:
             x._sign = mono[0]
@@ -1830,7 +1855,7 @@ def _decide_piece(x: Real) -> SignDecision:
         if ctx is not None:
             ctx.stats["zero"] += 1
         return SignDecision(0, "zero-formal", 0)
-    if zero is None and (ctx is None or not ctx.forked or side is not None):
+    if zero is None and not grid_tried and (ctx is None or not ctx.forked or side is not None):
         zero = _identically_zero(x, ctx)
         if zero:
             _collapse_to_zero(x)
@@ -2115,10 +2140,14 @@ def _grid(info: ParamInfo, count: int) -> list[Any]:
     return [mid, *pts] if count % 2 == 1 else pts
 
 
-def _identically_zero(x: Real, ctx: PieceContext | None) -> bool | None:
+def _identically_zero(x: Real, ctx: PieceContext | None, cached: bool = True) -> bool | None:
     """``True``: ``x`` vanishes on its whole box (proved on a grid, docs/expect.md);
     ``False``: it does not (a grid point where it is not zero); ``None``: not shown either way
-    (more than :data:`ZERO_TEST_MAX_POINTS` points needed, or an exact sign undecided)."""
+    (more than :data:`ZERO_TEST_MAX_POINTS` points needed, or an exact sign undecided).
+    ``cached=False`` skips the reuse of earlier proofs: the grid's exact signs collapse
+    constant sub-expressions that ``x`` shares, so a reused proof leaves ``x``'s later balls a
+    little wider, and a run's pieces would depend on which boxes came before (a resumed run or
+    a worker process would differ in the last bits)."""
     import itertools
 
     params = parameters(x)
@@ -2138,7 +2167,7 @@ def _identically_zero(x: Real, ctx: PieceContext | None) -> bool | None:
              if side is not None and p._q.ident == side.param._q.ident else p._q
              for p in params]
     key = _structure_key(x)
-    for known in _ZERO_CACHE.get(key, ()):
+    for known in _ZERO_CACHE.get(key, ()) if cached else ():
         # the same expression (structure, parameters by name) was proved identically zero on
         # a box overlapping this one in positive length: it vanishes on the overlap, and x is
         # real-analytic on its (connected) box, so it vanishes on all of it (identity theorem)
@@ -2175,6 +2204,9 @@ def clear_zero_cache() -> None:
     _ZERO_CACHE.clear()
     _STRUCTURE.clear()
     _FORMAL_CACHE.clear()
+    # keyed by structure keys, which are re-used once _STRUCTURE is cleared: a stale entry
+    # would give one pivot another's root
+    _ROOTS.clear()
 
 
 def _structure_key(x: Real) -> int:
@@ -2709,11 +2741,11 @@ _NORM_MAX_REFINE = 2000
 
 def _norm_polynomial(x: Real, p: Real) -> Any | None:
     """A non-zero ``fmpz_poly`` ``P`` with ``P(m) = 0`` wherever ``x(m) = 0`` (``x`` a
-    function of ``p`` alone; section comment above), or ``None`` (another parameter, over the
-    budget, or an elimination that degenerates to 0)."""
+    function of ``p`` alone; section comment above), ``None`` (another parameter, or over the
+    budget) or :data:`_DEGENERATE` (a resultant was 0)."""
     got = _eliminate(x, p, shift=False)
-    if got is None:
-        return None
+    if got is None or got is _DEGENERATE:
+        return got
     f, _names = got
     if f.is_constant():
         return flint.fmpz_poly([1])
@@ -2740,15 +2772,47 @@ def norm_zero_bound(x: Any, p: Real, /) -> int | None:
     if type(x) is not Real or not x._dep:
         return 0
     got = _eliminate(x, p, shift=True)
-    if got is None:
+    if got is None or got is _DEGENERATE:  # the latter cannot happen (see the proof)
         return None
     f, _names = got
     return int(f.degrees()[0])
 
 
-def _eliminate(x: Real, p: Real, shift: bool) -> tuple[Any, tuple[str, ...]] | None:
+def _norm_sign(x: Real, ball: Any) -> int | None:
+    """The *norm route* for a constant ``x`` whose ball contains 0: eliminate the atoms of
+    ``x - t`` (:func:`_eliminate`) to ``P(t) != 0`` with ``P(x) = 0``; ``x`` is one of the
+    real roots of ``P`` in the ball's interval, isolated exactly (:mod:`realroots`).  If they
+    all have one sign, that is ``x``'s sign; if the only one is 0, ``x = 0``.  Otherwise (or
+    over the elimination's budget) ``None``: the caller's balls go on.  Cheap where the BFMSS
+    bound is not (a zero at a rational grid point of a 108-node sweep comparison: a bound of
+    2^-231389 bits, against a norm of degree 22)."""
+    iv = _interval(ball)
+    if iv is None:
+        return None
+    got = _eliminate(x, None, shift=True)
+    if got is None or got is _DEGENERATE:
+        return None
+    f, names = got
+    dense = [flint.fmpq(0)] * (int(f.degrees()[-1]) + 1)
+    for mono, c in f.to_dict().items():
+        dense[mono[-1]] = c
+    poly = flint.fmpq_poly(dense)
+    if poly.degree() < 1:
+        return None
+    roots = realroots.isolate(poly, iv[0], iv[1])
+    if roots == [(0, 0)]:
+        return 0
+    if roots and all(a > 0 for a, _b in roots):
+        return 1
+    if roots and all(b < 0 for _a, b in roots):
+        return -1
+    return None
+
+
+def _eliminate(x: Real, p: Real | None, shift: bool) -> tuple[Any, tuple[str, ...]] | None:
     """The elimination of :func:`_norm_polynomial` (of ``x - t`` with ``shift``, ``t`` the
-    last variable): an ``fmpq_mpoly`` in ``m`` (and ``t``) and the context's names."""
+    last variable): an ``fmpq_mpoly`` in ``m`` (and ``t``) and the context's names.  ``p``
+    ``None``: ``x`` is a constant (any parameter gives ``None``)."""
     order = _postorder(x)
     keys: dict[int, int] = {}
     atoms: set[int] = set()
@@ -2757,7 +2821,7 @@ def _eliminate(x: Real, p: Real, shift: bool) -> tuple[Any, tuple[str, ...]] | N
         if op == _LEAF:
             t: Any = (op, n._q)
         elif op == _PARAM:
-            if n._q.ident != p._q.ident:
+            if p is None or n._q.ident != p._q.ident:
                 return None
             t = (op, n._q.name)
         elif op in (_ROOT, _NEG):
@@ -2815,10 +2879,18 @@ def _eliminate(x: Real, p: Real, shift: bool) -> tuple[Any, tuple[str, ...]] | N
         if int(f.degrees()[names.index(name)]) == 0:
             continue
         f = f.resultant(rel, name)
-        if f.is_zero() or f.total_degree() > _NORM_MAX_DEGREE:
+        if f.is_zero():
+            # most often x vanishes identically (its polynomial shares a factor with a
+            # relation); the caller may say so, never conclude it
+            return _DEGENERATE
+        if f.total_degree() > _NORM_MAX_DEGREE:
             return None
         f = _square_free_part(f)
     return f, names
+
+
+#: :func:`_eliminate`'s answer when a resultant is the zero polynomial.
+_DEGENERATE: Any = ("degenerate",)
 
 
 def _square_free_part(f: Any) -> Any:
@@ -2838,6 +2910,7 @@ class _Root(NamedTuple):
     b: Any
 
 
+#: ``m*`` by (structure key of the pivot, alpha, beta); cleared with the structure keys.
 _ROOTS: dict[tuple[int, Any, Any], _Root | None] = {}
 
 
@@ -2862,7 +2935,7 @@ def _transition_root(pivot: Real, side: Side) -> _Root | None:
 
 def _find_transition_root(pivot: Real, p: Real, alpha: Any, beta: Any) -> _Root | None:
     pg = _norm_polynomial(pivot, p)
-    if pg is None or pg.degree() < 1:
+    if pg is None or pg is _DEGENERATE or pg.degree() < 1:
         return None
     cands: list[list[Any]] = []
     for f, _e in pg.factor()[1]:
@@ -2893,6 +2966,30 @@ def _find_transition_root(pivot: Real, p: Real, alpha: Any, beta: Any) -> _Root 
     return found[0] if len(found) == 1 else None
 
 
+def _box_sign_norm(x: Real) -> Any:
+    """The integer norm rule on an ordinary box: ``x``, a function of one parameter whose
+    radicands and divisors were decided on the whole box (a divisor may vanish at an end), is
+    continuous on the open box; if its norm polynomial (:func:`_norm_polynomial`) has no root
+    there, neither has ``x``, and its sign is its exact sign at the midpoint.  ``(sign,)``,
+    ``None``, or :data:`_DEGENERATE` (then ``x`` most often vanishes identically: worth the
+    grid test before the costlier rules)."""
+    ps = parameters(x)
+    if len(ps) != 1:
+        return None
+    p = ps[0]
+    lo, hi = p._q.lo, p._q.hi
+    try:
+        poly = _norm_polynomial(x, p)
+        if poly is None or poly is _DEGENERATE:
+            return poly
+        if any(r not in ((lo, lo), (hi, hi)) for r in realroots.isolate(poly, lo, hi)):
+            return None
+        got = _exact_sign_at(x, p, (lo + hi) / 2)
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+    return (got,) if got else None
+
+
 def _side_sign_norm(x: Real, side: Side, pivot: Real | None) -> int | None:
     """The *integer norm rule*: the sign of ``x`` on the open side when no root of ``x``'s norm
     polynomial lies there (section comment above); then ``x``, continuous and non-zero on the
@@ -2904,7 +3001,7 @@ def _side_sign_norm(x: Real, side: Side, pivot: Real | None) -> int | None:
         if root is None:
             return None
         px = _norm_polynomial(x, p)
-        if px is None or px.degree() < 0:
+        if px is None or px is _DEGENERATE:
             return None
         info = p._q
         for f, _e in px.factor()[1]:

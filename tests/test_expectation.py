@@ -377,7 +377,11 @@ def test_formal_zero_with_parameters_as_free_atoms():
     assert not _formally_zero(x)
     assert _formal_zero(x, params=True)
     with PieceContext(fork=False):
-        assert decide_sign(x).route == "zero-formal"
+        # the integer elimination degenerates on it (a resultant is 0), so the grid with the
+        # norm's zero bound proves it first (session 6); the formal route, asserted above,
+        # would too
+        got = decide_sign(x)
+        assert got.sign == 0 and got.route in ("zero-grid", "zero-formal")
     # not identically zero: the expansion proves nothing, the sign is decided otherwise
     assert not _formal_zero(y * y - c * c, params=True)
     with pytest.raises(SplitNeeded):
