@@ -2733,10 +2733,22 @@ def _side_sign_rational(x: Real, side: Side) -> int | None:
 
 #: At most this many atoms (radicals and quotients) per norm: each radical can double the degree.
 _NORM_MAX_ATOMS = 24
-#: The largest total degree of an intermediate polynomial of the elimination.
-_NORM_MAX_DEGREE = 768
+#: The largest total degree of an intermediate polynomial of the elimination (checked by the
+#: Bezout bound before each resultant, so an over-budget resultant is never computed; at 768 a
+#: random 6-step expression took minutes in one resultant).
+_NORM_MAX_DEGREE = 256
+#: At most this product of the radicals' indices (each can multiply the norm's degree by it) ...
+_NORM_MAX_RADICAL_DEGREE = 64
+#: ... and this product of the term counts of a resultant's two operands: a resultant's cost
+#: grows with both, and a C call cannot be interrupted.
+_NORM_MAX_TERMS = 1 << 16
 #: Bisections of ``m*``'s isolating interval to separate it from a root of another factor.
 _NORM_MAX_REFINE = 2000
+#: The degree cap of the constant route (:func:`_norm_sign`), tried on many constants whose
+#: ball holds 0: on a `wide-funnel` transition box its 69 calls took 65 s with the cap at 256,
+#: 11 s at 48 and 6 s at 16 (the box's whole evaluation), where the zeros of small degree
+#: that it is for (a grid point of a sweep comparison: degree 22) still pass.
+_NORM_CONST_MAX_DEGREE = 16
 
 
 def _norm_polynomial(x: Real, p: Real) -> Any | None:
@@ -2789,7 +2801,7 @@ def _norm_sign(x: Real, ball: Any) -> int | None:
     iv = _interval(ball)
     if iv is None:
         return None
-    got = _eliminate(x, None, shift=True)
+    got = _eliminate(x, None, shift=True, cap=_NORM_CONST_MAX_DEGREE)
     if got is None or got is _DEGENERATE:
         return None
     f, names = got
@@ -2809,7 +2821,8 @@ def _norm_sign(x: Real, ball: Any) -> int | None:
     return None
 
 
-def _eliminate(x: Real, p: Real | None, shift: bool) -> tuple[Any, tuple[str, ...]] | None:
+def _eliminate(x: Real, p: Real | None, shift: bool, cap: int = _NORM_MAX_DEGREE
+               ) -> tuple[Any, tuple[str, ...]] | None:
     """The elimination of :func:`_norm_polynomial` (of ``x - t`` with ``shift``, ``t`` the
     last variable): an ``fmpq_mpoly`` in ``m`` (and ``t``) and the context's names.  ``p``
     ``None``: ``x`` is a constant (any parameter gives ``None``)."""
@@ -2836,6 +2849,7 @@ def _eliminate(x: Real, p: Real | None, shift: bool) -> tuple[Any, tuple[str, ..
     names = ctx.names()  # z0 = m, z1 ... = atoms, the last = t
     img: dict[int, Any] = {}
     relations: list[tuple[str, Any]] = []
+    radical_degree = 1
     for n in order:
         k = keys[id(n)]
         if k in img:
@@ -2852,6 +2866,9 @@ def _eliminate(x: Real, p: Real | None, shift: bool) -> tuple[Any, tuple[str, ..
             img[k] = -a
             continue
         if op == _ROOT:
+            radical_degree *= n._k
+            if radical_degree > _NORM_MAX_RADICAL_DEGREE:
+                return None
             y = gens[1 + len(relations)]
             relations.append((names[1 + len(relations)], y ** n._k - a))
             img[k] = y
@@ -2876,14 +2893,21 @@ def _eliminate(x: Real, p: Real | None, shift: bool) -> tuple[Any, tuple[str, ..
     if shift:
         f = f - gens[-1]
     for name, rel in reversed(relations):
-        if int(f.degrees()[names.index(name)]) == 0:
+        i = names.index(name)
+        df, dr = int(f.degrees()[i]), int(rel.degrees()[i])
+        if df == 0:
             continue
+        # the resultant's total degree is at most dr deg F + df deg R (Bezout): refuse before
+        # computing what the cap would refuse after
+        if dr * int(f.total_degree()) + df * int(rel.total_degree()) > cap or (
+                len(f) * len(rel) > _NORM_MAX_TERMS):
+            return None
         f = f.resultant(rel, name)
         if f.is_zero():
             # most often x vanishes identically (its polynomial shares a factor with a
             # relation); the caller may say so, never conclude it
             return _DEGENERATE
-        if f.total_degree() > _NORM_MAX_DEGREE:
+        if f.total_degree() > cap:
             return None
         f = _square_free_part(f)
     return f, names

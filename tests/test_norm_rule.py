@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from exactstreet.algebraic import (
+    _DEGENERATE,
     PieceContext,
     Side,
     SideUndecided,
@@ -116,7 +117,7 @@ def _expression(m, script):
         elif op == 1:
             x = x * (m + c)
         elif op == 2:
-            x = sqrt(x * x + c + 1)
+            x = x * sqrt(m + c + 1) + sqrt((c + 1) * m)  # radicands positive by their balls
         elif op == 3:
             x = x / (m + c + 1)
         else:
@@ -133,7 +134,7 @@ def test_the_norm_polynomial_vanishes_at_a_planted_zero(script, k):
     x = _expression(m, script)
     planted = x - substitute(x, [(m, m0)])  # zero at m0, with constant radicals as atoms
     poly = _norm_polynomial(planted, m)
-    if poly is None:  # over the elimination budget: nothing claimed
+    if poly is None or poly is _DEGENERATE:  # over the budget, or a resultant 0: no claim
         return
     assert poly != 0
     assert flint.fmpq_poly(poly)(flint.fmpq(int(m0.numerator), int(m0.denominator))) == 0
