@@ -2420,9 +2420,10 @@ def _monotone_sign(x: Real) -> tuple[int | None] | None:
 class Side(NamedTuple):
     """A one-sided walk over a transition box (docs/expect.md section 5): the cut parameter
     ``param`` ranges over ``[lo, hi]``; the pivot, strictly monotone with its only root ``m*``
-    in ``(alpha, beta)`` (``lo < alpha < beta < hi``), has taken the sign ``s`` of the side
-    ``[lo, m*)`` (``s = -1``) or ``(m*, hi]`` (``s = 1``), and ``mu`` is ``m*`` as an exact
-    constant (or ``None`` when only the isolating interval is known)."""
+    in ``(alpha, beta)`` (``lo < alpha < beta < hi``), has taken its sign on the side
+    ``[lo, m*)`` (``s = -1``) or ``(m*, hi]`` (``s = 1``) — ``s`` is the side's position, not
+    the pivot's sign (which is ``-s`` for a decreasing pivot) — and ``mu`` is ``m*`` as an
+    exact constant (or ``None`` when only the isolating interval is known)."""
 
     param: Real
     s: int

@@ -121,9 +121,11 @@ _PLACEHOLDER = 1 << 80
 class Cut:
     """One side of a transition of coordinate ``k`` (docs/expect.md section 5): the pivot (a
     sign strictly monotone over ``[lo_k, hi_k]`` with opposite signs at the ends, so with one
-    simple root ``m*``, ``alpha <= m* <= beta``) takes the sign ``s``; the box stands for
-    ``m_k in [lo_k, m*)`` (``s = -1``) or ``(m*, hi_k]`` (``s = 1``).  ``mu``: ``m*`` as an
-    exact constant (:func:`~exactstreet.algebraic.exact_root`) or ``None``."""
+    simple root ``m*``, ``alpha <= m* <= beta``); the box stands for ``m_k in [lo_k, m*)``
+    (``s = -1``) or ``(m*, hi_k]`` (``s = 1``), where the pivot has the sign ``pivot_sign``
+    (decided exactly at a point of the side: ``s`` for an increasing pivot, ``-s`` for a
+    decreasing one).  ``mu``: ``m*`` as an exact constant
+    (:func:`~exactstreet.algebraic.exact_root`) or ``None``."""
 
     k: int
     s: int
@@ -131,6 +133,7 @@ class Cut:
     beta: Any
     mu: Any = None
     pivot: str = ""
+    pivot_sign: int = 0
 
     def zone(self, lo: Any, hi: Any) -> tuple[Any, Any]:
         """The rational part of the side (``[lo, alpha]`` or ``[beta, hi]``)."""
@@ -138,7 +141,8 @@ class Cut:
 
     def to_json(self) -> dict[str, Any]:
         return {"k": self.k, "side": self.s, "isolation": [_qs(self.alpha), _qs(self.beta)],
-                "exact": None if self.mu is None else str(self.mu), "pivot": self.pivot}
+                "exact": None if self.mu is None else str(self.mu), "pivot": self.pivot,
+                "pivot_sign": self.pivot_sign}
 
     @classmethod
     def from_json(cls, obj: Any, *, where: str = "cut") -> Cut:
@@ -157,12 +161,17 @@ class Cut:
         if alpha > beta:
             raise InputError(f"{where}: isolation is not an interval", field="isolation")
         pivot = obj.get("pivot", "")
+        # required: before session 6 the pivot was given the side's own sign, which is wrong for
+        # a decreasing pivot, so a journal without this key is not reused
+        ps = _field(obj, "pivot_sign", where, int)
+        if ps not in (-1, 1):
+            raise InputError(f"{where}: pivot_sign must be -1 or 1", field="pivot_sign")
         mu = None
         if obj.get("mu") is not None:
             mu = _real_from_json(obj["mu"], f"{where}.mu")
             if not (alpha <= mu <= beta):
                 raise InputError(f"{where}: mu is not in its isolation", field="mu")
-        return cls(k, s, alpha, beta, mu, pivot if isinstance(pivot, str) else "")
+        return cls(k, s, alpha, beta, mu, pivot if isinstance(pivot, str) else "", ps)
 
 
 @dataclass(frozen=True)
@@ -587,7 +596,9 @@ def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mo
             raise RuntimeError("a one-sided walk needs an active PieceContext")
         ctx.side = Side(ms[c.k], c.s, c.alpha, c.beta, c.mu)
         # a forked one-sided walk (_forked on a side) appends its branch's choices
-        ctx.fork, ctx.choices = True, (c.s,) + (ctx.choices if ctx.side_fork else ())
+        if c.pivot_sign not in (-1, 1):
+            raise RuntimeError("a cut without the pivot's sign on its side")
+        ctx.fork, ctx.choices = True, (c.pivot_sign,) + (ctx.choices if ctx.side_fork else ())
         zones[ms[c.k]._q.ident] = c.zone(box.lo[c.k], box.hi[c.k])
     schedule = [(Fraction(k + 1, _PLACEHOLDER), coins[k]) for k in range(len(coins))]
     policy = FunnelStrategy(reading, randomized=True, schedule=schedule)
@@ -942,7 +953,7 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     with ``m_k != m*`` (almost every draw) lies on one side.  Each side's walk takes the
     pivot's sign and decides the later signs of ``m_k`` alone by the side rule
     (:func:`~exactstreet.algebraic._decide_side`); both must succeed, else ``None``."""
-    from .algebraic import _monotone_sign, _rational_numerator, _rational_sign
+    from .algebraic import _exact_sign_at, _monotone_sign, _rational_numerator, _rational_sign
 
     if box.cut is not None or box.depth == 0:
         return None
@@ -973,9 +984,16 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     a, b = box.lo[k], box.hi[k]
     alpha, beta = _isolate(root_of, ps[0], a, b)
     mu = exact_root(root_of, ps[0], a, b)
+    # the pivot's sign on each side, exactly at a rational point of it: -1 on the left for an
+    # increasing pivot, +1 for a decreasing one (g = N/D changes sign only at N's root inside)
+    left = _exact_sign_at(g, ps[0], (a + alpha) / 2)
+    right = _exact_sign_at(g, ps[0], (beta + b) / 2)
+    if left is None or right is None or left * right != -1:
+        return None
     out: list[Any] = []
     for s in (-1, 1):
-        side = replace(box, cut=Cut(k, s, alpha, beta, mu, g.summary(60)))
+        side = replace(box, cut=Cut(k, s, alpha, beta, mu, g.summary(60),
+                                    left if s < 0 else right))
         try:
             got = _evaluate(street, side, cfg, stats)
         except Exception:  # noqa: BLE001 - a side that fails is not used: the box is forked

@@ -211,12 +211,12 @@ def test_cut_with_an_exact_root_round_trips_exactly():
     mu = exact_root(5 * m - sqrt(26), m, 1, 2)
     assert mu == sqrt(26) / 5
     alpha, beta = Q(10198, 10000), Q(10199, 10000)
-    box = Box((0, 1), (Q(1), Q(3, 2)), (Q(2), Q(2)), Cut(0, -1, alpha, beta, mu, "5 m - r"))
+    box = Box((0, 1), (Q(1), Q(3, 2)), (Q(2), Q(2)), Cut(0, -1, alpha, beta, mu, "5 m - r", -1))
     text = json.dumps(_box_to_journal(box))
     back = Box.from_json(json.loads(text))
     assert (back.coins, back.lo, back.hi) == (box.coins, box.lo, box.hi)
     c = back.cut
-    assert (c.k, c.s, c.alpha, c.beta, c.pivot) == (0, -1, alpha, beta, "5 m - r")
+    assert (c.k, c.s, c.alpha, c.beta, c.pivot, c.pivot_sign) == (0, -1, alpha, beta, "5 m - r", -1)
     assert c.mu == mu  # exact equality, decided
     assert _real_to_json(c.mu) == _real_to_json(mu)  # and the same expression structure
     # a cut without its exact root reads back as mu = None (the side rule's other routes)
@@ -229,6 +229,13 @@ def test_cut_with_an_exact_root_round_trips_exactly():
     with pytest.raises(InputError) as info:
         Box.from_json(bad)
     assert info.value.field == "mu"
+    # a cut without the pivot's sign on its side (a journal of before session 6, when the
+    # pivot was given the side's own sign: wrong for a decreasing pivot) is refused
+    old = json.loads(text)
+    del old["cut"]["pivot_sign"]
+    with pytest.raises(InputError) as info:
+        Box.from_json(old)
+    assert "pivot_sign" in str(info.value)
     # a parameter expression is never stored as a constant
     assert _real_to_json(5 * m - sqrt(26)) is None
 

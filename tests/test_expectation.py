@@ -292,6 +292,27 @@ def _transition_cfg(street, width):
     return cfg, stats
 
 
+def test_a_decreasing_pivot_takes_its_true_sign_on_each_side():
+    # funnel-split, coin 1: the pivot at m* ~ 1.07385895 is positive at the box's left end and
+    # negative at its right end.  Each side's walk must give the pivot the sign it has there
+    # (before session 6 it took the side's own sign: the left side then walked the right
+    # side's combinatorics, and the right side met an appearance no critical line explains)
+    street = _street("funnel-split")
+    n = 1 << 30
+    lo = Q(1153047266, n)
+    box = Box((1,), (lo,), (lo + Q(1, n),))
+    cfg, stats = _transition_cfg(street, Q(1, n))
+    out = _transition(street, box, cfg, stats)
+    assert out is not None and sorted(p.box.cut.s for p in out) == [-1, 1]
+    for piece in out:
+        cut = piece.box.cut
+        assert cut.pivot_sign == -cut.s  # decreasing: the test covers the case
+        assert piece.kind == "transition" and piece.hi is not None
+        z0, z1 = cut.zone(box.lo[0], box.hi[0])
+        r = _exact_walk_ratio(street, 1, (z0 + z1) / 2)
+        assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
+
+
 @pytest.mark.parametrize("rule", ["integer norm", "deflated norm"])
 def test_radical_transition_decided_by_a_norm_rule(monkeypatch, rule):
     # funnel, coin 0: a transition at m* ~ 1.0738589 known only as the root of a pivot with one
