@@ -313,6 +313,34 @@ def test_a_decreasing_pivot_takes_its_true_sign_on_each_side():
         assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
 
 
+def test_a_wide_transition_integrates_each_side_like_a_quadrature_of_exact_walks():
+    # funnel, coin 0, m_1 in [68/64, 69/64]: a decreasing pivot (m* ~ 1.0738589).  Each side's
+    # certified contribution P(side) E[R | side] must agree with a 4-point Gauss quadrature in
+    # eps of the ordinary simulator's exact ratios (a numerical reference, independent of the
+    # parametric walk and of the integration code; R is smooth on each side).  With the pivot
+    # given the side's own sign (before session 6) the right side was off by 2.1e-6.
+    import math
+
+    import numpy as np
+
+    street = _street("funnel")
+    box = Box((0,), (Q(68, 64),), (Q(69, 64),))
+    cfg, stats = _transition_cfg(street, Q(1, 1 << 30))
+    out = _transition(street, box, cfg, stats)
+    assert out is not None and sorted(p.box.cut.pivot_sign for p in out) == [-1, 1]
+    xs, ws = np.polynomial.legendre.leggauss(4)
+    for piece in out:
+        a, b = piece.box.cut.zone(box.lo[0], box.hi[0])
+        ea, eb = math.log2(float(a)), math.log2(float(b))
+        quad = 0.0
+        for x, w in zip(xs, ws, strict=True):
+            m = Q(Fraction(2 ** ((ea + eb) / 2 + (eb - ea) / 2 * x)).limit_denominator(1 << 40))
+            quad += w * (eb - ea) / 2 * float(_exact_walk_ratio(street, 0, m))
+        quad /= 2  # the coin
+        # the sliver between the zone and m* is below 2^-200: nothing at this tolerance
+        assert float(piece.lo) - 1e-9 <= quad <= float(piece.hi) + 1e-9, (piece.box.cut.s, quad)
+
+
 @pytest.mark.parametrize("rule", ["integer norm", "deflated norm"])
 def test_radical_transition_decided_by_a_norm_rule(monkeypatch, rule):
     # funnel, coin 0: a transition at m* ~ 1.0738589 known only as the root of a pivot with one
