@@ -2775,17 +2775,16 @@ def norm_zero_bound(x: Any, p: Real, /) -> int | None:
     108-node sweep comparison of ``funnel-split``).
 
     Proof: eliminate the atoms of ``x - t``, ``t`` a new variable (section comment above), to a
-    polynomial ``P(m, t) != 0`` (the relations do not contain ``t`` and ``x - t`` has the
-    coefficient ``-1`` in ``t``, so no resultant degenerates to 0); every zero of ``x - t`` is a
-    root of ``P(., t)``.  Write ``P = t^j P_j`` with ``P_j(m, 0) != 0``.  An isolated zero
-    ``m_0`` of ``x`` is a limit of zeros of ``x - t`` as ``t -> 0`` with the sign of ``x`` near
-    ``m_0`` (continuity), which are roots of ``P_j(., t)`` for ``t != 0``, so
+    polynomial ``P(m, t) != 0`` (a resultant that is 0 gives no bound: ``None``); every zero of
+    ``x - t`` is a root of ``P(., t)``.  Write ``P = t^j P_j`` with ``P_j(m, 0) != 0``.  An
+    isolated zero ``m_0`` of ``x`` is a limit of zeros of ``x - t`` as ``t -> 0`` with the sign
+    of ``x`` near ``m_0`` (continuity), which are roots of ``P_j(., t)`` for ``t != 0``, so
     ``P_j(m_0, 0) = 0``; and if ``x`` is not identically zero, every zero is isolated.  So
     ``N = deg_m P``."""
     if type(x) is not Real or not x._dep:
         return 0
     got = _eliminate(x, p, shift=True)
-    if got is None or got is _DEGENERATE:  # the latter cannot happen (see the proof)
+    if got is None or got is _DEGENERATE:
         return None
     f, _names = got
     return int(f.degrees()[0])
