@@ -292,25 +292,36 @@ def _transition_cfg(street, width):
     return cfg, stats
 
 
+def _narrow_transition(name, coin, lo_num):
+    """The two one-sided pieces of the width-2^-30 transition box of ``name`` at
+    ``m_1 in [lo_num, lo_num + 1] / 2^30`` (street, box, pieces)."""
+    street = _street(name)
+    n = 1 << 30
+    lo = Q(lo_num, n)
+    box = Box((coin,), (lo,), (lo + Q(1, n),))
+    cfg, stats = _transition_cfg(street, Q(1, n))
+    out = _transition(street, box, cfg, stats)
+    assert out is not None and sorted(p.box.cut.s for p in out) == [-1, 1]
+    return street, box, out
+
+
+def _assert_sides_hold_exact_walks(street, box, out):
+    """Each side's ratio ball holds the exact walk's ratio at the middle of its zone."""
+    for piece in out:
+        assert piece.kind == "transition" and piece.hi is not None
+        z0, z1 = piece.box.cut.zone(box.lo[0], box.hi[0])
+        r = _exact_walk_ratio(street, box.coins[0], (z0 + z1) / 2)
+        assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
+
+
 def test_a_decreasing_pivot_takes_its_true_sign_on_each_side():
     # funnel-split, coin 1: the pivot at m* ~ 1.07385895 is positive at the box's left end and
     # negative at its right end.  Each side's walk must give the pivot the sign it has there
     # (before session 6 it took the side's own sign: the left side then walked the right
     # side's combinatorics, and the right side met an appearance no critical line explains)
-    street = _street("funnel-split")
-    n = 1 << 30
-    lo = Q(1153047266, n)
-    box = Box((1,), (lo,), (lo + Q(1, n),))
-    cfg, stats = _transition_cfg(street, Q(1, n))
-    out = _transition(street, box, cfg, stats)
-    assert out is not None and sorted(p.box.cut.s for p in out) == [-1, 1]
-    for piece in out:
-        cut = piece.box.cut
-        assert cut.pivot_sign == -cut.s  # decreasing: the test covers the case
-        assert piece.kind == "transition" and piece.hi is not None
-        z0, z1 = cut.zone(box.lo[0], box.hi[0])
-        r = _exact_walk_ratio(street, 1, (z0 + z1) / 2)
-        assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
+    street, box, out = _narrow_transition("funnel-split", 1, 1153047266)
+    assert all(p.box.cut.pivot_sign == -p.box.cut.s for p in out)  # decreasing: covered
+    _assert_sides_hold_exact_walks(street, box, out)
 
 
 def test_a_wide_transition_integrates_each_side_like_a_quadrature_of_exact_walks():
@@ -365,21 +376,10 @@ def test_radical_transition_decided_by_a_norm_rule(monkeypatch, rule):
             return got
 
         monkeypatch.setattr(algebraic, "_side_sign_norm", norm)
-    street = _street("funnel")
-    n = 1 << 30
-    lo = Q(1153047266, n)
-    box = Box((0,), (lo,), (lo + Q(1, n),))
-    cfg, stats = _transition_cfg(street, Q(1, n))
-    out = _transition(street, box, cfg, stats)
-    assert out is not None and sorted(p.box.cut.s for p in out) == [-1, 1]
+    street, box, out = _narrow_transition("funnel", 0, 1153047266)
     assert any(c is not None for c in calls), f"the {rule} rule decided nothing: not covered"
-    for piece in out:
-        assert piece.kind == "transition" and piece.hi is not None
-        cut = piece.box.cut
-        assert cut.mu is None and cut.alpha < cut.beta
-        z0, z1 = cut.zone(box.lo[0], box.hi[0])
-        r = _exact_walk_ratio(street, 0, (z0 + z1) / 2)
-        assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
+    assert all(p.box.cut.mu is None and p.box.cut.alpha < p.box.cut.beta for p in out)
+    _assert_sides_hold_exact_walks(street, box, out)
 
 
 def test_polynomial_range_taylor_form_is_sound_and_tight():
