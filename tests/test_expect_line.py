@@ -135,4 +135,4 @@ def test_enclosure_against_line_bound(a):
     assert (_arb(e.lo) <= U.upper()) is True, (e.lo, U)
     assert e.hi is not None, e.undecided
     # observed convergence: the enclosure lies within 1e-2 of the line-search bound
-    assert (U - _arb(e.hi) < Q(1, 100)) is True, (e.hi, U)
+    assert (U - _arb(e.hi) < _arb(Q(1, 100))) is True, (e.hi, U)
