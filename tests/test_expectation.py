@@ -330,26 +330,37 @@ def test_a_wide_transition_integrates_each_side_like_a_quadrature_of_exact_walks
     # eps of the ordinary simulator's exact ratios (a numerical reference, independent of the
     # parametric walk and of the integration code; R is smooth on each side).  With the pivot
     # given the side's own sign (before session 6) the right side was off by 2.1e-6.
-    import math
-
-    import numpy as np
-
     street = _street("funnel")
     box = Box((0,), (Q(68, 64),), (Q(69, 64),))
     cfg, stats = _transition_cfg(street, Q(1, 1 << 30))
     out = _transition(street, box, cfg, stats)
     assert out is not None and sorted(p.box.cut.pivot_sign for p in out) == [-1, 1]
-    xs, ws = np.polynomial.legendre.leggauss(4)
     for piece in out:
-        a, b = piece.box.cut.zone(box.lo[0], box.hi[0])
-        ea, eb = math.log2(float(a)), math.log2(float(b))
-        quad = 0.0
-        for x, w in zip(xs, ws, strict=True):
-            m = Q(Fraction(2 ** ((ea + eb) / 2 + (eb - ea) / 2 * x)).limit_denominator(1 << 40))
-            quad += w * (eb - ea) / 2 * float(_exact_walk_ratio(street, 0, m))
-        quad /= 2  # the coin
-        # the sliver between the zone and m* is below 2^-200: nothing at this tolerance
-        assert float(piece.lo) - 1e-9 <= quad <= float(piece.hi) + 1e-9, (piece.box.cut.s, quad)
+        _assert_like_quadrature(street, piece)
+
+
+def _assert_like_quadrature(street, piece):
+    """A depth-1 piece's certified contribution ``[lo, hi]`` against a 4-point Gauss-Legendre
+    quadrature in eps of the ordinary simulator's exact ratios over the piece (over its zone
+    for a side: the sliver between the zone and m* is below 2^-200), halved for the coin.  A
+    numerical reference, independent of the parametric walk and of the integration code; R is
+    smooth on a piece, and the tolerance 1e-9 is far above the quadrature's error there."""
+    import math
+
+    import numpy as np
+
+    box = piece.box
+    a, b = box.lo[0], box.hi[0]
+    if box.cut is not None:
+        a, b = box.cut.zone(a, b)
+    ea, eb = math.log2(float(a)), math.log2(float(b))
+    quad = 0.0
+    for x, w in zip(*np.polynomial.legendre.leggauss(4), strict=True):
+        m = Q(Fraction(2 ** ((ea + eb) / 2 + (eb - ea) / 2 * x)).limit_denominator(1 << 40))
+        m = min(max(m, a), b)
+        quad += w * (eb - ea) / 2 * float(_exact_walk_ratio(street, box.coins[0], m))
+    quad /= 2
+    assert float(piece.lo) - 1e-9 <= quad <= float(piece.hi) + 1e-9, (box, quad)
 
 
 @pytest.mark.parametrize("rule", ["integer norm", "deflated norm"])
@@ -588,3 +599,8 @@ def test_funnel_enclosure_contains_monte_carlo(name):
             z0, z1 = p.box.cut.zone(p.box.lo[0], p.box.hi[0])
             r = _exact_walk_ratio(street, p.box.coins[0], (z0 + z1) / 2)
             assert Q(p.ratio_lo) <= r <= Q(p.ratio_hi)
+    # and every piece's contribution agrees with a quadrature of exact walks (session 6: the
+    # check that found session 5's wrong funnel figure)
+    for p in e.pieces:
+        if p.box.depth == 1:
+            _assert_like_quadrature(street, p)
