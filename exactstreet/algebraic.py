@@ -2475,10 +2475,7 @@ def _decide_side(x: Real, side: Side, pivot: Real | None = None, cap: int | None
             if got is not None:
                 return got
         elif pivot is not None:
-            got = _side_sign_norm(x, side, pivot)
-            if got is not None:
-                return got
-            got = _side_sign_radical(x, side, pivot, cap)
+            got = _side_sign_by_pivot(x, side, pivot, cap)
             if got is not None:
                 return got
         raise SideUndecided(x, "not proved monotone on the side")
@@ -2497,13 +2494,17 @@ def _decide_side(x: Real, side: Side, pivot: Real | None = None, cap: int | None
         if s_mu == s_e:
             return s_e
     elif pivot is not None:
-        got = _side_sign_norm(x, side, pivot)
-        if got is not None:
-            return got
-        got = _side_sign_radical(x, side, pivot, cap)
+        got = _side_sign_by_pivot(x, side, pivot, cap)
         if got is not None:
             return got
     raise SideUndecided(x, "a root on the side not proved equal to the transition")
+
+
+def _side_sign_by_pivot(x: Real, side: Side, pivot: Real, cap: int | None) -> int | None:
+    """The side rules that know ``m*`` only as the pivot's root: the integer norm rule, then
+    the one-radical rules (:func:`_side_sign_radical`); ``None`` when neither proves it."""
+    got = _side_sign_norm(x, side, pivot)
+    return got if got is not None else _side_sign_radical(x, side, pivot, cap)
 
 
 def exact_root(x: Any, p: Real, lo: Any, hi: Any, /) -> Any | None:
@@ -2762,10 +2763,15 @@ def _norm_polynomial(x: Real, p: Real) -> Any | None:
     f, _names = got
     if f.is_constant():
         return flint.fmpz_poly([1])
-    dense = [flint.fmpq(0)] * (int(f.degrees()[0]) + 1)
+    return _univariate(f, 0).numer()
+
+
+def _univariate(f: Any, i: int) -> Any:
+    """The ``fmpq_poly`` in variable ``i`` of an ``fmpq_mpoly`` that has no other variable."""
+    dense = [flint.fmpq(0)] * (int(f.degrees()[i]) + 1)
     for mono, c in f.to_dict().items():
-        dense[mono[0]] = c
-    return flint.fmpq_poly(dense).numer()
+        dense[mono[i]] = c
+    return flint.fmpq_poly(dense)
 
 
 def norm_zero_bound(x: Any, p: Real, /) -> int | None:
@@ -2805,10 +2811,7 @@ def _norm_sign(x: Real, ball: Any) -> int | None:
     if got is None or got is _DEGENERATE:
         return None
     f, names = got
-    dense = [flint.fmpq(0)] * (int(f.degrees()[-1]) + 1)
-    for mono, c in f.to_dict().items():
-        dense[mono[-1]] = c
-    poly = flint.fmpq_poly(dense)
+    poly = _univariate(f, len(names) - 1)
     if poly.degree() < 1:
         return None
     roots = realroots.isolate(poly, iv[0], iv[1])

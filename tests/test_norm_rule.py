@@ -4,6 +4,8 @@ radicals of the parameter, is signed on each side; a sign with another root on t
 References: exact signs at rational points of the side (slow and obviously correct), and, for
 the norm polynomial itself, its exact value at planted zeros."""
 
+from contextlib import contextmanager
+
 import flint
 import pytest
 from hypothesis import given, settings
@@ -43,6 +45,17 @@ def _side(s):
     return m, side
 
 
+@contextmanager
+def _past_the_pivot(s):
+    """A one-sided walk on side ``s`` after its pivot (increasing: it takes the sign ``s``):
+    yields ``(m, side, g)``; build the later signs inside."""
+    m, side = _side(s)
+    with PieceContext(side=side, choices=(s,)):
+        g = _pivot(m)
+        assert g.sign() == s
+        yield m, side, g
+
+
 def _reference_sign(x, m, side, count=12):
     """The sign of x at `count` rational points of the side's rational part, all equal."""
     z0, z1 = side.zone
@@ -52,10 +65,8 @@ def _reference_sign(x, m, side, count=12):
 
 
 def test_transition_root_is_m_star_exactly():
-    m, side = _side(1)
-    with PieceContext(side=side, choices=(1,)):
-        g = _pivot(m)
-        assert g.sign() == 1
+    with _past_the_pivot(1) as (_m, side, g):
+        pass
     root = _transition_root(g, side)
     # m* = 26 - 6 sqrt 17 is a root of m^2 - 52 m + 64 (both sides of sqrt(m) = (8 - m)/6 squared)
     assert root is not None
@@ -65,10 +76,7 @@ def test_transition_root_is_m_star_exactly():
 
 @pytest.mark.parametrize("s", [-1, 1])
 def test_a_later_sign_with_three_radicals_vanishing_at_m_star(s):
-    m, side = _side(s)
-    with PieceContext(side=side, choices=(s,)):
-        g = _pivot(m)
-        assert g.sign() == s
+    with _past_the_pivot(s) as (m, side, g):
         h = sqrt(m + 5) - 2  # positive on the box
         # g * h written out, so no product's sign is implied: it vanishes at m* with g
         f = sqrt(m) * h + sqrt(2 * m + 1) * h - 3 * h
@@ -79,12 +87,9 @@ def test_a_later_sign_with_three_radicals_vanishing_at_m_star(s):
 
 
 def test_a_second_root_on_the_side_is_not_signed():
-    m, side = _side(1)
-    z0, z1 = side.zone
-    c = (z0 + z1) / 2  # a root of f strictly inside the side: its sign changes there
-    with PieceContext(side=side, choices=(1,)):
-        g = _pivot(m)
-        assert g.sign() == 1
+    with _past_the_pivot(1) as (m, side, g):
+        z0, z1 = side.zone
+        c = (z0 + z1) / 2  # a root of f strictly inside the side: its sign changes there
         f = (sqrt(m) + sqrt(2 * m + 1)) * (m - c)
     assert _side_sign_norm(f, side, g) is None
     with pytest.raises(SideUndecided):
@@ -95,10 +100,7 @@ def test_a_second_root_on_the_side_is_not_signed():
 def test_a_root_within_2_to_the_minus_300_of_m_star_is_separated(s):
     # f = g + 2^-300 vanishes just below m*: on the side above f > 0 (proved after isolating m*
     # away from f's root); on the side below f changes sign, so it must not be signed
-    m, side = _side(s)
-    with PieceContext(side=side, choices=(s,)):
-        g = _pivot(m)
-        assert g.sign() == s
+    with _past_the_pivot(s) as (m, side, g):
         f = g + Q(1, 2**300)
     got = _side_sign_norm(f, side, g)
     if s == 1:
