@@ -10,11 +10,12 @@ PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 
 #: layer of each top-level module or sub-package of exactstreet, lowest first
 LAYERS = {
+    "__version__": 0,  # exactstreet/__init__.py holds only the version
     "errors": 0, "files": 0, "rational": 0, "realroots": 0, "algebraic": 0, "examples": 0,
     "kernel": 1,
     "polygon": 2, "filters": 2,
     "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,
-    "shortest_path": 3, "formats": 3, "groundtruth": 3,
+    "shortest_path": 3, "formats": 3, "groundtruth": 3, "builders": 3,
     "motion": 4, "events": 4, "gnt": 4, "world": 4,
     "sensor": 0, "policies": 5,
     "simulate": 6,
@@ -111,3 +112,25 @@ def test_the_layer_check_can_fail(tmp_path):
     (tmp_path / "street.py").write_text("from .kernel import orientation\n")
     bad = _upward_imports(tmp_path)
     assert len(bad) == 2 and "kernel.py imports exactstreet.street" in bad[0]
+
+
+def _test_only_imports(root=PACKAGE):
+    """Production modules that import hypothesis or exactstreet.testing (the test extra)."""
+    bad = []
+    for top, path in _modules(root):
+        if top == "testing":
+            continue
+        for name in _imports(path, root):
+            if name.split(".")[0] == "hypothesis" or _target(name) == "testing":
+                bad.append(f"{path.relative_to(root)} imports {name}")
+    return bad
+
+
+def test_no_production_module_needs_the_test_extra(tmp_path):
+    # hypothesis is in the test extra only: the builders the search uses are exactstreet.builders
+    bad = _test_only_imports()
+    assert not bad, "\n".join(bad)
+    (tmp_path / "search").mkdir()
+    (tmp_path / "search" / "candidates.py").write_text("from ..testing import star_polygon\n")
+    (tmp_path / "report.py").write_text("import hypothesis.strategies\n")
+    assert len(_test_only_imports(tmp_path)) == 2

@@ -5,7 +5,13 @@ its parser, with ``func=run``) and ``run(args) -> int``; :data:`COMMANDS` lists 
 order.  Shared input handling, exit codes and JSON helpers are in :mod:`.common`.
 
 No traceback for bad input: an :class:`~exactstreet.errors.ExactStreetError` is reported as one
-line on standard error and exit code 2; so is a usage error (argparse's code).
+line on standard error and exit code 2 (3 when it is an undecided predicate); so is a usage
+error (argparse's code).  The exit codes of every command are listed in ``docs/cli.md``.
+
+Start-up: a command imports what it needs when it runs.  ``main`` registers only the subcommand
+named on the command line (all of them for ``--help`` or an unknown name, none for
+``--version``), so ``exactstreet check`` never loads the modules of ``search`` (dask, ray) or
+of the walk (sympy); ``benchmarks/bench_startup.py`` measures it.
 """
 
 from __future__ import annotations
@@ -16,9 +22,8 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
+from .. import __version__
 from ..errors import ExactStreetError
-from ..examples import DEFAULT
-from .common import EXIT_INVALID, error_line, handle_error
 
 __all__ = ["COMMANDS", "DEFAULT_ARGV", "build_parser", "main"]
 
@@ -26,17 +31,12 @@ __all__ = ["COMMANDS", "DEFAULT_ARGV", "build_parser", "main"]
 COMMANDS = ("check", "see", "lines", "move", "walk", "expect", "search", "certify", "verify",
             "examples")
 
-#: What bare ``exactstreet`` runs.
-DEFAULT_ARGV = ("certify", DEFAULT)
+#: What bare ``exactstreet`` runs: ``certify`` on its default, the bundled example
+#: ``exactstreet.examples.DEFAULT``.
+DEFAULT_ARGV = ("certify",)
 
-
-def _version() -> str:
-    try:
-        from importlib.metadata import version
-
-        return version("exactstreet")
-    except Exception:  # pragma: no cover - only when run from an uninstalled tree
-        return "unknown"
+#: Exit code of a usage error (:data:`exactstreet.cli.common.EXIT_INVALID`).
+_EXIT_USAGE = 2
 
 
 class _UsageError(Exception):
@@ -52,16 +52,28 @@ class _Parser(argparse.ArgumentParser):
         raise _UsageError(self.prog, message)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands: Sequence[str] = COMMANDS) -> argparse.ArgumentParser:
+    """The parser with the subcommands ``commands`` registered (each module imported)."""
     parser = _Parser(
         prog="exactstreet",
         description="Exact verification of walking-in-streets strategies. With no arguments: "
                     f"'exactstreet {' '.join(DEFAULT_ARGV)}'.")
-    parser.add_argument("--version", action="version", version=f"exactstreet {_version()}")
+    parser.add_argument("--version", action="version", version=f"exactstreet {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMANDS:
+    for name in commands:
         importlib.import_module(f"{__name__}.{name}").register(sub)
     return parser
+
+
+def _needed(args: Sequence[str]) -> Sequence[str]:
+    """The subcommands to register for ``args``: the one named first, none for a lone
+    ``--version``, every one otherwise (``--help`` lists them; an unknown name is refused with
+    the list)."""
+    if args and args[0] in COMMANDS:
+        return (args[0],)
+    if list(args) == ["--version"]:
+        return ()
+    return COMMANDS
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -69,20 +81,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
     if not args_list:
         args_list = list(DEFAULT_ARGV)
-    parser = build_parser()
+    parser = build_parser(_needed(args_list))
     try:
         args = parser.parse_args(args_list)
     except _UsageError as exc:
+        from .common import error_line
+
         print(f"{exc.prog}: error: {error_line(exc)} (see '{exc.prog} --help')", file=sys.stderr)
-        return EXIT_INVALID
+        return _EXIT_USAGE
     except SystemExit as exc:  # --help, --version
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
     if args.command is None:
         parser.print_help()
-        return EXIT_INVALID
+        return _EXIT_USAGE
     try:
         return int(args.func(args))
     except ExactStreetError as exc:
+        from .common import handle_error
+
         return handle_error(exc, as_json=bool(getattr(args, "json", False)))
     except KeyboardInterrupt:
         print("exactstreet: interrupted", file=sys.stderr)

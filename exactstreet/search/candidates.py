@@ -34,12 +34,12 @@ import random
 from dataclasses import dataclass, replace
 from typing import Any
 
+from ..builders import StreetInstance, monotone_polygon, star_polygon, thicken_monotone
 from ..claims import Decision, WalkParams, decide
 from ..errors import InputError
 from ..polygon import Polygon
 from ..rational import Q
 from ..street import Street, decide_street, street_pairs
-from ..testing import StreetInstance, monotone_polygon, star_polygon, thicken_monotone
 
 __all__ = ["Candidate", "OBJECTIVES", "build_street", "climb", "draw_candidate", "objective",
            "params_from_json", "params_to_json", "rng_for"]

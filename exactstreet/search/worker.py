@@ -15,9 +15,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from ..builders import StreetInstance, instance_to_json
 from ..claims import Decision, WalkParams, decide
 from ..errors import UndecidedError
-from ..testing import StreetInstance, instance_to_json
 from .candidates import OBJECTIVES, build_street, climb, draw_candidate, params_to_json, rng_for
 from .minimise import canonical_key, minimise
 
