@@ -15,7 +15,8 @@ everything here.  Three input formats:
   ``FeatureCollection`` of exactly one such feature.  GeoJSON coordinates are JSON numbers, so
   here a float literal is accepted and read as the exact decimal its *text* spells (``0.1`` is
   1/10, not the binary double nearest to it): the JSON is parsed with hooks that keep the text.
-  ``s``, ``t``, ``name`` and ``description`` may be given in a feature's ``properties``.
+  ``s``, ``t``, ``name`` and ``description`` may be given in a feature's ``properties`` or as
+  top-level members of the GeoJSON object (given in two places, they are refused).
 
 Every refusal is an :class:`~exactstreet.errors.InputError` whose message names the element at
 fault in the terms of the file: ``vertices[3][0]``, ``geometry.coordinates[0][5][1]``,
@@ -38,6 +39,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from .errors import InputError, InvalidPolygonError
+from .files import DuplicateKeyError, strict_json_loads
 from .kernel import Point
 from .polygon import Polygon
 from .rational import MAX_BITS, Q, parse_rational, rational_to_str
@@ -107,8 +109,13 @@ class StreetInput:
         """The street ``(P, s, t)``; raises :class:`InputError` naming a missing ``s``/``t``."""
         for field, value in (("s", self.s), ("t", self.t)):
             if value is None:
-                raise InputError(f"{self.source}: {field} is missing: give it in the input or "
-                                 f"with --{field}", field=field)
+                where = {"json": f'a top-level field "{field}"',
+                         "geojson": f'"{field}" in the feature\'s "properties" (or as a '
+                                    "top-level member of the GeoJSON object)",
+                         }.get(self.format)
+                how = f"give {where} or --{field}" if where else \
+                    f"WKT cannot carry it: give --{field}"
+                raise InputError(f"{self.source}: {field} is missing: {how}", field=field)
         return Street.from_input(self.polygon, self.s, self.t)
 
     @property
@@ -144,12 +151,14 @@ def _parse_int(text: str) -> int | _Literal:
 
 def _load_json(text: str, source: str) -> Any:
     try:
-        return json.loads(
+        return strict_json_loads(
             text,
             parse_float=lambda t: _Literal(t, "float"),
             parse_int=_parse_int,
             parse_constant=lambda t: _Literal(t, "constant"),
         )
+    except DuplicateKeyError as exc:
+        raise InputError(f"{source}: {exc}", field=exc.field) from None
     except json.JSONDecodeError as exc:
         raise InputError(f"{source}: malformed JSON at line {exc.lineno}, column {exc.colno}: "
                          f"{exc.msg}", field="json") from None
@@ -315,10 +324,29 @@ def parse_geojson(text: str, *, source: str = "<geojson>", s: int | None = None,
     return _geojson_from(data, source=source, s=s, t=t)
 
 
+#: Members exactstreet reads from a GeoJSON file besides the geometry.
+_GEOJSON_MEMBERS = ("s", "t", "name", "description")
+
+
+def _geojson_member(places: Sequence[tuple[str, Mapping[str, Any]]], key: str, source: str
+                    ) -> tuple[object, str]:
+    """``key``'s value and path among the objects that may hold it (the feature's properties,
+    or a top-level member of the feature, the collection or the geometry: RFC 7946 section 6.1
+    allows foreign members); given in two places, it is refused rather than one picked."""
+    hits = [(f"{prefix}{key}", m[key]) for prefix, m in places if key in m]
+    if len(hits) > 1:
+        raise InputError(f"{source}: {key} is given twice, as {hits[0][0]} and {hits[1][0]}: "
+                         "give it once", field=hits[1][0])
+    if not hits:
+        return None, key
+    return hits[0][1], hits[0][0]
+
+
 def _geojson_from(data: dict, *, source: str, s: int | None, t: int | None) -> StreetInput:
     kind = data.get("type")
     path = ""
     props: Mapping[str, Any] = {}
+    places: list[tuple[str, Mapping[str, Any]]] = [("", data)]
     if kind == "FeatureCollection":
         feats = data.get("features")
         if not isinstance(feats, list) or len(feats) != 1:
@@ -328,16 +356,19 @@ def _geojson_from(data: dict, *, source: str, s: int | None, t: int | None) -> S
         data, path = feats[0], "features[0]."
         if not isinstance(data, dict):
             raise InputError(f"{source}: {path[:-1]}: expected a Feature object", field=path[:-1])
+        places.append((path, data))
         kind = data.get("type")
     if kind == "Feature":
         props = data.get("properties") or {}
         if not isinstance(props, dict):
             raise InputError(f"{source}: {path}properties: expected an object or null",
                              field=f"{path}properties")
+        places.append((f"{path}properties.", props))
         data, path = data.get("geometry"), path + "geometry."
         if not isinstance(data, dict):
             raise InputError(f"{source}: {path[:-1]}: expected a Polygon geometry, got "
                              f"{_describe_type(data)}", field=path[:-1])
+        places.append((path, data))
         kind = data.get("type")
     if kind != "Polygon":
         hint = (": give one Polygon" if kind == "MultiPolygon" else "")
@@ -356,13 +387,13 @@ def _geojson_from(data: dict, *, source: str, s: int | None, t: int | None) -> S
         pts = _vertex_list(rings[0], f"{field}[0]", floats=True, closed="required")
     except InputError as exc:
         raise _sourced(exc, source) from None
-    pfield = f"{path[:-len('geometry.')] if path.endswith('geometry.') else path}properties."
-    return _build(pts, s=props.get("s") if s is None else s,
-                  t=props.get("t") if t is None else t, source=source, fmt="geojson",
-                  name=_text(props.get("name"), f"{pfield}name", source),
-                  description=_text(props.get("description"), f"{pfield}description", source),
-                  s_field="s" if s is not None else f"{pfield}s",
-                  t_field="t" if t is not None else f"{pfield}t")
+    got = {key: _geojson_member(places, key, source) for key in _GEOJSON_MEMBERS}
+    return _build(pts, s=got["s"][0] if s is None else s,
+                  t=got["t"][0] if t is None else t, source=source, fmt="geojson",
+                  name=_text(*got["name"], source),
+                  description=_text(*got["description"], source),
+                  s_field="s" if s is not None else got["s"][1],
+                  t_field="t" if t is not None else got["t"][1])
 
 
 _WKT_TOKEN = re.compile(

@@ -42,10 +42,12 @@ __all__ = [
 #: :mod:`exactstreet.filters` never overflow or underflow (see their proof).
 MAX_BITS = 128
 
-_INT = re.compile(r"[+-]?\d+\Z")
-_FRACTION = re.compile(r"(?P<num>[+-]?\d+)\s*/\s*(?P<den>[+-]?\d+)\Z")
+# ASCII digits only: ``int`` and ``Fraction`` also read Arabic-Indic or fullwidth digits
+# ("\u0662", "\uff12"), which a reader of the file would not take for a number
+_INT = re.compile(r"[+-]?\d+\Z", re.ASCII)
+_FRACTION = re.compile(r"(?P<num>[+-]?\d+)\s*/\s*(?P<den>[+-]?\d+)\Z", re.ASCII)
 _DECIMAL = re.compile(
-    r"(?P<sign>[+-]?)(?P<int>\d*)(?:\.(?P<frac>\d*))?(?:[eE](?P<exp>[+-]?\d+))?\Z"
+    r"(?P<sign>[+-]?)(?P<int>\d*)(?:\.(?P<frac>\d*))?(?:[eE](?P<exp>[+-]?\d+))?\Z", re.ASCII
 )
 
 
@@ -96,6 +98,9 @@ def parse_rational(value: object, field: str = "value") -> Any:
             field=field,
         )
     text = value.strip()
+    if not text.isascii():
+        raise InputError(f"{field}: {text[:40]!r} is not an exact number: only ASCII digits "
+                         "0-9 are read as digits", field=field)
     if len(text) > 200:
         raise InputError(f"{field}: number string is too long ({len(text)} characters)",
                          field=field)
