@@ -3,7 +3,10 @@ independent checker accepts, the report beside it naming the certificate's diges
 example when no FILE is given, and bad input (exit 2, one line, nothing written).
 
 ``--skip rand-ratio-5.33`` keeps these tests fast: the certified expectation is the subject of
-its own tests (it is recorded ``undecided``, "skipped", here).
+its own tests (it is recorded ``undecided``, "skipped", here, so those runs exit 3).
+
+Exit codes (docs/cli.md): 0 every claim holds, 1 a claim refuted or not a street, 3 a claim
+undecided (the reason on standard error), 2 bad input.
 """
 
 import contextlib
@@ -37,8 +40,10 @@ def funnel(tmp_path_factory):
 
 def test_funnel_writes_certificate_and_report(funnel):
     code, out, err, cert, d = funnel
-    assert code == 0, err
-    assert err == ""
+    # only the skipped claim is undecided: exit 3, and its reason in full on stderr
+    assert code == 3, err
+    assert err == ("exactstreet: undecided: rand-ratio-5.33 (randomized): not decided: skipped "
+                   "(--skip)\n")
     report = d / "funnel.report.html"
     assert sorted(p.name for p in d.iterdir()) == ["funnel.cert.json", "funnel.report.html"]
     lines = out.splitlines()
@@ -78,7 +83,7 @@ def test_certificate_holds_only_what_the_checker_rederives(funnel):
 def test_no_file_runs_the_bundled_example(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, out, err = _run("--strategy", "deterministic", *FAST)
-    assert code == 0, err
+    assert code == 1, err  # the default example refutes det-ratio-9
     from exactstreet.examples import DEFAULT
 
     written = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*")
@@ -92,7 +97,7 @@ def test_json_and_no_report(tmp_path):
     cert = tmp_path / "c.json"
     code, out, err = _run("zigzag", "-o", str(cert), "--no-report", "--json",
                           "--strategy", "randomized", "--eps", "1/2", "--first", "left", *FAST)
-    assert code == 0, err
+    assert code == 3, err
     obj = json.loads(out)
     assert obj["valid"] is True and obj["report"] is None
     assert obj["certificate"] == str(cert)
@@ -112,7 +117,7 @@ def test_json_and_no_report(tmp_path):
 def test_not_a_street_is_a_finding(tmp_path):
     cert = tmp_path / "l.cert.json"
     code, out, err = _run("l-pocket", "-o", str(cert), "--strategy", "deterministic", *FAST)
-    assert code == 0, err
+    assert code == 1, err  # not a street: as check and walk
     table = {ln.split()[0]: ln.split()[1:] for ln in out.splitlines()[2:-2]}
     assert table["street-check"] == ["holds"]  # both methods agree: not a street
     assert table["terminates"] == ["undecided"]
@@ -145,7 +150,11 @@ def test_bad_input(tmp_path, monkeypatch, argv, field):
 def test_unwritable_or_clashing_paths(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    for argv, what in ((["-o", str(blocker / "c.json")], "cannot create the directory"),
+    for argv, what in ((["-o", str(blocker / "c.json")], f"{blocker} is not a directory"),
+                       (["-o", str(tmp_path / "new" / "c.json")],
+                        f"the directory {tmp_path / 'new'} does not exist"),
+                       (["-o", str(tmp_path / "c.json"), "--report",
+                         str(tmp_path / "new" / "r.html")], "--report"),
                        (["-o", str(tmp_path / "c.json"), "--report", str(tmp_path / "c.json")],
                         "the same file as the certificate"),
                        (["-o", str(tmp_path)], "is a directory")):
@@ -160,3 +169,22 @@ def test_bad_stop_writes_nothing(tmp_path):
                           "deterministic", "--visibility-at", "0,99", *FAST)
     assert code == 2 and "--visibility-at 99" in err, err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_every_claim_holds_exit_0(tmp_path):
+    # a street without a funnel: every claim decided, the expectation exactly 1
+    code, out, err = _run("straight-corridor", "-o", str(tmp_path / "c.json"), "--no-report")
+    assert code == 0 and err == "", err
+    assert "undecided" not in out and "refuted" not in out
+
+
+def test_default_directory_is_created_only_there(tmp_path, monkeypatch):
+    # the tool's own default output directory is made (one level); any other is refused
+    monkeypatch.chdir(tmp_path)
+    code, _, err = _run("straight-corridor", "--report", "elsewhere/r.html", *FAST)
+    assert code == 2 and "elsewhere does not exist" in err
+    assert list(tmp_path.iterdir()) == []
+    code, _, err = _run("straight-corridor", *FAST)
+    assert code == 3, err
+    assert sorted(p.name for p in (tmp_path / "exactstreet-out").iterdir()) == [
+        "straight-corridor.cert.json", "straight-corridor.report.html"]

@@ -404,12 +404,23 @@ def test_bad_input_with_json_prints_an_error_object(capsys):
 
 
 def test_unwritable_svg_exit_2(tmp_path, capsys):
+    # the output rule of docs/cli.md: a missing directory is named, and not created
     out = tmp_path / "no-such-dir" / "x.svg"
     assert main(["see", "funnel", "--at", "1,2", "--svg", str(out)]) == 2
     _, err = capsys.readouterr()
-    assert len(err.splitlines()) == 1 and "--svg" in err and "cannot write" in err
+    assert len(err.splitlines()) == 1 and "--svg" in err
+    assert f"the directory {out.parent} does not exist" in err
     assert main(["lines", "funnel", "--svg", str(out)]) == 2
-    assert "cannot write" in capsys.readouterr().err
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["walk", "l-turn", "--svg", str(out)]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert not out.parent.exists()
+    # a directory as the output, and a file where the directory should be
+    assert main(["lines", "funnel", "--svg", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+    (tmp_path / "f").write_text("x")
+    assert main(["lines", "funnel", "--svg", str(tmp_path / "f" / "x.svg")]) == 2
+    assert "is not a directory" in capsys.readouterr().err
 
 
 SCRIPT = shutil.which("exactstreet")

@@ -16,13 +16,16 @@ SVG_NS = "{http://www.w3.org/2000/svg}"
 
 def _walk(capsys, *argv, code=None):
     """The JSON of ``exactstreet walk ... --json``.  With ``code=None`` the exit code must agree
-    with the verdicts: 1 exactly when a claim is refuted, else 0."""
+    with the verdicts (docs/cli.md): 1 when a claim is refuted, else 3 when t is not reached or
+    a claim is undecided, else 0."""
     got = main(["walk", *argv, "--json"])
     out, err = capsys.readouterr()
     obj = json.loads(out)
     if code is None:
-        refuted = any(c["status"] == "refuted" for c in obj.get("claims", []))
-        assert got == (1 if refuted else 0), err
+        status = {c["status"] for c in obj.get("claims", [])}
+        expected = 1 if "refuted" in status else \
+            3 if "undecided" in status or not obj["reached"] else 0
+        assert got == expected, err
     else:
         assert got == code, err
     return obj
@@ -176,3 +179,48 @@ def test_bad_input(capsys, argv, field):
     out, err = capsys.readouterr()
     assert err.startswith("exactstreet: error:") and err.count("\n") == 1 and field in err
     assert "Traceback" not in err
+
+
+def test_t_not_reached_is_exit_3(capsys):
+    # issue 16: --max-moves 1 used to exit 0 although t was not reached
+    assert main(["walk", "wide-funnel", "--max-moves", "1"]) == 3
+    out, err = capsys.readouterr()
+    assert "ratio: none (t not reached)" in out
+    assert err.splitlines()[0] == ("exactstreet: undecided: t not reached after 1 move (the "
+                                   "--max-moves limit)")
+    assert "exactstreet: undecided: terminates: the walk ended max-moves" in err
+    obj = _walk(capsys, "wide-funnel", "--max-moves", "1", code=3)
+    assert obj["reached"] is False and obj["outcome"] == "max-moves"
+
+
+def test_a_sweep_scale_not_reached_is_exit_3(capsys, monkeypatch):
+    # the walk at scale 1 reaches t in 8 moves, the one at scale 4 needs 10: exit 3, and the
+    # reason of the scale in full (the text used to cut it at 60 characters)
+    import exactstreet.cli.walk as walk_cli
+
+    monkeypatch.setattr(walk_cli, "SWEEP", (0, 2))
+    assert main(["walk", "wide-funnel", "--max-moves", "8", "--scale-sweep"]) == 3
+    out, err = capsys.readouterr()
+    assert err == "exactstreet: undecided: scale 2^2: t not reached: max-moves\n"
+    assert "k =  0 (x 1): ratio 7.020163678003048, 8 moves, reached" in out
+    assert "k =  2 (x 4): ratio -, 8 moves, max-moves" in out
+    obj = _walk(capsys, "wide-funnel", "--max-moves", "8", "--scale-sweep", code=3)
+    assert obj["reached"] and [r["outcome"] for r in obj["scale_sweep"]] == ["reached",
+                                                                             "max-moves"]
+    long = "undecided: " + "x" * 300
+    text = "\n".join(walk_cli._sweep_text([{"k": 3, "scale": "8", "ratio": None,
+                                            "n_moves": 7, "outcome": long, "above_9": None}]))
+    assert text.endswith(long)
+
+
+def test_a_sweep_scale_above_9_is_a_refutation(capsys, monkeypatch):
+    # det-ratio-9 fails on lopsided-funnel scaled by 1/64 (ratio 10.17): exit 1, as for any
+    # refuted claim
+    import exactstreet.cli.walk as walk_cli
+
+    monkeypatch.setattr(walk_cli, "SWEEP", (-6,))
+    obj = _walk(capsys, "lopsided-funnel", "--scale-sweep", code=1)
+    assert obj["scale_sweep"][0]["above_9"] is True
+    assert {c["status"] for c in obj["claims"]} == {"holds"}
+    obj = _walk(capsys, "lopsided-funnel", "--scale-sweep", "--strategy", "randomized",
+                code=0)  # one draw of the randomized strategy is no refutation of a bound 9

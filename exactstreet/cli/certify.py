@@ -20,9 +20,12 @@ randomized one only; every other claim with each strategy.  An exact predicate t
 decided while deciding one claim makes that claim ``undecided`` with the reason; the others are
 still decided.
 
-Exit codes: 0 when the certificate and the report were written — whatever the verdicts say (a
-refuted claim is a finding, not an error); 2 on bad input or an unwritable path (one line, no
-traceback), in which case nothing is written.
+Exit codes (``docs/cli.md``), once the certificate and the report are written: 0 every claim
+holds; 1 a claim is refuted, or the input is not a street for ``(s, t)``; 3 otherwise when a
+claim is undecided (also one left out with ``--skip``), each reason printed in full (standard
+error).  2 on bad input or an unwritable path (one line, no traceback), in which case nothing is
+written.  Output paths follow ``docs/cli.md``: ``-o`` and ``--report`` must name a file in an
+existing directory; only the default directory ``exactstreet-out/`` is created.
 """
 
 from __future__ import annotations
@@ -47,14 +50,26 @@ from ..claims import (
 )
 from ..errors import InputError, UndecidedError
 from ..examples import DEFAULT
+from ..files import DEFAULT_OUTPUT_DIR, check_output_path
 from ..formats import FORMATS, StreetInput
 from ..rational import parse_rational
-from .common import EXIT_OK, emit_json, input_header, load_input, write_atomic
+from .common import (
+    EXIT_NOT_STREET,
+    EXIT_UNDECIDED,
+    emit_json,
+    exit_code,
+    input_header,
+    integer,
+    load_input,
+    report_undecided,
+    write_atomic,
+)
 
 __all__ = ["DEFAULT_DIR", "certifiable", "decide_all", "default_paths", "plan", "register", "run"]
 
-#: Where the certificate and the report go when ``-o`` is not given.
-DEFAULT_DIR = "exactstreet-out"
+#: Where the certificate and the report go when ``-o`` is not given (the one directory
+#: exactstreet creates, :data:`exactstreet.files.DEFAULT_OUTPUT_DIR`).
+DEFAULT_DIR = DEFAULT_OUTPUT_DIR
 
 STRATEGIES = ("deterministic", "randomized")
 
@@ -76,16 +91,16 @@ def register(sub: Any) -> None:
                         f"'exactstreet examples'; default {DEFAULT})")
     p.add_argument("--format", choices=FORMATS, default=None,
                    help="input format (default: by extension, else by content)")
-    p.add_argument("--s", type=int, default=None, metavar="I",
+    p.add_argument("--s", type=integer, default=None, metavar="I",
                    help="start vertex (input index; overrides the file's s)")
-    p.add_argument("--t", type=int, default=None, metavar="J",
+    p.add_argument("--t", type=integer, default=None, metavar="J",
                    help="target vertex (input index; overrides the file's t)")
     p.add_argument("--strategy", choices=("both", *STRATEGIES), default="both",
                    help="which strategies walk (default both)")
     p.add_argument("--reading", default="oracle",
                    help="how the robot names g_l, g_r for the walk claims: oracle (default), "
                         "scan or adjacent; identify-<reading> claims always use their reading")
-    p.add_argument("--seed", type=int, default=0,
+    p.add_argument("--seed", type=integer, default=0,
                    help="seed of the randomized strategy's draws (default 0)")
     p.add_argument("--eps", default=None, metavar="E",
                    help="a fixed eps in [0, 1) for every funnel of the randomized strategy, "
@@ -94,7 +109,7 @@ def register(sub: Any) -> None:
                    help="the side of the odd funnel stages (deterministic, or with --eps)")
     p.add_argument("--unit", default="1", metavar="U",
                    help="the step unit u, an exact positive number (default 1)")
-    p.add_argument("--max-moves", type=int, default=200, metavar="N",
+    p.add_argument("--max-moves", type=integer, default=200, metavar="N",
                    help="a walk not at t after N moves is undecided (default 200)")
     p.add_argument("-o", "--output", default=None, metavar="CERT",
                    help=f"the certificate (default {DEFAULT_DIR}/<name>.cert.json)")
@@ -143,8 +158,8 @@ def _stops(text: str | None) -> list[int] | None:
     out = []
     for part in text.split(","):
         try:
-            k = int(part.strip())
-        except ValueError:
+            k = integer(part)
+        except argparse.ArgumentTypeError:
             raise InputError(f"--visibility-at: {part.strip()!r} is not a stop number",
                              field="--visibility-at") from None
         if k < 0:
@@ -233,12 +248,10 @@ def certifiable(entries: list[tuple[str, WalkParams, Decision]], names: tuple[st
 # -- output -------------------------------------------------------------------------------------
 
 
-def _prepare_dir(path: Path, option: str) -> None:
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"{option} {path}: cannot create the directory {path.parent}: "
-                         f"{exc.strerror or exc}", field=option) from None
+def _prepare_dir(path: Path, option: str, default: bool) -> None:
+    """The output rule of :func:`exactstreet.files.check_output_path`: the parent must exist,
+    except the default directory, which is created."""
+    check_output_path(path, option, create_default=default)
 
 
 def _write(path: Path, option: str, write: Any) -> None:
@@ -289,9 +302,15 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_report and report_path.resolve() == cert_path.resolve():
         raise InputError(f"--report {report_path}: the same file as the certificate",
                          field="--report")
+    # the default paths lie in the default directory, which is made only when writing
+    defaults = {"-o": args.output is None,
+                "--report": args.report is None and args.output is None}
     for path, option in ((cert_path, "-o"), (report_path, "--report")):
-        if path.is_dir() and (option == "-o" or not args.no_report):
-            raise InputError(f"{option} {path}: is a directory", field=option)
+        if option == "-o" or not args.no_report:
+            if defaults[option] and not path.parent.exists():
+                check_output_path(path.parent, option)
+            else:
+                check_output_path(path, option)
     strategies = STRATEGIES if args.strategy == "both" else (args.strategy,)
     entries = decide_all(street, plan(strategies, base), skip=skip)
     in_cert = certifiable(entries, certificates.CERTIFIABLE)
@@ -309,9 +328,9 @@ def run(args: argparse.Namespace) -> int:
             certificate=os.path.relpath(cert_path, report_path.parent),
             certificate_sha256=_DIGEST_SLOT, certified=checked,
             stops=None if stops is None else {s: stops for s in strategies})
-    _prepare_dir(cert_path, "-o")
+    _prepare_dir(cert_path, "-o", defaults["-o"])
     if report_html is not None:
-        _prepare_dir(report_path, "--report")
+        _prepare_dir(report_path, "--report", defaults["--report"])
     _write(cert_path, "-o", lambda: certificates.write_certificate(cert_path, cert))
     digest = hashlib.sha256(cert_path.read_bytes()).hexdigest()
     if report_html is not None:
@@ -335,7 +354,7 @@ def run(args: argparse.Namespace) -> int:
             "certificate_sha256": digest,
             "report": None if report_html is None else str(report_path),
         })
-        return EXIT_OK
+        return _exit(street, entries)
     P = inp.polygon
     print(f"{inp.label}: {P.n} vertices, s = {inp.s}, t = {inp.t}")
     for line in _table(entries, strategies):
@@ -343,4 +362,19 @@ def run(args: argparse.Namespace) -> int:
     print(f"certificate written to {cert_path}")
     if report_html is not None:
         print(f"report written to {report_path}")
-    return EXIT_OK
+    return _exit(street, entries)
+
+
+def _exit(street: Any, entries: list[tuple[str, WalkParams, Decision]]) -> int:
+    """The exit code (module docstring); each undecided claim's reason on standard error."""
+    from ..street import decide_street
+
+    if not decide_street(street).street:
+        return EXIT_NOT_STREET
+    code = exit_code(d.verdict.status for _, _, d in entries)
+    if code == EXIT_UNDECIDED:
+        for claim, params, d in entries:
+            if d.verdict.status == "undecided":
+                who = "" if claim == "street-check" else f" ({params.strategy})"
+                report_undecided(f"{claim}{who}: {d.verdict.detail}")
+    return code

@@ -18,12 +18,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
+from collections.abc import Iterable
 from typing import Any
 
 from .. import examples
 from ..errors import ExactStreetError, InputError, InvalidPolygonError, UndecidedError
-from ..files import write_atomic  # noqa: F401 - re-exported for the subcommands
+from ..files import check_output_path, write_atomic  # noqa: F401 - re-exported
 from ..formats import FORMATS, StreetInput, parse_text, read_street_file
 from ..kernel import Point
 from ..rational import Q, rational_to_str
@@ -34,12 +36,16 @@ __all__ = [
     "EXIT_OK",
     "EXIT_UNDECIDED",
     "add_input_arguments",
+    "check_output_path",
     "emit_json",
     "error_line",
+    "exit_code",
     "handle_error",
+    "integer",
     "load_input",
     "point_json",
     "q_json",
+    "report_undecided",
     "segment_json",
     "write_atomic",
 ]
@@ -50,8 +56,38 @@ EXIT_OK = 0
 EXIT_NOT_STREET = 1
 #: Invalid input or usage (argparse's own usage error code).
 EXIT_INVALID = 2
-#: An exact predicate could not be decided (reported, never guessed).
+#: Something was not decided: an exact predicate beyond the budget, a claim left undecided, a
+#: walk that did not reach ``t`` (reported with the reason, never guessed).
 EXIT_UNDECIDED = 3
+
+
+def exit_code(statuses: Iterable[str], *, complete: bool = True) -> int:
+    """The exit code of a command that decides claims (the table of ``docs/cli.md``).
+
+    :data:`EXIT_NOT_STREET` (1) when any status is ``refuted``: a refutation is a finding that
+    the undecided rest cannot undo; else :data:`EXIT_UNDECIDED` (3) when any is ``undecided``
+    or the run is not ``complete`` (a walk that did not reach ``t``); else :data:`EXIT_OK`.
+    """
+    seen = set(statuses)
+    if "refuted" in seen:
+        return EXIT_NOT_STREET
+    if "undecided" in seen or not complete:
+        return EXIT_UNDECIDED
+    return EXIT_OK
+
+
+def report_undecided(reason: str) -> None:
+    """The one line on standard error that goes with exit code 3: what was not decided."""
+    print(f"exactstreet: undecided: {' '.join(reason.split())}", file=sys.stderr)
+
+
+def integer(text: str) -> int:
+    """An ``argparse`` type: a decimal integer in ASCII digits (``int`` alone also reads
+    ``"\u0662"`` or a fullwidth ``"\uff12"`` as 2, which no reader of the command would)."""
+    t = text.strip()
+    if not (t.isascii() and re.fullmatch(r"[+-]?[0-9]+", t)):
+        raise argparse.ArgumentTypeError(f"expected an integer in digits 0-9, got {text!r}")
+    return int(t)
 
 
 def add_input_arguments(parser: argparse.ArgumentParser, *, st: bool = True) -> None:
@@ -62,9 +98,9 @@ def add_input_arguments(parser: argparse.ArgumentParser, *, st: bool = True) -> 
     parser.add_argument("--format", choices=FORMATS, default=None,
                         help="input format (default: by extension, else by content)")
     if st:
-        parser.add_argument("--s", type=int, default=None, metavar="I",
+        parser.add_argument("--s", type=integer, default=None, metavar="I",
                             help="start vertex (input index; overrides the file's s)")
-        parser.add_argument("--t", type=int, default=None, metavar="J",
+        parser.add_argument("--t", type=integer, default=None, metavar="J",
                             help="target vertex (input index; overrides the file's t)")
 
 

@@ -15,10 +15,10 @@ stops evaluating boxes after ``S`` seconds and reports the ones left as unbounde
 ``[lo, inf)``; ``"stopped": "time limit"`` in the JSON; the checkpoint keeps them pending);
 ``--jobs N`` evaluates boxes in ``N`` worker processes (same pieces and enclosure as one job).
 
-Exit codes: 0 the claim holds, 1 refuted, 2 invalid input (or not a street, or a checkpoint of
-another run or corrupt), 3 undecided (also after a time limit that leaves it open), 130
-interrupted (Ctrl-C; with ``--checkpoint`` the message says where the run is kept and how to
-resume it).
+Exit codes (``docs/cli.md``): 0 the claim holds, 1 refuted or not a street (as ``check`` and
+``walk``), 2 invalid input (or a checkpoint of another run or corrupt, or an output path in a
+missing directory), 3 undecided (also after a time limit that leaves it open), 130 interrupted
+(Ctrl-C; with ``--checkpoint`` the message says where the run is kept and how to resume it).
 The method and its proofs: ``docs/expect.md``.
 """
 
@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import io
 import math
-import os
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -40,9 +39,12 @@ from .common import (
     EXIT_OK,
     EXIT_UNDECIDED,
     add_input_arguments,
+    check_output_path,
     emit_json,
     input_header,
+    integer,
     load_input,
+    report_undecided,
     write_atomic,
 )
 
@@ -64,18 +66,18 @@ def register(sub: Any) -> None:
     p.add_argument("--reading", default="oracle",
                    help="how the robot names g_l, g_r: oracle (default), scan, adjacent")
     p.add_argument("--unit", default="1", metavar="Q", help="step unit u (exact rational)")
-    p.add_argument("--max-pieces", type=int, default=4000, metavar="N",
+    p.add_argument("--max-pieces", type=integer, default=4000, metavar="N",
                    help="stop refining at N pieces (default 4000)")
-    p.add_argument("--mc", type=int, default=0, metavar="N",
+    p.add_argument("--mc", type=integer, default=0, metavar="N",
                    help="also a Monte Carlo cross-check with N walks (default: none)")
-    p.add_argument("--seed", type=int, default=0, help="first seed of the Monte Carlo walks")
+    p.add_argument("--seed", type=integer, default=0, help="first seed of the Monte Carlo walks")
     p.add_argument("--plot", default=None, metavar="FILE",
                    help="draw the ratio against eps for both coins (.png or .svg)")
     p.add_argument("--checkpoint", default=None, metavar="F.json",
                    help="keep the evaluated boxes in F.json and resume from it if it exists")
     p.add_argument("--time-limit", default=None, metavar="SECONDS",
                    help="stop evaluating boxes after SECONDS (the rest reported unbounded)")
-    p.add_argument("--jobs", type=int, default=1, metavar="N",
+    p.add_argument("--jobs", type=integer, default=1, metavar="N",
                    help="evaluate boxes in N worker processes (default 1)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -87,6 +89,8 @@ def parse_seconds(text: str | None) -> float | None:
     if text is None:
         return None
     try:
+        if not text.isascii():  # float() reads "\uff12" as 2
+            raise ValueError(text)
         v = float(text)
     except ValueError:
         v = math.nan
@@ -97,18 +101,15 @@ def parse_seconds(text: str | None) -> float | None:
 
 
 def _check_checkpoint(path: str | None) -> None:
-    if path is None:
-        return
-    parent = os.path.dirname(path) or "."
-    if not os.path.isdir(parent):
-        raise InputError(f"--checkpoint: no such directory: {parent!r}", field="checkpoint")
-    if os.path.isdir(path):
-        raise InputError(f"--checkpoint: {path!r} is a directory", field="checkpoint")
+    if path is not None:
+        check_output_path(path, "--checkpoint")
 
 
 def parse_tol(text: str, what: str = "tol") -> Any:
     """An exact positive rational from ``"1e-6"``, ``"0.001"`` or ``"1/1000"``."""
     try:
+        if not text.isascii():  # Fraction() reads "\u0662" as 2
+            raise ValueError(text)
         q = Fraction(text.strip())
     except (ValueError, ZeroDivisionError):
         raise InputError(f"--{what}: not an exact number: {text!r}", field=what) from None
@@ -130,6 +131,8 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None and Path(args.plot).suffix.lower() not in (".png", ".svg"):
         raise InputError(f"--plot: the file must end in .png or .svg, got {args.plot!r}",
                          field="plot")
+    if args.plot is not None:
+        check_output_path(args.plot, "--plot")
     if args.max_pieces < 1:
         raise InputError("--max-pieces must be at least 1", field="max-pieces")
     if args.jobs < 1:
@@ -173,6 +176,8 @@ def run(args: argparse.Namespace) -> int:
     lo_txt = decimal_down(e.lo, 12)
     hi_txt = "inf" if e.hi is None else decimal_up(e.hi, 12)
     code = {"holds": EXIT_OK, "refuted": EXIT_NOT_STREET}.get(v.status, EXIT_UNDECIDED)
+    if code == EXIT_UNDECIDED:
+        report_undecided(f"{v.claim}: {v.detail}")
     if args.json:
         out: dict[str, Any] = {
             **input_header(inp),

@@ -18,7 +18,7 @@ from ..critical import CriticalLine, critical_lines
 from ..formats import StreetInput
 from ..polygon import Hit, Polygon, format_point
 from .common import EXIT_OK, add_input_arguments, emit_json, input_header, load_input, point_json
-from .see import write_svg
+from .see import check_svg, write_svg
 
 __all__ = ["draw_lines", "line_json", "register", "run", "sorted_lines"]
 
@@ -109,6 +109,7 @@ def draw_lines(inp: StreetInput, lines: list[CriticalLine]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_svg(args)
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
     P = inp.polygon
     lines = sorted_lines(P)

@@ -20,7 +20,7 @@ from ..events import motion_events
 from ..gnt import GapNode
 from ..polygon import Polygon, format_point
 from ..rational import parse_rational, rational_to_str
-from .common import EXIT_OK, add_input_arguments, emit_json, input_header, load_input
+from .common import EXIT_OK, add_input_arguments, emit_json, input_header, integer, load_input
 
 __all__ = ["register", "run"]
 
@@ -51,8 +51,8 @@ def _number_json(x: Any) -> dict[str, str]:
 
 def _index(text: str, n: int, field: str) -> int:
     try:
-        k = int(text)
-    except ValueError:
+        k = integer(text)
+    except argparse.ArgumentTypeError:
         raise InputError(f"{field}: expected a vertex index, got {text!r}", field=field) from None
     if not 0 <= k < n:
         raise InputError(f"{field}: vertex index {k} is out of range 0..{n - 1}", field=field)

@@ -29,6 +29,7 @@ from ..visibility import visibility_polygon
 from .common import (
     EXIT_OK,
     add_input_arguments,
+    check_output_path,
     emit_json,
     input_header,
     load_input,
@@ -36,8 +37,8 @@ from .common import (
     write_atomic,
 )
 
-__all__ = ["View", "draw_view", "observe", "parse_point", "pocket_vertices", "register", "run",
-           "view_json", "write_svg"]
+__all__ = ["View", "check_svg", "draw_view", "observe", "parse_point", "pocket_vertices",
+           "register", "run", "view_json", "write_svg"]
 
 
 def register(sub: Any) -> None:
@@ -255,7 +256,14 @@ def write_svg(path: str, text: str) -> None:
                          field="--svg") from None
 
 
+def check_svg(args: argparse.Namespace) -> None:
+    """Refuse a ``--svg`` path that cannot be written before any work (``docs/cli.md``)."""
+    if args.svg is not None:
+        check_output_path(args.svg, "--svg")
+
+
 def run(args: argparse.Namespace) -> int:
+    check_svg(args)
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
     v = observe(inp, parse_point(args.at))
     if args.svg is not None:

@@ -15,10 +15,13 @@ and events, and the verdicts.  ``--scale-sweep`` walks the street scaled by ``2^
 doubling line search, whose ratio 9 holds only for targets at least one unit away, so the sweep
 shows how the ratio depends on the street's size relative to the step unit.
 
-Exit codes: 0 the walk reached ``t`` and no claim is refuted; 1 a claim is refuted, or the input
-is not a street for ``(s, t)`` (the paper's claims are about streets: nothing is walked); 2 bad
-input; 3 the walk ended undecided (an exact predicate beyond the budget, or a change the world
-could not explain).  JSON keys are listed in ``docs/cli-walk.md``.
+Exit codes (``docs/cli.md``): 0 the walk reached ``t`` and no claim is refuted or undecided;
+1 a claim is refuted (with ``--scale-sweep``, also a deterministic walk of a scaled street above
+9), or the input is not a street for ``(s, t)`` (the paper's claims are about streets: nothing is
+walked); 2 bad input; 3 otherwise when something is not decided: ``t`` not reached (after
+``--max-moves``, an exact predicate beyond the budget, a change the world could not explain, a
+lost robot), a claim undecided, or a scale of the sweep not reached; the reason is printed in
+full (standard error).  JSON keys are listed in ``docs/cli-walk.md``.
 
 Exact forms: rationals as ``"p/q"``; algebraic numbers as the expression text of
 :mod:`exactstreet.algebraic` written out as a tree, cut at :data:`EXACT_TEXT_LIMIT` characters
@@ -41,12 +44,14 @@ from ..rational import Q, parse_rational, rational_to_str
 from ..street import Street, decide_street
 from .common import (
     EXIT_NOT_STREET,
-    EXIT_OK,
     EXIT_UNDECIDED,
     add_input_arguments,
     emit_json,
+    exit_code,
     input_header,
+    integer,
     load_input,
+    report_undecided,
 )
 
 __all__ = ["DIGITS", "EXACT_TEXT_LIMIT", "SWEEP", "WalkOptions", "build_policy", "number_json",
@@ -79,11 +84,11 @@ def register(sub: Any) -> None:
     p.add_argument("--eps", default=None, metavar="Q",
                    help="randomized: an exact eps in [0, 1) for every funnel (steps of "
                         "u*2^eps, an algebraic number); default: drawn with --seed")
-    p.add_argument("--seed", type=int, default=None, metavar="N",
+    p.add_argument("--seed", type=integer, default=None, metavar="N",
                    help="randomized: seed of the draw of 2^eps and the coin (default 0)")
     p.add_argument("--unit", default="1", metavar="Q", help="step unit u, an exact positive "
                                                            "rational (default 1)")
-    p.add_argument("--max-moves", type=int, default=200, metavar="N",
+    p.add_argument("--max-moves", type=integer, default=200, metavar="N",
                    help="stop undecided after N moves (default 200)")
     p.add_argument("--scale-sweep", action="store_true",
                    help="also walk the street scaled by 2^k, k = -6..6, unit fixed")
@@ -354,7 +359,7 @@ def _sweep_text(rows: list[dict[str, Any]]) -> list[str]:
         ratio = "-" if r["ratio"] is None else r["ratio"]["decimal"]
         flag = "  > 9" if r["above_9"] else ""
         lines.append(f"  k = {r['k']:>2} (x {r['scale']}): ratio {ratio}, {r['n_moves']} moves, "
-                     f"{r['outcome'][:60]}{flag}")
+                     f"{r['outcome']}{flag}")
     return lines
 
 
@@ -380,8 +385,9 @@ def _options(args: argparse.Namespace) -> WalkOptions:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .see import write_svg
+    from .see import check_svg, write_svg
 
+    check_svg(args)
     opts = _options(args)
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
     street = inp.street()
@@ -412,9 +418,34 @@ def run(args: argparse.Namespace) -> int:
                 print(line)
         if args.svg is not None:
             print(f"picture written to {args.svg}")
-    if walk.outcome.startswith("undecided"):
-        return EXIT_UNDECIDED
-    if any(v.status == "refuted" for v in verdicts):
-        return EXIT_NOT_STREET
-    return EXIT_OK
+    return _exit(walk, opts, verdicts, sweep)
+
+
+def _not_decided(walk: Any, verdicts: list[Any], sweep: list[dict[str, Any]] | None
+                 ) -> list[str]:
+    """Why the walk's result is not complete, one reason each, in full."""
+    why = []
+    if not walk.reached:
+        moves = f"{len(walk.steps)} move{'s' * (len(walk.steps) != 1)}"
+        why.append(f"t not reached after {moves} (the --max-moves limit)"
+                   if walk.outcome == "max-moves" else
+                   f"t not reached: the walk ended {walk.outcome} after {moves}")
+    why += [f"{v.claim}: {v.detail}" for v in verdicts if v.status == "undecided"]
+    why += [f"scale 2^{r['k']}: t not reached: {r['outcome']}" for r in sweep or ()
+            if r["outcome"] != "reached"]
+    return why
+
+
+def _exit(walk: Any, opts: WalkOptions, verdicts: list[Any],
+          sweep: list[dict[str, Any]] | None) -> int:
+    """The exit code (module docstring); the reasons of a 3 go to standard error."""
+    statuses = [v.status for v in verdicts]
+    # a deterministic walk above 9 at another scale refutes det-ratio-9 on that street
+    statuses += ["refuted" for r in sweep or () if r["above_9"] and not opts.randomized]
+    why = _not_decided(walk, verdicts, sweep)
+    code = exit_code(statuses, complete=not why)
+    if code == EXIT_UNDECIDED:
+        for reason in why:
+            report_undecided(reason)
+    return code
 
