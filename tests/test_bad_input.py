@@ -138,6 +138,21 @@ CASES = [
      ["WKT", "unexpected character"]),
     ("deep-nesting", "a.json", "[" * 100000 + "]" * 100000, [], ["malformed JSON"]),
     ("not-utf8", "a.json", b"\xff\xfe\x00{", [], ["not UTF-8"]),
+    # issue 16: the last of two values used to win silently; digits int() reads but no one else
+    ("duplicate-key", "a.json", '{"vertices": [[0, 0], [4, 0], [4, 4]], "s": 0, "t": 2, "s": 1}',
+     [], ["s: the key 's' appears twice in the top-level object"]),
+    ("duplicate-key-nested", "a.geojson",
+     '{"type": "Feature", "properties": {"t": 1, "t": 2}, "geometry": {"type": "Polygon", '
+     '"coordinates": [[[0, 0], [9, 0], [0, 9], [0, 0]]]}}', [],
+     ["properties.t: the key 't' appears twice in properties"]),
+    ("arabic-indic-digit", "a.json", _street(vertices=[[0, 0], ["\u0662", 0], [4, 4]]), [],
+     ["vertices[1][0]", "only ASCII digits"]),
+    ("fullwidth-digit", "a.json", _street(vertices=[[0, 0], [4, 0], [4, "\uff12/3"]]), [],
+     ["vertices[2][1]", "only ASCII digits"]),
+    ("geojson-s-twice", "a.geojson",
+     _json({"type": "Feature", "s": 0, "properties": {"s": 1, "t": 2},
+            "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [9, 0], [0, 9], [0, 0]]]}}),
+     [], ["s is given twice, as s and properties.s"]),
 ]
 
 
@@ -216,6 +231,11 @@ def test_unreadable(tmp_path, capsys):
 @pytest.mark.parametrize("argv", [
     ["check"], ["check", "funnel", "--method", "guess"], ["check", "funnel", "--s", "x"],
     ["frobnicate"], ["check", "funnel", "--bogus"], ["--bogus"],
+    # int() reads these as 1 and 2; the options take ASCII digits only
+    ["check", "funnel", "--s", "\uff11"], ["walk", "funnel", "--max-moves", "\u0662"],
+    ["walk", "funnel", "--unit", "\u0662"], ["expect", "funnel", "--tol", "\uff11/9"],
+    ["expect", "funnel", "--time-limit", "\uff11"], ["move", "funnel", "--from", "v0",
+                                                       "--toward", "\u0662"],
 ])
 def test_usage_errors(capsys, argv):
     assert main(argv) == 2
@@ -223,6 +243,8 @@ def test_usage_errors(capsys, argv):
     assert "Traceback" not in out + err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and ": error: " in lines[0]
+    if any(not a.isascii() for a in argv):
+        assert "digit" in lines[0] or "not an exact number" in lines[0], lines[0]
 
 
 def test_examples_unknown_name(capsys):

@@ -188,3 +188,16 @@ def test_default_directory_is_created_only_there(tmp_path, monkeypatch):
     assert code == 3, err
     assert sorted(p.name for p in (tmp_path / "exactstreet-out").iterdir()) == [
         "straight-corridor.cert.json", "straight-corridor.report.html"]
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o007])
+def test_written_files_honour_the_umask(tmp_path, umask):
+    # they used to be 0600 (mkstemp's mode) whatever the umask
+    old = os.umask(umask)
+    try:
+        code, _, err = _run("straight-corridor", "-o", str(tmp_path / "c.json"), *FAST)
+    finally:
+        os.umask(old)
+    assert code == 3, err
+    for name in ("c.json", "c.report.html"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o666 & ~umask, name

@@ -439,3 +439,14 @@ def test_console_script_no_traceback(argv):
 def test_console_script_lists_the_new_commands():
     proc = subprocess.run([SCRIPT, "--help"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0 and "see" in proc.stdout and "lines" in proc.stdout
+
+
+def test_svg_honours_the_umask(tmp_path, capsys):
+    import os
+
+    old = os.umask(0o002)
+    try:
+        assert main(["see", "funnel", "--at", "1,2", "--svg", str(tmp_path / "v.svg")]) == 0
+    finally:
+        os.umask(old)
+    assert (tmp_path / "v.svg").stat().st_mode & 0o777 == 0o664

@@ -179,3 +179,100 @@ def test_clockwise_input_keeps_input_indices():
     assert input_vertices(P) == _pts(cw)
     street = inp.street()
     assert P.vertices[street.s] == _pts(cw)[1] and P.vertices[street.t] == _pts(cw)[3]
+
+
+# -- issue 16: repeated keys, digits, where GeoJSON keeps s and t, how files are written -------
+
+
+def test_a_repeated_key_is_refused_naming_it():
+    text = '{"vertices": [[0, 0], [1, 0], [0, 1]], "s": 0, "t": 2, "s": 1}'
+    with pytest.raises(InputError, match=r"s: the key 's' appears twice") as info:
+        parse_json(text)
+    assert info.value.field == "s"
+    nested = ('{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": '
+              '{"name": "a", "name": "b"}, "geometry": null}]}')
+    with pytest.raises(InputError, match=r"appears twice in features\[0\]\.properties") as info:
+        parse_geojson(nested)
+    assert info.value.field == "features[0].properties.name"
+    # the same key in two different objects is no repetition
+    ok = {"type": "Feature", "properties": {"type": "x"},
+          "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [0, 1], [0, 0]]]}}
+    assert parse_geojson(json.dumps(ok)).polygon.n == 3
+
+
+@pytest.mark.parametrize("digit", ["\u0662", "\uff12", "\u0968", "\U0001d7da"])
+def test_digits_other_than_ascii_are_refused(digit):
+    # int("\u0662") == 2: without the rule these read as the number 2
+    assert int(digit) == 2
+    for text in (digit, f"1/{digit}", f"{digit}.5", f"1e{digit}"):
+        data = {"vertices": [[0, 0], [text, 0], [0, 1]]}
+        with pytest.raises(InputError, match=r"vertices\[1\]\[0\].*only ASCII digits"):
+            parse_json(json.dumps(data))
+        data = {"vertices": [[0, 0], [text, 0], [0, 1]]}
+        with pytest.raises(InputError):
+            parse_json(json.dumps(data, ensure_ascii=False))
+
+
+def test_geojson_s_t_at_the_top_level_or_in_properties():
+    geom = {"type": "Polygon", "coordinates": [[[0, 0], [2, 0], [2, 2], [0, 2], [0, 0]]]}
+    # issue 16: a Feature with top-level s/t used to say "s is missing"
+    feat = {"type": "Feature", "s": 1, "t": 3, "properties": None, "geometry": geom}
+    assert (parse_geojson(json.dumps(feat)).s, parse_geojson(json.dumps(feat)).t) == (1, 3)
+    assert parse_geojson(json.dumps({**geom, "s": 0, "t": 2})).street().t == 2
+    coll = {"type": "FeatureCollection", "s": 2, "t": 0,
+            "features": [{"type": "Feature", "properties": {"name": "sq"}, "geometry": geom}]}
+    inp = parse_geojson(json.dumps(coll))
+    assert (inp.s, inp.t, inp.name) == (2, 0, "sq")
+    # in two places: refused, not one picked
+    both = {**feat, "properties": {"t": 3}}
+    with pytest.raises(InputError, match=r"t is given twice, as t and properties\.t"):
+        parse_geojson(json.dumps(both))
+    # an error names the place it was read from
+    with pytest.raises(InputError, match=r"features\[0\]\.t: vertex index 9 is out of range"):
+        parse_geojson(json.dumps({"type": "FeatureCollection", "features": [
+            {"type": "Feature", "t": 9, "properties": {}, "geometry": geom}]}))
+    # missing: the message says where s and t go
+    with pytest.raises(InputError, match=r"s is missing: give \"s\" in the feature's "
+                                         r"\"properties\" \(or as a top-level member"):
+        parse_geojson(json.dumps(geom)).street()
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002, 0o027])
+def test_written_files_honour_the_umask(tmp_path, umask):
+    import os
+
+    from exactstreet.files import current_umask, write_atomic
+
+    old = os.umask(umask)
+    try:
+        assert current_umask() == umask
+        write_atomic(tmp_path / "a.txt", "text")
+        write_atomic(tmp_path / "b.bin", b"\x00")
+        write_atomic(tmp_path / "a.txt", "again")  # replacing keeps the rule
+    finally:
+        os.umask(old)
+    for name in ("a.txt", "b.bin"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o666 & ~umask
+    assert (tmp_path / "a.txt").read_text() == "again"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.bin"]  # no temporary left
+
+
+def test_output_path_rule(tmp_path, monkeypatch):
+    from exactstreet.files import DEFAULT_OUTPUT_DIR, check_output_path
+
+    assert check_output_path(tmp_path / "x.svg", "--svg") == tmp_path / "x.svg"
+    with pytest.raises(InputError, match=r"--svg .*: the directory .*/no/such does not exist"):
+        check_output_path(tmp_path / "no" / "such" / "x.svg", "--svg")
+    assert not (tmp_path / "no").exists()
+    with pytest.raises(InputError, match="is a directory"):
+        check_output_path(tmp_path, "-o")
+    # only the default directory is created, one level, and only when asked for
+    monkeypatch.chdir(tmp_path)
+    default = tmp_path / DEFAULT_OUTPUT_DIR / "c.json"
+    with pytest.raises(InputError, match="does not exist"):
+        check_output_path(default, "-o")
+    check_output_path(default, "-o", create_default=True)
+    assert default.parent.is_dir()
+    with pytest.raises(InputError, match=f"cannot create the directory .*a/{DEFAULT_OUTPUT_DIR}"):
+        check_output_path(tmp_path / "a" / DEFAULT_OUTPUT_DIR / "c.json", "-o",
+                          create_default=True)

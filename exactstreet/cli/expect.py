@@ -95,7 +95,8 @@ def parse_seconds(text: str | None) -> float | None:
     except ValueError:
         v = math.nan
     if not (math.isfinite(v) and v >= 0):
-        raise InputError(f"--time-limit must be a number of seconds >= 0, got {text!r}",
+        raise InputError(f"--time-limit must be a number of seconds >= 0 (digits 0-9), got "
+                         f"{text!r}",
                          field="time-limit")
     return v
 
@@ -112,7 +113,8 @@ def parse_tol(text: str, what: str = "tol") -> Any:
             raise ValueError(text)
         q = Fraction(text.strip())
     except (ValueError, ZeroDivisionError):
-        raise InputError(f"--{what}: not an exact number: {text!r}", field=what) from None
+        raise InputError(f"--{what}: not an exact number (digits 0-9: '1e-6', '1/1000'): "
+                         f"{text!r}", field=what) from None
     if q <= 0:
         raise InputError(f"--{what} must be positive, got {text!r}", field=what)
     return Q(q.numerator, q.denominator)

@@ -53,7 +53,8 @@ def _index(text: str, n: int, field: str) -> int:
     try:
         k = integer(text)
     except argparse.ArgumentTypeError:
-        raise InputError(f"{field}: expected a vertex index, got {text!r}", field=field) from None
+        raise InputError(f"{field}: expected a vertex index (digits 0-9), got {text!r}",
+                         field=field) from None
     if not 0 <= k < n:
         raise InputError(f"{field}: vertex index {k} is out of range 0..{n - 1}", field=field)
     return k
