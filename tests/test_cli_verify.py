@@ -81,3 +81,17 @@ def test_not_utf8(tmp_path, capsys):
     p.write_bytes(b"\xff\xfe\x00")
     assert main(["verify", str(p)]) == 2
     assert "UTF-8" in capsys.readouterr().err
+
+
+def test_a_repeated_key_is_unreadable(tmp_path, capsys, cert):
+    # json keeps the last of two values silently: the certificate would say what its reader
+    # picks, so it is refused (exit 2) naming the key and its object
+    text = json.dumps(cert)
+    assert text.endswith("}")
+    assert main(["verify", _write(tmp_path, text[:-1] + ', "version": 1}')]) == 2
+    err = capsys.readouterr().err
+    assert "the key 'version' appears twice in the top-level object" in err
+    inner = json.dumps({**cert, "instance": {**cert["instance"]}}).replace(
+        '"instance": {', '"instance": {"s": 0, ', 1)
+    assert main(["verify", _write(tmp_path, inner)]) == 2
+    assert "instance.s: the key 's' appears twice" in capsys.readouterr().err

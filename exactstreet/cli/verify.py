@@ -2,9 +2,12 @@
 
 Exit codes: 0 the certificate is valid (every verdict re-derived as stated), 1 invalid (the first
 failing step is named on standard error, or in ``failing_step`` with ``--json``), 2 unreadable
-(no such file, not UTF-8, not JSON — e.g. truncated).  The check itself is
-:func:`exactstreet.checker.check`, which uses only the Python standard library and none of the
-pipeline; this command only reads the file and reports.  ``-`` reads standard input.
+(no such file, not UTF-8, not JSON — e.g. truncated —, or an object that repeats a key, which
+JSON readers resolve differently).  The exit code is about the certificate: a valid certificate
+whose verdicts are ``undecided`` or ``refuted`` exits 0, and lists them (``docs/cli.md``).
+The check itself is :func:`exactstreet.checker.check`, which uses only the Python standard
+library and none of the pipeline; this command only reads the file and reports.  ``-`` reads
+standard input.
 
 ``--json`` prints ``{"valid", "certificate", "failing_step", "verdicts": [{"claim",
 "status"}]}``; the certificate format is ``docs/certificates.md``.
@@ -18,6 +21,7 @@ from typing import Any
 
 from .. import checker
 from ..errors import InputError
+from ..files import DuplicateKeyError, strict_json_loads
 from .common import EXIT_NOT_STREET, EXIT_OK, emit_json
 
 __all__ = ["EXIT_INVALID_CERT", "read_text", "register", "run"]
@@ -54,6 +58,13 @@ def read_text(spec: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     text = read_text(args.cert)
+    try:
+        # the checker's own reader keeps the last of a repeated key; refuse the file first
+        strict_json_loads(text)
+    except DuplicateKeyError as exc:
+        raise InputError(f"{args.cert}: {exc}", field=exc.field) from None
+    except ValueError:
+        pass  # not JSON: the checker's reader says so below
     try:
         cert = checker.loads(text)
     except ValueError as exc:  # json.JSONDecodeError is a ValueError
