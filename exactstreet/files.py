@@ -10,8 +10,9 @@ Permissions: a written file gets the mode a plain ``open(path, "w")`` would give
 otherwise stay on the result whatever the user's umask).
 
 Output paths (:func:`check_output_path`; ``docs/cli.md``): the parent directory of an output
-must exist; exactstreet creates no directory except its own default output directory
-(:data:`DEFAULT_OUTPUT_DIR`), so a mistyped path is refused instead of growing a tree.
+must exist; exactstreet creates no directory except its own output directory
+(:data:`DEFAULT_OUTPUT_DIR`, one level, in an existing directory), so a mistyped path is refused
+instead of growing a tree.
 
 Strict JSON (:func:`strict_json_loads`): an object with a repeated key is refused (Python's
 ``json`` keeps the last value silently, so ``"s": 0 ... "s": 1`` would mean ``s = 1`` with no
@@ -79,27 +80,30 @@ def write_atomic(path: str | os.PathLike[str],
 
 
 def check_output_path(path: str | os.PathLike[str], option: str, *,
-                      create_default: bool = False) -> Path:
-    """Check, before any work, that ``path`` can be an output of option ``option``.
+                      create: bool = False) -> Path:
+    """Check that ``path`` can be an output file of option ``option`` (``docs/cli.md``).
 
     Refused with an :class:`InputError` (exit 2) naming the option: a path that is a directory,
-    and a path whose parent directory does not exist (or is not a directory).  The one exception
-    is ``create_default``: the caller's default path under :data:`DEFAULT_OUTPUT_DIR`, whose
-    directory is created (only that one level, in an existing directory).
+    and a path whose parent directory does not exist (or is not a directory) -- unless that
+    parent is named :data:`DEFAULT_OUTPUT_DIR` and lies in an existing directory: exactstreet's
+    own output directory, which ``create=True`` makes (one level; callers check first without
+    ``create``, before any work, and create just before writing).
     """
     target = Path(path)
     parent = target.parent
     if target.is_dir():
         raise InputError(f"{option} {target}: is a directory", field=option)
-    if create_default and parent.name == DEFAULT_OUTPUT_DIR and not parent.exists():
-        try:
-            parent.mkdir()
-        except OSError as exc:
-            raise InputError(f"{option} {target}: cannot create the directory {parent}: "
-                             f"{exc.strerror or exc}", field=option) from None
+    if not parent.exists() and parent.name == DEFAULT_OUTPUT_DIR and parent.parent.is_dir():
+        if create:
+            try:
+                parent.mkdir(exist_ok=True)
+            except OSError as exc:
+                raise InputError(f"{option} {target}: cannot create the directory {parent}: "
+                                 f"{exc.strerror or exc}", field=option) from None
+        return target
     if not parent.exists():
         raise InputError(f"{option} {target}: the directory {parent} does not exist "
-                         "(exactstreet creates no directory but its default "
+                         "(exactstreet creates no directory but its own "
                          f"{DEFAULT_OUTPUT_DIR}/; create it first)", field=option)
     if not parent.is_dir():
         raise InputError(f"{option} {target}: {parent} is not a directory", field=option)

@@ -188,6 +188,11 @@ def test_default_directory_is_created_only_there(tmp_path, monkeypatch):
     assert code == 3, err
     assert sorted(p.name for p in (tmp_path / "exactstreet-out").iterdir()) == [
         "straight-corridor.cert.json", "straight-corridor.report.html"]
+    # named explicitly, exactstreet's own directory is made too (the README's tour does this)
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    code, _, err = _run("straight-corridor", "-o", str(sub / "exactstreet-out" / "w.json"), *FAST)
+    assert code == 3 and (sub / "exactstreet-out" / "w.report.html").is_file(), err
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o007])

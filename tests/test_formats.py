@@ -262,17 +262,16 @@ def test_output_path_rule(tmp_path, monkeypatch):
 
     assert check_output_path(tmp_path / "x.svg", "--svg") == tmp_path / "x.svg"
     with pytest.raises(InputError, match=r"--svg .*: the directory .*/no/such does not exist"):
-        check_output_path(tmp_path / "no" / "such" / "x.svg", "--svg")
+        check_output_path(tmp_path / "no" / "such" / "x.svg", "--svg", create=True)
     assert not (tmp_path / "no").exists()
     with pytest.raises(InputError, match="is a directory"):
         check_output_path(tmp_path, "-o")
-    # only the default directory is created, one level, and only when asked for
-    monkeypatch.chdir(tmp_path)
-    default = tmp_path / DEFAULT_OUTPUT_DIR / "c.json"
-    with pytest.raises(InputError, match="does not exist"):
-        check_output_path(default, "-o")
-    check_output_path(default, "-o", create_default=True)
-    assert default.parent.is_dir()
-    with pytest.raises(InputError, match=f"cannot create the directory .*a/{DEFAULT_OUTPUT_DIR}"):
-        check_output_path(tmp_path / "a" / DEFAULT_OUTPUT_DIR / "c.json", "-o",
-                          create_default=True)
+    # only exactstreet's own directory is created, one level, and only when asked to
+    own = tmp_path / DEFAULT_OUTPUT_DIR / "c.json"
+    check_output_path(own, "-o")
+    assert not own.parent.exists()
+    check_output_path(own, "-o", create=True)
+    assert own.parent.is_dir()
+    with pytest.raises(InputError, match=f"the directory .*a/{DEFAULT_OUTPUT_DIR} does not"):
+        check_output_path(tmp_path / "a" / DEFAULT_OUTPUT_DIR / "c.json", "-o", create=True)
+    assert not (tmp_path / "a").exists()

@@ -25,7 +25,7 @@ holds; 1 a claim is refuted, or the input is not a street for ``(s, t)``; 3 othe
 claim is undecided (also one left out with ``--skip``), each reason printed in full (standard
 error).  2 on bad input or an unwritable path (one line, no traceback), in which case nothing is
 written.  Output paths follow ``docs/cli.md``: ``-o`` and ``--report`` must name a file in an
-existing directory; only the default directory ``exactstreet-out/`` is created.
+existing directory, or in exactstreet's own ``exactstreet-out/``, which is created.
 """
 
 from __future__ import annotations
@@ -248,10 +248,10 @@ def certifiable(entries: list[tuple[str, WalkParams, Decision]], names: tuple[st
 # -- output -------------------------------------------------------------------------------------
 
 
-def _prepare_dir(path: Path, option: str, default: bool) -> None:
+def _prepare_dir(path: Path, option: str) -> None:
     """The output rule of :func:`exactstreet.files.check_output_path`: the parent must exist,
-    except the default directory, which is created."""
-    check_output_path(path, option, create_default=default)
+    except exactstreet's own output directory, which is created now."""
+    check_output_path(path, option, create=True)
 
 
 def _write(path: Path, option: str, write: Any) -> None:
@@ -302,15 +302,9 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_report and report_path.resolve() == cert_path.resolve():
         raise InputError(f"--report {report_path}: the same file as the certificate",
                          field="--report")
-    # the default paths lie in the default directory, which is made only when writing
-    defaults = {"-o": args.output is None,
-                "--report": args.report is None and args.output is None}
     for path, option in ((cert_path, "-o"), (report_path, "--report")):
         if option == "-o" or not args.no_report:
-            if defaults[option] and not path.parent.exists():
-                check_output_path(path.parent, option)
-            else:
-                check_output_path(path, option)
+            check_output_path(path, option)  # before any work; directories made when writing
     strategies = STRATEGIES if args.strategy == "both" else (args.strategy,)
     entries = decide_all(street, plan(strategies, base), skip=skip)
     in_cert = certifiable(entries, certificates.CERTIFIABLE)
@@ -328,9 +322,9 @@ def run(args: argparse.Namespace) -> int:
             certificate=os.path.relpath(cert_path, report_path.parent),
             certificate_sha256=_DIGEST_SLOT, certified=checked,
             stops=None if stops is None else {s: stops for s in strategies})
-    _prepare_dir(cert_path, "-o", defaults["-o"])
+    _prepare_dir(cert_path, "-o")
     if report_html is not None:
-        _prepare_dir(report_path, "--report", defaults["--report"])
+        _prepare_dir(report_path, "--report")
     _write(cert_path, "-o", lambda: certificates.write_certificate(cert_path, cert))
     digest = hashlib.sha256(cert_path.read_bytes()).hexdigest()
     if report_html is not None:

@@ -149,6 +149,8 @@ def run(args: argparse.Namespace) -> int:
             emit_json({**input_header(inp), "street": False, "error": msg})
         print(f"exactstreet: {msg}", file=sys.stderr)
         return EXIT_NOT_STREET
+    if args.checkpoint is not None:
+        check_output_path(args.checkpoint, "--checkpoint", create=True)  # written all along
     try:
         e = expected_ratio(street, reading=args.reading, unit=unit, tol=tol,
                            max_pieces=args.max_pieces, checkpoint=args.checkpoint,
@@ -293,6 +295,7 @@ def write_plot(e: Any, path: str) -> None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     fmt = Path(path).suffix.lower().lstrip(".")
+    check_output_path(path, "--plot", create=True)
     if fmt == "svg":
         buf = io.StringIO()
         fig.savefig(buf, format="svg")

@@ -250,6 +250,7 @@ def draw_view(inp: StreetInput, v: View) -> str:
 def write_svg(path: str, text: str) -> None:
     """Write a picture atomically; an unwritable path is bad input (exit 2), not a traceback."""
     try:
+        check_output_path(path, "--svg", create=True)
         write_atomic(path, text)
     except OSError as exc:
         raise InputError(f"--svg {path}: cannot write: {exc.strerror or exc}",
