@@ -51,6 +51,13 @@ def current_umask() -> int:
     return mask
 
 
+def _sync(fh: Any) -> None:
+    # on disk before the rename: after a crash the target is the old file or the new one,
+    # never an empty one (a rename can reach the disk before the data it names)
+    fh.flush()
+    os.fsync(fh.fileno())
+
+
 def write_atomic(path: str | os.PathLike[str],
                  data: str | bytes | Callable[[], Iterable[str]]) -> None:
     """Write ``data`` (text, bytes, or a callable yielding text chunks) to ``path`` atomically,
@@ -63,6 +70,7 @@ def write_atomic(path: str | os.PathLike[str],
         if isinstance(data, bytes):
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)
+                _sync(fh)
         else:
             with os.fdopen(fd, "w", encoding="utf-8") as fh:
                 if isinstance(data, str):
@@ -70,6 +78,7 @@ def write_atomic(path: str | os.PathLike[str],
                 else:
                     for chunk in data():
                         fh.write(chunk)
+                _sync(fh)
         os.replace(tmp, target)
     except BaseException:
         try:
