@@ -39,10 +39,10 @@ import time
 
 from exactstreet import algebraic, filters
 from exactstreet.algebraic import point_toward
+from exactstreet.builders import comb_street, zigzag_street
 from exactstreet.critical import critical_lines
 from exactstreet.gaps import sense_gaps
 from exactstreet.rational import Q
-from exactstreet.testing import comb_street, zigzag_street
 from exactstreet.visibility import is_visible
 from exactstreet.world import World
 
