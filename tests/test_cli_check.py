@@ -56,8 +56,8 @@ def test_human_output(capsys):
 def test_bare_command_runs_the_default_example(capsys, tmp_path, monkeypatch):
     # the main job: certify the default example into ./exactstreet-out/
     monkeypatch.chdir(tmp_path)
-    # exit 1: the default example refutes det-ratio-9 (docs/cli.md: a refuted claim is 1)
-    assert main([]) == 1
+    # exit 0: every claim decided; for certify a refutation is a result (docs/cli.md)
+    assert main([]) == 0
     assert capsys.readouterr().out.startswith(f"{examples.DEFAULT}:")
     assert (tmp_path / "exactstreet-out" / f"{examples.DEFAULT}.cert.json").is_file()
 
@@ -193,4 +193,4 @@ def test_console_script(tmp_path):
                           text=True, timeout=120)
     assert proc.returncode == 1 and json.loads(proc.stdout)["street"] is False
     proc = subprocess.run([SCRIPT], capture_output=True, text=True, timeout=120, cwd=tmp_path)
-    assert proc.returncode == 1 and "street" in proc.stdout and "refuted" in proc.stdout
+    assert proc.returncode == 0 and "street" in proc.stdout and "refuted" in proc.stdout

@@ -21,9 +21,9 @@ decided while deciding one claim makes that claim ``undecided`` with the reason;
 still decided.
 
 Exit codes (``docs/cli.md``), once the certificate and the report are written: 0 every claim
-holds; 1 a claim is refuted, or the input is not a street for ``(s, t)``; 3 otherwise when a
-claim is undecided (also one left out with ``--skip``), each reason printed in full (standard
-error).  2 on bad input or an unwritable path (one line, no traceback), in which case nothing is
+is decided, ``holds`` or ``refuted`` (the certificate is the product, and a refutation in it is a
+finding, not a failure of the command); 1 the input is not a street for ``(s, t)``; 3 a claim is
+undecided (also one left out with ``--skip``), each reason printed in full (standard error).  2 on bad input or an unwritable path (one line, no traceback), in which case nothing is
 written.  Output paths follow ``docs/cli.md``: ``-o`` and ``--report`` must name a file in an
 existing directory, or in exactstreet's own ``exactstreet-out/``, which is created.
 """
@@ -85,7 +85,8 @@ def register(sub: Any) -> None:
                     f"example {DEFAULT!r}) with the deterministic and the randomized strategy, "
                     "write the certificate and a self-contained HTML report, and print the "
                     "verdicts and where the files are. Exit 0 when both files were written "
-                    "(a refuted claim is a finding), 2 on bad input.")
+                    "and every claim is decided (a refuted claim is a finding), 1 not a street, "
+                    "2 bad input, 3 a claim undecided or skipped.")
     p.add_argument("file", metavar="FILE", nargs="?", default=DEFAULT,
                    help="a .json/.geojson/.wkt file, '-' for stdin, or an example name (see "
                         f"'exactstreet examples'; default {DEFAULT})")
@@ -365,7 +366,8 @@ def _exit(street: Any, entries: list[tuple[str, WalkParams, Decision]]) -> int:
 
     if not decide_street(street).street:
         return EXIT_NOT_STREET
-    code = exit_code(d.verdict.status for _, _, d in entries)
+    # a refutation is written into the certificate: for certify it is a result like 'holds'
+    code = exit_code(d.verdict.status for _, _, d in entries if d.verdict.status != "refuted")
     if code == EXIT_UNDECIDED:
         for claim, params, d in entries:
             if d.verdict.status == "undecided":
