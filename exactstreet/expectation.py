@@ -79,6 +79,7 @@ from .claims import (
     walk_for,
 )
 from .errors import InputError, UndecidedError
+from .files import strict_json_loads
 from .policies import FunnelStrategy
 from .policies.strategy import LostTarget
 from .rational import Q
@@ -1481,8 +1482,6 @@ def _refinable(p: Piece) -> bool:
 def _read_journal(path: Any, identity: dict[str, Any]) -> tuple[_Subdivision, dict[str, int]]:
     """The state and counters of the checkpoint at ``path`` (InputError naming the key for a
     corrupt file, naming the option for one of another street or other options)."""
-    import json
-
     where = str(path)
     try:
         with open(path, encoding="utf-8") as fh:
@@ -1491,7 +1490,7 @@ def _read_journal(path: Any, identity: dict[str, Any]) -> tuple[_Subdivision, di
         raise InputError(f"{where}: cannot read the checkpoint ({exc})", field="checkpoint") \
             from None
     try:
-        obj = json.loads(text)
+        obj = strict_json_loads(text)  # a repeated key would silently keep its last value
     except ValueError as exc:
         raise InputError(f"{where}: not a JSON checkpoint ({exc})", field="checkpoint") \
             from None

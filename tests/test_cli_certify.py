@@ -83,7 +83,7 @@ def test_certificate_holds_only_what_the_checker_rederives(funnel):
 def test_no_file_runs_the_bundled_example(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, out, err = _run("--strategy", "deterministic", *FAST)
-    assert code == 0, err  # every claim decided; the refutation of det-ratio-9 is in the certificate
+    assert code == 0, err  # all decided; the refutation of det-ratio-9 is in the certificate
     from exactstreet.examples import DEFAULT
 
     written = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*")

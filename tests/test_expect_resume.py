@@ -109,6 +109,8 @@ def test_checkpoint_of_another_street_or_options_is_refused(tmp_path, tfunnel):
     (lambda text: text.replace('"lo":', '"low":', 1), "lo"),
     (lambda text: text.replace('"m":[["', '"m":[["x', 1), "m"),
     (lambda text: text.replace('"version":1', '"version":99'), "version"),
+    # a repeated key: the reader must not pick one of the two values silently
+    (lambda text: text.replace('"version":1', '"version":1,"version":1', 1), "checkpoint"),
 ])
 def test_corrupt_checkpoint_is_an_input_error_naming_the_key(tmp_path, tfunnel, damage, field):
     cp = tmp_path / "run.json"

@@ -23,9 +23,10 @@ still decided.
 Exit codes (``docs/cli.md``), once the certificate and the report are written: 0 every claim
 is decided, ``holds`` or ``refuted`` (the certificate is the product, and a refutation in it is a
 finding, not a failure of the command); 1 the input is not a street for ``(s, t)``; 3 a claim is
-undecided (also one left out with ``--skip``), each reason printed in full (standard error).  2 on bad input or an unwritable path (one line, no traceback), in which case nothing is
-written.  Output paths follow ``docs/cli.md``: ``-o`` and ``--report`` must name a file in an
-existing directory, or in exactstreet's own ``exactstreet-out/``, which is created.
+undecided (also one left out with ``--skip``), each reason printed in full (standard error).
+2 on bad input or an unwritable path (one line, no traceback), in which case nothing is written.
+Output paths follow ``docs/cli.md``: ``-o`` and ``--report`` must name a file in an existing
+directory, or in exactstreet's own ``exactstreet-out/``, which is created.
 """
 
 from __future__ import annotations
