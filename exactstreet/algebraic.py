@@ -1,6 +1,6 @@
 """Exact real algebraic numbers: robot positions, path lengths and ``2**eps`` as lazy expressions.
 
-Based on: DESIGN.md sections 2.7, 2.9-2.11 and 4.  A stop after a metric step of the robot is
+Based on: docs/design.md sections 2.7, 2.9-2.11 and 4.  A stop after a metric step of the robot is
 ``p + d*(v - p)/|v - p|``; later steps start from such points, so coordinates live in an iterated
 square-root field, path lengths are sums of square roots and the randomized strategy brings
 ``2**eps`` (the real ``b``-th root of ``2**a`` for ``eps = a/b``).  A :class:`Real` is a directed
@@ -1503,7 +1503,7 @@ def length_sum(points: Any, /) -> Any:
     """Exact length of the polygonal path through ``points`` (a sum of square roots; 0 for fewer
     than two points), summed by :func:`exact_sum`.
 
-    Based on: DESIGN.md section 2.9 (a shortest path is a vertex chain; its length is a sum of
+    Based on: docs/design.md section 2.9 (a shortest path is a vertex chain; its length is a sum of
     square roots).  Time: O(n) constructions.
 
     >>> length_sum([(0, 0), (3, 4), (3, 5)])
@@ -1519,7 +1519,7 @@ def point_toward(p: Any, v: Any, d: Any, /) -> tuple[Any, Any]:
     """The point at Euclidean distance ``d`` from ``p`` on the ray from ``p`` through ``v``:
     ``p + d*(v - p)/|v - p|``.
 
-    Based on: DESIGN.md section 2.7 (a metric step of length ``d`` toward a vertex).  No
+    Based on: docs/design.md section 2.7 (a metric step of length ``d`` toward a vertex).  No
     clipping: ``d > |v - p|`` lands beyond ``v``.  ``d == 0`` returns ``p``.  Raises
     ``ValueError`` if ``p == v`` (no direction) or ``d < 0`` (both decided exactly).
     ``distance(p, point_toward(p, v, d)) == d`` holds exactly.
@@ -1551,7 +1551,7 @@ def crossing_parameter(p: Any, v: Any, a: Any, b: Any, /) -> Any | None:
     ``a != b``, or ``None`` when the motion is parallel to that line (including motion along
     it).  Any real ``lam`` is returned (negative: behind ``p``; above 1: beyond ``v``).
 
-    Based on: DESIGN.md section 2.5 (events along a motion segment are crossings of critical
+    Based on: docs/design.md section 2.5 (events along a motion segment are crossings of critical
     lines).  Time: O(1) constructions and one exact sign.  Raises ``ValueError`` if ``p == v``
     or ``a == b``.
 
@@ -1595,7 +1595,7 @@ def orientation(a: Any, b: Any, c: Any, /) -> int:
 
 # -- parameters: signs over a whole interval ("piece mode") ------------------------------------
 #
-# Based on: DESIGN.md section 2.11 (the expected ratio over eps, subdivided) and
+# Based on: docs/design.md section 2.11 (the expected ratio over eps, subdivided) and
 # docs/expect.md (the proofs).  A parameter is a real variable ranging over a rational
 # interval; expressions built from it are functions of it.  A sign of such an expression is
 # decided only when it is *constant over the whole box* of its parameters:

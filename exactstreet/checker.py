@@ -1,6 +1,6 @@
 """The independent certificate checker: re-derives a certificate's verdicts from the instance.
 
-Based on: DESIGN.md sections 1 ("certificates that anyone can re-check"), 2.9, 2.10 and 5 (this
+Based on: docs/design.md sections 1 ("certificates that anyone can re-check"), 2.9, 2.10 and 5 (this
 module imports **only the Python standard library** — nothing of exactstreet, no numpy, gmpy2
 or flint — so that a bug in the pipeline cannot hide in the checker; ``tests/test_layers.py``
 enforces it).  The certificate format is ``docs/certificates.md`` and
@@ -58,7 +58,7 @@ MAX_PRECISION = 1 << 12
 #: Largest ``k`` of ``root(x, k)`` evaluated by an integer k-th root (powers of 2 use square
 #: roots, any size).
 MAX_ROOT_INDEX = 4096
-#: Claim ids of DESIGN.md section 3 (and the per-draw randomized claim).
+#: Claim ids of docs/design.md section 3 (and the per-draw randomized claim).
 KNOWN_CLAIMS = ("street-check", "target-behind", "update-rules", "identify-scan",
                 "identify-adjacent", "terminates", "det-ratio-9", "rand-ratio-5.33",
                 "rand-ratio-5.33-draw", "lemma-angle", "memoryless")
@@ -1133,7 +1133,7 @@ RANDOMIZED_BOUND_TEXT = "1 + 3/ln 2 (= 5.32808...)"
 
 
 def check_params(claim: str, params: Any, where: str) -> None:
-    """The walk parameters a claim needs (DESIGN.md section 3): the ratio claims fix the
+    """The walk parameters a claim needs (docs/design.md section 3): the ratio claims fix the
     strategy, ``update-rules`` the oracle reading, ``identify-<r>`` the reading ``r``."""
     if not isinstance(params, dict):
         raise _Fail(where, "expected an object")

@@ -1,4 +1,4 @@
-"""The paper's claims (DESIGN.md section 3), decided on one walk: ``holds``, ``refuted`` (with the
+"""The paper's claims (docs/design.md §3), decided on one walk: ``holds``, ``refuted`` (with the
 exact figures that refute it) or ``undecided`` (with why).
 
 Based on: Tabatabaei and Ghodsi, Theorem 1 (``target-behind``), section 2.3 (``update-rules``),
@@ -180,14 +180,14 @@ def rand_ratio(walk: Walk) -> Verdict:
 
 
 def walk_verdicts(walk: Walk, *, reading: str, randomized: bool) -> list[Verdict]:
-    """The per-walk claims of DESIGN.md section 3 for this walk."""
+    """The per-walk claims of docs/design.md section 3 for this walk."""
     out = [target_behind(walk), terminates(walk)]
     out.append(update_rules(walk) if reading == "oracle" else identify(walk, reading))
     out.append(rand_ratio(walk) if randomized else ratio_at_most(walk, "det-ratio-9", 9, "9"))
     return out
 
 
-# -- one entry point per claim id (DESIGN.md section 3) ----------------------------------------
+# -- one entry point per claim id (docs/design.md §3) ----------------------------------------
 
 
 @dataclass(frozen=True)
@@ -218,7 +218,7 @@ class Decision:
     expectation: Any = None
 
 
-#: Claim ids of DESIGN.md section 3 that :func:`decide` knows, with the paper's words.
+#: Claim ids of docs/design.md section 3 that :func:`decide` knows, with the paper's words.
 CLAIMS: dict[str, str] = {
     "street-check": "the street decision agrees with an independent method",
     "target-behind": "while t is invisible it lies in the pocket of the robot's g_l or g_r "

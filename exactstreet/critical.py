@@ -1,6 +1,6 @@
 """Critical lines of a polygon: inflection rays and bitangent complements.
 
-Based on: DESIGN.md section 2.4; B. Tovar, R. Murrieta-Cid, S. M. LaValle, "Distance-optimal
+Based on: docs/design.md section 2.4; B. Tovar, R. Murrieta-Cid, S. M. LaValle, "Distance-optimal
 navigation in an unknown environment without sensing distances", IEEE T-RO 23(3), 2007
 (appearance/disappearance of gaps at inflection rays, merge/split at bitangent complements).
 
@@ -15,7 +15,7 @@ navigation in an unknown environment without sensing distances", IEEE T-RO 23(3)
   sides (an ``L`` and an ``R`` gap).
 
 Each ray is reported with two endpoints: ``end``, the first boundary point after its origin (the
-DESIGN's "first boundary hit"; a grazing touch counts), and ``exit``, where it leaves the closed
+the design's "first boundary hit"; a grazing touch counts), and ``exit``, where it leaves the closed
 polygon.  They differ only when the ray grazes a vertex; past such a touch the origin is still
 visible along the ray, which the event layer needs to know.
 """

@@ -1,6 +1,6 @@
 """The critical events of one straight motion, through the world's classifier.
 
-Based on: DESIGN.md sections 2.4, 2.5 and 2.7; B. Tovar, R. Murrieta-Cid, S. M. LaValle,
+Based on: docs/design.md sections 2.4, 2.5 and 2.7; B. Tovar, R. Murrieta-Cid, S. M. LaValle,
 "Distance-optimal navigation in an unknown environment without sensing distances", IEEE T-RO
 23(3), 2007, section III (the gap reading changes only where the robot crosses an inflection ray
 — appearance, disappearance — or a bitangent complement — merge, split).  The model is written
@@ -73,7 +73,7 @@ def param_for_length(p: Any, v: Any, d: Any, /) -> Any:
     """The parameter ``min(d / |v - p|, 1)`` of a metric step of Euclidean length ``d`` from
     ``p`` toward ``v`` (the robot stops at ``v`` if the step is longer).
 
-    Based on: DESIGN.md section 2.7.  Exact: a rational when ``|v - p|`` is, else a
+    Based on: docs/design.md section 2.7.  Exact: a rational when ``|v - p|`` is, else a
     :class:`~exactstreet.algebraic.Real`.  Raises ``ValueError`` if ``d < 0`` or ``p == v``.
     Time: O(1) exact operations.
 
@@ -134,7 +134,7 @@ def motion_events(street: Street, p: Any, v: int, /, *, length: Any = None,
     """The event points of the straight motion from ``p`` toward internal vertex ``v`` for the
     exact Euclidean ``length`` (``None``: until ``v``), classified by the world.
 
-    Based on: Tovar, Murrieta-Cid and LaValle 2007, section III; DESIGN.md sections 2.5 and
+    Based on: Tovar, Murrieta-Cid and LaValle 2007, section III; docs/design.md sections 2.5 and
     2.7; the world's model (:mod:`exactstreet.world`, ``docs/events.md``).
 
     ``p``: a rational point of the closed polygon or an internal vertex index; the tree starts

@@ -3,7 +3,7 @@
 
 Based on: Tabatabaei and Ghodsi, section 3.2 (the randomized strategy) and its second theorem
 (expected ratio at most ``1 + 3/ln 2``, the Kao-Reif-Tate ratio ``1 + (1 + r)/ln r`` at
-``r = 2``); DESIGN.md sections 2.8, 2.10, 2.11; claim ``rand-ratio-5.33``.  The argument, with
+``r = 2``); docs/design.md sections 2.8, 2.10, 2.11; claim ``rand-ratio-5.33``.  The argument, with
 every bound proved, is in ``docs/expect.md``; in short:
 
 * **Change of variable.**  The walk depends on ``eps`` only through the step factor

@@ -1,6 +1,6 @@
 """Float-filtered, numpy-vectorised versions of the polygon-wide hot queries.
 
-Based on: DESIGN.md section 4 (a float filter only with a proven error bound, exact fallback
+Based on: docs/design.md section 4 (a float filter only with a proven error bound, exact fallback
 otherwise) and the filtered-predicate pattern of Shewchuk (1997) and CGAL's ``Filtered_kernel``:
 a fast floating-point evaluation whose sign is trusted only when its magnitude exceeds a
 *proven* bound on its error; every other case is decided by the exact kernel

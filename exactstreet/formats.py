@@ -1,6 +1,6 @@
 """Reading and writing streets: exactstreet's JSON format, WKT and GeoJSON, all exact.
 
-Based on: DESIGN.md sections 2.1 and 2.2; ``docs/format.md`` is the user-facing description of
+Based on: docs/design.md sections 2.1 and 2.2; ``docs/format.md`` is the user-facing description of
 everything here.  Three input formats:
 
 * **exactstreet JSON** ``{"vertices": [[x, y], ...], "s": i, "t": j}`` with optional ``"name"``

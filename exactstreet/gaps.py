@@ -1,6 +1,6 @@
 """The gap sensor: the depth discontinuities a point robot sees, labelled and in angular order.
 
-Based on: DESIGN.md section 2.3; B. Tovar, L. Guilamo, S. M. LaValle, "Gap Navigation Trees:
+Based on: docs/design.md section 2.3; B. Tovar, L. Guilamo, S. M. LaValle, "Gap Navigation Trees:
 minimal representation for visibility-based tasks", WAFR 2004 (gaps as depth discontinuities,
 ``L``/``R`` labels); Tabatabaei and Ghodsi, section 2.1 (the sensing model of the paper).
 
@@ -92,7 +92,7 @@ class GapReading:
 def sense_gaps(polygon: Polygon, p: Any, /, *, target: Any = None) -> GapReading:
     """The gaps seen from ``p``, in exact angular order, with labels and windows.
 
-    Based on: DESIGN.md section 2.3 and the module docstring (definition, degenerate positions,
+    Based on: docs/design.md section 2.3 and the module docstring (definition, degenerate positions,
     order).  Time: O(n log n), one rotational sweep (:func:`~exactstreet.visibility.
     windows_of`), plus O(n) for the target test.
 

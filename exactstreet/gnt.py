@@ -2,7 +2,7 @@
 
 Based on: B. Tovar, R. Murrieta-Cid, S. M. LaValle, "Distance-optimal navigation in an unknown
 environment without sensing distances", IEEE T-RO 23(3), 2007, section III (the GNT update
-rules) and DESIGN.md section 2.5:
+rules) and docs/design.md section 2.5:
 
 * every gap seen at the start is **non-primitive** (what hides behind it was never seen);
 * an **appeared** gap is **primitive** (it hides what the robot saw a moment ago);

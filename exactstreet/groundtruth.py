@@ -1,6 +1,6 @@
 """Ground truth at a point: the pocket behind each gap, the gap hiding ``t``, Klein's extremes.
 
-The verifier's view; never shown to the robot.  Based on: DESIGN.md section 2.6; R. Klein,
+The verifier's view; never shown to the robot.  Based on: docs/design.md section 2.6; R. Klein,
 "Walking an unknown street with bounded detour", CGTA 1, 1992, and C. Icking, R. Klein,
 E. Langetepe, S. Schuierer, I. Semrau, "An optimal competitive strategy for walking in streets",
 SIAM J. Comput. 33(2), 2004, section 2 (the extreme vertices ``v_l``, ``v_r`` and the lemma that
@@ -238,7 +238,7 @@ def swept_pieces(polygon: Polygon, path: Sequence[Any], /,
     segment ``ab`` and every reflex vertex ``r`` that sees both ``a`` and ``b``, the part
     ``V(r) ∩ C_r`` of ``V(r)`` in the cone ``C_r`` of the rays beyond ``r`` away from ``ab``.
 
-    Based on: closed visibility (DESIGN.md section 2.2) and this argument, written out in
+    Based on: closed visibility (docs/design.md section 2.2) and this argument, written out in
     ``docs/events.md`` ("the swept visibility").  *Sound*: if ``r`` sees ``a`` and ``b`` it sees
     the whole segment (the triangle ``rab`` has its sides in the simply connected polygon, so
     it lies in it), and a point ``y = r + t (r - q)``, ``t >= 0``, seen from ``r`` is seen from

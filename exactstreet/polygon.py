@@ -1,6 +1,6 @@
 """Simple polygons: validation, orientation, closed point location and exact ray shooting.
 
-Based on: DESIGN.md section 2.2.  A :class:`Polygon` is always a validated simple polygon stored
+Based on: docs/design.md §2.2.  A :class:`Polygon` is always a validated simple polygon stored
 counter-clockwise (interior to the left of every edge).  Input given clockwise is reversed with
 vertex 0 kept in place, so internal vertex ``k`` is input vertex ``(n - k) % n``;
 :meth:`Polygon.input_index` translates, and every error message names input indices.

@@ -1,6 +1,6 @@
 """Exact rational numbers: the one number type of the kernel, and parsing it from input.
 
-Based on: DESIGN.md section 2.1 and section 4.  The rational type ``Q`` is gmpy2's ``mpq``
+Based on: docs/design.md section 2.1 and section 4.  The rational type ``Q`` is gmpy2's ``mpq``
 (measured 1.44 us per orientation test against 2.24 us for python-flint's ``fmpq`` and 11.8 us
 for ``fractions.Fraction`` on 300 random rational points; see ``benchmarks/bench_rational.py``).
 ``fractions.Fraction`` is the fallback when gmpy2 is missing.

@@ -1,6 +1,6 @@
 """The certification report: one self-contained HTML page about one street and its claims.
 
-Based on: DESIGN.md sections 1 ("certificate reports", the third front door), 2.7-2.10 (what a
+Based on: docs/design.md sections 1 ("certificate reports", the third front door), 2.7-2.10 (what a
 walk is made of) and 3 (the claim ids); the funnel strategy of Tabatabaei and Ghodsi, sections
 3.1-3.2 (stages ``a_1 = 1``, ``a_2 = 3``, ``a_i = 2 a_{i-1}``).  Layer 9: it reads decisions that
 :mod:`exactstreet.claims` took and draws them; it decides nothing itself.

@@ -1,6 +1,6 @@
 """The robot's side of the sensor: observations and commands, with no coordinates in them.
 
-Based on: DESIGN.md sections 2.3, 2.5, 2.7 and 5; the sensing model of Tabatabaei and Ghodsi,
+Based on: docs/design.md sections 2.3, 2.5, 2.7 and 5; the sensing model of Tabatabaei and Ghodsi,
 section 2.1 (gaps labelled ``L``/``R`` in angular order, the target flag, motion toward a gap),
 and the Gap Navigation Tree of Tovar, Murrieta-Cid and LaValle (stable gap handles, primitive
 flags).

@@ -1,6 +1,6 @@
 """The exact world loop: a policy walks a street through the sensor; the trace keeps everything.
 
-Based on: DESIGN.md sections 2.7-2.10.  The policy sees only :mod:`exactstreet.sensor`
+Based on: docs/design.md sections 2.7-2.10.  The policy sees only :mod:`exactstreet.sensor`
 observations; the loop translates its commands into exact moves of :class:`~exactstreet.world.
 World` and records, at every stop, the policy's ``g_l``/``g_r`` (as gap vertices) beside the
 ground truth (the gap hiding ``t``, Klein's ``v_l``, ``v_r``).  A walk that does not reach ``t``

@@ -1,6 +1,6 @@
 """Streets: a simple polygon with two vertices ``s`` and ``t``, and the street decision.
 
-Based on: DESIGN.md section 2.2; R. Klein, "Walking an unknown street with bounded detour",
+Based on: docs/design.md section 2.2; R. Klein, "Walking an unknown street with bounded detour",
 CGTA 1(6), 1992 (definition: the chains ``L`` and ``R`` from ``s`` to ``t`` are mutually weakly
 visible); G. Das, P. J. Heffernan, G. Narasimhan, "LR-visibility in polygons", CGTA 7, 1997
 (characterisation by components, used by :func:`decide_street`).

@@ -8,7 +8,7 @@ and maintenance in simple polygons", DCG 27, 2002, section 2: the combinatorial 
 point is constant in each cell).  This module shares no logic with the component method of
 :mod:`exactstreet.street`; it uses only the exact kernel predicates and the polygon's point
 location, ray hits and vertex cones.  It is slow on purpose (O(n^5 log n)) and meant for tests
-(``street-check`` of DESIGN.md section 3).
+(``street-check`` of docs/design.md section 3).
 
 **What a boundary point sees.**  For a point ``x`` of the closed polygon and a direction ``d``
 into ``P`` at ``x``, the points of the ray ``x + lam d`` that ``x`` sees form a closed interval

@@ -2,7 +2,7 @@
 
 Based on: the strategies modules of Hypothesis and of lycantropos/hypothesis_geometry (a public
 module with ``__all__``, arguments validated before a strategy is built, polygons valid *by
-construction* so that shrinking never leaves the valid set); DESIGN.md section 2.2 (streets);
+construction* so that shrinking never leaves the valid set); docs/design.md section 2.2 (streets);
 STYLE.md item 7 (aim at degeneracies on purpose).
 
 Every coordinate is an exact integer or rational: no float, no trigonometry.  Each strategy yields

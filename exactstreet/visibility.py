@@ -1,7 +1,7 @@
 """Closed visibility in a simple polygon: segment visibility and the visibility region of a point.
 
 Based on: T. Asano, "An efficient algorithm for finding the visibility polygon for a polygonal
-region with holes", Trans. IECE Japan E68(9), 1985 (the rotational sweep used here); DESIGN.md
+region with holes", Trans. IECE Japan E68(9), 1985 (the rotational sweep used here); docs/design.md
 sections 2.2 and 2.3 (closed visibility: ``p`` sees ``q`` iff the segment ``pq`` lies in the
 closed polygon, so grazing a vertex or running along an edge counts as seeing).  CGAL's
 Visibility_2 package is the model for the two outputs (regularized region, needles on request).
@@ -270,7 +270,7 @@ def _exit_param(polygon: Polygon, o: Point, d: Point, on_ray: int | None = None)
 def is_visible(polygon: Polygon, p: Any, q: Any, /) -> bool:
     """Whether ``p`` sees ``q`` in the closed polygon: the closed segment ``pq`` lies in it.
 
-    Based on: DESIGN.md section 2.2 (closed visibility).  Time: O(n).
+    Based on: docs/design.md section 2.2 (closed visibility).  Time: O(n).
 
     ``p`` and ``q`` may be anywhere in the closed polygon (interior, on an edge, at a vertex),
     with rational or :class:`~exactstreet.algebraic.Real` coordinates.  Degenerate cases, all

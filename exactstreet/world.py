@@ -1,7 +1,7 @@
 """The world: an exact robot in a street, its gap sensor through the Gap Navigation Tree, and
 the ground truth the verifier keeps beside it.
 
-Based on: DESIGN.md sections 2.5-2.7; the motion primitive of Tabatabaei and Ghodsi, section 2.1
+Based on: docs/design.md §2.5-2.7; the motion primitive of Tabatabaei and Ghodsi, section 2.1
 (the robot heads for a gap and moves an arbitrary number of steps; it heads for the target once
 visible); Tovar, Murrieta-Cid, LaValle 2007 for the events and the tree.
 

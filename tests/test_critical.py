@@ -7,8 +7,8 @@ Reference (shares no code with :mod:`exactstreet.critical`):
   first piece between contacts whose midpoint is outside begins (``tests/reference``).
 * **inflection rays**: for each reflex vertex ``r`` (exact orientation of its corner) and each
   neighbour ``q``, the ray beyond ``r`` away from ``q``; at the midpoint of ``r`` and ``end`` the
-  sensor must see ``r`` as a gap (DESIGN 2.3: on an inflection ray the gap still exists, seen
-  along its edge).
+  sensor must see ``r`` as a gap (docs/design.md §2.3: on an inflection ray the gap still
+  exists, seen along its edge).
 * **bitangent complements**: for every ordered pair ``(u, w)`` of reflex vertices not joined by
   an edge, the ray beyond ``u`` away from ``w``, when it starts into the polygon; it is a
   complement iff at the midpoint ``x`` of ``u`` and ``end`` the sensor sees ``u`` *and* ``w`` as

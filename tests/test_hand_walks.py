@@ -1,7 +1,7 @@
 """Walks computed by hand, checked for exact equality of every path vertex and of the length.
 
 Based on: Tabatabaei and Ghodsi, section 3.1 (stages ``a_1 = 1``, ``a_2 = 3``, ``a_i = 2 a_{i-1}``,
-odd stages toward ``g_r``) and DESIGN.md section 2.7 (the robot stops at every event point).
+odd stages toward ``g_r``) and docs/design.md section 2.7 (the robot stops at every event point).
 Each expected point is derived in the docstring from the geometry alone - a metric step
 ``p + d (g - p) / |g - p|`` toward a named vertex, or the crossing of the motion with a named
 line - and built here with :mod:`exactstreet.algebraic` (``sqrt`` and field operations only), never

@@ -1,4 +1,4 @@
-"""The architecture of DESIGN.md section 5, enforced: a module may import only modules of its own
+"""The architecture of docs/design.md §5, enforced: a module may import only modules of its own
 or a lower layer; policies see only the sensor; the certificate checker only the standard
 library.  A new module must be given a layer here, so the map cannot silently fall behind."""
 

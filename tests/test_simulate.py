@@ -77,7 +77,7 @@ PASS_THROUGH = {
 
 
 def test_the_gap_hiding_t_is_never_primitive():
-    """GNT meaning of the flag (DESIGN.md 2.5, 2.6): while t has never been seen, the gap whose
+    """GNT meaning of the flag (docs/design.md 2.5, 2.6): while t has never been seen, the gap whose
     pocket holds t hides a point never seen, so it is non-primitive.  Checked at every stop.
 
     A regression: the world used to report a move through a gap's vertex as disappearance +

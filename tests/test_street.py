@@ -2,7 +2,7 @@
 
 Method A is :func:`exactstreet.street.decide_street` (Das-Heffernan-Narasimhan components),
 method B is :func:`exactstreet.street_reference.decide_street_by_visibility` (direct exact weak
-visibility).  Claim ``street-check`` of DESIGN.md section 3.
+visibility).  Claim ``street-check`` of docs/design.md section 3.
 
 FINDING F1 (see ``docs/semantics.md``, section 3): when the extension ray of a reflex vertex
 first touches the boundary at a vertex it *grazes* (the closed cone there contains the ray

@@ -1,6 +1,6 @@
 """Whole walks are invariant under the symmetries of the problem (world level, exact).
 
-Based on: DESIGN.md sections 2.3 and 2.8 (labels, orders and handles carry no coordinate; the
+Based on: docs/design.md sections 2.3 and 2.8 (labels, orders and handles carry no coordinate; the
 step unit ``u`` is a parameter) and the paper's strategy, section 3.1, which names no direction
 but ``g_l`` / ``g_r``.  A full walk (the :class:`~exactstreet.world.World` loop of
 :func:`exactstreet.simulate.simulate`) must map exactly under:

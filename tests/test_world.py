@@ -10,7 +10,7 @@ world's own sample point):
 * every event's kind matches the critical line that explains it (inflection ray <-> appearance /
   disappearance of its vertex, bitangent complement <-> merge / split of its pair), and no
   change is unexplained;
-* the primitive flag has its geometric meaning (DESIGN.md section 2.6): a gap is primitive iff
+* the primitive flag has its geometric meaning (docs/design.md section 2.6): a gap is primitive iff
   its pocket at ``x`` holds no point never seen along the path walked so far (the stops, then
   ``x``).  The seen region is the exact swept visibility of the path
   (:func:`exactstreet.groundtruth.swept_pieces`), the pocket an exact polygon, and
@@ -85,7 +85,7 @@ def _cyclic(vertices):
 def degenerate_start_handles(world, cache):
     """The handles of the gaps at the start whose pocket holds nothing unseen from the start:
     the robot starts on a critical line of theirs (an inflection ray: the pocket has no area).
-    They are non-primitive by the GNT's rule (DESIGN.md section 2.5: every gap at the start)
+    They are non-primitive by the GNT's rule (docs/design.md section 2.5: every gap at the start)
     although they hide nothing: the converse check exempts them and what only they made
     non-primitive (see :func:`follow_exemptions`)."""
     P = world.street.polygon

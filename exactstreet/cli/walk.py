@@ -1,7 +1,7 @@
 """``exactstreet walk FILE``: walk the paper's strategy from ``s`` to ``t`` and judge the walk.
 
 Based on: Tabatabaei and Ghodsi, sections 3.1-3.3 (the deterministic and randomized funnel
-strategies, Theorems 2 and 3); DESIGN.md sections 2.7-2.10 (motion, strategies, shortest path,
+strategies, Theorems 2 and 3); docs/design.md sections 2.7-2.10 (motion, strategies, shortest path,
 ratios) and 3 (claim ids).  The walk is :func:`exactstreet.simulate.simulate` with a
 :class:`~exactstreet.policies.FunnelStrategy`; the verdicts are
 :func:`exactstreet.claims.walk_verdicts` (``target-behind``, ``terminates``, ``update-rules`` for

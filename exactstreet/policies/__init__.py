@@ -1,6 +1,6 @@
 """The robot's brain: strategies that see only :mod:`exactstreet.sensor` observations.
 
-Based on: DESIGN.md section 5 (a policy imports nothing but the sensor and the errors; enforced
+Based on: docs/design.md section 5 (a policy imports nothing but the sensor and the errors; enforced
 by ``tests/test_layers.py``) and Tabatabaei and Ghodsi, sections 2.2-3.2.
 
 * :class:`FunnelStrategy` — the paper's deterministic and randomized strategies, one class;

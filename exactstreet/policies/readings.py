@@ -3,7 +3,7 @@
 Based on: Tabatabaei and Ghodsi, section 2.2 ("Let ``g_l`` be the most advanced non-primitive
 left gap (``l``-gap) and ``g_r`` be the most advanced non-primitive right gap (``r``-gap)") and
 section 3.3 ("Opening angle, the angle between ``g_r`` and ``g_l``, is always smaller than
-``pi``"); DESIGN.md sections 2.3, 2.8 and 3 (claims ``identify-<reading>``).
+``pi``"); docs/design.md sections 2.3, 2.8 and 3 (claims ``identify-<reading>``).
 
 "Most advanced" is a statement about chains (closest to ``t`` along ``L`` / ``R``), but the
 sensor reports labels, not chain membership, and an order, not angles.  A *reading* turns the
@@ -204,7 +204,7 @@ def reading_by_name(name: str, /) -> Callable[..., tuple[int | None, int | None]
 
 
 def claim_id(name: str, /) -> str:
-    """The claim id of a reading (DESIGN.md section 3): ``identify-<name>``.
+    """The claim id of a reading (docs/design.md section 3): ``identify-<name>``.
 
     >>> claim_id("scan")
     'identify-scan'

@@ -4,7 +4,7 @@ Based on: Tabatabaei and Ghodsi, section 2.3 (the update rules 1-3 and "by movin
 ``g_r`` and ``g_l``, these gaps never merge with other gaps"), section 3.1 (the deterministic
 strategy: ``a_1 = 1``, ``a_2 = 3``, ``a_i = 2 a_{i-1}``, odd stages toward ``g_r``, even toward
 ``g_l``) and section 3.2 (the randomized one: per funnel ``eps ~ U[0, 1)`` scales the step to
-``2^eps`` and a fair coin ``X`` picks the first direction); DESIGN.md sections 2.5, 2.7, 2.8 and
+``2^eps`` and a fair coin ``X`` picks the first direction); docs/design.md §2.5, 2.7, 2.8 and
 claims ``terminates``, ``memoryless``, ``update-rules``; the gap handles of
 :mod:`exactstreet.gnt` (a merge makes a new handle; a split of a merged node restores its
 children; any other split keeps the splitting gap's handle for the near part and gives the gap

@@ -1,7 +1,7 @@
 """The candidate stream of a search: instance ``index`` of seed ``seed`` is a pure function of
 ``(claim, seed, index)``, so every executor and worker count sees the same candidates.
 
-Based on: DESIGN.md section 3 (claim ids) and section 2.8 (the strategy's parameters: the unit
+Based on: docs/design.md section 3 (claim ids) and section 2.8 (the strategy's parameters: the unit
 ``u`` is part of a candidate); the line-search fact behind the doubling strategy (Kao, Reif and
 Tate; Tabatabaei and Ghodsi, section 3.1): the first stage walks ``a_1 = 1`` unit toward ``g_r``
 whatever the geometry, so a funnel whose ``g_l`` hides ``t`` close to ``s`` while ``g_r`` is

@@ -1,4 +1,4 @@
-"""The paper's claims as properties (one module per claim id of DESIGN.md section 3).
+"""The paper's claims as properties (one module per claim id of docs/design.md section 3).
 
 The project root goes on ``sys.path`` so that ``proofs`` (the dossier's derivations, not an
 installed package) imports under plain ``pytest`` as well as ``python3 -m pytest``.

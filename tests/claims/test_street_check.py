@@ -1,5 +1,5 @@
 """Claim ``street-check``: the component decision agrees with direct weak visibility
-(DESIGN.md section 2.2), on streets, non-streets and degenerate streets."""
+(docs/design.md section 2.2), on streets, non-streets and degenerate streets."""
 
 import pytest
 from hypothesis import given

@@ -30,7 +30,7 @@ STAIRCASE = instance_from_json({"vertices": [[1, -1], [2, -1], [2, 1], [3, 1], [
 
 
 def _per_reading(decision, reading):
-    """Each reading is its own claim (DESIGN.md section 2.8): its own row in the table."""
+    """Each reading is its own claim (docs/design.md section 2.8): its own row in the table."""
     return replace(decision.verdict, claim=f"target-behind ({reading})")
 
 
