@@ -29,7 +29,8 @@ def _walk(capsys, *argv, code=None):
 
 
 def _number(obj):
-    assert set(obj) <= {"exact", "decimal", "exact_complete"}
+    assert set(obj) <= {"exact", "decimal", "exact_complete", "exact_form", "exact_note",
+                        "minimal_polynomial", "isolating_interval"}
     assert isinstance(obj["exact"], str) and isinstance(obj["decimal"], str)
     return obj
 
@@ -79,7 +80,7 @@ def test_funnel_walk_figures(capsys):
     obj = _walk(capsys, "funnel")
     assert obj["policy"] == "funnel-det/oracle" and obj["first"] == "right"
     assert [s["vertex"] for s in obj["shortest_path"]] == [0, 7, 5]
-    assert obj["shortest_length"]["exact"] == "sqrt(26) + sqrt(20)"
+    assert obj["shortest_length"]["exact"] == "2*sqrt(5) + sqrt(26)"  # canonical
     assert obj["shortest_length"]["decimal"] == "9.571155468592364"
     assert obj["ratio"]["decimal"] == "1.12448716661803"
     assert [m["command"]["length"] for m in obj["moves"][:3]] == ["1", "3", "6"]
@@ -94,8 +95,11 @@ def test_exact_forms_are_exact(capsys):
     obj = _walk(capsys, "split")
     pts = [tuple(parse_rational(c["exact"]) for c in p) for p in obj["path"]]
     assert pts[1] == (Q(120, 17), Q(50, 17))
-    assert obj["ratio"]["decimal"] == "1" and obj["ratio"]["exact"].endswith(") / sqrt(916)")
-    assert obj["shortest_length"]["exact"] == "sqrt(916)"
+    assert obj["ratio"]["decimal"] == "1" and obj["ratio"]["exact"] == "1"  # canonical
+    assert obj["shortest_length"]["exact"] == "2*sqrt(229)"
+    built = _walk(capsys, "split", "--construction")  # the expressions as the walk built them
+    assert built["ratio"]["exact"].endswith(") / sqrt(916)")
+    assert built["shortest_length"]["exact"] == "sqrt(916)"
     assert sign(sqrt(916) - Q(obj["path_length"]["decimal"])) != 0  # a decimal, not the value
 
 

@@ -32,9 +32,9 @@ import argparse
 from fractions import Fraction
 from typing import Any
 
-from ..algebraic import _text as _expression_text
-from ..algebraic import is_real, sign, to_decimal
+from ..algebraic import sign, to_decimal
 from ..errors import InputError
+from ..exact_text import canonical, construction_text
 from ..formats import StreetInput, input_vertices
 from ..polygon import Polygon
 from ..rational import Q, parse_rational, rational_to_str
@@ -88,6 +88,8 @@ def register(sub: Any) -> None:
     p.add_argument("--scale-sweep", action="store_true",
                    help="also walk the street scaled by 2^k, k = -6..6, unit fixed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--construction", action="store_true",
+                   help="print exact values as the expressions the walk built, not simplified")
     p.add_argument("--svg", metavar="OUT", default=None, help="also draw the walk into OUT")
     p.set_defaults(func=run)
 
@@ -167,20 +169,30 @@ def walk_street(street: Street, opts: WalkOptions) -> Any:
 # -- numbers -------------------------------------------------------------------------------
 
 
+#: ``--construction``: print the expression trees as built, not their canonical forms.
+SHOW = {"construction": False}
+
+
+def _exact(x: Any) -> Any:
+    # canonical forms: docs/exact-text.md (exactstreet.exact_text)
+    if SHOW["construction"]:
+        return construction_text(x, EXACT_TEXT_LIMIT)
+    return canonical(x)
+
+
 def exact_text(x: Any, /) -> tuple[str, bool]:
     """The exact form of ``x`` and whether it is complete (not cut at the limit)."""
-    if not is_real(x):
-        return rational_to_str(Q(x)), True
-    text = _expression_text(x, EXACT_TEXT_LIMIT)
-    return text, not text.endswith("…")
+    t = _exact(x)
+    return t.text, t.complete
 
 
 def number_json(x: Any, /) -> dict[str, Any]:
-    """``{"exact": ..., "decimal": ...}`` (plus ``"exact_complete": false`` when cut)."""
-    text, complete = exact_text(x)
-    out: dict[str, Any] = {"exact": text, "decimal": to_decimal(x, DIGITS)}
-    if not complete:
-        out["exact_complete"] = False
+    """``{"exact": ..., "decimal": ...}``, plus ``exact_form`` (and the fields of
+    :meth:`exactstreet.exact_text.ExactText.json`) when ``x`` is not rational."""
+    t = _exact(x)
+    out: dict[str, Any] = {"exact": t.text, "decimal": to_decimal(x, DIGITS)}
+    if t.form != "rational":
+        out.update({k: v for k, v in t.json().items() if k != "exact"})
     return out
 
 
@@ -383,6 +395,7 @@ def run(args: argparse.Namespace) -> int:
     from .see import write_svg
 
     opts = _options(args)
+    SHOW["construction"] = bool(getattr(args, "construction", False))
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
     street = inp.street()
     decision = decide_street(street)
