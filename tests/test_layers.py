@@ -11,6 +11,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 #: layer of each top-level module or sub-package of exactstreet, lowest first
 LAYERS = {
     "errors": 0, "files": 0, "rational": 0, "realroots": 0, "algebraic": 0, "examples": 0,
+    "exact_text": 0,
     "kernel": 1,
     "polygon": 2, "filters": 2,
     "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,
