@@ -93,7 +93,28 @@ def test_move_text_output(capsys):
     code, text, _ = _cli(capsys, "move", "merge", "--from", "0,6", "--toward", "0")
     assert code == 0
     assert "at (390/17, 50/17) ~ (22.941176470588, 2.941176470588): merge [8, 6]" in text
-    assert "#3:8Lp(#2:8Lp #1:6Lp)" in text  # the merged node with its children
+    assert ("gap 3 at vertex 8, label L (hidden region on the left), primitive; merged from "
+            "[gap 2 at vertex 8, label L (hidden region on the left), primitive; gap 1 at vertex "
+            "6, label L (hidden region on the left), primitive]") in text  # with its children
+    assert "#3:8Lp" not in text
+    code, text, _ = _cli(capsys, "move", "merge", "--from", "0,6", "--toward", "0", "--compact")
+    assert code == 0
+    assert "#3:8Lp(#2:8Lp #1:6Lp)" in text  # the compact form: the merged node, its children
+
+
+def test_move_text_names_the_gaps_at_start_in_words(capsys):
+    code, text, _ = _cli(capsys, "move", "funnel", "--from", "v0", "--toward", "2",
+                         "--length", "3")
+    assert code == 0
+    lines = text.splitlines()
+    start = lines.index("  gaps at start:")
+    assert lines[start + 1:start + 3] == [
+        "    gap 1 at vertex 2, label R (hidden region on the right), non-primitive",
+        "    gap 2 at vertex 7, label L (hidden region on the left), non-primitive"]
+    assert "label L/R: the region hidden behind a gap lies left/right" in text
+    # an algebraic stop in its canonical form, not as the expression built
+    assert "stopped at (1 + 3*sqrt(26)/26, -1 + 15*sqrt(26)/26) ~ (1.588348405415, " \
+        "1.941742027073): length" in text
 
 
 def test_move_metric_length(capsys):

@@ -5,8 +5,11 @@ Tree after each (the world's classifier: :mod:`exactstreet.events`, ``docs/event
 ``--from`` is a point ``X,Y`` (exact numbers: ``3``, ``7/2``, ``-0.25``) or ``vN`` for input
 vertex ``N``; ``--toward`` an input vertex index; ``--length`` an exact rational length (the
 robot stops early at the vertex) or ``all`` (default: until the vertex).  Output uses input
-indices.  Exact forms: rationals as ``"p/q"``, algebraic numbers as their exact expression text,
-each with a certified decimal for reading.
+indices.  Exact forms: rationals as ``"p/q"``, algebraic numbers in the canonical form of
+:mod:`exactstreet.exact_text` (``docs/exact-text.md``), each with a certified decimal for reading.
+Gaps are listed in words, one a line (``gap 1 at vertex 2, label R (hidden region on the right),
+non-primitive``); ``--compact`` gives the one-line form ``#1:2Rn`` (handle, vertex, label,
+``p``/``n``; merged children in parentheses) that ``docs/events.md`` describes.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from typing import Any
 from ..algebraic import is_real, to_decimal
 from ..errors import InputError
 from ..events import motion_events
+from ..exact_text import canonical
 from ..gnt import GapNode
 from ..polygon import Polygon, format_point
 from ..rational import parse_rational, rational_to_str
@@ -38,15 +42,21 @@ def register(sub: Any) -> None:
     p.add_argument("--length", default="all", metavar="Q",
                    help="exact Euclidean length to walk, or 'all' (default) to reach the vertex")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.add_argument("--compact", action="store_true",
+                   help="gaps in the one-line form #handle:vertex label p/n, e.g. #1:2Rn")
     p.set_defaults(func=run)
 
 
 def _exact(x: Any) -> str:
-    return str(x) if is_real(x) else rational_to_str(x)
+    return canonical(x).text if is_real(x) else rational_to_str(x)
 
 
-def _number_json(x: Any) -> dict[str, str]:
-    return {"exact": _exact(x), "decimal": to_decimal(x, 12)}
+def _number_json(x: Any) -> dict[str, Any]:
+    if not is_real(x):
+        return {"exact": rational_to_str(x), "decimal": to_decimal(x, 12)}
+    t = canonical(x)
+    return {"exact": t.text, "decimal": to_decimal(x, 12),
+            **{k: v for k, v in t.json().items() if k != "exact"}}
 
 
 def _index(text: str, n: int, field: str) -> int:
@@ -79,6 +89,31 @@ def _tree_json(P: Polygon, node: GapNode) -> dict[str, Any]:
     return {"handle": node.handle, "vertex": P.input_index(node.vertex), "label": node.label,
             "primitive": node.primitive,
             "children": [_tree_json(P, k) for k in node.children]}
+
+
+_SIDE = {"L": "left", "R": "right"}
+
+
+def _tree_words(P: Polygon, node: GapNode) -> str:
+    """One gap for a newcomer: ``gap 1 at vertex 2, label R (hidden region on the right),
+    non-primitive``, with the gaps a merge remembers."""
+    flag = "primitive" if node.primitive else "non-primitive"
+    side = _SIDE.get(str(node.label), str(node.label))
+    text = (f"gap {node.handle} at vertex {P.input_index(node.vertex)}, label {node.label} "
+            f"(hidden region on the {side}), {flag}")
+    if node.children:
+        text += "; merged from [" + "; ".join(_tree_words(P, k) for k in node.children) + "]"
+    return text
+
+
+def _gap_lines(P: Polygon, nodes: Any, compact: bool, head: str) -> list[str]:
+    nodes = list(nodes)
+    if compact:
+        legend = " (#handle:vertex label p=primitive/n, children)" if head != "at start" else ""
+        return [f"  gaps {head}{legend}: " + (" ".join(_tree_text(P, n) for n in nodes) or "-")]
+    if not nodes:
+        return [f"  gaps {head}: none"]
+    return [f"  gaps {head}:"] + [f"    {_tree_words(P, n)}" for n in nodes]
 
 
 def _tree_text(P: Polygon, node: GapNode) -> str:
@@ -139,7 +174,13 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     print(f"from {format_point(p)} toward vertex {P.input_index(v)} "
           f"{format_point(P.vertices[v])}:")
-    print("  gaps at start: " + (" ".join(_tree_text(P, n) for n in M.start_tree) or "-"))
+    compact = bool(getattr(args, "compact", False))
+    if not compact:
+        print("  (label L/R: the region hidden behind a gap lies left/right of the line of "
+              "sight to its vertex;\n   non-primitive: the gap hides ground never seen yet, "
+              "primitive: only ground seen before)")
+    for line in _gap_lines(P, M.start_tree, compact, "at start"):
+        print(line)
     if not rows:
         print("  no event")
     for ep in M.points:
@@ -147,8 +188,8 @@ def run(args: argparse.Namespace) -> int:
             x, y = e.point
             print(f"  at ({_exact(x)}, {_exact(y)}) ~ ({to_decimal(x, 12)}, {to_decimal(y, 12)})"
                   f": {e.kind} {[P.input_index(k) for k in e.vertices]}")
-        print("    gaps after (#handle:vertex label p=primitive/n, children): "
-              + (" ".join(_tree_text(P, n) for n in ep.tree_after) or "-"))
+        for line in _gap_lines(P, ep.tree_after, compact, "after"):
+            print("  " + line)
     print(f"stopped at ({_exact(end[0])}, {_exact(end[1])}) ~ "
           f"({to_decimal(end[0], 12)}, {to_decimal(end[1], 12)}): {M.stop_reason}")
     return EXIT_OK
