@@ -16,6 +16,8 @@ test looks for):
   toward the single known gap, ``path-target`` for the run to the visible ``t``), every event
   point (``event event-<kind>``, ``kind`` one of the world's: ``appearance``, ``disappearance``,
   ``merge``, ``split``, ``reached``, ``target-seen``, ``target-lost``) numbered as in the table,
+  zoomed views (``svg.street-zoom``, outlined in the main picture by ``zoom-frame``) of where
+  the walk goes and of ``s`` and ``t`` when the walk is lost in the whole street (:func:`zooms`),
   and the visibility region at chosen stops (``svg.visibility-view``);
 * ``table#events`` and ``table#moves``: the events and moves of every walk.
 
@@ -41,7 +43,7 @@ import html
 from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any
+from typing import Any, NamedTuple
 
 from .algebraic import is_real, to_decimal
 from .claims import CLAIMS, Decision, WalkParams
@@ -54,13 +56,15 @@ from .street import Street
 __all__ = ["EVENT_COLOURS", "EXTRA_CLAIMS", "STAGE_COLOURS", "WalkView", "choose_stops",
            "claim_order", "move_stages",
            "number_text", "point_text", "render_report", "walk_svg", "visibility_svg",
-           "walks_of"]
+           "walks_of", "zooms", "Zoom", "ZOOM_MIN"]
 
 #: Colours of the funnel stages 1, 2, 3, ... (cycled), of the other moves and of the events.
 STAGE_COLOURS = ("#ff7f0e", "#17a2b8", "#6a3d9a", "#8c564b", "#bcbd22", "#e377c2", "#005f73")
 APPROACH_COLOUR = "#555555"
 TARGET_COLOUR = "#111111"
 SHORTEST_COLOUR = "#7f7f7f"
+#: Outline of a zoomed view's frame in the main picture.
+ZOOM_COLOUR = "#6a3d9a"
 EVENT_COLOURS = {
     "appearance": "#1b9e77",
     "disappearance": "#d95f02",
@@ -240,13 +244,84 @@ def _walk_points(street: Street, walk: Walk | None) -> list[Any]:
     return pts
 
 
+#: A zoomed view is drawn when what it shows is at least this many times smaller (longest sides
+#: compared) than the picture around it.
+ZOOM_MIN = 3.0
+
+
+class Zoom(NamedTuple):
+    """A zoomed view of a walk picture: ``name`` (``walk`` or ``ends``), its letter in the main
+    picture, what it shows, the frame ``(x0, y0, x1, y1)`` (floats: drawing only) and how many
+    times the main picture it magnifies."""
+
+    name: str
+    letter: str
+    caption: str
+    frame: tuple[float, float, float, float]
+    factor: float
+
+
+def _box(points: Iterable[Any]) -> tuple[float, float, float, float]:
+    pts = [(float(p[0]), float(p[1])) for p in points]  # drawing only
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+def _span(box: tuple[float, float, float, float]) -> float:
+    return max(box[2] - box[0], box[3] - box[1])
+
+
+def _frame(box: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+    """``box`` padded by a tenth of its longer side and widened to an aspect of at most 3:1, so
+    that a thin walk (along a corridor, say) still shows the walls beside it."""
+    x0, y0, x1, y1 = box
+    side = max(_span(box), 1e-12)
+    pad = side / 10
+    x0, y0, x1, y1 = x0 - pad, y0 - pad, x1 + pad, y1 + pad
+    w, h = x1 - x0, y1 - y0
+    if h < w / 3:
+        cy = (y0 + y1) / 2
+        y0, y1 = cy - w / 6, cy + w / 6
+    elif w < h / 3:
+        cx = (x0 + x1) / 2
+        x0, x1 = cx - h / 6, cx + h / 6
+    return x0, y0, x1, y1
+
+
+def zooms(street: Street, walk: Walk, /) -> list[Zoom]:
+    """The zoomed views of ``walk``'s picture: ``walk`` (where the robot goes: its stops and
+    event points) when that is :data:`ZOOM_MIN` times smaller than the whole picture, and
+    ``ends`` (around ``s`` and ``t``: the shortest path) when that is :data:`ZOOM_MIN` times
+    smaller than the walk's view.  On ``t-funnel`` the funnel is 1/10 wide beside a 10-unit arm:
+    both are drawn."""
+    whole = _span(_box(_walk_points(street, walk)))
+    V = street.polygon.vertices
+    events = [ev.point for _k, ev in _events(walk)]
+    out: list[Zoom] = []
+    ref = whole
+    for name, caption, pts in (
+            ("walk", "where the walk goes", list(walk.path) + events),
+            ("ends", "around s and t (the shortest path)", [V[k] for k in walk.shortest])):
+        frame = _frame(_box(pts))
+        if _span(frame) * ZOOM_MIN <= ref:
+            out.append(Zoom(name, "ABC"[len(out)], caption, frame, whole / _span(frame)))
+            ref = _span(frame)
+    return out
+
+
 def walk_svg(street: Street, walk: Walk | None, /, *, ident: str = "street",
-             title: str | None = None, width: int = 620) -> str:
+             title: str | None = None, width: int = 620, zoom: Zoom | None = None,
+             marks: Sequence[Zoom] = ()) -> str:
     """The picture of ``street`` with ``walk`` (``None``: the street alone), as an inline
-    ``<svg>`` element; classes as in the module docstring."""
+    ``<svg>`` element; classes as in the module docstring.  With ``zoom``, only its frame is
+    drawn (the rest is clipped); ``marks`` are zoomed views to outline (``rect.zoom-frame``)."""
     P = street.polygon
     V = P.vertices
-    svg = Svg(_walk_points(street, walk), width=width, title=title)
+    if zoom is None:
+        svg = Svg(_walk_points(street, walk), width=width, title=title)
+    else:
+        x0, y0, x1, y1 = zoom.frame
+        svg = Svg([(x0, y0), (x1, y1)], width=width, margin=0, title=title)
     svg.polygon(V, "interior", fill="#f7f7f2", stroke="none")
     outline(svg, P, P.input_index(street.s), P.input_index(street.t))
     if walk is None:
@@ -273,6 +348,15 @@ def walk_svg(street: Street, walk: Walk | None, /, *, ident: str = "street",
     for p, labels, kind in numbered:
         svg.text(p, ",".join(labels), "event-label", dx=7, dy=14,
                  fill=EVENT_COLOURS.get(kind, "#000000"), font_weight="bold")
+    for z in marks:
+        x0, y0, x1, y1 = z.frame
+        svg.polygon([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], "zoom-frame", fill="none",
+                    stroke=ZOOM_COLOUR, stroke_width=1.5, stroke_dasharray="4,3",
+                    data_zoom=z.name)
+        svg.text((x0, y1), z.letter, "zoom-label", dx=-4, dy=-4, fill=ZOOM_COLOUR,
+                 font_weight="bold", text_anchor="end")
+    if zoom is not None:
+        return _inline(svg, ident, "street-zoom")
     return _inline(svg, ident, "street")
 
 
@@ -349,6 +433,8 @@ ul.legend li { margin: 2px 0; break-inside: avoid; }
 .swatch.dashed { border-top-style: dashed; border-top-width: 3px; }
 .dot { display: inline-block; width: 11px; height: 11px; border-radius: 50%;
        vertical-align: middle; margin: 0 8px 0 5px; }
+.zooms { display: flex; flex-wrap: wrap; gap: 14px; }
+.zooms figure { width: 562px; }
 .stops { display: flex; flex-wrap: wrap; gap: 14px; }
 .stops figure { width: 262px; }
 footer { margin-top: 36px; color: var(--muted); font-size: 13px; }
@@ -454,7 +540,15 @@ def _walk_section(street: Street, view: WalkView, first: bool) -> str:
     w = view.walk
     name = view.strategy
     ident = "street" if first else f"street-{name}"
-    picture = walk_svg(street, w, ident=ident, title=f"{name} walk")
+    views = zooms(street, w)
+    picture = walk_svg(street, w, ident=ident, title=f"{name} walk", marks=views)
+    zoomed = []
+    for z in views:
+        svg = walk_svg(street, w, ident=f"{ident}-zoom-{z.name}", zoom=z, width=560,
+                       title=f"{name} walk, zoom {z.letter}")
+        zoomed.append(f'<figure class="zoom">{svg}<figcaption>Zoom {z.letter}: '
+                      f"{_e(z.caption)}, about {z.factor:.0f} times the picture above (its "
+                      f"dashed frame {z.letter})</figcaption></figure>")
     figures = [("strategy", f"{w.policy} ({_params_text(view.params)})"),
                ("outcome", w.outcome), ("moves", str(len(w.steps))),
                ("events", str(len(_events(w)))),
@@ -472,11 +566,13 @@ def _walk_section(street: Street, view: WalkView, first: bool) -> str:
         stops.append(f"<figure>{view_svg}"
                      f"<figcaption>{_e(caption)}: <span class=\"num\">{_e(point_text(p, 6))}"
                      "</span></figcaption></figure>")
+    zoom_html = f'<h3>Zoomed in</h3><div class="zooms">{"".join(zoomed)}</div>' if zoomed else ""
     return (f'<section id="walk-{_e(name)}" class="walk-section"><h2>The {_e(name)} walk</h2>'
             f'<div class="walk"><figure>{picture}<figcaption>Moves coloured by funnel stage; '
             "numbered dots are the event points of the events table.</figcaption></figure>"
             f'<div><dl class="figures">{dl}</dl>'
             f"{_legend(stages, (ev.kind for _k, ev in _events(w)))}</div></div>"
+            f"{zoom_html}"
             f"<h3>Visibility at chosen stops</h3><div class=\"stops\">{''.join(stops)}</div>"
             "</section>")
 

@@ -168,6 +168,64 @@ def test_page_has_the_documented_elements(funnel):
         assert len(events) == sum(len(s.record.events) for s in view.walk.steps)
 
 
+@pytest.fixture(scope="module")
+def t_funnel():
+    """t-funnel: the funnel is 1/10 wide beside a 10-unit arm, so the whole-street picture shows
+    the walk as a thin line; the report adds zoomed views."""
+    street = _street("t-funnel")
+    p = claims.WalkParams(strategy="deterministic")
+    entries = [(c, p, claims.decide(street, c, p)) for c in ("terminates", "det-ratio-9")]
+    page = report.render_report(street, entries, title="t-funnel report")
+    return SimpleNamespace(street=street, entries=entries, page=page,
+                           walk=report.walks_of(entries)[0].walk)
+
+
+def _marker(svg, cls):
+    """Page coordinates of the circle of class ``cls`` (``s`` or ``t``)."""
+    (c,) = [e for e in svg.iter() if e.get("class") == cls and e.tag.endswith("circle")]
+    return float(c.get("cx")), float(c.get("cy"))
+
+
+def _px(svg, a, b):
+    (x0, y0), (x1, y1) = _marker(svg, a), _marker(svg, b)
+    return ((x1 - x0) ** 2 + (y1 - y0) ** 2) ** 0.5
+
+
+def test_thin_walks_get_zoomed_views(t_funnel):
+    z = report.zooms(t_funnel.street, t_funnel.walk)
+    assert [v.name for v in z] == ["walk", "ends"] and [v.letter for v in z] == ["A", "B"]
+    assert all(v.factor >= report.ZOOM_MIN for v in z)
+    # frame A holds every stop and event point of the walk, frame B s and t
+    x0, y0, x1, y1 = z[0].frame
+    for p in t_funnel.walk.path:
+        assert x0 <= float(p[0]) <= x1 and y0 <= float(p[1]) <= y1
+    V = t_funnel.street.polygon.vertices
+    x0, y0, x1, y1 = z[1].frame
+    for k in (t_funnel.street.s, t_funnel.street.t):
+        assert x0 <= float(V[k][0]) <= x1 and y0 <= float(V[k][1]) <= y1
+    _tags, ids, classes, _tables = _parse(t_funnel.page)
+    assert {"street-zoom-walk", "street-zoom-ends"} <= ids
+    assert {"street-zoom", "zoom-frame", "zoom-label"} <= classes
+    main = _svg(t_funnel.page, "street")
+    frames = [e.get("data-zoom") for e in main.iter() if e.get("class") == "zoom-frame"]
+    assert frames == ["walk", "ends"]
+    # s and t, a tenth of a unit apart, are a few pixels apart in the whole picture and some
+    # hundreds in zoom B; every move is drawn in the zoomed views too
+    ends = _svg(t_funnel.page, "street-zoom-ends")
+    assert _px(main, "s", "t") < 8 and _px(ends, "s", "t") > 300
+    for ident in ("street-zoom-walk", "street-zoom-ends"):
+        lines = [e for e in _svg(t_funnel.page, ident).iter()
+                 if "path" in e.get("class", "").split()]
+        assert len(lines) == len(t_funnel.walk.steps)
+    assert "Zoom B: around s and t (the shortest path)" in t_funnel.page
+
+
+def test_walks_that_fill_the_picture_get_no_zoom(funnel):
+    for view in funnel.views:
+        assert report.zooms(funnel.street, view.walk) == []
+    assert "street-zoom" not in funnel.page and "zoom-frame" not in funnel.page
+
+
 def test_page_is_self_contained(funnel):
     tags, _ids, _classes, _tables = _parse(funnel.page)
     names = {t for t, _a in tags}
@@ -320,3 +378,35 @@ def test_browser_renders_the_report(funnel, tmp_path):
     for name in ("R", "L"):
         rgb = tuple(int(COLOURS[name][i:i + 2], 16) for i in (1, 3, 5))
         assert ((pixels == rgb).all(axis=2)).sum() > 100, name
+
+
+@needs_chromium
+def test_browser_paints_the_zoomed_views(t_funnel, tmp_path):
+    """t-funnel in the browser: the zoomed views are in the DOM, zoom B paints the walk near s
+    and t with many more pixels than the whole picture does, and clips the rest of the street
+    to its frame (nothing painted outside the picture)."""
+    page = tmp_path / "t-funnel.report.html"
+    page.write_text(t_funnel.page, encoding="utf-8")
+    dom = _chromium(tmp_path, "--dump-dom", page.as_uri()).stdout
+    for needle in ('<svg id="street-zoom-walk"', '<svg id="street-zoom-ends"',
+                   'class="zoom-frame"', "Zoom A: where the walk goes"):
+        assert needle in dom, needle
+    from matplotlib.image import imread
+
+    walk_colours = {tuple(int(report._stage_colour(s)[i:i + 2], 16) for i in (1, 3, 5))
+                    for s in report.move_stages(t_funnel.walk)}
+    painted = {}
+    for ident in ("street", "street-zoom-ends"):
+        m = re.search(rf'<svg id="{ident}".*?</svg>', t_funnel.page, re.S)
+        one = tmp_path / f"{ident}.html"
+        one.write_text('<!DOCTYPE html><html><body style="margin:0;background:#fff">'
+                       f"{m.group(0)}</body></html>", encoding="utf-8")
+        shot = tmp_path / f"{ident}.png"
+        _chromium(tmp_path, f"--screenshot={shot}", "--window-size=800,800", one.as_uri())
+        pixels = (imread(str(shot))[:, :, :3] * 255).round().astype(int)
+        painted[ident] = sum(int((pixels == rgb).all(axis=2).sum()) for rgb in walk_colours)
+        root = _svg(t_funnel.page, ident)
+        w, h = int(root.get("width")), int(root.get("height"))
+        outside = pixels[:, w + 2:, :] if w + 2 < 800 else pixels[h + 2:, :, :]
+        assert (outside == 255).all(), f"{ident} painted outside its {w}x{h} box"
+    assert painted["street-zoom-ends"] > 3 * painted["street"] > 0, painted
