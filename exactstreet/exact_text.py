@@ -58,6 +58,9 @@ DEFAULT_BUDGET = 2.0
 #: Characters above which the radical form gives way to the minimal polynomial (and that, in
 #: turn, to the construction).
 DEFAULT_MAX_CHARS = 2000
+#: The elimination toward the minimal polynomial stops past this degree (its text would be
+#: longer than any radical form seen: degree 128 took 110,905 characters).
+MAX_POLY_DEGREE = 64
 #: Characters of the construction kept (the rest is cut with "…").
 CONSTRUCTION_LIMIT = 100_000
 
@@ -102,7 +105,12 @@ def construction_text(x: Any, /, limit: int = CONSTRUCTION_LIMIT) -> ExactText:
 
 
 class _GiveUp(Exception):
-    """No canonical form within the limits; the message is the note."""
+    """No canonical form within the limits; the message is the note, ``best`` an exact form
+    found on the way (printed when shorter than the construction)."""
+
+    def __init__(self, note: str, best: ExactText | None = None) -> None:
+        super().__init__(note)
+        self.best = best
 
 
 # -- a tower of square roots ---------------------------------------------------------------------
@@ -347,13 +355,20 @@ class _Tower:
                 out.append(f" - {body}" if neg else f" + {body}")
         return "".join(out)
 
+    def radicand_text(self, i: int) -> str:
+        # cached: the text of a nested radicand is asked for by every term that holds it
+        cache = self.__dict__.setdefault("_radicand_text", {})
+        if i not in cache:
+            cache[i] = self.text(self.radicand[i])
+        return cache[i]
+
     def _order(self, m: frozenset[int]) -> tuple:
         # independent of the order the atoms were met in: by the number of nested radicals,
         # the integer under the square root, then the nested radicands' texts
         ints = 1
         for i in m:
             ints *= self.prime[i] or 1
-        nested = sorted(self.text(self.radicand[i]) for i in m if self.prime[i] is None)
+        nested = sorted(self.radicand_text(i) for i in m if self.prime[i] is None)
         return (len(nested), ints, nested)
 
     def monomial_text(self, m: frozenset[int], names: dict[int, str] | None = None) -> str:
@@ -365,7 +380,7 @@ class _Tower:
             elif names:
                 nested.append(names[i])
             else:
-                nested.append(f"sqrt({self.text(self.radicand[i])})")
+                nested.append(f"sqrt({self.radicand_text(i)})")
         parts = ([f"sqrt({ints})"] if ints > 1 else []) + nested
         return "*".join(parts)
 
@@ -458,6 +473,8 @@ def _minimal_polynomial(tower: _Tower, a: dict, x: Any) -> tuple[tuple[int, ...]
     for k in range(len(tower.radicand) - 1, -1, -1):
         if not any(k in m for c in poly for m in c):
             continue
+        if 2 * (len(poly) - 1) > MAX_POLY_DEGREE:
+            raise _GiveUp(f"its degree would pass {MAX_POLY_DEGREE}")
         other = [tower.conj(c, k) for c in poly]
         prod: list[dict] = [{} for _ in range(len(poly) + len(other) - 1)]
         for i, c1 in enumerate(poly):
@@ -578,7 +595,12 @@ def canonical(x: Any, /, *, budget: float = DEFAULT_BUDGET,
             text = tower.named_text(a)
         if len(text) <= max_chars:
             return ExactText(text, "radicals")
-        poly, lo, hi = _minimal_polynomial(tower, a, x)
+        try:
+            poly, lo, hi = _minimal_polynomial(tower, a, x)
+        except _GiveUp as exc:
+            raise _GiveUp(f"the radical form has {len(text)} characters, over the cap of "
+                          f"{max_chars}, and no minimal polynomial: {exc}",
+                          best=ExactText(text, "radicals")) from None
         if lo == hi:  # pragma: no cover - a rational value has a rational tower form
             return ExactText(rational_to_str(lo), "rational")
         ptext = f"root of {_poly_text(poly)} in ({_end_text(lo)}, {_end_text(hi)})"
@@ -595,6 +617,11 @@ def canonical(x: Any, /, *, budget: float = DEFAULT_BUDGET,
         return ExactText(built.text, "construction", complete=built.complete, note=over)
     except _GiveUp as exc:
         note = str(exc)
+        built = construction_text(x)
+        if exc.best is not None and len(exc.best.text) < len(built.text) + (not built.complete):
+            return ExactText(exc.best.text, exc.best.form, note=note)
+        return ExactText(built.text, "construction", complete=built.complete,
+                         note=f"no simpler form given: {note}")
     except RecursionError:  # pragma: no cover - a tower deeper than Python's stack
         note = "the tower is too deep"
     built = construction_text(x)

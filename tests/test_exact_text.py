@@ -182,3 +182,11 @@ def test_random_small_towers_simplify_to_the_same_number(x):
     assert same_by_enclosure(got.text, x, 500)
     if len(got.text) < 60:
         assert same_exactly(got.text, x)
+
+
+def test_no_polynomial_past_degree_64_keeps_the_radical_form_with_a_note():
+    x = sum((sqrt(p) for p in (2, 3, 5, 7, 11, 13, 17)), Q(0))  # degree 2^7 = 128
+    got = canonical(x, max_chars=5)
+    assert got.form == "radicals"
+    assert got.text == "sqrt(2) + sqrt(3) + sqrt(5) + sqrt(7) + sqrt(11) + sqrt(13) + sqrt(17)"
+    assert "degree would pass 64" in got.note
