@@ -624,6 +624,8 @@ def canonical(x: Any, /, *, budget: float = DEFAULT_BUDGET,
                          note=f"no simpler form given: {note}")
     except RecursionError:  # pragma: no cover - a tower deeper than Python's stack
         note = "the tower is too deep"
+    except ZeroDivisionError:  # pragma: no cover - the construction divided by a non-zero
+        note = "a divisor vanished in the tower (a bug: report it)"
     built = construction_text(x)
     return ExactText(built.text, "construction", complete=built.complete,
                      note=f"no simpler form given: {note}")
