@@ -1,4 +1,4 @@
-"""The architecture of DESIGN.md section 5, enforced: a module may import only modules of its own
+"""The architecture of docs/design.md §5, enforced: a module may import only modules of its own
 or a lower layer; policies see only the sensor; the certificate checker only the standard
 library.  A new module must be given a layer here, so the map cannot silently fall behind."""
 
@@ -12,6 +12,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 LAYERS = {
     "__version__": 0,  # exactstreet/__init__.py holds only the version
     "errors": 0, "files": 0, "rational": 0, "realroots": 0, "algebraic": 0, "examples": 0,
+    "exact_text": 0,
     "kernel": 1,
     "polygon": 2, "filters": 2,
     "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,
