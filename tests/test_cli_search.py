@@ -61,3 +61,33 @@ def test_sigterm_finishes_writing_and_exits_143(tmp_path):
     assert "candidates" in stdout  # the closing table
     lines = journal.read_text().splitlines()
     assert len(lines) >= 2 and all(json.loads(ln) for ln in lines)
+
+
+def _search(out, budget, *extra):
+    return main(["search", "--claim", "street-check", "--seed", "1", "--budget", str(budget),
+                 "--out", str(out), *extra])
+
+
+def test_cut_journal_resumes_again_and_again(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert _search(out, 2) == 0
+    j = out / "journal.jsonl"
+    for budget in (3, 4, 5):
+        j.write_bytes(j.read_bytes()[:-7])  # a kill in mid-write of the last line
+        assert _search(out, budget, "--resume") == 0
+        text = capsys.readouterr().out
+        assert "was cut short" in text and "partial record" in text and "dropped" in text
+        assert all(json.loads(ln) for ln in j.read_text().splitlines())
+
+
+def test_duplicated_batch_line_is_exit_2(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert _search(out, 2) == 0
+    j = out / "journal.jsonl"
+    lines = j.read_text().splitlines()
+    j.write_text("\n".join([*lines, lines[1]]) + "\n")
+    capsys.readouterr()
+    assert _search(out, 3, "--resume") == 2
+    err = capsys.readouterr().err
+    assert "journal.jsonl: line 4 records candidate 0 again (first on line 2)" in err
+    assert "Traceback" not in err

@@ -198,3 +198,156 @@ def test_worker_death_is_retried_alone_then_reported(tmp_path):
     # resume with a healthy worker completes the run
     s2 = run_search(cfg, LocalExecutor(2), tmp_path, resume=True)
     assert s2.ending == "complete" and s2.evaluated == 4 and s2.failed == 0
+
+
+class InlineExecutor:
+    """Runs each batch at once in this process (the loop's executor interface, no pool): for
+    the checkpoint tests, whose subject is the journal, not the workers."""
+
+    name = "inline"
+    workers = 1
+
+    def __init__(self):
+        self.results = {}
+
+    def submit(self, task):
+        h = len(self.results)
+        self.results[h] = evaluate_batch(task)
+        return h
+
+    def wait(self, handles, timeout):
+        return list(handles)
+
+    def outcome(self, handle):
+        return ("ok", self.results.pop(handle))
+
+    def reset(self):
+        pass
+
+    def close(self, *, abandon=False):
+        pass
+
+
+def _journal_rows(out):
+    return [json.loads(ln) for ln in (out / "journal.jsonl").read_text().splitlines()]
+
+
+def _cut_last_line(journal, keep_fraction=0.5):
+    """What a kill in the middle of ``write`` leaves: the last line loses its second half and
+    its newline."""
+    raw = journal.read_bytes()
+    start = raw.rfind(b"\n", 0, len(raw) - 1) + 1
+    journal.write_bytes(raw[:start + int((len(raw) - 1 - start) * keep_fraction)])
+
+
+def test_cut_journal_resumes_any_number_of_times(tmp_path):
+    def run(budget, resume):
+        return run_search(SearchConfig("street-check", seed=1, budget=budget), InlineExecutor(),
+                          tmp_path, resume=resume)
+
+    j = tmp_path / "journal.jsonl"
+    run(2, False)
+    for budget in (3, 4, 5):
+        cut = len(j.read_text().splitlines())
+        _cut_last_line(j, keep_fraction=0.5 if budget == 3 else 0.9)  # killed mid-line
+        s = run(budget, True)
+        assert s.ending == "complete" and s.evaluated == budget
+        assert any(f"line {cut} was cut short" in n and "partial record" in n
+                   and "dropped" in n for n in s.notes)
+        rows = _journal_rows(tmp_path)  # every line is JSON: nothing appended onto a tail
+        done = sorted(i for r in rows[1:] for i in r["indices"])
+        assert done == list(range(budget))  # the cut candidate was run again, once
+    s = run(5, True)  # a clean journal: nothing to repair, nothing to run
+    assert s.evaluated == 5 and not s.notes and len(_journal_rows(tmp_path)) == 6
+
+
+def test_cut_journal_is_not_appended_to_before_repair(tmp_path):
+    run_search(SearchConfig("street-check", seed=1, budget=2), InlineExecutor(), tmp_path)
+    j = tmp_path / "journal.jsonl"
+    _cut_last_line(j)
+    before = j.read_bytes()
+    st = RunStore(tmp_path)
+    st.load()
+    with pytest.raises(StoreError, match="partial line"):
+        st.record_failed([7], "test")
+    assert j.read_bytes() == before  # load and the refused append wrote nothing
+    assert st.repair() and not j.read_bytes().endswith(b"}") and j.read_bytes() in before
+    st.record_failed([7], "test")
+    assert _journal_rows(tmp_path)[-1]["type"] == "failed"
+
+
+def test_resume_with_other_settings_leaves_a_cut_journal_alone(tmp_path):
+    run_search(SearchConfig("street-check", seed=1, budget=2), InlineExecutor(), tmp_path)
+    j = tmp_path / "journal.jsonl"
+    _cut_last_line(j)
+    before = j.read_bytes()
+    with pytest.raises(CheckpointError.__mro__[1], match="seed"):
+        run_search(SearchConfig("street-check", seed=2, budget=2), InlineExecutor(), tmp_path,
+                   resume=True)
+    assert j.read_bytes() == before
+
+
+@pytest.mark.parametrize("where", ["another line", "same line"])
+def test_candidate_recorded_twice_is_refused_naming_both_lines(tmp_path, where):
+    run_search(SearchConfig("street-check", seed=1, budget=3), InlineExecutor(), tmp_path)
+    j = tmp_path / "journal.jsonl"
+    lines = j.read_text().splitlines()
+    if where == "another line":
+        lines.append(lines[1])  # candidate 0's batch line, repeated at the end
+        match = r"journal.jsonl: line 5 records candidate 0 again \(first on line 2\)"
+    else:
+        row = json.loads(lines[2])
+        row["indices"] *= 2
+        row["results"] *= 2
+        lines[2] = json.dumps(row)
+        match = r"journal.jsonl: line 3 records candidate 1 twice"
+    j.write_text("\n".join(lines) + "\n")
+    with pytest.raises(CheckpointError, match=match):
+        RunStore(tmp_path).load()
+    with pytest.raises(CheckpointError, match=match):
+        run_search(SearchConfig("street-check", seed=1, budget=4), InlineExecutor(), tmp_path,
+                   resume=True)
+    assert len(j.read_text().splitlines()) == len(lines)  # refused: nothing appended
+
+
+def test_results_not_matching_their_indices_are_refused(tmp_path):
+    run_search(SearchConfig("street-check", seed=1, budget=2), InlineExecutor(), tmp_path)
+    j = tmp_path / "journal.jsonl"
+    lines = j.read_text().splitlines()
+    row = json.loads(lines[2])
+    row["indices"] = [5]
+    lines[2] = json.dumps(row)
+    j.write_text("\n".join(lines) + "\n")
+    with pytest.raises(CheckpointError, match=r"line 3: malformed batch entry.*line names \[5\]"):
+        RunStore(tmp_path).load()
+
+
+@pytest.mark.parametrize("damage", ["delete instance", "delete certificate", "garble instance"])
+def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, damage):
+    cfg = SearchConfig("det-ratio-9", seed=0, budget=CX_INDEX + 1, **FAST)
+    s = run_search(cfg, InlineExecutor(), tmp_path)
+    assert s.written == 1 and s.refuted >= 1
+    cx = tmp_path / "counterexamples"
+    files = {p.name: p.read_bytes() for p in cx.iterdir()}
+    inst = next(n for n in files if not n.endswith(".cert.json"))
+    victim = cx / (inst if damage != "delete certificate" else inst[:-5] + ".cert.json")
+    if damage.startswith("delete"):
+        victim.unlink()
+    else:
+        victim.write_text('{"vertices": [')
+    st = RunStore(tmp_path)
+    st.load()
+    assert len(st.kept) == 1  # load only finds the fault; repair withdraws the candidate
+    notes = st.repair()
+    assert len(notes) == 1 and victim.name in notes[0] and f"candidate {CX_INDEX}" in notes[0]
+    assert not st.kept and CX_INDEX not in st.done
+    # the summary does not count the lost file before it is written again; the resume does
+    # write it again, the same bytes (a result is a function of seed and index)
+    s2 = run_search(cfg, InlineExecutor(), tmp_path, resume=True)
+    assert s2.written == 1 and s2.evaluated == CX_INDEX + 1
+    assert {p.name: p.read_bytes() for p in cx.iterdir()} == files
+    rows = _journal_rows(tmp_path)
+    assert [r["type"] for r in rows].count("void") == 1
+    again = RunStore(tmp_path)
+    again.load()
+    assert again.repair() == [] and len(again.kept) == 1 and CX_INDEX in again.done

@@ -170,8 +170,8 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
                     raise InputError(f"{st.journal}: the run there has {key} = "
                                      f"{st.header.get(key)!r}, this one {mine[key]!r}; "
                                      f"resume with the same settings", field=f"--{key}")
-            if st.truncated:
-                summary.notes.append(st.truncated)
+            # only now, with the settings known to match, is the journal written to
+            summary.notes += st.repair()
         else:
             st.create(cfg.header())
     except BaseException:

@@ -15,9 +15,22 @@ are written (atomically: temporary file, fsync, rename) *before* its journal lin
 journal line names files that exist; a kill between the two re-evaluates the batch on
 ``--resume`` (same seed, same result, the same files rewritten).
 
-Reading: a line that is not JSON or not a journal object is an error naming the file and the
-line (:class:`CheckpointError`), except a *last* line without its newline, which is what a kill
-in the middle of ``write`` leaves: it is dropped and reported (``truncated``).
+Reading (``load``): a line that is not JSON or not a journal object is an error naming the file
+and the line (:class:`CheckpointError`), and so is a candidate recorded twice (two ``batch``
+lines, or one line, naming the same index: the loop never writes that, so the journal was edited
+or two journals were joined, and which record is right cannot be told).  Two faults have a
+repair: ``load`` finds and reports them, ``repair`` (what ``--resume`` calls once the
+run's settings match) mends them and says so in ``notes``:
+
+* a *last* line without its newline is what a kill in the middle of ``write`` leaves: the file
+  is truncated to its last complete line (``ftruncate``, fsynced; either length is a readable
+  journal, so a kill during the repair is harmless) and its batch runs again.  Without the
+  repair the tail is ignored in memory and appending is refused, since a record written onto
+  the partial line would make the line after it unreadable;
+* a counterexample file (``.json`` or ``.cert.json``) named by the journal that is missing or
+  not JSON: a ``{"type": "void", "indices": [i], "reason"}`` line withdraws candidate ``i`` (the
+  smallest index of that canonical form), so it is not counted and is evaluated again, which
+  writes the same files again (the result is a function of the seed and the index).
 
 A full disk (``ENOSPC``) or any other ``OSError`` while writing becomes :class:`StoreError`
 with the path; files already written stay (nothing is deleted).
@@ -72,6 +85,12 @@ class Disk:
             fh.flush()
             os.fsync(fh.fileno())
 
+    def truncate(self, path: Path, size: int) -> None:
+        with open(path, "r+b") as fh:
+            fh.truncate(size)
+            fh.flush()
+            os.fsync(fh.fileno())
+
 
 def _describe_os_error(exc: OSError, path: Path) -> str:
     if exc.errno == errno.ENOSPC:
@@ -93,6 +112,16 @@ class RunStore:
     failed: dict[int, str] = field(default_factory=dict)
     #: a note on a dropped truncated last line, if any
     truncated: str | None = None
+    #: what ``load`` found and (with ``repair``) repaired, one sentence each
+    notes: list[str] = field(default_factory=list)
+    #: index -> journal line of its record (for the errors naming both lines of a duplicate)
+    _line_of: dict[int, int] = field(default_factory=dict, repr=False)
+    #: False while the journal ends in a partial line (appending onto it would corrupt it)
+    _appendable: bool = field(default=True, repr=False)
+    #: (line, size to keep, bytes to drop) of a partial last line :meth:`repair` drops
+    _cut: tuple[int, int, int] | None = field(default=None, repr=False)
+    #: (index, why) of kept counterexamples whose files are gone, for :meth:`repair`
+    _bad_files: list[tuple[int, str]] = field(default_factory=list, repr=False)
 
     @property
     def journal(self) -> Path:
@@ -117,7 +146,9 @@ class RunStore:
         self._append(self.header)
 
     def load(self) -> None:
-        """Read the journal of an earlier run (``--resume``)."""
+        """Read the journal of an earlier run and find the faults that have a repair (module
+        docstring): they are reported in ``notes`` and mended by :meth:`repair`; ``load``
+        itself writes nothing."""
         path = self.journal
         try:
             raw = path.read_bytes()
@@ -127,36 +158,89 @@ class RunStore:
         except OSError as exc:
             raise CheckpointError(f"{path}: cannot read: {exc.strerror or exc}",
                                   field="--resume") from None
+        complete = raw[:raw.rfind(b"\n") + 1]  # up to the last newline (empty if none)
         try:
-            text = raw.decode("utf-8")
+            text = complete.decode("utf-8")
         except UnicodeDecodeError:
             raise CheckpointError(f"{path}: not UTF-8 text", field="--resume") from None
-        lines = text.split("\n")
-        last_complete = text.endswith("\n")
-        if not last_complete and lines and lines[-1]:
-            self.truncated = (f"{path}: line {len(lines)} was cut short (the run was killed "
-                              f"while writing it) and is ignored; its batch runs again")
-        body = lines[:-1]  # after the final newline (or the truncated piece)
+        body = text.split("\n")[:-1]
         for no, line in enumerate(body, start=1):
             try:
                 obj = json.loads(line)
             except json.JSONDecodeError as exc:
                 raise CheckpointError(f"{path}: line {no} is not JSON ({exc.msg})",
                                       field="--resume") from None
-            if not isinstance(obj, dict) or obj.get("type") not in ("header", "batch", "failed"):
+            if not isinstance(obj, dict) or obj.get("type") not in ("header", "batch", "failed",
+                                                                     "void"):
                 raise CheckpointError(f"{path}: line {no} is not a journal entry",
                                       field="--resume")
             try:
                 self._replay(obj, no)
+            except CheckpointError:
+                raise
             except (KeyError, TypeError, ValueError) as exc:
                 raise CheckpointError(f"{path}: line {no}: malformed {obj.get('type')} entry "
                                       f"({type(exc).__name__}: {exc})", field="--resume") from None
         if self.header is None:
             raise CheckpointError(f"{path}: line 1 is not a search header", field="--resume")
+        if len(complete) < len(raw):
+            self._cut = (len(body) + 1, len(complete), len(raw) - len(complete))
+            self._appendable = False
+            self.truncated = (f"{path}: line {len(body) + 1} was cut short (the run was killed "
+                              f"while writing it) and is ignored; its batch runs again")
+        self._bad_files = self._check_files()
+
+    def _check_files(self) -> list[tuple[int, str]]:
+        """The kept counterexamples whose two files are not both there as JSON: (index, why)."""
+        bad_files = []
+        for _key, (i, stem) in sorted(self.kept.items(), key=lambda kv: kv[1][0]):
+            bad = []
+            for name in (f"{stem}.json", f"{stem}.cert.json"):
+                try:
+                    json.loads((self.cx_dir / name).read_text(encoding="utf-8"))
+                except FileNotFoundError:
+                    bad.append(f"{self.cx_dir / name} is missing")
+                except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+                    bad.append(f"{self.cx_dir / name} is not readable JSON")
+            if bad:
+                bad_files.append((i, "; ".join(bad)))
+        return bad_files
+
+    def repair(self) -> list[str]:
+        """Mend what :meth:`load` found (``--resume`` calls it once the run's settings are
+        checked): drop a partial last line from the file, withdraw the candidates whose
+        counterexample files are gone.  Returns one sentence per repair."""
+        notes = []
+        if self._cut is not None:
+            no, size, dropped = self._cut
+            try:
+                self.disk.truncate(self.journal, size)
+            except OSError as exc:
+                raise StoreError(_describe_os_error(exc, self.journal)) from None
+            self._cut, self._appendable = None, True
+            notes.append(f"{self.journal}: line {no} was cut short (the run was killed while "
+                         f"writing it); the partial record ({dropped} bytes) was dropped from "
+                         f"the file and its batch runs again")
         try:
             self.cx_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise StoreError(_describe_os_error(exc, self.cx_dir)) from None
+        for i, why in self._bad_files:
+            line = self._line_of.get(i, "?")
+            self._append({"type": "void", "indices": [i], "reason": f"counterexample file: {why}"})
+            self._void(i)
+            notes.append(f"{why} (candidate {i}, journal line {line}): candidate {i} is no "
+                         f"longer counted and is evaluated again, which writes its files again")
+        self._bad_files = []
+        self.notes += notes
+        return notes
+
+    def _void(self, i: int) -> None:
+        r = self.done.pop(i)
+        self._line_of.pop(i, None)
+        key = r.get("key")
+        if key is not None and self.kept.get(key, (None,))[0] == i:
+            del self.kept[key]
 
     def _replay(self, obj: dict[str, Any], no: int) -> None:
         kind = obj["type"]
@@ -173,9 +257,30 @@ class RunStore:
             for i in obj["indices"]:
                 self.failed[int(i)] = str(obj["reason"])
             return
+        if kind == "void":
+            for i in obj["indices"]:
+                if int(i) not in self.done:
+                    raise ValueError(f"candidate {i} is withdrawn but was not recorded")
+                self._void(int(i))
+            return
+        indices = [int(i) for i in obj["indices"]]
+        got = sorted(int(r["index"]) for r in obj["results"])
+        if got != sorted(indices):
+            raise ValueError(f"the results are for candidates {got}, the line names {indices}")
         for r in obj["results"]:
             i = int(r["index"])
+            if got.count(i) > 1:
+                raise CheckpointError(f"{self.journal}: line {no} records candidate {i} twice; "
+                                      f"the search never writes that, so the journal was "
+                                      f"edited: start a new --out", field="--resume")
+            if i in self.done:
+                raise CheckpointError(
+                    f"{self.journal}: line {no} records candidate {i} again (first on line "
+                    f"{self._line_of[i]}); the search never writes that, so the journal was "
+                    f"edited or two journals were joined: delete one of the two lines (if "
+                    f"they are equal) or start a new --out", field="--resume")
             self.done[i] = r
+            self._line_of[i] = no
             self.failed.pop(i, None)
             key = r.get("key")
             if key is not None and (key not in self.kept or i < self.kept[key][0]):
@@ -184,6 +289,9 @@ class RunStore:
     # -- writing ---------------------------------------------------------------------------
 
     def _append(self, obj: dict[str, Any]) -> None:
+        if not self._appendable:
+            raise StoreError(f"{self.journal}: ends in a partial line; repair() it (--resume "
+                             f"does) before writing to it")
         try:
             self.disk.append_line(self.journal, json.dumps(obj, sort_keys=True))
         except OSError as exc:
