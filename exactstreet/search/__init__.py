@@ -6,7 +6,7 @@ candidate stream of :mod:`.candidates` (a pure function of ``(seed, index)``) on
 counterexample (:mod:`.minimise`), certifies it (:mod:`.worker`) and writes it at once
 (:mod:`.store`: an fsynced journal and atomic files, resumable).  The command line is
 ``exactstreet search`` (:mod:`exactstreet.cli.search`); ``docs/search.md`` describes the
-output.
+output.  :mod:`.reaper` ends a local ray instance's processes when the search process dies.
 """
 
 from .executors import EXECUTORS, DaskExecutor, LocalExecutor, RayExecutor, make_executor

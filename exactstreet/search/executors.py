@@ -17,27 +17,80 @@ signals and deadlines.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import signal
+import subprocess
+import sys
+import threading
+import uuid
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor
 from concurrent.futures import wait as futures_wait
 from concurrent.futures.process import BrokenProcessPool
+from multiprocessing.connection import Connection
 from typing import Any
 
 from ..errors import InputError
 from .worker import evaluate_batch
 
-__all__ = ["EXECUTORS", "DaskExecutor", "LocalExecutor", "RayExecutor", "make_executor"]
+__all__ = ["EXECUTORS", "DaskExecutor", "LocalExecutor", "RayExecutor", "die_with_parent",
+           "make_executor", "set_parent_death_signal"]
 
 EXECUTORS = ("local", "dask", "ray")
 
 Outcome = tuple[str, Any]
 
+#: the exit status of a worker that ended itself because the search process died
+EXIT_PARENT_DIED = 70
 
-def _ignore_sigint() -> None:
-    # Ctrl-C goes to the whole process group; only the parent reacts (it stops the run and
-    # writes the summary), the workers are ended by it
+
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+def set_parent_death_signal(sig: int = signal.SIGKILL) -> bool:
+    """Linux: have the kernel send ``sig`` to this process when its parent dies (``prctl
+    PR_SET_PDEATHSIG``).  Returns False where that is not available."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(PR_SET_PDEATHSIG, int(sig), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _watch_parent(alive: Connection) -> None:
+    # the search process holds the only write end of this pipe: end of file means it died,
+    # however (kill -9 included), and whether or not it has been reaped yet
+    try:
+        while True:
+            alive.recv_bytes()
+    except (EOFError, OSError):
+        pass
+    os._exit(EXIT_PARENT_DIED)
+
+
+def die_with_parent(alive: Connection | None) -> None:
+    """The initializer of every local worker.
+
+    * Ctrl-C goes to the whole process group; only the search process reacts (it stops the run
+      and writes the summary), the workers are ended by it: they ignore SIGINT.
+    * The workers must not outlive the search process (a ``kill -9`` of it left them, the fork
+      server and the resource tracker running for minutes: the workers hold the fork server's
+      and the tracker's pipes open, and wait forever for tasks).  A forkserver worker's parent
+      is the fork server, not the search process, so ``PR_SET_PDEATHSIG`` alone would only
+      tie it to the fork server; the tie to the search process is a daemon thread reading a
+      pipe whose write end only the search process holds (portable; immediate at its death,
+      unlike polling a pid, which a zombie parent still answers).  Once the workers are gone
+      the fork server and the tracker see end of file on their pipes and exit by themselves.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    set_parent_death_signal()
+    if alive is not None:
+        threading.Thread(target=_watch_parent, args=(alive,), daemon=True,
+                         name="exactstreet-parent-watch").start()
 
 
 class LocalExecutor:
@@ -49,14 +102,18 @@ class LocalExecutor:
         self.workers = workers
         self.fn = fn
         self._pool: ProcessPoolExecutor | None = None
+        self._alive: Connection | None = None  # the write end the workers watch
 
     def _get(self) -> ProcessPoolExecutor:
         if self._pool is None:
             ctx = multiprocessing.get_context("forkserver")
             # the fork server imports the package once; each worker is then a cheap fork
             ctx.set_forkserver_preload(["exactstreet.search.worker"])
+            # os.pipe is not inheritable and the fork server is exec'd, so the write end stays
+            # in this process alone; each worker gets a copy of the read end when it starts
+            watch, self._alive = ctx.Pipe(duplex=False)
             self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx,
-                                             initializer=_ignore_sigint)
+                                             initializer=die_with_parent, initargs=(watch,))
         return self._pool
 
     def submit(self, task: Any) -> Future[Any]:
@@ -79,8 +136,17 @@ class LocalExecutor:
 
     def close(self, *, abandon: bool = False) -> None:
         pool, self._pool = self._pool, None
+        alive, self._alive = self._alive, None
         if pool is None:
             return
+        try:
+            self._shutdown(pool, abandon)
+        finally:
+            if alive is not None:
+                alive.close()  # any worker still there ends itself
+
+    @staticmethod
+    def _shutdown(pool: ProcessPoolExecutor, abandon: bool) -> None:
         if abandon:
             # end only our own workers, by their pids, so an interrupted run exits at once
             procs = list(getattr(pool, "_processes", {}).values())
@@ -170,17 +236,47 @@ class RayExecutor:
         self._ray = ray
         self.workers = workers
         self._owner = not ray.is_initialized()
+        self._reaper: subprocess.Popen[bytes] | None = None
         if self._owner:
             try:
                 if address is None:
-                    ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+                    self._init_local(workers)
                 else:
                     ray.init(address=address, log_to_driver=False)
             except (ConnectionError, RuntimeError) as exc:
+                self._end_reaper()
                 raise InputError(f"--scheduler {address}: cannot connect to ray ({exc})",
                                  field="--scheduler") from None
         # retries are the search loop's (once, alone), so ray must not retry on its own
         self._remote = ray.remote(max_retries=0)(fn)
+
+    def _init_local(self, workers: int) -> None:
+        """A local ray whose every process ends with this one (:mod:`.reaper`)."""
+        from . import reaper
+
+        token = uuid.uuid4().hex
+        env = {k: v for k, v in os.environ.items() if k != reaper.MARK}
+        self._reaper = subprocess.Popen([sys.executable, "-I", reaper.__file__, token],
+                                        stdin=subprocess.PIPE, env=env,
+                                        start_new_session=True)
+        old = os.environ.get(reaper.MARK)
+        os.environ[reaper.MARK] = token  # inherited by every process ray starts
+        try:
+            self._ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+        finally:
+            if old is None:
+                del os.environ[reaper.MARK]
+            else:
+                os.environ[reaper.MARK] = old
+
+    def _end_reaper(self) -> None:
+        proc, self._reaper = self._reaper, None
+        if proc is not None and proc.stdin is not None:
+            proc.stdin.close()  # what our death would do: it ends what is left, then itself
+            try:
+                proc.wait(10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
 
     def submit(self, task: Any) -> Any:
         return self._remote.remote(task)
@@ -203,8 +299,11 @@ class RayExecutor:
         pass
 
     def close(self, *, abandon: bool = False) -> None:
-        if self._owner and self._ray.is_initialized():
-            self._ray.shutdown()
+        try:
+            if self._owner and self._ray.is_initialized():
+                self._ray.shutdown()
+        finally:
+            self._end_reaper()
 
 
 def make_executor(name: str, workers: int, scheduler: str | None = None) -> Any:
