@@ -1,5 +1,5 @@
-"""``exactstreet search --claim ID``: search for counterexamples to a claim of DESIGN.md
-section 3, writing each one at once as an instance and a certificate.
+"""``exactstreet search --claim ID``: search for counterexamples to a claim of
+``docs/claims.md``, writing each one at once as an instance and a certificate.
 
 Based on: :mod:`exactstreet.search` (candidate stream, guided search, minimiser, checkpoint,
 executors).  Output and exit codes are listed in ``docs/search.md``:
@@ -36,7 +36,7 @@ def register(sub: Any) -> None:
                     "and write it at once to OUT/counterexamples/ as an instance and a "
                     "certificate. Ctrl-C or kill loses nothing already found; --resume "
                     f"continues. Claims: {', '.join(CLAIMS)}.")
-    p.add_argument("--claim", required=True, metavar="ID", help="claim id (DESIGN.md section 3)")
+    p.add_argument("--claim", required=True, metavar="ID", help="claim id (docs/claims.md)")
     p.add_argument("--budget", type=int, default=None, metavar="N",
                    help="evaluate candidates 0..N-1 (same results for any executor)")
     p.add_argument("--time", type=float, default=None, metavar="S",

@@ -1,4 +1,4 @@
-"""Counterexample search (DESIGN.md section 1, the second front door; layer 9 of section 5).
+"""Counterexample search: the second front door beside checking a given street (layer 9).
 
 ``run_search(SearchConfig(claim, seed=, budget=, time_limit=), executor, out)`` evaluates the
 candidate stream of :mod:`.candidates` (a pure function of ``(seed, index)``) on an executor of

@@ -1,11 +1,12 @@
 """The candidate stream of a search: instance ``index`` of seed ``seed`` is a pure function of
 ``(claim, seed, index)``, so every executor and worker count sees the same candidates.
 
-Based on: DESIGN.md section 3 (claim ids) and section 2.8 (the strategy's parameters: the unit
-``u`` is part of a candidate); the line-search fact behind the doubling strategy (Kao, Reif and
-Tate; Tabatabaei and Ghodsi, section 3.1): the first stage walks ``a_1 = 1`` unit toward ``g_r``
-whatever the geometry, so a funnel whose ``g_l`` hides ``t`` close to ``s`` while ``g_r`` is
-at least a unit away makes the ratio as large as ``(2 + d)/d`` for a shortest path of length
+Based on: the claim ids of ``docs/claims.md`` and the strategy's parameters
+(``docs/policies.md``; the unit ``u`` is part of a candidate); the line-search fact behind
+the doubling strategy (Kao, Reif and Tate; Tabatabaei and Ghodsi, section 3.1): the first
+stage walks ``a_1 = 1`` unit toward ``g_r`` whatever the geometry, so a funnel whose ``g_l``
+hides ``t`` close to ``s`` while ``g_r`` is at least a unit away makes the ratio as large as
+``(2 + d)/d`` for a shortest path of length
 ``d``.  The ``spike-funnel`` family builds exactly that street; the other families are generic.
 
 Families (each valid by construction or filtered exactly; a draw that is not a street is

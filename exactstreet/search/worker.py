@@ -4,7 +4,7 @@ A task and its result are plain JSON-able data (no geometry objects cross proces
 boundaries), and a result depends only on ``(claim, seed, index, options)``: that is what makes
 the local pool, dask and ray interchangeable (:mod:`.executors`).
 
-Based on: DESIGN.md section 3 (a verdict is holds / refuted with a certificate / undecided with
+Based on: ``docs/claims.md`` (a verdict is holds / refuted with a certificate / undecided with
 why); :func:`exactstreet.claims.decide`; :mod:`exactstreet.certificates` when present (else the
 instance, parameters and exact verdict, marked ``"kind": "verdict"``).
 """
