@@ -1,8 +1,16 @@
-"""Counterexamples to det-ratio-9 found per minute with 1 and 2 local workers (speed-up).
+"""Search throughput: counterexamples per minute.
 
-Runs the search for ``--time`` seconds (default 60) per worker count on the same seed and
-prints candidates and distinct counterexamples per minute and the ratio of 2 workers to 1 (the
-baseline measured in the same run).  Run: ``python3 benchmarks/bench_search.py --time 60``.
+Two measurements (``docs/search.md`` holds the figures):
+
+* ``--workers`` (default): ``det-ratio-9`` with 1 and 2 local workers on the same seed and
+  time, and the speed-up of 2 workers over 1 (the baseline measured in the same run);
+* ``--guided``: guided search (hill-climbing ``--climb`` moves from each draw on the claim's
+  margin) against random draws (``--climb 0``), same claim, seed, time and 1 worker, for each
+  of ``det-ratio-9``, ``det-ratio-9-additive`` and ``det-ratio-9-min-scale``: candidates drawn,
+  refuted candidates and distinct (minimised, de-duplicated) counterexamples per minute.  The
+  walks are today's strategy, whose arrival behaviour is restart-on-arrival.
+
+Run: ``python3 benchmarks/bench_search.py --time 60`` or ``... --guided --time 120``.
 """
 
 import argparse
@@ -10,27 +18,48 @@ import tempfile
 
 from exactstreet.search import LocalExecutor, SearchConfig, run_search
 
+CLAIMS = ("det-ratio-9", "det-ratio-9-additive", "det-ratio-9-min-scale")
 
-def measure(workers: int, seconds: float, seed: int) -> tuple[float, float]:
+
+def measure(claim: str, workers: int, seconds: float, seed: int,
+            climb: int = 24) -> tuple[float, float, float, int, int, int, str]:
+    """Per minute: candidates, refuted candidates, distinct counterexamples; then the counts
+    and the largest margin reached."""
     with tempfile.TemporaryDirectory() as out:
-        s = run_search(SearchConfig("det-ratio-9", seed=seed, time_limit=seconds),
+        s = run_search(SearchConfig(claim, seed=seed, time_limit=seconds, climb_steps=climb),
                        LocalExecutor(workers), out)
     minutes = s.seconds / 60
-    return s.evaluated / minutes, s.written / minutes
+    best = "-" if s.best_margin is None else f"{s.best_margin[1]} (tier {s.best_margin[0]})"
+    return (s.evaluated / minutes, s.refuted / minutes, s.written / minutes, s.evaluated,
+            s.refuted, s.written, best)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--time", type=float, default=60.0)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--guided", action="store_true",
+                    help="guided against random draws, per claim (1 worker)")
+    ap.add_argument("--climb", type=int, default=24)
+    ap.add_argument("--claims", default=",".join(CLAIMS))
     a = ap.parse_args()
-    rows = {k: measure(k, a.time, a.seed) for k in (1, 2)}
+    if a.guided:
+        print(f"{'claim':<24} {'mode':<8} {'cand/min':>9} {'refuted/min':>12} "
+              f"{'distinct/min':>13} {'counts (cand, refuted, distinct)':>34}  largest margin",
+              flush=True)
+        for claim in a.claims.split(","):
+            for mode, climb in (("guided", a.climb), ("random", 0)):
+                c, r, x, nc, nr, nx, best = measure(claim, 1, a.time, a.seed, climb)
+                print(f"{claim:<24} {mode:<8} {c:>9.1f} {r:>12.2f} {x:>13.2f} "
+                      f"{f'{nc}, {nr}, {nx}':>34}  {best}", flush=True)
+        return
+    rows = {k: measure("det-ratio-9", k, a.time, a.seed) for k in (1, 2)}
     print(f"{'workers':>8} {'candidates/min':>15} {'counterexamples/min':>20}")
-    for k, (c, x) in rows.items():
-        print(f"{k:>8} {c:>15.1f} {x:>20.1f}")
+    for k, row in rows.items():
+        print(f"{k:>8} {row[0]:>15.1f} {row[2]:>20.1f}")
     base = rows[1]
     print(f"speed-up (2 vs 1 workers): candidates x{rows[2][0] / max(base[0], 1e-9):.2f}, "
-          f"counterexamples x{rows[2][1] / max(base[1], 1e-9):.2f}")
+          f"counterexamples x{rows[2][2] / max(base[2], 1e-9):.2f}")
 
 
 if __name__ == "__main__":

@@ -131,26 +131,8 @@ def t_tower(k: int, *, stem: int = 8, arm: int = 8) -> Street:
     arms' ends are gaps, one hiding ``t``): the expectation's funnel depth is ``k`` on most of
     the draw.  ``t_tower(2, arm=8)`` is the double T of docs/expect.md section 8 but for its
     first bar, whose arms there are 9 long."""
-    if k < 1:
-        raise ValueError("k >= 1")
-    xl = [-1 - arm * j for j in range(k)]
-    y = [(stem + 2) * j for j in range(k)]
-    up = [(-1, 0), (0, 0)]
-    for j in range(k):
-        xr = xl[j] + 2
-        if j == 0:
-            up.append((xr, y[j]))
-        up += [(xr, y[j] + stem), (xr + arm, y[j] + stem), (xr + arm, y[j] + stem + 2)]
-        if j < k - 1:
-            up.append((xl[j + 1] + 2, y[j] + stem + 2))  # the next stem's right side
-    end = xl[-1] - arm
-    top = y[-1] + stem
-    up += [(end, top + 2), (end, top + 1), (end, top)]
-    t_index = len(up) - 2
-    down = []
-    for j in range(k - 1, 0, -1):
-        down += [(xl[j], y[j] + stem), (xl[j], y[j - 1] + stem)]
-    down.append((xl[0], y[0] + stem))
-    V = up[1:] + down + [up[0]]  # s = (0, 0) first
-    doc = {"vertices": [[x, yy] for x, yy in V], "s": 0, "t": t_index - 1}
+    from exactstreet.search.families import t_tower_vertices  # the search draws it too
+
+    V, s_index, t_index = t_tower_vertices(k, stem=stem, arm=arm)
+    doc = {"vertices": [[str(x), str(yy)] for x, yy in V], "s": s_index, "t": t_index}
     return parse_json(json.dumps(doc)).street()

@@ -91,3 +91,15 @@ def test_duplicated_batch_line_is_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "journal.jsonl: line 4 records candidate 0 again (first on line 2)" in err
     assert "Traceback" not in err
+
+
+def test_a_corrected_claim_is_searched_and_its_margin_reported(tmp_path, capsys):
+    out = tmp_path / "o"
+    rc = main(["search", "--claim", "det-ratio-9-min-scale", "--budget", "2", "--climb", "0",
+               "--out", str(out), "--json"])
+    obj = json.loads(capsys.readouterr().out)
+    assert rc in (0, 1) and obj["evaluated"] == 2
+    assert obj["best_margin"] is not None and obj["best_margin"]["tier"] in (0, 1)
+    assert main(["search", "--claim", "det-ratio-9-min-scale", "--budget", "1", "--climb",
+                 "-1", "--out", str(tmp_path / "p")]) == 2
+    assert "--climb must be at least 0" in capsys.readouterr().err

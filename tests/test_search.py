@@ -351,3 +351,130 @@ def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, da
     again = RunStore(tmp_path)
     again.load()
     assert again.repair() == [] and len(again.kept) == 1 and CX_INDEX in again.done
+
+
+# -- the corrected claims: objectives, families, guided search ------------------------------
+
+from exactstreet.algebraic import sign  # noqa: E402
+from exactstreet.search.candidates import climb, rng_for  # noqa: E402
+from exactstreet.search.families import FAMILIES, t_tower_vertices  # noqa: E402
+from exactstreet.search.objectives import (  # noqa: E402
+    OBJECTIVES,
+    SEARCH_CLAIMS,
+    better,
+    check_search_claim,
+)
+from exactstreet.search.worker import certificate_dict  # noqa: E402
+
+CORRECTED = ("det-ratio-9-additive", "det-ratio-9-min-scale")
+
+
+def _t_funnel(a, b=10, h="1/100", arm_l=1, arm_r=1, H=1):
+    """The claims suite's T-funnel (tests/claims/funnels.py): t behind the near corner at
+    distance about ``a`` on the left, the far corner ``b`` away.  ``_t_funnel("1/20",
+    arm_l="1/20")`` is the committed det-ratio-9 counterexample
+    (proofs/instances/det-ratio-9-t-funnel-small.json)."""
+    a, b, h, al, ar, H = (Q(v) for v in (a, b, h, arm_l, arm_r, H))
+    V = ((Q(0), -h), (b, -h), (b, Q(0)), (b + ar, Q(0)), (b + ar, H), (-a - al, H),
+         (-a - al, Q(0)), (-a, Q(0)), (-a, -h))
+    return StreetInstance(V, 0, 6, "t-funnel").street()
+
+
+def test_the_corrected_claims_are_search_claims():
+    for c in CORRECTED:
+        assert c in SEARCH_CLAIMS and check_search_claim(c) == c
+    with pytest.raises(CheckpointError.__mro__[1], match="unknown claim.*det-ratio-9-additive"):
+        check_search_claim("det-ratio-9-addditive")
+
+
+def test_min_scale_is_vacuous_on_a_funnel_shallower_than_the_unit():
+    # the committed det-ratio-9 counterexample's shape: the funnel ends 1/20 from s, far below
+    # the unit, so the ratio 20.8 says nothing against the minimum-scale form
+    small = _t_funnel("1/20", arm_l="1/20")
+    p = WalkParams()
+    d = OBJECTIVES["det-ratio-9-min-scale"].decide(small, p)
+    assert decide(small, "det-ratio-9", p).verdict.status == "refuted"
+    assert d.verdict.status == "holds" and d.verdict.figures["applies"] == "no", d.verdict.detail
+    m = OBJECTIVES["det-ratio-9-min-scale"].margin(d, p)
+    assert m[0] == 0 and sign(m[1]) < 0  # depth / u - 1 < 0
+    # a unit-deep funnel: the statement applies, the ratio is compared with 9
+    deep = _t_funnel(1)
+    d = OBJECTIVES["det-ratio-9-min-scale"].decide(deep, p)
+    assert d.verdict.figures["applies"] == "yes" and d.verdict.status == "holds"
+    assert OBJECTIVES["det-ratio-9-min-scale"].margin(d, p)[0] == 1
+    assert better(OBJECTIVES["det-ratio-9-min-scale"].margin(d, p), m)
+
+
+def test_margins_agree_with_the_verdicts():
+    """A positive margin exactly when the decider refutes (for the claims with a margin)."""
+    p = WalkParams()
+    street = _t_funnel("1/20", arm_l="1/20")
+    for claim, obj in OBJECTIVES.items():
+        d = obj.decide(street, p)
+        m = obj.margin(d, p)
+        assert (m[0] == 1 and sign(m[1]) > 0) == (d.verdict.status == "refuted"), claim
+    for i in range(4):
+        for claim in CORRECTED:
+            c = draw_candidate(claim, 3, i)
+            d = OBJECTIVES[claim].decide(build_street(c.instance), c.params)
+            m = OBJECTIVES[claim].margin(d, c.params)
+            assert m is not None
+            assert (m[0] == 1 and sign(m[1]) > 0) == (d.verdict.status == "refuted")
+
+
+def test_the_additive_margin_is_the_additive_bound():
+    street = _t_funnel("1/20", arm_l="1/20")
+    p = WalkParams(unit=Q(2))
+    d = OBJECTIVES["det-ratio-9-additive"].decide(street, p)
+    w, F = d.walk, int(d.verdict.figures["funnels"])
+    m = OBJECTIVES["det-ratio-9-additive"].margin(d, p)
+    # margin = (path - 2uF) / shortest - 9, so margin * shortest = path - (9 shortest + 2uF)
+    assert sign(m[1] * w.shortest_length - (w.length - 9 * w.shortest_length - 4 * F)) == 0
+
+
+def test_corrected_claims_draw_the_staircase_and_tower_families():
+    origins = {draw_candidate("det-ratio-9-additive", 0, i).origin for i in range(40)}
+    assert {"staircase", "t-tower"} <= origins
+    for i in range(12):
+        c = draw_candidate("det-ratio-9-min-scale", 5, i)
+        assert build_street(c.instance) is not None
+        assert (c.origin in FAMILIES) == bool(c.genes)
+        assert c == draw_candidate("det-ratio-9-min-scale", 5, i)
+    # det-ratio-9's stream is the one it always was (no parametric family in it)
+    assert all(not draw_candidate("det-ratio-9", 0, i).genes for i in range(10))
+
+
+def test_tower_family_builds_the_benchmark_towers():
+    V, s, t = t_tower_vertices(2, stem=8, arm=8)
+    inst = StreetInstance(tuple(V), s, t, "t-tower")
+    assert build_street(inst) is not None and V[s] == (0, 0)
+    assert FAMILIES["t-tower"].build((("k", 2), ("stem", Q(8)), ("arm", Q(8)))) == (V, s, t)
+
+
+def test_the_climb_never_lowers_the_margin_and_moves_the_genes():
+    claim = "det-ratio-9-additive"
+    c = next(draw_candidate(claim, 0, i) for i in range(40)
+             if draw_candidate(claim, 0, i).origin == "staircase")
+    decide_it = OBJECTIVES[claim].decide
+    d0 = decide_it(build_street(c.instance), c.params)
+    best, d1, n = climb(claim, c, d0, rng_for(0, 0, "climb"), steps=6)
+    assert n >= 1
+    m0, m1 = (OBJECTIVES[claim].margin(x, y.params) for x, y in ((d0, c), (d1, best)))
+    assert not better(m0, m1)  # the best is never worse than the start
+    if best != c:
+        assert better(m1, m0) and best.genes  # a move is kept only when strictly better
+
+
+def test_certificate_of_a_corrected_claim_is_the_checked_det_ratio_9_walk(cx_result):
+    inst = instance_from_json(cx_result["counterexample"]["instance"])
+    from exactstreet.search.candidates import params_from_json
+
+    params = params_from_json(cx_result["counterexample"]["params"])
+    street = inst.street()
+    d = OBJECTIVES["det-ratio-9-min-scale"].decide(street, params)
+    cert = certificate_dict(street, "det-ratio-9-min-scale", params, d)
+    result = check(json.loads(json.dumps(cert)))
+    assert result.valid, result.failing_step
+    assert ("det-ratio-9", "refuted") in [tuple(v) for v in result.verdicts]
+    assert cert["extra"]["corrected_claim"] == "det-ratio-9-min-scale"
+    assert "not re-derived by the checker" in cert["extra"]["checked"]

@@ -18,8 +18,8 @@ import argparse
 import sys
 from typing import Any
 
-from ..claims import CLAIMS, check_claim_id
 from ..search import EXECUTORS, SearchConfig, SearchSummary, make_executor, run_search
+from ..search.objectives import SEARCH_CLAIMS, check_search_claim
 from .common import EXIT_NOT_STREET, EXIT_OK, emit_json
 
 __all__ = ["EXIT_INCOMPLETE", "format_summary", "register", "run"]
@@ -32,10 +32,10 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "search", help="search for counterexamples to a claim",
         description="Search for streets that refute a claim (random generation, plus guided "
-                    "search for det-ratio-9), minimise and de-duplicate each counterexample "
-                    "and write it at once to OUT/counterexamples/ as an instance and a "
-                    "certificate. Ctrl-C or kill loses nothing already found; --resume "
-                    f"continues. Claims: {', '.join(CLAIMS)}.")
+                    "search for det-ratio-9 and its corrected forms), minimise and de-duplicate "
+                    "each counterexample and write it at once to OUT/counterexamples/ as an "
+                    "instance and a certificate. Ctrl-C or kill loses nothing already found; "
+                    f"--resume continues. Claims: {', '.join(SEARCH_CLAIMS)}.")
     p.add_argument("--claim", required=True, metavar="ID", help="claim id (docs/claims.md)")
     p.add_argument("--budget", type=int, default=None, metavar="N",
                    help="evaluate candidates 0..N-1 (same results for any executor)")
@@ -51,6 +51,9 @@ def register(sub: Any) -> None:
                    help="checkpoint and counterexample directory (default: search-out)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
     p.add_argument("--batch", type=int, default=1, metavar="B", help="candidates per task")
+    p.add_argument("--climb", type=int, default=24, metavar="N",
+                   help="guided search: up to N hill-climbing moves from each drawn candidate "
+                        "on the claim's margin (claims with one; 0: random draws only)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run)
 
@@ -99,12 +102,17 @@ def format_summary(s: SearchSummary, out: str) -> list[str]:
                      f"{out}/counterexamples/ (instance .json + certificate .cert.json)")
     elif s.ending in ("complete", "time"):
         lines.append(f"no counterexample found to {s.claim}")
+    if s.best_margin is not None:
+        tier, text, index = s.best_margin
+        what = "" if tier == 1 else " (the claim's condition not met yet: funnel depth / u - 1)"
+        lines.append(f"largest margin {text}{what} at candidate {index} (refuted above 0; "
+                     f"docs/search.md, Objectives)")
     lines.extend(s.notes)
     return lines
 
 
 def run(args: argparse.Namespace) -> int:
-    check_claim_id(args.claim)
+    check_search_claim(args.claim)
     if args.workers < 1:
         from ..errors import InputError
 
@@ -112,8 +120,12 @@ def run(args: argparse.Namespace) -> int:
     time_limit = args.time
     if args.budget is None and time_limit is None:
         time_limit = 60.0
+    if args.climb < 0:
+        from ..errors import InputError
+
+        raise InputError(f"--climb must be at least 0, got {args.climb}", field="--climb")
     cfg = SearchConfig(args.claim, seed=args.seed, budget=args.budget, time_limit=time_limit,
-                       batch=args.batch)
+                       batch=args.batch, climb_steps=args.climb)
     executor = make_executor(args.executor, args.workers, args.scheduler)
     bar = _Progress(args.budget, time_limit)
     try:
@@ -124,7 +136,10 @@ def run(args: argparse.Namespace) -> int:
         emit_json({"claim": s.claim, "evaluated": s.evaluated, "holds": s.holds,
                    "refuted": s.refuted, "undecided": s.undecided, "failed": s.failed,
                    "written": s.written, "seconds": f"{s.seconds:.3f}", "ending": s.ending,
-                   "files": s.files, "notes": s.notes, "error": s.error, "out": args.out})
+                   "files": s.files, "notes": s.notes, "error": s.error, "out": args.out,
+                   "best_margin": None if s.best_margin is None else
+                   {"tier": s.best_margin[0], "margin": s.best_margin[1],
+                    "candidate": s.best_margin[2]}})
     else:
         for line in format_summary(s, args.out):
             print(line)

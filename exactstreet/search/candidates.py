@@ -24,29 +24,38 @@ re-drawn, deterministically, a bounded number of times):
     The random polygons of :func:`exactstreet.testing.random_streets`, with ``(s, t)`` among the
     street pairs.
 
-Guided search (:func:`climb`): from a drawn candidate, a hill-climb on the claim's figure
-(``det-ratio-9``: the exact ratio, compared by :func:`~exactstreet.algebraic.sign`, never a
-float) over vertex moves and the unit, keeping only moves that leave a valid street.
+``staircase`` / ``t-tower``
+    The parametric families of :mod:`.families` (the rising staircase of
+    :mod:`exactstreet.families`, the stacked T-junctions), drawn for the corrected claims
+    (``det-ratio-9-additive``, ``det-ratio-9-min-scale``); a builder registered there by name
+    is drawable here.
+
+Guided search (:func:`climb`): from a drawn candidate, a hill-climb on the claim's margin
+(:mod:`.objectives`; exact, compared by :func:`~exactstreet.algebraic.sign`, never a float)
+over vertex moves, the unit and, for a parametric family, its parameters, keeping only moves
+that leave a valid street.
 """
 
 from __future__ import annotations
 
 import random
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
-from ..claims import Decision, WalkParams, decide
+from ..claims import Decision, WalkParams
 from ..errors import InputError
 from ..polygon import Polygon
 from ..rational import Q
 from ..street import Street, decide_street, street_pairs
 from ..testing import StreetInstance, monotone_polygon, star_polygon, thicken_monotone
+from . import objectives as _obj
+from .families import CORRECTED_WEIGHTS, FAMILIES
 
 __all__ = ["Candidate", "OBJECTIVES", "build_street", "climb", "draw_candidate", "objective",
            "params_from_json", "params_to_json", "rng_for"]
 
-#: Claims with a figure the guided search pushes: claim id -> the ``Verdict.figures`` key.
-OBJECTIVES = {"det-ratio-9": "ratio"}
+#: Claims with a margin the guided search pushes (:mod:`.objectives`).
+OBJECTIVES = tuple(_obj.OBJECTIVES)
 
 _READINGS = ("oracle", "scan", "adjacent")
 #: Units drawn (relative to streets whose features are about 1 to 20 long).  Below 1/2 the
@@ -61,6 +70,8 @@ class Candidate:
     instance: StreetInstance
     params: WalkParams
     origin: str
+    #: a parametric family's parameters (:mod:`.families`), which the climb may move
+    genes: tuple[tuple[str, Any], ...] = ()
 
 
 def rng_for(seed: int, index: int, salt: str = "") -> random.Random:
@@ -157,10 +168,21 @@ _FAMILIES_GUIDED = (("spike-funnel", 4), ("zigzag", 2), ("star", 1), ("monotone"
 _FAMILIES = (("zigzag", 1), ("star", 1), ("monotone", 1), ("spike-funnel", 1))
 
 
+def _restart_variant(p: WalkParams) -> WalkParams:
+    """The corrected claims are hunted against the restart-on-arrival behaviour (where the
+    staircase makes funnels pile up).  Today that is the strategy's only behaviour; where
+    :class:`WalkParams` has the ``arrival`` choice, it is named explicitly."""
+    if "arrival" in {f.name for f in fields(WalkParams)}:
+        return replace(p, arrival="restart")  # type: ignore[call-arg]
+    return p
+
+
 def _params(claim: str, rng: random.Random) -> WalkParams:
     unit = rng.choice(_UNITS)
     if claim == "det-ratio-9":
         return WalkParams(unit=max(unit, Q(1)))
+    if claim in OBJECTIVES:
+        return _restart_variant(WalkParams(unit=max(unit, Q(1))))
     if claim.startswith("rand-ratio"):
         return WalkParams(strategy="randomized", unit=unit, seed=rng.randint(0, 2**31))
     return WalkParams(reading=rng.choice(_READINGS), unit=unit)
@@ -170,13 +192,24 @@ def draw_candidate(claim: str, seed: int, index: int, /, *, tries: int = 8) -> C
     """Candidate ``index`` of the stream ``seed`` for ``claim``: a street (``None`` only when
     ``tries`` deterministic draws in a row gave none)."""
     rng = rng_for(seed, index)
-    families = _FAMILIES_GUIDED if claim in OBJECTIVES else _FAMILIES
+    if claim == "det-ratio-9":
+        families = _FAMILIES_GUIDED
+    elif claim in OBJECTIVES:
+        # the families with several funnels in a row (where the per-funnel term and the
+        # funnel depth matter) and the funnel family, as registered (.families)
+        families = tuple(sorted(CORRECTED_WEIGHTS.items()))
+    else:
+        families = _FAMILIES
     names = [f for f, _ in families]
     weights = [w for _, w in families]
     for _ in range(tries):
         fam = rng.choices(names, weights)[0]
-        if fam == "spike-funnel":
-            got: tuple[list[Any], int, int] | None = _spike_funnel(rng)
+        genes: tuple[tuple[str, Any], ...] = ()
+        if fam in FAMILIES:
+            genes = FAMILIES[fam].draw(rng)
+            got: tuple[list[Any], int, int] | None = FAMILIES[fam].build(genes)
+        elif fam == "spike-funnel":
+            got = _spike_funnel(rng)
         elif fam == "zigzag":
             got = _zigzag(rng)
         else:
@@ -187,19 +220,17 @@ def draw_candidate(claim: str, seed: int, index: int, /, *, tries: int = 8) -> C
         inst = StreetInstance(tuple((Q(x), Q(y)) for x, y in V), s, t, fam)
         if build_street(inst) is None:
             continue
-        return Candidate(inst, _params(claim, rng), fam)
+        return Candidate(inst, _params(claim, rng), fam, genes)
     return None
 
 
 # -- guided search -----------------------------------------------------------------------------
 
 
-def objective(decision: Decision, claim: str, /) -> Any:
-    """The exact figure the guided search maximises (``None`` when the walk gives none)."""
-    if claim == "det-ratio-9":
-        w = decision.walk
-        return w.ratio if w is not None and w.reached else None
-    return None
+def objective(decision: Decision, claim: str, /, params: WalkParams | None = None) -> Any:
+    """The exact margin the guided search maximises (:func:`.objectives.margin`; ``None`` when
+    the walk gives none)."""
+    return _obj.margin(claim, decision, params or WalkParams())
 
 
 def _mutate(c: Candidate, rng: random.Random) -> Candidate:
@@ -207,6 +238,14 @@ def _mutate(c: Candidate, rng: random.Random) -> Candidate:
     every coordinate is one, so the numbers of the walk stay small), or the unit scaled by
     3/2, 2 or 2/3 (the street's scale relative to the unit; never below 1, where walks take
     many short metric steps and get slow without making ratios large)."""
+    if c.genes and c.origin in FAMILIES and rng.random() < 0.6:
+        fam = FAMILIES[c.origin]
+        genes = fam.mutate(c.genes, rng)
+        got = fam.build(genes)
+        if got is not None:
+            V2, s2, t2 = got
+            inst = StreetInstance(tuple((Q(x), Q(y)) for x, y in V2), s2, t2, c.origin)
+            return replace(c, instance=inst, genes=genes)
     V = list(c.instance.vertices)
     if rng.random() < 0.2:
         u = max(Q(1), Q(c.params.unit) * rng.choice((Q(2), Q(3, 2), Q(2, 3))))
@@ -232,10 +271,9 @@ def climb(claim: str, start: Candidate, start_decision: Decision, rng: random.Ra
     are rejected, so the climb cannot cycle).  Time: ``steps`` street decisions and walks.
     """
     best, best_d = start, start_decision
-    best_f = objective(best_d, claim)
+    best_f = objective(best_d, claim, best.params)
     evaluations = 0
-    from ..algebraic import sign
-
+    decide_it = _obj.decider(claim)
     for _ in range(steps):
         if best_d.verdict.status == "refuted":
             break
@@ -243,10 +281,9 @@ def climb(claim: str, start: Candidate, start_decision: Decision, rng: random.Ra
         street = build_street(prop.instance)
         if street is None:
             continue
-        d = decide(street, claim, prop.params)
+        d = decide_it(street, prop.params)
         evaluations += 1
-        f = objective(d, claim)
-        if d.verdict.status == "refuted" or (
-                f is not None and (best_f is None or sign(f - best_f) > 0)):
+        f = objective(d, claim, prop.params)
+        if d.verdict.status == "refuted" or _obj.better(f, best_f):
             best, best_d, best_f = prop, d, f
     return best, best_d, evaluations

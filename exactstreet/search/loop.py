@@ -24,11 +24,12 @@ import time
 from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from ..claims import check_claim_id
 from ..errors import InputError
+from .objectives import check_search_claim
 from .store import RunStore, StoreError
 from .worker import Task
 
@@ -76,6 +77,8 @@ class SearchSummary:
     origins: dict[str, int] = field(default_factory=dict)
     #: the searched indices' span, e.g. "0-99"
     span: str = ""
+    #: the largest margin reached (claims with one): ``(tier, decimal text, index)``
+    best_margin: tuple[int, str, int] | None = None
 
 
 def _batches(cfg: SearchConfig, done: set[int], failed: set[int]) -> Iterator[list[int]]:
@@ -131,6 +134,12 @@ def _summarise(store: RunStore, s: SearchSummary) -> None:
             s.undecided += 1
         o = str(r.get("origin", "?"))
         s.origins[o] = s.origins.get(o, 0) + 1
+        m = r.get("margin")
+        if m is not None:
+            # for the report only: the certified decimal texts, compared as decimals
+            key = (int(m[0]), Fraction(m[1]))
+            if s.best_margin is None or key > (s.best_margin[0], Fraction(s.best_margin[1])):
+                s.best_margin = (int(m[0]), str(m[1]), int(r["index"]))
     s.written = len(store.kept)
     s.failed = len(store.failed)
     if store.done:
@@ -148,7 +157,7 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
     or does not match ``cfg`` (claim, seed, batch, climb and minimise settings).
     ``progress(summary_so_far, in_flight, elapsed)`` is called after every result.
     """
-    check_claim_id(cfg.claim)
+    check_search_claim(cfg.claim)
     if cfg.budget is None and cfg.time_limit is None:
         raise InputError("give --budget N and/or --time S", field="--budget")
     if cfg.budget is not None and cfg.budget < 0:

@@ -15,11 +15,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..claims import Decision, WalkParams, decide
+from ..algebraic import to_decimal
+from ..claims import CLAIMS, Decision, WalkParams, decide
 from ..errors import UndecidedError
 from ..testing import StreetInstance, instance_to_json
 from .candidates import OBJECTIVES, build_street, climb, draw_candidate, params_to_json, rng_for
+from .families import FAMILIES
 from .minimise import canonical_key, minimise
+from .objectives import decider, margin
 
 __all__ = ["Task", "certificate_dict", "evaluate_batch", "evaluate_index"]
 
@@ -42,22 +45,37 @@ def _verdict_json(d: Decision) -> dict[str, Any]:
 
 def certificate_dict(street: Any, claim: str, params: WalkParams, d: Decision) -> dict[str, Any]:
     """The certificate of a refutation: :func:`exactstreet.certificates.certificate_for` when
-    that module exists, else the exact verdict (re-checkable with ``exactstreet walk``)."""
+    that module exists, else the exact verdict (re-checkable with ``exactstreet walk``).
+
+    A corrected claim (``det-ratio-9-additive``, ``det-ratio-9-min-scale``) is not one the
+    checker knows: its certificate is the walk's ``det-ratio-9`` entry (refuted too, since
+    either refutation makes the ratio exceed 9; the checker re-walks it and re-derives the
+    path, the shortest path and the ratio), with the corrected claim's verdict under
+    ``extra``, marked as not re-derived by the checker (the funnel count and depths)."""
     try:
         from ..certificates import certificate_for
     except ImportError:
         return {"kind": "verdict", "claim": claim, "params": params_to_json(params),
                 "verdict": _verdict_json(d)}
-    return certificate_for(street, [(claim, params, d)])
+    if claim in CLAIMS:
+        return certificate_for(street, [(claim, params, d)])
+    base = decide(street, "det-ratio-9", params)
+    return certificate_for(street, [("det-ratio-9", params, base)], extra={
+        "corrected_claim": claim, "verdict": _verdict_json(d),
+        "checked": "the checker re-derives the det-ratio-9 entry (walk, path, shortest path, "
+                   "ratio); this corrected claim's own terms (the number of funnels, their "
+                   "depths) are exactstreet's, not re-derived by the checker"})
 
 
 def _refutes(claim: str) -> Callable[[StreetInstance, WalkParams], bool]:
+    decide_it = decider(claim)
+
     def refutes(inst: StreetInstance, params: WalkParams) -> bool:
         street = build_street(inst)
         if street is None:
             return False
         try:
-            return decide(street, claim, params).verdict.status == "refuted"
+            return decide_it(street, params).verdict.status == "refuted"
         except UndecidedError:
             return False
     return refutes
@@ -73,12 +91,15 @@ def evaluate_index(task: Task, index: int, /) -> dict[str, Any]:
     out["origin"] = cand.origin
     street = build_street(cand.instance)
     assert street is not None  # draw_candidate returns streets only
+    decide_it = decider(task.claim)
     try:
-        d = decide(street, task.claim, cand.params)
+        d = decide_it(street, cand.params)
         out["evaluations"] = 1
         # the corridor families climb a third as long: their walks are long (many metric
-        # steps) and their ratios stay near 1, the funnel family is where the ratio grows
-        steps = task.climb_steps if cand.origin == "spike-funnel" else task.climb_steps // 3
+        # steps) and their ratios stay near 1; the funnel family and the parametric ones
+        # (several funnels in a row) are where the margins grow
+        full = cand.origin == "spike-funnel" or cand.origin in FAMILIES
+        steps = task.climb_steps if full else task.climb_steps // 3
         if task.claim in OBJECTIVES and steps > 0:
             cand, d, n = climb(task.claim, cand, d, rng_for(task.seed, index, "climb"),
                                steps=steps)
@@ -87,6 +108,11 @@ def evaluate_index(task: Task, index: int, /) -> dict[str, Any]:
         out.update(status="undecided", detail=f"undecided: {exc}")
         return out
     out.update(status=d.verdict.status, detail=d.verdict.detail, figures=dict(d.verdict.figures))
+    m = margin(task.claim, d, cand.params)
+    if m is not None:
+        # how close the best candidate of this index came (docs/search.md, "Objectives"):
+        # certified decimal text, for the summary only; decisions use the exact value
+        out["margin"] = [m[0], to_decimal(m[1], 9)]
     if d.verdict.status != "refuted":
         return out
     inst, params, n = minimise(cand.instance, cand.params, _refutes(task.claim),
@@ -94,7 +120,7 @@ def evaluate_index(task: Task, index: int, /) -> dict[str, Any]:
     out["evaluations"] += n
     street = build_street(inst)
     assert street is not None  # minimise keeps only refuting streets
-    d = decide(street, task.claim, params)
+    d = decide_it(street, params)
     assert d.verdict.status == "refuted"
     out.update(detail=d.verdict.detail, figures=dict(d.verdict.figures))
     out["counterexample"] = {
