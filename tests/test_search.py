@@ -478,3 +478,22 @@ def test_certificate_of_a_corrected_claim_is_the_checked_det_ratio_9_walk(cx_res
     assert ("det-ratio-9", "refuted") in [tuple(v) for v in result.verdicts]
     assert cert["extra"]["corrected_claim"] == "det-ratio-9-min-scale"
     assert "not re-derived by the checker" in cert["extra"]["checked"]
+
+
+def test_the_climb_starts_only_from_a_promising_candidate():
+    from exactstreet.search.objectives import CLIMB_FROM, margin, promising
+
+    assert promising((1, Q(-6))) and not promising((1, Q(-7))) and not promising(None)
+    assert promising((0, Q(-1, 2))) and not promising((0, Q(-3, 4)))
+    seen = set()
+    for i in range(17):  # det-ratio-9, seed 0: corridors (ratio near 1); 16 a spike funnel at 8.5
+        c = draw_candidate("det-ratio-9", 0, i)
+        d = decide(build_street(c.instance), "det-ratio-9", c.params)
+        m = margin("det-ratio-9", d, c.params)
+        if d.verdict.status == "refuted" or m is None:
+            continue
+        r = evaluate_batch(Task("det-ratio-9", 0, (i,), climb_steps=3, minimise_budget=5))[0]
+        climbed = r["evaluations"] > 1
+        assert climbed == (sign(m[1] - CLIMB_FROM[1]) >= 0), (i, r["figures"])
+        seen.add(climbed)
+    assert seen == {True, False}  # both cases met

@@ -262,22 +262,37 @@ def _mutate(c: Candidate, rng: random.Random) -> Candidate:
     return replace(c, instance=replace(c.instance, vertices=tuple(V)))
 
 
-def climb(claim: str, start: Candidate, start_decision: Decision, rng: random.Random, /, *,
-          steps: int) -> tuple[Candidate, Decision, int]:
-    """Hill-climb ``claim``'s figure from ``start`` for at most ``steps`` proposals; stop at the
-    first refutation.  Returns the best candidate, its decision and the decisions made.
+#: Proposals in a row without a gain after which a climb gives up (a plateau: a corridor whose
+#: ratio no single move changes); the next candidate is a better use of the time.
+PATIENCE = 3
 
-    A proposal is kept only when it is a valid street and its figure is exactly larger (ties
-    are rejected, so the climb cannot cycle).  Time: ``steps`` street decisions and walks.
+
+def climb(claim: str, start: Candidate, start_decision: Decision, rng: random.Random, /, *,
+          steps: int, patience: int = PATIENCE) -> tuple[Candidate, Decision, int]:
+    """Hill-climb ``claim``'s margin from ``start`` for at most ``steps`` proposals; stop at the
+    first refutation, or after ``patience`` proposals in a row without a gain.  Returns the
+    best candidate, its decision and the decisions made.
+
+    A proposal is kept only when it is a valid street and its margin is proved larger
+    (:func:`.objectives.better`; ties are rejected, so the climb cannot cycle).  Time: at most
+    ``steps`` street decisions and walks.
     """
     best, best_d = start, start_decision
     best_f = objective(best_d, claim, best.params)
     evaluations = 0
+    idle = 0
     decide_it = _obj.decider(claim)
-    for _ in range(steps):
-        if best_d.verdict.status == "refuted":
+    for step in range(steps):
+        if best_d.verdict.status == "refuted" or idle >= patience:
             break
-        prop = _mutate(best, rng)
+        idle += 1
+        if step == 0 and claim == "det-ratio-9":
+            # the line-search fact: the first stage walks a full unit whatever the geometry,
+            # so the ratio of a funnel shallower than the unit grows with the unit; try that
+            # first (a plain random move otherwise)
+            prop = replace(best, params=replace(best.params, unit=2 * Q(best.params.unit)))
+        else:
+            prop = _mutate(best, rng)
         street = build_street(prop.instance)
         if street is None:
             continue
@@ -285,5 +300,5 @@ def climb(claim: str, start: Candidate, start_decision: Decision, rng: random.Ra
         evaluations += 1
         f = objective(d, claim, prop.params)
         if d.verdict.status == "refuted" or _obj.better(f, best_f):
-            best, best_d, best_f = prop, d, f
+            best, best_d, best_f, idle = prop, d, f, 0
     return best, best_d, evaluations

@@ -93,8 +93,10 @@ def t_tower_vertices(k: int, *, stem: Any = 8, arm: Any = 8) -> Built:
 
 
 def _tower_draw(rng: random.Random) -> Genes:
-    return (("k", rng.randint(1, 4)), ("stem", Q(rng.randint(2, 10))),
-            ("arm", Q(rng.randint(2, 10))))
+    # arms of at least 4: a unit far above the arm's length makes the walk arrive at every
+    # corner in turn, long and slow walks whose ratio stays near 1
+    return (("k", rng.randint(1, 3)), ("stem", Q(rng.randint(2, 10))),
+            ("arm", Q(rng.randint(4, 10))))
 
 
 def _tower_build(genes: Genes) -> Built | None:

@@ -48,10 +48,11 @@ from ..claims import (
     recorded_walk,
 )
 from ..errors import InputError, UndecidedError
+from ..rational import Q
 from ..street import decide_street
 
-__all__ = ["MIN_SCALE", "OBJECTIVES", "SEARCH_CLAIMS", "Objective", "better",
-           "check_search_claim", "decide_min_scale", "decider", "margin"]
+__all__ = ["CLIMB_FROM", "MIN_SCALE", "OBJECTIVES", "SEARCH_CLAIMS", "Objective", "better",
+           "check_search_claim", "decide_min_scale", "decider", "margin", "promising"]
 
 MIN_SCALE = "det-ratio-9-min-scale"
 ADDITIVE = "det-ratio-9-additive"
@@ -179,6 +180,26 @@ def margin(claim: str, d: Decision, p: WalkParams, /) -> Margin | None:
     """``claim``'s margin on the decision ``d`` (``None``: no figure, or not a guided claim)."""
     obj = OBJECTIVES.get(claim)
     return None if obj is None else obj.margin(d, p)
+
+
+#: The climb starts only from a candidate whose margin is at least this (tier 1: a ratio, or
+#: the additive form's corrected ratio, of at least 3; tier 0: a shallowest funnel at least
+#: half the unit deep).  Below, a draw is far from refuting (a corridor's ratio near 1) and a
+#: fresh draw is the better use of the time: the random draws refute about a third of the
+#: det-ratio-9 candidates, so climbing everything was slower than drawing (docs/search.md).
+CLIMB_FROM = {1: Q(-6), 0: Q(-1, 2)}
+
+
+def promising(m: Margin | None, /) -> bool:
+    """Whether the climb should start from a candidate of margin ``m`` (:data:`CLIMB_FROM`;
+    decided on a proved enclosure, "no" when it cannot tell at 96 bits)."""
+    if m is None:
+        return False
+    try:
+        _, hi = enclosure(m[1], CLIMB_PRECISION)
+    except UndecidedError:
+        return False
+    return hi >= CLIMB_FROM[m[0]]
 
 
 #: How finely the climb tells two margins apart (bits).

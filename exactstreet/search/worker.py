@@ -22,7 +22,7 @@ from ..testing import StreetInstance, instance_to_json
 from .candidates import OBJECTIVES, build_street, climb, draw_candidate, params_to_json, rng_for
 from .families import FAMILIES
 from .minimise import canonical_key, minimise
-from .objectives import decider, margin
+from .objectives import decider, margin, promising
 
 __all__ = ["Task", "certificate_dict", "evaluate_batch", "evaluate_index"]
 
@@ -100,7 +100,8 @@ def evaluate_index(task: Task, index: int, /) -> dict[str, Any]:
         # (several funnels in a row) are where the margins grow
         full = cand.origin == "spike-funnel" or cand.origin in FAMILIES
         steps = task.climb_steps if full else task.climb_steps // 3
-        if task.claim in OBJECTIVES and steps > 0:
+        if task.claim in OBJECTIVES and steps > 0 and promising(
+                margin(task.claim, d, cand.params)):
             cand, d, n = climb(task.claim, cand, d, rng_for(task.seed, index, "climb"),
                                steps=steps)
             out["evaluations"] += n
