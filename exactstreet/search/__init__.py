@@ -1,4 +1,4 @@
-"""Counterexample search (docs/design.md section 1, the second front door; layer 9 of section 5).
+"""Counterexample search: the second front door beside checking a given street (layer 9).
 
 ``run_search(SearchConfig(claim, seed=, budget=, time_limit=), executor, out)`` evaluates the
 candidate stream of :mod:`.candidates` (a pure function of ``(seed, index)``) on an executor of
@@ -6,7 +6,7 @@ candidate stream of :mod:`.candidates` (a pure function of ``(seed, index)``) on
 counterexample (:mod:`.minimise`), certifies it (:mod:`.worker`) and writes it at once
 (:mod:`.store`: an fsynced journal and atomic files, resumable).  The command line is
 ``exactstreet search`` (:mod:`exactstreet.cli.search`); ``docs/search.md`` describes the
-output.
+output.  :mod:`.reaper` ends a local ray instance's processes when the search process dies.
 """
 
 from .executors import EXECUTORS, DaskExecutor, LocalExecutor, RayExecutor, make_executor
