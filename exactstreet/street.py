@@ -29,6 +29,7 @@ than trusted.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -40,6 +41,7 @@ from .rational import Q
 
 __all__ = [
     "Component",
+    "Trail",
     "Street",
     "StreetDecision",
     "Witness",
@@ -57,9 +59,9 @@ FAST_RAYS_THRESHOLD = 64
 
 def _first_hit(polygon: Polygon, o: Point, d: Point) -> Hit:
     if polygon.n >= FAST_RAYS_THRESHOLD:
-        from .filters import ray_first_hit_fast
+        from .rayshoot import ray_first_hit_tree
 
-        return ray_first_hit_fast(polygon, o, d)
+        return ray_first_hit_tree(polygon, o, d)
     return polygon.ray_first_hit(o, d)
 
 
@@ -68,16 +70,152 @@ def _position(h: Hit) -> int:
     return 2 * h.vertex if h.vertex is not None else 2 * h.edge + 1  # type: ignore[operator]
 
 
-def _ray_seen(polygon: Polygon, o: Point, d: Point, first: Hit) -> tuple[Hit, tuple[int, ...]]:
-    """The exit of the ray and the positions of every boundary point met up to it."""
-    if first.vertex is None or not polygon.cone_contains(first.vertex, d):
-        return first, (_position(first),)  # crossed or left at once: the common case
-    seen = []
-    for h in polygon.ray_hits(o, d):  # a graze: follow the ray to where it leaves
-        seen.append(_position(h))
-        if h.vertex is None or not polygon.cone_contains(h.vertex, d):
-            return h, tuple(seen)
-    raise AssertionError("a ray from inside a bounded polygon must leave it")  # pragma: no cover
+def _direction_key(d: Point) -> tuple[int, int]:
+    """The primitive integer vector of direction ``d``: rays along one line in one sense share
+    it, whatever the length of their direction vectors."""
+    a, b = Q(d[0]), Q(d[1])
+    den = math.lcm(int(a.denominator), int(b.denominator))
+    x, y = int(a.numerator) * (den // int(a.denominator)), int(b.numerator) * (
+        den // int(b.denominator))
+    g = math.gcd(x, y)
+    return x // g, y // g
+
+
+class _Trails:
+    """The boundary points met by the rays of one polygon's components, shared between rays.
+
+    A *node* is one boundary point met by a ray: its position, the :class:`Hit` of the shot
+    that found it, and the node of the next point the ray meets (``-1`` when the ray leaves the
+    polygon there).  A ray that grazes vertex ``v`` in direction ``d`` goes on exactly as the
+    ray shot from ``v`` in direction ``d`` does, so that continuation is computed once per
+    ``(v, d)`` and every later ray that grazes ``v`` in the same sense joins it: on a comb whose
+    teeth all graze one line the continuations form one list, walked once, instead of once per
+    tooth.  A collinear run (an edge lying on the ray) is walked without a shot: the open edge
+    holds no other boundary point of a simple polygon, so its far end is the next point met.
+    Nodes are numbered so that a node's successor has a smaller number.
+    """
+
+    def __init__(self, polygon: Polygon) -> None:
+        self.polygon = polygon
+        self.pos: list[int] = []
+        self.nxt: list[int] = []
+        self.hit: list[Hit] = []
+        self._graze: dict[tuple[int, tuple[int, int]], int] = {}
+        self._tables: dict[tuple[int, int], list[bool]] = {}
+        #: Shots taken and collinear steps walked (for benchmarks).
+        self.shots = 0
+        self.runs = 0
+
+    def _node(self, h: Hit, nxt: int) -> int:
+        self.pos.append(_position(h))
+        self.nxt.append(nxt)
+        self.hit.append(h)
+        return len(self.pos) - 1
+
+    def _next(self, k: int, d: Point) -> Hit:
+        """The first boundary point after vertex ``k`` along direction ``d``."""
+        P = self.polygon
+        V, n = P.vertices, P.n
+        v = V[k]
+        for u in ((k + 1) % n, k - 1 if k else n - 1):
+            w = V[u]
+            ex, ey = w[0] - v[0], w[1] - v[1]
+            if ex * d[1] - ey * d[0] == 0 and ex * d[0] + ey * d[1] > 0:
+                self.runs += 1  # a collinear run: its far end comes next
+                return Hit(Q(ex * d[0] + ey * d[1]) / (d[0] * d[0] + d[1] * d[1]), w,
+                           vertex=u)
+        self.shots += 1
+        return _first_hit(P, v, d)
+
+    def follow(self, d: Point, first: Hit) -> int:
+        """The node of ``first`` (the first hit of a ray in direction ``d``), its continuation
+        built or joined."""
+        P = self.polygon
+        key = _direction_key(d)
+        pending: list[Hit] = []
+        h = first
+        link = -1
+        while h.vertex is not None and P.cone_contains(h.vertex, d):  # a graze: go on
+            known = self._graze.get((h.vertex, key))
+            if known is not None:
+                link = known
+                break
+            pending.append(h)
+            h = self._next(h.vertex, d)
+        else:
+            link = self._node(h, -1)
+        for g in reversed(pending):
+            link = self._node(g, link)
+            self._graze[(g.vertex, key)] = link  # type: ignore[index]
+        return link
+
+    def positions(self, node: int) -> tuple[int, ...]:
+        out = []
+        while node >= 0:
+            out.append(self.pos[node])
+            node = self.nxt[node]
+        return tuple(out)
+
+    def exit_node(self, node: int) -> int:
+        while self.nxt[node] >= 0:
+            node = self.nxt[node]
+        return node
+
+    def all_in_open_arc(self, node: int, a: int, b: int, m: int) -> bool:
+        """Whether every position from ``node`` on lies strictly between ``a`` and ``b``
+        counter-clockwise on the cycle of ``m`` positions.  The answer for every node is one
+        pass (successors come first), kept for a few arcs: a single street asks for two."""
+        table = self._tables.get((a, b))
+        if table is None and len(self._tables) < 4:
+            span = (b - a) % m
+            table = []
+            for p, q in zip(self.pos, self.nxt, strict=True):
+                table.append(0 < (p - a) % m < span and (q < 0 or table[q]))
+            self._tables[(a, b)] = table
+        if table is not None:
+            return table[node]
+        span = (b - a) % m
+        while node >= 0:  # many arcs (street_pairs): walk instead of tabulating
+            if not 0 < (self.pos[node] - a) % m < span:
+                return False
+            node = self.nxt[node]
+        return True
+
+
+class Trail(Sequence[int]):
+    """The positions a component's ray meets up to its exit, in order along the ray, as a view
+    into the polygon's shared :class:`_Trails` (equal to the tuple of those positions)."""
+
+    __slots__ = ("_node", "_store")
+
+    def __init__(self, store: _Trails, node: int) -> None:
+        self._store, self._node = store, node
+
+    def __iter__(self):  # type: ignore[no-untyped-def]
+        node, pos, nxt = self._node, self._store.pos, self._store.nxt
+        while node >= 0:
+            yield pos[node]
+            node = nxt[node]
+
+    def __len__(self) -> int:
+        return len(self._store.positions(self._node))
+
+    def __getitem__(self, i):  # type: ignore[no-untyped-def]
+        return self._store.positions(self._node)[i]
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Trail | tuple):
+            return tuple(self) == tuple(other)
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(tuple(self))
+
+    def __repr__(self) -> str:
+        return repr(tuple(self))
+
+    def all_in_open_arc(self, a: int, b: int, m: int) -> bool:
+        return self._store.all_in_open_arc(self._node, a, b, m)
 
 
 @dataclass(frozen=True)
@@ -148,8 +286,9 @@ class Component:
     #: Where the ray leaves the closed polygon (``hit`` itself unless the ray grazes).
     exit: Hit | None = None
     #: Boundary positions (vertex ``k`` is ``2k``, inside of edge ``k`` is ``2k+1``) of every
-    #: point the ray meets up to ``exit``: the edge of ``r`` sees them along the ray.
-    seen: tuple[int, ...] = ()
+    #: point the ray meets up to ``exit``: the edge of ``r`` sees them along the ray.  A
+    #: :class:`Trail` (a shared view, equal to the tuple) when built by :func:`components`.
+    seen: Sequence[int] = ()
 
     def contains_vertex(self, k: int, n: int, /) -> bool:
         return (k - self.first) % n <= (self.last - self.first) % n
@@ -167,6 +306,8 @@ class Component:
 
         # the component lies in the arc between s and t that holds its first vertex
         a, b = (2 * s, 2 * t) if in_open_arc(span[0], 2 * s, 2 * t) else (2 * t, 2 * s)
+        if isinstance(self.seen, Trail):
+            return self.seen.all_in_open_arc(a, b, m)
         return all(in_open_arc(x, a, b) for x in self.seen)
 
     def inner_edge(self, n: int, /) -> int:
@@ -177,28 +318,47 @@ class Component:
 def components(polygon: Polygon) -> list[Component]:
     """Both components of every reflex vertex, in vertex order.
 
-    Time: O(n) ray shots (each O(n), float-filtered above :data:`FAST_RAYS_THRESHOLD`).
+    Time: O(n) ray shots through the polygon's ray tree (:mod:`exactstreet.rayshoot`, above
+    :data:`FAST_RAYS_THRESHOLD` vertices), plus one shot or one O(1) collinear step per
+    *distinct* grazed vertex and direction (:class:`_Trails`): O(n log n) on the suite's
+    families whatever their degeneracy (see ``docs/scale.md`` for the bound).
     Degenerate cases: a ray through a vertex stops there (the first boundary point counts, as
-    the soundness lemma needs); collinear consecutive vertices are not reflex.
+    the soundness lemma needs); collinear consecutive vertices are not reflex.  The reference
+    (one O(n) scan per ray and per graze) is ``tests/reference/street_ref.py``.
     """
     out: list[Component] = []
     n = polygon.n
     V = polygon.vertices
+    trails = _Trails(polygon)
     for r in polygon.reflex_vertices():
         p, v, q = V[r - 1], V[r], V[(r + 1) % n]
         # backward: extend (succ r -> r) beyond r
         d = (v[0] - q[0], v[1] - q[1])
         h = _first_hit(polygon, v, d)
         last = h.vertex if h.vertex is not None else h.edge
-        ex, seen = _ray_seen(polygon, v, d, h)
-        out.append(Component("backward", r, h, r, last, ex, seen))  # type: ignore[arg-type]
+        node = trails.follow(d, h)
+        out.append(Component("backward", r, h, r, last,  # type: ignore[arg-type]
+                             _exit(trails, node, v, d, h), Trail(trails, node)))
         # forward: extend (pred r -> r) beyond r
         d = (v[0] - p[0], v[1] - p[1])
         h = _first_hit(polygon, v, d)
         first = h.vertex if h.vertex is not None else (h.edge + 1) % n  # type: ignore[operator]
-        ex, seen = _ray_seen(polygon, v, d, h)
-        out.append(Component("forward", r, h, first, r, ex, seen))
+        node = trails.follow(d, h)
+        out.append(Component("forward", r, h, first, r, _exit(trails, node, v, d, h),
+                             Trail(trails, node)))
     return out
+
+
+def _exit(trails: _Trails, node: int, o: Point, d: Point, first: Hit) -> Hit:
+    """The exit of the ray from ``o``, its parameter measured from ``o`` (the shared node
+    holds the hit as found from the last grazed vertex)."""
+    e = trails.exit_node(node)
+    if e == node:
+        return first
+    h = trails.hit[e]
+    x, y = h.point
+    param = Q((x - o[0]) * d[0] + (y - o[1]) * d[1]) / (d[0] * d[0] + d[1] * d[1])
+    return Hit(param, h.point, vertex=h.vertex, edge=h.edge)
 
 
 @dataclass(frozen=True)
