@@ -424,3 +424,80 @@ def test_an_underflowed_coordinate_is_outside_the_range():
     assert filters._floats([Q(1), tiny]) is None
     assert filters._point_floats((tiny, Q(1))) is None
     assert filters._point_floats((Q(0), Q(1))) == (0.0, 1.0)
+
+
+# -- the ray tree of exactstreet.rayshoot against the exact scan ---------------------------------
+
+
+def _agree_tree(P, o, d) -> None:
+    from exactstreet.rayshoot import ray_first_hit_tree
+
+    try:
+        want = P.ray_first_hit(o, d)
+    except ValueError as exc:
+        with pytest.raises(ValueError) as got:
+            ray_first_hit_tree(P, o, d)
+        assert str(got.value) == str(exc)
+        return
+    assert ray_first_hit_tree(P, o, d) == want
+
+
+@settings(max_examples=40)
+@given(star_polygons(max_size=40))
+def test_alternatives_tree_rays_on_stars(pts):
+    P = Polygon.from_points(pts)
+    for o, d in _rays_for(P):
+        _agree_tree(P, o, d)
+    for w in P.vertices:  # from the interior point 0 through each vertex (grazing or not)
+        _agree_tree(P, (Q(0), Q(0)), w)
+        _agree_tree(P, (Q(0), Q(0)), (w[0] + 1, w[1]))
+
+
+@settings(max_examples=40)
+@given(degenerate_polygons(max_size=30), st.integers(-3, 3), st.integers(-3, 3))
+def test_alternatives_tree_rays_on_degenerate_polygons(pts, i, j):
+    """Collinear runs, huge and tiny scales (outside range (R): the scan's fallback)."""
+    P = Polygon.from_points(pts)
+    for o, d in _rays_for(P):
+        _agree_tree(P, o, d)
+    c = pts[0]
+    _agree_tree(P, c, (Q(i), Q(j)) if (i, j) != (0, 0) else (Q(1), Q(0)))
+    _agree_tree(P, (c[0] * 1000 + 7, c[1] * 1000 + 7), (Q(1), Q(1)))
+
+
+def _comb_teeth(teeth, den=1):
+    pts = [(Q(0), Q(0)), (Q(4 * teeth), Q(0))]
+    for i in reversed(range(teeth)):
+        pts += [(Q(4 * i + 3), Q(1)), (Q(4 * i + 3), Q(10)), (Q(4 * i + 1), Q(10)),
+                (Q(4 * i + 1), Q(1))]
+    return [(x / den, y / den) for x, y in pts]
+
+
+@pytest.mark.parametrize("den", [1, 3])
+def test_tree_rays_along_collinear_runs_and_through_vertices(den):
+    """A comb whose tooth corners all lie on the line y = 1 (every street ray of a corner runs
+    through all later corners), integer and non-dyadic (exact sides), with enough vertices
+    that the tree has many levels."""
+    P = Polygon.from_points(_comb_teeth(60, den))
+    from exactstreet.rayshoot import TREE_STATS, ray_tree
+
+    tree = ray_tree(P)
+    assert tree is not None and len(tree.bx0) > 15
+    TREE_STATS.reset()
+    for o, d in _rays_for(P):
+        _agree_tree(P, o, d)
+    assert TREE_STATS.answered > 0
+
+
+def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
+    """With no leaf budget every shot is handed to the scan; after enough give-ups the
+    polygon skips the tree; the answers stay those of the exact scan."""
+    from exactstreet import rayshoot
+
+    P = Polygon.from_points(_comb_teeth(40))
+    monkeypatch.setattr(rayshoot, "LEAF_BUDGET", 0)
+    rayshoot.TREE_STATS.reset()
+    for o, d in _rays_for(P):
+        _agree_tree(P, o, d)
+    assert rayshoot.TREE_STATS.gave_up > 16 and rayshoot.TREE_STATS.answered == 0
+    assert rayshoot.ray_tree(P).gave_up == rayshoot.TREE_STATS.gave_up  # then it stopped trying

@@ -28,6 +28,7 @@ import pytest
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
+from exactstreet import street as street_module
 from exactstreet.errors import InvalidPolygonError
 from exactstreet.kernel import Point, SegmentsRelation, cross, segments_relation
 from exactstreet.polygon import Location, Polygon
@@ -40,6 +41,7 @@ from exactstreet.street_reference import (
     street_pairs_by_visibility,
     visible_point_of_chain,
 )
+from exactstreet.testing import corridors, spirals, zigzag_funnels
 
 # --------------------------------------------------------------------------------------------
 # independent helpers (share nothing with either method)
@@ -515,6 +517,129 @@ def test_component_witness_sees_nothing(pts: list[tuple[int, int]], subs: list[A
     """Whenever A says "not a street", its witness point and the midpoint of sub-intervals of
     its witness segment see no point of the other chain."""
     _check_a_witness(pts, subs)
+
+
+# --------------------------------------------------------------------------------------------
+# (c') the components through the ray tree and the shared trails, against today's reference
+
+
+def _components_equal(P: Polygon) -> list[Any]:
+    """components() and components_reference() agree field by field (the seen positions as
+    tuples, the exit hit with its parameter from the reflex vertex)."""
+    from reference.street_ref import components_reference
+
+    got, want = components(P), components_reference(P)
+    assert len(got) == len(want)
+    for a, b in zip(got, want, strict=True):
+        assert (a.kind, a.reflex, a.hit, a.first, a.last, a.exit) == \
+            (b.kind, b.reflex, b.hit, b.first, b.last, b.exit), (a, b)
+        assert tuple(a.seen) == tuple(b.seen), (a.kind, a.reflex)
+        assert a.seen == b.seen and len(a.seen) == len(b.seen)
+    return want
+
+
+def _decisions_equal(P: Polygon, comps_ref: list[Any], pairs: list[tuple[int, int]]) -> None:
+    for s, t in pairs:
+        S = Street(P, s, t)
+        assert decide_street(S).street == decide_street(S, comps=comps_ref).street, (s, t)
+
+
+def _low_threshold() -> Any:
+    """Send even small polygons through the ray tree (its answer must not depend on size)."""
+    old = street_module.FAST_RAYS_THRESHOLD
+    street_module.FAST_RAYS_THRESHOLD = 3
+    return old
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.filter_too_much])
+@given(_POLYGONS)
+@example(F1_MIN)
+@example(F1_SPIKE)
+@example(NOTCH)
+@example(POCKET_FLAT)
+def test_alternatives_components(pts: list[tuple[int, int]]) -> None:
+    """Generated polygons (grid-snapped: collinear runs and rays through vertices on purpose),
+    every ordered pair's verdict, with the tree forced on."""
+    old = _low_threshold()
+    try:
+        P = Polygon.from_points(pts)
+        ref = _components_equal(P)
+        _decisions_equal(P, ref, [(s, t) for s in range(P.n) for t in range(P.n) if s != t])
+    finally:
+        street_module.FAST_RAYS_THRESHOLD = old
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.data_too_large])
+@given(st.one_of(corridors(max_turns=10), spirals(max_turns=8), zigzag_funnels(max_teeth=8)))
+def test_alternatives_components_on_generated_streets(inst: Any) -> None:
+    old = _low_threshold()
+    try:
+        S = inst.street()
+        ref = _components_equal(S.polygon)
+        assert decide_street(S).street == decide_street(S, comps=ref).street
+        assert decide_street(S).street  # these families are streets by construction
+    finally:
+        street_module.FAST_RAYS_THRESHOLD = old
+
+
+def _grazing_comb(teeth: int, dip: Any = None, den: int = 1) -> list[Point]:
+    """Teeth whose corners all lie on the line y = 1: every corner's forward ray runs along it
+    through every later corner.  Without ``dip`` the corners are joined by edges on the line
+    (collinear runs); with it each gap dips to ``y = dip`` (the ray grazes bare corners)."""
+    pts: list[Point] = [(Q(0), Q(0)), (Q(4 * teeth), Q(0))]
+    for i in reversed(range(teeth)):
+        pts += [(Q(4 * i + 3), Q(1)), (Q(4 * i + 3), Q(10)), (Q(4 * i + 1), Q(10)),
+                (Q(4 * i + 1), Q(1))]
+        if dip is not None and i:
+            pts.append((Q(4 * i), Q(dip)))
+    return [(x / den, y / den) for x, y in pts]
+
+
+def _staircase(steps: int) -> list[Point]:
+    """A staircase whose step corners lie on the diagonal lines x - y = 0 and x - y = 1: rays
+    of reflex corners run through the other corners of their diagonal."""
+    low = [(Q(i + (k % 2)), Q(i)) for i in range(steps) for k in range(2)]
+    high = [(x - 1, y + 1) for x, y in reversed(low)]
+    return low + high
+
+
+_DEGENERATE = {
+    "comb-runs": _grazing_comb(40),
+    "comb-runs-thirds": _grazing_comb(40, den=3),
+    "comb-bare-corners": _grazing_comb(30, dip=Q(1, 2)),
+    "staircase": _staircase(40),
+}
+
+
+@pytest.mark.parametrize("name", sorted(_DEGENERATE))
+def test_alternatives_components_on_degenerate_streets(name: str) -> None:
+    """Grazing combs (collinear runs and bare corners), non-dyadic coordinates, rays through
+    vertices, above the tree's threshold; verdicts for a spread of (s, t)."""
+    P = Polygon.from_points(_DEGENERATE[name])
+    ref = _components_equal(P)
+    n = P.n
+    _decisions_equal(P, ref, [(s, t) for s in range(0, n, 7) for t in range(3, n, 11) if s != t])
+
+
+def test_grazing_comb_shoots_each_graze_once() -> None:
+    """The continuation of a graze is shared: on a comb of k teeth whose corner rays all run
+    along one line, the rays of all corners meet O(k^2) boundary points in total, but the
+    trails take O(k) shots and collinear steps (the reference re-scans O(k^2) times)."""
+    teeth = 40
+    P = Polygon.from_points(_grazing_comb(teeth))
+    trails = street_module._Trails(P)
+    V, n = P.vertices, P.n
+    total = 0
+    for r in P.reflex_vertices():
+        for nb in (V[r - 1], V[(r + 1) % n]):
+            v = V[r]
+            d = (v[0] - nb[0], v[1] - nb[1])
+            node = trails.follow(d, P.ray_first_hit(v, d))
+            total += len(trails.positions(node))
+    assert total > teeth * teeth  # the seen lists really are quadratic in total
+    assert trails.shots + trails.runs <= 4 * n
 
 
 # --------------------------------------------------------------------------------------------
