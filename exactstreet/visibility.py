@@ -354,7 +354,7 @@ class _OnceKey:
 
 
 def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
-           limits: bool = True) -> list[CriticalRay]:
+           limits: bool = True, edges: list[int] | None = None) -> list[CriticalRay]:
     """Asano's rotational sweep around ``q``: the critical directions in counter-clockwise
     order, with the limits and the exit along each.
 
@@ -368,9 +368,20 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
 
     ``limits=False`` skips ``before``/``after`` (left ``None``): the gap sensor needs only the
     exits, and for an algebraic ``q`` each limit is an expression to build.
+
+    ``edges``: sweep only these edges and their endpoints (an interior query; the set must hold
+    every edge that meets the closed visibility region: :func:`_candidate_edges`).  Then the
+    front edge of every sector, every exit and every limit are those of the full sweep, and the
+    directions left out are those of hidden vertices (``docs/scale.md``).
     """
     pts = polygon.vertices
     n = len(pts)
+    if edges is None:
+        edge_set: range | list[int] = range(n)
+        vert_set: range | list[int] = range(n)
+    else:
+        edge_set = sorted(set(edges))
+        vert_set = sorted({e for e in edge_set} | {(e + 1) % n for e in edge_set})
     qx, qy = q
     if feat is None:
         u: Point = (Q(1), Q(0))  # the canonical first direction: the positive x-axis
@@ -392,9 +403,10 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
     ux, uy = u
 
     entries = []
-    for i, (x, y) in enumerate(pts):
+    for i in vert_set:
         if i in skip_v:
             continue
+        x, y = pts[i]
         dx, dy = x - qx, y - qy
         # angles are measured from u: rotate by -angle(u) (and scale by |u|, harmless)
         key = _angle_key(ux * dx + uy * dy, ux * dy - uy * dx)
@@ -426,7 +438,7 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
     num_: list[Any] = [None] * n
     starts: list[list[int]] = [[] for _ in range(m)]
     ends: list[list[int]] = [[] for _ in range(m)]
-    for e in range(n):
+    for e in edge_set:
         if e in skip_e:
             continue
         (ax, ay), (bx, by) = pts[e], pts[(e + 1) % n]
@@ -478,7 +490,7 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
     init_sector = m - 1 if cyclic else 0
     w0 = mids[init_sector]
     active = []
-    for e in range(n):
+    for e in edge_set:
         if e in skip_e or num_[e] == 0:
             continue
         den = w0[0] * ey_[e] - w0[1] * ex_[e]
@@ -542,6 +554,131 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
                    else (qx + t_exit * d[0], qy + t_exit * d[1]))
         rays.append(CriticalRay(d, tuple(groups[i]), before, after, exit_pt, exit_vertex))
     return rays
+
+
+# -- output-sensitive candidates: expansion over a triangulation ------------------------------
+
+#: From this many vertices on, an interior query with rational coordinates sweeps only the
+#: edges that the expansion over the polygon's triangulation can reach (see
+#: :func:`_candidate_edges`); smaller polygons, boundary queries and algebraic queries sweep
+#: every edge.
+FAST_VISIBILITY_THRESHOLD = 64
+
+
+def _locate_triangle(T: Any, q: Point) -> tuple[int, int | None]:
+    """A triangle of ``T`` holding the interior point ``q`` and the side ``q`` lies on (or
+    ``None``): float orientation filter over all triangles, exact for the candidates."""
+    import numpy as np
+
+    from .filters import _ORIENT_FACTOR, _arrays, _point_floats
+
+    P = T.polygon
+    V = P.vertices
+    arr, qf = _arrays(P), _point_floats(q)
+    if arr is not None and qf is not None:
+        tri = T.arrays
+        qx, qy = qf
+        mq = max(abs(qx), abs(qy))
+        neg = np.zeros(len(T.tris), dtype=bool)
+        for j in range(3):
+            a, b = tri[:, j], tri[:, (j + 1) % 3]
+            m = np.maximum(np.maximum(arr.mv[a], arr.mv[b]), mq)
+            det = (arr.xs[b] - arr.xs[a]) * (qy - arr.ys[a]) - (arr.ys[b] - arr.ys[a]) * (
+                qx - arr.xs[a])
+            neg |= det < -(m * m) * _ORIENT_FACTOR  # certified: q is right of side j
+        cands = np.flatnonzero(~neg).tolist()
+    else:
+        cands = range(len(T.tris))
+    for t in cands:
+        a, b, c = T.tris[t]
+        sides = [cross(V[a], V[b], q), cross(V[b], V[c], q), cross(V[c], V[a], q)]
+        if all(x >= 0 for x in sides):
+            zero = [j for j in range(3) if sides[j] == 0]
+            return t, (zero[0] if zero else None)
+    raise AssertionError("an interior point lies in no triangle")  # pragma: no cover
+
+
+def _candidate_edges(polygon: Polygon, q: Point) -> list[int]:
+    """Every polygon edge that meets the closed visibility region of the interior point ``q``
+    (and perhaps a few more), by triangular expansion with closed cones of directions.
+
+    Lemma (``docs/scale.md``): let ``x`` be seen from ``q`` and ``T`` the triangle holding it.
+    Every diagonal on the path from ``q``'s triangle to ``T`` in the dual tree separates the
+    polygon, so the segment ``qx`` meets it, and the direction of ``x`` lies in the closed arc of
+    directions of that diagonal; the cone carried to ``T`` (the intersection of those arcs) holds
+    it, and so does the arc of the polygon edge holding ``x``.  The dual of a triangulation is a
+    tree, so each triangle is reached at most once: O(triangles reached) exact tests.  The arcs
+    are closed and compared exactly, so a graze or a ray through a vertex (a zero-width cone)
+    keeps the triangles beyond it; extra edges cost time only.
+    """
+    from .triangulation import triangulation
+
+    T = triangulation(polygon)
+    V = polygon.vertices
+    n = polygon.n
+    qx, qy = q
+    vec: dict[int, Point] = {}
+
+    def D(k: int) -> Point:
+        d = vec.get(k)
+        if d is None:
+            d = vec[k] = (V[k][0] - qx, V[k][1] - qy)
+        return d
+
+    def in_arc(d: Point, r: Point, lft: Point) -> bool:
+        # d in the closed counter-clockwise arc from r to lft (shorter than pi, maybe zero):
+        # the two half-plane tests, and a dot product that rejects the opposite direction
+        return (r[0] * d[1] - r[1] * d[0] >= 0 and d[0] * lft[1] - d[1] * lft[0] >= 0
+                and (d[0] * r[0] + d[1] * r[1] > 0 or d[0] * lft[0] + d[1] * lft[1] > 0))
+
+    def clip(cone: tuple[Point, Point] | None, a: int, b: int) -> tuple[Point, Point] | None:
+        A, B = D(a), D(b)
+        if A[0] * B[1] - A[1] * B[0] < 0:
+            A, B = B, A  # (zero: q on the side's line, not on the side: one direction)
+        if cone is None:
+            return A, B
+        r, lft = cone
+        start = A if in_arc(A, r, lft) else (r if in_arc(r, A, B) else None)
+        if start is None:
+            return None
+        end = B if in_arc(B, r, lft) else (lft if in_arc(lft, A, B) else None)
+        return None if end is None else (start, end)
+
+    t0, j0 = _locate_triangle(T, q)
+    stack: list[tuple[int, int, tuple[Point, Point] | None]] = [(t0, -1 if j0 is None else j0,
+                                                                 None)]
+    if j0 is not None:  # q on a diagonal: both triangles, each with every direction
+        t1 = T.nbrs[t0][j0]
+        stack.append((t1, T.nbrs[t1].index(t0), None))
+    found: set[int] = set()
+    while stack:
+        t, entry, cone = stack.pop()
+        tri, nb = T.tris[t], T.nbrs[t]
+        for j in range(3):
+            if j == entry:
+                continue
+            a, b = tri[j], tri[(j + 1) % 3]
+            sub = clip(cone, a, b)
+            if sub is None:
+                continue
+            u = nb[j]
+            if u < 0:
+                found.add(a if b == (a + 1) % n else b)
+            else:
+                stack.append((u, T.nbrs[u].index(t), sub))
+    return sorted(found)
+
+
+def _sweep_edges(polygon: Polygon, q: Point, feat: tuple[str, int] | None) -> list[int] | None:
+    """The edges to sweep for ``q`` (``None``: all of them)."""
+    if (feat is not None or polygon.n < FAST_VISIBILITY_THRESHOLD or not FAST_EXPANSION
+            or any(is_real(c) for c in q)):
+        return None
+    return _candidate_edges(polygon, q)
+
+
+#: Set to ``False`` to sweep every edge (the reference path; benchmarks and tests).
+FAST_EXPANSION = True
 
 
 # -- assembling the outputs -------------------------------------------------------------------
@@ -649,7 +786,7 @@ def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) ->
     """
     qp = exact_point(q, "q")
     location, feat = _locate(polygon, qp, "q")
-    rays = _sweep(polygon, qp, feat)
+    rays = _sweep(polygon, qp, feat, edges=_sweep_edges(polygon, qp, feat))
     return VisibilityRegion(
         query=qp,
         location=location,
@@ -675,5 +812,5 @@ def windows_of(polygon: Polygon, q: Any, /) -> tuple[Point, Location, tuple[Wind
     """
     qp = exact_point(q, "q")
     location, feat = _locate(polygon, qp, "q")
-    rays = _sweep(polygon, qp, feat, limits=False)
+    rays = _sweep(polygon, qp, feat, limits=False, edges=_sweep_edges(polygon, qp, feat))
     return qp, location, tuple(_windows(polygon, qp, rays))
