@@ -14,11 +14,14 @@ from reference.visibility_ref import (
     region_ref,
     segment_in_polygon_ref,
     spike_polygons,
+    visibility_polygon_reference,
 )
 
+from exactstreet import visibility as vis_module
 from exactstreet.errors import InputError
 from exactstreet.polygon import Location, Polygon
-from exactstreet.visibility import Side, is_visible, visibility_polygon
+from exactstreet.rational import Q
+from exactstreet.visibility import Side, is_visible, visibility_polygon, windows_of
 
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 # CGAL's test_simple_polygon_6 shape: two spikes whose tips (3, 2), (4, 2) lie on one line
@@ -231,3 +234,100 @@ def test_boundary_is_ccw_star_shaped_and_query_on_or_inside(inst):
     assert area2 > 0
     assert locate_ref(cyc, q) != "exterior"
     assert (locate_ref(cyc, q) == "boundary") == (V.location == Location.BOUNDARY)
+
+
+# -- the expansion over a triangulation against today's sweep ---------------------------------
+
+
+def _same_as_sweep(P, q) -> None:
+    """Region, windows and needles of the fast path equal those of the full sweep, and the
+    gap sensor's windows too (the records ``rays`` differ: the fast path has no directions of
+    hidden vertices)."""
+    want = visibility_polygon_reference(P, q)
+    got = visibility_polygon(P, q, needles=True)
+    assert got.boundary == want.boundary
+    assert got.windows == want.windows
+    assert got.needles == want.needles
+    assert got.location == want.location
+    assert windows_of(P, q)[2] == want.windows
+
+
+class _Forced:
+    """Send every polygon through the expansion (its answer must not depend on size)."""
+
+    def __enter__(self):
+        self.old = vis_module.FAST_VISIBILITY_THRESHOLD
+        vis_module.FAST_VISIBILITY_THRESHOLD = 3
+
+    def __exit__(self, *exc):
+        vis_module.FAST_VISIBILITY_THRESHOLD = self.old
+
+
+@SLOW
+@given(st.one_of(instances(), spike_instances()))
+@example((Polygon.from_points(SPIKES), (1, 2)))
+@example((Polygon.from_points(SPIKES), (F(7, 2), 3)))  # on the line of the two spike tips
+@example((Polygon.from_points(L_SHAPE), (1, 1)))  # on the line through two vertices
+def test_alternatives_expansion(inst):
+    """Queries at vertices, on edges, inside, collinear with two vertices, on inflection and
+    bitangent lines (query_points), on stars, zig-zags, combs, spirals and spike corridors,
+    sheared; the fast path forced on."""
+    P, q = inst
+    with _Forced():
+        _same_as_sweep(P, (Q(q[0]), Q(q[1])))
+        cycle, needles = region_ref(P.vertices, q)
+        assert visibility_polygon(P, q, needles=True).boundary == cycle
+
+
+def _diagonal_midpoints(P):
+    from exactstreet.triangulation import triangulation
+
+    T = triangulation(P)
+    V = P.vertices
+    out = []
+    for t, (tri, nb) in enumerate(zip(T.tris, T.nbrs, strict=True)):
+        for j in range(3):
+            if nb[j] > t:
+                a, b = V[tri[j]], V[tri[(j + 1) % 3]]
+                out.append(((a[0] + b[0]) / 2, (a[1] + b[1]) / 2))
+    return out
+
+
+@settings(max_examples=30, suppress_health_check=[HealthCheck.filter_too_much,
+                                                  HealthCheck.too_slow])
+@given(any_polygon())
+def test_alternatives_expansion_from_diagonals(P):
+    """A query on a diagonal of the triangulation starts in both of its triangles."""
+    with _Forced():
+        for q in _diagonal_midpoints(P)[:6]:
+            _same_as_sweep(P, q)
+
+
+def _bench_families(n):
+    import random
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from bench_visibility import comb, star, zigzag
+
+    return {"star": star(n, random.Random(3)), "comb": comb(n), "zigzag": zigzag(n)}
+
+
+@pytest.mark.parametrize("family", ["star", "comb", "zigzag"])
+def test_alternatives_expansion_on_large_degenerate_queries(family):
+    """The benchmark families at 160 vertices (above the threshold, no forcing), queried at
+    their benchmark point, at diagonal midpoints, on lines through two vertices (the comb's
+    tooth walls, the star's spike directions) and at vertices and on edges (the sweep)."""
+    pts, q0 = _bench_families(160)[family]
+    P = Polygon.from_points(pts)
+    V = P.vertices
+    queries = [(Q(q0[0]), Q(q0[1]))] + _diagonal_midpoints(P)[::17]
+    for k in range(0, P.n, 23):  # collinear with vertex k and the benchmark point
+        a = V[k]
+        for lam in (Q(1, 3), Q(2, 3), Q(1, 2)):
+            queries.append((a[0] + lam * (q0[0] - a[0]), a[1] + lam * (q0[1] - a[1])))
+    queries += [V[5], ((V[7][0] + V[8][0]) / 2, (V[7][1] + V[8][1]) / 2)]
+    for q in queries:
+        if locate_ref(V, q) != "exterior":
+            _same_as_sweep(P, q)

@@ -473,3 +473,16 @@ def query_points(draw, P, kinds=("vertex", "edge", "interior", "collinear", "inf
     if locate_ref(pts, q) == "exterior":
         return draw(st.nothing())
     return q
+
+
+def visibility_polygon_reference(P, q, needles=True):
+    """Today's rotational sweep over every edge and vertex (no triangulation, no expansion):
+    the reference of ``tests/test_visibility.py::test_alternatives_expansion``."""
+    from exactstreet import visibility as vis
+
+    qp = vis.exact_point(q, "q")
+    location, feat = vis._locate(P, qp, "q")
+    rays = vis._sweep(P, qp, feat)
+    return vis.VisibilityRegion(qp, location, vis._cycle(qp, feat is None, rays),
+                                tuple(vis._windows(P, qp, rays)), tuple(rays),
+                                tuple(vis._needles(qp, rays)) if needles else None)
