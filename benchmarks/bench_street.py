@@ -1,6 +1,10 @@
 """Benchmark: the street check (read + validate + decide) on generated zig-zag streets.
 
-Run: ``python benchmarks/bench_street.py [--sizes 10 100 1000 10000] [--quick]``.
+Run: ``python benchmarks/bench_street.py [--sizes 10 100 1000 10000] [--quick]``, or
+``python benchmarks/bench_street.py --compare --sizes 100 1000 10000 [--cgal]`` for the old
+path (one O(n) scan per ray and per graze, ``tests/reference/street_ref.py``) against the new
+one (ray tree and shared trails, ``docs/scale.md``) on the comb, zig-zag and star families, with
+ratios, fitted exponents and CGAL's ``is_simple`` in the same run.
 
 The streets are zig-zag corridors built here with integer coordinates: the lower wall runs
 through ``(4k, 4 (k mod 2))``, the upper wall is the lower one shifted up by 3, so every
@@ -40,12 +44,144 @@ def zigzag_street(n: int) -> tuple[list[tuple[int, int]], int, int]:
     return lower + upper, 0, m  # s: lower-left corner, t: upper-right corner
 
 
+# -- the ray tree and shared trails against today's method, and CGAL's is_simple -------------
+
+
+def comb_street(n: int) -> tuple[list[tuple[int, int]], int, int]:
+    """The comb of ``bench_visibility.py`` (teeth rising from the line y = 100, the base one
+    long edge): every tooth corner's forward ray runs along y = 100 through every later corner
+    (the grazing case of issue 18).  ``s``, ``t``: the two base corners."""
+    from bench_visibility import comb
+
+    pts, _ = comb(n)
+    return pts, 0, 1
+
+
+def star_street(n: int) -> tuple[list[tuple[int, int]], int, int]:
+    import random
+
+    from bench_visibility import star
+
+    pts, _ = star(n, random.Random(1))
+    return pts, 0, n // 2
+
+
+FAMILIES = {"zigzag": zigzag_street, "comb": comb_street, "star": star_street}
+
+
+def _fit(rows: list[tuple[int, float]]) -> float:
+    xs = [math.log(n) for n, _ in rows]
+    ys = [math.log(t) for _, t in rows]
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    den = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / den if den else 0.0
+
+
+def _cgal_is_simple_ms(pts) -> float | None:
+    """CGAL's ``Polygon_2::is_simple`` time on the same polygon (the peer harness of
+    ``bench_visibility.py``, built outside the repository), or ``None``."""
+    import re
+    import subprocess
+    import tempfile
+
+    from bench_visibility import cgal_binary
+
+    binary = cgal_binary()
+    if binary is None:
+        return None
+    with tempfile.NamedTemporaryFile("w", suffix=".poly", delete=False) as fh:
+        fh.write("".join(f"{x} {y}\n" for x, y in pts))
+    res = subprocess.run([str(binary), fh.name], capture_output=True, text=True, timeout=600)
+    Path(fh.name).unlink()
+    m = re.search(r"is_simple_ms=([0-9.eE+-]+)", res.stdout)
+    return float(m.group(1)) if m else None
+
+
+def compare(args: argparse.Namespace) -> int:
+    """Old path (tests/reference/street_ref.py: O(n) scan per ray and per graze) against the
+    new one (ray tree + shared trails), same polygons, interleaved repeats, medians."""
+    import time
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from reference.street_ref import components_reference
+
+    from exactstreet.polygon import Polygon
+    from exactstreet.street import Street
+    from exactstreet.street import components as components_new
+
+    print("decide = components + refutation tests; each run on a freshly built Polygon (so the "
+          "new path pays for building its tree); old = tests/reference/street_ref.py")
+    print(f"{'family':>7} {'n':>6} {'new s':>9} {'old s':>9} {'old/new':>8} {'cgal ms':>8} "
+          f"{'new/cgal':>9}")
+    for fam in args.families.split(","):
+        rows_new: list[tuple[int, float]] = []
+        rows_old: list[tuple[int, float]] = []
+        old_last: tuple[int, float] | None = None
+        for n in args.sizes:
+            pts, s, t = FAMILIES[fam](n)
+            polys = [Polygon.from_points(pts) for _ in range(args.repeat)]
+            predicted = None if old_last is None else old_last[1] * (len(pts) / old_last[0]) ** 2
+            run_old = predicted is None or predicted <= args.old_budget
+            tn, to = [], []
+            verdicts = set()
+            for P in polys:  # interleaved: new then old on the same polygon
+                t0 = time.perf_counter()
+                a = decide_street(Street(P, s, t))
+                tn.append(time.perf_counter() - t0)
+                verdicts.add(a.street)
+                if run_old:
+                    t0 = time.perf_counter()
+                    b = decide_street(Street(P, s, t), comps=components_reference(P))
+                    to.append(time.perf_counter() - t0)
+                    verdicts.add(b.street)
+            if len(verdicts) != 1:
+                print(f"DISAGREEMENT: {fam} n = {len(pts)}")
+                return 1
+            if args.check_components and run_old:
+                P = polys[0]
+                if components_new(P) != components_reference(P):
+                    print(f"DISAGREEMENT in the components: {fam} n = {len(pts)}")
+                    return 1
+            t_new = statistics.median(tn)
+            rows_new.append((len(pts), t_new))
+            row = f"{fam:>7} {len(pts):>6} {t_new:>9.3f}"
+            if run_old:
+                t_old = statistics.median(to)
+                rows_old.append((len(pts), t_old))
+                old_last = (len(pts), t_old)
+                row += f" {t_old:>9.3f} {t_old / t_new:>8.1f}"
+            else:
+                row += f" {'(skip)':>9} {'':>8}"
+            c = _cgal_is_simple_ms(pts) if args.cgal else None
+            row += f" {c:>8.3f} {t_new * 1e3 / c:>9.0f}" if c else f" {'-':>8} {'':>9}"
+            print(row, flush=True)
+        if len(rows_new) > 1:
+            line = f"  {fam}: fitted exponent new {_fit(rows_new):.2f}"
+            if len(rows_old) > 1:
+                line += f", old {_fit(rows_old):.2f} (over n = {rows_old[0][0]}..{rows_old[-1][0]})"
+            print(line)
+    return 0
+
+
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000, 10000])
     ap.add_argument("--reference-sizes", type=int, nargs="+", default=[10, 20])
     ap.add_argument("--quick", action="store_true", help="one repeat per size")
+    ap.add_argument("--compare", action="store_true",
+                    help="old path against new on --families (see compare())")
+    ap.add_argument("--families", default="comb,zigzag,star")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--old-budget", type=float, default=120.0,
+                    help="skip the old path when its predicted time (n^2) exceeds this (s)")
+    ap.add_argument("--cgal", action="store_true", help="also time CGAL's is_simple")
+    ap.add_argument("--check-components", action="store_true",
+                    help="also compare the components field by field")
     args = ap.parse_args(argv)
+    if args.compare:
+        return compare(args)
 
     try:
         import exactstreet.filters  # noqa: F401

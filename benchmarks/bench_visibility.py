@@ -16,6 +16,10 @@ CGAL (optional): with ``--cgal`` the script tries ``/work/shared/peers/cgal_visi
 per-query times and our ratio to them.  When it cannot build, it says so and goes on.
 
 Usage: python benchmarks/bench_visibility.py [--sizes 10,100,1000,10000] [--repeat 3] [--cgal]
+
+``--compare`` times the new path (triangular expansion over the polygon's triangulation, then
+the sweep of the edges it reaches: ``docs/scale.md``) against the old one (the sweep over every
+edge) per query, interleaved, with CGAL in the same run; ``--see`` times ``exactstreet see``.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))  # the reference lives with the tests
 
+from exactstreet import visibility as _vis  # noqa: E402
 from exactstreet.kernel import Orientation, orientation  # noqa: E402
 from exactstreet.polygon import Polygon  # noqa: E402
 from exactstreet.rational import Q  # noqa: E402
@@ -167,6 +172,97 @@ def _rat(x) -> str:
 # -- main -------------------------------------------------------------------------------------
 
 
+def _sweep_only(P, qq):
+    """Today's path: the rotational sweep over every edge (the reference of the new one)."""
+    old = _vis.FAST_EXPANSION
+    _vis.FAST_EXPANSION = False
+    try:
+        return visibility_polygon(P, qq, needles=True)
+    finally:
+        _vis.FAST_EXPANSION = old
+
+
+def compare(args) -> int:
+    """Old (full sweep) against new (expansion over the triangulation, then the sweep of the
+    edges it reaches) per query on the same polygons and queries, interleaved, medians; the
+    triangulation is built once per polygon and timed apart; CGAL's SPV and TEV in the same
+    run.  Outputs are compared (region, windows, needles) on every timed query."""
+    from exactstreet.triangulation import triangulation
+
+    sizes = [int(s) for s in args.sizes.split(",")]
+    binary = cgal_binary() if args.cgal else None
+    workdir = Path(tempfile.mkdtemp(prefix="exactstreet_bench_"))
+    rng = random.Random(1)
+    print(f"{'family':>7} {'n':>6} {'out':>6} {'tri s':>7} {'new ms':>9} {'old ms':>9} "
+          f"{'old/new':>8} {'spv ms':>8} {'tev ms':>8} {'new/spv':>8} {'new/tev':>8}")
+    for fam in args.families.split(","):
+        ns, tn, to = [], [], []
+        for n in sizes:
+            pts, q = {"star": lambda n: star(n, rng), "comb": comb, "zigzag": zigzag}[fam](n)
+            P = build(pts)
+            qq = (Q(q[0]), Q(q[1]))
+            t0 = time.perf_counter()
+            triangulation(P)
+            t_tri = time.perf_counter() - t0
+            new_t, old_t = [], []
+            for _ in range(args.repeat):  # interleaved
+                t0 = time.perf_counter()
+                a = visibility_polygon(P, qq, needles=True)
+                new_t.append(time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                b = _sweep_only(P, qq)
+                old_t.append(time.perf_counter() - t0)
+                if (a.boundary, a.windows, a.needles) != (b.boundary, b.windows, b.needles):
+                    print(f"MISMATCH {fam} n = {P.n}")
+                    return 1
+            t_new, t_old = statistics.median(new_t), statistics.median(old_t)
+            ns.append(P.n)
+            tn.append(t_new)
+            to.append(t_old)
+            row = (f"{fam:>7} {P.n:>6} {len(a.boundary):>6} {t_tri:>7.2f} {t_new * 1e3:>9.2f} "
+                   f"{t_old * 1e3:>9.1f} {t_old / t_new:>8.1f}")
+            ct = cgal_times(binary, pts, (_rat(qq[0]), _rat(qq[1])), workdir,
+                            f"{fam}_{n}") if binary else None
+            if ct:
+                row += (f" {ct[0]:>8.3f} {ct[1]:>8.3f} {t_new * 1e3 / ct[0]:>8.1f}"
+                        f" {t_new * 1e3 / ct[1]:>8.1f}")
+            print(row, flush=True)
+        if len(ns) > 1:
+            print(f"  {fam}: fitted exponent new {exponent(ns, tn):.2f}, old "
+                  f"{exponent(ns, to):.2f} (n = {ns[0]}..{ns[-1]})")
+    shutil.rmtree(workdir, ignore_errors=True)
+    return 0
+
+
+def see_times(args) -> int:
+    """Wall time of ``exactstreet see`` at the benchmark point (a subprocess: start-up,
+    parsing, the street's checks, sensor, ground truth and region included)."""
+    from exactstreet.formats import dump_json
+
+    rng = random.Random(1)
+    workdir = Path(tempfile.mkdtemp(prefix="exactstreet_see_"))
+    exe = shutil.which("exactstreet") or "exactstreet"
+    for fam in args.families.split(","):
+        for n in [int(s) for s in args.sizes.split(",")]:
+            pts, q = {"star": lambda n: star(n, rng), "comb": comb, "zigzag": zigzag}[fam](n)
+            path = workdir / f"{fam}_{n}.json"
+            path.write_text(dump_json(pts))
+            at = f"{_rat(Q(q[0]))},{_rat(Q(q[1]))}"
+            ts = []
+            for _ in range(args.repeat):
+                t0 = time.perf_counter()
+                res = subprocess.run([exe, "see", str(path), f"--at={at}"], capture_output=True,
+                                     text=True, timeout=1200)
+                ts.append(time.perf_counter() - t0)
+                if res.returncode:
+                    print(f"see failed on {fam} {n}: {res.stderr.strip()[:200]}")
+                    return 1
+            print(f"see {fam:>7} n = {len(pts):>6}: {statistics.median(ts):.2f} s (median of "
+                  f"{len(ts)})", flush=True)
+    shutil.rmtree(workdir, ignore_errors=True)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="10,100,1000,10000")
@@ -175,7 +271,14 @@ def main(argv=None) -> int:
                     help="skip the reference when its predicted time exceeds this (s)")
     ap.add_argument("--cgal", action="store_true", help="also time CGAL if it builds here")
     ap.add_argument("--families", default="star,comb,zigzag")
+    ap.add_argument("--compare", action="store_true",
+                    help="new (expansion) against old (full sweep) and CGAL, per query")
+    ap.add_argument("--see", action="store_true", help="time `exactstreet see` at each size")
     args = ap.parse_args(argv)
+    if args.compare:
+        return compare(args)
+    if args.see:
+        return see_times(args)
     sizes = [int(s) for s in args.sizes.split(",")]
     from reference.visibility_ref import critical_rays_ref
 
