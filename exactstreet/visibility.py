@@ -112,6 +112,10 @@ class VisibilityRegion:
     zero-width segments seen only along a grazing ray, each from its end on the regularized
     region outward.  ``windows`` are in sweep order (angular, then by distance); ``rays`` are the
     sweep's records, in the same order.
+    For an interior rational query on a polygon of at least
+    :data:`FAST_VISIBILITY_THRESHOLD` vertices, ``rays`` lists only the directions of the ends
+    of the edges the triangular expansion reached (hidden vertices elsewhere have none); the
+    boundary, windows and needles are those of the full sweep (``docs/scale.md``).
     """
 
     query: Point
@@ -761,7 +765,10 @@ def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) ->
     Time: O(n log n) exact predicate evaluations (sorting the vertices by angle, then each edge
     enters and leaves the sorted active list once, by binary search); the list insertions are
     memory moves of O(n) machine words each, negligible below 10^5 vertices.  A boundary query
-    costs two more O(n) ray exits.
+    costs two more O(n) ray exits.  An interior rational query on a polygon of at least
+    :data:`FAST_VISIBILITY_THRESHOLD` vertices sweeps only the edges found by a triangular
+    expansion over the polygon's triangulation (built once per polygon): O(k log k) for the k
+    edges reached, plus the expansion and an O(n) numpy point location (``docs/scale.md``).
 
     ``q`` is any exact point of the closed polygon (rational coordinates, or
     :class:`~exactstreet.algebraic.Real` ones): interior, on an edge, or at a vertex (convex,
