@@ -34,6 +34,7 @@ Terms used throughout (``q`` the query point, directions are vectors from ``q``)
 
 from __future__ import annotations
 
+import weakref
 from bisect import bisect_left, insort
 from dataclasses import dataclass
 from enum import IntEnum
@@ -756,6 +757,26 @@ def _cycle(q: Point, cyclic: bool, rays: list[CriticalRay]) -> tuple[Point, ...]
     return _minimal_cycle(pts)
 
 
+#: The last full sweep (with limits) of a rational query: ``exactstreet see`` asks for the
+#: region and then for the gap sensor's windows at the same point; the second reuses the
+#: records (the windows come from the exits, which the limits do not change).
+_LAST: list[Any] = [None]
+
+
+def _remember(polygon: Polygon, qp: Point, location: Location, rays: list[CriticalRay]) -> None:
+    if not any(is_real(c) for c in qp):
+        _LAST[0] = (weakref.ref(polygon), qp, location, rays)
+
+
+def _recall(polygon: Polygon, qp: Point) -> tuple[Location, list[CriticalRay]] | None:
+    last = _LAST[0]
+    if last is None or last[0]() is not polygon or any(is_real(c) for c in qp):
+        return None
+    if last[1][0] != qp[0] or last[1][1] != qp[1]:
+        return None
+    return last[2], last[3]
+
+
 def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) -> VisibilityRegion:
     """The visibility region of ``q``: regularized cycle, windows, and needles on request.
 
@@ -794,6 +815,7 @@ def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) ->
     qp = exact_point(q, "q")
     location, feat = _locate(polygon, qp, "q")
     rays = _sweep(polygon, qp, feat, edges=_sweep_edges(polygon, qp, feat))
+    _remember(polygon, qp, location, rays)
     return VisibilityRegion(
         query=qp,
         location=location,
@@ -818,6 +840,10 @@ def windows_of(polygon: Polygon, q: Any, /) -> tuple[Point, Location, tuple[Wind
     ('INTERIOR', [(3, 'RIGHT')])
     """
     qp = exact_point(q, "q")
+    hit = _recall(polygon, qp)
+    if hit is not None:
+        location, rays = hit
+        return qp, location, tuple(_windows(polygon, qp, rays))
     location, feat = _locate(polygon, qp, "q")
     rays = _sweep(polygon, qp, feat, limits=False, edges=_sweep_edges(polygon, qp, feat))
     return qp, location, tuple(_windows(polygon, qp, rays))

@@ -244,12 +244,14 @@ def _same_as_sweep(P, q) -> None:
     gap sensor's windows too (the records ``rays`` differ: the fast path has no directions of
     hidden vertices)."""
     want = visibility_polygon_reference(P, q)
+    vis_module._LAST[0] = None
+    assert windows_of(P, q)[2] == want.windows  # its own sweep (no limits)
     got = visibility_polygon(P, q, needles=True)
     assert got.boundary == want.boundary
     assert got.windows == want.windows
     assert got.needles == want.needles
     assert got.location == want.location
-    assert windows_of(P, q)[2] == want.windows
+    assert windows_of(P, q)[2] == want.windows  # the region's records, reused
 
 
 class _Forced:
