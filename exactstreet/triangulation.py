@@ -112,9 +112,12 @@ def _ear_clip(P: Polygon) -> list[tuple[int, int, int]]:
         return (min(sx - 1, max(0, int((xs[k] - x0) / wx))),
                 min(sy - 1, max(0, int((ys[k] - y0) / wy))))
 
+    cells_of = [cell(k) for k in range(n)]
+    gx_of = [c[0] for c in cells_of]
+    gy_of = [c[1] for c in cells_of]
     grid: dict[tuple[int, int], set[int]] = {}
     for k in range(n):
-        grid.setdefault(cell(k), set()).add(k)
+        grid.setdefault(cells_of[k], set()).add(k)
     alive_np = np.ones(n, dtype=bool)
     np_ = None
     if arr is not None:
@@ -134,14 +137,21 @@ def _ear_clip(P: Polygon) -> list[tuple[int, int, int]]:
             return False
         # the grid cells under the triangle's box: a vertex in the exact box has its (correctly
         # rounded, so monotone) float in the float box, and the cell index is monotone in it
-        (cu, ru), (cv, rv), (cw, rw) = cell(u), cell(v), cell(w)
-        bx0, bx1 = min(xs[u], xs[v], xs[w]), max(xs[u], xs[v], xs[w])
-        by0, by1 = min(ys[u], ys[v], ys[w]), max(ys[u], ys[v], ys[w])
-        cells = (max(cu, cv, cw) - min(cu, cv, cw) + 1) * (max(ru, rv, rw) - min(ru, rv, rw) + 1)
-        if cells > 32 and fl is not None:
+        cu, cv, cw = gx_of[u], gx_of[v], gx_of[w]
+        ru, rv, rw = gy_of[u], gy_of[v], gy_of[w]
+        c0, c1 = (cu, cv) if cu <= cv else (cv, cu)
+        c0, c1 = (cw if cw < c0 else c0), (cw if cw > c1 else c1)
+        r0, r1 = (ru, rv) if ru <= rv else (rv, ru)
+        r0, r1 = (rw if rw < r0 else r0), (rw if rw > r1 else r1)
+        xu, xv, xw, yu, yv, yw = xs[u], xs[v], xs[w], ys[u], ys[v], ys[w]
+        bx0, bx1 = (xu, xv) if xu <= xv else (xv, xu)
+        bx0, bx1 = (xw if xw < bx0 else bx0), (xw if xw > bx1 else bx1)
+        by0, by1 = (yu, yv) if yu <= yv else (yv, yu)
+        by0, by1 = (yw if yw < by0 else by0), (yw if yw > by1 else by1)
+        if (c1 - c0 + 1) * (r1 - r0 + 1) > 32 and fl is not None:
             return not _any_in_triangle(P, np_, alive_np, u, v, w, (bx0, bx1, by0, by1))
-        for gx in range(min(cu, cv, cw), max(cu, cv, cw) + 1):
-            for gy in range(min(ru, rv, rw), max(ru, rv, rw) + 1):
+        for gx in range(c0, c1 + 1):
+            for gy in range(r0, r1 + 1):
                 for p in grid.get((gx, gy), ()):
                     if (bx0 <= xs[p] <= bx1 and by0 <= ys[p] <= by1 and p != u and p != v
                             and p != w and in_closed_triangle(u, v, w, p)):
@@ -165,7 +175,7 @@ def _ear_clip(P: Polygon) -> list[tuple[int, int, int]]:
                 tris.append((u, v, w))
                 alive[v] = False
                 alive_np[v] = False
-                grid[cell(v)].discard(v)
+                grid[cells_of[v]].discard(v)
                 nxt[u], prv[w] = w, u
                 remaining -= 1
                 work += [u, w]

@@ -333,3 +333,26 @@ def test_alternatives_expansion_on_large_degenerate_queries(family):
     for q in queries:
         if locate_ref(V, q) != "exterior":
             _same_as_sweep(P, q)
+
+
+def test_triangulation_certificate_rejects_broken_triangulations():
+    """The exact check of a triangulation fails on each kind of defect (it is what makes the
+    ear clipping's output trusted)."""
+    from exactstreet.triangulation import _ear_clip, check_triangulation, triangulation
+
+    P = Polygon.from_points(SPIKES)
+    good = _ear_clip(P)
+    check_triangulation(P, good)
+    assert len(triangulation(P).tris) == P.n - 2
+    a, b, c = good[0]
+    broken = {
+        "reversed": [(a, c, b)] + good[1:],
+        "missing": good[1:],
+        "duplicated": good[:1] + good[:-1],
+        "wrong fan": [(a, b, c)] + [(x, z, y) if i == 1 else (x, y, z)
+                                    for i, (x, y, z) in enumerate(good[1:], 1)],
+    }
+    for name, tris in broken.items():
+        with pytest.raises(AssertionError):
+            check_triangulation(P, tris)
+        assert name
