@@ -12,7 +12,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 LAYERS = {
     "errors": 0, "files": 0, "rational": 0, "realroots": 0, "algebraic": 0, "examples": 0,
     "kernel": 1,
-    "polygon": 2, "filters": 2,
+    "polygon": 2, "filters": 2, "rayshoot": 2, "triangulation": 2,
     "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,
     "shortest_path": 3, "formats": 3, "groundtruth": 3,
     "motion": 4, "events": 4, "gnt": 4, "world": 4,
