@@ -149,19 +149,22 @@ def cgal_binary() -> Path | None:
     return out
 
 
-def cgal_times(binary: Path, pts, q, workdir: Path, name: str):
-    """Per-query milliseconds of SPV and TEV (TEV's triangulation at attach not included)."""
+def cgal_times(binary: Path, pts, q, workdir: Path, name: str, copies: int = 1):
+    """Per-query milliseconds of SPV and TEV (TEV's triangulation at attach not included);
+    with ``copies`` > 1 the query is asked that many times and the harness reports the mean
+    (the median over them: one sample of a sub-millisecond query on a loaded machine is mostly
+    noise)."""
     poly = workdir / f"{name}.poly"
     queries = workdir / f"{name}.queries"
     poly.write_text("".join(f"{x} {y}\n" for x, y in pts))
-    queries.write_text(f"{q[0]} {q[1]}\n".replace("mpq(", "").replace(")", ""))
+    queries.write_text(f"{q[0]} {q[1]}\n".replace("mpq(", "").replace(")", "") * copies)
     res = subprocess.run([str(binary), str(poly), str(queries)], capture_output=True, text=True,
                          timeout=600)
-    spv = re.search(r"spv_ms=([0-9.eE+-]+)", res.stdout)
-    tev = re.search(r"tev_ms=([0-9.eE+-]+)", res.stdout)
+    spv = [float(x) for x in re.findall(r" spv_ms=([0-9.eE+-]+)", res.stdout)]
+    tev = [float(x) for x in re.findall(r" tev_ms=([0-9.eE+-]+)", res.stdout)]
     if not spv or not tev:
         return None
-    return float(spv.group(1)), float(tev.group(1))
+    return statistics.median(spv), statistics.median(tev)  # per query, median of the copies
 
 
 def _rat(x) -> str:
@@ -222,7 +225,7 @@ def compare(args) -> int:
             row = (f"{fam:>7} {P.n:>6} {len(a.boundary):>6} {t_tri:>7.2f} {t_new * 1e3:>9.2f} "
                    f"{t_old * 1e3:>9.1f} {t_old / t_new:>8.1f}")
             ct = cgal_times(binary, pts, (_rat(qq[0]), _rat(qq[1])), workdir,
-                            f"{fam}_{n}") if binary else None
+                            f"{fam}_{n}", copies=args.cgal_copies) if binary else None
             if ct:
                 row += (f" {ct[0]:>8.3f} {ct[1]:>8.3f} {t_new * 1e3 / ct[0]:>8.1f}"
                         f" {t_new * 1e3 / ct[1]:>8.1f}")
@@ -274,6 +277,8 @@ def main(argv=None) -> int:
     ap.add_argument("--compare", action="store_true",
                     help="new (expansion) against old (full sweep) and CGAL, per query")
     ap.add_argument("--see", action="store_true", help="time `exactstreet see` at each size")
+    ap.add_argument("--cgal-copies", type=int, default=20,
+                    help="with --compare: ask CGAL the query this many times (median)")
     args = ap.parse_args(argv)
     if args.compare:
         return compare(args)
