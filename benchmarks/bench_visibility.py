@@ -204,6 +204,8 @@ def compare(args) -> int:
             pts, q = {"star": lambda n: star(n, rng), "comb": comb, "zigzag": zigzag}[fam](n)
             P = build(pts)
             qq = (Q(q[0]), Q(q[1]))
+            if args.integer_query:  # CGAL's exact constructions are far slower at p/3 points
+                qq = (Q(math.floor(qq[0])), Q(math.floor(qq[1])))
             t0 = time.perf_counter()
             triangulation(P)
             t_tri = time.perf_counter() - t0
@@ -277,6 +279,8 @@ def main(argv=None) -> int:
     ap.add_argument("--compare", action="store_true",
                     help="new (expansion) against old (full sweep) and CGAL, per query")
     ap.add_argument("--see", action="store_true", help="time `exactstreet see` at each size")
+    ap.add_argument("--integer-query", action="store_true",
+                    help="with --compare: query at the integer point below the family's point")
     ap.add_argument("--cgal-copies", type=int, default=20,
                     help="with --compare: ask CGAL the query this many times (median)")
     args = ap.parse_args(argv)
