@@ -220,6 +220,11 @@ def compare(args) -> int:
                 if (a.boundary, a.windows, a.needles) != (b.boundary, b.windows, b.needles):
                     print(f"MISMATCH {fam} n = {P.n}")
                     return 1
+            while statistics.median(new_t) < 0.02 and len(new_t) < 40:
+                # a query of a few ms: one descheduling on a loaded machine is a 10x outlier
+                t0 = time.perf_counter()
+                visibility_polygon(P, qq, needles=True)
+                new_t.append(time.perf_counter() - t0)
             t_new, t_old = statistics.median(new_t), statistics.median(old_t)
             ns.append(P.n)
             tn.append(t_new)
