@@ -29,6 +29,7 @@ import math
 import os
 import random
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -258,17 +259,21 @@ def see_times(args) -> int:
             path = workdir / f"{fam}_{n}.json"
             path.write_text(dump_json(pts))
             at = f"{_rat(Q(q[0]))},{_rat(Q(q[1]))}"
-            ts = []
+            ts, cpu = [], []
             for _ in range(args.repeat):
+                r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
                 t0 = time.perf_counter()
                 res = subprocess.run([exe, "see", str(path), f"--at={at}"], capture_output=True,
                                      text=True, timeout=1200)
                 ts.append(time.perf_counter() - t0)
+                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpu.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
                 if res.returncode:
                     print(f"see failed on {fam} {n}: {res.stderr.strip()[:200]}")
                     return 1
-            print(f"see {fam:>7} n = {len(pts):>6}: {statistics.median(ts):.2f} s (median of "
-                  f"{len(ts)})", flush=True)
+            print(f"see {fam:>7} n = {len(pts):>6}: wall {statistics.median(ts):.2f} s, cpu "
+                  f"{statistics.median(cpu):.2f} s (medians of {len(ts)}; cpu = user + system "
+                  "of the process, what the load does not inflate)", flush=True)
     shutil.rmtree(workdir, ignore_errors=True)
     return 0
 
