@@ -45,7 +45,8 @@ from .kernel import Point, ray_segment_hit
 from .polygon import Hit, Polygon, format_point
 from .rational import Q
 
-__all__ = ["LEAF", "LEAF_BUDGET", "TREE_STATS", "RayTree", "ray_first_hit_tree", "ray_tree"]
+__all__ = ["LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "TREE_STATS", "RayTree", "ray_first_hit_tree",
+           "ray_tree"]
 
 
 @dataclass
@@ -68,6 +69,9 @@ LEAF = 8
 #: long oblique edges (a star's spikes near its box's diagonals) have boxes that a ray along
 #: them crosses by the hundred, and then the O(n) numpy scan is the faster exact search.
 LEAF_BUDGET = 12
+#: When the shots of a polygon have examined more leaves than this on average (after 32 shots),
+#: its later shots go straight to the scan: about the cost of one vectorised scan.
+MEAN_LEAVES = 5
 #: ``256 u``: the node bound is ``_NODE_FACTOR * D * M`` (docs/scale.md, Lemma T1).
 _NODE_FACTOR = 2.0**-45
 
@@ -77,9 +81,10 @@ class RayTree:
 
     def __init__(self, polygon: Polygon, arr: Any) -> None:
         n = polygon.n
-        #: Shots answered and shots given up (crowded boxes); after many more give-ups than
-        #: answers the polygon's shots go straight to the scan.
-        self.answered = self.gave_up = 0
+        #: Shots answered, shots given up (crowded boxes) and leaves examined in all; when the
+        #: shots cost more leaves on average than a scan is worth, the polygon's shots go
+        #: straight to the scan.
+        self.answered = self.gave_up = self.leaves = 0
         self.polygon = polygon
         self.xs: list[float] = arr.xs.tolist()
         self.ys: list[float] = arr.ys.tolist()
@@ -198,6 +203,7 @@ class RayTree:
                         heappush(heap, (bc, c))
                 continue
             budget -= 1
+            self.leaves += 1
             if budget < 0:
                 return _GIVE_UP  # crowded boxes: the caller scans instead
             for e in leaf[i]:  # type: ignore[union-attr]
@@ -263,7 +269,8 @@ def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /) -> Hit:
         from .filters import ray_first_hit_fast
 
         return ray_first_hit_fast(polygon, o, d)
-    if tree.gave_up > 16 and tree.gave_up * 2 > tree.answered:
+    shots = tree.answered + tree.gave_up
+    if shots >= 32 and tree.leaves > MEAN_LEAVES * shots:
         # this polygon's boxes are crowded along its rays (a cost choice, never an answer)
         from .filters import ray_first_hit_fast
 

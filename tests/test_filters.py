@@ -490,14 +490,18 @@ def test_tree_rays_along_collinear_runs_and_through_vertices(den):
 
 
 def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
-    """With no leaf budget every shot is handed to the scan; after enough give-ups the
-    polygon skips the tree; the answers stay those of the exact scan."""
+    """With no leaf budget every shot is handed to the scan; once the shots have cost more
+    leaves than MEAN_LEAVES on average (here: any), after 32 shots the polygon skips the
+    tree; the answers stay those of the exact scan throughout."""
     from exactstreet import rayshoot
 
     P = Polygon.from_points(_comb_teeth(40))
     monkeypatch.setattr(rayshoot, "LEAF_BUDGET", 0)
+    monkeypatch.setattr(rayshoot, "MEAN_LEAVES", 0)
     rayshoot.TREE_STATS.reset()
-    for o, d in _rays_for(P):
+    rays = _rays_for(P)
+    assert len(rays) > 64
+    for o, d in rays:
         _agree_tree(P, o, d)
-    assert rayshoot.TREE_STATS.gave_up > 16 and rayshoot.TREE_STATS.answered == 0
-    assert rayshoot.ray_tree(P).gave_up == rayshoot.TREE_STATS.gave_up  # then it stopped trying
+    assert rayshoot.TREE_STATS.answered == 0
+    assert rayshoot.ray_tree(P).gave_up == 32  # then it stopped trying
