@@ -87,7 +87,7 @@ def _cut(polygon: Polygon, p: Any, gap: Gap) -> tuple[Any, int | None, int | Non
     gv = V[g]
     d = (gv[0] - p[0], gv[1] - p[1])
     side = 1 if gap.label == GapLabel.L else -1
-    for h in polygon.ray_hits(gv, d):
+    for h in polygon.ray_hits_iter(gv, d):  # in order, usually stopped at the first
         if h.vertex is None:
             return h.point, None, h.edge
         w = h.vertex

@@ -44,6 +44,8 @@ __all__ = [
 #: filtered, vectorised test of :mod:`exactstreet.filters` (which falls back to this one's
 #: predicates on every pair its float filter cannot certify).
 FAST_SIMPLICITY_THRESHOLD = 64
+#: From this many vertices on, :meth:`Polygon.ray_hits_iter` walks through the ray tree.
+RAY_TREE_THRESHOLD = 64
 
 
 class Location(IntEnum):
@@ -356,6 +358,52 @@ class Polygon:
                     hits.append(Hit(lam, (o[0] + lam * d[0], o[1] + lam * d[1]), edge=k))
         hits.sort(key=lambda h: h.param)
         return hits
+
+    def ray_hits_iter(self, o: Point, d: Point, /):  # type: ignore[no-untyped-def]
+        """The hits of :meth:`ray_hits`, the same exact :class:`Hit` objects' values, one at a
+        time: for callers that stop at the first hit that matters (a window's cut).
+
+        From :data:`RAY_TREE_THRESHOLD` vertices on, each next hit is a shot from the previous
+        hit's vertex through the ray tree of :mod:`exactstreet.rayshoot` (the open ray beyond
+        a vertex on it is the ray from that vertex), or, along an edge lying on the ray, that
+        edge's far end (no other boundary point lies inside it); after a crossing inside an
+        edge the next shot starts at the crossing (its own edge is met there at parameter 0,
+        which an open ray does not count).  Time per hit: one shot, O(log n) typical.
+
+        >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+        >>> [h.vertex for h in P.ray_hits_iter((0, 4), (1, -1))]
+        [3, 1]
+        """
+        if self.n < RAY_TREE_THRESHOLD:
+            yield from self.ray_hits(o, d)
+            return
+        from .rayshoot import ray_first_hit_tree
+
+        if d[0] == 0 and d[1] == 0:
+            raise ValueError("ray direction is the zero vector")
+        dd = d[0] * d[0] + d[1] * d[1]
+        V, n = self.vertices, self.n
+        cur, k = o, None
+        for _ in range(2 * n + 1):  # a ray meets each vertex and each edge at most once
+            h = None
+            if k is not None:  # from a vertex: an edge along the ray leads to its far end
+                v = V[k]
+                for u in ((k + 1) % n, k - 1 if k else n - 1):
+                    w = V[u]
+                    ex, ey = w[0] - v[0], w[1] - v[1]
+                    if ex * d[1] - ey * d[0] == 0 and ex * d[0] + ey * d[1] > 0:
+                        h = Hit(None, w, vertex=u)
+                        break
+            if h is None:
+                try:
+                    h = ray_first_hit_tree(self, cur, d)
+                except ValueError:
+                    return  # no boundary point beyond (ray_hits would end its list here)
+            x, y = h.point
+            yield Hit(exact_div((x - o[0]) * d[0] + (y - o[1]) * d[1], dd), h.point,
+                      vertex=h.vertex, edge=h.edge)
+            cur, k = (V[h.vertex], h.vertex) if h.vertex is not None else (h.point, None)
+        raise AssertionError("more hits than boundary features: the walk went back")
 
     def ray_first_hit(self, o: Point, d: Point, /) -> Hit:
         """The first boundary point met by the open ray from ``o`` (a touch counts)."""

@@ -505,3 +505,31 @@ def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
         _agree_tree(P, o, d)
     assert rayshoot.TREE_STATS.answered == 0
     assert rayshoot.ray_tree(P).gave_up == 32  # then it stopped trying
+
+
+@settings(max_examples=30)
+@given(degenerate_polygons(max_size=30))
+def test_alternatives_ray_hits_iter(pts):
+    """Polygon.ray_hits_iter through the tree (threshold forced down) lists exactly the hits
+    of the reference Polygon.ray_hits: collinear runs, rays through vertices, crossings."""
+    from exactstreet import polygon as polygon_module
+
+    P = Polygon.from_points(pts)
+    old = polygon_module.RAY_TREE_THRESHOLD
+    polygon_module.RAY_TREE_THRESHOLD = 3
+    try:
+        for o, d in _rays_for(P) + [((Q(0), Q(0)), w) for w in P.vertices[:8]]:
+            if d[0] == 0 and d[1] == 0:
+                continue
+            assert list(P.ray_hits_iter(o, d)) == P.ray_hits(o, d)
+    finally:
+        polygon_module.RAY_TREE_THRESHOLD = old
+
+
+def test_ray_hits_iter_along_a_grazing_comb():
+    P = Polygon.from_points(_comb_teeth(40, 3))
+    V = P.vertices
+    for k in range(0, P.n, 3):
+        v, w = V[k], V[(k + 1) % P.n]
+        d = (v[0] - w[0], v[1] - w[1])
+        assert list(P.ray_hits_iter(v, d)) == P.ray_hits(v, d)
