@@ -1,0 +1,125 @@
+"""Pure builders of street families used to test the arrival rule (no hypothesis here).
+
+Based on: Tabatabaei and Ghodsi, section 2.3 (rule 1: "when g_r splits into g_r and another
+r-gap, g_r will be replaced by the r-gap") and section 3.1 ("the robot continues moving
+towards g_r or g_l alternatively until a critical point of the funnel is achieved").  See
+docs/policies.md, "Arrival".
+
+**The staircase.**  A room whose floor, on the right of ``s``, is a *rising* staircase: tread
+``k`` runs ``tread`` units to the right, then the floor rises by ``rise * shrink^-(k-1)``
+(``1/2, 1/20, 1/200, ...`` by default).  The noses (the top of each rise) are reflex vertices;
+seen from below-left, nose ``k + 1`` hides behind nose ``k`` (the noses lie on a concave chain,
+and the line through two consecutive ones passes above every earlier point of the floor), so it
+shows only when the robot stands on nose ``k``: a split of ``g_r`` into another ``R`` gap at the
+reached vertex.  On the left, ``t`` hides behind a reflex corner ``A`` at the mouth of a pocket,
+``pocket`` units to the left of ``A`` on the pocket's floor (the line ``t A`` is horizontal and
+the robot stays below it).  The mirror (``side="left"``) reflects the street in the vertical
+axis and reverses the vertex order, so the staircase is on the ``g_l`` side.
+
+Every coordinate is an exact rational; the builders return plain data (vertices in input order,
+``s``, ``t``) and :func:`staircase_street` the validated :class:`~exactstreet.street.Street`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any, Literal
+
+from .rational import Q
+
+__all__ = ["Built", "STAIRCASE_FIGURE", "staircase", "staircase_street"]
+
+Point = tuple[Any, Any]
+
+
+@dataclass(frozen=True)
+class Built:
+    """A built street: vertices in input order (counter-clockwise), ``s``, ``t``, a family
+    label and the parameters it was built with."""
+
+    vertices: tuple[Point, ...]
+    s: int
+    t: int
+    family: str
+    params: tuple[tuple[str, Any], ...]
+
+    def street(self) -> Any:
+        """The validated :class:`~exactstreet.street.Street` (raises if the build were wrong)."""
+        from .polygon import Polygon
+        from .street import Street
+
+        return Street.from_input(Polygon.from_points(self.vertices), self.s, self.t)
+
+
+def _q(name: str, value: Any, *, positive: bool = True) -> Any:
+    if isinstance(value, bool) or not isinstance(value, (int, Fraction)) and \
+            not hasattr(value, "numerator"):
+        raise ValueError(f"{name}={value!r} must be an exact rational")
+    q = Q(value)
+    if positive and q <= 0:
+        raise ValueError(f"{name}={value!r} must be positive")
+    return q
+
+
+def staircase(steps: int = 4, *, tread: Any = 3, rise: Any = Fraction(1, 2), shrink: Any = 10,
+              mouth: Point = (Fraction(1, 2), 1), pocket: Any = 1, height: Any = 5,
+              side: Literal["right", "left"] = "right") -> Built:
+    """The rising staircase with ``steps`` treads (see the module docstring).
+
+    ``mouth`` is the reflex corner ``A = (x, y)`` that hides ``t``; it must lie above every
+    nose (``y > rise * (1 + 1/shrink + ...)``) and left of the first nose (``x < tread``), so
+    that the robot on the staircase never sees ``t``.  ``t = (x - pocket, y)``; the pocket runs
+    up to the ceiling at ``height``.  ``shrink > 1`` makes the noses a concave chain.  O(steps).
+
+    >>> b = staircase(2)
+    >>> b.s, b.t, [tuple(map(str, v)) for v in b.vertices[:4]]
+    (0, 8, [('0', '0'), ('3', '0'), ('3', '1/2'), ('6', '1/2')])
+    >>> staircase(2, side="left").vertices[0]
+    (Fraction(0, 1), Fraction(0, 1))
+    """
+    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
+        raise ValueError(f"steps={steps!r} must be an integer >= 1")
+    tread, rise, shrink = _q("tread", tread), _q("rise", rise), _q("shrink", shrink)
+    pocket, height = _q("pocket", pocket), _q("height", height)
+    ax, ay = Q(mouth[0]), Q(mouth[1])
+    if shrink <= 1:
+        raise ValueError(f"shrink={shrink} must exceed 1 (the noses must hide each other)")
+    top = sum((rise / shrink ** i for i in range(steps)), Q(0))
+    if not (top < ay < height and ax < tread):
+        raise ValueError(f"mouth={mouth!r} must lie above the top nose (y > {top}), below "
+                         f"height={height} and left of the first nose (x < {tread})")
+    V: list[Point] = [(Q(0), Q(0))]
+    x, y, r = Q(0), Q(0), rise
+    for _ in range(steps):
+        x += tread
+        V.append((x, y))
+        y += r
+        V.append((x, y))
+        r /= shrink
+    end = x + tread
+    V += [(end, y), (end, height), (ax - pocket, height)]
+    t = len(V)
+    V += [(ax - pocket, ay), (ax, ay)]
+    params = (("steps", steps), ("tread", tread), ("rise", rise), ("shrink", shrink),
+              ("mouth", (ax, ay)), ("pocket", pocket), ("height", height), ("side", side))
+    if side == "right":
+        return Built(tuple(V), 0, t, "staircase-right", params)
+    if side != "left":
+        raise ValueError(f"side={side!r} must be 'right' or 'left'")
+    # the mirror x -> -x reverses the orientation; reversing the order restores it, and the
+    # chains swap: the staircase becomes the g_l side
+    n = len(V)
+    W = [(-V[(-i) % n][0], V[(-i) % n][1]) for i in range(n)]
+    return Built(tuple(W), 0, (-t) % n, "staircase-left", params)
+
+
+def staircase_street(steps: int = 4, **kw: Any) -> Any:
+    """:func:`staircase` as a validated :class:`~exactstreet.street.Street`."""
+    return staircase(steps, **kw).street()
+
+
+#: The instance of the arrival figures (docs/policies.md, "Arrival", and proofs/README.md):
+#: four steps, the mouth at (1/2, 1), t one unit into the pocket, walked at unit 4.
+STAIRCASE_FIGURE: dict[str, Any] = {"steps": 4, "mouth": (Fraction(1, 2), 1), "pocket": 1,
+                                    "unit": 4}
