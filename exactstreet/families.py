@@ -75,8 +75,9 @@ def staircase(steps: int = 4, *, tread: Any = 3, rise: Any = Fraction(1, 2), shr
     >>> b = staircase(2)
     >>> b.s, b.t, [tuple(map(str, v)) for v in b.vertices[:4]]
     (0, 8, [('0', '0'), ('3', '0'), ('3', '1/2'), ('6', '1/2')])
-    >>> staircase(2, side="left").vertices[0]
-    (Fraction(0, 1), Fraction(0, 1))
+    >>> m = staircase(2, side="left")
+    >>> m.s, m.t, [tuple(map(str, v)) for v in m.vertices[:3]]
+    (0, 2, [('0', '0'), ('-1/2', '1'), ('-3/2', '1')])
     """
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise ValueError(f"steps={steps!r} must be an integer >= 1")

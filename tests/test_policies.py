@@ -531,7 +531,7 @@ def test_the_policy_keeps_no_other_attribute():
     p = FunnelStrategy(randomized=True, seed=1)
     _stages(p, 3)
     config = {"a1", "a2", "ratio", "first", "randomized", "eps_bits", "eps", "schedule",
-              "name", "_reading", "_rng", "log"}
+              "name", "_reading", "_rng", "log", "arrival"}
     state = {"_gl", "_gr", "_funnel", "_funnels"}
     assert set(vars(p)) == config | state
     assert set(StrategyState.__dataclass_fields__) == {"g_l", "g_r", "funnel", "funnels", "rng"}

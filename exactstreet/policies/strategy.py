@@ -78,9 +78,15 @@ from ..sensor import (
 )
 from .readings import reading_by_name
 
-__all__ = ["FunnelStage", "FunnelStrategy", "LostTarget", "Side", "StrategyState"]
+__all__ = ["ARRIVALS", "Arrival", "FunnelStage", "FunnelStrategy", "LostTarget", "Side",
+           "StrategyState"]
 
 Side = Literal["right", "left"]
+#: What the strategy does where it reaches the vertex of the gap it walks toward:
+#: ``"rules"`` (the paper: the splits reported there go through rules 1-3 and the stage goes
+#: on) or ``"restart"`` (a variant: the roles are named again by the reading, a new funnel).
+Arrival = Literal["rules", "restart"]
+ARRIVALS: tuple[str, ...] = ("rules", "restart")
 
 
 class LostTarget(ExactStreetError):
@@ -185,7 +191,12 @@ class FunnelStrategy:
         eps: Any = None,
         schedule: Sequence[tuple[Any, int]] | None = None,
         eps_bits: int = 64,
+        arrival: Arrival = "rules",
     ) -> None:
+        if arrival not in ARRIVALS:
+            raise InputError(f"arrival must be one of {', '.join(ARRIVALS)}, got {arrival!r}",
+                             field="arrival")
+        self.arrival: Arrival = arrival
         if isinstance(reading, str):
             self._reading = reading_by_name(reading)
             reading_name = reading
@@ -235,7 +246,8 @@ class FunnelStrategy:
                 self.eps = _epsilon("eps", eps)
             else:
                 rng = random.Random(seed)
-        self.name = f"funnel-{'rand' if self.randomized else 'det'}/{reading_name}"
+        self.name = f"funnel-{'rand' if self.randomized else 'det'}/{reading_name}" + (
+            "/restart" if arrival == "restart" else "")
         self._rng = rng
         #: Diagnostics (decisions outside the paper), appended, never read by the strategy.
         self.log: list[str] = []
@@ -296,12 +308,75 @@ class FunnelStrategy:
         broken = False
         gone_by_event: set[int] = set()
         # Arrival at a gap's vertex (stop "reached"): the gap's pocket opens and every gap that
-        # shows behind it comes as a split of the reached gap, all at one point.  The paper's
-        # rules read one split at a time and say nothing of arrival; we take the reached gap as
-        # gone (rule 3) and name its role again with the reading (see docs/semantics.md).
+        # shows behind it comes as a split of the reached gap, all at one point.
         arrival = {ev.before[0] for ev in obs.events
                    if obs.stop == "reached" and ev.kind == EventKind.SPLIT
                    and len(ev.before) == 1 and obs.by_handle(ev.before[0]) is None}
+        if self.arrival == "restart":
+            return self._update_restart(obs, arrival)
+        held = {"_gl": self._gl, "_gr": self._gr}
+        # the paper's rules at arrival (section 2.3; "the split and disappearance events may
+        # occur concurrently"): every split of the reached gap goes through rule 1 or 2, read
+        # against the roles held before the point's events; the reached gap itself is gone
+        # (rule 3) unless rule 1 handed its role on.  Several children of the reached gap's own
+        # label: rule 1 names one gap, the reading chooses which (see _arrival_choice).
+        for ev in obs.events:
+            if ev.kind == EventKind.SPLIT:
+                broken |= self._split(obs, ev, held)
+            elif ev.kind == EventKind.DISAPPEAR:
+                for h in ev.before:
+                    gone_by_event.add(h)
+                    if h == self._gl:
+                        self._gl = None
+                    if h == self._gr:
+                        self._gr = None
+            elif ev.kind == EventKind.MERGE:
+                self._merge(obs, ev)
+            # an appearance makes a primitive gap: never g_l or g_r
+        self._arrival_choice(obs, arrival, held)
+        self._drop_unobserved(obs, gone_by_event)
+        return broken
+
+    def _arrival_choice(self, obs: Observation, arrival: set[int],
+                        held: dict[str, int | None]) -> None:
+        """Several gaps of a reached tracked gap's own label split off it at once: rule 1
+        ("g_r will be replaced by the r-gap") names one, and which one is outside the paper's
+        words.  The reading, restricted to those children, chooses; when it names none of
+        them the first split (the world's order) stays, and either way it is logged."""
+        for role, label in (("_gl", "L"), ("_gr", "R")):
+            m = held[role]
+            if m is None or m not in arrival:
+                continue
+            kids = [h for ev in obs.events if ev.kind == EventKind.SPLIT and ev.before == (m,)
+                    for h in ev.after if h != m and self._label(obs, h) == label]
+            if len(kids) < 2:
+                continue
+            try:
+                gl, gr = self._reading(obs, heading=None)
+            except ExactStreetError:
+                gl = gr = None
+            pick = gl if role == "_gl" else gr
+            if pick in kids and getattr(self, role) in kids:
+                setattr(self, role, pick)
+            self.log.append(f"arrival at {role[1:]} = {m}: {len(kids)} children of its label "
+                            f"{kids}; {role[1:]} = {getattr(self, role)}")
+
+    def _drop_unobserved(self, obs: Observation, gone_by_event: set[int]) -> None:
+        for role in ("_gl", "_gr"):
+            h = getattr(self, role)
+            if h is not None and obs.by_handle(h) is None:
+                if h not in gone_by_event and obs.stop != "reached":
+                    self.log.append(f"{role[1:]} = {h} is no longer observed, with no "
+                                    "disappearance event: taken as gone")
+                setattr(self, role, None)
+
+    def _update_restart(self, obs: Observation, arrival: set[int]) -> bool:
+        """The variant ``arrival="restart"``: the reached gap is taken as gone (rule 3) and its
+        role is named again with the reading; the other role is named again too, but only
+        with one of the opened gaps (they split off a tracked gap, so rules 1-2 hand each the
+        role of its label); a new funnel starts (docs/policies.md, "Arrival")."""
+        broken = False
+        gone_by_event: set[int] = set()
         lost_roles = [r for r in ("_gl", "_gr") if getattr(self, r) in arrival]
         # the gaps shown behind the reached one are splits of a tracked gap, so rules 1-2 hand
         # each the role of its label (rule 2: an R gap split off g_l is set as g_r, even when
@@ -324,13 +399,7 @@ class FunnelStrategy:
             elif ev.kind == EventKind.MERGE:
                 self._merge(obs, ev)
             # an appearance makes a primitive gap: never g_l or g_r
-        for role in ("_gl", "_gr"):
-            h = getattr(self, role)
-            if h is not None and obs.by_handle(h) is None:
-                if h not in gone_by_event and obs.stop != "reached":
-                    self.log.append(f"{role[1:]} = {h} is no longer observed, with no "
-                                    "disappearance event: taken as gone")
-                setattr(self, role, None)
+        self._drop_unobserved(obs, gone_by_event)
         if lost_roles and not obs.target_visible:
             gl, gr = self._reading(obs, heading=None)
             for role, value in (("_gl", gl), ("_gr", gr)):
@@ -472,7 +541,10 @@ class FunnelStrategy:
                 if running is None:
                     self._funnel = self._fresh()
                     return self._stage_command(self._funnel, resume=False)
-                if obs.stop == "event":
+                if obs.stop == "event" or (obs.stop == "reached" and self.arrival == "rules"):
+                    # rules 1-3 kept the funnel at an event or at the reached vertex: the
+                    # stage goes on with what is left of its length (section 3.1: "until a
+                    # critical point of the funnel is achieved")
                     self._funnel = running
                     return self._stage_command(running, resume=True)
                 if obs.stop != "length":
