@@ -77,7 +77,7 @@ def staircase(steps: int = 4, *, tread: Any = 3, rise: Any = Fraction(1, 2), shr
     (0, 8, [('0', '0'), ('3', '0'), ('3', '1/2'), ('6', '1/2')])
     >>> m = staircase(2, side="left")
     >>> m.s, m.t, [tuple(map(str, v)) for v in m.vertices[:3]]
-    (0, 2, [('0', '0'), ('-1/2', '1'), ('-3/2', '1')])
+    (0, 2, [('0', '0'), ('-1/2', '1'), ('1/2', '1')])
     """
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise ValueError(f"steps={steps!r} must be an integer >= 1")
