@@ -127,7 +127,7 @@ def _params_json(p: WalkParams) -> dict[str, Any]:
         return _q(v)
     return {"strategy": p.strategy, "reading": p.reading, "unit": text(p.unit),
             "eps": text(p.eps), "first": p.first, "seed": text(p.seed),
-            "max_moves": p.max_moves}
+            "max_moves": p.max_moves, "arrival": p.arrival}
 
 
 def _stop_node(P: Any, r: Any, lines: Sequence[Any], events: Sequence[dict[str, Any]],
@@ -252,6 +252,10 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
             "g_before": pair(step.policy_before),
             "g": pair(step.policy_after),
             "truth": truth_json(r.truth, at_stop),
+            # a funnel stage (a metric command, or one resumed): whether it resumes the stage;
+            # null for any other move (the checker re-derives the arrival rule from it)
+            "resume": bool(cmd.resume) if isinstance(cmd, MoveToward) and (
+                cmd.resume or cmd.length is not None) else None,
         })
     out: dict[str, Any] = {
         "policy": walk.policy,
@@ -299,11 +303,11 @@ def _expectation_for(street: Any, params: WalkParams, decision: Decision) -> Any
 
     return expectation.expected_ratio(street, reading=params.reading, unit=params.unit,
                                       tol=Q(1, 10**9), max_moves=params.max_moves,
-                                      stop=decided)
+                                      stop=decided, arrival=params.arrival)
 
 
 def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
-               inp: Any) -> dict[str, Any]:
+               inp: Any, arrival: str = "rules") -> dict[str, Any]:
     """The walk of one decided box, written as constructions in the step factors ``m_k``.
 
     The walk is run again over the whole box exactly as the expectation runs it
@@ -326,7 +330,8 @@ def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
                                                                   strict=True))]
     schedule = [(Fraction(k + 1, placeholder), c) for k, c in enumerate(box.coins)]
     funnel_of = {e: k for k, (e, _) in enumerate(schedule)}
-    policy = FunnelStrategy(reading, randomized=True, schedule=schedule)
+    policy = FunnelStrategy(reading, randomized=True, schedule=schedule,
+                            arrival=arrival)  # type: ignore[arg-type]
     world = world_cls(street, unit=unit, oracle=reading == "oracle",
                       record_truth=reading == "oracle")
     world.factors = {e: m for (e, _), m in zip(schedule, ms, strict=True)}
@@ -429,7 +434,8 @@ def _expectation_json(street: Any, params: WalkParams, decision: Decision) -> di
                                "ratio": None if p.ratio_lo is None or p.ratio_hi is None
                                else [_q(p.ratio_lo), _q(p.ratio_hi)]}
         if p.kind in ("exact", "taylor"):
-            rec["walk"] = _box_trace(street, p.box, e.reading, e.unit, params.max_moves, inp)
+            rec["walk"] = _box_trace(street, p.box, e.reading, e.unit, params.max_moves, inp,
+                                     params.arrival)
         pieces.append(rec)
     return {"reading": e.reading, "unit": _q(e.unit),
             "enclosure": [_q(e.lo), None if e.hi is None else _q(e.hi)],

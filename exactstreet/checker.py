@@ -1148,11 +1148,88 @@ def check_params(claim: str, params: Any, where: str) -> None:
                                           f"certificate says {params.get(need[0])!r}")
 
 
+#: The strategy's rule at a reached gap vertex (``params.arrival``; docs/policies.md).
+ARRIVALS = ("rules", "restart")
+
+
+def check_arrival_param(claim: str, params: Any, where: str) -> str | None:
+    """``params.arrival`` of a claim that walks: ``"rules"`` or ``"restart"``, never omitted
+    (the two walk differently wherever the robot reaches a gap's vertex)."""
+    if claim == "street-check" or not isinstance(params, dict):
+        return None
+    a = params.get("arrival")
+    if a not in ARRIVALS:
+        raise _Fail(f"{where}.arrival", f"expected one of {', '.join(ARRIVALS)}, got {a!r}")
+    return str(a)
+
+
+def _label_seen(P: Poly, p: Pt, b: int) -> str | None:
+    """The label of the gap at vertex ``b`` seen from ``p``: the side of the ray ``p -> b``
+    on which ``b``'s boundary goes on (its pocket's side), ``None`` when undecided here."""
+    for nb in (P.succ(b), P.pred(b)):
+        try:
+            o = orient(p, P.pts[b], P.pts[nb], "a gap's side")
+        except (_Split, _Undecided):
+            return None
+        if o:
+            return "L" if o > 0 else "R"
+    return None
+
+
+def _arrival_checks(P: Poly, pts: list[Pt], moves: list[Any], arrival: str,
+                    resumed: list[bool | None], where: str) -> None:
+    """The strategy's behaviour at a reached vertex, re-derived from the stated stop facts.
+
+    At a stop where a funnel stage (``resumed[i]`` not ``None``) reached the vertex ``v`` it
+    walked toward, the gaps split off ``v`` there are its pocket's.  With ``arrival="rules"``
+    (the paper) a split of ``v`` into a gap of ``v``'s own label hands on ``v``'s role (rule 1)
+    and the stage goes on: when every split there is of that kind and nothing else happens at
+    the stop, a next stage move must resume the stage; a split into the other label (rule 2)
+    or none (rule 3) ends the funnel: the next move does not resume.  With ``"restart"`` a new
+    funnel starts: the next move never resumes.  Labels are the checker's own (the side of the
+    sight line on which the boundary goes on); an undecided label leaves the stop unchecked."""
+    for i, m in enumerate(moves[:-1]):
+        if resumed[i] is None or not isinstance(m, dict) or m.get("reason") != "reached":
+            continue
+        v = m.get("toward")
+        nxt = resumed[i + 1]
+        if not isinstance(v, int) or nxt is None:
+            continue
+        w = f"{where}.moves[{i + 1}]"
+        if arrival == "restart":
+            if nxt:
+                raise _Fail(w, "arrival=restart starts a new funnel at the reached vertex "
+                               f"{v}, but this move resumes the stage")
+            continue
+        evs = [e for e in m.get("events", []) if isinstance(e, dict) and e.get("at") == "stop"]
+        kids = [e["vertices"][1] for e in evs if e.get("kind") == "split"
+                and isinstance(e.get("vertices"), list) and len(e["vertices"]) == 2
+                and e["vertices"][0] == v]
+        others = [e for e in evs if e.get("kind") not in ("split", "reached")
+                  or (e.get("kind") == "split" and e.get("vertices", [None])[0] != v)]
+        own = _label_seen(P, pts[i], v)
+        labels = [_label_seen(P, pts[i + 1], b) for b in kids if isinstance(b, int)]
+        if own is None or None in labels or len(labels) != len(kids):
+            continue
+        rule1 = bool(kids) and all(lb == own for lb in labels)
+        if rule1 and not others and not nxt:
+            raise _Fail(w, f"arrival=rules: at the reached vertex {v} every gap split off it "
+                           f"has its label {own} (rule 1), so the stage goes on, but this "
+                           "move starts a new one")
+        if not rule1 and nxt:
+            raise _Fail(w, f"arrival=rules: at the reached vertex {v} the funnel ends (rule "
+                           f"{'2' if kids else '3'}), but this move resumes the stage")
+
+
 def _walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
-                  verdict: Any) -> str:
+                  verdict: Any, arrival: str | None = None) -> str:
     exprs = parse_exprs(_get(walk, "exprs", where), f"{where}.exprs")
     W = _build_path(P, s, t, walk, exprs, where)
     check_events(P, t, W, walk["moves"], where)
+    if arrival is not None:
+        resumed = [m.get("resume") if isinstance(m, dict) and isinstance(m.get("resume"), bool)
+                   else None for m in walk["moves"]]
+        _arrival_checks(P, W.pts, walk["moves"], arrival, resumed, where)
     stated_reached = _get(walk, "reached", where, bool)
     if stated_reached and not W.reached:
         raise _Fail(f"{where}.reached", "stated true, but the path does not end at t")
@@ -1563,6 +1640,8 @@ def _expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
     enclosure of ``1 + 3/ln 2``."""
     ex = _get(entry, "expectation", where, dict)
     w0 = f"{where}.expectation"
+    arrival = check_arrival_param(EXPECTATION_CLAIM, _get(entry, "params", where, dict),
+                                  f"{where}.params") or "rules"
     unit = parse_rational(_get(ex, "unit", w0), f"{w0}.unit")
     if unit <= 0:
         raise _Fail(f"{w0}.unit", "the step unit must be positive")
@@ -1644,6 +1723,9 @@ def _expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
                 got = _piece_leaves(P, s, t, walk, stages, box, unit, S, wk)
             except ZeroDivisionError:
                 raise _Fail(wk, "division by zero") from None
+            resumed = [None if st is None else bool(m["stage"]["resume"])
+                       for st, m in zip(stages, moves, strict=True)]
+            _arrival_checks(P, got[0][1].pts, moves, arrival, resumed, wk)
         centre = [((a + b) / 2, (a + b) / 2) for a, b in box]
         home = next(lf for lf in got
                     if all(a <= c[0] <= b for (a, b), c in zip(lf[0], centre, strict=True)))
@@ -1799,6 +1881,7 @@ def check(cert: Any) -> CheckResult:
                 raise _Fail(f"{where}.walk", f"{claim} is certified by its expectation, not "
                                              "by one walk")
             check_params(claim, _get(e, "params", where), f"{where}.params")
+            arrival = check_arrival_param(claim, e["params"], f"{where}.params")
             data = e.get("expectation") if expect else e.get("walk")
             if data is None:
                 if status != "undecided":
@@ -1812,7 +1895,8 @@ def check(cert: Any) -> CheckResult:
                     got = _expectation_verdict(P, s, t, e, where, verdict, found)
                     expectations[i] = found[0]
                 else:
-                    got = _walk_verdict(claim, P, s, t, data, f"{where}.walk", verdict)
+                    got = _walk_verdict(claim, P, s, t, data, f"{where}.walk", verdict,
+                                        arrival)
             except _Undecided as exc:
                 raise _Fail(where, str(exc)) from None
             if got != status and status != "undecided":

@@ -204,6 +204,9 @@ class WalkParams:
     first: Literal["left", "right"] = "right"
     seed: Any = None
     max_moves: int = 200
+    #: The strategy's rule where it reaches the vertex of the gap it walks toward: ``"rules"``
+    #: (the paper's rules 1-3, the stage goes on) or the variant ``"restart"`` (docs/policies.md).
+    arrival: Literal["rules", "restart"] = "rules"
 
 
 @dataclass(frozen=True)
@@ -271,7 +274,8 @@ def policy_factory(params: WalkParams, /) -> Any:
             kw = {"seed": 0 if params.seed is None else params.seed}
     else:
         kw = {"first": params.first}
-    return lambda: FunnelStrategy(params.reading, randomized=randomized, **kw)
+    return lambda: FunnelStrategy(params.reading, randomized=randomized, arrival=params.arrival,
+                                  **kw)
 
 
 def walk_for(street: Any, params: WalkParams, /) -> Walk:

@@ -577,7 +577,7 @@ class _Run:
 
 
 def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_moves: int,
-              extra: tuple[tuple[int, Any], ...] = ()) -> _Run:
+              extra: tuple[tuple[int, Any], ...] = (), *, arrival: str = "rules") -> _Run:
     """One walk over the whole box (``extra``: further funnels as full-range parameters, used
     by fork branches).  Raises SplitNeeded / ForkNeeded / _NeedFunnel."""
     ms: list[Any] = [param(f"m{k + 1}", a, b)
@@ -601,7 +601,8 @@ def _walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mo
         ctx.fork, ctx.choices = True, (c.pivot_sign,) + (ctx.choices if ctx.side_fork else ())
         zones[ms[c.k]._q.ident] = c.zone(box.lo[c.k], box.hi[c.k])
     schedule = [(Fraction(k + 1, _PLACEHOLDER), coins[k]) for k in range(len(coins))]
-    policy = FunnelStrategy(reading, randomized=True, schedule=schedule)
+    policy = FunnelStrategy(reading, randomized=True, schedule=schedule,
+                            arrival=arrival)  # type: ignore[arg-type]
     world = _ParamWorld(street, unit=unit, oracle=reading == "oracle",
                         record_truth=reading == "oracle")
     world.factors = {e: m for (e, _), m in zip(schedule, ms, strict=True)}
@@ -788,7 +789,7 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
     try:
         with PieceContext(fork=False) as ctx:
             run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
-                            cfg["max_moves"])
+                            cfg["max_moves"], arrival=cfg["arrival"])
         stats["zero_proofs"] += ctx.stats["zero"]
         stats["monotone"] += ctx.stats["monotone"]
         stats["side_rule"] += ctx.stats["side"]
@@ -960,7 +961,8 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     stats["walks"] += 1
     try:
         with PieceContext(fork=True):
-            _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"], cfg["max_moves"])
+            _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"], cfg["max_moves"],
+                      arrival=cfg["arrival"])
         return None
     except ForkNeeded as exc:
         g = exc.expr
@@ -1046,7 +1048,7 @@ def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
         try:
             with PieceContext(fork=True, choices=choices, side_fork=box.cut is not None):
                 run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
-                                cfg["max_moves"], extra)
+                                cfg["max_moves"], extra, arrival=cfg["arrival"])
         except ForkNeeded as exc:
             stack.extend((choices + (o,), extra) for o in exc.outcomes)
             continue
@@ -1090,7 +1092,7 @@ _JOURNAL_VERSION = 1
 #: What a checkpoint must match to be resumed: the street and every option that changes a
 #: box's result (``tol`` and ``max_pieces`` only say when to stop refining: not included).
 _IDENTITY = ("street", "reading", "unit", "initial", "fork_width", "max_fork_runs",
-             "max_funnels", "max_moves")
+             "max_funnels", "max_moves", "arrival")
 #: A checkpoint is rewritten after this many seconds or box evaluations, whichever comes first.
 _CHECKPOINT_SECONDS = 10.0
 _CHECKPOINT_BOXES = 25
@@ -1519,9 +1521,10 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
                    initial: int = _INITIAL_LEVEL, fork_width: Any = None,
                    max_fork_runs: int = 128, max_moves: int = 200,
                    stop: Any = None, checkpoint: Any = None, deadline_seconds: Any = None,
-                   jobs: int = 1, progress: Any = None) -> Expectation:
+                   jobs: int = 1, progress: Any = None, arrival: str = "rules") -> Expectation:
     """The proved enclosure of ``E[R]``, ``R = path length / shortest path``, for the randomized
-    strategy with ``reading`` on ``street`` (step unit ``unit``).
+    strategy with ``reading`` on ``street`` (step unit ``unit``; ``arrival``: the strategy's rule
+    at a reached gap vertex, docs/policies.md "Arrival").
 
     Boxes are refined, widest contribution first, until the enclosure is at most ``tol`` wide,
     ``max_pieces`` boxes are reached, or ``stop(lo, hi)`` (if given) returns true.  Time: one
@@ -1582,12 +1585,12 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
     sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
     cfg = {"reading": reading, "unit": unit, "sp": sp, "max_moves": max_moves,
            "max_funnels": max_funnels, "initial": initial, "fork_width": Q(fork_width),
-           "max_fork_runs": max_fork_runs}
+           "max_fork_runs": max_fork_runs, "arrival": arrival}
     stats = _new_stats()
     identity = {"street": _street_hash(street), "reading": str(reading), "unit": _qs(unit),
                 "initial": int(initial), "fork_width": _qs(fork_width),
                 "max_fork_runs": int(max_fork_runs), "max_funnels": int(max_funnels),
-                "max_moves": int(max_moves)}
+                "max_moves": int(max_moves), "arrival": str(arrival)}
     earlier = _new_stats()
     sub = _Subdivision()
     if checkpoint is not None:
@@ -1777,7 +1780,7 @@ def rand_ratio_decider(street: Street, params: WalkParams, /) -> Decision:
         return hi is None or compare_enclosure(lo, hi) != "undecided"
 
     e = expected_ratio(street, reading=params.reading, unit=params.unit, tol=Q(1, 10**9),
-                       max_moves=params.max_moves, stop=decided)
+                       max_moves=params.max_moves, stop=decided, arrival=params.arrival)
     return Decision(e.verdict(), expectation=e)
 
 
@@ -1805,7 +1808,8 @@ class MonteCarlo:
 
 
 def monte_carlo(street: Street, /, *, samples: int = 64, seed: int = 0, reading: str = "oracle",
-                unit: Any = 1, z: Any = None, max_moves: int = 200) -> MonteCarlo:
+                unit: Any = 1, z: Any = None, max_moves: int = 200,
+                arrival: str = "rules") -> MonteCarlo:
     """Walk ``samples`` independent draws of the policy's own seeded law (``FunnelStrategy``
     with seeds ``seed, seed+1, ...``: factor ``2^eps`` and coin per funnel) with the ordinary
     simulator and return the mean with a CLT interval (``z = 3.29``: 99.9 %).  Each ratio is
@@ -1818,7 +1822,8 @@ def monte_carlo(street: Street, /, *, samples: int = 64, seed: int = 0, reading:
     failed = 0
     for k in range(samples):
         w = walk_for(street, WalkParams(strategy="randomized", reading=reading, unit=unit,
-                                        seed=seed + k, max_moves=max_moves))
+                                        seed=seed + k, max_moves=max_moves,
+                                        arrival=arrival))  # type: ignore[arg-type]
         if not w.reached:
             failed += 1
             continue

@@ -96,6 +96,9 @@ def register(sub: Any) -> None:
                    help="the step unit u, an exact positive number (default 1)")
     p.add_argument("--max-moves", type=int, default=200, metavar="N",
                    help="a walk not at t after N moves is undecided (default 200)")
+    p.add_argument("--arrival", choices=("rules", "restart"), default="rules",
+                   help="at the reached vertex of the gap walked toward: the paper's rules 1-3 "
+                        "(default) or the variant 'restart' (a new funnel); docs/policies.md")
     p.add_argument("-o", "--output", default=None, metavar="CERT",
                    help=f"the certificate (default {DEFAULT_DIR}/<name>.cert.json)")
     p.add_argument("--report", default=None, metavar="OUT.html",
@@ -134,7 +137,8 @@ def _params(args: argparse.Namespace) -> WalkParams:
         raise InputError(f"--max-moves must be at least 1, got {args.max_moves}",
                          field="--max-moves")
     return WalkParams(reading=args.reading, unit=unit, eps=eps, first=args.first,
-                      seed=None if eps is not None else args.seed, max_moves=args.max_moves)
+                      seed=None if eps is not None else args.seed, max_moves=args.max_moves,
+                      arrival=getattr(args, "arrival", "rules"))
 
 
 def _stops(text: str | None) -> list[int] | None:

@@ -64,6 +64,10 @@ def register(sub: Any) -> None:
     p.add_argument("--reading", default="oracle",
                    help="how the robot names g_l, g_r: oracle (default), scan, adjacent")
     p.add_argument("--unit", default="1", metavar="Q", help="step unit u (exact rational)")
+    p.add_argument("--arrival", choices=("rules", "restart"), default="rules",
+                   help="at the reached vertex of the gap walked toward: the paper's rules 1-3 "
+                        "(default) or the variant 'restart' (a new funnel); docs/policies.md")
+
     p.add_argument("--max-pieces", type=int, default=4000, metavar="N",
                    help="stop refining at N pieces (default 4000)")
     p.add_argument("--mc", type=int, default=0, metavar="N",
@@ -147,7 +151,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         e = expected_ratio(street, reading=args.reading, unit=unit, tol=tol,
                            max_pieces=args.max_pieces, checkpoint=args.checkpoint,
-                           deadline_seconds=seconds, jobs=args.jobs)
+                           deadline_seconds=seconds, jobs=args.jobs, arrival=args.arrival)
     except KeyboardInterrupt as exc:
         how = ("" if args.checkpoint is None else
                f"; resume with the same command (it reads --checkpoint {args.checkpoint})")
@@ -164,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
     mc = None
     if args.mc:
         mc = monte_carlo(street, samples=args.mc, seed=args.seed, reading=args.reading,
-                         unit=unit)
+                         unit=unit, arrival=args.arrival)
     if args.plot is not None:
         write_plot(e, args.plot)
     kinds: dict[str, int] = {}
@@ -178,6 +182,7 @@ def run(args: argparse.Namespace) -> int:
             **input_header(inp),
             "street": True,
             "reading": args.reading,
+            "arrival": args.arrival,
             "unit": _rat(unit),
             "tol": _rat(tol),
             "enclosure": [lo_txt, hi_txt],

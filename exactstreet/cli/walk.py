@@ -85,6 +85,10 @@ def register(sub: Any) -> None:
                                                            "rational (default 1)")
     p.add_argument("--max-moves", type=int, default=200, metavar="N",
                    help="stop undecided after N moves (default 200)")
+    p.add_argument("--arrival", choices=("rules", "restart"), default="rules",
+                   help="at the reached vertex of the gap walked toward: the paper's rules 1-3 "
+                        "(default; the stage goes on) or the variant 'restart' (roles named "
+                        "again by the reading, a new funnel); docs/policies.md")
     p.add_argument("--scale-sweep", action="store_true",
                    help="also walk the street scaled by 2^k, k = -6..6, unit fixed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -100,7 +104,7 @@ class WalkOptions:
 
     def __init__(self, *, strategy: str = "deterministic", reading: str = "oracle",
                  first: str = "right", eps: Any = None, seed: int | None = None,
-                 unit: Any = 1, max_moves: int = 200) -> None:
+                 unit: Any = 1, max_moves: int = 200, arrival: str = "rules") -> None:
         from ..policies import READINGS
 
         if reading not in READINGS:
@@ -127,10 +131,15 @@ class WalkOptions:
             raise InputError(f"--max-moves must be at least 1, got {max_moves}",
                              field="--max-moves")
         self.max_moves = max_moves
+        if arrival not in ("rules", "restart"):
+            raise InputError(f"--arrival must be rules or restart, got {arrival!r}",
+                             field="--arrival")
+        self.arrival = arrival
 
     def describe(self) -> dict[str, Any]:
         out: dict[str, Any] = {"strategy": self.strategy, "reading": self.reading,
-                               "unit": rational_to_str(self.unit), "max_moves": self.max_moves}
+                               "unit": rational_to_str(self.unit), "max_moves": self.max_moves,
+                               "arrival": self.arrival}
         if self.randomized:
             if self.eps is not None:
                 out["eps"] = f"{self.eps.numerator}/{self.eps.denominator}" \
@@ -148,11 +157,13 @@ def build_policy(opts: WalkOptions) -> Any:
     from ..policies import FunnelStrategy
 
     if not opts.randomized:
-        return FunnelStrategy(opts.reading, first=opts.first)  # type: ignore[arg-type]
+        return FunnelStrategy(opts.reading, first=opts.first,  # type: ignore[arg-type]
+                              arrival=opts.arrival)  # type: ignore[arg-type]
     if opts.eps is not None:
         return FunnelStrategy(opts.reading, randomized=True, eps=opts.eps,
-                              first=opts.first)  # type: ignore[arg-type]
-    return FunnelStrategy(opts.reading, randomized=True, seed=opts.seed)
+                              first=opts.first, arrival=opts.arrival)  # type: ignore[arg-type]
+    return FunnelStrategy(opts.reading, randomized=True, seed=opts.seed,
+                          arrival=opts.arrival)  # type: ignore[arg-type]
 
 
 def walk_street(street: Street, opts: WalkOptions) -> Any:
@@ -376,7 +387,8 @@ def _options(args: argparse.Namespace) -> WalkOptions:
     eps = None if args.eps is None else parse_rational(args.eps, "--eps")
     unit = parse_rational(args.unit, "--unit")
     return WalkOptions(strategy=args.strategy, reading=args.reading, first=args.first,
-                       eps=eps, seed=args.seed, unit=unit, max_moves=args.max_moves)
+                       eps=eps, seed=args.seed, unit=unit, max_moves=args.max_moves,
+                       arrival=getattr(args, "arrival", "rules"))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -73,7 +73,8 @@ def params_to_json(p: WalkParams, /) -> dict[str, Any]:
     def num(x: Any) -> Any:
         return None if x is None else str(Q(x))
     return {"strategy": p.strategy, "reading": p.reading, "unit": num(p.unit),
-            "eps": num(p.eps), "first": p.first, "seed": p.seed, "max_moves": p.max_moves}
+            "eps": num(p.eps), "first": p.first, "seed": p.seed, "max_moves": p.max_moves,
+            "arrival": p.arrival}
 
 
 def params_from_json(d: dict[str, Any], /) -> WalkParams:
@@ -82,7 +83,8 @@ def params_from_json(d: dict[str, Any], /) -> WalkParams:
     return WalkParams(strategy=d["strategy"], reading=d["reading"],
                       unit=parse_rational(d["unit"], "unit"),
                       eps=None if d.get("eps") is None else parse_rational(d["eps"], "eps"),
-                      first=d["first"], seed=d.get("seed"), max_moves=int(d["max_moves"]))
+                      first=d["first"], seed=d.get("seed"), max_moves=int(d["max_moves"]),
+                      arrival=d.get("arrival", "rules"))
 
 
 def build_street(inst: StreetInstance, /) -> Street | None:
