@@ -963,3 +963,31 @@ def comb_street(n_teeth: int, *, depth: int = 3) -> StreetInstance:
     V, s, t = _room(width, 2, bottom, _mirror(bottom, width), None, None, 1)
     return _instance(V, s, t, "comb")
 
+
+
+# -- the staircase family (exactstreet.families; the arrival rule) ----------------------------
+
+
+@st.composite
+def _staircase(draw: Any, max_steps: int, side: str | None) -> StreetInstance:
+    from .families import staircase
+
+    steps = draw(st.integers(1, max_steps))
+    shrink = draw(st.sampled_from([2, 10, 100]))
+    rise = Q(1, draw(st.sampled_from([2, 3, 4])))
+    top = sum((rise / Q(shrink) ** i for i in range(steps)), Q(0))
+    mouth = (Q(draw(st.integers(-4, 2)), 2), top + Q(draw(st.integers(1, 6)), 4))
+    b = staircase(steps, tread=draw(st.sampled_from([2, 3, 4])), rise=rise, shrink=shrink,
+                  mouth=mouth, pocket=draw(st.integers(1, 4)), height=mouth[1] + 4,
+                  side=side if side is not None else draw(st.sampled_from(["right", "left"])))
+    return StreetInstance(b.vertices, b.s, b.t, b.family)
+
+
+def staircases(max_steps: int = 5, *, side: str | None = None
+               ) -> st.SearchStrategy[StreetInstance]:
+    """Rising staircases with shrinking rises on the ``g_r`` side (``side="right"``), their
+    mirrors on the ``g_l`` side (``"left"``), or either (``None``): the pure builder
+    :func:`exactstreet.families.staircase` with drawn steps, tread, rises, mouth and pocket.
+    Each next nose shows only as a split at the reached nose, which is where the arrival rule
+    (docs/policies.md) matters.  Shrinks toward one step."""
+    return _staircase(max_steps, side)

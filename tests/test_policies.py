@@ -643,3 +643,89 @@ def test_readings_agree_on_sorted_linear_scans(case):
 def test_doctests():
     for mod in (readings_mod, strategy_mod):
         assert doctest.testmod(mod).failed == 0
+
+
+# -- arrival: the paper's rules at a reached vertex (default) and the variant "restart" ---------
+
+def _at_nose(arrival, events, seen="L1 R3", **kw):
+    # a funnel g_l = 1, g_r = 2; stage 1 walks toward g_r and reaches its vertex, where the
+    # world reports the splits of 2 (the reached gap is no longer observed)
+    p = FunnelStrategy(arrival=arrival, **kw)
+    p.start(obs("L1 R2", stop="start"))
+    return p, p.step(obs(seen, stop="reached", events=events))
+
+
+def test_arrival_rule1_the_stage_goes_on():
+    p, cmd = _at_nose("rules", [split(2, 2, 3)])
+    assert cmd == toward(3, None, resume=True)  # the remainder of stage 1, toward the new g_r
+    assert (p.state().g_l, p.state().g_r, p.state().funnels) == (1, 3, 1)
+    assert p.state().funnel.stage == 1
+
+
+def test_arrival_rule1_is_the_default():
+    assert FunnelStrategy().arrival == "rules"
+    p = FunnelStrategy()
+    p.start(obs("L1 R2", stop="start"))
+    assert p.step(obs("L1 R3", stop="reached", events=[split(2, 2, 3)])) == \
+        toward(3, None, resume=True)
+
+
+def test_arrival_restart_starts_a_new_funnel():
+    p, cmd = _at_nose("restart", [split(2, 2, 3)])
+    assert cmd == toward(3, 1)  # stage 1 of a fresh funnel
+    assert (p.state().g_l, p.state().g_r, p.state().funnels) == (1, 3, 2)
+
+
+def test_arrival_rule2_ends_the_funnel():
+    # the reached g_r splits into an L gap 3: rule 2 sets it as g_l, the reached g_r is gone
+    p, cmd = _at_nose("rules", [split(2, 2, 3)], seen="L1 L3")
+    assert (p.state().g_l, p.state().g_r) == (3, None)
+    assert cmd == toward(3)  # one gap: no funnel, no resumed stage
+
+
+def test_arrival_rules_1_and_2_at_once():
+    # an R gap 3 and an L gap 4 split off the reached g_r: g_r = 3 (rule 1), g_l = 4 (rule 2,
+    # a critical point): a fresh funnel, never the old stage
+    p, cmd = _at_nose("rules", [split(2, 2, 3), split(2, 2, 4)], seen="L1 L4 R3")
+    assert (p.state().g_l, p.state().g_r, p.state().funnels) == (4, 3, 2)
+    assert cmd == toward(3, 1)
+
+
+def test_arrival_rule3_nothing_behind():
+    p, cmd = _at_nose("rules", [], seen="L1")
+    assert (p.state().g_l, p.state().g_r) == (1, None) and cmd == toward(1)
+
+
+def test_arrival_two_children_of_the_label_the_reading_chooses():
+    # two R gaps split off the reached g_r; scan (linear order at a boundary point) takes the
+    # last R gap, 4, and the choice is logged
+    p, cmd = _at_nose("rules", [split(2, 2, 3), split(2, 2, 4)], seen="L1 R3 R4")
+    assert p.state().g_r == 4 and cmd == toward(4, None, resume=True)
+    assert any("children of its label" in line for line in p.log)
+
+
+def test_arrival_rules_randomized_keeps_the_draw():
+    p = FunnelStrategy(randomized=True, eps=F(1, 2), arrival="rules")
+    p.start(obs("L1 R2", stop="start"))
+    cmd = p.step(obs("L1 R3", stop="reached", events=[split(2, 2, 3)]))
+    assert cmd == MoveToward(3, None, F(1, 2), resume=True)
+    q = FunnelStrategy(randomized=True, eps=F(1, 2), arrival="restart")
+    q.start(obs("L1 R2", stop="start"))
+    assert q.step(obs("L1 R3", stop="reached", events=[split(2, 2, 3)])) == \
+        MoveToward(3, F(1), F(1, 2))
+
+
+def test_arrival_variants_agree_away_from_arrivals():
+    # no reached stop: the variants give the same commands (the rules are one implementation)
+    script = [obs("R1 L2", stop="start"), obs("R1 L2", stop="length"),
+              obs("R3 L2", events=[split(1, 1, 3)]), obs("R3 L2", stop="length"),
+              obs("R3", events=[gone(2)])]
+    assert run(FunnelStrategy(arrival="rules"), script) == \
+        run(FunnelStrategy(arrival="restart"), script)
+
+
+def test_arrival_name_and_bad_value():
+    assert FunnelStrategy(arrival="restart").name == "funnel-det/scan/restart"
+    assert FunnelStrategy().name == "funnel-det/scan"
+    with pytest.raises(InputError, match="arrival"):
+        FunnelStrategy(arrival="again")

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as hst
 
 from exactstreet.algebraic import sign, sqrt
 from exactstreet.claims import compare_with_randomized_bound, walk_verdicts
@@ -14,7 +15,7 @@ from exactstreet.polygon import Polygon
 from exactstreet.rational import Q
 from exactstreet.simulate import simulate
 from exactstreet.street import Street
-from exactstreet.testing import streets
+from exactstreet.testing import staircases, streets
 
 
 def _street(name):
@@ -182,3 +183,61 @@ def test_walk_invariants_on_generated_streets(inst):
             assert tr.target_vertex is None and (tr.v_l, tr.v_r) == (None, None)
         else:
             assert tr.target_vertex in (tr.v_l, tr.v_r)
+
+
+# -- the arrival rule on the staircase (docs/policies.md, "Arrival") ----------------------------
+
+def _stair_walk(side, arrival, **kw):
+    from exactstreet.families import STAIRCASE_FIGURE, staircase
+
+    fig = STAIRCASE_FIGURE
+    S = staircase(fig["steps"], mouth=fig["mouth"], pocket=fig["pocket"], side=side).street()
+    p = FunnelStrategy("scan", arrival=arrival, **kw)
+    return simulate(S, p, unit=fig["unit"]), p
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+@pytest.mark.parametrize("randomized", [False, True])
+def test_staircase_rules_one_funnel_restart_one_per_nose(side, randomized):
+    # each nose shows only as a split of g_r at the reached nose: the paper's rule 1 keeps the
+    # funnel and its stage (one funnel); restart begins a funnel at every nose (4).  The
+    # randomized strategy with eps = 0 and the staircase's side first walks the same path.
+    kw = {"randomized": True, "eps": 0} if randomized else {}
+    rules, p = _stair_walk(side, "rules", first=side, **kw)
+    restart, q = _stair_walk(side, "restart", first=side, **kw)
+    assert rules.reached and restart.reached
+    assert (p.state().funnels, q.state().funnels) == (1, 4)
+    assert sign(rules.ratio - 9) < 0 < sign(restart.ratio - 9)  # restart breaks the 9
+    assert sign(rules.ratio - Q(401, 100)) < 0 < sign(rules.ratio - 4)  # 4.0094...
+    assert sign(restart.ratio - Q(1160, 100)) < 0 < sign(restart.ratio - Q(1159, 100))
+    # the reached noses: rules resumes at each, restart never
+    resumed = [s.record.command.resume for s in rules.steps[1:]
+               if rules.steps[rules.steps.index(s) - 1].record.reason == "reached"
+               and s.record.command is not None and hasattr(s.record.command, "resume")]
+    assert any(resumed)
+
+
+def test_staircase_mirror_walks_alike():
+    a, _ = _stair_walk("right", "rules", first="right")
+    b, _ = _stair_walk("left", "rules", first="left")
+    assert a.length == b.length and a.shortest_length == b.shortest_length
+
+
+@settings(max_examples=12, deadline=None)
+@given(staircases(max_steps=4), hst.sampled_from([1, 2, 4]), hst.booleans())
+def test_staircases_rules_never_more_funnels_than_restart(inst, unit, randomized):
+    # on every drawn staircase (either side) both variants reach t, the paper's rule keeps t
+    # behind g_l or g_r (oracle start) and starts no more funnels than restart-on-arrival
+    from exactstreet.claims import WalkParams, recorded_walk, target_behind
+
+    S = inst.street()
+    out = {}
+    for arrival in ("rules", "restart"):
+        p = WalkParams(reading="oracle", unit=unit, arrival=arrival,
+                       strategy="randomized" if randomized else "deterministic",
+                       seed=3 if randomized else None)
+        w, rec = recorded_walk(S, p)
+        assert w.reached, (arrival, w.outcome)
+        out[arrival] = (rec.policy.state().funnels, target_behind(w).status)
+    assert out["rules"][1] == "holds"
+    assert out["rules"][0] <= out["restart"][0]
