@@ -24,7 +24,9 @@ def _params_json(params: Any) -> dict[str, Any]:
             for k, v in asdict(params).items()}
 
 
-def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str) -> None:
+def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str,
+          decision: Any = None) -> None:
+    from exactstreet.claims import scope_of
     from exactstreet.cli.common import write_atomic  # nothing half-written on disk
     from exactstreet.testing import instance_to_json
 
@@ -34,6 +36,10 @@ def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str
     out = {"claim": claim, "params": _params_json(params), "status": verdict.status,
            "detail": verdict.detail, "figures": verdict.figures, "family": inst.family,
            "note": note}
+    # the scope (docs/semantics.md): paper, reading, variant or degeneracy, named
+    kind, why = scope_of(decision if decision is not None else verdict, street=inst.street(),
+                         reading=params.reading, arrival=params.arrival)
+    out["scope"] = {"kind": kind, "detail": why}
     write_atomic(INSTANCES / f"{name}.verdict.json", json.dumps(out, indent=1) + "\n")
 
 
@@ -45,11 +51,11 @@ def t_funnel_small() -> None:
 
     inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
     p = WalkParams()
-    v = decide(inst.street(), "det-ratio-9", p).verdict
-    write("det-ratio-9-t-funnel-small", inst, "det-ratio-9", p, v,
+    d = decide(inst.street(), "det-ratio-9", p)
+    write("det-ratio-9-t-funnel-small", inst, "det-ratio-9", p, d.verdict,
           "T-funnel with the near corner 1/20 from s, the far one 10 away, unit 1: the first "
           "stage walks the full unit the wrong way (the line-search ratio is unbounded below "
-          "the unit)")
+          "the unit)", d)
 
 
 #: Shrunk by ``hypothesis.find`` from the claims suite's streets (deep run): a regular
@@ -68,8 +74,8 @@ def identify_staircase() -> None:
     for claim, p in (("identify-scan", WalkParams(reading="scan")),
                      ("identify-adjacent", WalkParams(reading="adjacent")),
                      ("target-behind", WalkParams(reading="scan"))):
-        v = decide(inst.street(), claim, p).verdict
-        write(f"{claim}-staircase", inst, claim, p, v, note)
+        d = decide(inst.street(), claim, p)
+        write(f"{claim}-staircase", inst, claim, p, d.verdict, note, d)
 
 
 #: Found by the walk triage over generated streets (tests/data/findings/, oracle reading): rule 1
@@ -85,11 +91,14 @@ def update_rules_replaced() -> None:
 
     inst = instance_from_json(REPLACED, "replaced-g_r")
     p = WalkParams(reading="oracle")
-    v = decide(inst.street(), "update-rules", p).verdict
+    d = decide(inst.street(), "update-rules", p)
+    v = d.verdict
     write("update-rules-replaced-g_r", inst, "update-rules", p, v,
           "rule 1 replaced g_r (input vertex 5) by the R gap split off it, which then "
           "disappeared; vertex 5 is again the most advanced non-primitive R gap, but rules 1-3 "
-          "give no g_r (t stays behind g_l: target-behind holds)")
+          "give no g_r (t stays behind g_l: target-behind holds). A mismatch of the paper's "
+          "rules (section 2.3) with its own definition (section 2.2), not a failure of "
+          "Theorem 1", d)
 
 
 def rand_small() -> None:
@@ -100,10 +109,31 @@ def rand_small() -> None:
 
     inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
     p = WalkParams(strategy="randomized")
-    v = decide(inst.street(), "rand-ratio-5.33", p).verdict
-    write("rand-ratio-5.33-t-funnel-small", inst, "rand-ratio-5.33", p, v,
+    d = decide(inst.street(), "rand-ratio-5.33", p)
+    write("rand-ratio-5.33-t-funnel-small", inst, "rand-ratio-5.33", p, d.verdict,
           "the certified expectation (exactstreet.expectation) on the det-ratio-9 T-funnel; an "
-          "independent lower bound E >= u/L = 9.90... is in proofs/claims/rand-ratio-5.33.md")
+          "independent lower bound E >= u/L = 9.90... is in proofs/claims/rand-ratio-5.33.md",
+          d)
+
+
+def staircase_arrival() -> None:
+    """The arrival rule (docs/policies.md): on the rising staircase the paper's rule 1 keeps
+    one funnel (det-ratio-9 holds, ratio 4.009), restart-on-arrival starts one per nose and
+    refutes it (ratio 11.59): a refutation of the variant, not of the paper."""
+    from exactstreet.claims import WalkParams, decide
+    from exactstreet.families import STAIRCASE_FIGURE, staircase
+    from exactstreet.testing import StreetInstance
+
+    fig = STAIRCASE_FIGURE
+    b = staircase(fig["steps"], mouth=fig["mouth"], pocket=fig["pocket"])
+    inst = StreetInstance(b.vertices, b.s, b.t, b.family)
+    for arrival in ("rules", "restart"):
+        p = WalkParams(reading="scan", unit=fig["unit"], arrival=arrival)
+        d = decide(inst.street(), "det-ratio-9", p)
+        write(f"det-ratio-9-staircase-{arrival}", inst, "det-ratio-9", p, d.verdict,
+              "rising staircase, rises 1/2, 1/20, 1/200, 1/2000, treads 3, t one unit into the "
+              f"pocket left of (1/2, 1), unit 4, arrival={arrival}: each next nose shows only "
+              "as a split of g_r at the reached nose", d)
 
 
 def recompute(name: str, claim: str, params: Any, note: str) -> None:
@@ -120,6 +150,7 @@ def main() -> None:
     rand_small()
     identify_staircase()
     update_rules_replaced()
+    staircase_arrival()
     print(f"wrote {sorted(p.name for p in INSTANCES.glob('*.json'))}")
 
 
