@@ -676,8 +676,9 @@ register("lemma-angle", lemma_angle)
 # -- scope: is a verdict about the paper, or about a reading, a variant, a degeneracy? ----------
 # (issue 17; docs/semantics.md, "General position and the scope of a verdict")
 
-#: The scope kinds, in the order a verdict's scope is decided.
-SCOPES = ("variant", "reading", "degeneracy", "paper")
+#: The scope kinds, in the order a verdict's scope is decided (``unscoped``: a verdict with no
+#: instance to decide it from, such as a family's).
+SCOPES = ("variant", "reading", "degeneracy", "paper", "unscoped")
 
 
 def degeneracies(street: Any, walk: Walk | None = None, /) -> list[str]:
@@ -772,5 +773,5 @@ def scope_of(verdict: Any, /, *, street: Any = None, walk: Walk | None = None,
     if degen:
         return "degeneracy", "; ".join(degen)
     if street is None:
-        return "paper", "no instance to check for general position (a family verdict)"
+        return "unscoped", "no instance or walk to decide the scope from (a family verdict)"
     return "paper", "general position, the paper's rules and g_l, g_r"

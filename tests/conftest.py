@@ -6,7 +6,9 @@ relies on ``.hypothesis/``) and ``deep`` (long runs), chosen by ``HYPOTHESIS_PRO
 Verdict table: a test of the claims suite (marker ``claims``) records every verdict it checks
 through the ``verdicts`` fixture (``verdicts.record(verdict)``, one call per instance and claim);
 at the end of the run ``pytest_terminal_summary`` prints, per claim id, the instances checked
-and how many held, were refuted, or stayed undecided.  Undecided verdicts are counted and
+and how many held, were refuted, or stayed undecided; the refuted ones split by scope
+(``exactstreet.claims.scope_of``: the paper, a labels-only reading, a variant such as
+``arrival="restart"``, a named degeneracy, or unscoped).  Undecided verdicts are counted and
 printed, never dropped.  ``pytest -m claims`` runs the suite alone.
 """
 
@@ -38,6 +40,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 VERDICTS: dict[str, Counter] = defaultdict(Counter)
 #: claim id -> one undecided reason (the first met), printed under the table.
 UNDECIDED_WHY: dict[str, str] = {}
+#: claim id -> Counter of the scopes of its refutations (exactstreet.claims.scope_of): a
+#: refutation of the paper is counted apart from a reading's, a variant's or a degeneracy's.
+REFUTED_SCOPES: dict[str, Counter] = defaultdict(Counter)
+#: claim id -> the first refutation's scope detail per kind other than "paper".
+SCOPE_WHY: dict[tuple[str, str], str] = {}
 
 
 class VerdictLog:
@@ -49,6 +56,13 @@ class VerdictLog:
         if v.status not in ("holds", "refuted", "undecided"):
             raise ValueError(f"unknown verdict status {v.status!r}")
         VERDICTS[v.claim][v.status] += 1
+        if v.status == "refuted":
+            from exactstreet.claims import scope_of
+
+            kind, why = scope_of(verdict)
+            REFUTED_SCOPES[v.claim][kind] += 1
+            if kind != "paper":
+                SCOPE_WHY.setdefault((v.claim, kind), why)
         if v.status == "undecided":
             UNDECIDED_WHY.setdefault(v.claim, v.detail)
         return v
@@ -62,13 +76,16 @@ def verdicts():
 
 
 def verdict_table() -> list[str]:
-    """The table's lines (claim, instances, holds, refuted, undecided)."""
-    rows = [("claim", "instances", "holds", "refuted", "undecided")]
+    """The table's lines (claim, instances, holds, refuted with its scopes, undecided)."""
+    rows = [("claim", "instances", "holds", "refuted", "(paper", "reading", "variant",
+             "degeneracy", "unscoped)", "undecided")]
     for claim in sorted(VERDICTS):
         c = VERDICTS[claim]
+        sc = REFUTED_SCOPES[claim]
         rows.append((claim, str(sum(c.values())), str(c["holds"]), str(c["refuted"]),
-                     str(c["undecided"])))
-    widths = [max(len(r[i]) for r in rows) for i in range(5)]
+                     str(sc["paper"]), str(sc["reading"]), str(sc["variant"]),
+                     str(sc["degeneracy"]), str(sc["unscoped"]), str(c["undecided"])))
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     out = ["  ".join(cell.ljust(w) if i == 0 else cell.rjust(w)
                      for i, (cell, w) in enumerate(zip(row, widths, strict=True)))
            for row in rows]
@@ -86,3 +103,5 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         tr.write_line(line)
     for claim, why in sorted(UNDECIDED_WHY.items()):
         tr.write_line(f"undecided {claim}: {why[:200]}")
+    for (claim, kind), why in sorted(SCOPE_WHY.items()):
+        tr.write_line(f"refuted {claim} ({kind}): {why[:200]}")
