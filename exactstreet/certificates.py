@@ -474,6 +474,13 @@ def certificate_for(street: Any, entries: Sequence[tuple[str, WalkParams, Decisi
             "verdict": {"claim": v.claim, "status": v.status, "detail": v.detail,
                         "figures": dict(v.figures)},
         }
+        if v.status == "refuted":  # informative: whose failure it is (docs/semantics.md)
+            from .claims import scope_of
+
+            ep = effective_params(claim, params)
+            kind, why = scope_of(decision, street=street, reading=ep.reading,
+                                 arrival=ep.arrival)
+            entry["verdict"]["scope"] = {"kind": kind, "detail": why}
         if v.claim != claim:
             raise InputError(f"entries[{idx}]: the verdict is for {v.claim!r}, not {claim!r}",
                              field="claim")
