@@ -263,6 +263,12 @@ def _table(entries: list[tuple[str, WalkParams, Decision]],
         text = v.status
         if "ratio" in v.figures:
             text += f" (ratio {v.figures['ratio']})"
+        if v.status == "refuted" and claim != "street-check":
+            from ..certificates import effective_params
+            from ..claims import scope_of
+
+            ep = effective_params(claim, params)
+            text += f" [{scope_of(d, street=None, reading=ep.reading, arrival=ep.arrival)[0]}]"
         cells.setdefault(claim, {})["all" if claim == "street-check" else params.strategy] = text
     cells = dict(sorted(cells.items(), key=lambda kv: claim_order(kv[0])))
     width = max(len(c) for c in cells) + 2
