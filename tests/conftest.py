@@ -49,9 +49,10 @@ SCOPE_WHY: dict[tuple[str, str], str] = {}
 
 class VerdictLog:
     """What a claims test hands to the table: ``record(verdict)`` with an
-    :class:`exactstreet.claims.Verdict` (or a ``Decision``); returns the verdict."""
+    :class:`exactstreet.claims.Verdict` (or a ``Decision``, whose walk gives a refutation its
+    scope; ``scope`` keywords go to ``exactstreet.claims.scope_of``); returns the verdict."""
 
-    def record(self, verdict, /):
+    def record(self, verdict, /, **scope):
         v = getattr(verdict, "verdict", verdict)
         if v.status not in ("holds", "refuted", "undecided"):
             raise ValueError(f"unknown verdict status {v.status!r}")
@@ -59,7 +60,7 @@ class VerdictLog:
         if v.status == "refuted":
             from exactstreet.claims import scope_of
 
-            kind, why = scope_of(verdict)
+            kind, why = scope_of(verdict, **scope)
             REFUTED_SCOPES[v.claim][kind] += 1
             if kind != "paper":
                 SCOPE_WHY.setdefault((v.claim, kind), why)

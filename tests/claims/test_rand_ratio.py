@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 from exactstreet.algebraic import sign, to_decimal
 from exactstreet.claims import (
     RANDOMIZED_BOUND_TEXT,
+    Decision,
     Verdict,
     WalkParams,
     compare_with_randomized_bound,
@@ -57,7 +58,8 @@ def test_expectation_lower_bound_refutes(verdicts):
                                 f"E[ratio] >= u/L = {to_decimal(lower, 12)} > "
                                 f"{RANDOMIZED_BOUND_TEXT}"
                                 " (exact lower bound, proofs/claims/rand-ratio-5.33.md)",
-                                {"lower_bound": to_decimal(lower, 15)}))
+                                {"lower_bound": to_decimal(lower, 15)}), street=S,
+                        reading="oracle", arrival="rules")
     assert v.status == "refuted"
     assert sign(lower - 9) > 0
 
@@ -89,7 +91,7 @@ def test_certified_expectation_census(verdicts, inst):
 @given(walk_streets(), st.sampled_from([Q(0), Q(1, 2)]), st.sampled_from(["right", "left"]))
 def test_single_draws(verdicts, inst, eps, first):
     w = walk_for(inst.street(), WalkParams(strategy="randomized", eps=eps, first=first))
-    v = verdicts.record(rand_ratio(w))
+    v = verdicts.record(Decision(rand_ratio(w), w))
     if w.reached:
         assert sign(w.length - w.shortest_length) >= 0
     assert v.claim == "rand-ratio-5.33-draw"

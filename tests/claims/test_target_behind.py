@@ -30,8 +30,10 @@ STAIRCASE = instance_from_json({"vertices": [[1, -1], [2, -1], [2, 1], [3, 1], [
 
 
 def _per_reading(decision, reading):
-    """Each reading is its own claim (DESIGN.md section 2.8): its own row in the table."""
-    return replace(decision.verdict, claim=f"target-behind ({reading})")
+    """Each reading is its own claim (DESIGN.md section 2.8): its own row in the table (the
+    decision keeps its walk, so the table can give the refutation its scope)."""
+    return replace(decision, verdict=replace(decision.verdict,
+                                             claim=f"target-behind ({reading})"))
 
 
 @budget(10)
