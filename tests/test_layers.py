@@ -14,12 +14,12 @@ LAYERS = {
     "kernel": 1,
     "polygon": 2, "filters": 2,
     "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,
-    "shortest_path": 3, "formats": 3, "groundtruth": 3,
+    "shortest_path": 3, "formats": 3, "groundtruth": 3, "families": 3,
     "motion": 4, "events": 4, "gnt": 4, "world": 4,
     "sensor": 0, "policies": 5,
     "simulate": 6,
     "claims": 7, "expectation": 7,
-    "certificates": 8, "checker": 8,
+    "certificates": 8, "checker": 8, "perturb": 8,
     "search": 9, "report": 9, "testing": 9, "cli": 9, "draw": 9,
 }
 
