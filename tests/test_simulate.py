@@ -241,3 +241,16 @@ def test_staircases_rules_never_more_funnels_than_restart(inst, unit, randomized
         out[arrival] = (rec.policy.state().funnels, target_behind(w).status)
     assert out["rules"][1] == "holds"
     assert out["rules"][0] <= out["restart"][0]
+
+
+def test_staircase_stage_remainder_carried_past_the_nose():
+    # the world keeps the unwalked remainder after a "reached" stop: stage 1 (a_1 u = 4) walks
+    # to nose 1 (sqrt(37)/2 away), then on toward nose 2 with what is left, to exactly 4
+    from exactstreet.algebraic import exact_sum
+
+    w, _ = _stair_walk("right", "rules", first="right")
+    reasons = [s.record.reason for s in w.steps]
+    k = reasons.index("length")
+    assert "reached" in reasons[:k]
+    assert sign(exact_sum([s.record.length for s in w.steps[:k + 1]]) - 4) == 0
+    assert w.steps[reasons.index("reached") + 1].record.command.resume
