@@ -789,7 +789,7 @@ def _evaluate(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, in
     try:
         with PieceContext(fork=False) as ctx:
             run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
-                            cfg["max_moves"], arrival=cfg["arrival"])
+                            cfg["max_moves"], arrival=cfg.get("arrival", "rules"))
         stats["zero_proofs"] += ctx.stats["zero"]
         stats["monotone"] += ctx.stats["monotone"]
         stats["side_rule"] += ctx.stats["side"]
@@ -962,7 +962,7 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     try:
         with PieceContext(fork=True):
             _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"], cfg["max_moves"],
-                      arrival=cfg["arrival"])
+                      arrival=cfg.get("arrival", "rules"))
         return None
     except ForkNeeded as exc:
         g = exc.expr
@@ -1048,7 +1048,7 @@ def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
         try:
             with PieceContext(fork=True, choices=choices, side_fork=box.cut is not None):
                 run = _walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
-                                cfg["max_moves"], extra, arrival=cfg["arrival"])
+                                cfg["max_moves"], extra, arrival=cfg.get("arrival", "rules"))
         except ForkNeeded as exc:
             stack.extend((choices + (o,), extra) for o in exc.outcomes)
             continue
