@@ -33,11 +33,14 @@ behind a new one).
   still a funnel (``L`` symmetric);
 * rule 3 — ``g_l`` or ``g_r`` disappears, or is no longer observed (its vertex was reached): it is
   gone; the funnel ends (the other is walked toward).
-* arrival (outside the paper's words) — at the reached vertex of a tracked gap the gaps of its
-  pocket show at once, as splits of it.  The reached gap's role is named again with the reading,
-  and so is the other role, but only with one of those opened gaps: they split off a tracked
-  gap, so rules 1-2 hand each the role of its label (rule 2: an ``R`` gap split off ``g_l`` is
-  set as ``g_r``).
+* arrival (``arrival="rules"``, the default) — at the reached vertex of the gap walked toward the
+  world reports the gaps of its pocket as splits of it; they go through rules 1-2 like any split
+  and the reached gap is gone (rule 3) unless rule 1 handed its role on; then the stage goes on
+  with the rest of its length (``resume=True``), as after an event: arrival is no critical
+  point.  Several children of the reached gap's own label: the reading chooses among them
+  (outside the paper's words; logged).  ``arrival="restart"`` (a variant): the reached gap's
+  role is named again with the reading, and so is the other role, but only with one of the
+  opened gaps; a new funnel starts.
 * several splits of one gap at one point (the robot passes through its vertex) — each is read
   against the roles held before the point's events: after rule 1 replaced ``g_l`` by one child,
   a second split of the old ``g_l`` into an ``R`` gap still sets ``g_r`` (rule 2).
@@ -158,6 +161,8 @@ class FunnelStrategy:
     * ``a1``, ``a2``, ``ratio`` — stage lengths ``a_1``, ``a_2``, ``a_i = ratio * a_{i-1}``
       (``i >= 3``), exact positive rationals, in units of ``u`` (times ``2^eps``);
     * ``first`` — the side of the odd stages (deterministic, or randomized with a fixed ``eps``);
+    * ``arrival`` — ``"rules"`` (the paper's rules 1-3 at a reached gap vertex, the stage goes
+      on) or the variant ``"restart"`` (a new funnel there); docs/policies.md, "Arrival";
     * ``randomized`` — per funnel a pair ``(eps, X)``, ``X = 1``: odd stages toward ``g_r``
       (the paper's "If X is 1/0 ... towards g_r/g_l"), from exactly one source:
       ``schedule`` (a sequence of ``(eps, X)``, the ``k``-th funnel uses entry ``k``; a funnel
