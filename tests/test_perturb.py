@@ -1,0 +1,51 @@
+"""exactstreet.perturb: exact moves of s and its neighbours, and the verdict there with its
+scope (issue 17; proofs/perturbations.md)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from exactstreet.claims import WalkParams, decide
+from exactstreet.perturb import DIRECTIONS, MAGNITUDES, perturbations, survival
+from exactstreet.rational import Q
+
+INSTANCES = Path(__file__).resolve().parents[1] / "proofs" / "instances"
+
+
+def _load(name):
+    return json.loads((INSTANCES / f"{name}.json").read_text())
+
+
+def test_perturbations_move_one_vertex_exactly():
+    inst = _load("identify-scan-staircase")
+    rows = list(perturbations(inst["vertices"], inst["s"]))
+    assert len(rows) == 3 * len(MAGNITUDES) * len(DIRECTIONS) == 48
+    base = [(Q(x), Q(y)) for x, y in inst["vertices"]]
+    for k, _role, m, d, W in rows:
+        moved = [i for i in range(len(W)) if W[i] != base[i]]
+        assert moved == [k] and W[k] == (base[k][0] + m * d[0], base[k][1] + m * d[1])
+    assert {r[1] for r in rows} == {"s", "s-1", "s+1"}
+
+
+def test_the_readings_fail_only_on_the_line_through_s():
+    # s = (-1, -1) lies on the bitangent line through the L gaps (-2, 0), (-3, 1) (direction
+    # (-1, 1)); moved along it the reading still fails, moved across it the reading is right
+    inst = _load("identify-scan-staircase")
+    p = WalkParams(reading="scan")
+    out = survival(inst["vertices"], inst["s"], inst["t"],
+                   lambda S: decide(S, "identify-scan", p),
+                   magnitudes=(Q(1, 1000),), directions=((1, -1), (1, 1)))
+    by = {(o.role, o.direction): o for o in out}
+    assert by[("s", (1, -1))].status == "refuted" and by[("s", (1, -1))].scope == "reading"
+    assert by[("s", (1, -1))].degeneracies  # still on the line: degenerate
+    assert by[("s", (1, 1))].status == "holds"
+
+
+def test_det_ratio_9_survives_in_general_position():
+    inst = _load("det-ratio-9-t-funnel-small")
+    out = survival(inst["vertices"], inst["s"], inst["t"],
+                   lambda S: decide(S, "det-ratio-9", WalkParams()),
+                   magnitudes=(Q(1, 10**6),), directions=((1, 1),))
+    assert [o.status for o in out] == ["refuted"] * 3
+    assert all(o.scope == "paper" and not o.degeneracies for o in out)
