@@ -41,7 +41,7 @@ def _params(d: dict[str, Any]) -> Any:
 
 def main() -> int:
     from exactstreet.claims import decide
-    from exactstreet.testing import instance_from_json
+    from exactstreet.builders import instance_from_json
 
     try:
         from exactstreet import certificates

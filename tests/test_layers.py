@@ -21,7 +21,7 @@ LAYERS = {
     "sensor": 0, "policies": 5,
     "simulate": 6,
     "claims": 7, "expectation": 7,
-    "certificates": 8, "checker": 8,
+    "certificates": 8, "checker": 8, "perturb": 8,
     "search": 9, "report": 9, "testing": 9, "cli": 9, "draw": 9,
 }
 

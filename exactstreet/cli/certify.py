@@ -113,6 +113,9 @@ def register(sub: Any) -> None:
                    help="the step unit u, an exact positive number (default 1)")
     p.add_argument("--max-moves", type=integer, default=200, metavar="N",
                    help="a walk not at t after N moves is undecided (default 200)")
+    p.add_argument("--arrival", choices=("rules", "restart"), default="rules",
+                   help="at the reached vertex of the gap walked toward: the paper's rules 1-3 "
+                        "(default) or the variant 'restart' (a new funnel); docs/policies.md")
     p.add_argument("-o", "--output", default=None, metavar="CERT",
                    help=f"the certificate (default {DEFAULT_DIR}/<name>.cert.json)")
     p.add_argument("--report", default=None, metavar="OUT.html",
@@ -151,7 +154,8 @@ def _params(args: argparse.Namespace) -> WalkParams:
         raise InputError(f"--max-moves must be at least 1, got {args.max_moves}",
                          field="--max-moves")
     return WalkParams(reading=args.reading, unit=unit, eps=eps, first=args.first,
-                      seed=None if eps is not None else args.seed, max_moves=args.max_moves)
+                      seed=None if eps is not None else args.seed, max_moves=args.max_moves,
+                      arrival=getattr(args, "arrival", "rules"))
 
 
 def _stops(text: str | None) -> list[int] | None:
@@ -274,6 +278,12 @@ def _table(entries: list[tuple[str, WalkParams, Decision]],
         text = v.status
         if "ratio" in v.figures:
             text += f" (ratio {v.figures['ratio']})"
+        if v.status == "refuted" and claim != "street-check":
+            from ..certificates import effective_params
+            from ..claims import scope_of
+
+            ep = effective_params(claim, params)
+            text += f" [{scope_of(d, street=None, reading=ep.reading, arrival=ep.arrival)[0]}]"
         cells.setdefault(claim, {})["all" if claim == "street-check" else params.strategy] = text
     cells = dict(sorted(cells.items(), key=lambda kv: claim_order(kv[0])))
     width = max(len(c) for c in cells) + 2
