@@ -28,7 +28,8 @@ from typing import Any, Literal
 
 from .rational import Q
 
-__all__ = ["Built", "STAIRCASE_FIGURE", "staircase", "staircase_street"]
+__all__ = ["Built", "STAIRCASE_FIGURE", "funnel_train", "funnel_train_street", "staircase",
+           "staircase_street"]
 
 Point = tuple[Any, Any]
 
@@ -124,3 +125,70 @@ def staircase_street(steps: int = 4, **kw: Any) -> Any:
 #: four steps, the mouth at (1/2, 1), t one unit into the pocket, walked at unit 4.
 STAIRCASE_FIGURE: dict[str, Any] = {"steps": 4, "mouth": (Fraction(1, 2), 1), "pocket": 1,
                                     "unit": 4}
+
+
+# -- funnel trains ---------------------------------------------------------------------------
+#
+# ``k`` funnels in sequence, each with the target's gap a few ``eps`` away and the other gap's
+# side ``width >= 2u`` deep (proofs/claims/competitive.md).  Level ``j`` (``j = 0 .. k-1``) is
+# a T-funnel translated by ``j * (-4 eps, 2 eps + eps^2/10)``:
+#
+# * the *stem*: a thin room ``[x_j, x_j + width] x [Y_j, Y_j + eps]`` (``x_j = -4 eps j``);
+# * the *bar* on top of it, ``[x_j - 4 eps, x_j + width + arm] x [Y_j + eps, Y_j + eps + H]``
+#   with ``H = eps^2/10``: its left arm (``4 eps``) leads on, its right arm is a dead end;
+# * the *connector* from the bar's left end up to the next stem's floor,
+#   ``[x_j - 4 eps, x_j - 3 eps] x [Y_j + eps + H, Y_{j+1}]``, ``Y_{j+1} = Y_j + 2 eps + H``.
+#
+# The robot enters stem ``j`` at its floor's left end; the stem's top corners are ``g_l`` (about
+# ``eps`` away, hiding the way on) and ``g_r`` (``width`` away, hiding the dead arm).  The bar
+# is thin (``H = eps^2/10``), so the robot's first stage along a stem crosses no sight line
+# into the connector above; and a sight line through a connector (``|dx/dy| <= 1`` there)
+# moves at most ``eps + H < 3 eps`` sideways before the next connector, so it cannot pass both:
+# every point sees at most its own level and the two next to it (the locality lemma of
+# proofs/claims/competitive.md).  ``s`` is the midpoint of the first stem's floor's left
+# ``eps``; ``t`` the top-left corner of the last bar.
+
+
+def funnel_train(levels: int = 3, *, eps: Any = Fraction(1, 100), width: Any = 3,
+                 arm: Any = Fraction(1, 2)) -> Built:
+    """``levels`` T-funnels in sequence (section comment above); ``eps <= 1/20`` and
+    ``width > 4 eps``.  The proof walks it with ``width = 3``, ``arm = 1/2`` at unit 1, where
+    the first stage (1 unit) ends well inside each stem.  ``8 levels + 1`` vertices,
+    O(levels).
+
+    >>> b = funnel_train(1)
+    >>> b.s, b.t, [tuple(map(str, v)) for v in b.vertices[:3]]
+    (0, 5, [('1/200', '0'), ('3', '0'), ('3', '1/100')])
+    """
+    if isinstance(levels, bool) or not isinstance(levels, int) or levels < 1:
+        raise ValueError(f"levels={levels!r} must be an integer >= 1")
+    e, W, Ar = _q("eps", eps), _q("width", width), _q("arm", arm)
+    if e > Fraction(1, 20) or W <= 4 * e:
+        raise ValueError(f"need eps <= 1/20 and width > 4 eps (eps={e}, width={W})")
+    sig, A, w, H, kap = e, 4 * e, e, e * e / 10, e
+    P = sig + H + kap
+    xs = [-j * A for j in range(levels)]
+    Ys = [j * P for j in range(levels)]
+    right: list[Point] = []
+    for j in range(levels):
+        x, Y = xs[j], Ys[j]
+        if j > 0:
+            right.append((x + w, Y))            # the connector's top-right corner
+        right += [(x + W, Y), (x + W, Y + sig), (x + W + Ar, Y + sig), (x + W + Ar, Y + sig + H)]
+        if j < levels - 1:
+            right.append((x - A + w, Y + sig + H))  # the connector's bottom-right corner
+    t_point = (xs[-1] - A, Ys[-1] + sig + H)
+    left: list[Point] = []
+    for j in range(levels - 1, -1, -1):
+        # the bar's bottom-left corner, then the stem's top-left corner (reflex); the stem's
+        # left wall runs on down the connector below, to the previous bar's floor
+        left += [(xs[j] - A, Ys[j] + sig), (xs[j], Ys[j] + sig)]
+    left.append((xs[0], Ys[0]))
+    V = [(xs[0] + w / 2, Ys[0])] + right + [t_point] + left
+    params = (("levels", levels), ("eps", e), ("width", W), ("arm", Ar))
+    return Built(tuple(V), 0, 1 + len(right), "funnel-train", params)
+
+
+def funnel_train_street(levels: int = 3, **kw: Any) -> Any:
+    """:func:`funnel_train` as a validated :class:`~exactstreet.street.Street`."""
+    return funnel_train(levels, **kw).street()
