@@ -1,0 +1,115 @@
+"""The corrected deterministic theorem ``path <= 9 SP + 2u F`` and its proof
+(proofs/claims/det-ratio-9.md, proofs/derivations/det_additive.py).
+
+* the zig-zag inequality ``T - N <= 8M + 2u``: the sympy case analysis, and an independent
+  sweep over stopping points of the zig-zag itself (both first sides, ten stages);
+* the exact audit of the proof on walks: the proved lemmas ``R1`` (rate exactly 1 toward the
+  gap hiding ``t``) and ``R2`` (rate at most 1) must hold on every walk; where the hypotheses
+  ``A1`` (Theorem 1 for the tracked pair) and ``A3`` (recovery) hold, the zig-zag inequality
+  and the conclusion must hold too.  Families: the funnel train, the staircases (both sides),
+  the T-tower, T-funnels (one where the sketch's per-funnel form fails), generated streets.
+"""
+
+from __future__ import annotations
+
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+import sympy as sp
+from hypothesis import given
+
+from exactstreet.claims import Verdict, WalkParams
+from exactstreet.families import funnel_train, staircase
+from proofs.derivations.det_additive import M_sym, audit, ell, m_sym, zigzag_inequality
+
+from ._common import budget, load_instance, walk_streets
+from .funnels import t_funnel
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from line_streets import t_tower  # noqa: E402
+
+pytestmark = pytest.mark.claims
+
+
+def test_zigzag_inequality_cases():
+    z = zigzag_inequality()
+    assert z["toward_stage_1"] == 8 * M_sym + 2
+    assert z["toward_stage_2"] == 8 * M_sym
+    assert z["toward_stage_m_ge_3"] == 4
+    assert z["away_stage_1_worst"] == 0
+    # the away slack falls linearly in l, so its minimum over l <= a_m is at l = a_m
+    assert sp.diff(z["away_stage_m_ge_2"], ell) == -2
+    assert z["away_stage_m_ge_2_worst"] == 4
+    assert sp.simplify(z["away_stage_m_ge_2"].subs(ell, 0) - (3 * 2 ** (m_sym - 1) + 4)) == 0
+
+
+def _stages(n: int) -> list[Fraction]:
+    a = [Fraction(1), Fraction(3)]
+    while len(a) < n:
+        a.append(2 * a[-1])
+    return a[:n]
+
+
+@pytest.mark.parametrize("first_toward_t", [True, False])
+def test_zigzag_inequality_sweep(first_toward_t):
+    """Stop the zig-zag at 17 points of each of its first ten stages; at each, ``T - N`` must be
+    at most ``8M + 2`` (and at most ``8M - 2`` from stage 3 on)."""
+    T = N = M = Fraction(0)
+    for i, a in enumerate(_stages(10), 1):
+        toward = (i % 2 == 1) == first_toward_t
+        for j in range(1, 17):
+            part = a * j / 16
+            n = N + part if toward else N - part
+            mm = max(M, n)
+            assert T + part - n <= 8 * mm + 2, (i, j)
+            if i >= 3:
+                assert T + part - n <= 8 * mm - 2, (i, j)
+        T, N = T + a, N + a if toward else N - a
+        M = max(M, N)
+
+
+def _check(a, verdicts, name: str) -> None:
+    assert a.reached, a.notes
+    assert a.R1 and a.R2, a.notes              # proved lemmas: a failure is a bug
+    if a.A1 and a.A2:
+        assert a.Z, a.notes                    # the zig-zag inequality, given the sides
+    if a.A1 and a.A2 and a.A3:
+        assert a.conclusion, a.notes
+        status = "holds"
+    else:
+        status = "undecided"
+    verdicts.record(Verdict("det-ratio-9-additive-proof", status,
+                            f"{name}: hypotheses A1={a.A1} A2={a.A2} A3={a.A3}; "
+                            f"conclusion {a.conclusion}; per-funnel sketch "
+                            f"{a.sketch_per_funnel}"))
+
+
+CASES = [
+    ("funnel-train-2", lambda: funnel_train(2).street(), 1),
+    ("staircase-right", lambda: staircase(4).street(), 4),
+    ("staircase-left", lambda: staircase(4, side="left").street(), 4),
+    ("t-tower-3", lambda: t_tower(3), 16),
+    ("t-funnel-small", lambda: load_instance("det-ratio-9-t-funnel-small")[0].street(), 1),
+]
+
+
+@pytest.mark.parametrize(("name", "build", "unit"), CASES, ids=[c[0] for c in CASES])
+def test_audit_on_families(verdicts, name, build, unit):
+    _check(audit(build(), WalkParams(unit=unit)), verdicts, name)
+
+
+def test_the_sketchs_per_funnel_form_fails_but_the_theorem_holds(verdicts):
+    """T-funnel with ``g_l`` 5/2 and ``g_r`` 3/2 away: stage 3 reaches ``g_r``'s corner, the
+    funnel ends there, 4 units behind its best point, and ``T_f = 7.5 > 9 x_f + 2 = -11.5``;
+    the direct walk back pays for it: ``path = 11.6 <= 9 * 2.6 + 2``."""
+    a = audit(t_funnel("5/2", "3/2", "1/100", "1/10", 1, 1).street())
+    assert not a.sketch_per_funnel and a.conclusion
+    _check(a, verdicts, "t-funnel 5/2 3/2")
+
+
+@budget(8)
+@given(walk_streets())
+def test_audit_on_generated_streets(verdicts, inst):
+    _check(audit(inst.street()), verdicts, inst.family)
