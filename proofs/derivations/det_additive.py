@@ -33,7 +33,8 @@ lemmas and hypotheses move by move and funnel by funnel:
   funnel's best point (the point where ``N`` reached ``M``);
 * the sketch's per-funnel form ``T_f <= 9 x_f + 2u`` with ``x_f = D(start) - D(end)`` (false in
   general: reported, not required);
-* the conclusion ``path <= 9 SP + 2u F``.
+* the conclusion ``path <= 9 SP + 2u F``, and its sharper form ``path <= 9 SP + sum_f beta_f``,
+  ``beta_f = T_f - N_f - 8 M_f <= 2u`` (``<= -2u`` once a funnel reaches its third stage).
 
 Run ``python3 -m proofs.derivations.det_additive`` to print the inequality's cases.
 """
@@ -109,6 +110,8 @@ class Audit:
     A3: bool = True
     sketch_per_funnel: bool = True
     conclusion: bool = True
+    #: ``path <= 9 SP + sum_f beta_f`` with ``beta_f = T_f - N_f - 8 M_f`` (the sharper form)
+    refined: bool = True
     notes: list[str] = field(default_factory=list)
 
 
@@ -197,6 +200,8 @@ def audit(street: Any, params: Any = None, /) -> Audit:
             out.sketch_per_funnel = False
     F = rec.policy.state().funnels
     out.conclusion = sign(9 * walk.shortest_length + 2 * u * F - walk.length) >= 0
+    beta = sum((fa.T - fa.N - 8 * fa.M for fa in out.funnels), 0)
+    out.refined = sign(9 * walk.shortest_length + beta - walk.length) >= 0
     return out
 
 

@@ -76,7 +76,7 @@ def _check(a, verdicts, name: str) -> None:
     if a.A1 and a.A2:
         assert a.Z, a.notes                    # the zig-zag inequality, given the sides
     if a.A1 and a.A2 and a.A3:
-        assert a.conclusion, a.notes
+        assert a.conclusion and a.refined, a.notes
         status = "holds"
     else:
         status = "undecided"
@@ -107,6 +107,21 @@ def test_the_sketchs_per_funnel_form_fails_but_the_theorem_holds(verdicts):
     a = audit(t_funnel("5/2", "3/2", "1/100", "1/10", 1, 1).street())
     assert not a.sketch_per_funnel and a.conclusion
     _check(a, verdicts, "t-funnel 5/2 3/2")
+
+
+@pytest.mark.parametrize(("a", "at_scale"), [("1/10", False), ("1/4", True), ("1/2", True),
+                                             ("1", True)])
+def test_minimum_scale_corollary(verdicts, a, at_scale):
+    """A T-funnel whose corner ``g_l`` lies ``a`` from ``s``: the funnel ends in stage 2 with
+    ``M = a``; for ``a >= u/4``, ``beta <= 0`` and so ``path <= 9 SP`` (the dossier's
+    scale-``u`` form needs only a quarter of the unit); at ``a = 1/10`` both fail."""
+    from exactstreet.algebraic import sign
+
+    au = audit(t_funnel(a, 10, "1/100", "1/10", 1, 1).street())
+    _check(au, verdicts, f"t-funnel a={a}")
+    (fa,) = au.funnels
+    assert (sign(fa.T - fa.N - 8 * fa.M) <= 0) == at_scale
+    assert (sign(9 * au.shortest - au.path) >= 0) == at_scale
 
 
 @budget(8)
