@@ -131,15 +131,19 @@ def _D(street: Any, p: Any, sp_to_t: dict[int, Any]) -> tuple[Any, int | None]:
 
 
 def audit(street: Any, params: Any = None, /) -> Audit:
-    """The exact audit of the module docstring on the deterministic walk ``params`` describes
-    (default: the paper's parameters, oracle reading, arrival by the rules)."""
-    from exactstreet.algebraic import sign
+    """The exact audit of the module docstring on the walk ``params`` describes (default: the
+    deterministic strategy with the paper's parameters, oracle reading, arrival by the rules;
+    a randomized walk must fix its draw, ``eps`` and ``first``, and is audited with the unit
+    ``2^eps u``)."""
+    from exactstreet.algebraic import pow2, sign
     from exactstreet.claims import WalkParams, recorded_walk
     from exactstreet.sensor import MoveToTarget
 
     p = params or WalkParams()
     walk, rec = recorded_walk(street, p)
-    u = p.unit
+    # a randomized walk with a fixed draw: every funnel's stages are scaled by m = 2^eps, so
+    # the zig-zag inequality holds with m u in place of u (the same walk, another unit)
+    u = p.unit * (pow2(p.eps) if p.strategy == "randomized" and p.eps else 1)
     out = Audit(walk.reached, walk.length, walk.shortest_length, [])
     if not walk.reached:
         out.notes.append(f"walk did not reach t: {walk.outcome}")

@@ -128,3 +128,16 @@ def test_minimum_scale_corollary(verdicts, a, at_scale):
 @given(walk_streets())
 def test_audit_on_generated_streets(verdicts, inst):
     _check(audit(inst.street()), verdicts, inst.family)
+
+
+DRAWS = [(0, "left"), (Fraction(1, 2), "right"), (Fraction(1, 2), "left")]
+
+
+@pytest.mark.parametrize(("eps", "first"), DRAWS)
+@pytest.mark.parametrize(("name", "build", "unit"), CASES[:3], ids=[c[0] for c in CASES[:3]])
+def test_audit_randomized_draws(verdicts, name, build, unit, eps, first):
+    """The randomized strategy with a fixed draw ``(eps, X)`` is the deterministic one with the
+    unit ``2^eps u`` and first side ``X``: the same proof gives, for *every* draw,
+    ``path <= 9 SP + 2 * 2^eps u F <= 9 SP + 4u F`` (proofs/claims/rand-ratio-5.33.md)."""
+    p = WalkParams(strategy="randomized", eps=eps, first=first, unit=unit)
+    _check(audit(build(), p), verdicts, f"{name} eps={eps} first={first}")
