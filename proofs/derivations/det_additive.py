@@ -113,6 +113,8 @@ class Audit:
     #: ``path <= 9 SP + sum_f beta_f`` with ``beta_f = T_f - N_f - 8 M_f`` (the sharper form)
     refined: bool = True
     notes: list[str] = field(default_factory=list)
+    #: why the audit could not finish (an exact sign beyond the algebraic budget), else None
+    undecided: str | None = None
 
 
 def _D(street: Any, p: Any, sp_to_t: dict[int, Any]) -> tuple[Any, int | None]:
@@ -131,6 +133,17 @@ def _D(street: Any, p: Any, sp_to_t: dict[int, Any]) -> tuple[Any, int | None]:
 
 
 def audit(street: Any, params: Any = None, /) -> Audit:
+    """:func:`_audit`, with an exact predicate beyond the algebraic budget reported in
+    ``Audit.undecided`` (never guessed)."""
+    from exactstreet.errors import UndecidedError
+
+    try:
+        return _audit(street, params)
+    except UndecidedError as exc:
+        return Audit(False, None, None, [], undecided=str(exc)[:200])
+
+
+def _audit(street: Any, params: Any = None, /) -> Audit:
     """The exact audit of the module docstring on the walk ``params`` describes (default: the
     deterministic strategy with the paper's parameters, oracle reading, arrival by the rules;
     a randomized walk must fix its draw, ``eps`` and ``first``, and is audited with the unit

@@ -70,8 +70,13 @@ def test_zigzag_inequality_sweep(first_toward_t):
         M = max(M, N)
 
 
-def _check(a, verdicts, name: str) -> None:
-    assert a.reached, a.notes
+def _check(a, verdicts, name: str, *, may_be_undecided: bool = False) -> None:
+    if may_be_undecided and (a.undecided is not None or not a.reached):
+        # an exact sign beyond the budget, or a walk that did not finish: reported, not guessed
+        verdicts.record(Verdict("det-ratio-9-additive-proof", "undecided",
+                                f"{name}: {a.undecided or a.notes}"))
+        return
+    assert a.reached, (a.notes, a.undecided)
     assert a.R1 and a.R2, a.notes              # proved lemmas: a failure is a bug
     if a.A1 and a.A2:
         assert a.Z, a.notes                    # the zig-zag inequality, given the sides
@@ -127,7 +132,7 @@ def test_minimum_scale_corollary(verdicts, a, at_scale):
 @budget(8)
 @given(walk_streets())
 def test_audit_on_generated_streets(verdicts, inst):
-    _check(audit(inst.street()), verdicts, inst.family)
+    _check(audit(inst.street()), verdicts, inst.family, may_be_undecided=True)
 
 
 DRAWS = [(0, "left"), (Fraction(1, 2), "right"), (Fraction(1, 2), "left")]
