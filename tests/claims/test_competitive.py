@@ -112,6 +112,7 @@ def test_every_level_adds_the_same_exact_length_slow(verdicts, e):
             assert sign(ell - 9 * sig) < 0 < sign(ell - 8 * sig)  # grows only for c < 8.2
             ws = [_walk(k, e, arrival)[0] for k in (1, 2, 3)]
             assert all(sign(b.length - a.length - ell) == 0
+                       and sign(b.shortest_length - a.shortest_length - sig) == 0
                        for a, b in zip(ws, ws[1:], strict=False))
             continue
         _check_levels(e, 5, arrival, verdicts)
