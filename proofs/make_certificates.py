@@ -40,8 +40,8 @@ def _params(d: dict[str, Any]) -> Any:
 
 
 def main() -> int:
-    from exactstreet.claims import decide
     from exactstreet.builders import instance_from_json
+    from exactstreet.claims import decide
 
     try:
         from exactstreet import certificates

@@ -26,9 +26,9 @@ def _params_json(params: Any) -> dict[str, Any]:
 
 def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str,
           decision: Any = None) -> None:
+    from exactstreet.builders import instance_to_json
     from exactstreet.claims import scope_of
     from exactstreet.cli.common import write_atomic  # nothing half-written on disk
-    from exactstreet.builders import instance_to_json
 
     INSTANCES.mkdir(parents=True, exist_ok=True)
     data = instance_to_json(inst)
@@ -65,8 +65,8 @@ STAIRCASE = {"vertices": [[-1, -1], [-2, -1], [-2, 0], [-3, 0], [-3, 1], [-4, 1]
 
 
 def identify_staircase() -> None:
-    from exactstreet.claims import WalkParams, decide
     from exactstreet.builders import instance_from_json
+    from exactstreet.claims import WalkParams, decide
 
     inst = instance_from_json(STAIRCASE, "degenerate-staircase")
     note = ("two L gaps on one ray from s (a collinear group): the sensor-only readings name the "
@@ -86,8 +86,8 @@ REPLACED = {"vertices": [["5/2", "-8"], ["-17/2", "-16"], ["7/3", "-1/6"], ["7/2
 
 
 def update_rules_replaced() -> None:
-    from exactstreet.claims import WalkParams, decide
     from exactstreet.builders import instance_from_json
+    from exactstreet.claims import WalkParams, decide
 
     inst = instance_from_json(REPLACED, "replaced-g_r")
     p = WalkParams(reading="oracle")
@@ -120,9 +120,9 @@ def staircase_arrival() -> None:
     """The arrival rule (docs/policies.md): on the rising staircase the paper's rule 1 keeps
     one funnel (det-ratio-9 holds, ratio 4.009), restart-on-arrival starts one per nose and
     refutes it (ratio 11.59): a refutation of the variant, not of the paper."""
+    from exactstreet.builders import StreetInstance
     from exactstreet.claims import WalkParams, decide
     from exactstreet.families import STAIRCASE_FIGURE, staircase
-    from exactstreet.builders import StreetInstance
 
     fig = STAIRCASE_FIGURE
     b = staircase(fig["steps"], mouth=fig["mouth"], pocket=fig["pocket"])
@@ -137,8 +137,8 @@ def staircase_arrival() -> None:
 
 
 def recompute(name: str, claim: str, params: Any, note: str) -> None:
-    from exactstreet.claims import decide
     from exactstreet.builders import instance_from_json
+    from exactstreet.claims import decide
 
     inst = instance_from_json(json.loads((INSTANCES / f"{name}.json").read_text()), name)
     v = decide(inst.street(), claim, params).verdict
