@@ -12,7 +12,8 @@ otherwise stay on the result whatever the user's umask).
 Output paths (:func:`check_output_path`; ``docs/cli.md``): the parent directory of an output
 must exist; exactstreet creates no directory except its own output directory
 (:data:`DEFAULT_OUTPUT_DIR`, one level, in an existing directory), so a mistyped path is refused
-instead of growing a tree.
+instead of growing a tree.  An output *directory* (``search --out``, :func:`check_output_dir`)
+is created itself, one level; its parent must exist.
 
 Strict JSON (:func:`strict_json_loads`): an object with a repeated key is refused (Python's
 ``json`` keeps the last value silently, so ``"s": 0 ... "s": 1`` would mean ``s = 1`` with no
@@ -30,8 +31,8 @@ from typing import Any
 
 from .errors import InputError
 
-__all__ = ["DEFAULT_OUTPUT_DIR", "DuplicateKeyError", "check_output_path", "current_umask",
-           "strict_json_loads", "write_atomic"]
+__all__ = ["DEFAULT_OUTPUT_DIR", "DuplicateKeyError", "check_output_dir", "check_output_path",
+           "current_umask", "strict_json_loads", "write_atomic"]
 
 #: The one directory exactstreet creates when missing: where ``certify`` writes by default.
 DEFAULT_OUTPUT_DIR = "exactstreet-out"
@@ -116,6 +117,36 @@ def check_output_path(path: str | os.PathLike[str], option: str, *,
                          f"{DEFAULT_OUTPUT_DIR}/; create it first)", field=option)
     if not parent.is_dir():
         raise InputError(f"{option} {target}: {parent} is not a directory", field=option)
+    return target
+
+
+def check_output_dir(path: str | os.PathLike[str], option: str, *,
+                     create: bool = False) -> Path:
+    """Check that ``path`` can be an output *directory* of option ``option`` (``search
+    --out``; ``docs/cli.md``): the directory itself is the output, so it may be missing and is
+    then created -- one level, never its parents -- but its parent must exist.
+
+    Refused with an :class:`InputError` (exit 2) naming the option: a path that exists and is
+    not a directory, a parent that does not exist or is not a directory.  ``create=True`` makes
+    the directory (callers check first without it, before any work).
+    """
+    target = Path(path)
+    parent = target.parent
+    if target.exists() and not target.is_dir():
+        raise InputError(f"{option} {target}: is not a directory", field=option)
+    if not target.exists():
+        if not parent.exists():
+            raise InputError(f"{option} {target}: the directory {parent} does not exist "
+                             "(exactstreet creates the run directory itself, one level, "
+                             "never its parents; create it first)", field=option)
+        if not parent.is_dir():
+            raise InputError(f"{option} {target}: {parent} is not a directory", field=option)
+        if create:
+            try:
+                target.mkdir(exist_ok=True)  # one level: a missing parent is an error
+            except OSError as exc:
+                raise InputError(f"{option} {target}: cannot create the directory: "
+                                 f"{exc.strerror or exc}", field=option) from None
     return target
 
 

@@ -11,6 +11,7 @@ import pytest
 
 from exactstreet.checker import check
 from exactstreet.claims import WalkParams, decide
+from exactstreet.errors import InputError
 from exactstreet.rational import Q
 from exactstreet.search import (
     CheckpointError,
@@ -132,6 +133,48 @@ def test_corrupt_journal_names_file_and_line(tmp_path):
     j.write_text("\n".join(lines) + "\n")
     with pytest.raises(CheckpointError, match=r"journal.jsonl: line 2 is not JSON"):
         RunStore(tmp_path).load()
+
+
+def test_a_repeated_key_in_a_journal_line_is_refused_naming_it(tmp_path):
+    _street_check_run(tmp_path, budget=2)
+    j = tmp_path / "journal.jsonl"
+    lines = j.read_text().splitlines()
+    # a lax reader keeps the last "indices" ([0], matching the results) without a word
+    lines[1] = '{"indices": [7], ' + lines[1][1:]
+    j.write_text("\n".join(lines) + "\n")
+    with pytest.raises(CheckpointError, match=r"journal.jsonl: line 2: indices: the key "
+                                              r"'indices' appears twice"):
+        RunStore(tmp_path).load()
+
+
+def test_the_run_directory_is_made_one_level_and_its_parent_must_exist(tmp_path):
+    with pytest.raises(InputError, match=r"--out .*missing/o: the directory .*missing does "
+                                         r"not exist"):
+        _street_check_run(tmp_path / "missing" / "o", budget=1)
+    assert not (tmp_path / "missing").exists()  # nothing grown
+    (tmp_path / "f").write_text("")
+    with pytest.raises(InputError, match=r"--out .*f: is not a directory"):
+        _street_check_run(tmp_path / "f", budget=1)
+    s = _street_check_run(tmp_path / "o", budget=1)
+    assert s.evaluated == 1 and (tmp_path / "o" / "counterexamples").is_dir()
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077])
+def test_files_are_written_with_the_umask(tmp_path, cx_result, umask):
+    old = os.umask(umask)
+    try:
+        st = RunStore(tmp_path / "o")
+        st.create({"claim": "det-ratio-9", "seed": 0})
+        written = st.record([CX_INDEX], [cx_result])
+    finally:
+        os.umask(old)
+    cx = tmp_path / "o" / "counterexamples"
+    assert len(written) == 1 and len(list(cx.iterdir())) == 2
+    for p in [tmp_path / "o" / "journal.jsonl", *cx.iterdir()]:
+        assert os.stat(p).st_mode & 0o777 == 0o666 & ~umask, p
+    for d in (tmp_path / "o", cx):
+        assert os.stat(d).st_mode & 0o777 == 0o777 & ~umask, d
+    assert not [p for p in cx.iterdir() if p.name.endswith(".tmp")]
 
 
 class _FullDisk(Disk):
@@ -322,7 +365,8 @@ def test_results_not_matching_their_indices_are_refused(tmp_path):
         RunStore(tmp_path).load()
 
 
-@pytest.mark.parametrize("damage", ["delete instance", "delete certificate", "garble instance"])
+@pytest.mark.parametrize("damage", ["delete instance", "delete certificate", "garble instance",
+                                    "repeat a key in the certificate"])
 def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, damage):
     cfg = SearchConfig("det-ratio-9", seed=0, budget=CX_INDEX + 1, **FAST)
     s = run_search(cfg, InlineExecutor(), tmp_path)
@@ -330,9 +374,12 @@ def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, da
     cx = tmp_path / "counterexamples"
     files = {p.name: p.read_bytes() for p in cx.iterdir()}
     inst = next(n for n in files if not n.endswith(".cert.json"))
-    victim = cx / (inst if damage != "delete certificate" else inst[:-5] + ".cert.json")
+    victim = cx / (inst if "certificate" not in damage else inst[:-5] + ".cert.json")
     if damage.startswith("delete"):
         victim.unlink()
+    elif damage.startswith("repeat"):
+        # valid JSON to a lax reader, which would keep the second value without a word
+        victim.write_text('{"format": "not-a-certificate",' + victim.read_text()[1:])
     else:
         victim.write_text('{"vertices": [')
     st = RunStore(tmp_path)
@@ -340,6 +387,8 @@ def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, da
     assert len(st.kept) == 1  # load only finds the fault; repair withdraws the candidate
     notes = st.repair()
     assert len(notes) == 1 and victim.name in notes[0] and f"candidate {CX_INDEX}" in notes[0]
+    if damage.startswith("repeat"):
+        assert "the key 'format' appears twice" in notes[0], notes[0]
     assert not st.kept and CX_INDEX not in st.done
     # the summary does not count the lost file before it is written again; the resume does
     # write it again, the same bytes (a result is a function of seed and index)

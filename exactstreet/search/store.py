@@ -15,11 +15,12 @@ are written (atomically: temporary file, fsync, rename) *before* its journal lin
 journal line names files that exist; a kill between the two re-evaluates the batch on
 ``--resume`` (same seed, same result, the same files rewritten).
 
-Reading (``load``): a line that is not JSON or not a journal object is an error naming the file
-and the line (:class:`CheckpointError`), and so is a candidate recorded twice (two ``batch``
-lines, or one line, naming the same index: the loop never writes that, so the journal was edited
-or two journals were joined, and which record is right cannot be told).  Two faults have a
-repair: ``load`` finds and reports them, ``repair`` (what ``--resume`` calls once the
+Reading (``load``): a line that is not JSON, repeats a key in an object
+(:func:`~exactstreet.files.strict_json_loads`), or is not a journal object is an error naming
+the file and the line (:class:`CheckpointError`), and so is a candidate recorded twice (two
+``batch`` lines, or one line, naming the same index: the loop never writes that, so the journal
+was edited or two journals were joined, and which record is right cannot be told).  Two faults
+have a repair: ``load`` finds and reports them, ``repair`` (what ``--resume`` calls once the
 run's settings match) mends them and says so in ``notes``:
 
 * a *last* line without its newline is what a kill in the middle of ``write`` leaves: the file
@@ -28,9 +29,10 @@ run's settings match) mends them and says so in ``notes``:
   repair the tail is ignored in memory and appending is refused, since a record written onto
   the partial line would make the line after it unreadable;
 * a counterexample file (``.json`` or ``.cert.json``) named by the journal that is missing or
-  not JSON: a ``{"type": "void", "indices": [i], "reason"}`` line withdraws candidate ``i`` (the
-  smallest index of that canonical form), so it is not counted and is evaluated again, which
-  writes the same files again (the result is a function of the seed and the index).
+  not JSON (a repeated key counts as not JSON, the note naming it): a ``{"type": "void",
+  "indices": [i], "reason"}`` line withdraws candidate ``i`` (the smallest index of that
+  canonical form), so it is not counted and is evaluated again, which writes the same files
+  again (the result is a function of the seed and the index).
 
 A full disk (``ENOSPC``) or any other ``OSError`` while writing becomes :class:`StoreError`
 with the path; files already written stay (nothing is deleted).
@@ -46,6 +48,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ExactStreetError, InputError
+from ..files import DuplicateKeyError, check_output_dir, strict_json_loads, write_atomic
 
 __all__ = ["CheckpointError", "Disk", "RunStore", "StoreError"]
 
@@ -65,19 +68,8 @@ class Disk:
     """The two writes a store makes; tests replace it to simulate a full disk."""
 
     def write_atomic(self, path: Path, text: str) -> None:
-        tmp = path.with_name(f".{path.name}.tmp")
-        try:
-            with open(tmp, "w", encoding="utf-8") as fh:
-                fh.write(text)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, path)
-        except BaseException:
-            try:
-                os.unlink(tmp)
-            except FileNotFoundError:
-                pass
-            raise
+        # the shared writer: a unique temporary file, fsynced, renamed, mode 0o666 & ~umask
+        write_atomic(path, text)
 
     def append_line(self, path: Path, line: str) -> None:
         with open(path, "a", encoding="utf-8") as fh:
@@ -138,8 +130,11 @@ class RunStore:
         if self.journal.exists():
             raise InputError(f"{self.journal}: a search already ran here; continue it with "
                              f"--resume or choose another --out", field="--out")
+        # the run directory one level (its parent must exist: docs/cli.md, output files), then
+        # its counterexamples/ in it; never mkdir(parents=True), which grows a mistyped path
+        check_output_dir(self.out, "--out", create=True)
         try:
-            self.cx_dir.mkdir(parents=True, exist_ok=True)
+            self.cx_dir.mkdir(exist_ok=True)
         except OSError as exc:
             raise StoreError(_describe_os_error(exc, self.cx_dir)) from None
         self.header = {"type": "header", "version": VERSION, **header}
@@ -166,7 +161,10 @@ class RunStore:
         body = text.split("\n")[:-1]
         for no, line in enumerate(body, start=1):
             try:
-                obj = json.loads(line)
+                obj = strict_json_loads(line)
+            except DuplicateKeyError as exc:
+                # which of the two values the run meant cannot be told: refused, not guessed
+                raise CheckpointError(f"{path}: line {no}: {exc}", field="--resume") from None
             except json.JSONDecodeError as exc:
                 raise CheckpointError(f"{path}: line {no} is not JSON ({exc.msg})",
                                       field="--resume") from None
@@ -197,9 +195,13 @@ class RunStore:
             bad = []
             for name in (f"{stem}.json", f"{stem}.cert.json"):
                 try:
-                    json.loads((self.cx_dir / name).read_text(encoding="utf-8"))
+                    strict_json_loads((self.cx_dir / name).read_text(encoding="utf-8"))
                 except FileNotFoundError:
                     bad.append(f"{self.cx_dir / name} is missing")
+                except DuplicateKeyError as exc:
+                    # edited by hand: rewritten like an unreadable one (the result is a
+                    # function of seed and index), the note naming the key
+                    bad.append(f"{self.cx_dir / name} is not readable JSON ({exc})")
                 except (OSError, UnicodeDecodeError, json.JSONDecodeError):
                     bad.append(f"{self.cx_dir / name} is not readable JSON")
             if bad:
@@ -222,7 +224,7 @@ class RunStore:
                          f"writing it); the partial record ({dropped} bytes) was dropped from "
                          f"the file and its batch runs again")
         try:
-            self.cx_dir.mkdir(parents=True, exist_ok=True)
+            self.cx_dir.mkdir(exist_ok=True)  # the run directory exists: its journal was read
         except OSError as exc:
             raise StoreError(_describe_os_error(exc, self.cx_dir)) from None
         for i, why in self._bad_files:
