@@ -236,6 +236,14 @@ def test_unreadable(tmp_path, capsys):
     ["walk", "funnel", "--unit", "\u0662"], ["expect", "funnel", "--tol", "\uff11/9"],
     ["expect", "funnel", "--time-limit", "\uff11"], ["move", "funnel", "--from", "v0",
                                                        "--toward", "\u0662"],
+    ["search", "--claim", "street-check", "--budget", "\u0662"],
+    ["search", "--claim", "street-check", "--seed", "\uff11"],
+    ["search", "--claim", "street-check", "--workers", "\u0662"],
+    ["search", "--claim", "street-check", "--batch", "\uff11"],
+    ["search", "--claim", "street-check", "--climb", "\u0662"],
+    ["search", "--claim", "street-check", "--budget", "0", "--time", "\u0662"],
+    ["search", "--claim", "street-check", "--budget", "0", "--time", "nan"],
+    ["search", "--claim", "street-check", "--budget", "1", "--out", "/nonexistent/dir/run"],
 ])
 def test_usage_errors(capsys, argv):
     assert main(argv) == 2

@@ -2,30 +2,52 @@
 ``docs/claims.md``, writing each one at once as an instance and a certificate.
 
 Based on: :mod:`exactstreet.search` (candidate stream, guided search, minimiser, checkpoint,
-executors).  Output and exit codes are listed in ``docs/search.md``:
+executors).  Output and exit codes are listed in ``docs/search.md`` (the table of
+``docs/cli.md``, the first that applies):
 
-* 0 — the run completed (budget, or time limit) and found no counterexample;
-* 1 — the run completed and found counterexamples (the claim is refuted on them);
-* 2 — bad input or usage: an unknown claim id, a bad option, an unreadable checkpoint;
+* 2 — bad input or usage: an unknown claim id, a bad option, an ``--out`` whose parent
+  directory is missing, an unreadable checkpoint (nothing searched);
+* 130 / 143 — interrupted by SIGINT / SIGTERM; resume with ``--resume``;
 * 4 — the run did not complete: a batch failed (a worker died twice) or a write failed (a full
   disk); everything written is kept and ``--resume`` continues;
-* 130 / 143 — interrupted by SIGINT / SIGTERM; resume with ``--resume``.
+* 1 — the run completed and counterexamples were written (the claim is refuted on them);
+* 3 — the run completed, no counterexample, and some candidates were undecided: one line
+  ``exactstreet: undecided: ...`` per reason on standard error;
+* 0 — the run completed (budget, or time limit), no counterexample, every candidate decided.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from typing import Any
 
+from ..files import check_output_dir
 from ..search import EXECUTORS, SearchConfig, SearchSummary, make_executor, run_search
 from ..search.objectives import SEARCH_CLAIMS, check_search_claim
-from .common import EXIT_NOT_STREET, EXIT_OK, emit_json
+from .common import EXIT_NOT_STREET, EXIT_OK, EXIT_UNDECIDED, emit_json, integer, report_undecided
 
-__all__ = ["EXIT_INCOMPLETE", "format_summary", "register", "run"]
+__all__ = ["EXIT_INCOMPLETE", "format_summary", "register", "run", "seconds", "undecided_lines"]
 
 #: The run did not complete (failed batches, a write error); results so far are kept.
 EXIT_INCOMPLETE = 4
+
+#: a decimal number in ASCII digits (``float`` alone also reads ``"\u0662"`` as 2, "inf", "nan")
+_DECIMAL = re.compile(r"\+?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?")
+
+
+def seconds(text: str) -> float:
+    """An ``argparse`` type for ``--time``: a positive finite number of seconds, in ASCII digits.
+
+    A wall-clock limit, the one float option: it decides when to stop submitting, never a
+    verdict."""
+    t = text.strip()
+    value = float(t) if t.isascii() and _DECIMAL.fullmatch(t) else 0.0
+    if not 0.0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(
+            f"expected a positive finite number of seconds in digits 0-9, got {text!r}")
+    return value
 
 
 def register(sub: Any) -> None:
@@ -37,12 +59,12 @@ def register(sub: Any) -> None:
                     "instance and a certificate. Ctrl-C or kill loses nothing already found; "
                     f"--resume continues. Claims: {', '.join(SEARCH_CLAIMS)}.")
     p.add_argument("--claim", required=True, metavar="ID", help="claim id (docs/claims.md)")
-    p.add_argument("--budget", type=int, default=None, metavar="N",
+    p.add_argument("--budget", type=integer, default=None, metavar="N",
                    help="evaluate candidates 0..N-1 (same results for any executor)")
-    p.add_argument("--time", type=float, default=None, metavar="S",
+    p.add_argument("--time", type=seconds, default=None, metavar="S",
                    help="stop submitting after S seconds (default 60 when no --budget)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="candidate stream seed")
-    p.add_argument("--workers", type=int, default=1, metavar="K", help="parallel workers")
+    p.add_argument("--seed", type=integer, default=0, metavar="S", help="candidate stream seed")
+    p.add_argument("--workers", type=integer, default=1, metavar="K", help="parallel workers")
     p.add_argument("--executor", choices=EXECUTORS, default="local",
                    help="local process pool (default), dask.distributed or ray")
     p.add_argument("--scheduler", default=None, metavar="ADDR",
@@ -50,8 +72,8 @@ def register(sub: Any) -> None:
     p.add_argument("--out", default="search-out", metavar="DIR",
                    help="checkpoint and counterexample directory (default: search-out)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
-    p.add_argument("--batch", type=int, default=1, metavar="B", help="candidates per task")
-    p.add_argument("--climb", type=int, default=24, metavar="N",
+    p.add_argument("--batch", type=integer, default=1, metavar="B", help="candidates per task")
+    p.add_argument("--climb", type=integer, default=24, metavar="N",
                    help="guided search: up to N hill-climbing moves from each drawn candidate "
                         "on the claim's margin (claims with one; 0: random draws only)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -111,6 +133,17 @@ def format_summary(s: SearchSummary, out: str) -> list[str]:
     return lines
 
 
+def undecided_lines(s: SearchSummary, *, shown: int = 5) -> list[str]:
+    """One reason per kind of undecided candidate, in full, with the candidates it concerns
+    (the first ``shown`` of them): what goes after ``exactstreet: undecided:``."""
+    out = []
+    for why, indices in sorted(s.undecided_reasons.items(), key=lambda kv: kv[1][0]):
+        first = ", ".join(map(str, indices[:shown]))
+        more = f" and {len(indices) - shown} more" if len(indices) > shown else ""
+        out.append(f"candidate{'s' * (len(indices) != 1)} {first}{more}: {why}")
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
     check_search_claim(args.claim)
     if args.workers < 1:
@@ -124,6 +157,8 @@ def run(args: argparse.Namespace) -> int:
         from ..errors import InputError
 
         raise InputError(f"--climb must be at least 0, got {args.climb}", field="--climb")
+    # before any work (an executor may start a cluster): the run directory's parent must exist
+    check_output_dir(args.out, "--out")
     cfg = SearchConfig(args.claim, seed=args.seed, budget=args.budget, time_limit=time_limit,
                        batch=args.batch, climb_steps=args.climb)
     executor = make_executor(args.executor, args.workers, args.scheduler)
@@ -137,6 +172,7 @@ def run(args: argparse.Namespace) -> int:
                    "refuted": s.refuted, "undecided": s.undecided, "failed": s.failed,
                    "written": s.written, "seconds": f"{s.seconds:.3f}", "ending": s.ending,
                    "files": s.files, "notes": s.notes, "error": s.error, "out": args.out,
+                   "undecided_reasons": s.undecided_reasons,
                    "best_margin": None if s.best_margin is None else
                    {"tier": s.best_margin[0], "margin": s.best_margin[1],
                     "candidate": s.best_margin[2]}})
@@ -156,7 +192,14 @@ def run(args: argparse.Namespace) -> int:
         print(f"exactstreet: error: {s.failed} candidates failed (a worker died twice); the "
               f"run is incomplete; --resume --out {args.out} tries them again", file=sys.stderr)
         return EXIT_INCOMPLETE
-    return EXIT_NOT_STREET if s.written else EXIT_OK
+    if s.written:
+        # a counterexample stands whatever the undecided rest does (docs/cli.md: 1 before 3)
+        return EXIT_NOT_STREET
+    if s.undecided:
+        for line in undecided_lines(s):
+            report_undecided(line)
+        return EXIT_UNDECIDED
+    return EXIT_OK
 
 
 

@@ -79,6 +79,8 @@ class SearchSummary:
     span: str = ""
     #: the largest margin reached (claims with one): ``(tier, decimal text, index)``
     best_margin: tuple[int, str, int] | None = None
+    #: why candidates were left undecided: reason (in full) -> their indices, ascending
+    undecided_reasons: dict[str, list[int]] = field(default_factory=dict)
 
 
 def _batches(cfg: SearchConfig, done: set[int], failed: set[int]) -> Iterator[list[int]]:
@@ -132,6 +134,8 @@ def _summarise(store: RunStore, s: SearchSummary) -> None:
             s.refuted += 1
         else:
             s.undecided += 1
+            why = str(r.get("detail") or f"status {st!r}, no reason recorded")
+            s.undecided_reasons.setdefault(why, []).append(int(r["index"]))
         o = str(r.get("origin", "?"))
         s.origins[o] = s.origins.get(o, 0) + 1
         m = r.get("margin")
@@ -140,6 +144,8 @@ def _summarise(store: RunStore, s: SearchSummary) -> None:
             key = (int(m[0]), Fraction(m[1]))
             if s.best_margin is None or key > (s.best_margin[0], Fraction(s.best_margin[1])):
                 s.best_margin = (int(m[0]), str(m[1]), int(r["index"]))
+    for indices in s.undecided_reasons.values():
+        indices.sort()
     s.written = len(store.kept)
     s.failed = len(store.failed)
     if store.done:
