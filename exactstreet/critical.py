@@ -129,7 +129,12 @@ def bitangent_lines(polygon: Polygon) -> list[CriticalLine]:
     for i, u in enumerate(reflex):
         for w in reflex[i + 1:]:
             if _joined_by_straight_chain(polygon, u, w):
-                continue  # joined by an edge: its complements are that edge's inflection rays
+                # joined by an edge, possibly split by straight-angle vertices (u, flat, w on
+                # x = 3 in tests/test_critical.py::FLAT_STEP): a degenerate same-side bitangent
+                # by the letter of the definition, but its complements are that edge's
+                # inflection rays, listed once as those; a flat vertex changes neither the
+                # region nor the sensor, so it must not change the lines (docs/semantics.md §4)
+                continue
             tu = _tangent_side(polygon, u, w)
             if tu is None:
                 continue

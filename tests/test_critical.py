@@ -10,7 +10,10 @@ Reference (shares no code with :mod:`exactstreet.critical`):
   sensor must see ``r`` as a gap (DESIGN 2.3: on an inflection ray the gap still exists, seen
   along its edge).
 * **bitangent complements**: for every ordered pair ``(u, w)`` of reflex vertices not joined by
-  an edge, the ray beyond ``u`` away from ``w``, when it starts into the polygon; it is a
+  an edge (an edge split by straight-angle vertices is one edge: the region, the sensor and so
+  the events are the same without those vertices, and the pair's complements are that edge's
+  inflection rays, listed once, as inflection rays; see ``docs/semantics.md`` section 4), the
+  ray beyond ``u`` away from ``w``, when it starts into the polygon; it is a
   complement iff at the midpoint ``x`` of ``u`` and ``end`` the sensor sees ``u`` *and* ``w`` as
   gaps on one ray (``x``, ``u``, ``w`` collinear: ``u`` tangent, ``w`` tangent, ``uw`` inside).
   ``same-side`` iff their labels agree; ``degenerate`` iff a neighbour of ``u`` or ``w`` lies on
@@ -42,6 +45,12 @@ SAW = [(0, 0), (13, 0), (13, 4), (11, 2), (9, 4), (7, 2), (4, 2), (0, 5)]
 ALONG = [(0, 0), (2, 0), (4, 2), (4, 0), (8, 0), (8, 6), (6, 4), (4, 6), (0, 6)]
 
 
+# reflex (3, 3) and (3, 1) joined by the edge x = 3 split by the straight-angle vertex (3, 2):
+# the pair satisfies the letter of the bitangent definition (mutually visible, tangent at both,
+# same side), but its complements are the edge's inflection rays (hypothesis 6.177 found it)
+FLAT_STEP = [(5, -1), (5, 5), (-4, 5), (-4, 3), (3, 3), (3, 2), (3, 1), (0, 1), (0, -1)]
+
+
 def _q(p):
     return (Q(p[0].numerator, p[0].denominator), Q(p[1].numerator, p[1].denominator))
 
@@ -71,6 +80,22 @@ def _reflex_ref(V):
     return out
 
 
+def _joined_by_an_edge_ref(V, u, w):
+    """Whether one boundary chain from ``u`` to ``w`` has only straight-angle vertices inside
+    (exact orientation of each inner corner), i.e. ``u w`` is one edge of the region."""
+    n = len(V)
+    for step in (1, -1):
+        k = (u + step) % n
+        while k != w:
+            a, b, c = _fp(V[k - 1]), _fp(V[k]), _fp(V[(k + 1) % n])
+            if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) != 0:
+                break
+            k = (k + step) % n
+        if k == w:
+            return True
+    return False
+
+
 def critical_ref(P):
     """The reference set of critical rays, as comparable tuples (internal indices)."""
     V, n = P.vertices, P.n
@@ -86,7 +111,7 @@ def critical_ref(P):
             out.add(("inflection", (r, q), V[r], d, end, exit_, None, False))
     for u in reflex:
         for w in reflex:
-            if u == w or (u - w) % n in (1, n - 1):
+            if u == w or _joined_by_an_edge_ref(V, u, w):
                 continue
             d = (V[u][0] - V[w][0], V[u][1] - V[w][1])
             end, exit_, out_param = _ray_ends_ref(pts, V[u], d)
@@ -233,6 +258,7 @@ def test_alternatives_critical_lines_streets(inst):
 @SETTINGS
 @given(degenerate_streets())
 @example(StreetInstance(tuple((Q(x), Q(y)) for x, y in SAW), 0, 1, "saw"))
+@example(StreetInstance(tuple((Q(x), Q(y)) for x, y in FLAT_STEP), 8, 2, "flat-step"))
 def test_alternatives_critical_lines_degenerate(inst):
     _assert_agrees(_poly(inst))
 
@@ -243,7 +269,33 @@ def test_alternatives_critical_lines_any_polygon(pts):
     _assert_agrees(Polygon.from_points(pts))
 
 
-@pytest.mark.parametrize("pts", [L_TURN, MERGE, SPIKES, SAW, ALONG])
+def test_edge_split_by_a_flat_vertex_is_one_edge():
+    # a degenerate same-side bitangent along an edge: the pair (3, 3)-(3, 1) is joined by the
+    # edge x = 3 through the flat vertex (3, 2), so, as for two reflex vertices joined by one
+    # edge, its complements are the edge's inflection rays and are listed once, as those.  On
+    # the ray beyond (3, 3) the robot sees both gaps on one ray; crossing it, the gap at (3, 3)
+    # is replaced by the one at (3, 1): a split and a disappearance, both explained by that
+    # inflection ray (the world reads an inflection ray along an edge between two reflex
+    # vertices as the degenerate bitangent; docs/semantics.md sections 4 and 7)
+    from exactstreet.events import motion_events
+
+    P = Polygon.from_points(FLAT_STEP)
+    lines = critical_lines(P)
+    assert {c.vertices for c in lines} == {(4, 5), (4, 3), (6, 7), (6, 5)}
+    assert all(c.kind == "inflection" for c in lines)
+    _assert_agrees(P)
+    at = {(Q(29, 10), 4): {4}, (3, 4): {4, 6}, (Q(31, 10), 4): {6}}
+    for x, gaps in at.items():
+        assert {g.vertex for g in sense_gaps(P, x).gaps} == gaps, x
+    inst = StreetInstance(tuple((Q(a), Q(b)) for a, b in FLAT_STEP), 8, 2, "flat-step")
+    motion = motion_events(inst.street(), (Q(1), Q(4)), 1)  # crosses x = 3 at (3, 9/2)
+    got = [(ep.point, ev.kind, ev.vertices, ev.line.kind, ev.line.vertices)
+           for ep, ev in motion.events()]
+    assert got == [((3, Q(9, 2)), "split", (4, 6), "inflection", (4, 5)),
+                   ((3, Q(9, 2)), "disappearance", (4,), "inflection", (4, 5))]
+
+
+@pytest.mark.parametrize("pts", [L_TURN, MERGE, SPIKES, SAW, ALONG, FLAT_STEP])
 def test_reversal_maps_lines_to_the_same_rays(pts):
     """Clockwise input: the same rays (as point sets), internal indices renumbered."""
     a = Polygon.from_points(pts)
