@@ -1,7 +1,23 @@
-"""Hypothesis settings profiles (STYLE.md item 10) and the claims verdict table.
+"""Hypothesis settings profiles (STYLE.md item 10), the slow switch and the claims verdict table.
 
-Profiles: ``ci`` (default: fast, derandomized, no database, so CI is deterministic and never
-relies on ``.hypothesis/``) and ``deep`` (long runs), chosen by ``HYPOTHESIS_PROFILE``.
+Profiles, chosen by ``HYPOTHESIS_PROFILE`` (``docs/testing.md``):
+
+* ``ci`` (the default): derandomized, no database, so a run is deterministic and never relies on
+  ``.hypothesis/``; **no shrink phase**, so a failing property fails fast: it is reported as
+  first drawn (the same example every run, with the blob to reproduce it), not after minutes of
+  shrinking (hypothesis 6.177 once spent over five minutes shrinking one street).  Re-run the
+  test under ``dev`` to get it shrunk.
+* ``deep``: random, shrinks, and every budget is 25 times the ``ci`` one (the default
+  ``max_examples`` 2500 instead of 100, and each test's stated count scaled by
+  ``tests/profiles.py::n_examples``).
+* ``dev``: the ``ci`` counts, random, shrinks: for reproducing and shrinking a failure.
+
+Every explicit ``max_examples`` in the tests goes through ``tests/profiles.py`` (``n_examples(n)``
+or ``budget(n)``), never a literal, so ``deep`` is deeper everywhere.
+
+Slow checks (minutes each) run only with ``EXACTSTREET_SLOW=1``: the marker ``slow`` skips them
+otherwise (one switch; ``SLOW`` below).  ``python3 -m pytest`` is the default run, within five
+minutes on two cores; ``EXACTSTREET_SLOW=1 python3 -m pytest`` is the full one.
 
 Verdict table: a test of the claims suite (marker ``claims``) records every verdict it checks
 through the ``verdicts`` fixture (``verdicts.record(verdict)``, one call per instance and claim);
@@ -14,25 +30,45 @@ import os
 from collections import Counter, defaultdict
 
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, Phase, settings
+from profiles import BASE, PROFILE, SCALE
+
+_QUIET = [HealthCheck.too_slow, HealthCheck.data_too_large]
 
 settings.register_profile(
     "ci",
+    max_examples=BASE * SCALE["ci"],
     derandomize=True,
     database=None,
     print_blob=True,
     deadline=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    # fail fast: no shrinking (nor the explain phase, which needs it) in the default run
+    phases=(Phase.explicit, Phase.reuse, Phase.generate, Phase.target),
+    suppress_health_check=_QUIET,
 )
 settings.register_profile(
     "deep",
-    max_examples=2000,
+    max_examples=BASE * SCALE["deep"],
     deadline=None,
     print_blob=True,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    suppress_health_check=_QUIET,
 )
-settings.register_profile("dev", deadline=None, print_blob=True)
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+settings.register_profile("dev", max_examples=BASE * SCALE["dev"], deadline=None,
+                          print_blob=True, suppress_health_check=_QUIET)
+settings.load_profile(PROFILE)
+
+#: The slow switch: tests marked ``slow`` run only with ``EXACTSTREET_SLOW=1``.
+SLOW = os.environ.get("EXACTSTREET_SLOW") == "1"
+
+
+def pytest_collection_modifyitems(config, items):
+    if SLOW:
+        return
+    skip = pytest.mark.skip(reason="slow (minutes): EXACTSTREET_SLOW=1 runs it")
+    for item in items:
+        if item.get_closest_marker("slow") is not None:
+            item.add_marker(skip)
+
 
 #: claim id -> Counter of statuses, filled by the ``verdicts`` fixture during the run.
 VERDICTS: dict[str, Counter] = defaultdict(Counter)
@@ -81,7 +117,7 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         return
     tr = terminalreporter
     tr.section("claims verdict table")
-    tr.write_line(f"hypothesis profile: {os.environ.get('HYPOTHESIS_PROFILE', 'ci')}")
+    tr.write_line(f"hypothesis profile: {PROFILE}")
     for line in verdict_table():
         tr.write_line(line)
     for claim, why in sorted(UNDECIDED_WHY.items()):

@@ -12,6 +12,7 @@ import pytest
 import sympy
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet import algebraic
 from exactstreet.algebraic import (
@@ -93,7 +94,7 @@ def sympy_sign(e):
 # -- signs ----------------------------------------------------------------------------------------
 
 
-@settings(max_examples=60)
+@settings(max_examples=n_examples(60))
 @given(exprs)
 def test_alternatives_sign_vs_sympy(pair):
     x, sx = pair
@@ -190,7 +191,7 @@ def test_exact_zero_hidden_below_float_resolution():
     assert a == b and not a < b and not a > b
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(exprs, exprs, exprs)
 def test_ring_laws_are_exact_zeros(a, b, c):
     x, y, z = a[0], b[0], c[0]
@@ -201,7 +202,7 @@ def test_ring_laws_are_exact_zeros(a, b, c):
     assert (x / (y * y + 1)) * (y * y + 1) == x
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(exprs, exprs, exprs)
 def test_comparisons_trichotomy_and_transitivity(a, b, c):
     x, y, z = a[0], b[0], c[0]
@@ -225,7 +226,7 @@ def test_min_max_abs_return_operands():
 # -- decimals and enclosures ----------------------------------------------------------------------
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(exprs, st.integers(0, 40))
 def test_to_decimal_vs_sympy(pair, digits):
     x, sx = pair
@@ -248,7 +249,7 @@ def test_to_decimal_on_rationals(q, digits):
     assert to_decimal(Real(q), digits) == rational_to_decimal(q, digits)
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(exprs, st.integers(-4, 200))
 def test_enclosure_contains_and_is_narrow(pair, bits):
     x, sx = pair
@@ -288,7 +289,7 @@ points = st.tuples(coords, coords)
 lengths = st.one_of(st.integers(0, 6).map(Q), positive, positive.map(sqrt))
 
 
-@settings(max_examples=60)
+@settings(max_examples=n_examples(60))
 @given(points, points, lengths)
 @example((Q(0), Q(0)), (Q(1), Q(1)), Q(1))
 def test_point_toward_lands_at_distance(p, v, d):
@@ -302,7 +303,7 @@ def test_point_toward_lands_at_distance(p, v, d):
     assert d == 0 or sign((r[0] - p[0]) * (v[0] - p[0]) + (r[1] - p[1]) * (v[1] - p[1])) == 1
 
 
-@settings(max_examples=25)
+@settings(max_examples=n_examples(25))
 @given(points, points, points, lengths, lengths)
 def test_point_toward_from_an_algebraic_start(p, v, w, d, e):
     if p == v:
@@ -334,7 +335,7 @@ def test_crossing_parameter_lands_on_the_line(p, v, a, b):
         assert orientation(a, b, z) == 0
 
 
-@settings(max_examples=30)
+@settings(max_examples=n_examples(30))
 @given(points, points, lengths, points, points)
 def test_crossing_parameter_from_an_algebraic_start(p, v, d, a, b):
     if p == v or a == b:
@@ -351,7 +352,7 @@ def test_orientation_agrees_with_the_kernel(a, b, c):
     assert orientation(a, b, c) == int(kernel_orientation(a, b, c))
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(points, points, points, lengths)
 def test_orientation_permutations(a, b, c, d):
     if a == b:
@@ -362,7 +363,7 @@ def test_orientation_permutations(a, b, c, d):
     assert orientation(b, a, c) == orientation(a, c, b) == -o
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(st.lists(points, max_size=6))
 @example([(Q(5), Q(8)), (Q(0), Q(0)), (Q(0), Q(43, 4)), (Q(1), Q(0))])
 def test_length_sum_vs_sympy(pts):
@@ -582,7 +583,7 @@ def test_formal_route_gives_up_beyond_its_budget(monkeypatch):
     algebraic.clear_zero_cache()
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=n_examples(30), deadline=None)
 @given(exprs, exprs, st.sampled_from([0, 1, -1]))
 def test_formal_route_vs_sympy(a, b, shift):
     # identities of the ring (a difference of squares, a radical squared) are zero formally;
@@ -600,7 +601,7 @@ def test_formal_route_vs_sympy(a, b, shift):
         assert decide_sign(e, routes=("ball", "formal")).sign == shift
 
 
-@settings(max_examples=60)
+@settings(max_examples=n_examples(60))
 @given(exprs, exprs)
 def test_formal_zero_is_sound_on_random_differences(a, b):
     # whenever the expansion claims zero, sympy agrees

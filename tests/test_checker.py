@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet import certificates, checker, claims, examples, formats, testing
 
@@ -328,7 +329,7 @@ def _checked_leaves(cert):
     return out
 
 
-@settings(max_examples=25)
+@settings(max_examples=n_examples(25))
 @given(data=st.data())
 def test_hypothesis_mutations_rejected(funnel, data):
     c = copy.deepcopy(funnel)
@@ -472,7 +473,7 @@ _JUNK = st.one_of(st.none(), st.booleans(), st.integers(-3, 30), st.text(max_siz
                   st.just([]), st.just({}), st.just(["q", "1"]), st.just("1/0"))
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(data=st.data())
 def test_structural_junk_never_crashes_and_is_never_accepted_silently(data):
     c = json.loads(certificates.dumps(_small_cert()))
@@ -518,7 +519,7 @@ def _small_cert():
 # -- no false rejections: certificates of generated streets check -----------------------------
 
 
-@settings(max_examples=8)
+@settings(max_examples=n_examples(8))
 @given(inst=st.one_of(testing.zigzag_funnels(max_teeth=3), testing.corridors(max_turns=4),
                       testing.degenerate_streets()))
 def test_generated_streets_certify(inst):

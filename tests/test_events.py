@@ -4,11 +4,11 @@ over generated streets (every change explained, kinds match the lines, the readi
 after an event point are those of a fresh reading just after it, the gap sets change exactly as
 the events say)."""
 
-import os
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 from test_world import _across_flat
 
 from exactstreet.algebraic import is_real, sqrt
@@ -295,7 +295,7 @@ def _check_motion(S, p, j, length):
 
 
 #: 60 examples per family in the default run; EVENTS_EXAMPLES=1500 for a deep one
-PROPS = settings(max_examples=int(os.environ.get("EVENTS_EXAMPLES", 60)),
+PROPS = settings(max_examples=n_examples(60, env="EVENTS_EXAMPLES"),
                  suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 

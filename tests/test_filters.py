@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet import filters
 from exactstreet.errors import InvalidPolygonError
@@ -127,7 +128,7 @@ def test_alternatives_simplicity_on_stars(pts):
     assert find_simplicity_violation(pts) is None
 
 
-@settings(max_examples=60)
+@settings(max_examples=n_examples(60))
 @given(degenerate_polygons())
 def test_alternatives_simplicity_on_degenerate_polygons(pts):
     _agree_simplicity(pts)
@@ -167,7 +168,7 @@ def broken_polygons(draw):
     return _transform(pts, scale, Q(0))
 
 
-@settings(max_examples=150)
+@settings(max_examples=n_examples(150))
 @given(broken_polygons())
 @example([(0, 0), (4, 0), (4, 4), (2, 0), (0, 4)])  # vertex 3 on edge 0
 @example([(0, 0), (4, 0), (4, 4), (3, 0), (1, 0), (0, 4)])  # edges 0 and 3 overlap
@@ -264,7 +265,7 @@ def _agree_ray(P, o, d) -> None:
         assert fast(P, o, d) == want
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(star_polygons(max_size=24))
 def test_alternatives_rays_on_stars(pts):
     P = Polygon.from_points(pts)
@@ -275,7 +276,7 @@ def test_alternatives_rays_on_stars(pts):
         _agree_ray(P, (Q(0), Q(0)), (w[0] + 1, w[1]))
 
 
-@settings(max_examples=40)
+@settings(max_examples=n_examples(40))
 @given(degenerate_polygons(max_size=16), st.integers(-3, 3), st.integers(-3, 3))
 def test_alternatives_rays_on_degenerate_polygons(pts, i, j):
     P = Polygon.from_points(pts)

@@ -8,9 +8,10 @@ import json
 from fractions import Fraction
 
 import pytest
-from hypothesis import HealthCheck, find, given, settings
+from hypothesis import HealthCheck, Phase, find, given, settings
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
+from profiles import n_examples
 
 from exactstreet import testing as T
 from exactstreet.kernel import cross
@@ -18,9 +19,10 @@ from exactstreet.polygon import Polygon, find_simplicity_violation
 from exactstreet.rational import Q
 from exactstreet.street import decide_street
 
-FAST = settings(max_examples=30, deadline=None,
+FAST = settings(max_examples=n_examples(30), deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-FIND = settings(max_examples=300, database=None, deadline=None,
+# find() shrinks whatever the profile (ci has no shrink phase): the shrink tests below ask it to
+FIND = settings(max_examples=n_examples(300), database=None, deadline=None, phases=tuple(Phase),
                 suppress_health_check=list(HealthCheck))
 
 STREET_FAMILIES = {
@@ -147,7 +149,7 @@ def test_degenerate_streets_are_degenerate() -> None:
     counts = {"flat": 0, "ray_through_vertex": 0, "reflex_endpoint": 0, "collinear_reflex": 0}
     total = [0]
 
-    @settings(FAST, max_examples=60)
+    @settings(FAST, max_examples=n_examples(60))
     @given(T.degenerate_streets())
     def collect(inst: T.StreetInstance) -> None:
         found = _degeneracies(inst)
@@ -224,14 +226,26 @@ def test_streets_shrink_to_small_instances() -> None:
     assert max(abs(c) for v in inst.vertices for c in v) <= 10
 
 
-@pytest.mark.parametrize(("make", "most"), [
+@pytest.mark.parametrize(("make", "least"), [
     (T.zigzag_funnels, 8),      # one tooth
     (T.spirals, 8),             # two turns
-    (T.degenerate_streets, 12),
+    (T.degenerate_streets, 5),  # a rectangle (a corridor without turns) with one flat vertex
 ])
-def test_families_shrink_to_their_smallest_member(make, most: int) -> None:
-    inst = find(make(), lambda i: True, settings=FIND)
-    assert inst.n <= most, (inst.family, T.instance_to_json(inst))
+def test_families_reach_their_smallest_member(make, least: int) -> None:
+    # A statement about the family, not about how a hypothesis version shrinks (6.177 left a
+    # 16-vertex staircase where 6.1xx had reached 12): some member has `least` vertices and
+    # generation reaches one (find returns only members satisfying the predicate, so shrinking
+    # cannot change the outcome), and no member has fewer (checked on the drawn ones).
+    inst = find(make(), lambda i: i.n <= least, settings=FIND)
+    assert inst.n == least, (inst.family, T.instance_to_json(inst))
+    assert decide_street(inst.street()).street
+
+    @FAST
+    @given(make())
+    def no_smaller(i: T.StreetInstance) -> None:
+        assert i.n >= least, (i.family, T.instance_to_json(i))
+
+    no_smaller()
 
 
 def test_rooms_shrink_to_one_notch_per_wall() -> None:

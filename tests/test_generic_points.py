@@ -11,6 +11,7 @@ from fractions import Fraction
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 from reference import visibility_ref
 from reference.visibility_ref import any_polygon, query_points
 
@@ -26,7 +27,7 @@ from exactstreet.street import Street
 from exactstreet.testing import streets
 from exactstreet.visibility import is_visible, visibility_polygon
 
-SETTINGS = settings(max_examples=25, suppress_health_check=[HealthCheck.filter_too_much,
+SETTINGS = settings(max_examples=n_examples(25), suppress_health_check=[HealthCheck.filter_too_much,
                                                             HealthCheck.too_slow])
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 #: A 10 x 10 room with one rectangular notch in the floor, (4, 0)-(4, -3)-(6, -3)-(6, 0).
@@ -64,7 +65,7 @@ def test_disguised_rational_reads_the_same(data):
         assert is_visible(P, p, P.vertices[k]) == is_visible(P, q, P.vertices[k])
 
 
-@settings(max_examples=15, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=n_examples(15), suppress_health_check=[HealthCheck.too_slow])
 @given(streets(max_vertices=12), st.data())
 def test_disguised_rational_ground_truth(inst, data):
     S = inst.street()
@@ -132,7 +133,7 @@ def _separated(lines, a, b):
     return any(_meet(a, w, 1, c.origin, c.exit.point) is not None for c in lines)
 
 
-@settings(max_examples=20, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(20), suppress_health_check=[HealthCheck.too_slow,
                                                   HealthCheck.filter_too_much])
 @given(streets(max_vertices=14), st.data())
 def test_metric_step_reads_as_a_nearby_rational(inst, data):

@@ -3,10 +3,10 @@ and the paper's Theorem 1 in geometric form — the gap hiding ``t`` is ``v_l(p)
 on many points of many streets (vertices, edge midpoints, triangle centroids, points on critical
 lines).  A failure here would be a finding about the paper, kept as an instance."""
 
-import os
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet.critical import critical_lines
 from exactstreet.gaps import GapLabel
@@ -81,7 +81,7 @@ def _check_at(street, p):
     return G
 
 
-@settings(max_examples=30)
+@settings(max_examples=n_examples(30))
 @given(st.one_of(streets(), degenerate_streets()))
 def test_theorem_1_geometric_form(inst):
     street = inst.street()
@@ -99,7 +99,7 @@ def _witness_free(bad):
     return [b.split(" hides ")[0] + " hides a point" if " hides " in b else b for b in bad]
 
 
-@settings(max_examples=int(os.environ.get("FLAG_CACHE_EXAMPLES", 20)), deadline=None)
+@settings(max_examples=n_examples(20, env="FLAG_CACHE_EXAMPLES"), deadline=None)
 @given(st.one_of(streets(), degenerate_streets()),
        st.lists(st.tuples(st.integers(0, 50), st.sampled_from([None, 1, 2, 3, Q(1, 2)])),
                 max_size=6))

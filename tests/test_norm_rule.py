@@ -10,6 +10,7 @@ import flint
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet.algebraic import (
     _DEGENERATE,
@@ -127,7 +128,7 @@ def _expression(m, script):
     return x
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=n_examples(40), deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 4), st.integers(0, 5)), min_size=1, max_size=6),
        st.integers(0, 8))
 def test_the_norm_polynomial_vanishes_at_a_planted_zero(script, k):
@@ -142,7 +143,7 @@ def test_the_norm_polynomial_vanishes_at_a_planted_zero(script, k):
     assert flint.fmpq_poly(poly)(flint.fmpq(int(m0.numerator), int(m0.denominator))) == 0
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=n_examples(30), deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 4), st.integers(0, 5)), min_size=1, max_size=5),
        st.sets(st.integers(0, 16), min_size=1, max_size=5))
 def test_norm_zero_bound_counts_planted_zeros(script, planted):

@@ -6,6 +6,7 @@ import flint
 import sympy
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet import realroots
 from exactstreet.rational import Q
@@ -30,7 +31,7 @@ def _sympy_count(p, lo, hi):
 rationals = st.builds(lambda n, d: Q(n, d), st.integers(-30, 30), st.integers(1, 6))
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=n_examples(150), deadline=None)
 @given(st.lists(rationals, max_size=5), st.lists(st.integers(-5, 20), max_size=3),
        st.integers(1, 3), rationals, rationals)
 @example([Q(1), Q(2)], [2], 2, Q(1), Q(2))  # roots at both ends, repeated

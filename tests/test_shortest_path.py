@@ -3,6 +3,7 @@ graph + Dijkstra with exact comparisons of sums of square roots), and hand-check
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet.algebraic import sqrt
 from exactstreet.polygon import Polygon
@@ -70,7 +71,7 @@ def _check_triangulation(P, tris):
     assert len(tris) == P.n - 2
 
 
-@settings(max_examples=25)
+@settings(max_examples=n_examples(25))
 @given(st.one_of(streets(), degenerate_streets()), st.data())
 def test_alternatives_funnel_vs_dijkstra(inst, data):
     street = inst.street()

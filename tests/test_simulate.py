@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
+from profiles import n_examples
 
 from exactstreet.algebraic import sign, sqrt
 from exactstreet.claims import compare_with_randomized_bound, walk_verdicts
@@ -154,7 +155,7 @@ def test_findings_still_refute(path):
 # -- invariants of walks on generated streets -------------------------------------------------
 
 
-@settings(max_examples=5)
+@settings(max_examples=n_examples(5))
 @given(streets(max_vertices=12))
 def test_walk_invariants_on_generated_streets(inst):
     """On any street: every leg of the path lies in the closed polygon (exact closed-segment

@@ -27,6 +27,7 @@ from typing import Any
 import pytest
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet.errors import InvalidPolygonError
 from exactstreet.kernel import Point, SegmentsRelation, cross, segments_relation
@@ -411,7 +412,7 @@ def _degenerate(P: Polygon) -> bool:
 # (b) method A against method B
 
 
-@settings(max_examples=70, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(70), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS)
 @example(F1_MIN)
@@ -435,7 +436,7 @@ def test_alternatives(pts: list[tuple[int, int]]) -> None:
             assert decide_street(S).street == b, (pts, s, t)
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(12), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS, st.data())
 def test_pairs_equal_single_decisions_b(pts: list[tuple[int, int]], data: Any) -> None:
@@ -454,7 +455,7 @@ def test_pairs_equal_single_decisions_b(pts: list[tuple[int, int]], data: Any) -
         assert not _certified_sees(S, _mid(*w.segment, Q(lam)), _other(w.chain))
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS, st.data())
 @example(F1_MIN, None)
@@ -507,7 +508,7 @@ def _check_a_witness(pts: list[tuple[int, int]], subs: list[Any]) -> None:
                 assert not _certified_sees(S, _mid(*sub, Q(1, 2)), other), (pts, s, t, sub)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(40), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS, _SUBS)
 @example(POCKET, [(Fraction(1, 3), Fraction(1, 2))])
@@ -521,7 +522,7 @@ def test_component_witness_sees_nothing(pts: list[tuple[int, int]], subs: list[A
 # (d) street_pairs
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS)
 @example(NOTCH)
@@ -532,7 +533,7 @@ def test_street_pairs_equal_single_decisions(pts: list[tuple[int, int]]) -> None
                                if s != t and decide_street(Street(P, s, t)).street]
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(15), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS)
 def test_reversal(pts: list[tuple[int, int]]) -> None:

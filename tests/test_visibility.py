@@ -5,6 +5,7 @@ from fractions import Fraction as F
 import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 from reference.visibility_ref import (
     any_polygon,
     critical_rays_ref,
@@ -23,7 +24,7 @@ from exactstreet.visibility import Side, is_visible, visibility_polygon
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 # CGAL's test_simple_polygon_6 shape: two spikes whose tips (3, 2), (4, 2) lie on one line
 SPIKES = [(0, 0), (3, 0), (4, 2), (5, 0), (5, 4), (4, 4), (3, 2), (2, 4), (0, 4)]
-SLOW = settings(max_examples=80, suppress_health_check=[HealthCheck.filter_too_much,
+SLOW = settings(max_examples=n_examples(80), suppress_health_check=[HealthCheck.filter_too_much,
                                                         HealthCheck.too_slow])
 
 
@@ -158,7 +159,7 @@ def test_alternatives_region(inst):
     assert list(V.needles) == needles
 
 
-@settings(max_examples=40, suppress_health_check=[HealthCheck.filter_too_much,
+@settings(max_examples=n_examples(40), suppress_health_check=[HealthCheck.filter_too_much,
                                                   HealthCheck.too_slow])
 @given(instances(), st.data())
 def test_region_is_the_closed_visibility_region(inst, data):
@@ -190,7 +191,7 @@ def test_alternatives_is_visible(data):
 # -- laws ----------------------------------------------------------------------------------
 
 
-@settings(max_examples=40, suppress_health_check=[HealthCheck.filter_too_much])
+@settings(max_examples=n_examples(40), suppress_health_check=[HealthCheck.filter_too_much])
 @given(instances(), st.integers(0, 50), st.booleans())
 def test_relabelling_and_reversal(inst, shift, reverse):
     """The region depends on the point set, not on where the input cycle starts or its
@@ -209,7 +210,7 @@ def test_relabelling_and_reversal(inst, shift, reverse):
     assert sorted(w.point for w in a.windows) == sorted(w.point for w in b.windows)
 
 
-@settings(max_examples=30, suppress_health_check=[HealthCheck.filter_too_much])
+@settings(max_examples=n_examples(30), suppress_health_check=[HealthCheck.filter_too_much])
 @given(instances(), st.sampled_from([(F(1, 3), F(-2)), (F(7), F(5, 2))]))
 def test_translation(inst, t):
     P, q = inst
@@ -219,7 +220,7 @@ def test_translation(inst, t):
     assert [(x + t[0], y + t[1]) for x, y in a.boundary] == list(b.boundary)
 
 
-@settings(max_examples=40, suppress_health_check=[HealthCheck.filter_too_much])
+@settings(max_examples=n_examples(40), suppress_health_check=[HealthCheck.filter_too_much])
 @given(instances())
 def test_boundary_is_ccw_star_shaped_and_query_on_or_inside(inst):
     P, q = inst

@@ -27,6 +27,7 @@ from dataclasses import replace
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet.algebraic import sign
 from exactstreet.examples import load
@@ -166,7 +167,7 @@ def test_mirroring_swaps_the_first_side(name):
     _check(base, other, lambda p: (-p[0], p[1]))
 
 
-@settings(max_examples=3)
+@settings(max_examples=n_examples(3))
 @given(zigzag_funnels(max_teeth=3), st.sampled_from(["mirror", "scale", "relabel"]))
 def test_generated_walks_are_invariant(inst, transform):
     V = [tuple(Q(c) for c in v) for v in inst.vertices]

@@ -21,12 +21,12 @@ are in ``STATS``.
 """
 
 import collections
-import os
 from fractions import Fraction
 
 from hypothesis import note, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
+from profiles import n_examples
 
 from exactstreet.algebraic import enclosure, is_real
 from exactstreet.errors import UndecidedError
@@ -284,11 +284,10 @@ class WalkMachine(RuleBasedStateMachine):
         assert not bad, bad
 
 
-#: 25 walks in the ci profile (about 10 s); 200 under HYPOTHESIS_PROFILE=deep (a walk costs
-#: about a second: the exact coverage decisions); WORLD_EXAMPLES=N for any other number
-_DEEP = os.environ.get("HYPOTHESIS_PROFILE") == "deep"
+#: 25 walks in the ci profile (about 10 s); 25 times as many under HYPOTHESIS_PROFILE=deep (a
+#: walk costs about a second: the exact coverage decisions); WORLD_EXAMPLES=N for any other number
 WalkMachine.TestCase.settings = settings(
-    settings.default, max_examples=int(os.environ.get("WORLD_EXAMPLES", 200 if _DEEP else 25)),
+    settings.default, max_examples=n_examples(25, env="WORLD_EXAMPLES"),
     stateful_step_count=8, deadline=None)
 test_walks = WalkMachine.TestCase
 

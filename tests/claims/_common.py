@@ -10,6 +10,7 @@ from typing import Any
 
 from hypothesis import settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet.testing import (
     StreetInstance,
@@ -30,7 +31,7 @@ DEEP = os.environ.get("HYPOTHESIS_PROFILE", "ci") == "deep"
 
 def budget(n: int, /) -> settings:
     """``n`` examples in the ``ci`` profile, 25 times as many in ``deep``."""
-    return settings(max_examples=n * 25 if DEEP else n)
+    return settings(max_examples=n_examples(n))
 
 
 def load_instance(name: str, /) -> tuple[StreetInstance, dict[str, Any]]:

@@ -1,0 +1,39 @@
+"""Example budgets by hypothesis profile: the one place a test's ``max_examples`` comes from.
+
+A test states the count it needs in the default run (the ``ci`` profile); :func:`n_examples`
+scales it by the profile chosen with ``HYPOTHESIS_PROFILE``, so ``deep`` is deeper everywhere,
+not only for tests that leave ``max_examples`` to the profile (``ci`` 100, ``deep`` 2500: the
+same factor).  The profiles themselves are registered in ``tests/conftest.py``; their meaning
+is documented there and in ``docs/claims.md``.
+
+>>> n_examples(40) == 40 * SCALE[PROFILE]
+True
+"""
+
+from __future__ import annotations
+
+import os
+
+from hypothesis import settings
+
+#: The profile of this run (``tests/conftest.py`` loads the same one).
+PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
+#: Examples per example of the default run: ``ci`` and ``dev`` run the stated counts, ``deep``
+#: 25 times as many.
+SCALE = {"ci": 1, "dev": 1, "deep": 25}
+#: ``max_examples`` of a test that states no count (``ci``; ``deep`` scales it like the rest).
+BASE = 100
+
+
+def n_examples(n: int, /, env: str | None = None) -> int:
+    """``n`` examples scaled by the profile; ``env`` names a variable that, when set, gives the
+    count directly (a knob for one family, e.g. ``WORLD_EXAMPLES=400``)."""
+    if env is not None and os.environ.get(env):
+        return int(os.environ[env])
+    return n * SCALE.get(PROFILE, 1)
+
+
+def budget(n: int, /, env: str | None = None) -> settings:
+    """A ``settings`` decorator with :func:`n_examples` ``(n, env)`` examples (the profile gives
+    everything else)."""
+    return settings(max_examples=n_examples(n, env))
