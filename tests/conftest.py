@@ -15,9 +15,10 @@ Profiles, chosen by ``HYPOTHESIS_PROFILE`` (``docs/testing.md``):
 Every explicit ``max_examples`` in the tests goes through ``tests/profiles.py`` (``n_examples(n)``
 or ``budget(n)``), never a literal, so ``deep`` is deeper everywhere.
 
-Slow checks (minutes each) run only with ``EXACTSTREET_SLOW=1``: the marker ``slow`` skips them
-otherwise (one switch; ``SLOW`` below).  ``python3 -m pytest`` is the default run, within five
-minutes on two cores; ``EXACTSTREET_SLOW=1 python3 -m pytest`` is the full one.
+Slow checks (marker ``slow``: seconds to minutes each) run only with ``EXACTSTREET_SLOW=1``;
+otherwise they are skipped, with that reason (one switch; ``SLOW`` below).
+``python3 -m pytest`` is the default run, within five minutes on two cores;
+``EXACTSTREET_SLOW=1 python3 -m pytest`` is the full one.
 
 Verdict table: a test of the claims suite (marker ``claims``) records every verdict it checks
 through the ``verdicts`` fixture (``verdicts.record(verdict)``, one call per instance and claim);
@@ -64,7 +65,7 @@ SLOW = os.environ.get("EXACTSTREET_SLOW") == "1"
 def pytest_collection_modifyitems(config, items):
     if SLOW:
         return
-    skip = pytest.mark.skip(reason="slow (minutes): EXACTSTREET_SLOW=1 runs it")
+    skip = pytest.mark.skip(reason="slow: EXACTSTREET_SLOW=1 runs it (docs/testing.md)")
     for item in items:
         if item.get_closest_marker("slow") is not None:
             item.add_marker(skip)

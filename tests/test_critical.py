@@ -22,6 +22,7 @@ Reference (shares no code with :mod:`exactstreet.critical`):
 
 import pytest
 from hypothesis import HealthCheck, example, given, settings
+from profiles import n_examples
 from reference.visibility_ref import _contacts_on_line, _fp, exit_ref
 
 from exactstreet.critical import critical_lines
@@ -30,9 +31,12 @@ from exactstreet.polygon import Polygon
 from exactstreet.rational import Q
 from exactstreet.testing import StreetInstance, degenerate_streets, simple_polygons, streets
 
-# the profile (tests/conftest.py) chooses the number of examples: ci 100, deep 2000
+# the profile (tests/conftest.py) chooses the number of examples: ci 100, deep 2500
 SETTINGS = settings(deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+# the reference senses gaps for every ordered pair of reflex vertices (~0.2 s a street): 40 in
+# ci keeps the default run within five minutes, deep runs 1000 (tests/profiles.py)
+REF = settings(SETTINGS, max_examples=n_examples(40))
 
 L_TURN = [(0, 0), (6, 0), (6, 6), (4, 6), (4, 2), (0, 2)]
 MERGE = [(30, 2), (30, 6), (0, 6), (0, 0), (10, -4), (18, -4), (18, -2), (20, -2), (20, 0),
@@ -249,13 +253,13 @@ def _poly(inst: StreetInstance) -> Polygon:
     return inst.polygon()
 
 
-@SETTINGS
+@REF
 @given(streets(max_vertices=14))
 def test_alternatives_critical_lines_streets(inst):
     _assert_agrees(_poly(inst))
 
 
-@SETTINGS
+@REF
 @given(degenerate_streets())
 @example(StreetInstance(tuple((Q(x), Q(y)) for x, y in SAW), 0, 1, "saw"))
 @example(StreetInstance(tuple((Q(x), Q(y)) for x, y in FLAT_STEP), 8, 2, "flat-step"))

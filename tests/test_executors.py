@@ -56,6 +56,7 @@ def test_dask_equals_local(local, dask_address, tmp_path):
     assert _files(tmp_path) == _files(local)
 
 
+@pytest.mark.slow  # starting ray costs ~20 s of two cores; dask covers the distributed path
 def test_ray_equals_local(local, ray_instance, tmp_path):
     s = run_search(CFG, RayExecutor(2), tmp_path)
     assert s.ending == "complete"

@@ -314,6 +314,7 @@ def _assert_sides_hold_exact_walks(street, box, out):
         assert Q(piece.ratio_lo) <= r <= Q(piece.ratio_hi)
 
 
+@pytest.mark.slow  # ~18 s; the wide-transition test below meets the same decreasing pivot
 def test_a_decreasing_pivot_takes_its_true_sign_on_each_side():
     # funnel-split, coin 1: the pivot at m* ~ 1.07385895 is positive at the box's left end and
     # negative at its right end.  Each side's walk must give the pivot the sign it has there

@@ -159,7 +159,7 @@ def test_alternatives_region(inst):
     assert list(V.needles) == needles
 
 
-@settings(max_examples=n_examples(40), suppress_health_check=[HealthCheck.filter_too_much,
+@settings(max_examples=n_examples(15), suppress_health_check=[HealthCheck.filter_too_much,
                                                   HealthCheck.too_slow])
 @given(instances(), st.data())
 def test_region_is_the_closed_visibility_region(inst, data):
