@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as hst
+from profiles import n_examples
 
 from exactstreet.algebraic import sign, sqrt
 from exactstreet.claims import compare_with_randomized_bound, walk_verdicts
@@ -155,7 +156,7 @@ def test_findings_still_refute(path):
 # -- invariants of walks on generated streets -------------------------------------------------
 
 
-@settings(max_examples=5)
+@settings(max_examples=n_examples(5))
 @given(streets(max_vertices=12))
 def test_walk_invariants_on_generated_streets(inst):
     """On any street: every leg of the path lies in the closed polygon (exact closed-segment
@@ -223,7 +224,7 @@ def test_staircase_mirror_walks_alike():
     assert a.length == b.length and a.shortest_length == b.shortest_length
 
 
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=n_examples(12), deadline=None)
 @given(staircases(max_steps=4), hst.sampled_from([1, 2, 4]), hst.booleans())
 def test_staircases_rules_never_more_funnels_than_restart(inst, unit, randomized):
     # on every drawn staircase (either side) both variants reach t, the paper's rule keeps t

@@ -27,6 +27,7 @@ from typing import Any
 import pytest
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet import street as street_module
 from exactstreet.errors import InvalidPolygonError
@@ -413,7 +414,7 @@ def _degenerate(P: Polygon) -> bool:
 # (b) method A against method B
 
 
-@settings(max_examples=70, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(70), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS)
 @example(F1_MIN)
@@ -437,7 +438,7 @@ def test_alternatives(pts: list[tuple[int, int]]) -> None:
             assert decide_street(S).street == b, (pts, s, t)
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(12), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS, st.data())
 def test_pairs_equal_single_decisions_b(pts: list[tuple[int, int]], data: Any) -> None:
@@ -456,7 +457,7 @@ def test_pairs_equal_single_decisions_b(pts: list[tuple[int, int]], data: Any) -
         assert not _certified_sees(S, _mid(*w.segment, Q(lam)), _other(w.chain))
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS, st.data())
 @example(F1_MIN, None)
@@ -509,7 +510,7 @@ def _check_a_witness(pts: list[tuple[int, int]], subs: list[Any]) -> None:
                 assert not _certified_sees(S, _mid(*sub, Q(1, 2)), other), (pts, s, t, sub)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(40), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS, _SUBS)
 @example(POCKET, [(Fraction(1, 3), Fraction(1, 2))])
@@ -551,7 +552,7 @@ def _low_threshold() -> Any:
     return old
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS)
 @example(F1_MIN)
@@ -570,7 +571,7 @@ def test_alternatives_components(pts: list[tuple[int, int]]) -> None:
         street_module.FAST_RAYS_THRESHOLD = old
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(25), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.data_too_large])
 @given(st.one_of(corridors(max_turns=10), spirals(max_turns=8), zigzag_funnels(max_teeth=8)))
 def test_alternatives_components_on_generated_streets(inst: Any) -> None:
@@ -646,7 +647,7 @@ def test_grazing_comb_shoots_each_graze_once() -> None:
 # (d) street_pairs
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS)
 @example(NOTCH)
@@ -657,7 +658,7 @@ def test_street_pairs_equal_single_decisions(pts: list[tuple[int, int]]) -> None
                                if s != t and decide_street(Street(P, s, t)).street]
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=n_examples(15), deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.filter_too_much])
 @given(_POLYGONS)
 def test_reversal(pts: list[tuple[int, int]]) -> None:
