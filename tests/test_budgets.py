@@ -1,5 +1,5 @@
 """Every hypothesis budget goes through ``tests/profiles.py`` (issue 16 §1): a literal
-``max_examples=12`` would not scale with ``deep`` and would silently run the same in every profile."""
+``max_examples=12`` would not scale with ``deep``: it would run the same in every profile."""
 
 from __future__ import annotations
 
