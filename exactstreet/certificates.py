@@ -72,38 +72,6 @@ def _enclosure(x: Any) -> list[str]:
     return [_q(lo - pad), _q(hi + pad)]
 
 
-class _Exprs:
-    """The expression table (``docs/certificates.md``): nodes refer to earlier nodes only."""
-
-    def __init__(self) -> None:
-        self.nodes: list[list[Any]] = []
-
-    def add(self, node: list[Any]) -> int:
-        self.nodes.append(node)
-        return len(self.nodes) - 1
-
-    def rational(self, q: Any) -> int:
-        return self.add(["q", _q(q)])
-
-    def step_limit(self, unit: Any, cmd: MoveToward) -> int:
-        """The world's length limit of a fresh metric move (``World.execute``):
-        ``length * unit * factor``, ``length * unit`` or ``length * unit * 2^eps``."""
-        assert cmd.length is not None
-        base = Q(unit) * Q(cmd.length.numerator, cmd.length.denominator)
-        if cmd.factor is not None:
-            return self.rational(base * Q(cmd.factor.numerator, cmd.factor.denominator))
-        if not cmd.eps:
-            return self.rational(base)
-        # 2^(a/b) = 2^q * root(2, b)^r with a = q b + r: the form pow2 builds
-        a, b = int(cmd.eps.numerator), int(cmd.eps.denominator)
-        q, r = divmod(a, b)
-        k = self.rational(base * Q(2) ** q)
-        two = self.rational(2)
-        rt = self.add(["root", two, b])
-        pw = self.add(["pow", rt, r])
-        return self.add(["*", k, pw])
-
-
 def effective_params(claim: str, p: WalkParams) -> WalkParams:
     """The parameters :func:`exactstreet.claims.decide` actually walks ``claim`` with (it fixes
     the strategy of ``det-ratio-9``, the reading of ``update-rules`` and ``identify-<r>``)."""
@@ -173,6 +141,50 @@ def _line_through(world: World, point: Any, preferred: Sequence[tuple[Any, Any]]
     return None
 
 
+#: The strategy's stage lengths ``a_i`` (units of ``u m_k``) that a certificate can name: the
+#: paper's ``a_1 = 1``, ``a_2 = 3``, ``a_i = 2 a_{i-1}`` (the checker derives them itself).
+_MAX_STAGE = 512
+
+
+def _stage_index(length: Any) -> int | None:
+    a = Q(length.numerator, length.denominator)
+    if a == 1:
+        return 1
+    q, i = Q(3), 2
+    while q <= a and i <= _MAX_STAGE:
+        if q == a:
+            return i
+        q, i = q * 2, i + 1
+    return None
+
+
+def _stage_record(cmd: MoveToward, stage: dict[str, Any] | None, funnels: int, toward: Any,
+                  g_before: tuple[Any, Any], i: int) -> tuple[dict[str, Any], int]:
+    """The funnel stage of a stage command (a fresh stage of length ``a_i``, or a resumed
+    one): its funnel (numbered in the order the funnels start), index and side (of the
+    robot's ``g_before`` that the move heads for)."""
+    side = "right" if toward == g_before[1] else "left" if toward == g_before[0] else None
+    if side is None:
+        raise InputError(f"move {i + 1}: a funnel stage toward neither g_l nor g_r",
+                         field="walk")
+    if cmd.resume:
+        if stage is None:
+            raise InputError(f"move {i + 1}: a resumed stage with no running stage",
+                             field="walk")
+        return {**stage, "side": side}, funnels
+    idx = _stage_index(cmd.length)
+    if idx is None:
+        raise InputError(f"move {i + 1}: the step length {cmd.length} is not a stage length "
+                         "a_i of the paper (a certificate needs the paper's stages)",
+                         field="walk")
+    if idx == 1:
+        return {"funnel": funnels, "index": 1, "side": side}, funnels + 1
+    if stage is None or stage["index"] != idx - 1:
+        raise InputError(f"move {i + 1}: stage {idx} does not follow stage {idx - 1}",
+                         field="walk")
+    return {"funnel": stage["funnel"], "index": idx, "side": side}, funnels
+
+
 def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
     P = street.polygon
     inp = P.input_index
@@ -180,12 +192,11 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
     if is_real(unit):
         raise InputError("a certificate needs a rational step unit", field="unit")
     world = World(street, unit=unit, record_truth=False)
-    ex = _Exprs()
     path: list[dict[str, Any]] = [{"at": "vertex", "vertex": inp(street.s)}]
     moves: list[dict[str, Any]] = []
-    #: the current length limit: its command until a step stop writes it, then its expression
-    limit: Any = None
-    spent: list[int] = []
+    #: the running funnel stage (funnel, index, side) and the number of funnels started
+    stage: dict[str, Any] | None = None
+    funnels = 0
 
     def pair(v: tuple[int | None, int | None]) -> list[int | None]:
         return [None if x is None else inp(x) for x in v]
@@ -203,14 +214,11 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
     for i, step in enumerate(walk.steps):
         r = step.record
         cmd = r.command
-        in_place = r.reason == "reached" and not is_real(r.length) and r.length == 0
-        limited = False
-        if isinstance(cmd, MoveToward) and not in_place:
-            if cmd.resume:
-                limited = limit is not None
-            elif cmd.length is not None:
-                # the expression is written only when a step stop uses it (below)
-                limit, spent, limited = cmd, [], True
+        if isinstance(cmd, MoveToward) and (cmd.resume or cmd.length is not None):
+            stage, funnels = _stage_record(cmd, stage, funnels, r.toward,
+                                           step.policy_before, i)
+        else:
+            stage = None
         events = []
         lines: list[tuple[Any, Any] | None] = []
         for e in r.events:
@@ -232,17 +240,14 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
                            [[_q(line[0][0]), _q(line[0][1])], [_q(line[1][0]), _q(line[1][1])]]})
         node = _stop_node(P, r, lines, events, inp)
         if not node:
-            if not limited or limit is None:
+            if stage is None:
                 raise InputError(f"move {i + 1}: a stop that is neither a vertex, a crossing "
-                                 "of an event's line nor a metric step", field="walk")
-            if not isinstance(limit, int):
-                limit = ex.step_limit(unit, limit)
-            node = {"at": "step", "toward": inp(r.toward), "limit": limit,
-                    "spent": list(spent)}
+                                 "of an event's line nor a funnel stage's metric step",
+                                 field="walk")
+            # its length a_i u m_k is derived by the checker from the stage and the params
+            node = {"at": "step", "toward": inp(r.toward)}
         node["approx"] = [to_decimal(c, _DIGITS) for c in r.stop]
         path.append(node)
-        if limited:
-            spent.append(i)
         at_stop = r.reason == "reached"
         moves.append({
             "command": "to-target" if isinstance(cmd, MoveToTarget) else "toward",
@@ -252,13 +257,15 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
             "g_before": pair(step.policy_before),
             "g": pair(step.policy_after),
             "truth": truth_json(r.truth, at_stop),
+            "stage": None if stage is None else {
+                "funnel": stage["funnel"], "index": stage["index"], "side": stage["side"],
+                "resume": bool(cmd.resume)},
         })
     out: dict[str, Any] = {
         "policy": walk.policy,
         "unit": _q(unit),
         "outcome": walk.outcome,
         "reached": bool(walk.reached),
-        "exprs": ex.nodes,
         "path": path,
         "moves": moves,
         "start": {"g": pair(walk.start_policy), "truth": truth_json(walk.start_truth, True)},

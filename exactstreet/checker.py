@@ -42,6 +42,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+import random
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -81,6 +82,10 @@ class CheckResult:
     #: ``E[R]`` (``hi' = None``: no upper end) and the number of sub-boxes it used.
     expectations: dict[int, tuple[Fraction, Fraction | None, int]] = field(
         default_factory=dict)
+    #: Per checked entry (in order): what the verdict rests on, ``{"verdict": ..., "s": ...,
+    #: "unit": ...}`` — each value starts with ``re-derived``, ``consistency only`` or ``not
+    #: used`` and says why (:func:`param_report`).
+    params: list[dict[str, str]] = field(default_factory=list)
 
 
 class _Fail(Exception):
@@ -452,58 +457,7 @@ def compare_randomized_bound(x: Any, what: str) -> int:
     raise _Undecided(f"could not compare {what} with 1 + 3/ln 2")
 
 
-# -- expressions of the certificate ----------------------------------------------------------
-
-_BINARY = {"+": add, "-": sub, "*": mul, "/": div}
-
-
-def parse_exprs(raw: Any, where: str) -> list[Any]:
-    """The expression table: node ``i`` is ``["q", "p/q"]``, ``[op, i, j]`` for op in
-    ``+ - * /``, ``["neg", i]``, ``["root", i, k]`` or ``["pow", i, n]``; operands refer to
-    earlier nodes only (so the table is acyclic by construction)."""
-    if not isinstance(raw, list):
-        raise _Fail(where, "expected a list of expression nodes")
-    out: list[Any] = []
-    for i, node in enumerate(raw):
-        w = f"{where}[{i}]"
-        if not isinstance(node, list) or not node or not isinstance(node[0], str):
-            raise _Fail(w, "expected [op, ...]")
-        op = node[0]
-
-        def ref(j: Any, w: str = w, i: int = i) -> Any:
-            if isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < i:
-                raise _Fail(w, f"operand {j!r} is not an earlier node")
-            return out[j]
-
-        try:
-            if op == "q" and len(node) == 2:
-                out.append(parse_rational(node[1], w))
-            elif op in _BINARY and len(node) == 3:
-                out.append(_BINARY[op](ref(node[1]), ref(node[2])))
-            elif op == "neg" and len(node) == 2:
-                a = ref(node[1])
-                out.append(-a)
-            elif op in ("root", "pow") and len(node) == 3:
-                k = node[2]
-                if isinstance(k, bool) or not isinstance(k, int):
-                    raise _Fail(w, "the index must be an integer")
-                if op == "root":
-                    if k < 2:
-                        raise _Fail(w, "root index must be >= 2")
-                    out.append(root(ref(node[1]), k))
-                else:
-                    if not 0 <= k <= 1 << 70:
-                        raise _Fail(w, "power out of range")
-                    out.append(_power(ref(node[1]), k))
-            else:
-                raise _Fail(w, f"unknown expression node {op!r} (or wrong arity)")
-        except ZeroDivisionError:
-            raise _Fail(w, "division by zero") from None
-        except ValueError as exc:
-            raise _Fail(w, str(exc)) from None
-        except _Undecided as exc:
-            raise _Fail(w, str(exc)) from None
-    return out
+# -- powers ---------------------------------------------------------------------------------
 
 
 def _power(a: Any, n: int) -> Any:
@@ -974,13 +928,13 @@ def _event_line(moves: list[Any], i: int, node: Any, w: str) -> tuple[Any, Any]:
     return a, b
 
 
-def _build_path(P: Poly, s: int, t: int, walk: Any, exprs: list[Any], where: str,
-                step_length: Any = None, approx: bool = True) -> _Walk:
+def _build_path(P: Poly, s: int, t: int, walk: Any, where: str, step_length: Any,
+                approx: bool = True) -> _Walk:
     """Re-construct every path vertex from its construction and check every segment.
 
-    ``step_length(i, node, seg_len, w)``, when given, is the length left of the metric step
-    that ends at path vertex ``i`` (the randomized pieces derive it from the move's funnel
-    stage); else it is the node's ``limit`` expression minus its ``spent`` segments.
+    ``step_length(i, node, seg_len, w)`` is the length left of the metric step that ends at
+    path vertex ``i``, derived from the move's funnel stage and the parameters (no length is
+    stated).
     ``approx=False``: the ``approx`` coordinates are compared elsewhere (at a box centre)."""
     raw = _get(walk, "path", where, list)
     moves = _get(walk, "moves", where, list)
@@ -1012,26 +966,8 @@ def _build_path(P: Poly, s: int, t: int, walk: Any, exprs: list[Any], where: str
                 lines.append((prev.q(), V.q()))
             full = dist(prev, V)
             try:
-                if at == "step" and step_length is not None:
+                if at == "step":
                     d = step_length(i, node, seg_len, w)
-                    if sign(d, f"the step length at {w}") <= 0:
-                        raise _Fail(w, "the step length left is not positive")
-                    if sign(d - full, f"the step length at {w}") >= 0:
-                        raise _Fail(w, "the step reaches or passes the vertex (a stop at the "
-                                       "vertex is written as the vertex)")
-                    f = div(d, full)
-                elif at == "step":
-                    lim = _get(node, "limit", w)
-                    if isinstance(lim, bool) or not isinstance(lim, int) or \
-                            not 0 <= lim < len(exprs):
-                        raise _Fail(f"{w}.limit", "expected an expression index")
-                    spent = _get(node, "spent", w, list)
-                    d = exprs[lim]
-                    for j in spent:
-                        if isinstance(j, bool) or not isinstance(j, int) or \
-                                not 0 <= j < len(seg_len):
-                            raise _Fail(f"{w}.spent", f"{j!r} is not an earlier segment")
-                        d = sub(d, seg_len[j])
                     if sign(d, f"the step length at {w}") <= 0:
                         raise _Fail(w, "the step length left is not positive")
                     if sign(d - full, f"the step length at {w}") >= 0:
@@ -1132,11 +1068,45 @@ def _pair(raw: Any, n: int, where: str) -> tuple[int | None, int | None]:
 RANDOMIZED_BOUND_TEXT = "1 + 3/ln 2 (= 5.32808...)"
 
 
-def check_params(claim: str, params: Any, where: str) -> None:
-    """The walk parameters a claim needs (DESIGN.md section 3): the ratio claims fix the
-    strategy, ``update-rules`` the oracle reading, ``identify-<r>`` the reading ``r``."""
+#: The walk parameters a certificate may state (``params``), all of them.  Each is either
+#: re-derived by the checker or reported as consistency only (:func:`param_report`); any other
+#: key is refused, so no parameter a verdict depends on can pass unseen.
+PARAM_FIELDS = ("strategy", "reading", "unit", "eps", "first", "seed", "max_moves", "arrival")
+#: Readings the pipeline knows (``identify-<reading>``).
+READINGS = ("oracle", "scan", "adjacent")
+#: The strategy's rules at the arrival at a gap's vertex (stated, not simulated here).
+ARRIVAL_RULES = ("rules", "restart")
+#: Bits of the grid of a seeded step factor ``1 + k/2^b`` (the strategy's ``eps_bits``).
+SEED_FACTOR_BITS = 64
+
+
+@dataclass
+class Params:
+    """The parsed walk parameters of a claim entry (:func:`check_params`)."""
+
+    strategy: str
+    reading: str
+    unit: Fraction
+    eps: Fraction | None
+    first: str
+    seed: Any
+    max_moves: int
+    arrival: str | None
+
+
+def check_params(claim: str, params: Any, where: str) -> Params:
+    """Parse and check the walk parameters of an entry.  Every key must be one of
+    :data:`PARAM_FIELDS` (another is refused, naming it: the checker would not know whether the
+    verdict depends on it); the claims fix some of them (DESIGN.md section 3 as restated in
+    docs/certificates.md): the ratio claims the strategy, ``update-rules`` the oracle reading,
+    ``identify-<r>`` the reading ``r``."""
     if not isinstance(params, dict):
         raise _Fail(where, "expected an object")
+    for key in params:
+        if key not in PARAM_FIELDS:
+            raise _Fail(f"{where}.{key}", f"unknown walk parameter {key!r} (this checker knows "
+                                          f"{', '.join(PARAM_FIELDS)}): it cannot tell whether "
+                                          "the verdict depends on it")
     need = {"det-ratio-9": ("strategy", "deterministic"),
             "rand-ratio-5.33-draw": ("strategy", "randomized"),
             "rand-ratio-5.33": ("strategy", "randomized"),
@@ -1147,12 +1117,167 @@ def check_params(claim: str, params: Any, where: str) -> None:
         raise _Fail(f"{where}.{need[0]}", f"{claim} is about the {need[1]} {need[0]}, the "
                                           f"certificate says {params.get(need[0])!r}")
 
+    def one_of(key: str, allowed: tuple[str, ...], default: Any = None) -> Any:
+        v = params.get(key, default)
+        if v not in allowed:
+            raise _Fail(f"{where}.{key}", f"expected one of {', '.join(allowed)}, got {v!r}")
+        return v
+
+    strategy = one_of("strategy", ("deterministic", "randomized"))
+    reading = one_of("reading", READINGS)
+    first = one_of("first", ("left", "right"), "right")
+    raw_unit = params.get("unit", 1)
+    if isinstance(raw_unit, bool) or not isinstance(raw_unit, (int, str)):
+        raise _Fail(f"{where}.unit", "expected an exact rational")
+    unit = parse_rational(str(raw_unit), f"{where}.unit")
+    if unit <= 0:
+        raise _Fail(f"{where}.unit", "the step unit must be positive")
+    eps = params.get("eps")
+    if eps is not None:
+        if isinstance(eps, bool) or not isinstance(eps, (int, str)):
+            raise _Fail(f"{where}.eps", "expected an exact rational or null")
+        eps = parse_rational(str(eps), f"{where}.eps")
+        if not 0 <= eps < 1:
+            raise _Fail(f"{where}.eps", f"eps lies in [0, 1), got {eps}")
+    seed = params.get("seed")
+    if isinstance(seed, bool) or not (seed is None or isinstance(seed, (int, str))):
+        raise _Fail(f"{where}.seed", "expected an integer, a string or null")
+    mm = params.get("max_moves", 200)
+    if isinstance(mm, bool) or not isinstance(mm, int) or mm < 1:
+        raise _Fail(f"{where}.max_moves", "expected a positive integer")
+    arrival = params.get("arrival")
+    if arrival is not None:
+        one_of("arrival", ARRIVAL_RULES)
+    return Params(strategy, reading, unit, eps, first, seed, mm, arrival)
+
+
+def _seeded_draws(seed: Any, n: int) -> list[tuple[Fraction, int]]:
+    """The first ``n`` funnels' draws ``(2^eps, X)`` of the seeded randomized strategy, replayed
+    with the standard library's Mersenne Twister: per funnel, a step factor on the grid
+    ``1 + k/2^b`` kept with probability ``ceil(2^b/m)/2^b`` (the law of ``2^eps``, ``eps ~
+    U[0, 1)``, restricted to the grid by rejection), then the coin ``X`` — the documented draw
+    of the strategy (docs/certificates.md, "Walk parameters"), written again here."""
+    rng = random.Random(0 if seed is None else seed)
+    b = SEED_FACTOR_BITS
+    out = []
+    for _ in range(n):
+        while True:
+            k = rng.getrandbits(b)
+            j = rng.getrandbits(b)
+            if j * ((1 << b) + k) < 1 << (2 * b):
+                m = Fraction((1 << b) + k, 1 << b)
+                break
+        out.append((m, rng.getrandbits(1)))
+    return out
+
+
+def _two_to(eps: Fraction) -> Any:
+    """``2^eps`` for a rational ``eps = a/b``: ``2^q root(2, b)^r`` with ``a = q b + r``."""
+    q, r = divmod(eps.numerator, eps.denominator)
+    return mul(Fraction(2) ** q, _power(root(Fraction(2), eps.denominator), r))
+
+
+def _funnel_draws(p: Params, n: int) -> tuple[list[Any], list[str], str]:
+    """Per funnel ``k < n``: the step factor ``m_k`` and the side of its odd stages, derived
+    from the parameters alone (deterministic: ``1`` and ``first``; randomized with ``eps``:
+    ``2^eps`` and ``first``; seeded: the replayed draw), and how they were derived."""
+    if p.strategy == "deterministic":
+        return [Fraction(1)] * n, [p.first] * n, "params.first"
+    if p.eps is not None:
+        return [_two_to(p.eps)] * n, [p.first] * n, "params.first"
+    draws = _seeded_draws(p.seed, n)
+    return ([m for m, _ in draws], ["right" if x == 1 else "left" for _, x in draws],
+            "the seed's coin")
+
+
+def _walk_stages(P: Poly, walk: Any, p: Params, where: str) -> tuple[list[Any], Any, int]:
+    """The walk's funnel stages (:func:`_stages`, with the sides of the parameters' draws)
+    and the length left of a stage at a move, ``a_i u m_k`` minus the stage's earlier
+    segments: every metric step is derived from the parameters, none is stated.  Also checks
+    the decisions that the stated stop facts determine: a stage move heads for the robot's
+    stated gap of its side (``g_before``), a stop at a metric step is a ``length`` stop and
+    vice versa, and the walk has at most ``max_moves`` moves."""
+    moves = _get(walk, "moves", where, list)
+    path = _get(walk, "path", where, list)
+    if len(moves) > p.max_moves:
+        raise _Fail(f"{where}.moves", f"{len(moves)} moves, but params.max_moves is "
+                                      f"{p.max_moves}")
+    for mi, m in enumerate(moves):
+        if not isinstance(m, dict) or "stage" not in m:
+            raise _Fail(f"{where}.moves[{mi}].stage", "missing (this checker derives every "
+                                                      "metric step from its funnel stage)")
+    draws: list[tuple[Any, str]] = []
+
+    def draw(k: int) -> tuple[Any, str]:
+        while len(draws) <= k:
+            ms, sides, _ = _funnel_draws(p, k + 1)
+            draws[:] = list(zip(ms, sides, strict=True))
+        return draws[k]
+
+    def first(k: int, w: str) -> tuple[str, str]:
+        if k >= MAX_STAGE:
+            raise _Fail(f"{w}.stage.funnel", f"funnels are 0..{MAX_STAGE - 1}, got {k}")
+        return draw(k)[1], _funnel_draws(p, 0)[2]
+
+    stages, funnels = _stages(moves, first, where)
+    for mi, (m, st) in enumerate(zip(moves, stages, strict=True)):
+        w = f"{where}.moves[{mi}]"
+        node = path[mi + 1] if mi + 1 < len(path) else None
+        at = node.get("at") if isinstance(node, dict) else None
+        reason = m.get("reason")
+        if (at == "step") != (reason == "length"):
+            raise _Fail(f"{w}.reason", f"a move that stops at a metric step is a 'length' "
+                                       f"stop and only it; stated {reason!r} at a {at!r} stop")
+        if st is None:
+            continue
+        side = m["stage"]["side"]
+        g = _pair(_get(m, "g_before", w), P.n, f"{w}.g_before")
+        want = g[1] if side == "right" else g[0]
+        got = _get(m, "toward", w)
+        if want is None or got != want:
+            raise _Fail(f"{w}.toward", f"a stage toward the {side} heads for the robot's "
+                                       f"g_{side[0]} = {want!r} (g_before), not {got!r}")
+    unit = p.unit
+
+    def left(mi: int, seg_len: list[Any]) -> Any:
+        st = stages[mi]
+        assert st is not None
+        k, i, start = st
+        return sub(mul(stage_length(i) * unit, draw(k)[0]), _sum(seg_len[start:mi]))
+
+    return stages, left, funnels
+
 
 def _walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
-                  verdict: Any) -> str:
-    exprs = parse_exprs(_get(walk, "exprs", where), f"{where}.exprs")
-    W = _build_path(P, s, t, walk, exprs, where)
+                  verdict: Any, p: Params | None = None) -> str:
+    if p is None:  # pragma: no cover - check() always passes the parsed parameters
+        raise _Fail(where, "no walk parameters")
+    stages, left, _ = _walk_stages(P, walk, p, where)
+
+    def step_length(i: int, node: Any, seg_len: list[Any], w: str) -> Any:
+        if stages[i - 1] is None:
+            raise _Fail(w, "a metric step outside a funnel stage (its move has no stage)")
+        return left(i - 1, seg_len)
+
+    W = _build_path(P, s, t, walk, where, step_length)
     check_events(P, t, W, walk["moves"], where)
+    for mi, st in enumerate(stages):
+        if st is not None and walk["path"][mi + 1].get("at") != "step":
+            # a stop at a vertex or an event may coincide with the stage's end, not pass it
+            if sign(left(mi, W.seg_len) - W.seg_len[mi],
+                    f"the stage left at {where}.path[{mi + 1}]") < 0:
+                raise _Fail(f"{where}.path[{mi + 1}]", "the move walks past the end of its "
+                                                       "funnel stage")
+    if p.reading == "oracle":
+        start = _get(walk, "start", where, dict)
+        tr = start.get("truth")
+        if isinstance(tr, dict) and tr.get("target_visible") is False:
+            g = _pair(_get(start, "g", f"{where}.start"), P.n, f"{where}.start.g")
+            ext = _pair(_get(tr, "extremes", f"{where}.start.truth"), P.n,
+                        f"{where}.start.truth.extremes")
+            if g != ext:
+                raise _Fail(f"{where}.start.g", f"the oracle reading names Klein's extremes "
+                                                f"{list(ext)} at s, the certificate {list(g)}")
     stated_reached = _get(walk, "reached", where, bool)
     if stated_reached and not W.reached:
         raise _Fail(f"{where}.reached", "stated true, but the path does not end at t")
@@ -1384,6 +1509,24 @@ def _piece_stages(moves: list[Any], coins: tuple[int, ...], where: str
     resumed stage continues the previous move's stage; odd stages head for the side the
     funnel's coin names (``X = 1``: ``g_r``), even stages for the other; the walk starts as
     many funnels as the box draws."""
+    def first(k: int, w: str) -> tuple[str, str]:
+        if not 0 <= k < len(coins):
+            raise _Fail(f"{w}.stage.funnel", f"funnel {k}, but the box draws {len(coins)} "
+                                             "funnel(s)")
+        return ("right" if coins[k] == 1 else "left"), f"coin X = {coins[k]}"
+
+    out, funnels = _stages(moves, first, where)
+    if funnels != len(coins):
+        raise _Fail(f"{where}.moves", f"the walk starts {funnels} funnel(s), the box draws "
+                                      f"{len(coins)}")
+    return out
+
+
+def _stages(moves: list[Any], first: Any, where: str
+            ) -> tuple[list[tuple[int, int, int] | None], int]:
+    """The stage records of ``moves`` checked against the strategy's rules (see
+    :func:`_piece_stages`); ``first(k, where)`` is the side of funnel ``k``'s odd stages and
+    what names it.  Returns the per-move stages and the number of funnels started."""
     out: list[tuple[int, int, int] | None] = []
     funnels = 0
     prev: tuple[int, int, int] | None = None
@@ -1398,9 +1541,8 @@ def _piece_stages(moves: list[Any], coins: tuple[int, ...], where: str
         i = _get(st, "index", f"{w}.stage", int)
         side = _get(st, "side", f"{w}.stage", str)
         resume = _get(st, "resume", f"{w}.stage", bool)
-        if not 0 <= k < len(coins):
-            raise _Fail(f"{w}.stage.funnel", f"funnel {k}, but the box draws {len(coins)} "
-                                             "funnel(s)")
+        if k < 0:
+            raise _Fail(f"{w}.stage.funnel", f"funnels are numbered from 0, got {k}")
         if not 1 <= i <= MAX_STAGE:
             raise _Fail(f"{w}.stage.index", f"stages are 1..{MAX_STAGE}, got {i}")
         if resume:
@@ -1419,18 +1561,15 @@ def _piece_stages(moves: list[Any], coins: tuple[int, ...], where: str
                 raise _Fail(f"{w}.stage.index", f"stage {i} of funnel {k} must directly "
                                                 f"follow its stage {i - 1}")
             start = mi
-        first = "right" if coins[k] == 1 else "left"
-        want = first if i % 2 == 1 else ("left" if first == "right" else "right")
+        side0, why = first(k, w)
+        want = side0 if i % 2 == 1 else ("left" if side0 == "right" else "right")
         if side != want:
-            raise _Fail(f"{w}.stage.side", f"stage {i} of funnel {k} heads {side!r}, but coin "
-                                           f"X = {coins[k]} puts its odd stages on the "
-                                           f"{first} (this stage: {want})")
+            raise _Fail(f"{w}.stage.side", f"stage {i} of funnel {k} heads {side!r}, but {why} "
+                                           f"puts its odd stages on the {side0} (this stage: "
+                                           f"{want})")
         prev = (k, i, start)
         out.append(prev)
-    if funnels != len(coins):
-        raise _Fail(f"{where}.moves", f"the walk starts {funnels} funnel(s), the box draws "
-                                      f"{len(coins)}")
-    return out
+    return out, funnels
 
 
 class _BoxMode:
@@ -1471,7 +1610,7 @@ def _piece_over(P: Poly, s: int, t: int, walk: Any, stages: list[Any],
             raise _Fail(w, "a metric step outside a funnel stage (its move has no stage)")
         return left(i - 1, seg_len)
 
-    W = _build_path(P, s, t, walk, [], where, step_length=step_length, approx=False)
+    W = _build_path(P, s, t, walk, where, step_length, approx=False)
     check_events(P, t, W, moves, where)
     for mi, st in enumerate(stages):
         node = walk["path"][mi + 1]
@@ -1754,11 +1893,84 @@ def _expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
     return "undecided"
 
 
+REDERIVED = "re-derived"
+CONSISTENCY = "consistency only"
+UNUSED = "not used"
+
+
+def param_report(claim: str, p: Params, data: Any, expect: bool) -> dict[str, str]:
+    """What the checked verdict of ``claim`` rests on: per walk parameter (and ``s``, ``t``,
+    the verdict and the strategy's decisions) whether the checker re-derived it, checked only
+    its consistency with the certificate's stated facts, or the verdict does not depend on it
+    (docs/certificates.md, "Walk parameters").  Every key of :data:`PARAM_FIELDS` is present."""
+    r: dict[str, str] = {}
+    fixed = {"det-ratio-9": "strategy", "rand-ratio-5.33-draw": "strategy",
+             "rand-ratio-5.33": "strategy", "update-rules": "reading"}.get(claim)
+    if claim.startswith("identify-"):
+        fixed = "reading"
+    sensor = ("the checker has no gap sensor: the robot's g_l, g_r under this reading are "
+              "taken from the certificate")
+    if expect:
+        r["verdict"] = f"{REDERIVED}: E[R] enclosed over the checked boxes of every draw"
+        r["strategy"] = f"{REDERIVED}: the claim is about the randomized strategy"
+        r["unit"] = (f"{REDERIVED}: every metric step of every box's walk is a_i u m_k, "
+                     "derived by the checker")
+        for k in ("eps", "first", "seed"):
+            r[k] = f"{UNUSED}: E[R] is over all draws (coins and step factors: the boxes)"
+        r["max_moves"] = f"{UNUSED}: every box's walk is checked to reach t, in any number of moves"
+    else:
+        r["verdict"] = f"{REDERIVED}: from the rebuilt walk and the stated stop facts"
+        staged = any(isinstance(m, dict) and m.get("stage") is not None
+                     for m in data.get("moves", []))
+        how = "every metric step is a_i u m_k, derived by the checker"
+        none = f"{UNUSED}: the walk has no funnel stage"
+        if p.strategy == "deterministic":
+            r["strategy"] = f"{REDERIVED}: step factor m_k = 1 in every funnel"
+            r["eps"] = f"{UNUSED}: the deterministic strategy does not draw"
+            r["seed"] = r["eps"]
+            r["first"] = (f"{REDERIVED}: odd stages head for the {p.first}" if staged
+                          else none)
+        elif p.eps is not None:
+            r["strategy"] = f"{REDERIVED}: step factor m_k = 2^eps in every funnel"
+            r["eps"] = f"{REDERIVED}: m_k = 2^{p.eps}" if staged else none
+            r["first"] = (f"{REDERIVED}: odd stages head for the {p.first}" if staged
+                          else none)
+            r["seed"] = f"{UNUSED}: eps is given"
+        else:
+            r["strategy"] = f"{REDERIVED}: every funnel draws (m_k, X_k) from the seed"
+            r["seed"] = (f"{REDERIVED}: the checker replays the draws of "
+                         f"random.Random({0 if p.seed is None else p.seed!r})" if staged
+                         else none)
+            r["eps"] = f"{UNUSED}: the seed draws the step factors"
+            r["first"] = f"{UNUSED}: the seed's coin X_k names the side"
+        r["unit"] = f"{REDERIVED}: {how}" if staged else none
+        n = len(data.get("moves", []))
+        r["max_moves"] = f"{REDERIVED}: the walk has {n} <= {p.max_moves} moves"
+    if fixed == "strategy":
+        r["strategy"] = f"{REDERIVED}: {claim} is about the {p.strategy} strategy"
+    # the claim may fix the reading's name (checked), never what the reading answers
+    r["reading"] = (f"{CONSISTENCY}: " + (f"{claim} is about the {p.reading} reading (checked); "
+                                          if fixed == "reading" else "") + sensor
+                    + (" (at s they are checked against the stated extremes)"
+                       if p.reading == "oracle" and not expect else ""))
+    r["arrival"] = (f"{CONSISTENCY}: the checker does not simulate the strategy's rule at the "
+                    "arrival at a gap's vertex"
+                    + ("" if p.arrival is not None else " (not stated)"))
+    r["s"] = f"{REDERIVED}: the path and the shortest path start at s"
+    r["t"] = f"{REDERIVED}: a reached walk ends at t; the shortest path ends at t"
+    r["decisions"] = (f"{CONSISTENCY}: when funnels start and end, which gaps the robot holds, "
+                      "and that the listed events are all the events along the path, are taken "
+                      "from the certificate (its stage records are checked against the "
+                      "strategy's rules)")
+    return r
+
+
 def check(cert: Any) -> CheckResult:
     """Check a certificate (the parsed JSON object).  Never raises on bad input: a malformed
     field is the failing step."""
     verdicts: list[tuple[str, str]] = []
     expectations: dict[int, Any] = {}
+    reports: list[dict[str, str]] = []
     try:
         if not isinstance(cert, dict):
             raise _Fail("$", "a certificate is a JSON object")
@@ -1798,13 +2010,15 @@ def check(cert: Any) -> CheckResult:
             if expect and "walk" in e:
                 raise _Fail(f"{where}.walk", f"{claim} is certified by its expectation, not "
                                              "by one walk")
-            check_params(claim, _get(e, "params", where), f"{where}.params")
+            prm = check_params(claim, _get(e, "params", where), f"{where}.params")
             data = e.get("expectation") if expect else e.get("walk")
             if data is None:
                 if status != "undecided":
                     need = "expectation" if expect else "walk"
                     raise _Fail(f"{where}.{need}", f"a {status} verdict needs its {need}")
                 verdicts.append((claim, "undecided"))
+                reports.append({"verdict": "not re-derived: an undecided verdict without "
+                                           "data asserts nothing"})
                 continue
             try:
                 if expect:
@@ -1812,7 +2026,7 @@ def check(cert: Any) -> CheckResult:
                     got = _expectation_verdict(P, s, t, e, where, verdict, found)
                     expectations[i] = found[0]
                 else:
-                    got = _walk_verdict(claim, P, s, t, data, f"{where}.walk", verdict)
+                    got = _walk_verdict(claim, P, s, t, data, f"{where}.walk", verdict, prm)
             except _Undecided as exc:
                 raise _Fail(where, str(exc)) from None
             if got != status and status != "undecided":
@@ -1822,8 +2036,9 @@ def check(cert: Any) -> CheckResult:
                 raise _Fail(f"{where}.verdict.status",
                             f"stated undecided, but the certificate decides it: {got}")
             verdicts.append((claim, got))
+            reports.append(param_report(claim, prm, data, expect))
     except _Fail as exc:
-        return CheckResult(False, str(exc), verdicts, expectations)
+        return CheckResult(False, str(exc), verdicts, expectations, reports)
     except RecursionError:  # pragma: no cover - evaluation is iterative
         return CheckResult(False, "$: the certificate is too deeply nested", verdicts)
     except (TypeError, AttributeError, KeyError, IndexError, ValueError,
@@ -1831,7 +2046,7 @@ def check(cert: Any) -> CheckResult:
         # malformed data that no named step caught: still never accepted, never a crash
         return CheckResult(False, f"$: malformed certificate ({type(exc).__name__}: {exc})",
                            verdicts)
-    return CheckResult(True, None, verdicts, expectations)
+    return CheckResult(True, None, verdicts, expectations, reports)
 
 
 def check_file(path: Any) -> CheckResult:

@@ -141,9 +141,8 @@ def _mut_path_toward(c):
 
 
 def _mut_step_length(c):
-    w = _walk(c)
-    node = w["path"][_first(c, "step")]
-    w["exprs"][node["limit"]] = ["q", "11/10"]
+    # the stage's length a_i u is derived from the unit: a step of 11/10 units is not one
+    c["claims"][0]["params"]["unit"] = "11/10"
 
 
 def _mut_drop_crossing_event(c):
@@ -317,9 +316,7 @@ def _checked_leaves(cert):
     for node in w["path"]:
         if "approx" in node and node["at"] != "vertex":
             out += [(node["approx"], 0), (node["approx"], 1)]
-    for e in w["exprs"]:
-        if e[0] == "q":
-            out.append((e, 1))
+    out.append((cert["claims"][0]["params"], "unit"))  # every metric step is a_i u m_k
     named = {n["vertex"] for n in w["path"] if n["at"] == "vertex"}
     named |= {n["toward"] for n in w["path"] if n["at"] != "vertex"}
     named |= set(w["shortest"]["vertices"])
@@ -417,15 +414,6 @@ def test_segment_inside_on_a_notch():
         with pytest.raises(checker._Fail):
             checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                    checker.Pt(*map(Fraction, b)), "s")
-
-
-def test_expression_table_refuses_forward_references():
-    with pytest.raises(checker._Fail):
-        checker.parse_exprs([["+", 0, 1]], "e")
-    with pytest.raises(checker._Fail):
-        checker.parse_exprs([["q", "1.5e3"]], "e")
-    vals = checker.parse_exprs([["q", "2"], ["root", 0, 2], ["*", 1, 1]], "e")
-    assert checker.enclosure(vals[2], 40)[0] <= 2 <= checker.enclosure(vals[2], 40)[1]
 
 
 def test_loads_refuses_floats():

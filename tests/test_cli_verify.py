@@ -35,8 +35,11 @@ def test_valid_json(tmp_path, capsys, cert):
     assert main(["verify", _write(tmp_path, cert), "--json"]) == 0
     obj = json.loads(capsys.readouterr().out)
     assert obj["valid"] is True and obj["failing_step"] is None
-    assert obj["verdicts"] == [{"claim": "det-ratio-9", "status": "holds"},
-                               {"claim": "terminates", "status": "holds"}]
+    assert [{k: v[k] for k in ("claim", "status")} for v in obj["verdicts"]] == \
+        [{"claim": "det-ratio-9", "status": "holds"}, {"claim": "terminates", "status": "holds"}]
+    for v in obj["verdicts"]:  # what each verdict rests on: re-derived or consistency only
+        assert v["basis"]["reading"].startswith("consistency only")
+        assert v["basis"]["s"].startswith("re-derived")
 
 
 def test_invalid_names_the_step(tmp_path, capsys, cert):

@@ -7,7 +7,10 @@ failing step is named on standard error, or in ``failing_step`` with ``--json``)
 pipeline; this command only reads the file and reports.  ``-`` reads standard input.
 
 ``--json`` prints ``{"valid", "certificate", "failing_step", "verdicts": [{"claim",
-"status"}]}``; the certificate format is ``docs/certificates.md``.
+"status", "basis"}]}``, ``basis`` saying per walk parameter (and ``s``, ``t``, the verdict, the
+strategy's decisions) whether the checker re-derived it, checked only its consistency, or the
+verdict does not use it; the text output prints the same.  The certificate format is
+``docs/certificates.md``.
 """
 
 from __future__ import annotations
@@ -64,12 +67,16 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json({"valid": result.valid, "certificate": args.cert,
                    "failing_step": result.failing_step,
-                   "verdicts": [{"claim": c, "status": s} for c, s in result.verdicts]})
+                   "verdicts": [{"claim": c, "status": s, "basis": b} for (c, s), b
+                                in zip(result.verdicts, result.params, strict=False)]})
         return code
     if result.valid:
         print(f"{args.cert}: valid")
-        for claim, status in result.verdicts:
-            print(f"  {claim}: {status} (re-derived)")
+        for (claim, status), basis in zip(result.verdicts, result.params, strict=False):
+            # what the checker re-derived and what it only checked for consistency
+            print(f"  {claim}: {status}")
+            for key, text in basis.items():
+                print(f"    {key}: {text}")
     else:
         print(f"{args.cert}: INVALID: {result.failing_step}")
         print(f"exactstreet: invalid certificate: {result.failing_step}", file=sys.stderr)
