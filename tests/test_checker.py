@@ -517,3 +517,45 @@ def test_generated_streets_certify(inst):
                                                                                  entries))))
     assert r.valid, r.failing_step
     assert [s for _, s in r.verdicts] == [d.verdict.status for _, _, d in entries]
+
+
+# -- a consistent but non-shortest "shortest path" --------------------------------------------
+
+
+def _detour_certificate(cert, via):
+    """``cert`` with its shortest path replaced by ``s -> via -> t`` — a path in P, with a
+    correct length enclosure of THAT path, the ratio, figures and verdict all recomputed for it
+    — so that only the tautness proof can tell that it is not the shortest path."""
+    c = copy.deepcopy(cert)
+    P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
+    s, t = c["instance"]["s"], c["instance"]["t"]
+    checker.segment_inside(P, P.pts[s], P.pts[via], "s-via")  # raises when not in P
+    checker.segment_inside(P, P.pts[via], P.pts[t], "via-t")
+    S = checker.add(checker.dist(P.pts[s], P.pts[via]), checker.dist(P.pts[via], P.pts[t]))
+    s_lo, s_hi = checker.enclosure(S, 80)
+    pad = Fraction(1, 1 << 80)
+    entry = c["claims"][0]
+    w = entry["walk"]
+    l_lo, l_hi = (Fraction(x) for x in w["length"])
+    r_lo, r_hi = l_lo / (s_hi + pad), l_hi / (s_lo - pad)
+    w["shortest"] = {"vertices": [s, via, t],
+                     "length": [str(s_lo - pad), str(s_hi + pad)]}
+    w["ratio"] = [str(r_lo), str(r_hi)]
+    f = entry["verdict"]["figures"]
+    f["shortest_length"] = f"{float((s_lo + s_hi) / 2):.15g}"
+    f["ratio"] = f"{float((r_lo + r_hi) / 2):.15g}"
+    assert l_hi < 9 * (s_lo - pad) or l_lo > 9 * (s_hi + pad), "the detour decides the bound"
+    entry["verdict"]["status"] = "holds" if l_hi < 9 * (s_lo - pad) else "refuted"
+    return c
+
+
+def test_a_consistent_non_shortest_path_is_rejected_by_tautness():
+    # t-funnel-small refutes det-ratio-9 (ratio 20.8); a detour through vertex 2 is a path in P
+    # long enough that the forged ratio is below 9: everything but the tautness is consistent
+    cert = json.loads((Path(__file__).parents[1] / "proofs" / "certificates"
+                       / "det-ratio-9-t-funnel-small.cert.json").read_text())
+    assert checker.check(cert).verdicts == [("det-ratio-9", "refuted")]
+    forged = _detour_certificate(cert, 2)
+    assert forged["claims"][0]["verdict"]["status"] == "holds"
+    step = _rejected(forged, "claims[0].walk.shortest.vertices[1]", "not taut")
+    assert "vertex 2" in step
