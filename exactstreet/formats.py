@@ -33,7 +33,7 @@ import json
 import os
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
@@ -67,7 +67,7 @@ FORMATS: tuple[Format, ...] = ("json", "wkt", "geojson")
 
 #: Fields of the exactstreet JSON format; any other top-level key is refused (a typo such as
 #: ``"vertex"`` must not be ignored silently).
-NATIVE_FIELDS = ("vertices", "s", "t", "name", "description")
+NATIVE_FIELDS = ("vertices", "s", "t", "name", "description", "walk")
 
 #: Largest input file read, in bytes (a 10 000-vertex street is about 200 kB).
 MAX_FILE_BYTES = 64 * 2**20
@@ -102,6 +102,10 @@ class StreetInput:
     format: Format
     name: str | None = None
     description: str | None = None
+    #: The optional ``walk`` object of the exactstreet JSON format: the walk parameters an
+    #: instance was found with (a saved counterexample), read by ``walk`` and ``certify``
+    #: (docs/format.md); ``None`` when absent.
+    walk: dict[str, Any] | None = None
 
     def street(self) -> Street:
         """The street ``(P, s, t)``; raises :class:`InputError` naming a missing ``s``/``t``."""
@@ -291,10 +295,15 @@ def parse_json(text: str, *, source: str = "<json>", s: int | None = None,
         pts = _vertex_list(data["vertices"], "vertices", floats=False, closed="no")
     except InputError as exc:
         raise _sourced(exc, source) from None
-    return _build(pts, s=data.get("s") if s is None else s, t=data.get("t") if t is None else t,
-                  source=source, fmt="json",
-                  name=_text(data.get("name"), "name", source),
-                  description=_text(data.get("description"), "description", source))
+    walk = data.get("walk")
+    if walk is not None and not isinstance(walk, dict):
+        raise InputError(f"{source}: walk: expected an object of walk parameters, got "
+                         f"{_describe_type(walk)}", field="walk")
+    out = _build(pts, s=data.get("s") if s is None else s, t=data.get("t") if t is None else t,
+                 source=source, fmt="json",
+                 name=_text(data.get("name"), "name", source),
+                 description=_text(data.get("description"), "description", source))
+    return out if walk is None else replace(out, walk=walk)
 
 
 def parse_geojson(text: str, *, source: str = "<geojson>", s: int | None = None,

@@ -80,21 +80,22 @@ def register(sub: Any) -> None:
                    help="start vertex (input index; overrides the file's s)")
     p.add_argument("--t", type=int, default=None, metavar="J",
                    help="target vertex (input index; overrides the file's t)")
-    p.add_argument("--strategy", choices=("both", *STRATEGIES), default="both",
-                   help="which strategies walk (default both)")
-    p.add_argument("--reading", default="oracle",
+    # walk options default to None: an option not given takes the file's walk parameters
+    p.add_argument("--strategy", choices=("both", *STRATEGIES), default=None,
+                   help="which strategies walk (default both, or the file's walk.strategy)")
+    p.add_argument("--reading", default=None,
                    help="how the robot names g_l, g_r for the walk claims: oracle (default), "
                         "scan or adjacent; identify-<reading> claims always use their reading")
-    p.add_argument("--seed", type=int, default=0,
+    p.add_argument("--seed", type=int, default=None,
                    help="seed of the randomized strategy's draws (default 0)")
     p.add_argument("--eps", default=None, metavar="E",
                    help="a fixed eps in [0, 1) for every funnel of the randomized strategy, "
                         "exact (e.g. 1/2); with --first instead of the seeded coin")
-    p.add_argument("--first", choices=("right", "left"), default="right",
+    p.add_argument("--first", choices=("right", "left"), default=None,
                    help="the side of the odd funnel stages (deterministic, or with --eps)")
-    p.add_argument("--unit", default="1", metavar="U",
+    p.add_argument("--unit", default=None, metavar="U",
                    help="the step unit u, an exact positive number (default 1)")
-    p.add_argument("--max-moves", type=int, default=200, metavar="N",
+    p.add_argument("--max-moves", type=int, default=None, metavar="N",
                    help="a walk not at t after N moves is undecided (default 200)")
     p.add_argument("-o", "--output", default=None, metavar="CERT",
                    help=f"the certificate (default {DEFAULT_DIR}/<name>.cert.json)")
@@ -274,16 +275,24 @@ def _table(entries: list[tuple[str, WalkParams, Decision]],
     return lines
 
 
+#: The walk options and their defaults; an option not given takes the input file's
+#: ``walk.<option>`` first (docs/format.md).
+OPTION_DEFAULTS = {"strategy": "both", "reading": "oracle", "seed": 0, "eps": None,
+                   "first": "right", "unit": "1", "max_moves": 200}
+
+
 def run(args: argparse.Namespace) -> int:
     from .. import certificates
     from ..report import render_report
+    from .walkfile import apply_file_walk, describe
 
+    inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
+    used = apply_file_walk(args, inp, OPTION_DEFAULTS)
     base = _params(args)
     skip = frozenset(c.strip() for part in args.skip for c in part.split(",") if c.strip())
     for c in sorted(skip):
         check_claim_id(c)
     stops = _stops(args.visibility_at)
-    inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
     street = inp.street()
     cert_path, report_path = default_paths(inp, args.output, args.report)
     if not args.no_report and report_path.resolve() == cert_path.resolve():
@@ -327,6 +336,7 @@ def run(args: argparse.Namespace) -> int:
             **input_header(inp),
             "s": inp.s, "t": inp.t,
             "strategies": list(strategies),
+            "walk_params_from_file": used,
             "verdicts": [{"claim": c, "strategy": None if c == "street-check" else p.strategy,
                           "status": d.verdict.status, "certified": (c, p.strategy) in checked,
                           "detail": d.verdict.detail, "figures": dict(d.verdict.figures)}
@@ -338,6 +348,9 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     P = inp.polygon
     print(f"{inp.label}: {P.n} vertices, s = {inp.s}, t = {inp.t}")
+    note = describe(used, args)
+    if note:
+        print(note)
     for line in _table(entries, strategies):
         print("  " + line)
     print(f"certificate written to {cert_path}")

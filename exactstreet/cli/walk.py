@@ -68,12 +68,13 @@ def register(sub: Any) -> None:
                     "Ghodsi from s to t, exactly, and report the path, its length, the shortest "
                     "path, the ratio and the verdicts of the per-walk claims.")
     add_input_arguments(p)
+    # defaults None: an option not given takes the input file's walk parameters, if any
     p.add_argument("--strategy", choices=("deterministic", "randomized"),
-                   default="deterministic", help="default: deterministic")
-    p.add_argument("--reading", default="oracle", metavar="NAME",
+                   default=None, help="default: deterministic (or the file's walk.strategy)")
+    p.add_argument("--reading", default=None, metavar="NAME",
                    help="how the robot names g_l, g_r: oracle (ground truth, default), scan, "
                         "adjacent")
-    p.add_argument("--first", choices=("right", "left"), default="right",
+    p.add_argument("--first", choices=("right", "left"), default=None,
                    help="side of the odd funnel stages (deterministic, or randomized with "
                         "--eps); default right")
     p.add_argument("--eps", default=None, metavar="Q",
@@ -81,9 +82,9 @@ def register(sub: Any) -> None:
                         "u*2^eps, an algebraic number); default: drawn with --seed")
     p.add_argument("--seed", type=int, default=None, metavar="N",
                    help="randomized: seed of the draw of 2^eps and the coin (default 0)")
-    p.add_argument("--unit", default="1", metavar="Q", help="step unit u, an exact positive "
-                                                           "rational (default 1)")
-    p.add_argument("--max-moves", type=int, default=200, metavar="N",
+    p.add_argument("--unit", default=None, metavar="Q", help="step unit u, an exact positive "
+                                                            "rational (default 1)")
+    p.add_argument("--max-moves", type=int, default=None, metavar="N",
                    help="stop undecided after N moves (default 200)")
     p.add_argument("--scale-sweep", action="store_true",
                    help="also walk the street scaled by 2^k, k = -6..6, unit fixed")
@@ -379,11 +380,20 @@ def _options(args: argparse.Namespace) -> WalkOptions:
                        eps=eps, seed=args.seed, unit=unit, max_moves=args.max_moves)
 
 
+#: The walk options and their defaults; an option not given takes the input file's
+#: ``walk.<option>`` first (a saved counterexample reproduces its walk, docs/format.md).
+OPTION_DEFAULTS = {"strategy": "deterministic", "reading": "oracle", "first": "right",
+                   "eps": None, "seed": None, "unit": "1", "max_moves": 200}
+
+
 def run(args: argparse.Namespace) -> int:
     from .see import write_svg
+    from .walkfile import apply_file_walk, describe
 
-    opts = _options(args)
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
+    used = apply_file_walk(args, inp, OPTION_DEFAULTS)
+    opts = _options(args)
+    note = describe(used, args)
     street = inp.street()
     decision = decide_street(street)
     if not decision.street:
@@ -401,10 +411,13 @@ def run(args: argparse.Namespace) -> int:
         write_svg(args.svg, draw_walk_svg(inp, walk))
     if args.json:
         out = walk_json(inp, walk, opts, verdicts)
+        out["walk_params_from_file"] = used
         if sweep is not None:
             out["scale_sweep"] = sweep
         emit_json(out)
     else:
+        if note:
+            print(note)
         for line in _text(inp, walk, opts, verdicts):
             print(line)
         if sweep is not None:

@@ -73,6 +73,19 @@ class Disk:
             os.fsync(fh.fileno())
 
 
+def _walk_params(claim: str, cx: dict[str, Any]) -> dict[str, Any]:
+    """The instance file's ``walk`` object: the parameters the claim was decided with (the
+    certificate's, which the claim fixes where it must: ``det-ratio-9`` walks the deterministic
+    strategy, ``identify-<r>`` the reading ``r``), and the claim."""
+    params = cx.get("params") or {}
+    cert = cx.get("certificate") or {}
+    entries = cert.get("claims") if isinstance(cert, dict) else None
+    if entries and isinstance(entries[0], dict) and isinstance(entries[0].get("params"), dict):
+        params = entries[0]["params"]
+    return {**{k: (str(v) if k in ("unit", "eps") and v is not None else v)
+               for k, v in params.items()}, "claim": claim}
+
+
 def _describe_os_error(exc: OSError, path: Path) -> str:
     if exc.errno == errno.ENOSPC:
         return f"{path}: the disk is full (ENOSPC)"
@@ -215,7 +228,9 @@ class RunStore:
                 if prev is None or r["index"] < prev[0]:
                     inst = {"name": f"{claim} counterexample (search seed "
                                     f"{self.header.get('seed') if self.header else '?'}, "
-                                    f"candidate {r['index']})", **cx["instance"]}
+                                    f"candidate {r['index']})", **cx["instance"],
+                            # the refutation needs its walk parameters (docs/format.md)
+                            "walk": _walk_params(claim, cx)}
                     self._write(self.cx_dir / f"{stem}.json", inst)
                     self._write(self.cx_dir / f"{stem}.cert.json", cx["certificate"])
                     self.kept[key] = (r["index"], stem)
