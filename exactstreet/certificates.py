@@ -1,6 +1,6 @@
 """Certificates: the pipeline's verdicts written with the exact data an independent checker needs.
 
-Based on: DESIGN.md sections 1, 3 and 5; the format is ``docs/certificates.md`` and the JSON
+Based on: docs/certificates.md and docs/claims.md; the format is ``docs/certificates.md`` and the JSON
 Schema ``exactstreet/schemas/certificate-1.schema.json``; :mod:`exactstreet.checker` re-derives
 every verdict from a certificate with its own code (standard library only).
 

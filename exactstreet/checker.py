@@ -1,6 +1,6 @@
 """The independent certificate checker: re-derives a certificate's verdicts from the instance.
 
-Based on: DESIGN.md sections 1 ("certificates that anyone can re-check"), 2.9, 2.10 and 5 (this
+Based on: docs/certificates.md (certificates that anyone can re-check; this
 module imports **only the Python standard library** — nothing of exactstreet, no numpy, gmpy2
 or flint — so that a bug in the pipeline cannot hide in the checker; ``tests/test_layers.py``
 enforces it).  The certificate format is ``docs/certificates.md`` and
@@ -59,7 +59,7 @@ MAX_PRECISION = 1 << 12
 #: Largest ``k`` of ``root(x, k)`` evaluated by an integer k-th root (powers of 2 use square
 #: roots, any size).
 MAX_ROOT_INDEX = 4096
-#: Claim ids of DESIGN.md section 3 (and the per-draw randomized claim).
+#: Claim ids of docs/claims.md (and the per-draw randomized claim).
 KNOWN_CLAIMS = ("street-check", "target-behind", "update-rules", "identify-scan",
                 "identify-adjacent", "terminates", "det-ratio-9", "rand-ratio-5.33",
                 "rand-ratio-5.33-draw", "lemma-angle", "memoryless")
@@ -1097,8 +1097,8 @@ class Params:
 def check_params(claim: str, params: Any, where: str) -> Params:
     """Parse and check the walk parameters of an entry.  Every key must be one of
     :data:`PARAM_FIELDS` (another is refused, naming it: the checker would not know whether the
-    verdict depends on it); the claims fix some of them (DESIGN.md section 3 as restated in
-    docs/certificates.md): the ratio claims the strategy, ``update-rules`` the oracle reading,
+    verdict depends on it); the claims fix some of them (docs/claims.md,
+    docs/certificates.md "Walk parameters"): the ratio claims the strategy, ``update-rules`` the oracle reading,
     ``identify-<r>`` the reading ``r``."""
     if not isinstance(params, dict):
         raise _Fail(where, "expected an object")
