@@ -559,3 +559,34 @@ def test_a_consistent_non_shortest_path_is_rejected_by_tautness():
     assert forged["claims"][0]["verdict"]["status"] == "holds"
     step = _rejected(forged, "claims[0].walk.shortest.vertices[1]", "not taut")
     assert "vertex 2" in step
+
+
+@pytest.fixture(scope="module")
+def flat():
+    # a corridor whose bottom edge has a flat vertex (1) between s = 0 and t = 2
+    street = formats.parse_json(json.dumps({"vertices": [[0, 0], [4, 0], [8, 0], [8, 2], [0, 2]],
+                                            "s": 0, "t": 2})).street()
+    p = claims.WalkParams()
+    return json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+
+
+def test_a_shortest_path_straight_through_a_flat_vertex_is_taut(flat):
+    assert _walk(flat)["shortest"]["vertices"] == [0, 2]
+    c = copy.deepcopy(flat)
+    _walk(c)["shortest"]["vertices"] = [0, 1, 2]  # the same segment, the same length
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+
+
+def test_a_shortest_path_that_turns_back_or_repeats_is_rejected(flat):
+    c = copy.deepcopy(flat)
+    _walk(c)["shortest"]["vertices"] = [0, 2, 1, 2]
+    _rejected(c, "claims[0].walk.shortest.vertices[1]", "turns back")
+    c = copy.deepcopy(flat)
+    _walk(c)["shortest"]["vertices"] = [0, 1, 1, 2]
+    _rejected(c, "claims[0].walk.shortest.vertices[2]", "repeats")
+    for bad in ([0], [1, 2], [0, 1], [2, 0]):
+        c = copy.deepcopy(flat)
+        _walk(c)["shortest"]["vertices"] = bad
+        _rejected(c, "claims[0].walk.shortest.vertices", "from s to t")
