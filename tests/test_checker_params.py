@@ -327,3 +327,80 @@ def test_verify_prints_what_is_consistency_only(tmp_path, capsys, lopsided):
     assert main(["verify", str(p), "--json"]) == 0
     obj = json.loads(capsys.readouterr().out)
     assert obj["verdicts"][0]["basis"]["arrival"].startswith("consistency only")
+
+
+# -- defaults and the stage records' own rules -------------------------------------------------
+
+
+def test_missing_parameters_take_the_pipelines_defaults(lopsided):
+    # unit 1, first right, max_moves 200: the walk of lopsided-funnel
+    for key in ("unit", "first", "max_moves", "eps", "seed", "arrival"):
+        c = copy.deepcopy(lopsided)
+        _params(c).pop(key, None)
+        r = checker.check(c)
+        assert r.valid, (key, r.failing_step)
+    for key in ("strategy", "reading"):
+        c = copy.deepcopy(lopsided)
+        del _params(c)[key]
+        _rejected(c, f"claims[0].params.{key}")
+
+
+def test_seed_true_is_not_a_seed(seeded_draw):
+    c = copy.deepcopy(seeded_draw)
+    _params(c)["seed"] = True
+    _rejected(c, "claims[0].params.seed")
+
+
+def _stage_move(cert):
+    return next(m for m in _walk(cert)["moves"] if m["stage"])
+
+
+@pytest.mark.parametrize("change, needle", [
+    ({"funnel": -1}, "stage.funnel"),
+    ({"funnel": 1}, "funnels start in order"),
+    ({"index": 0}, "stage.index"),
+    ({"index": checker.MAX_STAGE + 1}, "stage.index"),
+    ({"index": 2}, "must directly follow"),
+    ({"resume": True}, "resumed stage"),
+    ({"side": "left"}, "stage.side"),
+])
+def test_a_tampered_stage_record_is_rejected(lopsided, change, needle):
+    c = copy.deepcopy(lopsided)
+    _stage_move(c)["stage"].update(change)
+    _rejected(c, "claims[0].walk.moves[0]", needle)
+
+
+def test_a_stage_record_that_is_not_an_object(lopsided):
+    for bad in ("stage 1", {"funnel": 0, "index": 1, "side": "right"},
+                {"funnel": "0", "index": 1, "side": "right", "resume": False}):
+        c = copy.deepcopy(lopsided)
+        _stage_move(c)["stage"] = bad
+        _rejected(c, "claims[0].walk.moves[0]")
+
+
+def test_funnel_draws_follow_the_parameters():
+    det = checker.Params("deterministic", "oracle", Fraction(1), None, "left", None, 200, None)
+    ms, sides, why = checker._funnel_draws(det, 3)
+    assert ms == [1, 1, 1] and sides == ["left"] * 3 and why == "params.first"
+    eps = checker.Params("randomized", "oracle", Fraction(1), Fraction(1, 2), "right", None, 200,
+                         None)
+    ms, sides, _ = checker._funnel_draws(eps, 2)
+    lo, hi = checker.enclosure(ms[0], 60)
+    assert abs(lo - Fraction(14142135623730950488, 10**19)) < Fraction(1, 10**18)
+    assert lo * lo < 2 < hi * hi and sides == ["right", "right"]
+    seeded = checker.Params("randomized", "oracle", Fraction(1), None, "right", None, 200, None)
+    ms, sides, why = checker._funnel_draws(seeded, 2)
+    assert (ms, sides) == ([m for m, _ in checker._seeded_draws(0, 2)],
+                           ["right" if x else "left" for _, x in checker._seeded_draws(0, 2)])
+    assert why == "the seed's coin"
+
+
+def test_two_to_a_rational_power():
+    for eps, want in ((Fraction(0), Fraction(1)), (Fraction(5, 2), None), (Fraction(3, 4), None)):
+        got = checker._two_to(eps)
+        lo, hi = checker.enclosure(got, 80)
+        x = (lo + hi) / 2
+        # x^(den) = 2^(num), to 20 digits
+        assert abs(x ** eps.denominator - 2 ** eps.numerator) < Fraction(1, 10**15)
+        if want is not None:
+            assert got == want
