@@ -1097,8 +1097,8 @@ class Params:
 def check_params(claim: str, params: Any, where: str) -> Params:
     """Parse and check the walk parameters of an entry.  Every key must be one of
     :data:`PARAM_FIELDS` (another is refused, naming it: the checker would not know whether the
-    verdict depends on it); the claims fix some of them (docs/claims.md,
-    docs/certificates.md "Walk parameters"): the ratio claims the strategy, ``update-rules`` the oracle reading,
+    verdict depends on it); the claims fix some of them (docs/claims.md, docs/certificates.md
+    "Walk parameters"): the ratio claims the strategy, ``update-rules`` the oracle reading,
     ``identify-<r>`` the reading ``r``."""
     if not isinstance(params, dict):
         raise _Fail(where, "expected an object")
@@ -1225,9 +1225,12 @@ def _walk_stages(P: Poly, walk: Any, p: Params, where: str) -> tuple[list[Any], 
         node = path[mi + 1] if mi + 1 < len(path) else None
         at = node.get("at") if isinstance(node, dict) else None
         reason = m.get("reason")
-        if (at == "step") != (reason == "length"):
+        # a stage may end exactly at a polygon vertex (written as the vertex), so only the
+        # metric step itself is bound to its reason
+        if (at == "step" and reason != "length") or (reason == "length" and at == "cross"):
             raise _Fail(f"{w}.reason", f"a move that stops at a metric step is a 'length' "
-                                       f"stop and only it; stated {reason!r} at a {at!r} stop")
+                                       f"stop, and a 'length' stop is no crossing; stated "
+                                       f"{reason!r} at a {at!r} stop")
         if st is None:
             continue
         side = m["stage"]["side"]

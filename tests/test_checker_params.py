@@ -263,11 +263,18 @@ def test_a_step_stop_is_a_length_stop(lopsided):
     i = next(i for i, n in enumerate(w["path"]) if n["at"] == "step")
     w["moves"][i - 1]["reason"] = "event"
     _rejected(c, f"claims[0].walk.moves[{i - 1}].reason")
+    for reason in ("reached", None):
+        c = copy.deepcopy(lopsided)
+        w = _walk(c)
+        w["moves"][i - 1]["reason"] = reason
+        _rejected(c, f"claims[0].walk.moves[{i - 1}].reason")
+    # a stage that ends exactly at a vertex is a 'length' stop at the vertex; a crossing is not
     c = copy.deepcopy(lopsided)
     w = _walk(c)
-    i = next(i for i, n in enumerate(w["path"]) if n["at"] == "vertex" and i > 0)
-    w["moves"][i - 1]["reason"] = "length"
-    _rejected(c, f"claims[0].walk.moves[{i - 1}].reason")
+    j = next(j for j, n in enumerate(w["path"]) if n["at"] == "vertex" and j > 0)
+    w["moves"][j - 1]["reason"] = "length"
+    r = checker.check(c)
+    assert r.valid or "reason" not in r.failing_step, r.failing_step
 
 
 def test_a_missing_stage_record_is_rejected(lopsided):
@@ -404,3 +411,11 @@ def test_two_to_a_rational_power():
         assert abs(x ** eps.denominator - 2 ** eps.numerator) < Fraction(1, 10**15)
         if want is not None:
             assert got == want
+
+
+def test_a_crossing_is_no_length_stop():
+    c = _cert("funnel", ("det-ratio-9",), claims.WalkParams())
+    w = _walk(c)
+    i = next(i for i, n in enumerate(w["path"]) if n["at"] == "cross")
+    w["moves"][i - 1]["reason"] = "length"
+    _rejected(c, f"claims[0].walk.moves[{i - 1}].reason", "no crossing")
