@@ -526,27 +526,11 @@ def _detour_certificate(cert, via):
     """``cert`` with its shortest path replaced by ``s -> via -> t`` — a path in P, with a
     correct length enclosure of THAT path, the ratio, figures and verdict all recomputed for it
     — so that only the tautness proof can tell that it is not the shortest path."""
-    c = copy.deepcopy(cert)
-    P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
-    s, t = c["instance"]["s"], c["instance"]["t"]
+    P = checker.Poly([tuple(Fraction(x) for x in v) for v in cert["instance"]["vertices"]])
+    s, t = cert["instance"]["s"], cert["instance"]["t"]
     checker.segment_inside(P, P.pts[s], P.pts[via], "s-via")  # raises when not in P
     checker.segment_inside(P, P.pts[via], P.pts[t], "via-t")
-    S = checker.add(checker.dist(P.pts[s], P.pts[via]), checker.dist(P.pts[via], P.pts[t]))
-    s_lo, s_hi = checker.enclosure(S, 80)
-    pad = Fraction(1, 1 << 80)
-    entry = c["claims"][0]
-    w = entry["walk"]
-    l_lo, l_hi = (Fraction(x) for x in w["length"])
-    r_lo, r_hi = l_lo / (s_hi + pad), l_hi / (s_lo - pad)
-    w["shortest"] = {"vertices": [s, via, t],
-                     "length": [str(s_lo - pad), str(s_hi + pad)]}
-    w["ratio"] = [str(r_lo), str(r_hi)]
-    f = entry["verdict"]["figures"]
-    f["shortest_length"] = f"{float((s_lo + s_hi) / 2):.15g}"
-    f["ratio"] = f"{float((r_lo + r_hi) / 2):.15g}"
-    assert l_hi < 9 * (s_lo - pad) or l_lo > 9 * (s_hi + pad), "the detour decides the bound"
-    entry["verdict"]["status"] = "holds" if l_hi < 9 * (s_lo - pad) else "refuted"
-    return c
+    return _consistent_shortest(cert, [s, via, t])
 
 
 def test_a_consistent_non_shortest_path_is_rejected_by_tautness():
@@ -573,6 +557,8 @@ def flat():
 
 def test_a_shortest_path_straight_through_a_flat_vertex_is_taut(flat):
     assert _walk(flat)["shortest"]["vertices"] == [0, 2]
+    r = checker.check(flat)  # a shortest path of two vertices (s sees t)
+    assert r.valid, r.failing_step
     c = copy.deepcopy(flat)
     _walk(c)["shortest"]["vertices"] = [0, 1, 2]  # the same segment, the same length
     r = checker.check(c)
@@ -582,11 +568,59 @@ def test_a_shortest_path_straight_through_a_flat_vertex_is_taut(flat):
 def test_a_shortest_path_that_turns_back_or_repeats_is_rejected(flat):
     c = copy.deepcopy(flat)
     _walk(c)["shortest"]["vertices"] = [0, 2, 1, 2]
-    _rejected(c, "claims[0].walk.shortest.vertices[1]", "turns back")
+    assert _rejected(c) == "claims[0].walk.shortest.vertices[1]: the path turns back"
     c = copy.deepcopy(flat)
     _walk(c)["shortest"]["vertices"] = [0, 1, 1, 2]
-    _rejected(c, "claims[0].walk.shortest.vertices[2]", "repeats")
+    assert _rejected(c) == "claims[0].walk.shortest.vertices[2]: repeats the previous vertex"
     for bad in ([0], [1, 2], [0, 1], [2, 0]):
         c = copy.deepcopy(flat)
         _walk(c)["shortest"]["vertices"] = bad
-        _rejected(c, "claims[0].walk.shortest.vertices", "from s to t")
+        assert _rejected(c) == ("claims[0].walk.shortest.vertices: the shortest path must run "
+                                "from s to t")
+
+
+def test_a_missing_shortest_path_is_named(funnel):
+    for key in ("vertices", "length"):
+        c = copy.deepcopy(funnel)
+        del _walk(c)["shortest"][key]
+        _rejected(c, "claims[0].walk.shortest", key)
+    for bad in ("0, 5", {"0": 5}):
+        c = copy.deepcopy(funnel)
+        _walk(c)["shortest"]["vertices"] = bad
+        assert _rejected(c) == "claims[0].walk.shortest.vertices: expected list"
+    c = copy.deepcopy(funnel)
+    _walk(c)["shortest"]["vertices"][1] = "x"
+    _rejected(c, "claims[0].walk.shortest.vertices[1]")
+
+
+def _consistent_shortest(cert, vertices):
+    """``cert`` with the shortest path ``vertices`` and its own length, ratio, figures and
+    verdict recomputed for it (no check that it lies in P)."""
+    c = copy.deepcopy(cert)
+    P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
+    S = checker._sum([checker.dist(P.pts[a], P.pts[b]) for a, b in zip(vertices, vertices[1:])])
+    s_lo, s_hi = checker.enclosure(S, 80)
+    pad = Fraction(1, 1 << 80)
+    entry = c["claims"][0]
+    w = entry["walk"]
+    l_lo, l_hi = (Fraction(x) for x in w["length"])
+    r_lo, r_hi = l_lo / (s_hi + pad), l_hi / (s_lo - pad)
+    w["shortest"] = {"vertices": list(vertices), "length": [str(s_lo - pad), str(s_hi + pad)]}
+    w["ratio"] = [str(r_lo), str(r_hi)]
+    f = entry["verdict"]["figures"]
+    f["shortest_length"] = f"{float((s_lo + s_hi) / 2):.15g}"
+    f["ratio"] = f"{float((r_lo + r_hi) / 2):.15g}"
+    assert l_hi < 9 * (s_lo - pad) or l_lo > 9 * (s_hi + pad)
+    entry["verdict"]["status"] = "holds" if l_hi < 9 * (s_lo - pad) else "refuted"
+    return c
+
+
+def test_a_consistent_shortest_path_through_a_wall_is_rejected():
+    # t-funnel-small: s sees t only around vertex 7; the straight segment s-t, with its own
+    # correct length, leaves P (no bend, so no tautness test can catch it)
+    cert = json.loads((Path(__file__).parents[1] / "proofs" / "certificates"
+                       / "det-ratio-9-t-funnel-small.cert.json").read_text())
+    s, t = cert["instance"]["s"], cert["instance"]["t"]
+    forged = _consistent_shortest(cert, [s, t])
+    step = _rejected(forged, "claims[0].walk.shortest.vertices[0..1]")
+    assert "segment" in step or "outside" in step or "cross" in step, step
