@@ -598,7 +598,8 @@ def _consistent_shortest(cert, vertices):
     verdict recomputed for it (no check that it lies in P)."""
     c = copy.deepcopy(cert)
     P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
-    S = checker._sum([checker.dist(P.pts[a], P.pts[b]) for a, b in zip(vertices, vertices[1:])])
+    S = checker._sum([checker.dist(P.pts[a], P.pts[b])
+                      for a, b in zip(vertices, vertices[1:], strict=False)])
     s_lo, s_hi = checker.enclosure(S, 80)
     pad = Fraction(1, 1 << 80)
     entry = c["claims"][0]
