@@ -625,3 +625,19 @@ def test_a_consistent_shortest_path_through_a_wall_is_rejected():
     forged = _consistent_shortest(cert, [s, t])
     step = _rejected(forged, "claims[0].walk.shortest.vertices[0..1]")
     assert "segment" in step or "outside" in step or "cross" in step, step
+
+
+@pytest.mark.parametrize("verts, s, flat_v, t", [
+    ([[0, 0], [4, 4], [8, 8], [8, 10], [0, 2]], 0, 1, 2),    # a diagonal flat vertex
+    ([[0, 0], [2, 0], [2, 8], [0, 8], [0, 4]], 3, 4, 0),     # a vertical one
+])
+def test_straight_through_a_flat_vertex_in_any_direction(verts, s, flat_v, t):
+    street = formats.parse_json(json.dumps({"vertices": verts, "s": s, "t": t})).street()
+    p = claims.WalkParams()
+    c = json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+    _walk(c)["shortest"]["vertices"] = [s, flat_v, t]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    _walk(c)["shortest"]["vertices"] = [s, t, flat_v, t]
+    assert _rejected(c).endswith("the path turns back")
