@@ -630,6 +630,8 @@ def test_a_consistent_shortest_path_through_a_wall_is_rejected():
 @pytest.mark.parametrize("verts, s, flat_v, t", [
     ([[0, 0], [4, 4], [8, 8], [8, 10], [0, 2]], 0, 1, 2),    # a diagonal flat vertex
     ([[0, 0], [2, 0], [2, 8], [0, 8], [0, 4]], 3, 4, 0),     # a vertical one
+    # a small one: the dot product of a turn back is below 1 (it is its sign that counts)
+    ([["0", "0"], ["1/4", "0"], ["1/2", "0"], ["1/2", "1/2"], ["0", "1/2"]], 0, 1, 2),
 ])
 def test_straight_through_a_flat_vertex_in_any_direction(verts, s, flat_v, t):
     street = formats.parse_json(json.dumps({"vertices": verts, "s": s, "t": t})).street()
@@ -641,3 +643,17 @@ def test_straight_through_a_flat_vertex_in_any_direction(verts, s, flat_v, t):
     assert r.valid, r.failing_step
     _walk(c)["shortest"]["vertices"] = [s, t, flat_v, t]
     assert _rejected(c).endswith("the path turns back")
+
+
+def test_a_bend_after_a_straight_vertex_is_still_checked():
+    # the corridor: s = 0 sees t = 3 directly; the forged path runs straight through the flat
+    # vertex 1 and then bends at the convex corner 2 — not taut there
+    street = formats.parse_json(json.dumps({"vertices": [[0, 0], [4, 0], [8, 0], [8, 2], [0, 2]],
+                                            "s": 0, "t": 3})).street()
+    p = claims.WalkParams()
+    cert = json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+    assert checker.check(cert).valid
+    forged = _consistent_shortest(cert, [0, 1, 2, 3])
+    assert _rejected(forged) == ("claims[0].walk.shortest.vertices[2]: the path is not taut at "
+                                 "vertex 2: it can be shortened")
