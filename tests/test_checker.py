@@ -657,3 +657,18 @@ def test_a_bend_after_a_straight_vertex_is_still_checked():
     forged = _consistent_shortest(cert, [0, 1, 2, 3])
     assert _rejected(forged) == ("claims[0].walk.shortest.vertices[2]: the path is not taut at "
                                  "vertex 2: it can be shortened")
+
+
+def test_a_consistent_non_shortest_path_is_rejected_in_the_mirror_too():
+    # the same forgery on t-funnel-small reflected in the y axis: every turn changes its sense,
+    # so both branches of the tautness test are exercised
+    inst = json.loads((Path(__file__).parents[1] / "proofs" / "instances"
+                       / "det-ratio-9-t-funnel-small.json").read_text())
+    inst["vertices"] = [[_shift("0", -Fraction(str(x))), y] for x, y in inst["vertices"]]
+    street = formats.parse_json(json.dumps({k: inst[k] for k in ("vertices", "s", "t")})).street()
+    p = claims.WalkParams()
+    cert = json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+    assert checker.check(cert).valid  # (the mirrored walk holds: its first side is the other)
+    forged = _detour_certificate(cert, 2)
+    _rejected(forged, "claims[0].walk.shortest.vertices[1]", "not taut at vertex 2")
