@@ -62,7 +62,7 @@ def test_a_forged_resume_flag_is_rejected(certs):
     bad = copy.deepcopy(certs["rules"][1])
     moves = bad["claims"][0]["walk"]["moves"]
     i = next(k for k, m in enumerate(moves[:-1]) if m["reason"] == "reached"
-             and moves[k + 1].get("resume") is True)
-    moves[i + 1]["resume"] = False
+             and (moves[k + 1].get("stage") or {}).get("resume") is True)
+    moves[i + 1]["stage"]["resume"] = False
     r = checker.check(bad)
     assert not r.valid and f"moves[{i + 1}]" in r.failing_step

@@ -142,9 +142,8 @@ def _mut_path_toward(c):
 
 
 def _mut_step_length(c):
-    w = _walk(c)
-    node = w["path"][_first(c, "step")]
-    w["exprs"][node["limit"]] = ["q", "11/10"]
+    # the stage's length a_i u is derived from the unit: a step of 11/10 units is not one
+    c["claims"][0]["params"]["unit"] = "11/10"
 
 
 def _mut_drop_crossing_event(c):
@@ -318,9 +317,7 @@ def _checked_leaves(cert):
     for node in w["path"]:
         if "approx" in node and node["at"] != "vertex":
             out += [(node["approx"], 0), (node["approx"], 1)]
-    for e in w["exprs"]:
-        if e[0] == "q":
-            out.append((e, 1))
+    out.append((cert["claims"][0]["params"], "unit"))  # every metric step is a_i u m_k
     named = {n["vertex"] for n in w["path"] if n["at"] == "vertex"}
     named |= {n["toward"] for n in w["path"] if n["at"] != "vertex"}
     named |= set(w["shortest"]["vertices"])
@@ -418,15 +415,6 @@ def test_segment_inside_on_a_notch():
         with pytest.raises(checker._Fail):
             checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                    checker.Pt(*map(Fraction, b)), "s")
-
-
-def test_expression_table_refuses_forward_references():
-    with pytest.raises(checker._Fail):
-        checker.parse_exprs([["+", 0, 1]], "e")
-    with pytest.raises(checker._Fail):
-        checker.parse_exprs([["q", "1.5e3"]], "e")
-    vals = checker.parse_exprs([["q", "2"], ["root", 0, 2], ["*", 1, 1]], "e")
-    assert checker.enclosure(vals[2], 40)[0] <= 2 <= checker.enclosure(vals[2], 40)[1]
 
 
 def test_loads_refuses_floats():
@@ -530,3 +518,158 @@ def test_generated_streets_certify(inst):
                                                                                  entries))))
     assert r.valid, r.failing_step
     assert [s for _, s in r.verdicts] == [d.verdict.status for _, _, d in entries]
+
+
+# -- a consistent but non-shortest "shortest path" --------------------------------------------
+
+
+def _detour_certificate(cert, via):
+    """``cert`` with its shortest path replaced by ``s -> via -> t`` — a path in P, with a
+    correct length enclosure of THAT path, the ratio, figures and verdict all recomputed for it
+    — so that only the tautness proof can tell that it is not the shortest path."""
+    P = checker.Poly([tuple(Fraction(x) for x in v) for v in cert["instance"]["vertices"]])
+    s, t = cert["instance"]["s"], cert["instance"]["t"]
+    checker.segment_inside(P, P.pts[s], P.pts[via], "s-via")  # raises when not in P
+    checker.segment_inside(P, P.pts[via], P.pts[t], "via-t")
+    return _consistent_shortest(cert, [s, via, t])
+
+
+def test_a_consistent_non_shortest_path_is_rejected_by_tautness():
+    # t-funnel-small refutes det-ratio-9 (ratio 20.8); a detour through vertex 2 is a path in P
+    # long enough that the forged ratio is below 9: everything but the tautness is consistent
+    cert = json.loads((Path(__file__).parents[1] / "proofs" / "certificates"
+                       / "det-ratio-9-t-funnel-small.cert.json").read_text())
+    assert checker.check(cert).verdicts == [("det-ratio-9", "refuted")]
+    forged = _detour_certificate(cert, 2)
+    assert forged["claims"][0]["verdict"]["status"] == "holds"
+    step = _rejected(forged, "claims[0].walk.shortest.vertices[1]", "not taut")
+    assert "vertex 2" in step
+
+
+@pytest.fixture(scope="module")
+def flat():
+    # a corridor whose bottom edge has a flat vertex (1) between s = 0 and t = 2
+    street = formats.parse_json(json.dumps({"vertices": [[0, 0], [4, 0], [8, 0], [8, 2], [0, 2]],
+                                            "s": 0, "t": 2})).street()
+    p = claims.WalkParams()
+    return json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+
+
+def test_a_shortest_path_straight_through_a_flat_vertex_is_taut(flat):
+    assert _walk(flat)["shortest"]["vertices"] == [0, 2]
+    r = checker.check(flat)  # a shortest path of two vertices (s sees t)
+    assert r.valid, r.failing_step
+    c = copy.deepcopy(flat)
+    _walk(c)["shortest"]["vertices"] = [0, 1, 2]  # the same segment, the same length
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+
+
+def test_a_shortest_path_that_turns_back_or_repeats_is_rejected(flat):
+    c = copy.deepcopy(flat)
+    _walk(c)["shortest"]["vertices"] = [0, 2, 1, 2]
+    assert _rejected(c) == "claims[0].walk.shortest.vertices[1]: the path turns back"
+    c = copy.deepcopy(flat)
+    _walk(c)["shortest"]["vertices"] = [0, 1, 1, 2]
+    assert _rejected(c) == "claims[0].walk.shortest.vertices[2]: repeats the previous vertex"
+    for bad in ([0], [1, 2], [0, 1], [2, 0]):
+        c = copy.deepcopy(flat)
+        _walk(c)["shortest"]["vertices"] = bad
+        assert _rejected(c) == ("claims[0].walk.shortest.vertices: the shortest path must run "
+                                "from s to t")
+
+
+def test_a_missing_shortest_path_is_named(funnel):
+    for key in ("vertices", "length"):
+        c = copy.deepcopy(funnel)
+        del _walk(c)["shortest"][key]
+        _rejected(c, "claims[0].walk.shortest", key)
+    for bad in ("0, 5", {"0": 5}):
+        c = copy.deepcopy(funnel)
+        _walk(c)["shortest"]["vertices"] = bad
+        assert _rejected(c) == "claims[0].walk.shortest.vertices: expected list"
+    c = copy.deepcopy(funnel)
+    _walk(c)["shortest"]["vertices"][1] = "x"
+    _rejected(c, "claims[0].walk.shortest.vertices[1]")
+
+
+def _consistent_shortest(cert, vertices):
+    """``cert`` with the shortest path ``vertices`` and its own length, ratio, figures and
+    verdict recomputed for it (no check that it lies in P)."""
+    c = copy.deepcopy(cert)
+    P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
+    S = checker._sum([checker.dist(P.pts[a], P.pts[b])
+                      for a, b in zip(vertices, vertices[1:], strict=False)])
+    s_lo, s_hi = checker.enclosure(S, 80)
+    pad = Fraction(1, 1 << 80)
+    entry = c["claims"][0]
+    w = entry["walk"]
+    l_lo, l_hi = (Fraction(x) for x in w["length"])
+    r_lo, r_hi = l_lo / (s_hi + pad), l_hi / (s_lo - pad)
+    w["shortest"] = {"vertices": list(vertices), "length": [str(s_lo - pad), str(s_hi + pad)]}
+    w["ratio"] = [str(r_lo), str(r_hi)]
+    f = entry["verdict"]["figures"]
+    f["shortest_length"] = f"{float((s_lo + s_hi) / 2):.15g}"
+    f["ratio"] = f"{float((r_lo + r_hi) / 2):.15g}"
+    assert l_hi < 9 * (s_lo - pad) or l_lo > 9 * (s_hi + pad)
+    entry["verdict"]["status"] = "holds" if l_hi < 9 * (s_lo - pad) else "refuted"
+    return c
+
+
+def test_a_consistent_shortest_path_through_a_wall_is_rejected():
+    # t-funnel-small: s sees t only around vertex 7; the straight segment s-t, with its own
+    # correct length, leaves P (no bend, so no tautness test can catch it)
+    cert = json.loads((Path(__file__).parents[1] / "proofs" / "certificates"
+                       / "det-ratio-9-t-funnel-small.cert.json").read_text())
+    s, t = cert["instance"]["s"], cert["instance"]["t"]
+    forged = _consistent_shortest(cert, [s, t])
+    step = _rejected(forged, "claims[0].walk.shortest.vertices[0..1]")
+    assert "segment" in step or "outside" in step or "cross" in step, step
+
+
+@pytest.mark.parametrize("verts, s, flat_v, t", [
+    ([[0, 0], [4, 4], [8, 8], [8, 10], [0, 2]], 0, 1, 2),    # a diagonal flat vertex
+    ([[0, 0], [2, 0], [2, 8], [0, 8], [0, 4]], 3, 4, 0),     # a vertical one
+    # a small one: the dot product of a turn back is below 1 (it is its sign that counts)
+    ([["0", "0"], ["1/4", "0"], ["1/2", "0"], ["1/2", "1/2"], ["0", "1/2"]], 0, 1, 2),
+])
+def test_straight_through_a_flat_vertex_in_any_direction(verts, s, flat_v, t):
+    street = formats.parse_json(json.dumps({"vertices": verts, "s": s, "t": t})).street()
+    p = claims.WalkParams()
+    c = json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+    _walk(c)["shortest"]["vertices"] = [s, flat_v, t]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    _walk(c)["shortest"]["vertices"] = [s, t, flat_v, t]
+    assert _rejected(c).endswith("the path turns back")
+
+
+def test_a_bend_after_a_straight_vertex_is_still_checked():
+    # the corridor: s = 0 sees t = 3 directly; the forged path runs straight through the flat
+    # vertex 1 and then bends at the convex corner 2 — not taut there
+    street = formats.parse_json(json.dumps({"vertices": [[0, 0], [4, 0], [8, 0], [8, 2], [0, 2]],
+                                            "s": 0, "t": 3})).street()
+    p = claims.WalkParams()
+    cert = json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+    assert checker.check(cert).valid
+    forged = _consistent_shortest(cert, [0, 1, 2, 3])
+    assert _rejected(forged) == ("claims[0].walk.shortest.vertices[2]: the path is not taut at "
+                                 "vertex 2: it can be shortened")
+
+
+def test_a_consistent_non_shortest_path_is_rejected_in_the_mirror_too():
+    # the same forgery on t-funnel-small reflected in the y axis: every turn changes its sense,
+    # so both branches of the tautness test are exercised
+    inst = json.loads((Path(__file__).parents[1] / "proofs" / "instances"
+                       / "det-ratio-9-t-funnel-small.json").read_text())
+    inst["vertices"] = [[_shift("0", -Fraction(str(x))), y] for x, y in inst["vertices"]]
+    street = formats.parse_json(json.dumps({k: inst[k] for k in ("vertices", "s", "t")})).street()
+    p = claims.WalkParams()
+    cert = json.loads(certificates.dumps(certificates.certificate_for(
+        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+    assert checker.check(cert).valid  # (the mirrored walk holds: its first side is the other)
+    forged = _detour_certificate(cert, 2)
+    _rejected(forged, "claims[0].walk.shortest.vertices[1]", "not taut at vertex 2")

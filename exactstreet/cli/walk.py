@@ -73,12 +73,13 @@ def register(sub: Any) -> None:
                     "Ghodsi from s to t, exactly, and report the path, its length, the shortest "
                     "path, the ratio and the verdicts of the per-walk claims.")
     add_input_arguments(p)
+    # defaults None: an option not given takes the input file's walk parameters, if any
     p.add_argument("--strategy", choices=("deterministic", "randomized"),
-                   default="deterministic", help="default: deterministic")
-    p.add_argument("--reading", default="oracle", metavar="NAME",
+                   default=None, help="default: deterministic (or the file's walk.strategy)")
+    p.add_argument("--reading", default=None, metavar="NAME",
                    help="how the robot names g_l, g_r: oracle (ground truth, default), scan, "
                         "adjacent")
-    p.add_argument("--first", choices=("right", "left"), default="right",
+    p.add_argument("--first", choices=("right", "left"), default=None,
                    help="side of the odd funnel stages (deterministic, or randomized with "
                         "--eps); default right")
     p.add_argument("--eps", default=None, metavar="Q",
@@ -86,11 +87,11 @@ def register(sub: Any) -> None:
                         "u*2^eps, an algebraic number); default: drawn with --seed")
     p.add_argument("--seed", type=integer, default=None, metavar="N",
                    help="randomized: seed of the draw of 2^eps and the coin (default 0)")
-    p.add_argument("--unit", default="1", metavar="Q", help="step unit u, an exact positive "
-                                                           "rational (default 1)")
-    p.add_argument("--max-moves", type=integer, default=200, metavar="N",
+    p.add_argument("--unit", default=None, metavar="Q", help="step unit u, an exact positive "
+                                                            "rational (default 1)")
+    p.add_argument("--max-moves", type=integer, default=None, metavar="N",
                    help="stop undecided after N moves (default 200)")
-    p.add_argument("--arrival", choices=("rules", "restart"), default="rules",
+    p.add_argument("--arrival", choices=("rules", "restart"), default=None,
                    help="at the reached vertex of the gap walked toward: the paper's rules 1-3 "
                         "(default; the stage goes on) or the variant 'restart' (roles named "
                         "again by the reading, a new funnel); docs/policies.md")
@@ -405,16 +406,26 @@ def _options(args: argparse.Namespace) -> WalkOptions:
     unit = parse_rational(args.unit, "--unit")
     return WalkOptions(strategy=args.strategy, reading=args.reading, first=args.first,
                        eps=eps, seed=args.seed, unit=unit, max_moves=args.max_moves,
-                       arrival=getattr(args, "arrival", "rules"))
+                       arrival=getattr(args, "arrival", None) or "rules")
+
+
+#: The walk options and their defaults; an option not given takes the input file's
+#: ``walk.<option>`` first (a saved counterexample reproduces its walk, docs/format.md).
+OPTION_DEFAULTS = {"strategy": "deterministic", "reading": "oracle", "first": "right",
+                   "eps": None, "seed": None, "unit": "1", "max_moves": 200,
+                   "arrival": "rules"}
 
 
 def run(args: argparse.Namespace) -> int:
     from .see import check_svg, write_svg
+    from .walkfile import apply_file_walk, describe
 
     check_svg(args)
+    inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
+    used = apply_file_walk(args, inp, OPTION_DEFAULTS)
     opts = _options(args)
     SHOW["construction"] = bool(getattr(args, "construction", False))
-    inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
+    note = describe(used, args)
     street = inp.street()
     decision = decide_street(street)
     if not decision.street:
@@ -432,10 +443,13 @@ def run(args: argparse.Namespace) -> int:
         write_svg(args.svg, draw_walk_svg(inp, walk))
     if args.json:
         out = walk_json(inp, walk, opts, verdicts)
+        out["walk_params_from_file"] = used
         if sweep is not None:
             out["scale_sweep"] = sweep
         emit_json(out)
     else:
+        if note:
+            print(note)
         for line in _text(inp, walk, opts, verdicts):
             print(line)
         if sweep is not None:
