@@ -149,8 +149,8 @@ def test_walk_takes_the_files_arrival_rule(tmp_path, capsys):
 def test_a_key_this_command_has_no_option_for_is_reported(tmp_path):
     import argparse
 
-    from exactstreet.cli.walkfile import apply_file_walk
     from exactstreet.cli.common import load_input
+    from exactstreet.cli.walkfile import apply_file_walk
 
     inp = load_input(_lopsided(tmp_path, {"unit": "1", "arrival": "rules"}))
     used = apply_file_walk(argparse.Namespace(unit=None), inp, {"unit": "1"})
