@@ -37,6 +37,7 @@ from typing import Any
 from .algebraic import enclosure, is_real, orientation, to_decimal
 from .claims import Decision, WalkParams
 from .errors import InputError
+from .files import strict_json_loads
 from .formats import input_vertices
 from .rational import Q, rational_to_str
 from .sensor import MoveToTarget, MoveToward
@@ -538,7 +539,8 @@ def load_certificate(path: str | os.PathLike[str]) -> dict[str, Any]:
     def no_float(s: str) -> Any:
         raise ValueError(f"float literal {s}: certificate numbers are exact strings")
     try:
-        cert = json.loads(text, parse_float=no_float, parse_constant=no_float)
+        # a repeated key is refused (named), as in every input file: files.strict_json_loads
+        cert = strict_json_loads(text, parse_float=no_float, parse_constant=no_float)
     except ValueError as exc:
         raise InputError(f"{path}: not certificate JSON: {exc}", field="file") from None
     if not isinstance(cert, dict):

@@ -2147,7 +2147,19 @@ def check_file(path: Any) -> CheckResult:
 
 
 def loads(text: str) -> Any:
-    """Parse certificate JSON text; a float literal is refused (certificates are exact)."""
+    """Parse certificate JSON text; a float literal is refused (certificates are exact), and so
+    is an object that repeats a key (JSON readers disagree on which one wins, so the pipeline
+    and this checker could read two different certificates from one file)."""
     def no_float(s: str) -> Any:
         raise ValueError(f"float literal {s} in a certificate (exact numbers are strings)")
-    return json.loads(text, parse_float=no_float, parse_constant=no_float)
+
+    def no_repeat(items: list[tuple[str, Any]]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in items:
+            if key in out:
+                raise ValueError(f"the key {key!r} appears twice in one object of the "
+                                 "certificate (give it once)")
+            out[key] = value
+        return out
+    return json.loads(text, parse_float=no_float, parse_constant=no_float,
+                      object_pairs_hook=no_repeat)

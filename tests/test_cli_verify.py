@@ -3,6 +3,7 @@ unreadable; no traceback."""
 
 import copy
 import json
+from pathlib import Path
 
 import pytest
 
@@ -98,3 +99,25 @@ def test_a_repeated_key_is_unreadable(tmp_path, capsys, cert):
         '"instance": {', '"instance": {"s": 0, ', 1)
     assert main(["verify", _write(tmp_path, inner)]) == 2
     assert "instance.s: the key 's' appears twice" in capsys.readouterr().err
+
+
+def test_a_repeated_key_is_refused_by_the_checker_and_the_loader(tmp_path, capsys):
+    # {"version": 1, ..., "version": 2}: json's last-one-wins would let the two readers differ
+    from exactstreet import checker
+    from exactstreet.certificates import load_certificate
+    from exactstreet.errors import InputError
+
+    src = (Path(__file__).parents[1] / "proofs" / "certificates"
+           / "det-ratio-9-t-funnel-small.cert.json")
+    text = src.read_text()
+    twice = text.replace('"format":', '"format": "x", "format":', 1)
+    with pytest.raises(ValueError, match="'format' appears twice"):
+        checker.loads(twice)
+    bad = tmp_path / "twice.cert.json"
+    bad.write_text(twice)
+    with pytest.raises(InputError, match="format"):
+        load_certificate(str(bad))
+    assert main(["verify", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "twice" in err and "Traceback" not in err
+    assert checker.check(checker.loads(text)).valid
