@@ -22,7 +22,7 @@ from typing import Any
 from .errors import InputError
 from .rational import Q
 
-__all__ = ["DIRECTIONS", "MAGNITUDES", "Outcome", "perturbations", "survival"]
+__all__ = ["DIRECTIONS", "MAGNITUDES", "Outcome", "jitter", "perturbations", "survival"]
 
 #: The eight directions of a perturbation (not normalised: exact).
 DIRECTIONS: tuple[tuple[int, int], ...] = ((1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1),
@@ -62,6 +62,24 @@ def perturbations(vertices: Sequence[tuple[Any, Any]], s: int, /, *,
                 W = [(Q(x), Q(y)) for x, y in vertices]
                 W[k] = (W[k][0] + Q(m) * d[0], W[k][1] + Q(m) * d[1])
                 yield k, role, Q(m), d, W
+
+
+def jitter(vertices: Sequence[tuple[Any, Any]], magnitude: Any, pattern: tuple[int, int], /
+           ) -> list[tuple[Any, Any]]:
+    """Every vertex moved at once: vertex ``i`` by ``magnitude * DIRECTIONS[(a*i + b) % 8]``
+    for ``pattern = (a, b)`` (exact).  For a street whose refutation lives in every part of it
+    (a family such as :func:`exactstreet.families.funnel_train`), where moving ``s`` and its
+    neighbours alone leaves the rest in its special position.  O(n).
+
+    >>> [tuple(map(str, p)) for p in jitter([(0, 0), (1, 0)], Q(1, 10), (1, 0))]
+    [('1/10', '0'), ('11/10', '1/10')]
+    """
+    a, b = pattern
+    out = []
+    for i, (x, y) in enumerate(vertices):
+        dx, dy = DIRECTIONS[(a * i + b) % len(DIRECTIONS)]
+        out.append((Q(x) + Q(magnitude) * dx, Q(y) + Q(magnitude) * dy))
+    return out
 
 
 def survival(vertices: Sequence[tuple[Any, Any]], s: int, t: int,

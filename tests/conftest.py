@@ -25,8 +25,11 @@ through the ``verdicts`` fixture (``verdicts.record(verdict)``, one call per ins
 at the end of the run ``pytest_terminal_summary`` prints, per claim id, the instances checked
 and how many held, were refuted, or stayed undecided; the refuted ones split by scope
 (``exactstreet.claims.scope_of``: the paper, a labels-only reading, a variant such as
-``arrival="restart"``, a named degeneracy, or unscoped).  Undecided verdicts are counted and
-printed, never dropped.  ``pytest -m claims`` runs the suite alone.
+``arrival="restart"``, or a named degeneracy).  A refuted verdict must come with what decides
+its scope (a ``Decision`` with its walk, or ``street=``/``walk=`` keywords): one that
+``scope_of`` can only call ``unscoped`` fails the test that records it
+(:class:`UnscopedRefutation`), so the table never has an unscoped refutation.  Undecided verdicts
+are counted and printed, never dropped.  ``pytest -m claims`` runs the suite alone.
 """
 
 import os
@@ -84,23 +87,35 @@ REFUTED_SCOPES: dict[str, Counter] = defaultdict(Counter)
 SCOPE_WHY: dict[tuple[str, str], str] = {}
 
 
+class UnscopedRefutation(AssertionError):
+    """A refuted verdict was recorded with nothing to decide its scope from (issue 17: every
+    refutation says whether it is the paper's, a reading's, a variant's or a degeneracy's)."""
+
+
 class VerdictLog:
     """What a claims test hands to the table: ``record(verdict)`` with an
     :class:`exactstreet.claims.Verdict` (or a ``Decision``, whose walk gives a refutation its
-    scope; ``scope`` keywords go to ``exactstreet.claims.scope_of``); returns the verdict."""
+    scope; ``scope`` keywords go to ``exactstreet.claims.scope_of``); returns the verdict.
+    A refutation whose scope comes out ``unscoped`` raises :class:`UnscopedRefutation` before
+    anything is counted."""
 
     def record(self, verdict, /, **scope):
         v = getattr(verdict, "verdict", verdict)
         if v.status not in ("holds", "refuted", "undecided"):
             raise ValueError(f"unknown verdict status {v.status!r}")
-        VERDICTS[v.claim][v.status] += 1
         if v.status == "refuted":
             from exactstreet.claims import scope_of
 
             kind, why = scope_of(verdict, **scope)
+            if kind not in ("paper", "reading", "variant", "degeneracy"):
+                raise UnscopedRefutation(
+                    f"refuted {v.claim!r} has no scope ({kind}: {why}); record it with its walk "
+                    "(a Decision, or walk=) or street=, reading=, arrival= "
+                    "(docs/semantics.md section 8)")
             REFUTED_SCOPES[v.claim][kind] += 1
             if kind != "paper":
                 SCOPE_WHY.setdefault((v.claim, kind), why)
+        VERDICTS[v.claim][v.status] += 1
         if v.status == "undecided":
             UNDECIDED_WHY.setdefault(v.claim, v.detail)
         return v
@@ -116,13 +131,13 @@ def verdicts():
 def verdict_table() -> list[str]:
     """The table's lines (claim, instances, holds, refuted with its scopes, undecided)."""
     rows = [("claim", "instances", "holds", "refuted", "(paper", "reading", "variant",
-             "degeneracy", "unscoped)", "undecided")]
+             "degeneracy)", "undecided")]
     for claim in sorted(VERDICTS):
         c = VERDICTS[claim]
         sc = REFUTED_SCOPES[claim]
         rows.append((claim, str(sum(c.values())), str(c["holds"]), str(c["refuted"]),
                      str(sc["paper"]), str(sc["reading"]), str(sc["variant"]),
-                     str(sc["degeneracy"]), str(sc["unscoped"]), str(c["undecided"])))
+                     str(sc["degeneracy"]), str(c["undecided"])))
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     out = ["  ".join(cell.ljust(w) if i == 0 else cell.rjust(w)
                      for i, (cell, w) in enumerate(zip(row, widths, strict=True)))

@@ -19,7 +19,13 @@ import pytest
 import sympy as sp
 
 from exactstreet.algebraic import distance, enclosure, point_toward, sign, to_decimal
-from exactstreet.claims import Verdict, WalkParams, det_ratio_additive, recorded_walk
+from exactstreet.claims import (
+    Verdict,
+    WalkParams,
+    degeneracies,
+    det_ratio_additive,
+    recorded_walk,
+)
 from exactstreet.families import funnel_train
 from exactstreet.street import decide_street
 from proofs.derivations.competitive import (
@@ -80,10 +86,15 @@ def _check_levels(e: Fraction, top: int, arrival: str, verdicts) -> None:
             assert F == k, (k, F)          # rule 1 at the connector: one funnel per level
     gain = ell - 9 * sig
     assert sign(gain) > 0
-    # the family refutes path <= 9 SP + d for every d: the gap grows by `gain` per level
+    # every train of the family is in general position (G1, G2 of docs/semantics.md section 8),
+    # so the scope comes from the arrival rule alone: the paper's (rules), the variant (restart)
+    for w, _ in walks:
+        assert degeneracies(w.street, w) == [], (len(walks), degeneracies(w.street, w))
+    # the family refutes path <= 9 SP + d for every d: the gap grows by `gain` per level; the
+    # scope is decided from the top train and its walk
     verdicts.record(Verdict("competitive-9", "refuted",
                             f"{arrival}, eps={e}: path - 9 SP grows by {to_decimal(gain, 12)} "
-                            f"per level (exact, levels 1..{top})"))
+                            f"per level (exact, levels 1..{top})"), walk=walks[-1][0])
     # and the first stage of every level walks its full unit along the stem: a move of length
     # 1 - kappa from the stem's floor corner p_j (rules: resumed there by rule 1)
     w, _ = walks[-1]
@@ -157,3 +168,18 @@ def test_locality():
     lo = locality()
     assert sp.simplify(lo["margin"] - eps * (20 - eps) / 10) == 0
     assert lo["margin_positive_below"] == [20]
+
+
+@pytest.mark.parametrize("pattern", [(1, 0), (7, 3)])
+def test_the_growth_survives_moving_every_vertex(pattern):
+    """The refutation is not a coincidence of the train's right angles: with every vertex moved
+    by ``10^-8`` (``exactstreet.perturb.jitter``) each level still adds more than 3/2 to
+    ``path - 9 SP``, one funnel per level, each train in general position, scope ``paper``.
+    All 64 patterns and sizes: ``python3 -m proofs.make_perturbations --train``
+    (proofs/perturbations.md)."""
+    from proofs.make_perturbations import train_growth
+
+    row = train_growth(pattern, "1/100000000", levels=3)
+    assert row["status"] == "refuted", row
+    assert row["scope"] == "paper" and row["degeneracies"] == [], row
+    assert row["funnels"] == [1, 2, 3]
