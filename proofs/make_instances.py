@@ -136,6 +136,34 @@ def staircase_arrival() -> None:
               "as a split of g_r at the reached nose", d)
 
 
+#: Reported as a refutation of target-behind with the oracle reading (issue 17 review): a
+#: regular staircase rising to the left, s = (1, 1) next to the reflex vertex 2 = (0, 1).  The
+#: first move reaches vertex 2 (g_r; no g_l at s), whose pocket opens into one R gap (4) and two
+#: L gaps, 10 (primitive) and 8 (hiding t): rule 2 names one g_l and the paper does not say
+#: which.  exactstreet read the splits one at a time, so the last (10) won and t was lost behind
+#: 8 (a bug of exactstreet's, fixed: the reading chooses among the children of one label, for
+#: rule 2 as for rule 1).  In general position; a regression instance.
+ARRIVAL_TWO_L = {"vertices": [["-1", "-1"], ["1", "1"], ["0", "1"], ["0", "4"], ["-1", "4"],
+                              ["-1", "7"], ["-2", "7"], ["-4", "5"], ["-3", "5"], ["-3", "2"],
+                              ["-2", "2"], ["-2", "-1"]], "s": 1, "t": 7}
+
+
+def arrival_two_l_children() -> None:
+    from exactstreet.builders import instance_from_json
+    from exactstreet.claims import WalkParams, decide
+
+    inst = instance_from_json(ARRIVAL_TWO_L, "arrival-two-l-children")
+    p = WalkParams(reading="oracle")
+    d = decide(inst.street(), "target-behind", p)
+    write("target-behind-arrival-two-l-children", inst, "target-behind", p, d.verdict,
+          "regression (was refuted by a bug of exactstreet's): at the reached g_r = 2 the "
+          "pocket opens into the R gap 4 and two L gaps, 10 (primitive) and 8 (hiding t); rule "
+          "2 names one g_l, the paper's words do not say which; the splits read one at a time "
+          "gave the last, 10, and t hid behind 8 after move 1. Now the reading (the oracle: "
+          "the most advanced non-primitive L gap) chooses among the children of one label: "
+          "g_l = 8, target-behind and update-rules hold; in general position (G1, G2)", d)
+
+
 def recompute(name: str, claim: str, params: Any, note: str) -> None:
     from exactstreet.builders import instance_from_json
     from exactstreet.claims import decide
@@ -151,6 +179,7 @@ def main() -> None:
     identify_staircase()
     update_rules_replaced()
     staircase_arrival()
+    arrival_two_l_children()
     print(f"wrote {sorted(p.name for p in INSTANCES.glob('*.json'))}")
 
 

@@ -704,6 +704,21 @@ def test_arrival_two_children_of_the_label_the_reading_chooses():
     assert any("children of its label" in line for line in p.log)
 
 
+def test_arrival_two_children_of_the_other_label_the_reading_chooses():
+    # two L gaps split off the reached g_r (rule 2 for each, read one at a time the last, 5,
+    # would be g_l); the reading (scan: here the first L gap, 4) chooses, logged; rule 2 ends
+    # the funnel and a fresh one starts toward the new g_r (regression:
+    # proofs/instances/target-behind-arrival-two-l-children)
+    p, cmd = _at_nose("rules", [split(2, 2, 3), split(2, 2, 4), split(2, 2, 5)],
+                      seen="L4 L5 R3")
+    assert (p.state().g_l, p.state().g_r) == (4, 3) and cmd == toward(3, 1)
+    assert any("children of the other label L [4, 5]; gl = 4" in line for line in p.log)
+    # the reading's choice, not the world's order: with the L gaps seen the other way it is 5
+    q, _ = _at_nose("rules", [split(2, 2, 3), split(2, 2, 4), split(2, 2, 5)],
+                    seen="L5 L4 R3")
+    assert q.state().g_l == 5
+
+
 def test_arrival_rules_randomized_keeps_the_draw():
     p = FunnelStrategy(randomized=True, eps=F(1, 2), arrival="rules")
     p.start(obs("L1 R2", stop="start"))

@@ -37,10 +37,11 @@ behind a new one).
   world reports the gaps of its pocket as splits of it; they go through rules 1-2 like any split
   and the reached gap is gone (rule 3) unless rule 1 handed its role on; then the stage goes on
   with the rest of its length (``resume=True``), as after an event: arrival is no critical
-  point.  Several children of the reached gap's own label: the reading chooses among them
-  (outside the paper's words; logged).  ``arrival="restart"`` (a variant): the reached gap's
-  role is named again with the reading, and so is the other role, but only with one of the
-  opened gaps; a new funnel starts.
+  point.  Several children of one label (rule 1 for the reached gap's own label, rule 2 for
+  the other): the reading chooses among them (outside the paper's words; logged; read one
+  split at a time, the last rule-2 split would win, even a primitive gap).
+  ``arrival="restart"`` (a variant): the reached gap's role is named again with the reading,
+  and so is the other role, but only with one of the opened gaps; a new funnel starts.
 * several splits of one gap at one point (the robot passes through its vertex) — each is read
   against the roles held before the point's events: after rule 1 replaced ``g_l`` by one child,
   a second split of the old ``g_l`` into an ``R`` gap still sets ``g_r`` (rule 2).
@@ -344,27 +345,35 @@ class FunnelStrategy:
 
     def _arrival_choice(self, obs: Observation, arrival: set[int],
                         held: dict[str, int | None]) -> None:
-        """Several gaps of a reached tracked gap's own label split off it at once: rule 1
-        ("g_r will be replaced by the r-gap") names one, and which one is outside the paper's
-        words.  The reading, restricted to those children, chooses; when it names none of
-        them the first split (the world's order) stays, and either way it is logged."""
-        for role, label in (("_gl", "L"), ("_gr", "R")):
+        """Several gaps of one label split off a reached tracked gap at once: rule 1 ("g_r
+        will be replaced by the r-gap", children of its own label) or rule 2 (children of the
+        other label, which name the other role) names one gap, and which one is outside the
+        paper's words; read one split at a time, the world's order would decide (the last
+        rule-2 split would win, a primitive gap as readily as the one hiding ``t``).  The
+        reading, restricted to those children, chooses (the oracle: the paper's definition,
+        the most advanced non-primitive gap, section 2.2); when it names none of them the
+        rules' result stays, and either way it is logged."""
+        for role, own in (("_gl", "L"), ("_gr", "R")):
             m = held[role]
             if m is None or m not in arrival:
                 continue
-            kids = [h for ev in obs.events if ev.kind == EventKind.SPLIT and ev.before == (m,)
-                    for h in ev.after if h != m and self._label(obs, h) == label]
-            if len(kids) < 2:
-                continue
-            try:
-                gl, gr = self._reading(obs, heading=None)
-            except ExactStreetError:
-                gl = gr = None
-            pick = gl if role == "_gl" else gr
-            if pick in kids and getattr(self, role) in kids:
-                setattr(self, role, pick)
-            self.log.append(f"arrival at {role[1:]} = {m}: {len(kids)} children of its label "
-                            f"{kids}; {role[1:]} = {getattr(self, role)}")
+            for label in (own, "R" if own == "L" else "L"):
+                target = role if label == own else ("_gr" if role == "_gl" else "_gl")
+                kids = [h for ev in obs.events
+                        if ev.kind == EventKind.SPLIT and ev.before == (m,)
+                        for h in ev.after if h != m and self._label(obs, h) == label]
+                if len(kids) < 2:
+                    continue
+                try:
+                    gl, gr = self._reading(obs, heading=None)
+                except ExactStreetError:
+                    gl = gr = None
+                pick = gl if target == "_gl" else gr
+                if pick in kids and getattr(self, target) in kids:
+                    setattr(self, target, pick)
+                which = "its label" if label == own else f"the other label {label}"
+                self.log.append(f"arrival at {role[1:]} = {m}: {len(kids)} children of {which} "
+                                f"{kids}; {target[1:]} = {getattr(self, target)}")
 
     def _drop_unobserved(self, obs: Observation, gone_by_event: set[int]) -> None:
         for role in ("_gl", "_gr"):

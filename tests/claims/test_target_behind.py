@@ -15,7 +15,7 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 from exactstreet.claims import WalkParams, decide
-from exactstreet.testing import instance_from_json
+from exactstreet.testing import _regular_staircase, instance_from_json
 
 from ._common import budget, load_instance, walk_streets
 
@@ -59,3 +59,43 @@ def test_counterexample_still_refutes(verdicts):
 def test_target_behind_sensor_readings_census(verdicts, inst, reading):
     verdicts.record(_per_reading(decide(inst.street(), "target-behind",
                                         WalkParams(reading=reading)), reading))
+
+
+def test_arrival_with_two_l_children_names_the_one_hiding_t(verdicts):
+    """Regression (proofs/instances/target-behind-arrival-two-l-children): the first move
+    reaches ``g_r`` = vertex 2, whose pocket opens into the R gap 4 and the L gaps 10
+    (primitive) and 8 (hiding ``t``), three splits at one point.  Read one split at a time,
+    rule 2 gave ``g_l`` to the last, 10, and ``t`` was lost behind 8 (target-behind and
+    update-rules refuted with the oracle reading, in general position).  The reading chooses
+    among the children of one label (exactstreet.policies.strategy, ``_arrival_choice``)."""
+    from exactstreet.claims import degeneracies, recorded_walk
+
+    inst, recorded = load_instance("target-behind-arrival-two-l-children")
+    S = inst.street()
+    P = S.polygon
+    w, rec = recorded_walk(S, WalkParams(reading="oracle"))
+    first = w.steps[0]
+    assert first.record.reason == "reached"
+    assert [P.input_index(h) if h is not None else None for h in first.policy_before] \
+        == [None, 2]
+    assert [P.input_index(h) for h in first.policy_after] == [8, 4]
+    assert any("children of the other label L" in line for line in rec.policy.log), rec.policy.log
+    assert degeneracies(S, w) == []
+    for claim in ("target-behind", "update-rules"):
+        v = verdicts.record(_per_reading(decide(S, claim, WalkParams(reading="oracle")),
+                                         "oracle") if claim == "target-behind"
+                            else decide(S, claim, WalkParams(reading="oracle")))
+        assert v.status == "holds", (claim, v.detail)
+    assert recorded["status"] == "holds"
+
+
+@budget(10)
+@given(_regular_staircase())
+def test_target_behind_oracle_regular_staircases(verdicts, inst):
+    """Regular staircases, where the first move reaches a reflex vertex whose pocket opens into
+    several gaps of one label (before the fix of the regression above, 6 of 120 derandomized
+    draws refuted target-behind with the oracle after move 1: python3 -m
+    proofs.check_regular_staircases)."""
+    v = verdicts.record(_per_reading(decide(inst.street(), "target-behind",
+                                            WalkParams(reading="oracle")), "oracle"))
+    assert v.status != "refuted", v.detail
