@@ -4,7 +4,9 @@ Writes ``proofs/perturbations.json`` (every row) and ``proofs/perturbations.md``
 table).  Run from the project root: ``python3 -m proofs.make_perturbations [NAME ...]``
 (``--fast``: only ``10^-3`` moves of ``s`` itself, for the expectation, which takes seconds to
 minutes per instance; ``--train``: the funnel train of ``competitive-9`` with every vertex
-moved, :func:`train_growth`, about a minute).
+moved, :func:`train_growth`, about a minute; ``--jitter``: also every vertex of the named
+instances moved at once, 32 patterns, role ``every``; ``--as=KEY``: store the named instance's
+result under ``KEY``, e.g. a run with an older ``exactstreet/policies/strategy.py``).
 """
 
 from __future__ import annotations
@@ -22,7 +24,38 @@ OUT_JSON = ROOT / "proofs" / "perturbations.json"
 OUT_MD = ROOT / "proofs" / "perturbations.md"
 
 
-def run(name: str, fast: bool) -> dict[str, Any]:
+#: ``--jitter``: every vertex moved at once (``exactstreet.perturb.jitter``), these patterns.
+JITTER_PATTERNS: tuple[tuple[int, int], ...] = tuple(
+    (a, b) for a in (1, 3, 5, 7) for b in range(8))
+
+
+def jitter_rows(inst: dict[str, Any], decide_one: Any) -> list[dict[str, Any]]:
+    """The instance with every vertex moved by ``delta * d_i`` (32 patterns, ``delta`` in
+    ``MAGNITUDES``), decided again; rows as :func:`run`'s, role ``every``."""
+    from exactstreet.claims import degeneracies, scope_of
+    from exactstreet.perturb import MAGNITUDES, jitter
+    from exactstreet.polygon import Polygon
+    from exactstreet.street import Street, decide_street
+
+    rows = []
+    for m in MAGNITUDES:
+        for pat in JITTER_PATTERNS:
+            row = {"vertex": -1, "role": "every", "magnitude": str(m), "direction": list(pat)}
+            S = Street.from_input(Polygon.from_points(jitter(inst["vertices"], m, pat)),
+                                  inst["s"], inst["t"])
+            if not decide_street(S).street:
+                rows.append({**row, "status": "skipped", "scope": "", "degeneracies": [],
+                             "detail": "not a street for (s, t)"})
+                continue
+            d = decide_one(S)
+            kind, why = scope_of(d, street=S)
+            rows.append({**row, "status": d.verdict.status, "scope": kind,
+                         "degeneracies": degeneracies(S, d.walk),
+                         "detail": f"{d.verdict.detail}; scope: {why}"[:300]})
+    return rows
+
+
+def run(name: str, fast: bool, every: bool = False) -> dict[str, Any]:
     from exactstreet.claims import decide
     from exactstreet.perturb import DIRECTIONS, MAGNITUDES, survival
     from proofs.make_certificates import _params
@@ -37,11 +70,12 @@ def run(name: str, fast: bool) -> dict[str, Any]:
                     lambda S: decide(S, rec["claim"], params), **kw)
     if fast:
         rows = [r for r in rows if r.role == "s"]
-    return {"name": name, "claim": rec["claim"], "status": rec["status"],
-            "rows": [{"vertex": r.vertex, "role": r.role, "magnitude": str(r.magnitude),
-                      "direction": list(r.direction), "status": r.status, "scope": r.scope,
-                      "degeneracies": list(r.degeneracies), "detail": r.detail[:300]}
-                     for r in rows]}
+    out = [{"vertex": r.vertex, "role": r.role, "magnitude": str(r.magnitude),
+            "direction": list(r.direction), "status": r.status, "scope": r.scope,
+            "degeneracies": list(r.degeneracies), "detail": r.detail[:300]} for r in rows]
+    if every:
+        out += jitter_rows(inst, lambda S: decide(S, rec["claim"], params))
+    return {"name": name, "claim": rec["claim"], "status": rec["status"], "rows": out}
 
 
 #: The funnel train's perturbations (``competitive-9``, proofs/claims/competitive.md): every
@@ -128,7 +162,7 @@ def train_rows() -> list[dict[str, Any]]:
 
 def summary(res: dict[str, Any]) -> list[str]:
     out = []
-    for role in ("s", "s-1", "s+1"):
+    for role in ("s", "s-1", "s+1", "every"):
         for mag in ("1/1000", "1/1000000"):
             rows = [r for r in res["rows"] if r["role"] == role and r["magnitude"] == mag]
             if not rows:
@@ -153,9 +187,13 @@ def main(argv: list[str]) -> int:
     if "--train" in argv:
         old["competitive-9-funnel-train"] = {"claim": "competitive-9", "rows": train_rows()}
         names = [a for a in argv if not a.startswith("--")]
+    # --as=KEY stores the result under KEY (e.g. a run on an older strategy, named so)
+    key = next((a.removeprefix("--as=") for a in argv if a.startswith("--as=")), None)
     for name in names:
-        res = run(name, "--fast" in argv or name in fast_names)
-        old[name] = res
+        res = run(name, "--fast" in argv or name in fast_names, "--jitter" in argv)
+        if key is not None:
+            res["name"] = key
+        old[key or name] = res
         print("\n".join(summary(res)), flush=True)
     from exactstreet.cli.common import write_atomic
 
@@ -164,7 +202,9 @@ def main(argv: list[str]) -> int:
              "Generated by `python3 -m proofs.make_perturbations` (`exactstreet.perturb`): `s` "
              "and its two neighbours moved one at a time by exact offsets `δ·d`, `δ ∈ {10^-3, "
              "10^-6}`, `d` one of the 8 directions `(±1, 0), (0, ±1), (±1, ±1)`; same claim, "
-             "same walk parameters. Columns: refuted / perturbations tried, then holds, "
+             "same walk parameters; moved `every` (`--jitter`): every vertex at once, "
+             "`exactstreet.perturb.jitter`, 32 patterns. Columns: refuted / perturbations "
+             "tried, then holds, "
              "undecided, skipped (not simple or not a street), refuted on a perturbed "
              "instance in *general position* (docs/semantics.md), and the scopes of the "
              "refuted verdicts. Every row: `proofs/perturbations.json`.", "",
