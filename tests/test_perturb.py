@@ -49,3 +49,29 @@ def test_det_ratio_9_survives_in_general_position():
                    magnitudes=(Q(1, 10**6),), directions=((1, 1),))
     assert [o.status for o in out] == ["refuted"] * 3
     assert all(o.scope == "paper" and not o.degeneracies for o in out)
+
+
+def test_jitter_moves_every_vertex_and_breaks_the_lattice_collinearities():
+    # the arrival regression (proofs/instances/target-behind-arrival-two-l-children) has six
+    # collinear vertex triples; each of the 64 every-vertex moves of make_perturbations --jitter
+    # leaves none (so its before-the-fix refutation there was not theirs)
+    from itertools import combinations
+
+    from exactstreet.perturb import jitter
+    from proofs.make_perturbations import JITTER_PATTERNS
+
+    inst = _load("target-behind-arrival-two-l-children")
+
+    def triples(W):
+        return [(i, j, k) for i, j, k in combinations(range(len(W)), 3)
+                if (W[j][0] - W[i][0]) * (W[k][1] - W[i][1])
+                == (W[j][1] - W[i][1]) * (W[k][0] - W[i][0])]
+
+    base = [(Q(x), Q(y)) for x, y in inst["vertices"]]
+    assert len(triples(base)) == 6
+    assert len(JITTER_PATTERNS) * len(MAGNITUDES) == 64
+    for m in MAGNITUDES:
+        for pat in JITTER_PATTERNS:
+            W = jitter(inst["vertices"], m, pat)
+            assert all(W[i] != base[i] for i in range(len(W)))
+            assert triples(W) == [], (m, pat)
