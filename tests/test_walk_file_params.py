@@ -65,6 +65,7 @@ def test_walk_on_a_saved_counterexample_reproduces_the_refutation(saved, capsys)
     assert checker.check(cert).verdicts == [("det-ratio-9", "refuted")]
 
 
+@pytest.mark.slow  # ~30 s of CPU: the unit-1 walk of this search street is long
 def test_without_its_walk_the_saved_counterexample_does_not_refute(saved, capsys, tmp_path):
     # the issue as it was: the same vertices at the default unit 1 hold (so the test above
     # depends on the saved walk parameters)
