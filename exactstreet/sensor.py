@@ -21,6 +21,8 @@ from enum import StrEnum
 from fractions import Fraction
 from typing import Literal, Protocol
 
+from .errors import ExactStreetError
+
 __all__ = [
     "Command",
     "EventKind",
@@ -30,6 +32,8 @@ __all__ = [
     "MoveToward",
     "Observation",
     "Policy",
+    "PolicyGaveUp",
+    "PolicyState",
 ]
 
 
@@ -124,11 +128,40 @@ class MoveToTarget:
 Command = MoveToward | MoveToTarget
 
 
+class PolicyGaveUp(ExactStreetError):
+    """The policy has no command to give (``str(exc)`` says why): a finding about the policy,
+    which the simulator records as the walk's outcome ``lost: ...``, not a failure of the run.
+
+    Raised by :meth:`Policy.start` or :meth:`Policy.step`; the strategy's ``LostTarget`` (no gap
+    to walk toward) and the readings' ``ReadingUndefined`` (no reference in a cyclic order) are
+    its kinds.
+    """
+
+
+class PolicyState(Protocol):
+    """What the verifier reads of a policy's memory: the gaps it holds as ``g_l``, ``g_r``
+    (handles, ``None`` when it holds none), to compare with the ground truth."""
+
+    @property
+    def g_l(self) -> int | None: ...
+
+    @property
+    def g_r(self) -> int | None: ...
+
+
 class Policy(Protocol):
-    """A strategy: it sees observations and answers commands; it holds only its own state."""
+    """A strategy: it sees observations and answers commands; it holds only its own state.
+
+    ``start`` and ``step`` raise :class:`PolicyGaveUp` when the policy has no command to give.
+    """
 
     name: str
 
     def start(self, obs: Observation) -> Command: ...
 
     def step(self, obs: Observation) -> Command: ...
+
+    def state(self) -> PolicyState:
+        """The policy's memory after its last answer (read by the simulator, never by the
+        world: the robot's commands depend on it only through ``start``/``step``)."""
+        ...

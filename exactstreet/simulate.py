@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .errors import UndecidedError
-from .sensor import Policy
+from .sensor import Policy, PolicyGaveUp
 from .shortest_path import shortest_path, shortest_path_length
 from .street import Street
 from .world import MoveRecord, StopTruth, World
@@ -54,15 +54,13 @@ class Walk:
     outcome: str
 
 
-def _view(world: World, policy: Any) -> tuple[int | None, int | None]:
+def _view(world: World, policy: Policy) -> tuple[int | None, int | None]:
     """The policy's current ``(g_l, g_r)`` as gap vertices (``None`` when unknown)."""
-    state = getattr(policy, "state", None)
-    if state is None:
-        return (None, None)
-    st = state()
+    assert world.gnt is not None
+    st = policy.state()
     out = []
     for h in (st.g_l, st.g_r):
-        node = None if h is None else world.gnt.by_handle(h)  # type: ignore[union-attr]
+        node = None if h is None else world.gnt.by_handle(h)
         out.append(None if node is None else node.vertex)
     return (out[0], out[1])
 
@@ -95,11 +93,8 @@ def simulate(street: Street, policy: Policy, *, unit: Any = 1, max_moves: int = 
             steps.append(Step(world.trace[-1], before, _view(world, policy)))
     except UndecidedError as exc:
         outcome = f"undecided: {exc}"
-    except Exception as exc:  # a policy that gives up is a finding about the policy
-        if type(exc).__name__ in ("LostTarget", "ReadingUndefined"):
-            outcome = f"lost: {exc}"
-        else:
-            raise
+    except PolicyGaveUp as exc:  # a policy that gives up is a finding about the policy
+        outcome = f"lost: {exc}"
     odd = world.unexplained()
     if odd and not outcome.startswith("undecided"):
         e = odd[0]
@@ -110,6 +105,6 @@ def simulate(street: Street, policy: Policy, *, unit: Any = 1, max_moves: int = 
     sp_len = shortest_path_length(P, sp)
     length = world.path_length()
     reached = outcome == "reached" and not odd
-    return Walk(street, getattr(policy, "name", type(policy).__name__), unit, tuple(steps),
+    return Walk(street, policy.name, unit, tuple(steps),
                 start_truth, start_policy, tuple(world.path), length, tuple(sp), sp_len,
                 length / sp_len if reached else None, reached, outcome)

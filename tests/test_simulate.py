@@ -255,3 +255,73 @@ def test_staircase_stage_remainder_carried_past_the_nose():
     assert "reached" in reasons[:k]
     assert sign(exact_sum([s.record.length for s in w.steps[:k + 1]]) - 4) == 0
     assert w.steps[reasons.index("reached") + 1].record.command.resume
+
+
+# -- the policy seam: typed, not duck-typed (issue 19) -------------------------------------------
+
+
+class _GivesUp:
+    """A policy that gives up at once with ``exc`` and holds nothing."""
+
+    name = "gives-up"
+
+    def __init__(self, exc):
+        self.exc = exc
+
+    def start(self, obs):
+        raise self.exc
+
+    def step(self, obs):  # pragma: no cover - start already gave up
+        raise self.exc
+
+    def state(self):
+        return FunnelStrategy().state()
+
+
+def test_a_policy_that_gives_up_is_a_finding_by_type_not_by_name():
+    """Any :class:`~exactstreet.sensor.PolicyGaveUp`, whatever its class is called, ends the
+    walk ``lost``; an error that merely carries a giving-up name is a bug and propagates."""
+    from exactstreet.policies import LostTarget, ReadingUndefined
+    from exactstreet.sensor import PolicyGaveUp
+
+    class NoIdea(PolicyGaveUp):
+        pass
+
+    S = _street("funnel")
+    for exc in (NoIdea("no idea"), LostTarget("lost"), ReadingUndefined("no reference")):
+        w = simulate(S, _GivesUp(exc))
+        assert w.outcome == f"lost: {exc}" and not w.reached and w.policy == "gives-up"
+
+    class LostTarget(Exception):  # noqa: F811 - the old dispatch by class name took it
+        pass
+
+    with pytest.raises(LostTarget):
+        simulate(S, _GivesUp(LostTarget("a bug, not a finding")))
+
+
+def test_the_strategy_is_a_policy_with_a_state():
+    """``state()`` is part of :class:`~exactstreet.sensor.Policy`: the simulator reads the
+    policy's ``g_l``/``g_r`` through it, with no fallback for a policy without one."""
+    import inspect
+
+    from exactstreet.sensor import Policy
+
+    assert "state" in {n for n, _ in inspect.getmembers(Policy, inspect.isfunction)}
+
+    class Stateless:
+        name = "stateless"
+
+        def __init__(self):
+            self.inner = FunnelStrategy("oracle")
+
+        def start(self, obs):
+            return self.inner.start(obs)
+
+        def step(self, obs):
+            return self.inner.step(obs)
+
+    with pytest.raises(AttributeError, match="state"):
+        simulate(_street("funnel"), Stateless(), oracle=True)
+    w = simulate(_street("funnel"), FunnelStrategy("oracle"), oracle=True)
+    assert w.start_policy != (None, None) and w.start_policy == (
+        w.start_truth.v_l, w.start_truth.v_r)

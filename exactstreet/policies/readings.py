@@ -53,8 +53,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Protocol
 
-from ..errors import ExactStreetError, InputError
-from ..sensor import GapView, Observation
+from ..errors import InputError
+from ..sensor import GapView, Observation, PolicyGaveUp
 
 __all__ = [
     "READINGS",
@@ -69,7 +69,7 @@ __all__ = [
 ]
 
 
-class ReadingUndefined(ExactStreetError):
+class ReadingUndefined(PolicyGaveUp):
     """The observation gives a reading no reference to decide (``reason`` says why)."""
 
 

@@ -78,6 +78,7 @@ from ..sensor import (
     MoveToTarget,
     MoveToward,
     Observation,
+    PolicyGaveUp,
 )
 from .readings import reading_by_name
 
@@ -92,7 +93,7 @@ Arrival = Literal["rules", "restart"]
 ARRIVALS: tuple[str, ...] = ("rules", "restart")
 
 
-class LostTarget(ExactStreetError):
+class LostTarget(PolicyGaveUp):
     """The target is invisible and the strategy has no gap to walk toward (``reason``)."""
 
 
