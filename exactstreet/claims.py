@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from .algebraic import sign, to_decimal
+from .algebraic import is_real, sign, to_decimal
 from .simulate import Walk
 
 __all__ = ["CLAIMS", "CORRECTED", "Decision", "FunnelRun", "Verdict", "WalkParams",
@@ -726,7 +726,7 @@ def degeneracies(street: Any, walk: Walk | None = None, /) -> list[str]:
             r = step.record
             for where, pt in (("start", r.start), ("stop", r.stop)):
                 evs = [e for e in r.events if e.point is pt or e.point == pt]
-                if not evs or (not any(hasattr(c, "summary") for c in pt)
+                if not evs or (not any(is_real(c) for c in pt)
                                and any(V[k] == (pt[0], pt[1]) for k in range(P.n))):
                     continue
                 lines = {id(e.line) for e in evs if e.line is not None}

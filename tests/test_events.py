@@ -309,3 +309,33 @@ def test_events_explain_every_change(m):
 @given(motions(degenerate_streets()))
 def test_events_explain_every_change_degenerate(m):
     _check_motion(*m)
+
+
+def test_every_row_of_the_rule_table_is_one_named_rule():
+    """docs/events.md, "Classification and GNT rules": every row of the table is named (in
+    quotes) by the docstring of a rule of ``world._Change``, every rule names a row, and the
+    rules run in ``_Change.RULES`` (the pair-line ones through ``along_pair_lines``)."""
+    import re
+    from pathlib import Path
+
+    from exactstreet.world import _Change
+
+    def plain(text):
+        return " ".join(text.replace("``", "").replace("`", "").replace("**", "").split())
+
+    page = (Path(__file__).resolve().parents[1] / "docs" / "events.md").read_text()
+    table = page.split("## Classification and GNT rules")[1].split("\n### ")[0]
+    rows = {plain(line.split("|")[1]) for line in table.splitlines()
+            if line.startswith("| ") and not line.startswith("| change") and "---" not in line}
+    assert len(rows) == 10, rows
+    rules = list(_Change.RULES) + [_Change.appears_along_its_edge, _Change.merge_along,
+                                   _Change.split_along]
+    named = {}
+    for rule in rules:
+        head = plain(rule.__doc__.split("\n\n")[0])
+        quoted = set(re.findall(r'"([^"]+)"', head))
+        assert head.startswith("Row") and quoted, f"{rule.__name__} names no row of the table"
+        assert quoted <= rows, f"{rule.__name__} names rows not in the table: {quoted - rows}"
+        for row in quoted:
+            named.setdefault(row, []).append(rule.__name__)
+    assert set(named) == rows, f"rows no rule names: {rows - set(named)}"
