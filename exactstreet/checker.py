@@ -1064,8 +1064,11 @@ def _pair(raw: Any, n: int, where: str) -> tuple[int | None, int | None]:
                  for k, v in enumerate(raw))
 
 
-#: The text of the randomized bound in verdict figures (``claims.RANDOMIZED_BOUND_TEXT``).
+#: The text of the randomized bound in verdict figures (``paper.RANDOMIZED_BOUND_TEXT``).
 RANDOMIZED_BOUND_TEXT = "1 + 3/ln 2 (= 5.32808...)"
+#: The bound of ``det-ratio-9``: this checker's own copy of ``paper.DETERMINISTIC_BOUND``
+#: (it shares no code with the pipeline; tests/test_paper.py checks that the two agree).
+DETERMINISTIC_BOUND = 9
 
 
 #: The walk parameters a certificate may state (``params``), all of them.  Each is either
@@ -1369,7 +1372,8 @@ def _walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
     figures = verdict.get("figures", {}) if isinstance(verdict, dict) else {}
     if not isinstance(figures, dict):
         raise _Fail(f"{where}.verdict.figures", "expected an object")
-    bound = {"det-ratio-9": "9", "rand-ratio-5.33-draw": RANDOMIZED_BOUND_TEXT}.get(claim)
+    bound = {"det-ratio-9": str(DETERMINISTIC_BOUND),
+             "rand-ratio-5.33-draw": RANDOMIZED_BOUND_TEXT}.get(claim)
     if "bound" in figures and figures["bound"] != bound:
         raise _Fail(f"{where}.verdict.figures.bound",
                     f"the bound of {claim} is {bound!r}, not {figures['bound']!r}")
@@ -1387,7 +1391,7 @@ def _walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
             if key in figures:
                 _decimal_close(val, figures[key], f"{where}.verdict.figures.{key}", key)
         if claim == "det-ratio-9":
-            return "holds" if sign(L - 9 * S, "ratio - 9") <= 0 else "refuted"
+            return "holds" if sign(L - DETERMINISTIC_BOUND * S, "ratio - 9") <= 0 else "refuted"
         return "holds" if compare_randomized_bound(ratio, "the ratio") < 0 else "refuted"
     return _behaviour_verdict(claim, P, t, walk, W, where)
 

@@ -17,6 +17,15 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from .algebraic import is_real, sign, to_decimal
+from .paper import (
+    DETERMINISTIC_BOUND,
+    DETERMINISTIC_BOUND_TEXT,
+    RANDOMIZED_BOUND_TEXT,
+    STAGE_A1,
+    STAGE_A2,
+    STAGE_RATIO,
+    randomized_bound,
+)
 from .simulate import Walk
 
 __all__ = ["CLAIMS", "CORRECTED", "Decision", "FunnelRun", "Verdict", "WalkParams",
@@ -148,7 +157,7 @@ def compare_with_randomized_bound(x: Any, /) -> int:
         old = flint.ctx.prec
         flint.ctx.prec = prec + 16
         try:
-            c = 1 + 3 / flint.arb(2).log()
+            c = randomized_bound(flint.arb)
             c_lo = flint.arb(c.mid()) - c.rad()
             c_hi = flint.arb(c.mid()) + c.rad()
             # the enclosure's ends, rounded outward by arb's own rounding of the rationals
@@ -159,10 +168,6 @@ def compare_with_randomized_bound(x: Any, /) -> int:
         finally:
             flint.ctx.prec = old
         prec *= 2
-
-
-#: The paper's "5.33": Kao, Reif and Tate's ratio ``1 + (1 + r)/ln r`` at ``r = 2``.
-RANDOMIZED_BOUND_TEXT = "1 + 3/ln 2 (= 5.32808...)"
 
 
 def rand_ratio(walk: Walk) -> Verdict:
@@ -183,7 +188,8 @@ def walk_verdicts(walk: Walk, *, reading: str, randomized: bool) -> list[Verdict
     """The per-walk claims of docs/design.md section 3 for this walk."""
     out = [target_behind(walk), terminates(walk)]
     out.append(update_rules(walk) if reading == "oracle" else identify(walk, reading))
-    out.append(rand_ratio(walk) if randomized else ratio_at_most(walk, "det-ratio-9", 9, "9"))
+    out.append(rand_ratio(walk) if randomized else ratio_at_most(
+        walk, "det-ratio-9", DETERMINISTIC_BOUND, DETERMINISTIC_BOUND_TEXT))
     return out
 
 
@@ -233,7 +239,7 @@ CLAIMS: dict[str, str] = {
     "identify-adjacent": "the reading 'adjacent' of the most advanced non-primitive gap equals "
                          "the ground truth",
     "terminates": "the strategy reaches t after finitely many moves",
-    "det-ratio-9": "deterministic path <= 9 x shortest path",
+    "det-ratio-9": f"deterministic path <= {DETERMINISTIC_BOUND_TEXT} x shortest path",
     "rand-ratio-5.33": "expected randomized path <= (1 + 3/ln 2) x shortest path",
     "lemma-angle": "in a funnel, the detour grows with the opening angle",
     "memoryless": "the strategy's state is g_l, g_r and counters only",
@@ -427,7 +433,8 @@ def decide(street: Any, claim: str, params: WalkParams | None = None, /) -> Deci
         "target-behind": target_behind,
         "update-rules": update_rules,
         "terminates": terminates,
-        "det-ratio-9": lambda w: ratio_at_most(w, "det-ratio-9", 9, "9"),
+        "det-ratio-9": lambda w: ratio_at_most(w, "det-ratio-9", DETERMINISTIC_BOUND,
+                                               DETERMINISTIC_BOUND_TEXT),
     }
     if claim.startswith("identify-"):
         return Decision(identify(walk, p.reading), walk)
@@ -520,8 +527,8 @@ def funnel_runs(walk: Walk, rec: _Recorder, params: WalkParams, /) -> list[Funne
     return runs
 
 
-def line_search_length(x: Any, on_first_side: bool, factor: Any, /, *, a1: Any = 1,
-                       a2: Any = 3, ratio: Any = 2) -> Any:
+def line_search_length(x: Any, on_first_side: bool, factor: Any, /, *, a1: Any = STAGE_A1,
+                       a2: Any = STAGE_A2, ratio: Any = STAGE_RATIO) -> Any:
     """Length of the paper's zig-zag on a line (opening angle pi) until it reaches the point at
     distance ``x > 0`` on the first side (``on_first_side``) or the other one: stage ``i`` walks
     ``factor * a_i`` (``a_1``, ``a_2``, ``a_i = ratio * a_{i-1}``), odd stages toward the first
@@ -634,7 +641,8 @@ def lemma_angle_family(members: Any, params: WalkParams | None = None, /) -> Ver
 
 #: Statements exactstreet checks where a claim of the paper fails (see proofs/README.md).
 CORRECTED: dict[str, str] = {
-    "det-ratio-9-additive": "deterministic path <= 9 x shortest path + 2u x (number of funnels)",
+    "det-ratio-9-additive": f"deterministic path <= {DETERMINISTIC_BOUND_TEXT} x shortest path "
+                            "+ 2u x (number of funnels)",
 }
 
 
@@ -658,14 +666,16 @@ def det_ratio_additive(street: Any, params: WalkParams | None = None, /) -> Deci
     if not walk.reached:
         return Decision(_undecided(claim, walk), walk)
     F = rec.policy.state().funnels
-    bound = 9 * walk.shortest_length + 2 * p.unit * F
+    bound = DETERMINISTIC_BOUND * walk.shortest_length + 2 * p.unit * F
     figures = {"path_length": to_decimal(walk.length, 15),
                "shortest_length": to_decimal(walk.shortest_length, 15),
                "funnels": str(F), "unit": str(p.unit), "bound": to_decimal(bound, 15)}
     if sign(walk.length - bound) <= 0:
-        return Decision(Verdict(claim, "holds", f"path {figures['path_length']} <= 9 x "
+        return Decision(Verdict(claim, "holds", f"path {figures['path_length']} <= "
+                                f"{DETERMINISTIC_BOUND_TEXT} x "
                                 f"{figures['shortest_length']} + 2u x {F}", figures), walk)
-    return Decision(Verdict(claim, "refuted", f"path {figures['path_length']} > 9 x "
+    return Decision(Verdict(claim, "refuted", f"path {figures['path_length']} > "
+                            f"{DETERMINISTIC_BOUND_TEXT} x "
                             f"{figures['shortest_length']} + 2u x {F}", figures), walk)
 
 

@@ -80,6 +80,7 @@ from .claims import (
 )
 from .errors import InputError, UndecidedError
 from .files import strict_json_loads
+from .paper import STAGE_RATIO, randomized_bound
 from .policies import FunnelStrategy
 from .policies.strategy import LostTarget
 from .rational import Q
@@ -459,7 +460,7 @@ def _decimal(n: int, digits: int) -> str:
 
 def _bound() -> Any:
     with flint.ctx.workprec(PREC):
-        return 1 + 3 / flint.arb(2).log()
+        return randomized_bound(flint.arb)
 
 
 def compare_enclosure(lo: Any, hi: Any | None, /) -> Literal["holds", "refuted", "undecided"]:
@@ -1847,7 +1848,7 @@ def _sqrt_up(q: Any) -> Any:
     return Q(math.isqrt(int(q * scale * scale)) + 1, scale)
 
 
-def line_search_ratio(r: Any = 2, /) -> Any:
+def line_search_ratio(r: Any = STAGE_RATIO, /) -> Any:
     """Kao, Reif and Tate's randomized ratio for search on a line, ``1 + (1 + r)/ln r``, as an
     arb ball (``r = 2``: the paper's ``5.33``)."""
     with flint.ctx.workprec(PREC):

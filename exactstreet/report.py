@@ -30,8 +30,8 @@ marked with ``≈``.  The figures of a verdict are copied as the claim wrote the
 **Funnel stage of a move** is read from the command the strategy gave (the trace keeps it): a
 stage command walks ``a_i`` units and the ``a_i`` strictly increase, so the length names ``i``; a
 ``resume`` command finishes the stage an event interrupted, so it keeps the previous move's
-stage.  This assumes the paper's stage lengths (the strategy's defaults, which
-:func:`~exactstreet.claims.walk_for` uses).
+stage.  This assumes the paper's stage lengths (:func:`exactstreet.paper.stage_length`, the
+strategy's defaults, which :func:`~exactstreet.claims.walk_for` uses).
 
 The page needs no script and no network: inline CSS and SVG only.  Time: linear in the size of
 the walks, plus one visibility region (O(n log n) exact predicates) per chosen stop.
@@ -144,9 +144,8 @@ def move_stages(walk: Walk, /) -> list[str]:
     keeps the previous stage.  A length that is no ``a_i`` of the paper's sequence is reported
     as ``"stage-?"`` rather than guessed.
     """
-    from .policies import FunnelStrategy
+    from .paper import stage_length
 
-    lengths = FunnelStrategy()
     out: list[str] = []
     for step in walk.steps:
         cmd = step.record.command
@@ -157,7 +156,7 @@ def move_stages(walk: Walk, /) -> list[str]:
         elif isinstance(cmd, MoveToward) and cmd.length is not None:
             stage = "stage-?"
             for i in range(1, 64):
-                a = lengths.stage_length(i)
+                a = stage_length(i)
                 if a == cmd.length:
                     stage = f"stage-{i}"
                 if a >= cmd.length:

@@ -12,7 +12,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 LAYERS = {
     "__version__": 0,  # exactstreet/__init__.py holds only the version
     "errors": 0, "files": 0, "rational": 0, "realroots": 0, "algebraic": 0, "examples": 0,
-    "exact_text": 0,
+    "exact_text": 0, "paper": 0,
     "kernel": 1,
     "polygon": 2, "filters": 2, "rayshoot": 2, "triangulation": 2,
     "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,
@@ -84,7 +84,7 @@ def test_imports_go_down_the_layers():
 
 
 def test_policies_see_only_the_sensor():
-    allowed = {"sensor", "policies", "errors"}
+    allowed = {"sensor", "policies", "errors", "paper"}
     bad = []
     for top, path in _modules():
         if top != "policies":

@@ -39,6 +39,7 @@ from ..algebraic import sign, to_decimal
 from ..errors import InputError
 from ..exact_text import canonical, construction_text
 from ..formats import StreetInput, input_vertices
+from ..paper import DETERMINISTIC_BOUND, DETERMINISTIC_BOUND_TEXT
 from ..polygon import Polygon
 from ..rational import Q, parse_rational, rational_to_str
 from ..street import Street, decide_street
@@ -372,7 +373,7 @@ def scale_sweep(inp: StreetInput, opts: WalkOptions, ks: tuple[int, ...] | None 
                                "ratio": None, "above_9": None}
         if walk.ratio is not None:
             row["ratio"] = number_json(walk.ratio)
-            row["above_9"] = sign(walk.ratio - 9) > 0
+            row["above_9"] = sign(walk.ratio - DETERMINISTIC_BOUND) > 0
         rows.append(row)
     return rows
 
@@ -381,7 +382,7 @@ def _sweep_text(rows: list[dict[str, Any]]) -> list[str]:
     lines = ["scale sweep (street scaled by 2^k, unit fixed):"]
     for r in rows:
         ratio = "-" if r["ratio"] is None else r["ratio"]["decimal"]
-        flag = "  > 9" if r["above_9"] else ""
+        flag = f"  > {DETERMINISTIC_BOUND_TEXT}" if r["above_9"] else ""
         lines.append(f"  k = {r['k']:>2} (x {r['scale']}): ratio {ratio}, {r['n_moves']} moves, "
                      f"{r['outcome']}{flag}")
     return lines

@@ -1,7 +1,8 @@
 """The robot's brain: strategies that see only :mod:`exactstreet.sensor` observations.
 
-Based on: docs/design.md section 5 (a policy imports nothing but the sensor and the errors; enforced
-by ``tests/test_layers.py``) and Tabatabaei and Ghodsi, sections 2.2-3.2.
+Based on: docs/design.md section 5 (a policy imports nothing but the sensor, the errors and the
+paper's constants, :mod:`exactstreet.paper`; enforced by ``tests/test_layers.py``) and Tabatabaei
+and Ghodsi, sections 2.2-3.2.
 
 * :class:`FunnelStrategy` — the paper's deterministic and randomized strategies, one class;
 * readings (:mod:`~exactstreet.policies.readings`) — how ``g_l``/``g_r`` are named from one

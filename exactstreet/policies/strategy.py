@@ -71,6 +71,7 @@ from fractions import Fraction
 from typing import Any, Literal
 
 from ..errors import ExactStreetError, InputError
+from ..paper import STAGE_A1, STAGE_A2, STAGE_RATIO
 from ..sensor import (
     Command,
     EventKind,
@@ -188,9 +189,9 @@ class FunnelStrategy:
         self,
         reading: str | Callable[..., tuple[int | None, int | None]] = "scan",
         *,
-        a1: Any = 1,
-        a2: Any = 3,
-        ratio: Any = 2,
+        a1: Any = STAGE_A1,
+        a2: Any = STAGE_A2,
+        ratio: Any = STAGE_RATIO,
         first: Side = "right",
         randomized: bool = False,
         seed: Any = None,

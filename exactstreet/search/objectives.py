@@ -38,6 +38,7 @@ from typing import Any
 from ..algebraic import enclosure, sign, to_decimal
 from ..claims import (
     CLAIMS,
+    CORRECTED,
     Decision,
     Verdict,
     WalkParams,
@@ -48,6 +49,7 @@ from ..claims import (
     recorded_walk,
 )
 from ..errors import InputError, UndecidedError
+from ..paper import DETERMINISTIC_BOUND, DETERMINISTIC_BOUND_TEXT
 from ..rational import Q
 from ..street import decide_street
 
@@ -78,7 +80,8 @@ def decide_min_scale(street: Any, params: WalkParams | None = None, /) -> Decisi
         return Decision(Verdict(claim, "undecided", "the polygon is not a street for (s, t)"))
     walk, rec = recorded_walk(street, p)
     if not walk.reached:
-        v = ratio_at_most(walk, claim, 9, "9")  # undecided, with the walk's reason
+        # undecided, with the walk's reason
+        v = ratio_at_most(walk, claim, DETERMINISTIC_BOUND, DETERMINISTIC_BOUND_TEXT)
         return Decision(v, walk)
     runs = funnel_runs(walk, rec, p)
     depths = [_distance(r.start, r.end) for r in runs]
@@ -86,7 +89,7 @@ def decide_min_scale(street: Any, params: WalkParams | None = None, /) -> Decisi
     for k, d in enumerate(depths):
         if shallowest is None or sign(d - depths[shallowest]) < 0:
             shallowest = k
-    base = ratio_at_most(walk, claim, 9, "9")
+    base = ratio_at_most(walk, claim, DETERMINISTIC_BOUND, DETERMINISTIC_BOUND_TEXT)
     figures = dict(base.figures, funnels=str(len(runs)), unit=str(p.unit))
     if shallowest is not None:
         figures["min_depth"] = to_decimal(depths[shallowest], 15)
@@ -126,7 +129,7 @@ class Objective:
 
 def _ratio_margin(d: Decision, p: WalkParams) -> Margin | None:
     w = d.walk
-    return (1, w.ratio - 9) if w is not None and w.reached else None
+    return (1, w.ratio - DETERMINISTIC_BOUND) if w is not None and w.reached else None
 
 
 def _additive_margin(d: Decision, p: WalkParams) -> Margin | None:
@@ -134,7 +137,7 @@ def _additive_margin(d: Decision, p: WalkParams) -> Margin | None:
     if w is None or not w.reached:
         return None
     F = int(d.verdict.figures["funnels"])
-    return (1, (w.length - 2 * p.unit * F) / w.shortest_length - 9)
+    return (1, (w.length - 2 * p.unit * F) / w.shortest_length - DETERMINISTIC_BOUND)
 
 
 def _min_scale_margin(d: Decision, p: WalkParams) -> Margin | None:
@@ -142,7 +145,7 @@ def _min_scale_margin(d: Decision, p: WalkParams) -> Margin | None:
     if w is None or not w.reached:
         return None
     if d.verdict.figures.get("applies") == "yes":
-        return (1, w.ratio - 9)
+        return (1, w.ratio - DETERMINISTIC_BOUND)
     depth = getattr(d, "min_depth", None)
     return None if depth is None else (0, depth / p.unit - 1)
 
@@ -150,10 +153,10 @@ def _min_scale_margin(d: Decision, p: WalkParams) -> Margin | None:
 OBJECTIVES: dict[str, Objective] = {
     "det-ratio-9": Objective("det-ratio-9", CLAIMS["det-ratio-9"],
                              lambda s, p: decide(s, "det-ratio-9", p), _ratio_margin),
-    ADDITIVE: Objective(ADDITIVE, "deterministic path <= 9 x shortest path + 2u x (number of "
-                        "funnels)", det_ratio_additive, _additive_margin),
-    MIN_SCALE: Objective(MIN_SCALE, "deterministic path <= 9 x shortest path when every "
-                         "funnel is at least u deep", decide_min_scale, _min_scale_margin),
+    ADDITIVE: Objective(ADDITIVE, CORRECTED[ADDITIVE], det_ratio_additive, _additive_margin),
+    MIN_SCALE: Objective(MIN_SCALE, f"deterministic path <= {DETERMINISTIC_BOUND_TEXT} x "
+                         "shortest path when every funnel is at least u deep", decide_min_scale,
+                         _min_scale_margin),
 }
 
 #: Every claim id ``exactstreet search`` accepts: the paper's (``exactstreet.claims``) and the
