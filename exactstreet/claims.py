@@ -13,8 +13,9 @@ paper's ids.  Every comparison with a constant is exact (:mod:`exactstreet.algeb
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from .algebraic import is_real, sign, to_decimal
 from .paper import (
@@ -26,7 +27,13 @@ from .paper import (
     STAGE_RATIO,
     randomized_bound,
 )
+from .scalar import Rational, Scalar, ScalarPoint
 from .simulate import Walk
+
+if TYPE_CHECKING:
+    from .policies import FunnelStrategy, StrategyState
+    from .sensor import Command, Observation
+    from .street import Street
 
 __all__ = ["CLAIMS", "CORRECTED", "Decision", "FunnelRun", "Verdict", "WalkParams",
            "check_claim_id", "decide", "det_ratio_additive", "funnel_runs", "lemma_angle",
@@ -120,9 +127,10 @@ def terminates(walk: Walk) -> Verdict:
     return _undecided("terminates", walk)
 
 
-def ratio_at_most(walk: Walk, claim: str, bound: Any, bound_text: str) -> Verdict:
+def ratio_at_most(walk: Walk, claim: str, bound: Scalar, bound_text: str) -> Verdict:
     if not walk.reached:
         return _undecided(claim, walk)
+    assert walk.ratio is not None  # a walk that reached t has its ratio
     figures = {"ratio": to_decimal(walk.ratio, 15), "bound": bound_text,
                "path_length": to_decimal(walk.length, 15),
                "shortest_length": to_decimal(walk.shortest_length, 15)}
@@ -136,7 +144,7 @@ def _inputs(walk: Walk, pair: tuple[int | None, int | None]) -> tuple[int | None
     return tuple(None if v is None else P.input_index(v) for v in pair)
 
 
-def compare_with_randomized_bound(x: Any, /) -> int:
+def compare_with_randomized_bound(x: Scalar, /) -> int:
     """Exact sign of ``x - (1 + 3/ln 2)`` for an algebraic ``x``.
 
     ``1 + 3/ln 2`` is transcendental (``ln 2`` is, by Lindemann), so it never equals an algebraic
@@ -148,7 +156,7 @@ def compare_with_randomized_bound(x: Any, /) -> int:
 
     from .algebraic import enclosure
 
-    def ball(q: Any) -> Any:  # an exact rational as an arb (exact when it is dyadic)
+    def ball(q: Rational) -> Any:  # an exact rational as an arb (exact when it is dyadic)
         return flint.arb(flint.fmpq(int(q.numerator), int(q.denominator)))
 
     prec = 64
@@ -176,6 +184,7 @@ def rand_ratio(walk: Walk) -> Verdict:
     claim = "rand-ratio-5.33-draw"
     if not walk.reached:
         return _undecided(claim, walk)
+    assert walk.ratio is not None  # a walk that reached t has its ratio
     figures = {"ratio": to_decimal(walk.ratio, 15), "bound": RANDOMIZED_BOUND_TEXT}
     if compare_with_randomized_bound(walk.ratio) < 0:
         return Verdict(claim, "holds", f"ratio {figures['ratio']} < {RANDOMIZED_BOUND_TEXT}",
@@ -205,10 +214,10 @@ class WalkParams:
 
     strategy: Literal["deterministic", "randomized"] = "deterministic"
     reading: str = "oracle"
-    unit: Any = 1
-    eps: Any = None
+    unit: Scalar = 1
+    eps: Rational | None = None
     first: Literal["left", "right"] = "right"
-    seed: Any = None
+    seed: int | None = None
     max_moves: int = 200
     #: The strategy's rule where it reaches the vertex of the gap it walks toward: ``"rules"``
     #: (the paper's rules 1-3, the stage goes on) or the variant ``"restart"`` (docs/policies.md).
@@ -266,7 +275,7 @@ def check_claim_id(claim: str, /) -> str:
     return claim
 
 
-def policy_factory(params: WalkParams, /) -> Any:
+def policy_factory(params: WalkParams, /) -> Callable[[], FunnelStrategy]:
     """A function building fresh :class:`~exactstreet.policies.FunnelStrategy` policies with the
     parameters ``params`` describe (every call gives an equal, independent policy)."""
     from .policies import FunnelStrategy
@@ -284,7 +293,7 @@ def policy_factory(params: WalkParams, /) -> Any:
                                   **kw)
 
 
-def walk_for(street: Any, params: WalkParams, /) -> Walk:
+def walk_for(street: Street, params: WalkParams, /) -> Walk:
     """Simulate the walk ``params`` describe (the oracle reading gets the ground truth)."""
     return recorded_walk(street, params)[0]
 
@@ -295,24 +304,24 @@ class _Recorder:
     same parameters, restored to the original's ``state()``, must answer the observation with
     the same command (or the same exception) and end in the same state."""
 
-    def __init__(self, factory: Any, twin: bool) -> None:
+    def __init__(self, factory: Callable[[], FunnelStrategy], twin: bool) -> None:
         self.factory = factory
         self.policy = factory()
         self.name = self.policy.name
         self.twin = twin
-        self.records: list[tuple[Any, Any]] = []
+        self.records: list[tuple[Command, StrategyState]] = []
         self.checked = 0
         self.mismatch: str | None = None
 
-    def state(self) -> Any:
+    def state(self) -> StrategyState:
         return self.policy.state()
 
-    def start(self, obs: Any) -> Any:
+    def start(self, obs: Observation) -> Command:
         cmd = self.policy.start(obs)
         self.records.append((cmd, self.policy.state()))
         return cmd
 
-    def step(self, obs: Any) -> Any:
+    def step(self, obs: Observation) -> Command:
         if not self.twin:
             cmd = self.policy.step(obs)
             self.records.append((cmd, self.policy.state()))
@@ -370,7 +379,7 @@ def _hidden_memory(a: Any, b: Any) -> list[str]:
     return out
 
 
-def recorded_walk(street: Any, params: WalkParams, /, *, twin: bool = False
+def recorded_walk(street: Street, params: WalkParams, /, *, twin: bool = False
                   ) -> tuple[Walk, _Recorder]:
     """:func:`walk_for` that also returns the recorder (commands and states per move; the
     ``memoryless`` check when ``twin``)."""
@@ -382,7 +391,7 @@ def recorded_walk(street: Any, params: WalkParams, /, *, twin: bool = False
     return walk, rec
 
 
-def _street_check(street: Any, params: WalkParams) -> Decision:
+def _street_check(street: Street, params: WalkParams) -> Decision:
     from .street import decide_street
     from .street_reference import decide_street_by_visibility
 
@@ -396,7 +405,7 @@ def _street_check(street: Any, params: WalkParams) -> Decision:
                             f"components: {a.reason}; direct visibility: {b.reason}", figures))
 
 
-def decide(street: Any, claim: str, params: WalkParams | None = None, /) -> Decision:
+def decide(street: Street, claim: str, params: WalkParams | None = None, /) -> Decision:
     """Decide ``claim`` (an id of :data:`CLAIMS`) on ``street`` walked as ``params`` say.
 
     Walk claims on a polygon that is not a street are ``undecided`` (the paper's claims are
@@ -444,7 +453,7 @@ def decide(street: Any, claim: str, params: WalkParams | None = None, /) -> Deci
 # -- memoryless (paper abstract and section 2.3: "without memorizing any portion of the scene") --
 
 
-def memoryless(street: Any, params: WalkParams, /) -> Decision:
+def memoryless(street: Street, params: WalkParams, /) -> Decision:
     """Claim ``memoryless`` on the walk ``params`` describe.
 
     Checked at every observation of the walk: a fresh policy built with the same parameters and
@@ -483,11 +492,11 @@ class FunnelRun:
     index: int
     first: int
     last: int
-    start: Any
-    end: Any
-    length: Any
+    start: ScalarPoint
+    end: ScalarPoint
+    length: Scalar
     last_side_is_first: bool
-    factor: Any
+    factor: Scalar
 
 
 def funnel_runs(walk: Walk, rec: _Recorder, params: WalkParams, /) -> list[FunnelRun]:
@@ -505,6 +514,7 @@ def funnel_runs(walk: Walk, rec: _Recorder, params: WalkParams, /) -> list[Funne
         i0, i1 = cur[0], cur[-1]
         f = rec.records[i0][1].funnel
         last = rec.records[i1][1].funnel
+        assert f is not None and last is not None  # cur holds the moves of a running funnel
         if f.factor is not None:
             factor = params.unit * f.factor
         else:
@@ -517,7 +527,7 @@ def funnel_runs(walk: Walk, rec: _Recorder, params: WalkParams, /) -> list[Funne
     for i in range(len(walk.steps)):
         st = rec.records[i][1] if i < len(rec.records) else None
         f = None if st is None else st.funnel
-        k = None if f is None else st.funnels
+        k = None if st is None or f is None else st.funnels
         if f is None or k != key:
             close()
         if f is not None:
@@ -527,14 +537,17 @@ def funnel_runs(walk: Walk, rec: _Recorder, params: WalkParams, /) -> list[Funne
     return runs
 
 
-def line_search_length(x: Any, on_first_side: bool, factor: Any, /, *, a1: Any = STAGE_A1,
-                       a2: Any = STAGE_A2, ratio: Any = STAGE_RATIO) -> Any:
+def line_search_length(x: Scalar, on_first_side: bool, factor: Scalar, /, *,
+                       a1: Rational = STAGE_A1, a2: Rational = STAGE_A2,
+                       ratio: Rational = STAGE_RATIO) -> Scalar:
     """Length of the paper's zig-zag on a line (opening angle pi) until it reaches the point at
     distance ``x > 0`` on the first side (``on_first_side``) or the other one: stage ``i`` walks
     ``factor * a_i`` (``a_1``, ``a_2``, ``a_i = ratio * a_{i-1}``), odd stages toward the first
     side.  Exact (:func:`~exactstreet.algebraic.sign`).  Based on: Baeza-Yates, Culberson and
     Rawlins' doubling walk, as the proof of the paper's Theorem 2 uses it."""
-    pos, walked, i = 0, 0, 1
+    pos: Scalar = 0
+    walked: Scalar = 0
+    i = 1
     target = x if on_first_side else -x
     while True:
         step = factor * (a1 if i == 1 else a2 * ratio ** (i - 2))
@@ -545,7 +558,7 @@ def line_search_length(x: Any, on_first_side: bool, factor: Any, /, *, a1: Any =
         walked, pos, i = walked + step, pos + d * step, i + 1
 
 
-def _distance(p: Any, q: Any) -> Any:
+def _distance(p: ScalarPoint, q: ScalarPoint) -> Scalar:
     from .algebraic import sqrt
 
     return sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
@@ -554,7 +567,7 @@ def _distance(p: Any, q: Any) -> Any:
 # -- lemma-angle (paper Lemma 3 and its use in the proof of Theorem 4) -------------------------
 
 
-def lemma_angle(street: Any, params: WalkParams, /) -> Decision:
+def lemma_angle(street: Street, params: WalkParams, /) -> Decision:
     """Claim ``lemma-angle`` in the form the proof of the paper's Theorem 4 uses it: *the
     opening angle never exceeds pi, so the detour is at most the one at angle pi*.
 
@@ -593,7 +606,7 @@ def lemma_angle(street: Any, params: WalkParams, /) -> Decision:
                             {"funnels": str(len(runs))}), walk)
 
 
-def opening_angle_cos(street: Any, gl: int, gr: int, at: Any, /) -> Any:
+def opening_angle_cos(street: Street, gl: int, gr: int, at: ScalarPoint, /) -> Scalar:
     """``cos`` of the opening angle at point ``at`` between the vertices ``gl`` and ``gr``
     (internal indices), exact (a quotient of square roots)."""
     V = street.polygon.vertices
@@ -646,7 +659,7 @@ CORRECTED: dict[str, str] = {
 }
 
 
-def det_ratio_additive(street: Any, params: WalkParams | None = None, /) -> Decision:
+def det_ratio_additive(street: Street, params: WalkParams | None = None, /) -> Decision:
     """``det-ratio-9-additive``: path <= 9 * shortest + 2 * u * F (F = funnels started).
 
     Why 2u: on a line, the zig-zag 1, 3, 6, 12, ... (units u) reaching a point at distance
@@ -691,7 +704,7 @@ register("lemma-angle", lemma_angle)
 SCOPES = ("variant", "reading", "degeneracy", "paper", "unscoped")
 
 
-def degeneracies(street: Any, walk: Walk | None = None, /) -> list[str]:
+def degeneracies(street: Street, walk: Walk | None = None, /) -> list[str]:
     """The departures from general position of ``street`` (and, when given, of ``walk``) that
     the paper's model does not include (docs/semantics.md), each named; ``[]``: general.
 

@@ -12,9 +12,9 @@ too, with the expression that could not be decided.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 from .errors import UndecidedError
+from .scalar import Scalar, ScalarPoint
 from .sensor import Policy, PolicyGaveUp
 from .shortest_path import shortest_path, shortest_path_length
 from .street import Street
@@ -39,16 +39,16 @@ class Walk:
 
     street: Street
     policy: str
-    unit: Any
+    unit: Scalar
     steps: tuple[Step, ...]
     start_truth: StopTruth
     start_policy: tuple[int | None, int | None]
-    path: tuple[Any, ...]
-    length: Any
+    path: tuple[ScalarPoint, ...]
+    length: Scalar
     shortest: tuple[int, ...]
-    shortest_length: Any
+    shortest_length: Scalar
     #: ``length / shortest_length`` when the walk reached ``t``, else ``None``.
-    ratio: Any
+    ratio: Scalar | None
     reached: bool
     #: ``"reached"``, ``"max-moves"``, ``"undecided: ..."`` or ``"lost: ..."``.
     outcome: str
@@ -65,7 +65,7 @@ def _view(world: World, policy: Policy) -> tuple[int | None, int | None]:
     return (out[0], out[1])
 
 
-def simulate(street: Street, policy: Policy, *, unit: Any = 1, max_moves: int = 200,
+def simulate(street: Street, policy: Policy, *, unit: Scalar = 1, max_moves: int = 200,
              oracle: bool = False) -> Walk:
     """Walk ``policy`` from ``s`` until it stands on ``t`` or ``max_moves`` moves are made.
 

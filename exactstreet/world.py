@@ -46,6 +46,7 @@ from .groundtruth import ground_truth, pocket_of
 from .kernel import Point
 from .polygon import format_point
 from .rational import Q
+from .scalar import Scalar, ScalarPoint
 from .sensor import (
     Command,
     EventKind,
@@ -67,7 +68,7 @@ class WorldEvent:
 
     kind: str
     vertices: tuple[int, ...]
-    point: Any
+    point: ScalarPoint
     line: CriticalLine | None
     change: GntChange | None
 
@@ -95,11 +96,11 @@ class MoveRecord:
     """One executed command (``None`` for a stop of :meth:`World.walk_toward`)."""
 
     command: Command | None
-    start: Any
+    start: ScalarPoint
     toward: int | None
-    stop: Any
+    stop: ScalarPoint
     reason: str
-    length: Any
+    length: Scalar
     events: tuple[WorldEvent, ...]
     truth: StopTruth | None
 
@@ -114,7 +115,7 @@ def _on_segment(m: Point, a: Point, b: Point) -> bool:
         (m[0] - b[0]) * (a[0] - b[0]) + (m[1] - b[1]) * (a[1] - b[1])) >= 0
 
 
-def _point_at(p: Point, v: Point, lam: Any) -> Point:
+def _point_at(p: Point, v: Point, lam: Scalar) -> Point:
     if not is_real(lam) and lam == 1:  # a rational 1: exactly the vertex
         return v
     return (p[0] + lam * (v[0] - p[0]), p[1] + lam * (v[1] - p[1]))
@@ -129,7 +130,7 @@ class World:
     """The robot in ``street`` with step unit ``unit`` (an exact rational)."""
 
     street: Street
-    unit: Any = 1
+    unit: Scalar = 1
     oracle: bool = False
     record_truth: bool = True
     position: Any = None
@@ -137,16 +138,16 @@ class World:
     gnt: GapNavigationTree | None = None
     lines: list[CriticalLine] = field(default_factory=list)
     target_lines: list[tuple[Point, Point]] = field(default_factory=list)
-    segments: list[Any] = field(default_factory=list)
-    path: list[Any] = field(default_factory=list)
+    segments: list[Scalar] = field(default_factory=list)
+    path: list[ScalarPoint] = field(default_factory=list)
     trace: list[MoveRecord] = field(default_factory=list)
-    remaining: Any = None
+    remaining: Scalar | None = None
     #: The position is ``anchor + anchor_param * (V[anchor_vertex] - anchor)``: moves that go on
     #: toward the same vertex reuse the anchor, so a straight run of metric steps brings one
     #: square root, not a tower of nested ones.
-    anchor: Any = None
+    anchor: ScalarPoint | None = None
     anchor_vertex: int | None = None
-    anchor_param: Any = None
+    anchor_param: Scalar | None = None
     #: Every segment a move can meet: ``("line", CriticalLine)``, ``("target", (a, b))`` and
     #: ``("vertex", w)``, with its rational end points.
     segs: list[tuple[str, Any, Point, Point]] = field(default_factory=list)
@@ -154,7 +155,7 @@ class World:
     #: candidate that stopped it, so no exact zero test of a constructed point is ever needed).
     on: frozenset[int] = frozenset()
     #: The stretches ``(lam0, lam1, index)`` of :attr:`segs` the current move runs along.
-    _stretches: list[tuple[Any, Any, int]] = field(default_factory=list, repr=False)
+    _stretches: list[tuple[Scalar, Scalar, int]] = field(default_factory=list, repr=False)
     #: Float arrays of the end points of :attr:`segs` (built on the first move), for the
     #: proven prefilter of :meth:`_candidates` (:func:`~exactstreet.filters.
     #: segments_maybe_meeting`).
@@ -162,7 +163,7 @@ class World:
     #: Where the sensor state :attr:`reading` holds: ``None`` at the position itself, else
     #: ``(o, v, a, b)``, the open piece ``o + lam (v - o)``, ``a < lam < b``, the robot has just
     #: crossed into (it stopped on the critical line at ``lam = a``).  For the verifier.
-    sensed: tuple[Any, Any, Any, Any] | None = None
+    sensed: tuple[ScalarPoint, ScalarPoint, Scalar, Scalar] | None = None
     #: A point where :attr:`reading` holds (the position, or the sample of :attr:`sensed`).
     state_point: Any = None
     #: Where the robot starts: ``None`` (the street's ``s``), an internal vertex index, or a
@@ -170,7 +171,7 @@ class World:
     start: Any = None
     #: Called after every classified change as ``observer(point, events, reading_after)``,
     #: with the tree already updated (``exactstreet move`` records the tree after each event).
-    observer: Callable[[Any, list[WorldEvent], GapReading], None] | None = None
+    observer: Callable[[ScalarPoint, list[WorldEvent], GapReading], None] | None = None
 
     def __post_init__(self) -> None:
         P = self.street.polygon
@@ -216,11 +217,11 @@ class World:
 
     # -- sensing --------------------------------------------------------------------------------
 
-    def _read(self, p: Any) -> GapReading:
+    def _read(self, p: ScalarPoint) -> GapReading:
         P = self.street.polygon
         return sense_gaps(P, p, target=P.vertices[self.street.t])
 
-    def truth(self, at: Any = None) -> StopTruth:
+    def truth(self, at: ScalarPoint | None = None) -> StopTruth:
         G = ground_truth(self.street, self.position if at is None else at)
         def vertex(i: int | None) -> int | None:
             return None if i is None else G.pockets[i].gap.vertex
@@ -350,8 +351,8 @@ class World:
                 out.append(w)
         return tuple(out)
 
-    def _candidates(self, o: Point, v: Point, vertex: int | None, lo: Any, max_param: Any,
-                    on: frozenset[int]) -> list[tuple[Any, frozenset[int]]]:
+    def _candidates(self, o: Point, v: Point, vertex: int | None, lo: Scalar, max_param: Scalar,
+                    on: frozenset[int]) -> list[tuple[Scalar, frozenset[int]]]:
         """Where the motion ``o + lam (v - o)``, ``lam`` in ``(lo, max_param]``, meets a segment
         of :attr:`segs`: ``(lam, indices)`` sorted, equal parameters grouped.
 
@@ -371,7 +372,7 @@ class World:
             # is on it by provenance, so only the rational target needs testing)
             return (b[0] - a[0]) * (v[1] - a[1]) - (b[1] - a[1]) * (v[0] - a[0]) == 0
 
-        def proj(q: Point) -> Any:
+        def proj(q: Point) -> Scalar:
             return ((q[0] - o[0]) * w[0] + (q[1] - o[1]) * w[1]) / dd
 
         if self._seg_arrays is None:
@@ -514,7 +515,7 @@ class World:
             if rec.reason != "event" or (limit is not None and sign(limit) == 0):
                 return self.trace[first:]
 
-    def _move(self, cmd: Command | None, vertex: int, length_limit: Any) -> Observation:
+    def _move(self, cmd: Command | None, vertex: int, length_limit: Scalar | None) -> Observation:
         """The motion primitive: from the position toward ``vertex`` for ``length_limit``
         (``None``: until reached), stopping at the first event point."""
         P = self.street.polygon
@@ -524,7 +525,8 @@ class World:
         if self._vertex_at(self.on) == vertex:
             return self._arrive_in_place(cmd, vertex)
         # the motion is m(lam) = o + lam (target - o) for lam from lam0 on
-        if vertex == self.anchor_vertex and self.anchor is not None:
+        if vertex == self.anchor_vertex and self.anchor is not None and (
+                self.anchor_param is not None):  # the three are set and cleared together
             o, lam0 = self.anchor, self.anchor_param
         else:
             o, lam0 = p, Q(0)
@@ -643,7 +645,7 @@ class World:
         views = _event_views(events)
         return self.observe("reached", views)
 
-    def _exact_point(self, o: Point, v: Point, lam: Any, on: frozenset[int]) -> Point:
+    def _exact_point(self, o: Point, v: Point, lam: Scalar, on: frozenset[int]) -> Point:
         """The motion's point at ``lam``: the rational vertex itself when provenance says the
         robot is on one (so later tests there are rational), else the constructed point."""
         w = self._vertex_at(on)
@@ -659,7 +661,7 @@ class World:
         """Events no critical line explained (each makes the walk's claims undecided)."""
         return [e for r in self.trace for e in r.events if e.kind.startswith("unexplained")]
 
-    def path_length(self) -> Any:
+    def path_length(self) -> Scalar:
         return exact_sum(self.segments) if self.segments else Q(0)
 
     def at_target(self) -> bool:

@@ -12,7 +12,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 LAYERS = {
     "__version__": 0,  # exactstreet/__init__.py holds only the version
     "errors": 0, "files": 0, "rational": 0, "realroots": 0, "algebraic": 0, "examples": 0,
-    "exact_text": 0, "paper": 0,
+    "exact_text": 0, "paper": 0, "scalar": 0,
     "kernel": 1,
     "polygon": 2, "filters": 2, "rayshoot": 2, "triangulation": 2,
     "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,

@@ -121,14 +121,14 @@ class StrategyState:
     #: How many funnels were started (indexes an explicit ``schedule``).
     funnels: int
     #: ``random.Random.getstate()`` of the policy's generator (``None`` when it has none).
-    rng: Any
+    rng: tuple[Any, ...] | None
 
 
 def _other(side: Side) -> Side:
     return "left" if side == "right" else "right"
 
 
-def _exact(name: str, value: Any, *, positive: bool = True) -> Fraction:
+def _exact(name: str, value: object, *, positive: bool = True) -> Fraction:
     if isinstance(value, bool) or not isinstance(value, numbers.Rational):
         raise InputError(f"{name} must be an exact rational (int or Fraction), not "
                          f"{type(value).__name__} {value!r}", field=name)
@@ -138,7 +138,7 @@ def _exact(name: str, value: Any, *, positive: bool = True) -> Fraction:
     return q
 
 
-def _epsilon(name: str, value: Any) -> Fraction:
+def _epsilon(name: str, value: object) -> Fraction:
     q = _exact(name, value, positive=False)
     if not 0 <= q < 1:
         raise InputError(f"{name} must lie in [0, 1), got {q}", field=name)
@@ -189,14 +189,14 @@ class FunnelStrategy:
         self,
         reading: str | Callable[..., tuple[int | None, int | None]] = "scan",
         *,
-        a1: Any = STAGE_A1,
-        a2: Any = STAGE_A2,
-        ratio: Any = STAGE_RATIO,
+        a1: int | Fraction = STAGE_A1,
+        a2: int | Fraction = STAGE_A2,
+        ratio: int | Fraction = STAGE_RATIO,
         first: Side = "right",
         randomized: bool = False,
-        seed: Any = None,
-        eps: Any = None,
-        schedule: Sequence[tuple[Any, int]] | None = None,
+        seed: int | None = None,
+        eps: int | Fraction | None = None,
+        schedule: Sequence[tuple[int | Fraction, int]] | None = None,
         eps_bits: int = 64,
         arrival: Arrival = "rules",
     ) -> None:
