@@ -72,6 +72,7 @@ from fractions import Fraction
 from typing import Any, Literal
 
 from ..errors import ExactStreetError, InputError
+from ..paper import STAGE_A1, STAGE_A2, STAGE_RATIO
 from ..sensor import (
     Command,
     EventKind,
@@ -79,6 +80,7 @@ from ..sensor import (
     MoveToTarget,
     MoveToward,
     Observation,
+    PolicyGaveUp,
 )
 from .readings import reading_by_name
 
@@ -93,7 +95,7 @@ Arrival = Literal["rules", "restart"]
 ARRIVALS: tuple[str, ...] = ("rules", "restart")
 
 
-class LostTarget(ExactStreetError):
+class LostTarget(PolicyGaveUp):
     """The target is invisible and the strategy has no gap to walk toward (``reason``)."""
 
 
@@ -120,14 +122,14 @@ class StrategyState:
     #: How many funnels were started (indexes an explicit ``schedule``).
     funnels: int
     #: ``random.Random.getstate()`` of the policy's generator (``None`` when it has none).
-    rng: Any
+    rng: tuple[Any, ...] | None
 
 
 def _other(side: Side) -> Side:
     return "left" if side == "right" else "right"
 
 
-def _exact(name: str, value: Any, *, positive: bool = True) -> Fraction:
+def _exact(name: str, value: object, *, positive: bool = True) -> Fraction:
     if isinstance(value, bool) or not isinstance(value, numbers.Rational):
         raise InputError(f"{name} must be an exact rational (int or Fraction), not "
                          f"{type(value).__name__} {value!r}", field=name)
@@ -137,7 +139,7 @@ def _exact(name: str, value: Any, *, positive: bool = True) -> Fraction:
     return q
 
 
-def _epsilon(name: str, value: Any) -> Fraction:
+def _epsilon(name: str, value: object) -> Fraction:
     q = _exact(name, value, positive=False)
     if not 0 <= q < 1:
         raise InputError(f"{name} must lie in [0, 1), got {q}", field=name)
@@ -188,14 +190,14 @@ class FunnelStrategy:
         self,
         reading: str | Callable[..., tuple[int | None, int | None]] = "scan",
         *,
-        a1: Any = 1,
-        a2: Any = 3,
-        ratio: Any = 2,
+        a1: int | Fraction = STAGE_A1,
+        a2: int | Fraction = STAGE_A2,
+        ratio: int | Fraction = STAGE_RATIO,
         first: Side = "right",
         randomized: bool = False,
-        seed: Any = None,
-        eps: Any = None,
-        schedule: Sequence[tuple[Any, int]] | None = None,
+        seed: int | None = None,
+        eps: int | Fraction | None = None,
+        schedule: Sequence[tuple[int | Fraction, int]] | None = None,
         eps_bits: int = 64,
         arrival: Arrival = "rules",
     ) -> None:
