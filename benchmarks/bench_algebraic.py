@@ -1,4 +1,4 @@
-"""Cost of one exact sign decision of exactstreet.algebraic, by route, against a rational baseline.
+"""Cost of one exact sign decision of exactstreet.numbers.algebraic, by route, against a rational baseline.
 
 Run: ``python benchmarks/bench_algebraic.py``.  Each case builds a *fresh* expression per
 repetition (a decided sign is cached on its node), so build cost is included; the figures are
@@ -10,8 +10,8 @@ from __future__ import annotations
 import statistics
 import time
 
-from exactstreet.algebraic import decide_sign, point_toward, pow2, sqrt
-from exactstreet.rational import Q
+from exactstreet.numbers.algebraic import decide_sign, point_toward, pow2, sqrt
+from exactstreet.numbers.rational import Q
 
 
 def median_us(make, routes=None, repeat=200):
@@ -50,7 +50,7 @@ def main() -> None:
 
 
 def _step_zero():
-    from exactstreet.algebraic import distance
+    from exactstreet.numbers.algebraic import distance
 
     p = (Q(1, 3), Q(2, 7))
     q = point_toward(p, (Q(5), Q(1)), Q(1))

@@ -4,7 +4,7 @@ Run: ``python benchmarks/bench_checker.py [--repeats 3] [--claim det-ratio-9] [-
 
 For each bundled street: the pipeline (:func:`exactstreet.claims.decide`: the exact walk, the
 shortest path, the verdict), building the certificate
-(:func:`exactstreet.certificates.certificate_for` + JSON text), and the independent check
+(:func:`exactstreet.certificates.certificate.certificate_for` + JSON text), and the independent check
 (:func:`exactstreet.checker.check` on the parsed JSON, which rebuilds every point with its own
 interval arithmetic).  Reported per street: medians of the three, the check/pipeline ratio (the
 baseline is the pipeline, measured in the same run), the certificate's size and its number of
@@ -24,7 +24,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from timing import median_time  # benchmarks/timing.py (the script directory is on sys.path)
 
-from exactstreet import certificates, checker, claims, examples, formats  # noqa: E402
+from exactstreet import checker, claims
+from exactstreet.certificates import certificate as certificates  # noqa: E402
+from exactstreet.streets import examples, formats
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -11,7 +11,7 @@ number of readings per move.
 Readings: the time of one ``sense_gaps`` at a rational point against the same at a Real point
 of a metric step (the baseline of the ratio is measured in the same run, STYLE item 11).
 
-Sign decisions: every decision of :mod:`exactstreet.algebraic` is counted by route (``cached``,
+Sign decisions: every decision of :mod:`exactstreet.numbers.algebraic` is counted by route (``cached``,
 ``ball`` by precision, ``linear``, ``bound``, ``sympy``) by wrapping its decision function for
 the run; algebraic exposes no counters of its own.
 
@@ -37,14 +37,15 @@ import collections
 import statistics
 import time
 
-from exactstreet import algebraic, filters
-from exactstreet.algebraic import point_toward
-from exactstreet.builders import comb_street, zigzag_street
-from exactstreet.critical import critical_lines
-from exactstreet.gaps import sense_gaps
-from exactstreet.rational import Q
-from exactstreet.visibility import is_visible
-from exactstreet.world import World
+from exactstreet.geometry import filters
+from exactstreet.geometry.critical import critical_lines
+from exactstreet.geometry.visibility import is_visible
+from exactstreet.numbers import algebraic
+from exactstreet.numbers.algebraic import point_toward
+from exactstreet.numbers.rational import Q
+from exactstreet.robot.gaps import sense_gaps
+from exactstreet.robot.world import World
+from exactstreet.streets.builders import comb_street, zigzag_street
 
 ROUTES: collections.Counter[str] = collections.Counter()
 

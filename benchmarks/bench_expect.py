@@ -3,7 +3,7 @@
 Run: ``python benchmarks/bench_expect.py [--tol 1e-6] [--examples funnel l-turn ...]
 [--initial 2 3 4]``.
 
-For each bundled example (default: all of :data:`exactstreet.examples.STREETS`) the script
+For each bundled example (default: all of :data:`exactstreet.streets.examples.STREETS`) the script
 runs :func:`exactstreet.expectation.expected_ratio` to ``--tol`` and prints the wall time, the
 enclosure, its width, the number of pieces (by kind), walks, transitions bounded by one-sided
 walks (and their probability), boxes not bounded above, and the deepest funnel level.
@@ -26,10 +26,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from exactstreet import examples  # noqa: E402
 from exactstreet.claims import WalkParams, walk_for  # noqa: E402
 from exactstreet.expectation import decimal_down, decimal_up, expected_ratio  # noqa: E402
-from exactstreet.formats import parse_json  # noqa: E402
+from exactstreet.streets import examples  # noqa: E402
+from exactstreet.streets.formats import parse_json  # noqa: E402
 
 
 def _walk_time(street) -> float:

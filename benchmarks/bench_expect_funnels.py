@@ -12,7 +12,7 @@ the growth ratios of that figure and of time between successive ``k``.  The fami
 ``tests/line_streets.t_tower(k)`` (``k`` stacked T-junctions, each a funnel the walk meets);
 ``--family chain`` is ``funnel_chain(k)``, the thick zig-zag, which measuring showed meets *no*
 funnel (one exact piece for every ``k``).  Baseline measured in the same run: one exact
-deterministic walk (:func:`exactstreet.simulate.simulate` through ``claims.walk_for``) on the
+deterministic walk (:func:`exactstreet.robot.simulate.simulate` through ``claims.walk_for``) on the
 same street, median of 3, and the ratio ``time / walk``.  Numbers to read, never a timed
 assertion.
 """

@@ -1,5 +1,5 @@
-"""Benchmark: the filtered, vectorised queries of :mod:`exactstreet.filters` against their exact
-references in :mod:`exactstreet.polygon`, with the baseline in the same run (STYLE.md item 11).
+"""Benchmark: the filtered, vectorised queries of :mod:`exactstreet.geometry.filters` against their exact
+references in :mod:`exactstreet.geometry.polygon`, with the baseline in the same run (STYLE.md item 11).
 
 Run ``python benchmarks/bench_filters.py [--quick] [--repeats R]``.  For each shape and size it
 prints the median time of the fast and of the reference method (the reference only up to the
@@ -29,9 +29,9 @@ import statistics
 import time
 from functools import cmp_to_key
 
-from exactstreet import filters
-from exactstreet.polygon import Polygon, find_simplicity_violation
-from exactstreet.rational import Q
+from exactstreet.geometry import filters
+from exactstreet.geometry.polygon import Polygon, find_simplicity_violation
+from exactstreet.numbers.rational import Q
 
 
 def zigzag(n: int) -> list[tuple[int, int]]:

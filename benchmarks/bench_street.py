@@ -10,11 +10,11 @@ The streets are zig-zag corridors built here with integer coordinates: the lower
 through ``(4k, 4 (k mod 2))``, the upper wall is the lower one shifted up by 3, so every
 vertex of either wall but the ends is a tooth (reflex on one wall, convex on the other); ``s``
 and ``t`` are the two left/right end corners.  Each size is timed as: parsing the exactstreet
-JSON text and validating the polygon (:func:`exactstreet.formats.parse_json`), then
-:func:`exactstreet.street.decide_street`.  Reported: median over repeats, the fitted
+JSON text and validating the polygon (:func:`exactstreet.streets.formats.parse_json`), then
+:func:`exactstreet.streets.street.decide_street`.  Reported: median over repeats, the fitted
 scaling exponent (least-squares slope of log time against log n, display only), and, in the
 same run, the slow independent method
-(:func:`exactstreet.street_reference.decide_street_by_visibility`) on the sizes where it is
+(:func:`exactstreet.streets.street_reference.decide_street_by_visibility`) on the sizes where it is
 tolerable, as a ratio to the fast one.  Goal: n = 10 000 in under 5 s.
 """
 
@@ -30,10 +30,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from timing import median_time  # benchmarks/timing.py (the script directory is on sys.path)
 
-from exactstreet import polygon as _polygon  # noqa: E402
-from exactstreet import street as _street  # noqa: E402
-from exactstreet.formats import dump_json, parse_json  # noqa: E402
-from exactstreet.street import decide_street  # noqa: E402
+from exactstreet.geometry import polygon as _polygon  # noqa: E402
+from exactstreet.streets import street as _street  # noqa: E402
+from exactstreet.streets.formats import dump_json, parse_json  # noqa: E402
+from exactstreet.streets.street import decide_street  # noqa: E402
 
 
 def zigzag_street(n: int) -> tuple[list[tuple[int, int]], int, int]:
@@ -105,9 +105,9 @@ def compare(args: argparse.Namespace) -> int:
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
     from reference.street_ref import components_reference
 
-    from exactstreet.polygon import Polygon
-    from exactstreet.street import Street
-    from exactstreet.street import components as components_new
+    from exactstreet.geometry.polygon import Polygon
+    from exactstreet.streets.street import Street
+    from exactstreet.streets.street import components as components_new
 
     print("decide = components + refutation tests; each run on a freshly built Polygon (so the "
           "new path pays for building its tree); old = tests/reference/street_ref.py")
@@ -184,7 +184,7 @@ def main(argv: list[str] | None = None) -> int:
         return compare(args)
 
     try:
-        import exactstreet.filters  # noqa: F401
+        import exactstreet.geometry.filters  # noqa: F401
 
         fast = "present"
     except ImportError:
@@ -225,9 +225,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"goal n = 10000 in < 5 s: {verdict} ({fast_at[10000]:.2f} s)")
 
     try:
-        from exactstreet.street_reference import decide_street_by_visibility
+        from exactstreet.streets.street_reference import decide_street_by_visibility
     except ImportError:
-        print("reference method: exactstreet.street_reference missing, no ratio")
+        print("reference method: exactstreet.streets.street_reference missing, no ratio")
         return 0
     print(f"{'n':>6} {'fast s':>10} {'reference s':>12} {'reference / fast':>17}")
     for n in args.reference_sizes:

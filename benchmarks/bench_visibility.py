@@ -41,11 +41,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))  # the reference lives with the tests
 
-from exactstreet import visibility as _vis  # noqa: E402
-from exactstreet.kernel import Orientation, orientation  # noqa: E402
-from exactstreet.polygon import Polygon  # noqa: E402
-from exactstreet.rational import Q  # noqa: E402
-from exactstreet.visibility import visibility_polygon  # noqa: E402
+from exactstreet.geometry import visibility as _vis  # noqa: E402
+from exactstreet.geometry.kernel import Orientation, orientation  # noqa: E402
+from exactstreet.geometry.polygon import Polygon  # noqa: E402
+from exactstreet.geometry.visibility import visibility_polygon  # noqa: E402
+from exactstreet.numbers.rational import Q  # noqa: E402
 
 # -- polygons ---------------------------------------------------------------------------------
 
@@ -191,7 +191,7 @@ def compare(args) -> int:
     edges it reaches) per query on the same polygons and queries, interleaved, medians; the
     triangulation is built once per polygon and timed apart; CGAL's SPV and TEV in the same
     run.  Outputs are compared (region, windows, needles) on every timed query."""
-    from exactstreet.triangulation import triangulation
+    from exactstreet.geometry.triangulation import triangulation
 
     sizes = [int(s) for s in args.sizes.split(",")]
     binary = cgal_binary() if args.cgal else None
@@ -248,7 +248,7 @@ def compare(args) -> int:
 def see_times(args) -> int:
     """Wall time of ``exactstreet see`` at the benchmark point (a subprocess: start-up,
     parsing, the street's checks, sensor, ground truth and region included)."""
-    from exactstreet.formats import dump_json
+    from exactstreet.streets.formats import dump_json
 
     rng = random.Random(1)
     workdir = Path(tempfile.mkdtemp(prefix="exactstreet_see_"))

@@ -2,7 +2,7 @@
 """Time whole exact walks of the paper's strategy, and the shortest path (funnel algorithm
 against the visibility-graph + Dijkstra reference of ``tests/test_shortest_path.py``).
 
-Streets (deterministic builders of :mod:`exactstreet.builders`): ``spiral`` (``2k + 4``
+Streets (deterministic builders of :mod:`exactstreet.streets.builders`): ``spiral`` (``2k + 4``
 vertices; the walk turns at every corner, one gap at a time, so its stops are vertices and
 stay rational) and ``zigzag`` (``4k + 2`` vertices; funnels at every turn, so the stops are
 towers of square roots: a hard case for the exact arithmetic, which decides it only for small
@@ -28,10 +28,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))  # the shortest-path reference lives with the tests
 
-from exactstreet.builders import spiral_street, zigzag_street  # noqa: E402
+from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length  # noqa: E402
 from exactstreet.policies import FunnelStrategy  # noqa: E402
-from exactstreet.shortest_path import shortest_path, shortest_path_length  # noqa: E402
-from exactstreet.simulate import simulate  # noqa: E402
+from exactstreet.robot.simulate import simulate  # noqa: E402
+from exactstreet.streets.builders import spiral_street, zigzag_street  # noqa: E402
 
 
 def _spiral(n: int):  # 2k + 4 vertices

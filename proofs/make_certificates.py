@@ -2,7 +2,7 @@
 
 For every ``proofs/instances/<name>.json`` with its ``<name>.verdict.json`` (claim and walk
 parameters), decide the claim again with :func:`exactstreet.claims.decide` and, when
-:mod:`exactstreet.certificates` is importable and the claim is certifiable there, write the
+:mod:`exactstreet.certificates.certificate` is importable and the claim is certifiable there, write the
 certificate with ``certificate_for(street, [(claim, params, decision)])`` and
 ``write_certificate``.  ``rand-ratio-5.33`` (the certified expectation) is certified by its
 subdivision: every box with its probability, its proved contribution and its walk as
@@ -29,7 +29,7 @@ CERTS = ROOT / "proofs" / "certificates"
 
 def _params(d: dict[str, Any]) -> Any:
     from exactstreet.claims import WalkParams
-    from exactstreet.rational import Q
+    from exactstreet.numbers.rational import Q
 
     kw: dict[str, Any] = {}
     for k, v in d.items():
@@ -40,13 +40,13 @@ def _params(d: dict[str, Any]) -> Any:
 
 
 def main() -> int:
-    from exactstreet.builders import instance_from_json
     from exactstreet.claims import decide
+    from exactstreet.streets.builders import instance_from_json
 
     try:
-        from exactstreet import certificates
+        from exactstreet.certificates import certificate as certificates
     except ImportError:
-        print("exactstreet.certificates is not importable: no certificate written")
+        print("exactstreet.certificates.certificate is not importable: no certificate written")
         return 0
     CERTS.mkdir(parents=True, exist_ok=True)
     stale = 0

@@ -1,5 +1,5 @@
 """(Re)create the committed counterexamples of ``proofs/instances/``: each instance in the
-exactstreet file format (:func:`exactstreet.builders.instance_to_json`) and a verdict JSON (the
+exactstreet file format (:func:`exactstreet.streets.builders.instance_to_json`) and a verdict JSON (the
 claim, the parameters of the walk, the verdict exactstreet gives, with exact figures).
 
 Run from the project root: ``python3 -m proofs.make_instances``.  The instances are built by
@@ -26,9 +26,9 @@ def _params_json(params: Any) -> dict[str, Any]:
 
 def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str,
           decision: Any = None) -> None:
-    from exactstreet.builders import instance_to_json
     from exactstreet.claims import scope_of
     from exactstreet.cli.common import write_atomic  # nothing half-written on disk
+    from exactstreet.streets.builders import instance_to_json
 
     INSTANCES.mkdir(parents=True, exist_ok=True)
     data = instance_to_json(inst)
@@ -46,7 +46,7 @@ def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str
 def t_funnel_small() -> None:
     sys.path.insert(0, str(ROOT))
     from exactstreet.claims import WalkParams, decide
-    from exactstreet.rational import Q
+    from exactstreet.numbers.rational import Q
     from tests.claims.funnels import t_funnel
 
     inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
@@ -65,8 +65,8 @@ STAIRCASE = {"vertices": [[-1, -1], [-2, -1], [-2, 0], [-3, 0], [-3, 1], [-4, 1]
 
 
 def identify_staircase() -> None:
-    from exactstreet.builders import instance_from_json
     from exactstreet.claims import WalkParams, decide
+    from exactstreet.streets.builders import instance_from_json
 
     inst = instance_from_json(STAIRCASE, "degenerate-staircase")
     note = ("two L gaps on one ray from s (a collinear group): the sensor-only readings name the "
@@ -86,8 +86,8 @@ REPLACED = {"vertices": [["5/2", "-8"], ["-17/2", "-16"], ["7/3", "-1/6"], ["7/2
 
 
 def update_rules_replaced() -> None:
-    from exactstreet.builders import instance_from_json
     from exactstreet.claims import WalkParams, decide
+    from exactstreet.streets.builders import instance_from_json
 
     inst = instance_from_json(REPLACED, "replaced-g_r")
     p = WalkParams(reading="oracle")
@@ -104,7 +104,7 @@ def update_rules_replaced() -> None:
 def rand_small() -> None:
     sys.path.insert(0, str(ROOT))
     from exactstreet.claims import WalkParams, decide
-    from exactstreet.rational import Q
+    from exactstreet.numbers.rational import Q
     from tests.claims.funnels import t_funnel
 
     inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
@@ -120,9 +120,9 @@ def staircase_arrival() -> None:
     """The arrival rule (docs/policies.md): on the rising staircase the paper's rule 1 keeps
     one funnel (det-ratio-9 holds, ratio 4.009), restart-on-arrival starts one per nose and
     refutes it (ratio 11.59): a refutation of the variant, not of the paper."""
-    from exactstreet.builders import StreetInstance
     from exactstreet.claims import WalkParams, decide
-    from exactstreet.families import STAIRCASE_FIGURE, staircase
+    from exactstreet.streets.builders import StreetInstance
+    from exactstreet.streets.families import STAIRCASE_FIGURE, staircase
 
     fig = STAIRCASE_FIGURE
     b = staircase(fig["steps"], mouth=fig["mouth"], pocket=fig["pocket"])
@@ -137,8 +137,8 @@ def staircase_arrival() -> None:
 
 
 def recompute(name: str, claim: str, params: Any, note: str) -> None:
-    from exactstreet.builders import instance_from_json
     from exactstreet.claims import decide
+    from exactstreet.streets.builders import instance_from_json
 
     inst = instance_from_json(json.loads((INSTANCES / f"{name}.json").read_text()), name)
     v = decide(inst.street(), claim, params).verdict

@@ -29,10 +29,10 @@ from typing import Any
 
 import flint
 
-from exactstreet.algebraic import sqrt
-from exactstreet.formats import parse_json
-from exactstreet.rational import Q
-from exactstreet.street import Street
+from exactstreet.numbers.algebraic import sqrt
+from exactstreet.numbers.rational import Q
+from exactstreet.streets.formats import parse_json
+from exactstreet.streets.street import Street
 from exactstreet.testing import thicken_monotone
 
 H_DEFAULT = Q(1, 100)
@@ -80,7 +80,7 @@ def line_expected(x: Any, prec: int = 128) -> Any:
 
 
 def _ball(x: Any, prec: int = 128) -> Any:
-    from exactstreet.algebraic import enclosure
+    from exactstreet.numbers.algebraic import enclosure
 
     lo, hi = enclosure(x, prec - 8)
     with flint.ctx.workprec(prec):

@@ -1,6 +1,6 @@
 """Laws of the exact reals, and agreement with slow oracles (sympy; exact integer arithmetic).
 
-Every decision of :mod:`exactstreet.algebraic` is exact; these tests check it against sympy on
+Every decision of :mod:`exactstreet.numbers.algebraic` is exact; these tests check it against sympy on
 random expressions, on near-zero differences no float resolves, and on expressions that are
 exactly zero by an identity (decided by the separation bound)."""
 
@@ -14,8 +14,10 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import algebraic
-from exactstreet.algebraic import (
+from exactstreet.errors import UndecidedError
+from exactstreet.geometry.kernel import orientation as kernel_orientation
+from exactstreet.numbers import algebraic
+from exactstreet.numbers.algebraic import (
     Real,
     crossing_parameter,
     decide_sign,
@@ -33,9 +35,7 @@ from exactstreet.algebraic import (
     sqrt,
     to_decimal,
 )
-from exactstreet.errors import UndecidedError
-from exactstreet.kernel import orientation as kernel_orientation
-from exactstreet.rational import Q, rational_to_decimal
+from exactstreet.numbers.rational import Q, rational_to_decimal
 
 # -- strategies: each value is drawn together with its sympy twin --------------------------------
 
@@ -487,7 +487,7 @@ def test_float_is_for_drawing_only():
 def test_summary_of_a_huge_rational_stays_short():
     # 3^(2^17) has about 62,500 digits: beyond Python's default integer-to-text limit, which
     # made the undecided message itself raise ValueError
-    from exactstreet.algebraic import sqrt
+    from exactstreet.numbers.algebraic import sqrt
 
     huge = Q(3) ** (2**17)
     x = sqrt(Q(2)) + huge / (huge + 1)

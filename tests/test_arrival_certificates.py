@@ -10,9 +10,9 @@ import json
 import pytest
 
 from exactstreet import checker
-from exactstreet.certificates import certificate_for, dumps
+from exactstreet.certificates.certificate import certificate_for, dumps
 from exactstreet.claims import WalkParams, decide
-from exactstreet.families import STAIRCASE_FIGURE, staircase
+from exactstreet.streets.families import STAIRCASE_FIGURE, staircase
 
 
 @pytest.fixture(scope="module")

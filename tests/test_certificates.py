@@ -6,9 +6,11 @@ from importlib import resources
 
 import pytest
 
-from exactstreet import certificates, checker, claims, examples, formats
+from exactstreet import checker, claims
+from exactstreet.certificates import certificate as certificates
 from exactstreet.claims import Decision, Verdict, WalkParams
 from exactstreet.errors import InputError
+from exactstreet.streets import examples, formats
 
 
 @pytest.fixture(scope="module")

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from exactstreet.polygon import Polygon
-from exactstreet.rational import parse_rational
-from exactstreet.visibility import visibility_polygon
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.visibility import visibility_polygon
+from exactstreet.numbers.rational import parse_rational
 
 _SHARED = Path(os.environ.get("EXACTSTREET_SHARED",
                               Path(__file__).resolve().parents[2] / "shared"))

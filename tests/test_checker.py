@@ -18,7 +18,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import certificates, checker, claims, examples, formats, testing
+from exactstreet import checker, claims, testing
+from exactstreet.certificates import certificate as certificates
+from exactstreet.streets import examples, formats
 
 # -- fixtures ---------------------------------------------------------------------------------
 

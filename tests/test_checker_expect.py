@@ -16,7 +16,9 @@ from importlib import resources
 import pytest
 from test_checker import check_alone
 
-from exactstreet import certificates, checker, claims, examples, formats
+from exactstreet import checker, claims
+from exactstreet.certificates import certificate as certificates
+from exactstreet.streets import examples, formats
 
 RAND = "rand-ratio-5.33"
 

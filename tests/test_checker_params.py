@@ -14,9 +14,11 @@ from pathlib import Path
 
 import pytest
 
-from exactstreet import certificates, checker, claims, examples, formats
+from exactstreet import checker, claims
+from exactstreet.certificates import certificate as certificates
 from exactstreet.cli import main
-from exactstreet.rational import Q
+from exactstreet.numbers.rational import Q
+from exactstreet.streets import examples, formats
 
 PROOFS = Path(__file__).parents[1] / "proofs" / "instances"
 

@@ -70,7 +70,7 @@ def test_funnel_writes_certificate_and_report(funnel):
 
 def test_certificate_holds_only_what_the_checker_rederives(funnel):
     cert = json.loads(funnel[3].read_text(encoding="utf-8"))
-    from exactstreet.certificates import CERTIFIABLE
+    from exactstreet.certificates.certificate import CERTIFIABLE
 
     entries = cert["claims"]
     assert {e["claim"] for e in entries} <= set(CERTIFIABLE)
@@ -84,7 +84,7 @@ def test_no_file_runs_the_bundled_example(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, out, err = _run("--strategy", "deterministic", *FAST)
     assert code == 0, err  # all decided; the refutation of det-ratio-9 is in the certificate
-    from exactstreet.examples import DEFAULT
+    from exactstreet.streets.examples import DEFAULT
 
     written = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*")
                      if p.is_file())

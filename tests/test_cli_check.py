@@ -6,11 +6,11 @@ import subprocess
 
 import pytest
 
-from exactstreet import examples
 from exactstreet.cli import main
-from exactstreet.formats import dump_json, input_vertices, parse_json
-from exactstreet.polygon import Polygon
-from exactstreet.street import Street, decide_street
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.streets import examples
+from exactstreet.streets.formats import dump_json, input_vertices, parse_json
+from exactstreet.streets.street import Street, decide_street
 
 KEYS = {"valid", "street", "n_vertices", "orientation", "reason", "witness", "s", "t",
         "method", "source", "name", "format"}
@@ -141,7 +141,7 @@ def test_all_pairs_with_given_pair_and_human_output(capsys):
 
 
 def test_method_visibility_agrees(capsys):
-    pytest.importorskip("exactstreet.street_reference")
+    pytest.importorskip("exactstreet.streets.street_reference")
     for name in ("funnel", "l-pocket", "notch"):
         a = _check_json(capsys, name)
         b = _check_json(capsys, name, "--method", "visibility")
@@ -149,7 +149,7 @@ def test_method_visibility_agrees(capsys):
 
 
 def test_method_visibility_all_pairs(capsys):
-    pytest.importorskip("exactstreet.street_reference")
+    pytest.importorskip("exactstreet.streets.street_reference")
     _, a = _check_json(capsys, "l-turn", "--all-pairs")
     _, b = _check_json(capsys, "l-turn", "--all-pairs", "--method", "visibility")
     assert a["pairs"] == b["pairs"]
@@ -158,7 +158,7 @@ def test_method_visibility_all_pairs(capsys):
 def test_formats_through_the_cli(tmp_path, capsys):
     inp = parse_json(examples.load("funnel"))
     pts = input_vertices(inp.polygon)
-    from exactstreet.formats import dump_geojson, dump_wkt
+    from exactstreet.streets.formats import dump_geojson, dump_wkt
 
     (tmp_path / "f.wkt").write_text(dump_wkt(pts))
     (tmp_path / "f.geojson").write_text(dump_geojson(pts, s=inp.s, t=inp.t))

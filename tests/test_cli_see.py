@@ -13,8 +13,8 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from exactstreet import examples
 from exactstreet.cli import main
+from exactstreet.streets import examples
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 

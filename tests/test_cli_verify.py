@@ -7,8 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from exactstreet import certificates, claims, examples, formats
+from exactstreet import claims
+from exactstreet.certificates import certificate as certificates
 from exactstreet.cli import main
+from exactstreet.streets import examples, formats
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +106,7 @@ def test_a_repeated_key_is_unreadable(tmp_path, capsys, cert):
 def test_a_repeated_key_is_refused_by_the_checker_and_the_loader(tmp_path, capsys):
     # {"version": 1, ..., "version": 2}: json's last-one-wins would let the two readers differ
     from exactstreet import checker
-    from exactstreet.certificates import load_certificate
+    from exactstreet.certificates.certificate import load_certificate
     from exactstreet.errors import InputError
 
     src = (Path(__file__).parents[1] / "proofs" / "certificates"

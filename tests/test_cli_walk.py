@@ -6,10 +6,10 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from exactstreet import examples
-from exactstreet.algebraic import sign, sqrt
 from exactstreet.cli import main
-from exactstreet.rational import Q, parse_rational
+from exactstreet.numbers.algebraic import sign, sqrt
+from exactstreet.numbers.rational import Q, parse_rational
+from exactstreet.streets import examples
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 

@@ -1,6 +1,6 @@
 """Critical lines against a slow, obviously-correct reference built on the gap sensor.
 
-Reference (shares no code with :mod:`exactstreet.critical`):
+Reference (shares no code with :mod:`exactstreet.geometry.critical`):
 
 * **end / exit** of a ray: every boundary contact of the line (edge crossings, vertices; an edge
   along the line gives its endpoints), the first positive one is ``end``; the exit is where the
@@ -25,10 +25,10 @@ from hypothesis import HealthCheck, example, given, settings
 from profiles import n_examples
 from reference.visibility_ref import _contacts_on_line, _fp, exit_ref
 
-from exactstreet.critical import critical_lines
-from exactstreet.gaps import sense_gaps
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
+from exactstreet.geometry.critical import critical_lines
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.numbers.rational import Q
+from exactstreet.robot.gaps import sense_gaps
 from exactstreet.testing import StreetInstance, degenerate_streets, simple_polygons, streets
 
 # the profile (tests/conftest.py) chooses the number of examples: ci 100, deep 2500
@@ -281,7 +281,7 @@ def test_edge_split_by_a_flat_vertex_is_one_edge():
     # is replaced by the one at (3, 1): a split and a disappearance, both explained by that
     # inflection ray (the world reads an inflection ray along an edge between two reflex
     # vertices as the degenerate bitangent; docs/semantics.md sections 4 and 7)
-    from exactstreet.events import motion_events
+    from exactstreet.robot.events import motion_events
 
     P = Polygon.from_points(FLAT_STEP)
     lines = critical_lines(P)
@@ -337,7 +337,7 @@ def test_flat_vertex_does_not_change_the_critical_rays():
 def test_alternatives_filtered_visibility_of_vertex_pairs(pts):
     # bitangent_lines decides "u sees w" by one filtered ray shot; the reference is the exact
     # closed-segment test
-    from exactstreet.critical import _ray, _sees
+    from exactstreet.geometry.critical import _ray, _sees
 
     P = Polygon.from_points(pts)
     V = P.vertices

@@ -1,4 +1,4 @@
-"""Critical events along motions, through the world's classifier (exactstreet.events): the
+"""Critical events along motions, through the world's classifier (exactstreet.robot.events): the
 bundled event examples at their exact positions, each degenerate motion by name, and properties
 over generated streets (every change explained, kinds match the lines, the reading and tree
 after an event point are those of a fresh reading just after it, the gap sets change exactly as
@@ -11,16 +11,16 @@ from hypothesis import strategies as st
 from profiles import n_examples
 from test_world import _across_flat
 
-from exactstreet.algebraic import is_real, sqrt
 from exactstreet.cli.common import load_input
 from exactstreet.errors import InputError
-from exactstreet.events import motion_events, param_for_length
-from exactstreet.gaps import sense_gaps
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
-from exactstreet.street import Street
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.visibility import is_visible
+from exactstreet.numbers.algebraic import is_real, sqrt
+from exactstreet.numbers.rational import Q
+from exactstreet.robot.events import motion_events, param_for_length
+from exactstreet.robot.gaps import sense_gaps
+from exactstreet.streets.street import Street
 from exactstreet.testing import degenerate_streets, streets
-from exactstreet.visibility import is_visible
 
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 NOTCH = [(0, 0), (4, 0), (4, -3), (6, -3), (6, 0), (10, 0), (10, 10), (0, 10)]
@@ -96,7 +96,7 @@ def test_split_restores_the_children_of_a_merge():
     # walk the merge example forward, then back: the split restores the merged gaps' handles
     inp = load_input("merge")
     P = inp.polygon
-    from exactstreet.world import World
+    from exactstreet.robot.world import World
 
     w = World(inp.street())
     w.walk_toward(P.internal_index(0), Q(26))  # past the merge at x = 390/17

@@ -1,6 +1,6 @@
-"""Canonical exact text (:mod:`exactstreet.exact_text`) denotes the number the walk built.
+"""Canonical exact text (:mod:`exactstreet.numbers.exact_text`) denotes the number the walk built.
 
-Planted radical expressions are decided exactly (:func:`exactstreet.algebraic.decide_sign` of the
+Planted radical expressions are decided exactly (:func:`exactstreet.numbers.algebraic.decide_sign` of the
 difference between the parsed text and the construction); the bundled walks' ratios, whose
 difference is beyond the exact sign routes, by certified enclosures of both at 2,000 bits, and
 their minimal polynomials by exact root isolation.
@@ -16,21 +16,21 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet import examples
-from exactstreet.algebraic import decide_sign, enclosure, is_real, pow2, sqrt
 from exactstreet.cli.common import load_input
 from exactstreet.cli.walk import WalkOptions, walk_street
 from exactstreet.errors import UndecidedError
-from exactstreet.exact_text import (
+from exactstreet.numbers.algebraic import decide_sign, enclosure, is_real, pow2, sqrt
+from exactstreet.numbers.exact_text import (
     _minimal_polynomial,
     _to_tower,
     _Tower,
     canonical,
     construction_text,
 )
-from exactstreet.rational import Q
-from exactstreet.realroots import isolate
-from exactstreet.street import decide_street
+from exactstreet.numbers.rational import Q
+from exactstreet.numbers.realroots import isolate
+from exactstreet.streets import examples
+from exactstreet.streets.street import decide_street
 
 
 def parse(text: str):

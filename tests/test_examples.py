@@ -5,9 +5,9 @@ import re
 
 import pytest
 
-from exactstreet import examples
-from exactstreet.formats import parse_json
-from exactstreet.street import decide_street
+from exactstreet.streets import examples
+from exactstreet.streets.formats import parse_json
+from exactstreet.streets.street import decide_street
 
 
 def test_catalogue():
@@ -45,7 +45,7 @@ def test_verdict(name):
 
 @pytest.mark.parametrize("name", examples.names())
 def test_verdict_by_the_reference_method(name):
-    reference = pytest.importorskip("exactstreet.street_reference")
+    reference = pytest.importorskip("exactstreet.streets.street_reference")
     inp = parse_json(examples.load(name))
     assert reference.decide_street_by_visibility(inp.street()).street is (
         name in examples.STREETS)

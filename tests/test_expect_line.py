@@ -21,9 +21,9 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from exactstreet.algebraic import sign
 from exactstreet.claims import WalkParams, line_search_length, walk_for
-from exactstreet.rational import Q
+from exactstreet.numbers.algebraic import sign
+from exactstreet.numbers.rational import Q
 from proofs.derivations import line_search_random as L
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -97,7 +97,7 @@ def test_slot_walk_below_line_search_bound(a):
 
 
 def _factor(eps):
-    from exactstreet.algebraic import sqrt
+    from exactstreet.numbers.algebraic import sqrt
 
     return {Fraction(0): Q(1), Fraction(1, 4): sqrt(sqrt(Q(2))), Fraction(1, 2): sqrt(Q(2)),
             Fraction(3, 4): sqrt(Q(2)) * sqrt(sqrt(Q(2)))}[eps]

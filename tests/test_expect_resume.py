@@ -11,8 +11,6 @@ from fractions import Fraction
 
 import pytest
 
-from exactstreet import examples
-from exactstreet.algebraic import exact_root, param, sqrt
 from exactstreet.errors import InputError
 from exactstreet.expectation import (
     Box,
@@ -24,8 +22,10 @@ from exactstreet.expectation import (
     curve_points,
     expected_ratio,
 )
-from exactstreet.formats import parse_json
-from exactstreet.rational import Q
+from exactstreet.numbers.algebraic import exact_root, param, sqrt
+from exactstreet.numbers.rational import Q
+from exactstreet.streets import examples
+from exactstreet.streets.formats import parse_json
 
 TOL = Fraction(1, 10**11)
 OPTS = {"tol": TOL, "max_pieces": 40}

@@ -1,5 +1,5 @@
 """The certified expected ratio (exactstreet.expectation) and the parameter layer it stands on
-(exactstreet.algebraic: param, piece-mode signs, zero tests, Taylor series).
+(exactstreet.numbers.algebraic: param, piece-mode signs, zero tests, Taylor series).
 
 Fast tests only in the default run; the full funnel enclosures with their Monte Carlo and
 exact-walk cross-checks are ``test_funnel_enclosure_contains_monte_carlo`` (marker ``slow``),
@@ -14,8 +14,21 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet import claims, examples
-from exactstreet.algebraic import (
+from exactstreet import claims
+from exactstreet.expectation import (
+    Box,
+    _integrate,
+    _transition,
+    _walk_box,
+    compare_enclosure,
+    decimal_down,
+    decimal_up,
+    expected_ratio,
+    line_search_ratio,
+    monte_carlo,
+)
+from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length
+from exactstreet.numbers.algebraic import (
     ForkNeeded,
     PieceContext,
     Side,
@@ -30,23 +43,11 @@ from exactstreet.algebraic import (
     taylor,
     zero_count_bound,
 )
-from exactstreet.expectation import (
-    Box,
-    _integrate,
-    _transition,
-    _walk_box,
-    compare_enclosure,
-    decimal_down,
-    decimal_up,
-    expected_ratio,
-    line_search_ratio,
-    monte_carlo,
-)
-from exactstreet.formats import parse_json
+from exactstreet.numbers.rational import Q
 from exactstreet.policies import FunnelStrategy
-from exactstreet.rational import Q
-from exactstreet.shortest_path import shortest_path, shortest_path_length
-from exactstreet.simulate import simulate
+from exactstreet.robot.simulate import simulate
+from exactstreet.streets import examples
+from exactstreet.streets.formats import parse_json
 
 
 def _street(name):
@@ -218,7 +219,7 @@ def test_cleared_rule_signs_a_pole_at_an_inexact_transition():
         # a numerator that vanishes at m* as well: the cleared rule does not decide it
         z = (m - sqrt(2)) * (m - 1) / (m - sqrt(2)) - Q(2, 5)
     assert _decide_side(y, up) == 1
-    from exactstreet.algebraic import _side_sign_cleared
+    from exactstreet.numbers.algebraic import _side_sign_cleared
 
     assert _side_sign_cleared(z, up) is None
 
@@ -371,7 +372,7 @@ def test_radical_transition_decided_by_a_norm_rule(monkeypatch, rule):
     # and a derivative ball containing 0, so only a norm rule decides it: the integer norm rule
     # (tried first), or with it switched off the deflated norm rule.  Both sides' ratio balls
     # must contain the exact walks' ratios at rational points of the side.
-    from exactstreet import algebraic
+    from exactstreet.numbers import algebraic
 
     calls = []
     if rule == "deflated norm":
@@ -401,7 +402,7 @@ def test_polynomial_range_taylor_form_is_sound_and_tight():
     # the interval lies in the ball; a sign change inside is never excluded.
     from math import comb
 
-    from exactstreet.algebraic import _poly_range
+    from exactstreet.numbers.algebraic import _poly_range
 
     a, d, r = Q(13, 10), Q(1, 10**9), Q(1, 1 << 10)
     coeffs = [comb(20, k) * (-a) ** (20 - k) for k in range(21)]
@@ -427,7 +428,7 @@ def test_polynomial_range_taylor_form_is_sound_and_tight():
 
 
 def test_formal_zero_with_parameters_as_free_atoms():
-    from exactstreet.algebraic import _formal_zero, _formally_zero, decide_sign
+    from exactstreet.numbers.algebraic import _formal_zero, _formally_zero, decide_sign
 
     m = param("m", 1, 2)
     # a nested radical of m over a radical constant: zero only through y^2 = radicand, which

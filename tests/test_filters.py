@@ -1,5 +1,5 @@
-"""The float-filtered queries of :mod:`exactstreet.filters` agree exactly with their references
-in :mod:`exactstreet.polygon` (``test_alternatives_*``), their error bounds hold
+"""The float-filtered queries of :mod:`exactstreet.geometry.filters` agree exactly with their references
+in :mod:`exactstreet.geometry.polygon` (``test_alternatives_*``), their error bounds hold
 (``test_bound_*``), and the filters do give up, and fall back exactly, where they must."""
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import filters
 from exactstreet.errors import InvalidPolygonError
-from exactstreet.kernel import SegmentsRelation, segments_relation
-from exactstreet.polygon import Polygon, _adjacent_violation, find_simplicity_violation
-from exactstreet.rational import Q
+from exactstreet.geometry import filters
+from exactstreet.geometry.kernel import SegmentsRelation, segments_relation
+from exactstreet.geometry.polygon import Polygon, _adjacent_violation, find_simplicity_violation
+from exactstreet.numbers.rational import Q
 
 U = Fraction(1, 2**53)
 
@@ -427,11 +427,11 @@ def test_an_underflowed_coordinate_is_outside_the_range():
     assert filters._point_floats((Q(0), Q(1))) == (0.0, 1.0)
 
 
-# -- the ray tree of exactstreet.rayshoot against the exact scan ---------------------------------
+# -- the ray tree of exactstreet.geometry.rayshoot against the exact scan ---------------------------------
 
 
 def _agree_tree(P, o, d) -> None:
-    from exactstreet.rayshoot import ray_first_hit_tree
+    from exactstreet.geometry.rayshoot import ray_first_hit_tree
 
     try:
         want = P.ray_first_hit(o, d)
@@ -480,7 +480,7 @@ def test_tree_rays_along_collinear_runs_and_through_vertices(den):
     through all later corners), integer and non-dyadic (exact sides), with enough vertices
     that the tree has many levels."""
     P = Polygon.from_points(_comb_teeth(60, den))
-    from exactstreet.rayshoot import TREE_STATS, ray_tree
+    from exactstreet.geometry.rayshoot import TREE_STATS, ray_tree
 
     tree = ray_tree(P)
     assert tree is not None and len(tree.bx0) > 15
@@ -494,7 +494,7 @@ def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
     """With no leaf budget every shot is handed to the scan; once the shots have cost more
     leaves than MEAN_LEAVES on average (here: any), after 32 shots the polygon skips the
     tree; the answers stay those of the exact scan throughout."""
-    from exactstreet import rayshoot
+    from exactstreet.geometry import rayshoot
 
     P = Polygon.from_points(_comb_teeth(40))
     monkeypatch.setattr(rayshoot, "LEAF_BUDGET", 0)
@@ -513,7 +513,7 @@ def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
 def test_alternatives_ray_hits_iter(pts):
     """Polygon.ray_hits_iter through the tree (threshold forced down) lists exactly the hits
     of the reference Polygon.ray_hits: collinear runs, rays through vertices, crossings."""
-    from exactstreet import polygon as polygon_module
+    from exactstreet.geometry import polygon as polygon_module
 
     P = Polygon.from_points(pts)
     old = polygon_module.RAY_TREE_THRESHOLD

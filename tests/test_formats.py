@@ -7,9 +7,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet import examples
 from exactstreet.errors import InputError
-from exactstreet.formats import (
+from exactstreet.geometry.kernel import Orientation
+from exactstreet.numbers.rational import Q
+from exactstreet.streets import examples
+from exactstreet.streets.formats import (
     detect_format,
     dump_geojson,
     dump_json,
@@ -21,8 +23,6 @@ from exactstreet.formats import (
     parse_wkt,
     read_street_file,
 )
-from exactstreet.kernel import Orientation
-from exactstreet.rational import Q
 
 
 def _pts(vs):

@@ -15,8 +15,8 @@ from reference.visibility_ref import (
 )
 
 from exactstreet.errors import InputError
-from exactstreet.gaps import GapLabel, sense_gaps, target_visible
-from exactstreet.polygon import Polygon
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.robot.gaps import GapLabel, sense_gaps, target_visible
 
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 SPIKES = [(0, 0), (3, 0), (4, 2), (5, 0), (5, 4), (4, 4), (3, 2), (2, 4), (0, 4)]

@@ -14,10 +14,10 @@ from hypothesis.errors import InvalidArgument
 from profiles import n_examples
 
 from exactstreet import testing as T
-from exactstreet.kernel import cross
-from exactstreet.polygon import Polygon, find_simplicity_violation
-from exactstreet.rational import Q
-from exactstreet.street import decide_street
+from exactstreet.geometry.kernel import cross
+from exactstreet.geometry.polygon import Polygon, find_simplicity_violation
+from exactstreet.numbers.rational import Q
+from exactstreet.streets.street import decide_street
 
 FAST = settings(max_examples=n_examples(30), deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
@@ -203,7 +203,7 @@ def test_json_round_trip(inst: T.StreetInstance) -> None:
     assert "." not in text  # no decimal, no float: integers and "p/q" strings only
     back = T.instance_from_json(json.loads(text), family=inst.family)
     assert back == inst
-    from exactstreet.formats import parse_json
+    from exactstreet.streets.formats import parse_json
 
     parsed = parse_json(text)
     assert (parsed.s, parsed.t) == (inst.s, inst.t)
@@ -318,7 +318,7 @@ def test_builders_are_valid_at_benchmark_sizes(name: str, n: int) -> None:
     k = next(k for k in range(1, n) if count(k) >= n)
     inst = build(k)
     assert n <= inst.n <= n + 8
-    S = inst.street()  # the filtered simplicity test of exactstreet.filters
+    S = inst.street()  # the filtered simplicity test of exactstreet.geometry.filters
     if n <= 1000:
         assert decide_street(S).street
 

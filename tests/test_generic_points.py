@@ -15,17 +15,17 @@ from profiles import n_examples
 from reference import visibility_ref
 from reference.visibility_ref import any_polygon, query_points
 
-from exactstreet.algebraic import Real, enclosure, is_real, point_toward, sqrt
-from exactstreet.critical import critical_lines
 from exactstreet.errors import InputError
-from exactstreet.events import _meet
-from exactstreet.gaps import sense_gaps
-from exactstreet.groundtruth import ground_truth
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
-from exactstreet.street import Street
+from exactstreet.geometry.critical import critical_lines
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.visibility import is_visible, visibility_polygon
+from exactstreet.numbers.algebraic import Real, enclosure, is_real, point_toward, sqrt
+from exactstreet.numbers.rational import Q
+from exactstreet.robot.events import _meet
+from exactstreet.robot.gaps import sense_gaps
+from exactstreet.robot.groundtruth import ground_truth
+from exactstreet.streets.street import Street
 from exactstreet.testing import streets
-from exactstreet.visibility import is_visible, visibility_polygon
 
 SETTINGS = settings(max_examples=n_examples(25), suppress_health_check=[HealthCheck.filter_too_much,
                                                             HealthCheck.too_slow])

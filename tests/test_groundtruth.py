@@ -8,15 +8,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet.critical import critical_lines
-from exactstreet.gaps import GapLabel
-from exactstreet.groundtruth import ground_truth
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
-from exactstreet.shortest_path import triangulate
-from exactstreet.street import Street
+from exactstreet.geometry.critical import critical_lines
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.shortest_path import triangulate
+from exactstreet.geometry.visibility import is_visible
+from exactstreet.numbers.rational import Q
+from exactstreet.robot.gaps import GapLabel
+from exactstreet.robot.groundtruth import ground_truth
+from exactstreet.streets.street import Street
 from exactstreet.testing import degenerate_streets, streets
-from exactstreet.visibility import is_visible
 
 L_TURN = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 # a funnel: from the start the target may be behind the left or the right corner

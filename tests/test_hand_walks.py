@@ -4,7 +4,7 @@ Based on: Tabatabaei and Ghodsi, section 3.1 (stages ``a_1 = 1``, ``a_2 = 3``, `
 odd stages toward ``g_r``) and docs/design.md section 2.7 (the robot stops at every event point).
 Each expected point is derived in the docstring from the geometry alone - a metric step
 ``p + d (g - p) / |g - p|`` toward a named vertex, or the crossing of the motion with a named
-line - and built here with :mod:`exactstreet.algebraic` (``sqrt`` and field operations only), never
+line - and built here with :mod:`exactstreet.numbers.algebraic` (``sqrt`` and field operations only), never
 read from the simulator.  Equality is exact: ``sign(a - b) == 0``.
 """
 
@@ -14,12 +14,12 @@ import json
 
 import pytest
 
-from exactstreet.algebraic import exact_sum, sign, sqrt
-from exactstreet.examples import load
-from exactstreet.formats import parse_json
+from exactstreet.numbers.algebraic import exact_sum, sign, sqrt
+from exactstreet.numbers.rational import Q
 from exactstreet.policies import FunnelStrategy
-from exactstreet.rational import Q
-from exactstreet.simulate import simulate
+from exactstreet.robot.simulate import simulate
+from exactstreet.streets.examples import load
+from exactstreet.streets.formats import parse_json
 
 
 def _street(name):
@@ -53,7 +53,7 @@ def _assert_path(walk, expected, legs):
     walk's own stops once they are proved equal to the hand-computed ones: mathematically the
     same number, but an expression the exact zero test can decide (two independently built
     towers of nested roots of depth 5 exceed the separation-bound budget of
-    :mod:`exactstreet.algebraic`)."""
+    :mod:`exactstreet.numbers.algebraic`)."""
     assert walk.reached, walk.outcome
     assert len(walk.path) == len(expected), [tuple(map(str, p)) for p in walk.path]
     for i, (got, want) in enumerate(zip(walk.path, expected, strict=True)):

@@ -6,7 +6,7 @@ import sympy
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from exactstreet.kernel import (
+from exactstreet.geometry.kernel import (
     Orientation,
     SegmentsRelation,
     direction_in_closed_sweep,
@@ -15,7 +15,7 @@ from exactstreet.kernel import (
     orientation,
     segments_relation,
 )
-from exactstreet.rational import Q
+from exactstreet.numbers.rational import Q
 
 small = st.integers(-6, 6)  # a coarse grid: collinearities and touches happen often
 rationals = st.fractions(max_denominator=50).map(lambda f: Q(f.numerator, f.denominator))

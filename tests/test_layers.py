@@ -100,7 +100,7 @@ def test_policies_see_only_the_sensor():
 
 def test_checker_uses_only_the_standard_library():
     path = PACKAGE / "checker.py"
-    assert path.exists(), "the independent checker is exactstreet/checker.py"
+    assert path.exists(), "the independent checker is exactstreet/checker/__init__.py"
     stdlib = set(sys.stdlib_module_names)
     bad = [n for n in _imports(path) if n.split(".")[0] not in stdlib]
     assert not bad, f"checker.py imports outside the standard library: {bad}"
@@ -109,10 +109,10 @@ def test_checker_uses_only_the_standard_library():
 def test_the_layer_check_can_fail(tmp_path):
     # an upward import, relative and absolute, in a throwaway package must be caught
     (tmp_path / "kernel.py").write_text("from .street import Street\n")
-    (tmp_path / "polygon.py").write_text("import exactstreet.simulate\n")
+    (tmp_path / "polygon.py").write_text("import exactstreet.robot.simulate\n")
     (tmp_path / "street.py").write_text("from .kernel import orientation\n")
     bad = _upward_imports(tmp_path)
-    assert len(bad) == 2 and "kernel.py imports exactstreet.street" in bad[0]
+    assert len(bad) == 2 and "kernel.py imports exactstreet.streets.street" in bad[0]
 
 
 def _test_only_imports(root=PACKAGE):
@@ -128,7 +128,7 @@ def _test_only_imports(root=PACKAGE):
 
 
 def test_no_production_module_needs_the_test_extra(tmp_path):
-    # hypothesis is in the test extra only: the builders the search uses are exactstreet.builders
+    # hypothesis is in the test extra only: the builders the search uses are exactstreet.streets.builders
     bad = _test_only_imports()
     assert not bad, "\n".join(bad)
     (tmp_path / "search").mkdir()

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet.algebraic import (
+from exactstreet.numbers.algebraic import (
     _DEGENERATE,
     PieceContext,
     Side,
@@ -29,7 +29,7 @@ from exactstreet.algebraic import (
     substitute,
     zero_count_bound,
 )
-from exactstreet.rational import Q
+from exactstreet.numbers.rational import Q
 
 # the pivot g = sqrt(m) + sqrt(2m + 1) - 3 has its root at m* = 26 - 6 sqrt(17) = 1.26137...
 ALPHA, BETA = Q(1261366, 10**6), Q(1261367, 10**6)
@@ -169,7 +169,7 @@ def _nested_identity(m, depth):
 
 
 def test_identically_zero_proved_by_the_norm_zero_bound():
-    from exactstreet.algebraic import _identically_zero
+    from exactstreet.numbers.algebraic import _identically_zero
 
     m = param("m", 1, 2)
     x = _nested_identity(m, 16)

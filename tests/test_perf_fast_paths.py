@@ -1,8 +1,8 @@
 """The filtered fast paths of moves and Real readings give the exact path's answers.
 
-``filters.FAST_PATHS`` switches off :func:`~exactstreet.filters.segments_maybe_meeting`,
-:func:`~exactstreet.filters.locate_ball`, :func:`~exactstreet.filters.point_sides` and
-:func:`~exactstreet.filters.real_interval`; with it off every decision is the exact one.
+``filters.FAST_PATHS`` switches off :func:`~exactstreet.geometry.filters.segments_maybe_meeting`,
+:func:`~exactstreet.geometry.filters.locate_ball`, :func:`~exactstreet.geometry.filters.point_sides` and
+:func:`~exactstreet.geometry.filters.real_interval`; with it off every decision is the exact one.
 Walks, locations and visibility at rational, Real and degenerate points must agree.
 """
 
@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import pytest
 
-from exactstreet import filters
-from exactstreet.algebraic import point_toward, sqrt, to_decimal
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
+from exactstreet.geometry import filters
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.visibility import _locate, is_visible
+from exactstreet.numbers.algebraic import point_toward, sqrt, to_decimal
+from exactstreet.numbers.rational import Q
+from exactstreet.robot.world import World
 from exactstreet.testing import comb_street, zigzag_street
-from exactstreet.visibility import _locate, is_visible
-from exactstreet.world import World
 
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 

@@ -1,4 +1,4 @@
-"""exactstreet.perturb: exact moves of s and its neighbours, and the verdict there with its
+"""exactstreet.claims.perturb: exact moves of s and its neighbours, and the verdict there with its
 scope (issue 17; proofs/perturbations.md)."""
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ import json
 from pathlib import Path
 
 from exactstreet.claims import WalkParams, decide
-from exactstreet.perturb import DIRECTIONS, MAGNITUDES, perturbations, survival
-from exactstreet.rational import Q
+from exactstreet.claims.perturb import DIRECTIONS, MAGNITUDES, perturbations, survival
+from exactstreet.numbers.rational import Q
 
 INSTANCES = Path(__file__).resolve().parents[1] / "proofs" / "instances"
 

@@ -30,7 +30,7 @@ from exactstreet.policies import (
     oracle,
     scan,
 )
-from exactstreet.sensor import (
+from exactstreet.robot.sensor import (
     EventKind,
     EventView,
     GapView,

@@ -5,9 +5,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from exactstreet.errors import InvalidPolygonError
-from exactstreet.kernel import Orientation
-from exactstreet.polygon import Location, Polygon, find_simplicity_violation
-from exactstreet.rational import Q
+from exactstreet.geometry.kernel import Orientation
+from exactstreet.geometry.polygon import Location, Polygon, find_simplicity_violation
+from exactstreet.numbers.rational import Q
 
 SQUARE = [(0, 0), (4, 0), (4, 4), (0, 4)]
 # a corridor with a rectangular notch in its bottom wall, and a collinear vertex at (8, 0)

@@ -1,4 +1,4 @@
-"""Exact real-root isolation (exactstreet.realroots) against sympy's Sturm-sequence root count,
+"""Exact real-root isolation (exactstreet.numbers.realroots) against sympy's Sturm-sequence root count,
 the slow and obviously correct reference, on planted rational and irrational roots, roots at
 the interval's ends and repeated roots."""
 
@@ -8,8 +8,8 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import realroots
-from exactstreet.rational import Q
+from exactstreet.numbers import realroots
+from exactstreet.numbers.rational import Q
 
 X = sympy.symbols("x")
 

@@ -1,4 +1,4 @@
-"""The HTML report (:mod:`exactstreet.report`): funnel stages read from the commands, the stops
+"""The HTML report (:mod:`exactstreet.report.report`): funnel stages read from the commands, the stops
 drawn, exact table figures, a self-contained page with the documented ids and classes
 (``docs/report.md``), and a real headless browser (Debian's ``chromium``) rendering it.
 
@@ -21,12 +21,14 @@ from types import SimpleNamespace
 
 import pytest
 
-from exactstreet import claims, examples, formats, report
-from exactstreet.algebraic import sqrt
-from exactstreet.draw import COLOURS
+from exactstreet import claims
 from exactstreet.errors import InputError
-from exactstreet.rational import Q
-from exactstreet.sensor import MoveToTarget, MoveToward
+from exactstreet.numbers.algebraic import sqrt
+from exactstreet.numbers.rational import Q
+from exactstreet.report import report
+from exactstreet.report.draw import COLOURS
+from exactstreet.robot.sensor import MoveToTarget, MoveToward
+from exactstreet.streets import examples, formats
 
 
 def _street(name):

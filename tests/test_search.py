@@ -12,7 +12,7 @@ import pytest
 from exactstreet.checker import check
 from exactstreet.claims import WalkParams, decide
 from exactstreet.errors import InputError
-from exactstreet.rational import Q
+from exactstreet.numbers.rational import Q
 from exactstreet.search import (
     CheckpointError,
     Disk,
@@ -404,7 +404,7 @@ def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, da
 
 # -- the corrected claims: objectives, families, guided search ------------------------------
 
-from exactstreet.algebraic import sign  # noqa: E402
+from exactstreet.numbers.algebraic import sign  # noqa: E402
 from exactstreet.search.candidates import climb, rng_for  # noqa: E402
 from exactstreet.search.families import FAMILIES, t_tower_vertices  # noqa: E402
 from exactstreet.search.objectives import (  # noqa: E402

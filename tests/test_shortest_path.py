@@ -5,14 +5,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet.algebraic import sqrt
-from exactstreet.polygon import Polygon
-from exactstreet.shortest_path import (
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.shortest_path import (
     canonical_path,
     shortest_path,
     shortest_path_length,
     triangulate,
 )
+from exactstreet.numbers.algebraic import sqrt
 from exactstreet.testing import degenerate_streets, streets
 
 ZIGZAG = [(0, 0), (4, 0), (4, 2), (6, 2), (6, 0), (12, 0), (12, 6), (8, 6), (8, 4), (2, 4),

@@ -8,14 +8,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as hst
 from profiles import n_examples
 
-from exactstreet.algebraic import sign, sqrt
 from exactstreet.claims import compare_with_randomized_bound, walk_verdicts
-from exactstreet.examples import STREETS, load
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.numbers.algebraic import sign, sqrt
+from exactstreet.numbers.rational import Q
 from exactstreet.policies import FunnelStrategy
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
-from exactstreet.simulate import simulate
-from exactstreet.street import Street
+from exactstreet.robot.simulate import simulate
+from exactstreet.streets.examples import STREETS, load
+from exactstreet.streets.street import Street
 from exactstreet.testing import staircases, streets
 
 
@@ -86,8 +86,8 @@ def test_the_gap_hiding_t_is_never_primitive():
     appearance of that vertex (a new, primitive gap) and splits of the new gap, so the gaps
     behind it - here the one hiding t - came out primitive (found by the exploration of
     generated streets, ``target-behind`` refuted; fixed in the world)."""
+    from exactstreet.robot.world import World
     from exactstreet.testing import instance_from_json
-    from exactstreet.world import World
 
     S = instance_from_json(PASS_THROUGH).street()
     world, policy = World(S, oracle=True), FunnelStrategy("oracle")
@@ -164,8 +164,8 @@ def test_walk_invariants_on_generated_streets(inst):
     the shortest path, the walk
     ends on t, and the ground truth recorded at each stop is consistent (Theorem 1's geometric
     form: t hidden => it hides behind v_l or v_r; t visible => no extremes)."""
-    from exactstreet.algebraic import distance
-    from exactstreet.visibility import is_visible
+    from exactstreet.geometry.visibility import is_visible
+    from exactstreet.numbers.algebraic import distance
 
     S = inst.street()
     P = S.polygon
@@ -189,7 +189,7 @@ def test_walk_invariants_on_generated_streets(inst):
 # -- the arrival rule on the staircase (docs/policies.md, "Arrival") ----------------------------
 
 def _stair_walk(side, arrival, **kw):
-    from exactstreet.families import STAIRCASE_FIGURE, staircase
+    from exactstreet.streets.families import STAIRCASE_FIGURE, staircase
 
     fig = STAIRCASE_FIGURE
     S = staircase(fig["steps"], mouth=fig["mouth"], pocket=fig["pocket"], side=side).street()
@@ -247,7 +247,7 @@ def test_staircases_rules_never_more_funnels_than_restart(inst, unit, randomized
 def test_staircase_stage_remainder_carried_past_the_nose():
     # the world keeps the unwalked remainder after a "reached" stop: stage 1 (a_1 u = 4) walks
     # to nose 1 (sqrt(37)/2 away), then on toward nose 2 with what is left, to exactly 4
-    from exactstreet.algebraic import exact_sum
+    from exactstreet.numbers.algebraic import exact_sum
 
     w, _ = _stair_walk("right", "rules", first="right")
     reasons = [s.record.reason for s in w.steps]

@@ -1,7 +1,7 @@
 """Street decision: hand-checked cases, and method A (components) against method B (visibility).
 
-Method A is :func:`exactstreet.street.decide_street` (Das-Heffernan-Narasimhan components),
-method B is :func:`exactstreet.street_reference.decide_street_by_visibility` (direct exact weak
+Method A is :func:`exactstreet.streets.street.decide_street` (Das-Heffernan-Narasimhan components),
+method B is :func:`exactstreet.streets.street_reference.decide_street_by_visibility` (direct exact weak
 visibility).  Claim ``street-check`` of docs/design.md section 3.
 
 FINDING F1 (see ``docs/semantics.md``, section 3): when the extension ray of a reflex vertex
@@ -29,13 +29,13 @@ from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import street as street_module
 from exactstreet.errors import InvalidPolygonError
-from exactstreet.kernel import Point, SegmentsRelation, cross, segments_relation
-from exactstreet.polygon import Location, Polygon
-from exactstreet.rational import Q
-from exactstreet.street import Street, components, decide_street, street_pairs
-from exactstreet.street_reference import (
+from exactstreet.geometry.kernel import Point, SegmentsRelation, cross, segments_relation
+from exactstreet.geometry.polygon import Location, Polygon
+from exactstreet.numbers.rational import Q
+from exactstreet.streets import street as street_module
+from exactstreet.streets.street import Street, components, decide_street, street_pairs
+from exactstreet.streets.street_reference import (
     critical_parameters,
     decide_street_by_visibility,
     sees_chain,

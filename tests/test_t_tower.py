@@ -10,7 +10,7 @@ from line_streets import t_tower
 
 from exactstreet.errors import InputError
 from exactstreet.policies import FunnelStrategy
-from exactstreet.simulate import simulate
+from exactstreet.robot.simulate import simulate
 
 
 def _walk(street, schedule):

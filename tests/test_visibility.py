@@ -18,11 +18,11 @@ from reference.visibility_ref import (
     visibility_polygon_reference,
 )
 
-from exactstreet import visibility as vis_module
 from exactstreet.errors import InputError
-from exactstreet.polygon import Location, Polygon
-from exactstreet.rational import Q
-from exactstreet.visibility import Side, is_visible, visibility_polygon, windows_of
+from exactstreet.geometry import visibility as vis_module
+from exactstreet.geometry.polygon import Location, Polygon
+from exactstreet.geometry.visibility import Side, is_visible, visibility_polygon, windows_of
+from exactstreet.numbers.rational import Q
 
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 # CGAL's test_simple_polygon_6 shape: two spikes whose tips (3, 2), (4, 2) lie on one line
@@ -283,7 +283,7 @@ def test_alternatives_expansion(inst):
 
 
 def _diagonal_midpoints(P):
-    from exactstreet.triangulation import triangulation
+    from exactstreet.geometry.triangulation import triangulation
 
     T = triangulation(P)
     V = P.vertices
@@ -339,7 +339,7 @@ def test_alternatives_expansion_on_large_degenerate_queries(family):
 def test_triangulation_certificate_rejects_broken_triangulations():
     """The exact check of a triangulation fails on each kind of defect (it is what makes the
     ear clipping's output trusted)."""
-    from exactstreet.triangulation import _ear_clip, check_triangulation, triangulation
+    from exactstreet.geometry.triangulation import _ear_clip, check_triangulation, triangulation
 
     P = Polygon.from_points(SPIKES)
     good = _ear_clip(P)

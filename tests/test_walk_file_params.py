@@ -12,9 +12,10 @@ from fractions import Fraction
 
 import pytest
 
-from exactstreet import checker, examples
+from exactstreet import checker
 from exactstreet.cli import main
 from exactstreet.search import RunStore, Task, evaluate_batch
+from exactstreet.streets import examples
 
 #: seed 0, candidate 2 of det-ratio-9 refutes it (tests/test_search.py)
 CX_INDEX = 2

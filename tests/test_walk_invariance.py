@@ -2,8 +2,8 @@
 
 Based on: docs/design.md sections 2.3 and 2.8 (labels, orders and handles carry no coordinate; the
 step unit ``u`` is a parameter) and the paper's strategy, section 3.1, which names no direction
-but ``g_l`` / ``g_r``.  A full walk (the :class:`~exactstreet.world.World` loop of
-:func:`exactstreet.simulate.simulate`) must map exactly under:
+but ``g_l`` / ``g_r``.  A full walk (the :class:`~exactstreet.robot.world.World` loop of
+:func:`exactstreet.robot.simulate.simulate`) must map exactly under:
 
 * **relabelling handles** — the policy is wrapped so that it sees every handle through a
   bijection ``f`` and its commands are mapped back: the same commands, the same path;
@@ -29,15 +29,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet.algebraic import sign
-from exactstreet.examples import load
-from exactstreet.formats import input_vertices, parse_json
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.numbers.algebraic import sign
+from exactstreet.numbers.rational import Q
 from exactstreet.policies import FunnelStrategy
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
-from exactstreet.sensor import EventView, GapView, MoveToward
-from exactstreet.simulate import simulate
-from exactstreet.street import Street
+from exactstreet.robot.sensor import EventView, GapView, MoveToward
+from exactstreet.robot.simulate import simulate
+from exactstreet.streets.examples import load
+from exactstreet.streets.formats import input_vertices, parse_json
+from exactstreet.streets.street import Street
 from exactstreet.testing import zigzag_funnels
 
 NAMES = ("funnel", "funnel-split", "zigzag")

@@ -13,8 +13,8 @@ world's own sample point):
 * the primitive flag has its geometric meaning (docs/design.md section 2.6): a gap is primitive iff
   its pocket at ``x`` holds no point never seen along the path walked so far (the stops, then
   ``x``).  The seen region is the exact swept visibility of the path
-  (:func:`exactstreet.groundtruth.swept_pieces`), the pocket an exact polygon, and
-  :func:`exactstreet.groundtruth.unseen_point` decides coverage by a vertical decomposition.
+  (:func:`exactstreet.robot.groundtruth.swept_pieces`), the pocket an exact polygon, and
+  :func:`exactstreet.robot.groundtruth.unseen_point` decides coverage by a vertical decomposition.
 
 ``HYPOTHESIS_PROFILE=deep`` (or ``WORLD_EXAMPLES=N``) runs long; the counts of what was checked
 are in ``STATS``.
@@ -28,22 +28,22 @@ from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
 from profiles import n_examples
 
-from exactstreet.algebraic import enclosure, is_real
 from exactstreet.errors import UndecidedError
-from exactstreet.gaps import sense_gaps
-from exactstreet.groundtruth import (
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.numbers.algebraic import enclosure, is_real
+from exactstreet.numbers.rational import Q
+from exactstreet.robot.gaps import sense_gaps
+from exactstreet.robot.groundtruth import (
     pocket_of,
     pocket_region,
     swept_pieces,
     unseen_point,
     unseen_point_cached,
 )
-from exactstreet.polygon import Polygon
-from exactstreet.rational import Q
-from exactstreet.sensor import MoveToTarget, MoveToward
-from exactstreet.street import Street
+from exactstreet.robot.sensor import MoveToTarget, MoveToward
+from exactstreet.robot.world import World
+from exactstreet.streets.street import Street
 from exactstreet.testing import StreetInstance, degenerate_streets, streets
-from exactstreet.world import World
 
 STATS: collections.Counter = collections.Counter()
 
@@ -112,7 +112,7 @@ def _memo(cache, key, build):
 
 def _unseen(P, region, pieces, cache, hint):
     """:func:`unseen_point` with the walk's ``cache`` (what earlier checks proved, see
-    :func:`~exactstreet.groundtruth.unseen_point_cached`), or the plain exhaustive
+    :func:`~exactstreet.robot.groundtruth.unseen_point_cached`), or the plain exhaustive
     decomposition when ``cache`` is ``None`` (the reference)."""
     if cache is None:
         return unseen_point(P, region, pieces, exhaustive=True)
@@ -142,7 +142,7 @@ def check_flags(world, x, cache, exempt=frozenset(), answers=None):
     non-primitive gaps that may hide nothing (:func:`degenerate_start_handles`).
 
     ``cache``: the walk's dict (pieces computed once per walk, and what earlier checks proved:
-    :func:`~exactstreet.groundtruth.unseen_point_cached`); ``None`` recomputes everything with
+    :func:`~exactstreet.robot.groundtruth.unseen_point_cached`); ``None`` recomputes everything with
     the exhaustive decomposition (the reference, compared in tests/test_groundtruth.py).
     ``answers``: a list that receives ``(gap vertex, covered)`` per gap (``covered`` is
     ``None`` when undecided)."""
@@ -407,7 +407,7 @@ _ZIGZAG_FLAG = [("16/3", "-1/3"), ("22/3", "1/3"), ("22/3", "4/3"), ("28/3", "5/
 
 
 def _zigzag_machine(picks):
-    from exactstreet.rational import parse_rational
+    from exactstreet.numbers.rational import parse_rational
 
     inst = StreetInstance(tuple((parse_rational(str(x)), parse_rational(str(y)))
                                 for x, y in _ZIGZAG_FLAG), 0, 8, "zigzag")
@@ -448,7 +448,7 @@ def test_collinear_reflex_vertices_split_off_the_holder(monkeypatch):
     assert (mid[0] - a[0]) * (b[1] - a[1]) == (mid[1] - a[1]) * (b[0] - a[0])
     # the point the old classification called seen: no point of the path sees it (along each
     # segment visibility of u changes only where a line through u and a vertex crosses it)
-    from exactstreet.visibility import is_visible
+    from exactstreet.geometry.visibility import is_visible
 
     u = (Q(31, 3), Q(85, 24))
     assert pocket_of(P, w.position, next(g for g in w.reading.gaps if g.vertex == 4)

@@ -32,7 +32,7 @@ COMMANDS = ("check", "see", "lines", "move", "walk", "expect", "search", "certif
             "examples")
 
 #: What bare ``exactstreet`` runs: ``certify`` on its default, the bundled example
-#: ``exactstreet.examples.DEFAULT``.
+#: ``exactstreet.streets.examples.DEFAULT``.
 DEFAULT_ARGV = ("certify",)
 
 #: Exit code of a usage error (:data:`exactstreet.cli.common.EXIT_INVALID`).

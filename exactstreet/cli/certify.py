@@ -1,14 +1,14 @@
 """``exactstreet certify [FILE]``: decide every claim on a street, write its certificate and report.
 
 The whole story on one instance (the README's main job; bare ``exactstreet`` runs it on the
-bundled example :data:`exactstreet.examples.DEFAULT`): every claim id of
+bundled example :data:`exactstreet.streets.examples.DEFAULT`): every claim id of
 :data:`exactstreet.claims.CLAIMS` is decided with :func:`exactstreet.claims.decide` for each
 strategy asked (``--strategy both``, the default: the deterministic one and the randomized one
 with ``--seed`` or a fixed ``--eps``), then
 
-* the certificate (:func:`exactstreet.certificates.certificate_for`) is written to ``-o CERT``
+* the certificate (:func:`exactstreet.certificates.certificate.certificate_for`) is written to ``-o CERT``
   (default ``exactstreet-out/<name>.cert.json``), atomically;
-* the HTML report (:mod:`exactstreet.report`) beside it, ``<stem>.report.html``, or to
+* the HTML report (:mod:`exactstreet.report.report`) beside it, ``<stem>.report.html``, or to
   ``--report OUT.html`` (``--no-report``: none), atomically;
 * a short table of verdicts and the paths written are printed (``--json``: one object, keys in
   ``docs/report.md``).
@@ -50,10 +50,10 @@ from ..claims import (
     rand_ratio,
 )
 from ..errors import InputError, UndecidedError
-from ..examples import DEFAULT
 from ..files import DEFAULT_OUTPUT_DIR, check_output_path
-from ..formats import FORMATS, StreetInput
-from ..rational import parse_rational
+from ..numbers.rational import parse_rational
+from ..streets.examples import DEFAULT
+from ..streets.formats import FORMATS, StreetInput
 from .common import (
     EXIT_NOT_STREET,
     EXIT_UNDECIDED,
@@ -243,9 +243,9 @@ def certifiable(entries: list[tuple[str, WalkParams, Decision]], names: tuple[st
                 ) -> list[tuple[str, WalkParams, Decision]]:
     """The entries a certificate holds: the claims the checker re-derives (``names``), with
     their walks (``rand-ratio-5.33``: with its expectation's subdivision, which
-    :func:`exactstreet.certificates.certificate_for` writes), or ``undecided``, asserting
+    :func:`exactstreet.certificates.certificate.certificate_for` writes), or ``undecided``, asserting
     nothing.  The others are reported, not certified
-    (:func:`exactstreet.certificates.certificate_for` refuses a decided one, and the checker
+    (:func:`exactstreet.certificates.certificate.certificate_for` refuses a decided one, and the checker
     refuses any entry of a claim it cannot re-derive)."""
     return [e for e in entries if e[0] in names
             and (e[2].walk is not None or e[2].verdict.status == "undecided"
@@ -271,7 +271,7 @@ def _write(path: Path, option: str, write: Any) -> None:
 
 def _table(entries: list[tuple[str, WalkParams, Decision]],
            strategies: tuple[str, ...]) -> list[str]:
-    from ..report import claim_order
+    from ..report.report import claim_order
 
     cells: dict[str, dict[str, str]] = {}
     for claim, params, d in entries:
@@ -280,7 +280,7 @@ def _table(entries: list[tuple[str, WalkParams, Decision]],
         if "ratio" in v.figures:
             text += f" (ratio {v.figures['ratio']})"
         if v.status == "refuted" and claim != "street-check":
-            from ..certificates import effective_params
+            from ..certificates.certificate import effective_params
             from ..claims import scope_of
 
             ep = effective_params(claim, params)
@@ -308,8 +308,8 @@ OPTION_DEFAULTS = {"strategy": "both", "reading": "oracle", "seed": 0, "eps": No
 
 
 def run(args: argparse.Namespace) -> int:
-    from .. import certificates
-    from ..report import render_report
+    from ..certificates import certificate as certificates
+    from ..report.report import render_report
     from .walkfile import apply_file_walk, describe
 
     inp = load_input(args.file, fmt=args.format, s=args.s, t=args.t)
@@ -387,7 +387,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _exit(street: Any, entries: list[tuple[str, WalkParams, Decision]]) -> int:
     """The exit code (module docstring); each undecided claim's reason on standard error."""
-    from ..street import decide_street
+    from ..streets.street import decide_street
 
     if not decide_street(street).street:
         return EXIT_NOT_STREET

@@ -13,9 +13,9 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ..formats import StreetInput
-from ..polygon import Polygon
-from ..street import Street, StreetDecision, Witness, decide_street, street_pairs
+from ..geometry.polygon import Polygon
+from ..streets.formats import StreetInput
+from ..streets.street import Street, StreetDecision, Witness, decide_street, street_pairs
 from .common import (
     EXIT_NOT_STREET,
     EXIT_OK,
@@ -30,7 +30,7 @@ from .common import (
 __all__ = ["METHODS", "decide", "register", "run", "witness_json"]
 
 #: ``components``: the characterisation of Das, Heffernan and Narasimhan (fast, the default);
-#: ``visibility``: the independent exact method of :mod:`exactstreet.street_reference` (slow).
+#: ``visibility``: the independent exact method of :mod:`exactstreet.streets.street_reference` (slow).
 METHODS = ("components", "visibility")
 
 
@@ -51,7 +51,7 @@ def register(sub: Any) -> None:
 def decide(street: Street, method: str = "components") -> StreetDecision:
     """The street decision by ``method`` (the reference method is imported only when used)."""
     if method == "visibility":
-        from ..street_reference import decide_street_by_visibility
+        from ..streets.street_reference import decide_street_by_visibility
 
         return decide_street_by_visibility(street)
     return decide_street(street)

@@ -23,12 +23,12 @@ import sys
 from collections.abc import Iterable
 from typing import Any
 
-from .. import examples
 from ..errors import ExactStreetError, InputError, InvalidPolygonError, UndecidedError
 from ..files import check_output_path, write_atomic  # noqa: F401 - re-exported
-from ..formats import FORMATS, StreetInput, parse_text, read_street_file
-from ..kernel import Point
-from ..rational import Q, rational_to_str
+from ..geometry.kernel import Point
+from ..numbers.rational import Q, rational_to_str
+from ..streets import examples
+from ..streets.formats import FORMATS, StreetInput, parse_text, read_street_file
 
 __all__ = [
     "EXIT_INVALID",

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from .. import examples
 from ..errors import InputError
+from ..streets import examples
 from .common import EXIT_OK, emit_json, load_input
 
 __all__ = ["register", "run"]

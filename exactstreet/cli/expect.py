@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..rational import Q, rational_to_str
+from ..numbers.rational import Q, rational_to_str
 from .common import (
     EXIT_NOT_STREET,
     EXIT_OK,
@@ -130,7 +130,7 @@ def _rat(q: Any) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..expectation import decimal_down, decimal_up, expected_ratio, monte_carlo
-    from ..street import decide_street
+    from ..streets.street import decide_street
 
     tol = parse_tol(args.tol)
     unit = parse_tol(args.unit, "unit")

@@ -3,7 +3,7 @@ complements), with their exact ends.
 
 Each line is a ray ``origin + lam * direction``; ``end`` is its first boundary point (a grazing
 touch counts) and ``exit`` the point where it leaves the closed polygon
-(:mod:`exactstreet.critical`).  Every index printed is an input index; the lines are listed
+(:mod:`exactstreet.geometry.critical`).  Every index printed is an input index; the lines are listed
 inflection rays first, then bitangent complements, each sorted by their ``vertices`` (input
 indices), so a clockwise input lists the same lines as the counter-clockwise one, renumbered.
 ``--json`` keys are listed in ``docs/cli-see.md``.
@@ -14,9 +14,9 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ..critical import CriticalLine, critical_lines
-from ..formats import StreetInput
-from ..polygon import Hit, Polygon, format_point
+from ..geometry.critical import CriticalLine, critical_lines
+from ..geometry.polygon import Hit, Polygon, format_point
+from ..streets.formats import StreetInput
 from .common import EXIT_OK, add_input_arguments, emit_json, input_header, load_input, point_json
 from .see import check_svg, write_svg
 
@@ -85,7 +85,7 @@ def _text(inp: StreetInput, lines: list[CriticalLine]) -> list[str]:
 
 
 def draw_lines(inp: StreetInput, lines: list[CriticalLine]) -> str:
-    from ..draw import COLOURS, Svg, outline
+    from ..report.draw import COLOURS, Svg, outline
 
     P = inp.polygon
     svg = Svg(list(P.vertices), title=f"exactstreet lines {inp.label}")

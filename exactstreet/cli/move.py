@@ -1,12 +1,12 @@
 """``exactstreet move FILE --from X,Y --toward I [--length Q|all] [--json]``: the critical events
 met by one straight motion, in order, at exact positions, with the gaps and the Gap Navigation
-Tree after each (the world's classifier: :mod:`exactstreet.events`, ``docs/events.md``).
+Tree after each (the world's classifier: :mod:`exactstreet.robot.events`, ``docs/events.md``).
 
 ``--from`` is a point ``X,Y`` (exact numbers: ``3``, ``7/2``, ``-0.25``) or ``vN`` for input
 vertex ``N``; ``--toward`` an input vertex index; ``--length`` an exact rational length (the
 robot stops early at the vertex) or ``all`` (default: until the vertex).  Output uses input
 indices.  Exact forms: rationals as ``"p/q"``, algebraic numbers in the canonical form of
-:mod:`exactstreet.exact_text` (``docs/exact-text.md``), each with a certified decimal for reading.
+:mod:`exactstreet.numbers.exact_text` (``docs/exact-text.md``), each with a certified decimal for reading.
 Gaps are listed in words, one a line (``gap 1 at vertex 2, label R (hidden region on the right),
 non-primitive``); ``--compact`` gives the one-line form ``#1:2Rn`` (handle, vertex, label,
 ``p``/``n``; merged children in parentheses) that ``docs/events.md`` describes.
@@ -17,13 +17,13 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ..algebraic import is_real, to_decimal
 from ..errors import InputError
-from ..events import motion_events
-from ..exact_text import canonical
-from ..gnt import GapNode
-from ..polygon import Polygon, format_point
-from ..rational import parse_rational, rational_to_str
+from ..geometry.polygon import Polygon, format_point
+from ..numbers.algebraic import is_real, to_decimal
+from ..numbers.exact_text import canonical
+from ..numbers.rational import parse_rational, rational_to_str
+from ..robot.events import motion_events
+from ..robot.gnt import GapNode
 from .common import EXIT_OK, add_input_arguments, emit_json, input_header, integer, load_input
 
 __all__ = ["register", "run"]

@@ -3,7 +3,7 @@
 Prints, at the exact point ``X,Y`` of the closed polygon: the gaps in the sensor's angular order
 (vertex, exact position, label ``L``/``R``, the pocket hidden behind it), the visibility region,
 and — when the input names ``t`` — whether ``t`` is visible and which gap hides it; when it names
-both ``s`` and ``t``, Klein's extremes ``v_l`` and ``v_r`` (:mod:`exactstreet.groundtruth`).
+both ``s`` and ``t``, Klein's extremes ``v_l`` and ``v_r`` (:mod:`exactstreet.robot.groundtruth`).
 
 Every index printed is an input index.  A pocket is given as the list of its hidden vertices in
 the order met walking along the boundary from the gap vertex into the pocket: a geometric order,
@@ -18,14 +18,14 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InputError
-from ..formats import StreetInput
-from ..gaps import GapLabel, GapReading, sense_gaps
-from ..groundtruth import PocketedGap, ground_truth, pocket_of
-from ..kernel import Point
-from ..polygon import Location, Polygon, format_point
-from ..rational import parse_rational
-from ..street import Street
-from ..visibility import visibility_polygon
+from ..geometry.kernel import Point
+from ..geometry.polygon import Location, Polygon, format_point
+from ..geometry.visibility import visibility_polygon
+from ..numbers.rational import parse_rational
+from ..robot.gaps import GapLabel, GapReading, sense_gaps
+from ..robot.groundtruth import PocketedGap, ground_truth, pocket_of
+from ..streets.formats import StreetInput
+from ..streets.street import Street
 from .common import (
     EXIT_OK,
     add_input_arguments,
@@ -219,7 +219,7 @@ def _text(inp: StreetInput, v: View) -> list[str]:
 
 def draw_view(inp: StreetInput, v: View) -> str:
     """The SVG picture of the view."""
-    from ..draw import COLOURS, Svg, outline
+    from ..report.draw import COLOURS, Svg, outline
 
     P = inp.polygon
     V = P.vertices

@@ -2,7 +2,7 @@
 
 Based on: Tabatabaei and Ghodsi, sections 3.1-3.3 (the deterministic and randomized funnel
 strategies, Theorems 2 and 3); docs/design.md sections 2.7-2.10 (motion, strategies, shortest path,
-ratios) and 3 (claim ids).  The walk is :func:`exactstreet.simulate.simulate` with a
+ratios) and 3 (claim ids).  The walk is :func:`exactstreet.robot.simulate.simulate` with a
 :class:`~exactstreet.policies.FunnelStrategy`; the verdicts are
 :func:`exactstreet.claims.walk_verdicts` (``target-behind``, ``terminates``, ``update-rules`` for
 the oracle reading or ``identify-<reading>`` otherwise, and ``det-ratio-9`` for the deterministic
@@ -24,7 +24,7 @@ lost robot), a claim undecided, or a scale of the sweep not reached; the reason 
 full (standard error).  JSON keys are listed in ``docs/cli-walk.md``.
 
 Exact forms: rationals as ``"p/q"``; algebraic numbers as the expression text of
-:mod:`exactstreet.algebraic` written out as a tree, cut at :data:`EXACT_TEXT_LIMIT` characters
+:mod:`exactstreet.numbers.algebraic` written out as a tree, cut at :data:`EXACT_TEXT_LIMIT` characters
 (then ``exact_complete`` is ``false``; the moves' walked lengths and vertices still determine
 every point exactly).
 """
@@ -35,13 +35,13 @@ import argparse
 from fractions import Fraction
 from typing import Any
 
-from ..algebraic import sign, to_decimal
 from ..errors import InputError
-from ..exact_text import canonical, construction_text
-from ..formats import StreetInput, input_vertices
-from ..polygon import Polygon
-from ..rational import Q, parse_rational, rational_to_str
-from ..street import Street, decide_street
+from ..geometry.polygon import Polygon
+from ..numbers.algebraic import sign, to_decimal
+from ..numbers.exact_text import canonical, construction_text
+from ..numbers.rational import Q, parse_rational, rational_to_str
+from ..streets.formats import StreetInput, input_vertices
+from ..streets.street import Street, decide_street
 from .common import (
     EXIT_NOT_STREET,
     EXIT_UNDECIDED,
@@ -176,8 +176,8 @@ def build_policy(opts: WalkOptions) -> Any:
 
 def walk_street(street: Street, opts: WalkOptions) -> Any:
     """The exact walk of ``opts``'s strategy on ``street``
-    (:func:`exactstreet.simulate.simulate`); the oracle reading gets the ground truth."""
-    from ..simulate import simulate
+    (:func:`exactstreet.robot.simulate.simulate`); the oracle reading gets the ground truth."""
+    from ..robot.simulate import simulate
 
     return simulate(street, build_policy(opts), unit=opts.unit, max_moves=opts.max_moves,
                     oracle=opts.reading == "oracle")
@@ -191,7 +191,7 @@ SHOW = {"construction": False}
 
 
 def _exact(x: Any) -> Any:
-    # canonical forms: docs/exact-text.md (exactstreet.exact_text)
+    # canonical forms: docs/exact-text.md (exactstreet.numbers.exact_text)
     if SHOW["construction"]:
         return construction_text(x, EXACT_TEXT_LIMIT)
     return canonical(x)
@@ -205,7 +205,7 @@ def exact_text(x: Any, /) -> tuple[str, bool]:
 
 def number_json(x: Any, /) -> dict[str, Any]:
     """``{"exact": ..., "decimal": ...}``, plus ``exact_form`` (and the fields of
-    :meth:`exactstreet.exact_text.ExactText.json`) when ``x`` is not rational."""
+    :meth:`exactstreet.numbers.exact_text.ExactText.json`) when ``x`` is not rational."""
     t = _exact(x)
     out: dict[str, Any] = {"exact": t.text, "decimal": to_decimal(x, DIGITS)}
     if t.form != "rational":
@@ -234,7 +234,7 @@ def _verdicts(walk: Any, opts: WalkOptions) -> list[Any]:
 
 
 def _command_json(cmd: Any, P: Polygon, toward: int | None) -> dict[str, Any]:
-    from ..sensor import MoveToTarget
+    from ..robot.sensor import MoveToTarget
 
     if isinstance(cmd, MoveToTarget):
         return {"kind": "to-target", "toward": None if toward is None else P.input_index(toward)}
@@ -391,7 +391,7 @@ def _sweep_text(rows: list[dict[str, Any]]) -> list[str]:
 
 
 def draw_walk_svg(inp: StreetInput, walk: Any) -> str:
-    from ..draw import walk_picture
+    from ..report.draw import walk_picture
 
     P = walk.street.polygon
     return walk_picture(P, inp.s, inp.t, walk.path, [P.vertices[k] for k in walk.shortest],

@@ -14,7 +14,7 @@ import argparse
 from typing import Any
 
 from ..errors import InputError
-from ..formats import StreetInput
+from ..streets.formats import StreetInput
 
 __all__ = ["WALK_KEYS", "apply_file_walk", "describe"]
 

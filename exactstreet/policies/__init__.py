@@ -1,4 +1,4 @@
-"""The robot's brain: strategies that see only :mod:`exactstreet.sensor` observations.
+"""The robot's brain: strategies that see only :mod:`exactstreet.robot.sensor` observations.
 
 Based on: docs/design.md section 5 (a policy imports nothing but the sensor and the errors; enforced
 by ``tests/test_layers.py``) and Tabatabaei and Ghodsi, sections 2.2-3.2.

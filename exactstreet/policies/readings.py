@@ -54,7 +54,7 @@ from collections.abc import Callable
 from typing import Protocol
 
 from ..errors import ExactStreetError, InputError
-from ..sensor import GapView, Observation
+from ..robot.sensor import GapView, Observation
 
 __all__ = [
     "READINGS",
@@ -86,7 +86,7 @@ def oracle(obs: Observation, /, *, heading: int | None = None) -> tuple[int | No
     Raises :class:`ReadingUndefined` when the simulation did not run the oracle reading (the
     observation carries no ground truth).
 
-    >>> from exactstreet.sensor import GapView, Observation
+    >>> from exactstreet.robot.sensor import GapView, Observation
     >>> oracle(Observation((GapView(1, "R", False),), False, (), False, oracle=(None, 1)))
     (None, 1)
     """
@@ -111,7 +111,7 @@ def _rl_transitions(gaps: list[GapView], cyclic: bool) -> list[tuple[GapView, Ga
 def linearize(obs: Observation, /, *, heading: int | None = None) -> list[GapView]:
     """The observed gaps as a linear scan (module docstring, "The linearization").
 
-    >>> from exactstreet.sensor import GapView, Observation
+    >>> from exactstreet.robot.sensor import GapView, Observation
     >>> g = [GapView(h, lab, False) for h, lab in [(1, "L"), (2, "R"), (3, "R"), (4, "L")]]
     >>> [v.handle for v in linearize(Observation(tuple(g), True, (), False), heading=2)]
     [3, 4, 1, 2]
@@ -149,7 +149,7 @@ def scan(obs: Observation, /, *, heading: int | None = None) -> tuple[int | None
 
     Raises :class:`ReadingUndefined` for a cyclic order with no usable reference.
 
-    >>> from exactstreet.sensor import GapView, Observation
+    >>> from exactstreet.robot.sensor import GapView, Observation
     >>> g = [GapView(1, "R", False), GapView(2, "R", False), GapView(3, "L", False),
     ...      GapView(4, "L", True)]
     >>> scan(Observation(tuple(g), False, (), False))  # linear, at s: R..R then L..L
@@ -170,7 +170,7 @@ def adjacent(obs: Observation, /, *, heading: int | None = None
     counter-clockwise".  One pair: the answer; several: the one holding the heading, if exactly
     one does; otherwise (none, or undecided) the ``scan`` reading.
 
-    >>> from exactstreet.sensor import GapView, Observation
+    >>> from exactstreet.robot.sensor import GapView, Observation
     >>> g = [GapView(1, "R", False), GapView(2, "L", False), GapView(3, "R", False)]
     >>> o = Observation(tuple(g), False, (), False)  # linear: R L R
     >>> adjacent(o), scan(o)

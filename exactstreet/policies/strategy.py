@@ -6,13 +6,13 @@ strategy: ``a_1 = 1``, ``a_2 = 3``, ``a_i = 2 a_{i-1}``, odd stages toward ``g_r
 ``g_l``) and section 3.2 (the randomized one: per funnel ``eps ~ U[0, 1)`` scales the step to
 ``2^eps`` and a fair coin ``X`` picks the first direction); docs/design.md §2.5, 2.7, 2.8 and
 claims ``terminates``, ``memoryless``, ``update-rules``; the gap handles of
-:mod:`exactstreet.gnt` (a merge makes a new handle; a split of a merged node restores its
+:mod:`exactstreet.robot.gnt` (a merge makes a new handle; a split of a merged node restores its
 children; any other split keeps the splitting gap's handle for the near part and gives the gap
 behind a new one).
 
 **Behaviour**, at every observation, after applying the update rules to its events:
 
-1. ``t`` visible: :class:`~exactstreet.sensor.MoveToTarget`.
+1. ``t`` visible: :class:`~exactstreet.robot.sensor.MoveToTarget`.
 2. Neither ``g_l`` nor ``g_r`` known (the start, or both lost): identify them with the reading
    (:mod:`exactstreet.policies.readings`); none found: :class:`LostTarget`.
 3. One of them, or both collinear (one group of ``Observation.collinear``): walk toward it (the
@@ -46,7 +46,7 @@ behind a new one).
   a second split of the old ``g_l`` into an ``R`` gap still sets ``g_r`` (rule 2).
 
 "Itself" of a split is the handle that stays (``(m,) -> (m, b)``) or, for a split restoring a
-merged node's children, the near child, which :mod:`exactstreet.gnt` lists first.  The label of
+merged node's children, the near child, which :mod:`exactstreet.robot.gnt` lists first.  The label of
 the other gap is read from the observation.  Outside the paper (each case appended to ``log``):
 
 * the other gap of a split is no longer observed (split and gone at one point): the near part
@@ -71,7 +71,7 @@ from fractions import Fraction
 from typing import Any, Literal
 
 from ..errors import ExactStreetError, InputError
-from ..sensor import (
+from ..robot.sensor import (
     Command,
     EventKind,
     EventView,
@@ -174,7 +174,7 @@ class FunnelStrategy:
 
     Time: O(k + e) per observation (k gaps, e events).  Degenerate cases: module docstring.
 
-    >>> from exactstreet.sensor import GapView, Observation
+    >>> from exactstreet.robot.sensor import GapView, Observation
     >>> s = Observation((GapView(1, "R", False), GapView(2, "L", False)), False, (), False)
     >>> p = FunnelStrategy()
     >>> p.start(s)
@@ -437,7 +437,7 @@ class FunnelStrategy:
             return False
         if m in ev.after:
             near, far = m, ev.after[1] if ev.after[0] == m else ev.after[0]
-        else:  # a merged node restores its children, the near one first (exactstreet.gnt)
+        else:  # a merged node restores its children, the near one first (exactstreet.robot.gnt)
             near, far = ev.after
         own = "R" if role == "_gr" else "L"
         far_label = self._label(obs, far)

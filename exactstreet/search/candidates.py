@@ -26,12 +26,12 @@ re-drawn, deterministically, a bounded number of times):
 
 ``staircase`` / ``t-tower``
     The parametric families of :mod:`.families` (the rising staircase of
-    :mod:`exactstreet.families`, the stacked T-junctions), drawn for the corrected claims
+    :mod:`exactstreet.streets.families`, the stacked T-junctions), drawn for the corrected claims
     (``det-ratio-9-additive``, ``det-ratio-9-min-scale``); a builder registered there by name
     is drawable here.
 
 Guided search (:func:`climb`): from a drawn candidate, a hill-climb on the claim's margin
-(:mod:`.objectives`; exact, compared by :func:`~exactstreet.algebraic.sign`, never a float)
+(:mod:`.objectives`; exact, compared by :func:`~exactstreet.numbers.algebraic.sign`, never a float)
 over vertex moves, the unit and, for a parametric family, its parameters, keeping only moves
 that leave a valid street.
 """
@@ -42,12 +42,12 @@ import random
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-from ..builders import StreetInstance, monotone_polygon, star_polygon, thicken_monotone
 from ..claims import Decision, WalkParams
 from ..errors import InputError
-from ..polygon import Polygon
-from ..rational import Q
-from ..street import Street, decide_street, street_pairs
+from ..geometry.polygon import Polygon
+from ..numbers.rational import Q
+from ..streets.builders import StreetInstance, monotone_polygon, star_polygon, thicken_monotone
+from ..streets.street import Street, decide_street, street_pairs
 from . import objectives as _obj
 from .families import CORRECTED_WEIGHTS, FAMILIES
 
@@ -90,7 +90,7 @@ def params_to_json(p: WalkParams, /) -> dict[str, Any]:
 
 
 def params_from_json(d: dict[str, Any], /) -> WalkParams:
-    from ..rational import parse_rational
+    from ..numbers.rational import parse_rational
 
     return WalkParams(strategy=d["strategy"], reading=d["reading"],
                       unit=parse_rational(d["unit"], "unit"),

@@ -2,7 +2,7 @@
 parameters ("genes"), a random draw of those parameters, and a mutation of one of them, so the
 guided search can move inside the family instead of only nudging vertices.
 
-Based on: :mod:`exactstreet.families` (the rising staircase, the street where restart-on-
+Based on: :mod:`exactstreet.streets.families` (the rising staircase, the street where restart-on-
 arrival starts a new funnel at every nose) and the stacked T-junctions of the funnel-count
 benchmark (``tests/line_streets.py`` builds its ``t_tower`` from :func:`t_tower_vertices`).
 
@@ -18,7 +18,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..rational import Q
+from ..numbers.rational import Q
 
 __all__ = ["FAMILIES", "Family", "register_family", "t_tower_vertices"]
 
@@ -117,7 +117,7 @@ def _tower_mutate(genes: Genes, rng: random.Random) -> Genes:
 register_family(Family("t-tower", _tower_draw, _tower_build, _tower_mutate), weight=2)
 
 
-# -- rising staircases (exactstreet.families) ------------------------------------------------
+# -- rising staircases (exactstreet.streets.families) ------------------------------------------------
 
 
 def _stair_draw(rng: random.Random) -> Genes:
@@ -133,7 +133,7 @@ def _stair_draw(rng: random.Random) -> Genes:
 
 
 def _stair_build(genes: Genes) -> Built | None:
-    from ..families import staircase
+    from ..streets.families import staircase
 
     g = dict(genes)
     try:

@@ -29,9 +29,9 @@ from dataclasses import replace
 from math import gcd
 from typing import Any
 
-from ..builders import StreetInstance
 from ..claims import WalkParams
-from ..rational import Q
+from ..numbers.rational import Q
+from ..streets.builders import StreetInstance
 from .candidates import params_to_json
 
 __all__ = ["canonical_key", "minimise"]

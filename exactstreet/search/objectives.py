@@ -35,7 +35,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..algebraic import enclosure, sign, to_decimal
 from ..claims import (
     CLAIMS,
     Decision,
@@ -48,8 +47,9 @@ from ..claims import (
     recorded_walk,
 )
 from ..errors import InputError, UndecidedError
-from ..rational import Q
-from ..street import decide_street
+from ..numbers.algebraic import enclosure, sign, to_decimal
+from ..numbers.rational import Q
+from ..streets.street import decide_street
 
 __all__ = ["CLIMB_FROM", "MIN_SCALE", "OBJECTIVES", "SEARCH_CLAIMS", "Objective", "better",
            "check_search_claim", "decide_min_scale", "decider", "margin", "promising"]
@@ -62,7 +62,7 @@ Margin = tuple[int, Any]
 
 
 def _distance(p: Any, q: Any) -> Any:
-    from ..algebraic import sqrt
+    from ..numbers.algebraic import sqrt
 
     return sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
 

@@ -5,7 +5,7 @@ boundaries), and a result depends only on ``(claim, seed, index, options)``: tha
 the local pool, dask and ray interchangeable (:mod:`.executors`).
 
 Based on: ``docs/claims.md`` (a verdict is holds / refuted with a certificate / undecided with
-why); :func:`exactstreet.claims.decide`; :mod:`exactstreet.certificates` when present (else the
+why); :func:`exactstreet.claims.decide`; :mod:`exactstreet.certificates.certificate` when present (else the
 instance, parameters and exact verdict, marked ``"kind": "verdict"``).
 """
 
@@ -15,10 +15,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..algebraic import to_decimal
-from ..builders import StreetInstance, instance_to_json
 from ..claims import CLAIMS, Decision, WalkParams, decide
 from ..errors import UndecidedError
+from ..numbers.algebraic import to_decimal
+from ..streets.builders import StreetInstance, instance_to_json
 from .candidates import OBJECTIVES, build_street, climb, draw_candidate, params_to_json, rng_for
 from .families import FAMILIES
 from .minimise import canonical_key, minimise
@@ -44,7 +44,7 @@ def _verdict_json(d: Decision) -> dict[str, Any]:
 
 
 def certificate_dict(street: Any, claim: str, params: WalkParams, d: Decision) -> dict[str, Any]:
-    """The certificate of a refutation: :func:`exactstreet.certificates.certificate_for` when
+    """The certificate of a refutation: :func:`exactstreet.certificates.certificate.certificate_for` when
     that module exists, else the exact verdict (re-checkable with ``exactstreet walk``).
 
     A corrected claim (``det-ratio-9-additive``, ``det-ratio-9-min-scale``) is not one the
@@ -53,7 +53,7 @@ def certificate_dict(street: Any, claim: str, params: WalkParams, d: Decision) -
     path, the shortest path and the ratio), with the corrected claim's verdict under
     ``extra``, marked as not re-derived by the checker (the funnel count and depths)."""
     try:
-        from ..certificates import certificate_for
+        from ..certificates.certificate import certificate_for
     except ImportError:
         return {"kind": "verdict", "claim": claim, "params": params_to_json(params),
                 "verdict": _verdict_json(d)}

@@ -4,7 +4,7 @@ additive constant (proofs/claims/competitive.md).
 Based on: Tabatabaei and Ghodsi, section 3.1 (stages ``a_1 = 1``, ``a_2 = 3``, ...; the robot
 "continues moving towards g_r or g_l alternatively until a critical point") and section 2.3
 (rule 1 at a reached vertex: the stage goes on toward the split-off gap); the street is
-:func:`exactstreet.families.funnel_train` (``W = 3``, ``arm = 1/2``, unit ``u = 1``).
+:func:`exactstreet.streets.families.funnel_train` (``W = 3``, ``arm = 1/2``, unit ``u = 1``).
 
 Level ``j`` of the train, in coordinates relative to ``(x_j, Y_j)`` (all in units of ``u``):
 ``b = (w, -kappa)`` the previous connector's bottom-right corner, ``p = (w, 0)`` its top-right

@@ -118,9 +118,9 @@ class Audit:
 
 
 def _D(street: Any, p: Any, sp_to_t: dict[int, Any]) -> tuple[Any, int | None]:
-    from exactstreet.algebraic import distance
-    from exactstreet.groundtruth import ground_truth
-    from exactstreet.shortest_path import shortest_path, shortest_path_length
+    from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length
+    from exactstreet.numbers.algebraic import distance
+    from exactstreet.robot.groundtruth import ground_truth
 
     P = street.polygon
     G = ground_truth(street, p)
@@ -148,9 +148,9 @@ def _audit(street: Any, params: Any = None, /) -> Audit:
     deterministic strategy with the paper's parameters, oracle reading, arrival by the rules;
     a randomized walk must fix its draw, ``eps`` and ``first``, and is audited with the unit
     ``2^eps u``)."""
-    from exactstreet.algebraic import pow2, sign
     from exactstreet.claims import WalkParams, recorded_walk
-    from exactstreet.sensor import MoveToTarget
+    from exactstreet.numbers.algebraic import pow2, sign
+    from exactstreet.robot.sensor import MoveToTarget
 
     p = params or WalkParams()
     walk, rec = recorded_walk(street, p)

@@ -25,7 +25,7 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from exactstreet.rational import Q
+from exactstreet.numbers.rational import Q
 from exactstreet.testing import StreetInstance
 
 __all__ = ["symmetric_t_funnel", "symmetric_t_funnels", "t_funnel", "t_funnels"]

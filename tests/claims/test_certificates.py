@@ -28,7 +28,7 @@ def test_certificate_checks(path):
 def test_every_refutation_has_a_certificate_or_says_why():
     """A committed refutation without a certificate must be of a claim the checker cannot
     re-derive (the certified expectation)."""
-    from exactstreet.certificates import CERTIFIABLE
+    from exactstreet.certificates.certificate import CERTIFIABLE
 
     for v in INSTANCES.glob("*.verdict.json"):
         rec = json.loads(v.read_text())

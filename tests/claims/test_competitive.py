@@ -1,5 +1,5 @@
 """Is the deterministic strategy competitive, ``path <= c * shortest + d``?  No: on the funnel
-train (:func:`exactstreet.families.funnel_train`) every level adds ``ell(eps) ~ 2u`` to the
+train (:func:`exactstreet.streets.families.funnel_train`) every level adds ``ell(eps) ~ 2u`` to the
 path and ``sigma_SP(eps) ~ 5.24 eps`` to the shortest path (proofs/claims/competitive.md).
 
 Checked here, exactly: the train is a street; the walk (paper's rules at arrival, and the
@@ -18,10 +18,10 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
-from exactstreet.algebraic import distance, enclosure, point_toward, sign, to_decimal
 from exactstreet.claims import Verdict, WalkParams, det_ratio_additive, recorded_walk
-from exactstreet.families import funnel_train
-from exactstreet.street import decide_street
+from exactstreet.numbers.algebraic import distance, enclosure, point_toward, sign, to_decimal
+from exactstreet.streets.families import funnel_train
+from exactstreet.streets.street import decide_street
 from proofs.derivations.competitive import (
     c_sym,
     eps,

@@ -21,7 +21,7 @@ import sympy as sp
 from hypothesis import given
 
 from exactstreet.claims import Verdict, WalkParams
-from exactstreet.families import funnel_train, staircase
+from exactstreet.streets.families import funnel_train, staircase
 from proofs.derivations.det_additive import M_sym, audit, ell, m_sym, zigzag_inequality
 
 from ._common import budget, load_instance, walk_streets
@@ -120,7 +120,7 @@ def test_minimum_scale_corollary(verdicts, a, at_scale):
     """A T-funnel whose corner ``g_l`` lies ``a`` from ``s``: the funnel ends in stage 2 with
     ``M = a``; for ``a >= u/4``, ``beta <= 0`` and so ``path <= 9 SP`` (the dossier's
     scale-``u`` form needs only a quarter of the unit); at ``a = 1/10`` both fail."""
-    from exactstreet.algebraic import sign
+    from exactstreet.numbers.algebraic import sign
 
     au = audit(t_funnel(a, 10, "1/100", "1/10", 1, 1).street())
     _check(au, verdicts, f"t-funnel a={a}")

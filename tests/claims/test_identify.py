@@ -12,8 +12,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet.algebraic import sign
 from exactstreet.claims import Verdict, decide
+from exactstreet.numbers.algebraic import sign
 
 from ._common import budget, load_instance, walk_streets
 

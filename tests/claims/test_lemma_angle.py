@@ -35,7 +35,7 @@ def test_detour_at_most_the_line_search(verdicts, inst):
 
 def test_line_search_length_exact():
     from exactstreet.claims import line_search_length
-    from exactstreet.rational import Q
+    from exactstreet.numbers.rational import Q
 
     # second side at 1/2: 1 out, 1 back, 1/2 on; first side at 3: 1 + 3 + (2 + 3)
     assert line_search_length(Q(1, 2), False, 1) == Q(5, 2)
@@ -46,8 +46,8 @@ def test_line_search_length_exact():
 
 def test_funnel_runs_of_the_t_funnel():
     """The small T-funnel has one funnel: 1 unit toward g_r, then back to g_l (its end)."""
-    from exactstreet.algebraic import sign
     from exactstreet.claims import WalkParams, funnel_runs, recorded_walk
+    from exactstreet.numbers.algebraic import sign
 
     from ._common import load_instance
 

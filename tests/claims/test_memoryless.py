@@ -30,7 +30,7 @@ def test_the_check_catches_hidden_memory():
     caught at its second observation (the twin's counter differs)."""
     from exactstreet import claims
     from exactstreet.policies import FunnelStrategy
-    from exactstreet.simulate import simulate
+    from exactstreet.robot.simulate import simulate
 
     from ._common import load_instance
 

@@ -19,7 +19,6 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet.algebraic import sign, to_decimal
 from exactstreet.claims import (
     RANDOMIZED_BOUND_TEXT,
     Decision,
@@ -30,7 +29,8 @@ from exactstreet.claims import (
     rand_ratio,
     walk_for,
 )
-from exactstreet.rational import Q, parse_rational
+from exactstreet.numbers.algebraic import sign, to_decimal
+from exactstreet.numbers.rational import Q, parse_rational
 from exactstreet.testing import corridors, zigzag_funnels
 
 from ._common import DEEP, budget, load_instance, walk_streets

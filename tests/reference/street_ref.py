@@ -1,17 +1,17 @@
-"""The component method of :mod:`exactstreet.street` as it was before the shared ray structure
+"""The component method of :mod:`exactstreet.streets.street` as it was before the shared ray structure
 (``components_reference``): every ray shot is an O(n) scan, and a grazing ray is followed to
 its exit by re-scanning every boundary point of its line with the plain
-:meth:`~exactstreet.polygon.Polygon.ray_hits` and testing each vertex cone.  O(n) per ray,
+:meth:`~exactstreet.geometry.polygon.Polygon.ray_hits` and testing each vertex cone.  O(n) per ray,
 O(n^2) on a comb whose teeth are grazed by every earlier tooth's ray.  Used only by
 ``tests/test_street.py::test_alternatives_components`` and ``benchmarks/bench_street.py``.
 """
 
 from __future__ import annotations
 
-from exactstreet.filters import ray_first_hit_fast
-from exactstreet.kernel import Point
-from exactstreet.polygon import Hit, Polygon
-from exactstreet.street import FAST_RAYS_THRESHOLD, Component
+from exactstreet.geometry.filters import ray_first_hit_fast
+from exactstreet.geometry.kernel import Point
+from exactstreet.geometry.polygon import Hit, Polygon
+from exactstreet.streets.street import FAST_RAYS_THRESHOLD, Component
 
 
 def _first_hit(polygon: Polygon, o: Point, d: Point) -> Hit:

@@ -1,4 +1,4 @@
-"""Brute-force references for :mod:`exactstreet.visibility` and :mod:`exactstreet.gaps`, and the
+"""Brute-force references for :mod:`exactstreet.geometry.visibility` and :mod:`exactstreet.robot.gaps`, and the
 private polygon generators of their tests.
 
 Reference methods (all exact, none shares code with the sweep):
@@ -22,7 +22,7 @@ from functools import cmp_to_key
 from hypothesis import strategies as st
 
 from exactstreet.errors import InvalidPolygonError
-from exactstreet.polygon import Polygon
+from exactstreet.geometry.polygon import Polygon
 
 F = Fraction
 
@@ -167,7 +167,7 @@ def _line_on_ray(pts, k, q, d):
 
 def critical_rays_ref(pts, q):
     """Records ``(direction, vertices, before, after, exit)`` of every critical direction, in
-    the order of :func:`exactstreet.visibility.visibility_polygon` (interior: counter-clockwise
+    the order of :func:`exactstreet.geometry.visibility.visibility_polygon` (interior: counter-clockwise
     from the positive x-axis; boundary: counter-clockwise across the cone at ``q``)."""
     q = _fp(q)
     pts = [_fp(v) for v in pts]
@@ -478,7 +478,7 @@ def query_points(draw, P, kinds=("vertex", "edge", "interior", "collinear", "inf
 def visibility_polygon_reference(P, q, needles=True):
     """Today's rotational sweep over every edge and vertex (no triangulation, no expansion):
     the reference of ``tests/test_visibility.py::test_alternatives_expansion``."""
-    from exactstreet import visibility as vis
+    from exactstreet.geometry import visibility as vis
 
     qp = vis.exact_point(q, "q")
     location, feat = vis._locate(P, qp, "q")

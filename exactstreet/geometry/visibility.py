@@ -1,0 +1,849 @@
+"""Closed visibility in a simple polygon: segment visibility and the visibility region of a point.
+
+Based on: T. Asano, "An efficient algorithm for finding the visibility polygon for a polygonal
+region with holes", Trans. IECE Japan E68(9), 1985 (the rotational sweep used here); docs/design.md
+sections 2.2 and 2.3 (closed visibility: ``p`` sees ``q`` iff the segment ``pq`` lies in the
+closed polygon, so grazing a vertex or running along an edge counts as seeing).  CGAL's
+Visibility_2 package is the model for the two outputs (regularized region, needles on request).
+
+Every decision is an exact sign of a cross or dot product; no angle is computed.  Angular order
+is decided by a half-plane bit and an exact cotangent.  The polygon's vertices are rationals; the
+query point may have :class:`~exactstreet.numbers.algebraic.Real` coordinates (a robot position after a
+metric step), and then every sign is decided exactly by :mod:`exactstreet.numbers.algebraic` (balls,
+then its exact routes).  All code below is generic: divisions go through
+:func:`~exactstreet.geometry.kernel.exact_div`, sorting uses only exact comparisons.  Cost: a reading at
+a Real point is about 10-15 times one at a rational point (``benchmarks/bench_events.py``).
+
+Terms used throughout (``q`` the query point, directions are vectors from ``q``):
+
+* a **critical direction** is the direction from ``q`` of at least one vertex (other than ``q``);
+  between two consecutive ones lies an open **sector**, whose rays meet no vertex, so the first
+  boundary point on each of its rays lies inside one edge, the same edge for the whole sector
+  (the sector's *front edge*);
+* along a critical direction ``d``, ``before`` / ``after`` are the limits of the boundary of the
+  region as the direction tends to ``d`` clockwise / counter-clockwise (the front edges of the
+  two neighbouring sectors met by the ray ``d``), and ``exit`` is where the ray from ``q`` along
+  ``d`` leaves the closed polygon (grazing contacts do not stop it);
+* the regularized region is the closure of the interior of the closed visibility region; along a
+  critical direction it reaches ``max(before, after)``; whatever lies between that point and
+  ``exit`` is a **needle** (zero width: seen by closed visibility, dropped by regularization);
+* a **window** belongs to each reflex vertex ``v != q`` that ``q`` sees and past which the ray
+  from ``q`` continues inside the closed polygon: the segment from ``v`` to ``exit`` on that ray.
+  These are exactly the gaps of :mod:`exactstreet.robot.gaps`.
+"""
+
+from __future__ import annotations
+
+import weakref
+from bisect import bisect_left, insort
+from dataclasses import dataclass
+from enum import IntEnum
+from fractions import Fraction
+from typing import Any
+
+from ..errors import InputError
+from ..numbers.algebraic import enclosure, is_real
+from ..numbers.rational import Q, parse_rational
+from .filters import locate_ball, point_sides
+from .kernel import Point, cross, exact_div
+from .polygon import Location, Polygon, format_point
+
+__all__ = [
+    "CriticalRay",
+    "Side",
+    "VisibilityRegion",
+    "Window",
+    "exact_point",
+    "is_visible",
+    "visibility_polygon",
+    "windows_of",
+]
+
+
+class Side(IntEnum):
+    """Side of the directed line ``q -> v`` on which the edges of a window's vertex lie."""
+
+    #: Clockwise of the ray (the hidden part of the polygon is to the right).
+    RIGHT = -1
+    #: Counter-clockwise of the ray (the hidden part is to the left).
+    LEFT = 1
+
+
+@dataclass(frozen=True, slots=True)
+class Window:
+    """The window of a visible reflex vertex: from ``point`` (vertex ``vertex``, internal index)
+    along the ray from the query point to ``exit``, where that ray leaves the closed polygon.
+    ``side`` is where the vertex's edges lie (an edge along the ray counts as neither side)."""
+
+    vertex: int
+    point: Point
+    exit: Point
+    side: Side
+
+
+@dataclass(frozen=True, slots=True)
+class CriticalRay:
+    """What the sweep records along one critical direction (see the module docstring).
+
+    ``direction`` is ``w - q`` for the nearest vertex ``w`` on the ray; ``vertices`` are all
+    vertices on the ray by increasing distance (visible or not).  ``before`` is ``None`` at the
+    first direction of a boundary query's cone and ``after`` at its last one, where the region's
+    boundary runs back to ``q`` instead.
+    """
+
+    direction: Point
+    vertices: tuple[int, ...]
+    before: Point | None
+    after: Point | None
+    exit: Point
+    #: The vertex at ``exit`` when the ray leaves the polygon at a vertex of ``vertices``.
+    exit_vertex: int | None = None
+
+
+@dataclass(frozen=True)
+class VisibilityRegion:
+    """The visibility region of ``query`` in a polygon (built by :func:`visibility_polygon`).
+
+    ``boundary`` is the regularized region as a counter-clockwise cycle of exact points with no
+    three consecutive points collinear (a polygon vertex lying inside a straight stretch of the
+    region's boundary is *not* kept; CGAL keeps such vertices, so compare with CGAL modulo
+    collinear vertices), starting at its lexicographically smallest point (least ``x``, then
+    least ``y``).  ``query`` itself is a vertex of the cycle when it lies on the polygon's boundary
+    at a non-straight corner of the region.  ``needles`` (``None`` unless requested) are the
+    zero-width segments seen only along a grazing ray, each from its end on the regularized
+    region outward.  ``windows`` are in sweep order (angular, then by distance); ``rays`` are the
+    sweep's records, in the same order.
+    For an interior rational query on a polygon of at least
+    :data:`FAST_VISIBILITY_THRESHOLD` vertices, ``rays`` lists only the directions of the ends
+    of the edges the triangular expansion reached (hidden vertices elsewhere have none); the
+    boundary, windows and needles are those of the full sweep (``docs/scale.md``).
+    """
+
+    query: Point
+    location: Location
+    boundary: tuple[Point, ...]
+    windows: tuple[Window, ...]
+    rays: tuple[CriticalRay, ...]
+    needles: tuple[tuple[Point, Point], ...] | None = None
+
+    def segments(self) -> list[tuple[Point, Point]]:
+        """The non-regularized output: the edges of ``boundary`` followed by the needles (which
+        must have been requested)."""
+        if self.needles is None:
+            raise ValueError("needles were not computed: call visibility_polygon(..., "
+                             "needles=True)")
+        cyc = self.boundary
+        return [(cyc[i], cyc[(i + 1) % len(cyc)]) for i in range(len(cyc))] + list(self.needles)
+
+
+# -- input ------------------------------------------------------------------------------------
+
+
+def _coordinate(x: Any, field: str) -> Any:
+    """One exact coordinate: an :class:`~exactstreet.numbers.algebraic.Real` is kept as it is (a robot
+    position after a metric step), anything else goes through
+    :func:`~exactstreet.numbers.rational.parse_rational` (so floats stay refused)."""
+    if is_real(x):
+        # a Real known to be rational (a leaf) is unwrapped: every predicate on it then runs
+        # on plain rationals (the enclosure of a rational is the rational itself)
+        return enclosure(x, 0)[0] if x.is_rational() else x
+    if type(x) is Q or isinstance(x, Fraction):
+        # an exact rational computed by the program (an event point, a midpoint) may exceed
+        # the input bound MAX_BITS, which guards parsed input and the float filters; no float
+        # filter ever sees a query point
+        return Q(x.numerator, x.denominator)
+    return parse_rational(x, field)
+
+
+def exact_point(p: Any, name: str, /) -> Point:
+    """A point as the kernel takes it: two exact coordinates (rational, or
+    :class:`~exactstreet.numbers.algebraic.Real`); strings and integers are parsed exactly, floats and
+    anything else refused with an :class:`~exactstreet.errors.InputError` naming ``name``.
+
+    >>> exact_point(("1/2", 3), "p")
+    (mpq(1,2), mpq(3,1))
+    """
+    try:
+        x, y = p
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: expected a point (x, y), got {p!r}", field=name) from None
+    return (_coordinate(x, f"{name}[0]"), _coordinate(y, f"{name}[1]"))
+
+
+def _locate(polygon: Polygon, p: Point, name: str) -> tuple[Location, tuple[str, int] | None]:
+    # the filtered location gives the same feature and location as the exact methods
+    # (:func:`~exactstreet.geometry.filters.locate_ball`); O(n) numpy work instead of O(n) exact
+    # decisions, which at a Real point are ball evaluations each
+    fast = locate_ball(polygon, p)
+    if fast is not None:
+        location, feat = fast
+        if location == Location.EXTERIOR:
+            raise InputError(f"{name} {format_point(p)} lies outside the polygon", field=name)
+        return location, feat
+    feat = polygon.boundary_feature(p)
+    if feat is not None:
+        return Location.BOUNDARY, feat
+    if polygon.locate(p) == Location.EXTERIOR:
+        raise InputError(f"{name} {format_point(p)} lies outside the polygon", field=name)
+    return Location.INTERIOR, None
+
+
+def _cone_allows(polygon: Polygon, feat: tuple[str, int] | None, d: Point) -> bool:
+    """Whether direction ``d`` from a point at ``feat`` starts into the closed polygon."""
+    return polygon.starts_inside(feat, d)
+
+
+# -- exact ray exit, O(n) ---------------------------------------------------------------------
+
+
+def _exit_param(polygon: Polygon, o: Point, d: Point, on_ray: int | None = None) -> Any:
+    """Parameter ``lam > 0`` of the first point where the ray ``o + lam*d`` leaves the closed
+    polygon; precondition: the ray starts into the closed polygon.  ``on_ray``: the index of a
+    vertex known to lie on the ray (the target ``o + d`` itself), whose side is 0 by
+    construction — for an algebraic ``o`` the expression ``d x (v - o)`` would otherwise need
+    an exact zero test, which deep positions make too costly to decide.
+
+    Why it suffices to look at two kinds of candidates: until it leaves, the ray is inside; it
+    leaves either by crossing an edge at a point interior to that edge (transversally: the other
+    side is exterior) or at a vertex whose closed interior cone does not contain ``d``.  Running
+    along an edge keeps it in the closed polygon up to that edge's endpoint, a vertex.  O(n).
+    """
+    ox, oy = o
+    dx, dy = d
+    best = None
+    pts = polygon.vertices
+    n = len(pts)
+    # signs of the sides: certified by the float filter where it can (point_sides, exact
+    # signs), the exact expression elsewhere; only the signs are used below
+    fast = point_sides(polygon, o, d)
+    side: list[Any] = []
+    for k, (x, y) in enumerate(pts):
+        if k == on_ray:
+            side.append(0)
+        elif fast is not None and fast[0][k]:
+            side.append(int(fast[0][k]))
+        else:
+            s = dx * (y - oy) - dy * (x - ox)
+            side.append(1 if s > 0 else (-1 if s < 0 else 0))
+    # the candidates: edges crossed at an interior point, vertices on the line.  With the
+    # filter, each has a certified enclosure [lo, hi] of its projection along d (an edge's
+    # crossing lies between its ends' projections): an edge crossed behind o (hi < 0) is
+    # skipped, and the rest are taken by increasing lo until lo exceeds the best's hi (then it
+    # is certainly farther: same minimum, decided by the same exact comparisons)
+    cands: list[tuple[float, float, int, bool]] = []
+    for k in range(n):
+        s0, s1 = side[k], side[(k + 1) % n]
+        if s0 * s1 < 0:
+            if fast is None:
+                cands.append((0.0, 0.0, k, True))
+            else:
+                k1 = (k + 1) % n
+                hi = max(fast[2][k], fast[2][k1])
+                if hi >= 0:
+                    cands.append((min(fast[1][k], fast[1][k1]), hi, k, True))
+        if s0 == 0:
+            cands.append((0.0, 0.0, k, False) if fast is None else
+                         (fast[1][k], fast[2][k], k, False))
+    if fast is not None:
+        cands.sort(key=lambda c: (c[0], c[2], c[3]))
+    best_hi = None
+    for low, high, k, is_edge in cands:
+        if best_hi is not None and low > best_hi:
+            break
+        lam = None
+        if is_edge:
+            (ax, ay), (bx, by) = pts[k], pts[(k + 1) % n]
+            ex, ey = bx - ax, by - ay
+            den = dx * ey - dy * ex
+            num = (ax - ox) * ey - (ay - oy) * ex
+            if (num > 0) == (den > 0) and num != 0:
+                lam = exact_div(num, den)
+        else:
+            x, y = pts[k]
+            t = (x - ox) * dx + (y - oy) * dy
+            if t > 0 and not polygon.cone_contains(k, d):
+                lam = exact_div(t, dx * dx + dy * dy)
+        if lam is not None and (best is None or lam < best):
+            best = lam
+            if fast is not None:
+                best_hi = high
+    if best is None:  # pragma: no cover - a ray from inside a bounded polygon must leave it
+        raise AssertionError("a ray from inside a bounded polygon must leave it")
+    return best
+
+
+def is_visible(polygon: Polygon, p: Any, q: Any, /) -> bool:
+    """Whether ``p`` sees ``q`` in the closed polygon: the closed segment ``pq`` lies in it.
+
+    Based on: docs/design.md section 2.2 (closed visibility).  Time: O(n).
+
+    ``p`` and ``q`` may be anywhere in the closed polygon (interior, on an edge, at a vertex),
+    with rational or :class:`~exactstreet.numbers.algebraic.Real` coordinates.  Degenerate cases, all
+    decided exactly: ``p == q`` sees itself; a segment grazing a reflex or convex vertex, or
+    running along edges, is visible; a segment leaving the polygon at a vertex (even for a
+    zero-length stretch outside) is not.  Raises
+    :class:`~exactstreet.errors.InputError` naming a point outside the polygon.
+
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> is_visible(P, (1, 3), (3, 1)), is_visible(P, (0, 4), (4, 0)), is_visible(P, (3, 1), (1, 4))
+    (True, True, False)
+    >>> is_visible(P, (0, 2), (4, 2))  # grazes the reflex vertex (2, 2), runs along an edge
+    True
+    """
+    p = exact_point(p, "p")
+    q = exact_point(q, "q")
+    _, feat = _locate(polygon, p, "p")
+    _locate(polygon, q, "q")
+    if p == q:
+        return True
+    d = (q[0] - p[0], q[1] - p[1])
+    if not _cone_allows(polygon, feat, d):
+        return False
+    # q sits at lam = 1 on the ray p + lam*d
+    return bool(_exit_param(polygon, p, d, _rational_vertex_index(polygon, q)) >= 1)
+
+
+def _rational_vertex_index(polygon: Polygon, q: Any) -> int | None:
+    """The index of the vertex equal to ``q`` when ``q`` is a rational point, else ``None``
+    (an algebraic point is compared with no vertex: that would be an exact zero test)."""
+    if any(is_real(c) for c in q):
+        return None
+    for k, v in enumerate(polygon.vertices):
+        if v[0] == q[0] and v[1] == q[1]:
+            return k
+    return None
+
+
+# -- the rotational sweep ---------------------------------------------------------------------
+
+
+def _between(u: Point, v: Point) -> Point:
+    """An exact direction strictly inside the counter-clockwise open sweep from ``u`` to
+    ``v`` (distinct directions)."""
+    c = u[0] * v[1] - u[1] * v[0]
+    if c > 0:  # less than pi: any positive combination lies strictly between
+        return (u[0] + v[0], u[1] + v[1])
+    if c < 0:  # more than pi: the opposite of u + v, which lies in the complementary sweep
+        return (-(u[0] + v[0]), -(u[1] + v[1]))
+    return (-u[1], u[0])  # exactly pi: u turned by a right angle
+
+
+def _angle_key(rx: Any, ry: Any) -> tuple[int, int, Any]:
+    """Exact sort key of the counter-clockwise angle of ``(rx, ry)`` in ``[0, 2*pi)``: the
+    half-plane bit, then (inside a half) the negated cotangent, which increases with the angle
+    on each open half; the directions at angle 0 and pi come first in their halves."""
+    if ry == 0:
+        return (0 if rx > 0 else 1, 0, 0)
+    return (0 if ry > 0 else 1, 1, -exact_div(rx, ry))
+
+
+class _OnceKey:
+    """Sort key of a sweep entry ``((half, tier, cot), dist2, index)`` that decides each exact
+    difference once (its sign is then cached on the expression)."""
+
+    __slots__ = ("entry",)
+
+    def __init__(self, entry: tuple[Any, ...]) -> None:
+        self.entry = entry
+
+    def __lt__(self, other: _OnceKey) -> bool:
+        (h1, t1, c1), d1, i1 = self.entry
+        (h2, t2, c2), d2, i2 = other.entry
+        if (h1, t1) != (h2, t2):
+            return (h1, t1) < (h2, t2)
+        for a, b in ((c1, c2), (d1, d2)):
+            diff = a - b
+            if diff != 0:
+                return bool(diff < 0)
+        return bool(i1 < i2)
+
+
+def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
+           limits: bool = True, edges: list[int] | None = None) -> list[CriticalRay]:
+    """Asano's rotational sweep around ``q``: the critical directions in counter-clockwise
+    order, with the limits and the exit along each.
+
+    The active edges (those whose angular span contains the current open sector) are kept in a
+    list sorted by distance from ``q`` along the sector's rays.  Edges that meet only at
+    endpoints keep their order along every ray that crosses both (two such edges change order
+    only by crossing), so each sorted insertion and deletion may compare along any ray of a
+    sector in which all compared edges are active: deletions at a direction compare along the
+    preceding sector, insertions along the following one.  Edges collinear with ``q`` have an
+    empty angular span and never enter; their effect on the exit is through the vertex cones.
+
+    ``limits=False`` skips ``before``/``after`` (left ``None``): the gap sensor needs only the
+    exits, and for an algebraic ``q`` each limit is an expression to build.
+
+    ``edges``: sweep only these edges and their endpoints (an interior query; the set must hold
+    every edge that meets the closed visibility region: :func:`_candidate_edges`).  Then the
+    front edge of every sector, every exit and every limit are those of the full sweep, and the
+    directions left out are those of hidden vertices (``docs/scale.md``).
+    """
+    pts = polygon.vertices
+    n = len(pts)
+    if edges is None:
+        edge_set: range | list[int] = range(n)
+        vert_set: range | list[int] = range(n)
+    else:
+        edge_set = sorted(set(edges))
+        vert_set = sorted({e for e in edge_set} | {(e + 1) % n for e in edge_set})
+    qx, qy = q
+    if feat is None:
+        u: Point = (Q(1), Q(0))  # the canonical first direction: the positive x-axis
+        skip_v: set[int] = set()
+        skip_e: set[int] = set()
+        end_key = None
+    else:
+        kind, k = feat
+        if kind == "vertex":
+            skip_v, skip_e = {k}, {(k - 1) % n, k}
+            last = pts[k - 1]
+        else:
+            skip_v, skip_e = set(), {k}
+            last = pts[k]
+        nxt = pts[(k + 1) % n]
+        u = (nxt[0] - qx, nxt[1] - qy)  # the cone runs counter-clockwise from edge k's direction
+        lx, ly = last[0] - qx, last[1] - qy
+        end_key = _angle_key(u[0] * lx + u[1] * ly, u[0] * ly - u[1] * lx)
+    ux, uy = u
+
+    entries = []
+    for i in vert_set:
+        if i in skip_v:
+            continue
+        x, y = pts[i]
+        dx, dy = x - qx, y - qy
+        # angles are measured from u: rotate by -angle(u) (and scale by |u|, harmless)
+        key = _angle_key(ux * dx + uy * dy, ux * dy - uy * dx)
+        if end_key is not None and key > end_key:
+            continue  # outside the cone of a boundary query: never seen, never an event
+        entries.append((key, dx * dx + dy * dy, i))
+    if is_real(qx) or is_real(qy):
+        # tuple comparison would decide each algebraic component twice (== then <)
+        entries.sort(key=_OnceKey)
+    else:
+        entries.sort()
+    groups: list[list[int]] = []
+    gid = [-1] * n
+    prev_key = None
+    for key, _, i in entries:
+        if key != prev_key:
+            groups.append([])
+            prev_key = key
+        groups[-1].append(i)
+        gid[i] = len(groups) - 1
+    m = len(groups)
+    dirs = [(pts[g[0]][0] - qx, pts[g[0]][1] - qy) for g in groups]
+    cyclic = feat is None
+
+    # per edge: e = b - a and num = cross(a - q, e); along direction w the edge's line is met
+    # at lam = num / cross(w, e)
+    ex_: list[Any] = [None] * n
+    ey_: list[Any] = [None] * n
+    num_: list[Any] = [None] * n
+    starts: list[list[int]] = [[] for _ in range(m)]
+    ends: list[list[int]] = [[] for _ in range(m)]
+    for e in edge_set:
+        if e in skip_e:
+            continue
+        (ax, ay), (bx, by) = pts[e], pts[(e + 1) % n]
+        ex, ey = bx - ax, by - ay
+        num = (ax - qx) * ey - (ay - qy) * ex
+        ex_[e], ey_[e], num_[e] = ex, ey, num
+        if num == 0:
+            continue  # the edge's line passes through q: empty angular span
+        a_first = num > 0  # a -> b turns counter-clockwise around q: the span starts at a
+        g_start, g_end = (gid[e], gid[(e + 1) % n]) if a_first else (gid[(e + 1) % n], gid[e])
+        if g_start >= 0:
+            starts[g_start].append(e)
+        if g_end >= 0:
+            ends[g_end].append(e)
+
+    # Memoised per (edge, sector) and (edge, direction): for a query with algebraic
+    # coordinates every lam is an expression, and comparing an edge's lam with itself (binary
+    # search meets the edge it looks for) is then an identity, not an exact zero test.
+    lam_memo: dict[tuple[int, int, int], Any] = {}
+
+    def lam(e: int, w: Point, tag: int, idx: int) -> Any:
+        k = (e, tag, idx)
+        t = lam_memo.get(k)
+        if t is None:
+            t = lam_memo[k] = exact_div(num_[e], w[0] * ey_[e] - w[1] * ex_[e])
+        return t
+
+    def lam_sector(e: int, s: int) -> Any:
+        return lam(e, mids[s], 0, s)
+
+    def lam_dir(e: int, i: int) -> Any:
+        return lam(e, dirs[i], 1, i)
+
+    def point_on(e: int, i: int) -> Point:
+        # an endpoint of e on the ray i is the point itself (e is not collinear with q, so its
+        # line meets the ray's line once): keep the vertex's exact representation
+        for v in (e, (e + 1) % n):
+            if gid[v] == i:
+                return pts[v]
+        t = lam_dir(e, i)
+        return (qx + t * dirs[i][0], qy + t * dirs[i][1])
+
+    def param(p: Point, i: int) -> Any:
+        d = dirs[i]
+        return exact_div((p[0] - qx) * d[0] + (p[1] - qy) * d[1], d[0] * d[0] + d[1] * d[1])
+
+    # sector s lies between directions s and s + 1 (cyclically for an interior query)
+    mids = [_between(dirs[s], dirs[(s + 1) % m]) for s in range(m if cyclic else m - 1)]
+    init_sector = m - 1 if cyclic else 0
+    w0 = mids[init_sector]
+    active = []
+    for e in edge_set:
+        if e in skip_e or num_[e] == 0:
+            continue
+        den = w0[0] * ey_[e] - w0[1] * ex_[e]
+        if den == 0:
+            continue
+        t = lam_sector(e, init_sector)
+        if t <= 0:
+            continue
+        # where the ray w0 meets the edge's line: inside the edge?  (no vertex lies on w0)
+        (ax, ay), (bx, by) = pts[e], pts[(e + 1) % n]
+        hx, hy = qx + t * w0[0] - ax, qy + t * w0[1] - ay
+        mu = hx * ex_[e] + hy * ey_[e]
+        if 0 < mu < ex_[e] * ex_[e] + ey_[e] * ey_[e]:
+            active.append((t, e))
+    # no two edges meet the vertex-free ray w0 at one point: the distances never tie
+    active.sort(key=lambda te: te[0])
+    order = [e for _, e in active]
+
+    rays: list[CriticalRay] = []
+    for i in range(m):
+        d = dirs[i]
+        boundary_end = not cyclic and (i == 0 or i == m - 1)
+        before = after = None
+        if limits and not (not cyclic and i == 0):
+            before = point_on(order[0], i)
+        if boundary_end:
+            through = None
+        else:
+            s_prev = (i - 1) % len(mids)
+            for e in ends[i]:
+                key = lam_sector(e, s_prev)
+                pos = bisect_left(order, key, key=lambda f: lam_sector(f, s_prev))
+                assert order[pos] == e, "sweep order broken"
+                del order[pos]
+            # every edge still active spans d strictly: it crosses the ray d inside the edge
+            through = lam_dir(order[0], i) if order else None
+            for e in starts[i]:
+                insort(order, e, key=lambda f: lam_sector(f, i))
+        if limits and not (not cyclic and i == m - 1):
+            after = point_on(order[0], i)
+        exit_vertex = None
+        if boundary_end:
+            t_exit = _exit_param(polygon, q, d)
+            for v in groups[i]:
+                if param(pts[v], i) == t_exit:
+                    exit_vertex = v
+                    break
+        else:
+            t_exit = through
+            dd = d[0] * d[0] + d[1] * d[1]
+            for v in groups[i]:
+                if not polygon.cone_contains(v, d):
+                    t_v = exact_div((pts[v][0] - qx) * d[0] + (pts[v][1] - qy) * d[1], dd)
+                    # `through` lies inside an edge, never at a vertex: the two never tie
+                    if t_exit is None or t_v < t_exit:
+                        t_exit, exit_vertex = t_v, v
+                    break  # vertices are sorted by distance: the first block is the nearest
+            assert t_exit is not None, "a ray from inside a bounded polygon must leave it"
+        # at a vertex keep the vertex's own exact representation (no expression to compare)
+        exit_pt = (pts[exit_vertex] if exit_vertex is not None
+                   else (qx + t_exit * d[0], qy + t_exit * d[1]))
+        rays.append(CriticalRay(d, tuple(groups[i]), before, after, exit_pt, exit_vertex))
+    return rays
+
+
+# -- output-sensitive candidates: expansion over a triangulation ------------------------------
+
+#: From this many vertices on, an interior query with rational coordinates sweeps only the
+#: edges that the expansion over the polygon's triangulation can reach (see
+#: :func:`_candidate_edges`); smaller polygons, boundary queries and algebraic queries sweep
+#: every edge.
+FAST_VISIBILITY_THRESHOLD = 64
+
+
+def _locate_triangle(T: Any, q: Point) -> tuple[int, int | None]:
+    """A triangle of ``T`` holding the interior point ``q`` and the side ``q`` lies on (or
+    ``None``): float orientation filter over all triangles, exact for the candidates."""
+    import numpy as np
+
+    from .filters import _ORIENT_FACTOR, _arrays, _point_floats
+
+    P = T.polygon
+    V = P.vertices
+    arr, qf = _arrays(P), _point_floats(q)
+    if arr is not None and qf is not None:
+        tri = T.arrays
+        qx, qy = qf
+        mq = max(abs(qx), abs(qy))
+        neg = np.zeros(len(T.tris), dtype=bool)
+        for j in range(3):
+            a, b = tri[:, j], tri[:, (j + 1) % 3]
+            m = np.maximum(np.maximum(arr.mv[a], arr.mv[b]), mq)
+            det = (arr.xs[b] - arr.xs[a]) * (qy - arr.ys[a]) - (arr.ys[b] - arr.ys[a]) * (
+                qx - arr.xs[a])
+            neg |= det < -(m * m) * _ORIENT_FACTOR  # certified: q is right of side j
+        cands = np.flatnonzero(~neg).tolist()
+    else:
+        cands = range(len(T.tris))
+    for t in cands:
+        a, b, c = T.tris[t]
+        sides = [cross(V[a], V[b], q), cross(V[b], V[c], q), cross(V[c], V[a], q)]
+        if all(x >= 0 for x in sides):
+            zero = [j for j in range(3) if sides[j] == 0]
+            return t, (zero[0] if zero else None)
+    raise AssertionError("an interior point lies in no triangle")  # pragma: no cover
+
+
+def _candidate_edges(polygon: Polygon, q: Point) -> list[int]:
+    """Every polygon edge that meets the closed visibility region of the interior point ``q``
+    (and perhaps a few more), by triangular expansion with closed cones of directions.
+
+    Lemma (``docs/scale.md``): let ``x`` be seen from ``q`` and ``T`` the triangle holding it.
+    Every diagonal on the path from ``q``'s triangle to ``T`` in the dual tree separates the
+    polygon, so the segment ``qx`` meets it, and the direction of ``x`` lies in the closed arc of
+    directions of that diagonal; the cone carried to ``T`` (the intersection of those arcs) holds
+    it, and so does the arc of the polygon edge holding ``x``.  The dual of a triangulation is a
+    tree, so each triangle is reached at most once: O(triangles reached) exact tests.  The arcs
+    are closed and compared exactly, so a graze or a ray through a vertex (a zero-width cone)
+    keeps the triangles beyond it; extra edges cost time only.
+    """
+    from .triangulation import triangulation
+
+    T = triangulation(polygon)
+    V = polygon.vertices
+    n = polygon.n
+    qx, qy = q
+    vec: dict[int, Point] = {}
+
+    def D(k: int) -> Point:
+        d = vec.get(k)
+        if d is None:
+            d = vec[k] = (V[k][0] - qx, V[k][1] - qy)
+        return d
+
+    def in_arc(d: Point, r: Point, lft: Point) -> bool:
+        # d in the closed counter-clockwise arc from r to lft (shorter than pi, maybe zero):
+        # the two half-plane tests, and a dot product that rejects the opposite direction
+        return (r[0] * d[1] - r[1] * d[0] >= 0 and d[0] * lft[1] - d[1] * lft[0] >= 0
+                and (d[0] * r[0] + d[1] * r[1] > 0 or d[0] * lft[0] + d[1] * lft[1] > 0))
+
+    def clip(cone: tuple[Point, Point] | None, a: int, b: int) -> tuple[Point, Point] | None:
+        A, B = D(a), D(b)
+        if A[0] * B[1] - A[1] * B[0] < 0:
+            A, B = B, A  # (zero: q on the side's line, not on the side: one direction)
+        if cone is None:
+            return A, B
+        r, lft = cone
+        start = A if in_arc(A, r, lft) else (r if in_arc(r, A, B) else None)
+        if start is None:
+            return None
+        end = B if in_arc(B, r, lft) else (lft if in_arc(lft, A, B) else None)
+        return None if end is None else (start, end)
+
+    t0, j0 = _locate_triangle(T, q)
+    stack: list[tuple[int, int, tuple[Point, Point] | None]] = [(t0, -1 if j0 is None else j0,
+                                                                 None)]
+    if j0 is not None:  # q on a diagonal: both triangles, each with every direction
+        t1 = T.nbrs[t0][j0]
+        stack.append((t1, T.nbrs[t1].index(t0), None))
+    found: set[int] = set()
+    while stack:
+        t, entry, cone = stack.pop()
+        tri, nb = T.tris[t], T.nbrs[t]
+        for j in range(3):
+            if j == entry:
+                continue
+            a, b = tri[j], tri[(j + 1) % 3]
+            sub = clip(cone, a, b)
+            if sub is None:
+                continue
+            u = nb[j]
+            if u < 0:
+                found.add(a if b == (a + 1) % n else b)
+            else:
+                stack.append((u, T.nbrs[u].index(t), sub))
+    return sorted(found)
+
+
+def _sweep_edges(polygon: Polygon, q: Point, feat: tuple[str, int] | None) -> list[int] | None:
+    """The edges to sweep for ``q`` (``None``: all of them)."""
+    if (feat is not None or polygon.n < FAST_VISIBILITY_THRESHOLD or not FAST_EXPANSION
+            or any(is_real(c) for c in q)):
+        return None
+    return _candidate_edges(polygon, q)
+
+
+#: Set to ``False`` to sweep every edge (the reference path; benchmarks and tests).
+FAST_EXPANSION = True
+
+
+# -- assembling the outputs -------------------------------------------------------------------
+
+
+def _param(q: Point, d: Point, p: Point) -> Any:
+    return (p[0] - q[0]) * d[0] + (p[1] - q[1]) * d[1]
+
+
+def _minimal_cycle(points: list[Point]) -> tuple[Point, ...]:
+    """Drop repeated and straight (collinear, not folding back) points of a cycle; rotate it to
+    start at its lexicographically smallest point.  A straight point stays straight with respect
+    to the neighbours that remain, so one simultaneous pass is enough."""
+    cyc: list[Point] = []
+    for p in points:
+        if not cyc or cyc[-1] != p:
+            cyc.append(p)
+    while len(cyc) > 1 and cyc[0] == cyc[-1]:
+        cyc.pop()
+    k = len(cyc)
+    keep = []
+    for i in range(k):
+        a, b, c = cyc[i - 1], cyc[i], cyc[(i + 1) % k]
+        if cross(a, b, c) != 0:
+            keep.append(b)
+        else:
+            # a region of positive area, star-shaped from q, never folds back on itself
+            assert (a[0] - b[0]) * (c[0] - b[0]) + (a[1] - b[1]) * (c[1] - b[1]) < 0, "spike"
+    start = min(range(len(keep)), key=lambda i: keep[i])
+    return tuple(keep[start:] + keep[:start])
+
+
+def _windows(polygon: Polygon, q: Point, rays: list[CriticalRay]) -> list[Window]:
+    out = []
+    pts = polygon.vertices
+    n = polygon.n
+    for r in rays:
+        t_exit = None if r.exit_vertex is not None else _param(q, r.direction, r.exit)
+        for v in r.vertices:
+            # at or beyond the exit: not seen past.  An exit at a vertex is known by index
+            # (vertices come by distance); an exit inside an edge is never at a vertex
+            if v == r.exit_vertex or (t_exit is not None
+                                      and _param(q, r.direction, pts[v]) > t_exit):
+                break
+            if not polygon.is_reflex(v):
+                continue
+            c1 = cross(q, pts[v], pts[v - 1])
+            c2 = cross(q, pts[v], pts[(v + 1) % n])
+            # a reflex vertex seen from q with the ray continuing past it has its exterior
+            # wedge (< pi) in one closed half-plane of the ray's line: no edge on the other side
+            assert c1 * c2 >= 0 and (c1 or c2), "reflex vertex with edges on both sides"
+            side = Side.LEFT if (c1 > 0 or c2 > 0) else Side.RIGHT
+            out.append(Window(v, pts[v], r.exit, side))
+    return out
+
+
+def _needles(q: Point, rays: list[CriticalRay]) -> list[tuple[Point, Point]]:
+    out = []
+    for r in rays:
+        lims = [p for p in (r.before, r.after) if p is not None]
+        far = max(lims, key=lambda p: _param(q, r.direction, p))
+        if _param(q, r.direction, r.exit) > _param(q, r.direction, far):
+            out.append((far, r.exit))
+    return out
+
+
+def _cycle(q: Point, cyclic: bool, rays: list[CriticalRay]) -> tuple[Point, ...]:
+    pts: list[Point] = [] if cyclic else [q]
+    for r in rays:
+        pts.extend(p for p in (r.before, r.after) if p is not None)
+    return _minimal_cycle(pts)
+
+
+#: The last full sweep (with limits) of a rational query: ``exactstreet see`` asks for the
+#: region and then for the gap sensor's windows at the same point; the second reuses the
+#: records (the windows come from the exits, which the limits do not change).
+_LAST: list[Any] = [None]
+
+
+def _remember(polygon: Polygon, qp: Point, location: Location, rays: list[CriticalRay]) -> None:
+    if not any(is_real(c) for c in qp):
+        _LAST[0] = (weakref.ref(polygon), qp, location, rays)
+
+
+def _recall(polygon: Polygon, qp: Point) -> tuple[Location, list[CriticalRay]] | None:
+    last = _LAST[0]
+    if last is None or last[0]() is not polygon or any(is_real(c) for c in qp):
+        return None
+    if last[1][0] != qp[0] or last[1][1] != qp[1]:
+        return None
+    return last[2], last[3]
+
+
+def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) -> VisibilityRegion:
+    """The visibility region of ``q``: regularized cycle, windows, and needles on request.
+
+    Based on: T. Asano 1985 (rotational sweep), exact predicates only; output conventions of
+    CGAL's Visibility_2 (regularized by default, needles as an explicit option).
+
+    Time: O(n log n) exact predicate evaluations (sorting the vertices by angle, then each edge
+    enters and leaves the sorted active list once, by binary search); the list insertions are
+    memory moves of O(n) machine words each, negligible below 10^5 vertices.  A boundary query
+    costs two more O(n) ray exits.  An interior rational query on a polygon of at least
+    :data:`FAST_VISIBILITY_THRESHOLD` vertices sweeps only the edges found by a triangular
+    expansion over the polygon's triangulation (built once per polygon): O(k log k) for the k
+    edges reached, plus the expansion and an O(n) numpy point location (``docs/scale.md``).
+
+    ``q`` is any exact point of the closed polygon (rational coordinates, or
+    :class:`~exactstreet.numbers.algebraic.Real` ones): interior, on an edge, or at a vertex (convex,
+    flat or reflex).  For a boundary query only the directions of the closed cone of
+    directions into the polygon are swept, from the direction of the edge leaving ``q``
+    counter-clockwise to the edge arriving at ``q``.  Degenerate cases are decided exactly:
+    several vertices on one ray from ``q`` (one critical direction, vertices by distance), edges
+    collinear with ``q`` (no angular extent: they bound the region only through the cones of
+    their vertices), rays grazing vertices (needles).  Raises
+    :class:`~exactstreet.errors.InputError` when ``q`` is outside the polygon.
+
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> V = visibility_polygon(P, (1, 1))
+    >>> [tuple(int(c) for c in p) for p in V.boundary]
+    [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
+    >>> W = visibility_polygon(P, (3, 1))
+    >>> [(tuple(int(c) for c in w.point), tuple(int(c) for c in w.exit), w.side.name)
+    ...  for w in W.windows]
+    [((2, 2), (0, 4), 'RIGHT')]
+    >>> visibility_polygon(P, (0, 2), needles=True).needles  # grazes (2, 2): nothing beyond
+    ()
+    """
+    qp = exact_point(q, "q")
+    location, feat = _locate(polygon, qp, "q")
+    rays = _sweep(polygon, qp, feat, edges=_sweep_edges(polygon, qp, feat))
+    _remember(polygon, qp, location, rays)
+    return VisibilityRegion(
+        query=qp,
+        location=location,
+        boundary=_cycle(qp, feat is None, rays),
+        windows=tuple(_windows(polygon, qp, rays)),
+        rays=tuple(rays),
+        needles=tuple(_needles(qp, rays)) if needles else None,
+    )
+
+
+def windows_of(polygon: Polygon, q: Any, /) -> tuple[Point, Location, tuple[Window, ...]]:
+    """The query point as parsed, its location and its windows, without the region's cycle.
+
+    What the gap sensor needs from :func:`visibility_polygon`, at the same cost minus the
+    assembly of the regularized cycle and the limits ``before``/``after`` along every critical
+    direction (for a query with algebraic coordinates those are expressions to build and, on
+    straight stretches of the region's boundary, exact zero tests).  Same windows, same order.
+
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> _, loc, ws = windows_of(P, (3, 1))
+    >>> loc.name, [(w.vertex, w.side.name) for w in ws]
+    ('INTERIOR', [(3, 'RIGHT')])
+    """
+    qp = exact_point(q, "q")
+    hit = _recall(polygon, qp)
+    if hit is not None:
+        location, rays = hit
+        return qp, location, tuple(_windows(polygon, qp, rays))
+    location, feat = _locate(polygon, qp, "q")
+    rays = _sweep(polygon, qp, feat, limits=False, edges=_sweep_edges(polygon, qp, feat))
+    return qp, location, tuple(_windows(polygon, qp, rays))

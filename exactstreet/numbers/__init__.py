@@ -1,0 +1,1 @@
+"""Numbers: exact rationals, real roots of polynomials, algebraic reals and their text."""

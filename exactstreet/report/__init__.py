@@ -1,0 +1,1 @@
+"""The HTML report and the SVG drawing it uses."""

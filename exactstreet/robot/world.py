@@ -1,0 +1,848 @@
+"""The world: an exact robot in a street, its gap sensor through the Gap Navigation Tree, and
+the ground truth the verifier keeps beside it.
+
+Based on: docs/design.md §2.5-2.7; the motion primitive of Tabatabaei and Ghodsi, section 2.1
+(the robot heads for a gap and moves an arbitrary number of steps; it heads for the target once
+visible); Tovar, Murrieta-Cid, LaValle 2007 for the events and the tree.
+
+**Motion model.**  A move goes from the position ``p`` toward a vertex ``v`` for a Euclidean
+length, or until ``v`` is reached.  Along ``m(lam) = p + lam (v - p)`` the sensor reading is
+constant between consecutive *candidate* parameters: crossings of critical lines (inflection
+rays and bitangent complements, each as the segment from its origin to where it leaves the
+polygon) and of *target lines* (the rays beyond each reflex vertex away from ``t``, where the
+target's visibility changes).  The world compares the reading of consecutive open pieces; where
+they differ there is an **event point**, whose change is classified by the critical lines through
+it.  The robot **stops at every event point** (the strategy must be able to react) and its
+sensor state is then the reading of the open piece *just crossed into* — the robot has crossed
+the line — so a strategy sees every change once.  A change between that state and the first open
+piece of the next move (the robot turned on a critical line) is reported with the next move's
+first stop.
+
+Positions are exact: rational, or :class:`~exactstreet.numbers.algebraic.Real` after a metric step (a
+stop at an event stays in the field of the previous point).  The path length is an exact sum.
+
+This is the one event classifier of exactstreet: :meth:`World.walk_toward` (and
+:func:`exactstreet.robot.events.motion_events`, ``exactstreet move``) runs it along a whole straight
+motion.  The GNT rules for the degenerate cases — neighbours across straight-angle vertices,
+the ray along an edge of two reflex vertices, passing through a reflex vertex, degenerate
+bitangents decided by the far gap's visibility, stops on an inflection ray (*touch*) — are
+tabled, with the reasons found by the stateful property test, in ``docs/events.md``.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..errors import InputError
+from ..geometry.critical import CriticalLine, critical_lines
+from ..geometry.filters import real_interval, segment_arrays, segments_maybe_meeting
+from ..geometry.kernel import Point
+from ..geometry.polygon import format_point
+from ..geometry.visibility import exact_point, is_visible
+from ..numbers.algebraic import distance, exact_sum, point_toward, pow2, sign
+from ..numbers.rational import Q
+from ..streets.street import Street
+from .gaps import GapLabel, GapReading, sense_gaps
+from .gnt import GapNavigationTree, GntChange
+from .groundtruth import ground_truth, pocket_of
+from .sensor import (
+    Command,
+    EventKind,
+    EventView,
+    GapView,
+    MoveToTarget,
+    MoveToward,
+    Observation,
+)
+
+__all__ = ["MoveRecord", "StopTruth", "World", "WorldEvent"]
+
+
+@dataclass(frozen=True)
+class WorldEvent:
+    """One classified change, in the world's terms (vertices are internal indices)."""
+
+    kind: str
+    vertices: tuple[int, ...]
+    point: Any
+    line: CriticalLine | None
+    change: GntChange | None
+
+
+@dataclass(frozen=True)
+class StopTruth:
+    """Ground truth at a stop: the gap vertex hiding ``t`` and Klein's ``v_l``, ``v_r``
+    (vertices; ``None`` when absent or when ``t`` is visible)."""
+
+    target_visible: bool
+    target_vertex: int | None
+    v_l: int | None
+    v_r: int | None
+    #: The paper's g_l, g_r (section 2.2: "the most advanced non-primitive" L / R gap): Klein's
+    #: ranking restricted to the gaps the Gap Navigation Tree holds non-primitive (flags whose
+    #: geometric meaning the stateful test checks both ways).  ``paper_known`` is False when a
+    #: visible gap had no tree node at the point the truth was taken (then both are ``None``).
+    g_l: int | None = None
+    g_r: int | None = None
+    paper_known: bool = True
+
+
+@dataclass(frozen=True)
+class MoveRecord:
+    """One executed command (``None`` for a stop of :meth:`World.walk_toward`)."""
+
+    command: Command | None
+    start: Any
+    toward: int | None
+    stop: Any
+    reason: str
+    length: Any
+    events: tuple[WorldEvent, ...]
+    truth: StopTruth | None
+
+
+def _on_segment(m: Point, a: Point, b: Point) -> bool:
+    if a == b:
+        return m == a
+    c = (b[0] - a[0]) * (m[1] - a[1]) - (b[1] - a[1]) * (m[0] - a[0])
+    if sign(c) != 0:
+        return False
+    return sign((m[0] - a[0]) * (b[0] - a[0]) + (m[1] - a[1]) * (b[1] - a[1])) >= 0 and sign(
+        (m[0] - b[0]) * (a[0] - b[0]) + (m[1] - b[1]) * (a[1] - b[1])) >= 0
+
+
+def _point_at(p: Point, v: Point, lam: Any) -> Point:
+    if not hasattr(lam, "summary") and lam == 1:  # a rational 1: exactly the vertex
+        return v
+    return (p[0] + lam * (v[0] - p[0]), p[1] + lam * (v[1] - p[1]))
+
+
+def _collinear3(a: Point, b: Point, c: Point) -> bool:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) == 0
+
+
+@dataclass
+class World:
+    """The robot in ``street`` with step unit ``unit`` (an exact rational)."""
+
+    street: Street
+    unit: Any = 1
+    oracle: bool = False
+    record_truth: bool = True
+    position: Any = None
+    reading: GapReading | None = None
+    gnt: GapNavigationTree | None = None
+    lines: list[CriticalLine] = field(default_factory=list)
+    target_lines: list[tuple[Point, Point]] = field(default_factory=list)
+    segments: list[Any] = field(default_factory=list)
+    path: list[Any] = field(default_factory=list)
+    trace: list[MoveRecord] = field(default_factory=list)
+    remaining: Any = None
+    #: The position is ``anchor + anchor_param * (V[anchor_vertex] - anchor)``: moves that go on
+    #: toward the same vertex reuse the anchor, so a straight run of metric steps brings one
+    #: square root, not a tower of nested ones.
+    anchor: Any = None
+    anchor_vertex: int | None = None
+    anchor_param: Any = None
+    #: Every segment a move can meet: ``("line", CriticalLine)``, ``("target", (a, b))`` and
+    #: ``("vertex", w)``, with its rational end points.
+    segs: list[tuple[str, Any, Point, Point]] = field(default_factory=list)
+    #: Indices into ``segs`` of the segments the robot stands on (provenance: known from the
+    #: candidate that stopped it, so no exact zero test of a constructed point is ever needed).
+    on: frozenset[int] = frozenset()
+    #: The stretches ``(lam0, lam1, index)`` of :attr:`segs` the current move runs along.
+    _stretches: list[tuple[Any, Any, int]] = field(default_factory=list, repr=False)
+    #: Float arrays of the end points of :attr:`segs` (built on the first move), for the
+    #: proven prefilter of :meth:`_candidates` (:func:`~exactstreet.geometry.filters.
+    #: segments_maybe_meeting`).
+    _seg_arrays: Any = field(default=None, repr=False, compare=False)
+    #: Where the sensor state :attr:`reading` holds: ``None`` at the position itself, else
+    #: ``(o, v, a, b)``, the open piece ``o + lam (v - o)``, ``a < lam < b``, the robot has just
+    #: crossed into (it stopped on the critical line at ``lam = a``).  For the verifier.
+    sensed: tuple[Any, Any, Any, Any] | None = None
+    #: A point where :attr:`reading` holds (the position, or the sample of :attr:`sensed`).
+    state_point: Any = None
+    #: Where the robot starts: ``None`` (the street's ``s``), an internal vertex index, or a
+    #: point of the closed polygon (exact coordinates).  The tree starts from the reading there.
+    start: Any = None
+    #: Called after every classified change as ``observer(point, events, reading_after)``,
+    #: with the tree already updated (``exactstreet move`` records the tree after each event).
+    observer: Callable[[Any, list[WorldEvent], GapReading], None] | None = None
+
+    def __post_init__(self) -> None:
+        P = self.street.polygon
+        V = P.vertices
+        self.unit = Q(self.unit) if not hasattr(self.unit, "sign") else self.unit
+        self.position = self._start_point(self.start)
+        if not self.lines:  # a caller with many worlds in one street passes them once
+            self.lines = critical_lines(P)
+        t = V[self.street.t]
+        for w in P.reflex_vertices():
+            if w == self.street.t:
+                continue
+            d = (V[w][0] - t[0], V[w][1] - t[1])
+            if P.cone_contains(w, d):
+                self.target_lines.append((V[w], P.ray_exit(V[w], d).point))
+        self.segs = [("line", c, c.origin, c.exit.point) for c in self.lines]
+        self.segs += [("target", tl, tl[0], tl[1]) for tl in self.target_lines]
+        self.segs += [("vertex", w, V[w], V[w]) for w in range(P.n)]
+        self.on = self._segs_through_rational(self.position)
+        self.reading = self._read(self.position)
+        self.state_point = self.position
+        self.gnt = GapNavigationTree((g.vertex, g.label.value) for g in self.reading.gaps)
+        self.path = [self.position]
+
+    def _start_point(self, start: Any) -> Point:
+        P = self.street.polygon
+        if start is None:
+            return P.vertices[self.street.s]
+        if isinstance(start, int) and not isinstance(start, bool):
+            if not 0 <= start < P.n:
+                raise InputError(f"start: vertex {start} is out of range 0..{P.n - 1}",
+                                 field="start")
+            return P.vertices[start]
+        p = exact_point(start, "start")
+        if not self._is_rational(p):
+            raise InputError("start: the world starts at a rational point", field="start")
+        if P.locate(p).name == "EXTERIOR":
+            raise InputError(f"start {format_point(p)} is outside the polygon", field="start")
+        return p
+
+    def _segs_through_rational(self, q: Point) -> frozenset[int]:
+        return frozenset(i for i, (_, _, a, b) in enumerate(self.segs) if _on_segment(q, a, b))
+
+    # -- sensing --------------------------------------------------------------------------------
+
+    def _read(self, p: Any) -> GapReading:
+        P = self.street.polygon
+        return sense_gaps(P, p, target=P.vertices[self.street.t])
+
+    def truth(self, at: Any = None) -> StopTruth:
+        G = ground_truth(self.street, self.position if at is None else at)
+        def vertex(i: int | None) -> int | None:
+            return None if i is None else G.pockets[i].gap.vertex
+        g_l, g_r, known = self._most_advanced_non_primitive(G)
+        return StopTruth(G.target_visible, vertex(G.target_gap), vertex(G.v_l), vertex(G.v_r),
+                         g_l, g_r, known)
+
+    def _most_advanced_non_primitive(self, G: Any) -> tuple[int | None, int | None, bool]:
+        """The paper's ``g_l``/``g_r`` at the reading of ``G``: among the non-primitive ``L``
+        gaps on ``L`` (``R`` on ``R``), the one closest to ``t`` along its chain — Klein's
+        ranking (:mod:`exactstreet.robot.groundtruth`) over the gaps the tree holds non-primitive."""
+        if G.target_visible:
+            return None, None, True
+        left = {k: i for i, k in enumerate(self.street.left_chain())}
+        right = {k: i for i, k in enumerate(self.street.right_chain())}
+        best: dict[str, tuple[int, int | None]] = {"L": (-1, None), "R": (-1, None)}
+        for pk in G.pockets:
+            g = pk.gap
+            node = None if self.gnt is None else self.gnt.nodes.get(g.vertex)
+            label = "L" if g.label == GapLabel.L else "R"
+            rank = (left if label == "L" else right).get(g.vertex)
+            if rank is None:
+                continue
+            if node is None:
+                return None, None, False
+            if not node.primitive and rank > best[label][0]:
+                best[label] = (rank, g.vertex)
+        return best["L"][1], best["R"][1], True
+
+    def observe(self, stop: str = "start", events: tuple[EventView, ...] = ()) -> Observation:
+        """The robot's view: handles, labels, order, collinear groups, target flag."""
+        assert self.reading is not None and self.gnt is not None
+        nodes = self.gnt.ordered([g.vertex for g in self.reading.gaps])
+        views = tuple(GapView(n.handle, n.label, n.primitive) for n in nodes)  # type: ignore[arg-type]
+        rays: dict[int, list[int]] = {}
+        for g, n in zip(self.reading.gaps, nodes, strict=True):
+            rays.setdefault(g.ray, []).append(n.handle)
+        collinear = tuple(tuple(hs) for hs in rays.values() if len(hs) > 1)
+        oracle = None
+        if self.oracle:
+            # the truth where the sensor state is defined (recorded with the last move)
+            tr = self.trace[-1].truth if self.trace and self.trace[-1].truth else self.truth()
+
+            def handle(v: int | None) -> int | None:
+                node = None if v is None else self.gnt.nodes.get(v)  # type: ignore[union-attr]
+                return None if node is None else node.handle
+            oracle = (handle(tr.v_l), handle(tr.v_r))
+        return Observation(views, self.reading.cyclic, collinear,
+                           bool(self.reading.target_visible), events, stop, oracle)  # type: ignore[arg-type]
+
+    # -- events ---------------------------------------------------------------------------------
+
+    def _lines_through(self, on: frozenset[int]) -> list[CriticalLine]:
+        return [self.segs[i][1] for i in sorted(on) if self.segs[i][0] == "line"]
+
+    def _vertex_at(self, on: frozenset[int]) -> int | None:
+        for i in on:
+            if self.segs[i][0] == "vertex":
+                return self.segs[i][1]  # type: ignore[no-any-return]
+        return None
+
+    def _edge_ends(self, w: int) -> tuple[int, int]:
+        """The vertices reached from ``w`` along each of its edges, passing straight-angle
+        vertices (an edge split by flat vertices is one edge for the sensor: a robot standing on
+        ``w`` sees along it the gap at its far end)."""
+        P = self.street.polygon
+        n = P.n
+        ends = []
+        for step in (1, -1):
+            k = (w + step) % n
+            while P.is_flat(k) and k != w:
+                k = (k + step) % n
+            ends.append(k)
+        return ends[0], ends[1]
+
+    def _on_edge_of(self, m: Point, w: int) -> bool:
+        """Whether ``m`` lies on an edge of vertex ``w`` (the robot on the boundary sees ``w``'s
+        gap along that edge, the boundary part of ``w``'s critical line).  The robot is on the
+        boundary only at a vertex or moving along an edge from one, so ``m`` is rational here."""
+        P = self.street.polygon
+        V, n = P.vertices, P.n
+        if not all(isinstance(c, type(V[0][0])) or isinstance(c, int) for c in m):
+            return False
+        for step in (1, -1):  # along each edge of w, through straight-angle vertices
+            k = (w + step) % n
+            while P.is_flat(k) and k != w:
+                k = (k + step) % n
+            if _on_segment(m, V[w], V[k]):
+                return True
+        return False
+
+    def _classify(self, before: GapReading, after: GapReading, m: Point,
+                  on: frozenset[int], before_at: Point, after_at: Point,
+                  touched: tuple[int, ...] = ()) -> list[WorldEvent]:
+        """Classify the change ``before -> after`` at point ``m`` — which lies on the segments
+        ``on`` — and apply it to the tree.  ``before_at`` / ``after_at``: points where the
+        readings hold (the samples of the pieces on either side).
+
+        A gap ``b`` that shows up (or vanishes) on a line through ``m`` that is both a
+        bitangent complement ``(a, b)`` and an inflection ray of ``b`` — a degenerate bitangent,
+        an edge along the line — splits off ``a`` (merges into it) only if ``b`` was hidden
+        before (is hidden after): else it was seen, not a gap, and it appears (disappears) at
+        its inflection ray.  Decided by one exact visibility test at the sample point.
+
+        A split ``(a, b)`` also needs ``b`` in the pocket of ``a`` before (a merge: after),
+        decided exactly at the sample point (:func:`~exactstreet.robot.groundtruth.pocket_of`).
+        With collinear reflex vertices several pair lines sharing ``b`` pass through ``m``
+        (``a1, a2, b`` on one line: the robot standing on ``a1`` sees ``b`` grazing ``a2``),
+        and only the line of the gap whose pocket held ``b`` explains it: ``b``'s pocket is a
+        part of that gap's, so it must carry that gap's flag (the GNT split rule).
+
+        ``touched``: gaps of ``after`` whose inflection ray the robot stops on (see
+        :meth:`_touched`): their pocket is empty there — seen entirely, edge-on.  One present
+        before as a non-primitive gap disappears and a new one appears, primitive, as when
+        the robot passes the ray and comes back; one new at ``m`` appears (never a split: a
+        split's part of an unseen pocket would be empty)."""
+        assert self.gnt is not None
+        P = self.street.polygon
+
+        def hidden_at(q: Point, b: int) -> bool:
+            return not is_visible(P, q, P.vertices[b])
+
+        def held(q: Point, gaps: dict[int, Any], a: int, b: int) -> bool:
+            # whether the pocket of gap a at q (a sample of a piece) holds vertex b: the gap
+            # that splits off b is the one whose pocket held it (and b merges into the one
+            # whose pocket holds it after).  Several pair lines (a, b) sharing b pass through m
+            # when reflex vertices are collinear (a1, a2, b on one line, the robot on it or
+            # standing on a1); only the holder's line explains the change.  O(n log n).
+            return pocket_of(P, q, gaps[a]).hides_vertex(b, P.n)
+
+        bv = {g.vertex: g for g in before.gaps}
+        av = {g.vertex: g for g in after.gaps}
+        gone = [w for w in bv if w not in av]
+        new = [w for w in av if w not in bv]
+        lines = self._lines_through(on)
+        at = self._vertex_at(on)  # the vertex the robot stands on, if any
+        out: list[WorldEvent] = []
+        # 0. a gap whose label flips: the robot passes through its vertex (the only place both
+        #    its inflection rays meet), where the vertex is no gap of itself.  The old gap
+        #    disappears and a new one appears on the other side, primitive: what it hides was
+        #    seen a moment ago (docs/events.md, "through a vertex")
+        def pair_of(c: CriticalLine) -> tuple[int, int]:
+            # the pair a line explains: a bitangent's two vertices; for an inflection ray of a
+            # along its edge, a and the edge's far end, passing straight-angle vertices (an
+            # edge split by flat vertices is one edge for the sensor, see _edge_ends)
+            a, nb = c.vertices
+            if c.kind != "inflection":
+                return a, nb
+            step = 1 if nb == (a + 1) % P.n else -1
+            k = nb
+            while P.is_flat(k) and k != a:
+                k = (k + step) % P.n
+            return a, k
+
+        def pair_line(c: CriticalLine) -> bool:
+            # a bitangent complement, or an inflection ray extending an edge between two
+            # reflex vertices: on it the far one is seen along the edge behind the near one,
+            # so crossing it is a merge or split of that pair (a degenerate bitangent)
+            return c.kind == "bitangent" or P.is_reflex(pair_of(c)[1])
+
+        def edge_on(b: int) -> bool:
+            # m lies on b's own inflection ray, along b's edge (b, k), k convex: just past the
+            # line b's pocket is the wedge between that edge and the sight line, swept (seen)
+            # as the robot crosses; in the limit it is empty.  So b appears (primitive) even
+            # when the line is also a pair line (a, b) with b hidden behind a before: nothing
+            # of a's unseen pocket goes with it.  (With k reflex the pocket goes on past k.)
+            return any(c2.kind == "inflection" and c2.vertices[0] == b
+                       and not P.is_reflex(pair_of(c2)[1]) for c2 in lines)
+
+        def split_along(c: CriticalLine) -> bool:
+            # a splits and b shows behind it (b was hidden, and its pocket is not empty)
+            a, b = pair_of(c)
+            if not (a in bv and b in new and b not in touched and hidden_at(before_at, b)
+                    and held(before_at, bv, a, b)) or (c.kind == "bitangent" and edge_on(b)):
+                return False
+            new.remove(b)
+            out.append(WorldEvent("split", (a, b), m, c, self.gnt.split(a, b, av[b].label.value)))
+            return True
+
+        for w in [w for w in bv if w in av and (bv[w].label != av[w].label or (
+                w in touched and not self.gnt.nodes[w].primitive))]:
+            # what comes out from behind w as the robot passes its vertex was in the old gap's
+            # pocket: it splits off the old gap (and keeps its flag) before that one goes
+            for c in lines:
+                if c.vertices[0] == w and pair_line(c):
+                    split_along(c)
+            c = next((c for c in lines if c.kind == "inflection" and c.vertices[0] == w), None)
+            kind = "disappearance" if (c is not None or at == w) else \
+                "unexplained-disappearance"
+            out.append(WorldEvent(kind, (w,), m, c, self.gnt.disappear(w)))
+            new.append(w)
+        # 1. the robot leaves the vertex it stood on and that vertex becomes a gap behind it:
+        #    what it hides was seen from the vertex a moment ago (primitive)
+        for w in [w for w in new if w == at]:
+            new.remove(w)
+            out.append(WorldEvent("appearance", (w,), m, None,
+                                  self.gnt.appear(w, av[w].label.value)))
+            # a neighbour seen along w's edge while the robot stood on w now hides behind w:
+            # it merges into w (and carries its flag: what it hid is still unseen)
+            for b in [b for b in gone if b in self._edge_ends(w) and hidden_at(after_at, b)]:
+                gone.remove(b)
+                out.append(WorldEvent("merge", (w, b), m, None, self.gnt.merge(w, b)))
+        # 2. merges and splits along bitangent complements through m.  Several splits off one
+        #    gap at one point undo its merges last-in first-out: the split that restores the
+        #    node's remembered children goes first, so the next one finds its own merge (in
+        #    index order the inner split would come first and restore nothing)
+        def restores(c: CriticalLine) -> bool:
+            if not pair_line(c):
+                return False
+            a, b = pair_of(c)
+            node = self.gnt.nodes.get(a)
+            return node is not None and {k.vertex for k in node.children} == {a, b}
+
+        pending = list(lines)
+        while pending:
+            c = next((c for c in pending if restores(c)), pending[0])
+            pending.remove(c)
+            if not pair_line(c):
+                continue
+            a, b = pair_of(c)
+            if c.kind == "inflection" and a in new and b in gone:
+                # the ray along the edge (b, a) of two reflex vertices, crossed where b goes
+                # behind a as a's gap appears: an appearance of a and a merge of b into it,
+                # so the merged gap keeps b's flag (its pocket is b's and the sliver just seen)
+                # and a split back restores b
+                new.remove(a)
+                out.append(WorldEvent("appearance", (a,), m, c,
+                                      self.gnt.appear(a, av[a].label.value)))
+            if a in self.gnt.nodes and a in av and b in gone and hidden_at(after_at, b) and (
+                    held(after_at, av, a, b)):
+                gone.remove(b)
+                out.append(WorldEvent("merge", (a, b), m, c, self.gnt.merge(a, b)))
+            else:
+                # when the robot stands on a itself (it has reached a: a is gone too), the
+                # region behind b is part of a's pocket, so b inherits a's flag through the
+                # split before a is removed as reached
+                split_along(c)
+        # 2b. the robot stands on the vertex of a gap it tracked: the gaps now shown at its
+        #     neighbours (seen along its edges) were part of its pocket: they split off it
+        for w in [w for w in bv if w == at and w in self.gnt.nodes]:
+            for b in [b for b in new if b in self._edge_ends(w) and b not in touched
+                      and hidden_at(before_at, b)]:
+                new.remove(b)
+                out.append(WorldEvent("split", (w, b), m, None,
+                                      self.gnt.split(w, b, av[b].label.value)))
+        # 3. the robot stands on a gap's vertex: it has reached it
+        for w in [w for w in gone if w == at]:
+            gone.remove(w)
+            out.append(WorldEvent("reached", (w,), m, None, self.gnt.disappear(w, "reached")))
+        # 4. inflection rays (or the robot on an edge of the vertex: the boundary part of the
+        #    same line) explain the rest
+        for w in gone:
+            c = next((c for c in lines if c.kind == "inflection" and c.vertices[0] == w), None)
+            kind = "disappearance"
+            if c is None and not self._on_edge_of(m, w):
+                # no critical line through m explains it: a degenerate configuration the
+                # classification does not cover yet.  The tree follows the sensor, the event is
+                # marked, and every claim on this walk becomes undecided (never guessed).
+                kind = "unexplained-disappearance"
+            out.append(WorldEvent(kind, (w,), m, c, self.gnt.disappear(w)))
+        for w in new:
+            c = next((c for c in lines if c.kind == "inflection" and c.vertices[0] == w), None)
+            kind = "appearance"
+            if c is None and not self._on_edge_of(m, w):
+                kind = "unexplained-appearance"  # see above
+            out.append(WorldEvent(kind, (w,), m, c, self.gnt.appear(w, av[w].label.value)))
+        if bool(before.target_visible) != bool(after.target_visible):
+            kind = "target-seen" if after.target_visible else "target-lost"
+            out.append(WorldEvent(kind, (self.street.t,), m, None, None))
+        if self.observer is not None:
+            self.observer(m, out, after)
+        return out
+
+    def _touched(self, at: GapReading, m: Point, on: frozenset[int]) -> tuple[int, ...]:
+        """The gaps seen at the stop ``m`` (reading ``at``) where ``m`` lies on one of their
+        inflection rays beyond the vertex: the robot sees that gap's edge edge-on and its
+        pocket is empty (the window runs along the edge; what lies beyond is the next gap's),
+        so nothing it hides is unseen.  A straight motion meets such a ray without crossing it
+        only where it stops (or runs along it)."""
+        V = self.street.polygon.vertices
+        out = []
+        for g in at.gaps:
+            w = g.vertex
+            if V[w] == m:
+                continue
+            if any(c.kind == "inflection" and c.vertices[0] == w
+                   for c in self._lines_through(on)):
+                out.append(w)
+        return tuple(out)
+
+    def _candidates(self, o: Point, v: Point, vertex: int | None, lo: Any, max_param: Any,
+                    on: frozenset[int]) -> list[tuple[Any, frozenset[int]]]:
+        """Where the motion ``o + lam (v - o)``, ``lam`` in ``(lo, max_param]``, meets a segment
+        of :attr:`segs`: ``(lam, indices)`` sorted, equal parameters grouped.
+
+        ``on`` are the segments through the start: they are met at ``lo`` itself (or run along,
+        and then left at their ends).  Zero tests of constructed points are avoided by
+        provenance: a segment through the target vertex is met at ``lam = 1``, decided on its
+        rational data; parallel segments not through the start are never met.
+        """
+        from ..numbers.algebraic import crossing_parameter
+
+        w = (v[0] - o[0], v[1] - o[1])
+        dd = w[0] * w[0] + w[1] * w[1]
+        found: list[tuple[Any, int]] = []
+
+        def along(a: Point, b: Point) -> bool:
+            # for a segment through the start: does the motion run along its line?  (the start
+            # is on it by provenance, so only the rational target needs testing)
+            return (b[0] - a[0]) * (v[1] - a[1]) - (b[1] - a[1]) * (v[0] - a[0]) == 0
+
+        def proj(q: Point) -> Any:
+            return ((q[0] - o[0]) * w[0] + (q[1] - o[1]) * w[1]) / dd
+
+        if self._seg_arrays is None:
+            self._seg_arrays = segment_arrays([(a, b) for _, _, a, b in self.segs])
+        # only segments that may meet the closed piece m(lo)..m(max_param) of the motion: the
+        # others are proven disjoint from it (float filter with a proven bound), so the exact
+        # tests below would drop them too; the segments through the start are always tested
+        near = set(segments_maybe_meeting(self._seg_arrays, _point_at(o, v, lo),
+                                          _point_at(o, v, max_param)).tolist())
+        for i in sorted(near | on):
+            kind, payload, a, b = self.segs[i]
+            if i in on:
+                if kind != "vertex" and along(a, b):
+                    ends = sorted((proj(q) for q in (a, b)), key=lambda t: t)
+                    found += [(t, i) for t in ends]
+                    self._stretches.append((ends[0], ends[1], i))
+                continue
+            if kind == "vertex":
+                if payload == vertex:
+                    found.append((Q(1), i))
+                elif any(self.segs[j][0] != "vertex" and along(self.segs[j][2], self.segs[j][3])
+                         and _collinear3(self.segs[j][2], self.segs[j][3], a) for j in on):
+                    found.append((proj(a), i))  # o, v, a on one line known by provenance
+                elif sign((a[0] - o[0]) * w[1] - (a[1] - o[1]) * w[0]) == 0:
+                    found.append((proj(a), i))
+                continue
+            if a == v or b == v:
+                found.append((Q(1), i))  # the start is not on it: met where the move ends
+                continue
+            lam = crossing_parameter(o, v, a, b)
+            if lam is None:
+                continue  # parallel and not through the start: never met
+            e = (b[0] - a[0], b[1] - a[1])
+            den = e[0] * w[1] - e[1] * w[0]
+            mu_num = (o[0] - a[0]) * w[1] - (o[1] - a[1]) * w[0]
+            ms = sign(mu_num) * sign(den)
+            if ms < 0 or sign(abs(mu_num) - abs(den)) > 0:
+                continue
+            found.append((lam, i))
+        # keep lo < lam <= max_param, sort (stably: the first found of equal parameters is
+        # the group's representative) and group equal ones.  Certified float enclosures
+        # decide every comparison of disjoint intervals; the rest are exact signs, as before
+        # (the old pairwise grouping made O(k^2) exact tests, zero tests among them)
+        box = {}
+        for key, x in (("lo", lo), ("hi", max_param)):
+            box[key] = real_interval(x)
+
+        def cmp(a: tuple[Any, Any], b: tuple[Any, Any]) -> int:
+            if a[0] is b[0]:
+                return 0
+            ia, ib = a[1], b[1]
+            if ia is not None and ib is not None:
+                if ia[1] < ib[0]:
+                    return -1
+                if ib[1] < ia[0]:
+                    return 1
+            return sign(a[0] - b[0])
+
+        kept: list[tuple[tuple[Any, Any], int]] = []
+        for lam, i in found:
+            iv = real_interval(lam)
+            if cmp((lam, iv), (lo, box["lo"])) <= 0 or cmp((lam, iv), (max_param, box["hi"])) > 0:
+                continue
+            kept.append(((lam, iv), i))
+        kept.sort(key=functools.cmp_to_key(lambda a, b: cmp(a[0], b[0])))
+        groups: list[tuple[Any, set[int]]] = []
+        last: tuple[Any, Any] | None = None
+        for li, i in kept:
+            if last is not None and cmp(last, li) == 0:
+                groups[-1][1].add(i)
+            else:
+                groups.append((li[0], {i}))
+                last = li
+        return [(lam, frozenset(ix)) for lam, ix in groups]
+
+    # -- commands -------------------------------------------------------------------------------
+
+    def execute(self, cmd: Command) -> Observation:
+        """Carry out one command and return what the robot sees at the stop."""
+        assert self.gnt is not None and self.reading is not None
+        if isinstance(cmd, MoveToTarget):
+            length_limit, vertex = None, self.street.t
+        elif isinstance(cmd, MoveToward):
+            node = self.gnt.by_handle(cmd.handle)
+            if node is None:
+                raise ValueError(f"no gap with handle {cmd.handle}")
+            vertex = node.vertex
+            if cmd.resume:
+                length_limit = self.remaining
+            elif cmd.length is None:
+                length_limit = None
+            else:
+                if cmd.factor is not None:
+                    step = self.unit * Q(cmd.factor.numerator, cmd.factor.denominator)
+                elif not cmd.eps:
+                    step = self.unit
+                else:
+                    step = self.unit * pow2(Q(cmd.eps.numerator, cmd.eps.denominator))
+                length_limit = Q(cmd.length.numerator, cmd.length.denominator) * step
+        else:  # pragma: no cover - the Command union is closed
+            raise TypeError(f"unknown command {cmd!r}")
+        return self._move(cmd, vertex, length_limit)
+
+    def walk_toward(self, vertex: int, length: Any = None) -> list[MoveRecord]:
+        """Walk straight toward internal vertex ``vertex`` for the exact Euclidean ``length``
+        (``None``: until the vertex), stopping at every event point and going on from it, until
+        the motion ends; the records of the stops, in order.  The straight motion of
+        ``exactstreet move``: the same stops, classification and tree as :meth:`execute`
+        (its records carry ``command=None``), for any vertex the robot sees, not only a gap.
+
+        Raises :class:`~exactstreet.errors.InputError` when the robot stands on ``vertex``, does
+        not see the stop (the motion would leave the polygon: ``vertex`` itself, or the end of
+        a shorter metric step toward it) or ``length`` is negative.
+        """
+        P = self.street.polygon
+        V = P.vertices
+        if not 0 <= vertex < P.n:
+            raise InputError(f"toward: vertex {vertex} is out of range 0..{P.n - 1}",
+                             field="toward")
+        if self.position == V[vertex]:
+            raise InputError(f"the robot stands on vertex {vertex}: no motion", field="toward")
+        if length is not None:
+            length = exact_point((length, 0), "length")[0]
+            if sign(length) < 0:
+                raise InputError(f"length: must be >= 0, got {length}", field="length")
+        stop = V[vertex]
+        if length is not None and sign(length - distance(self.position, stop)) < 0:
+            stop = point_toward(self.position, stop, length)  # a metric step short of it
+        if not is_visible(P, self.position, stop):
+            raise InputError(f"the motion from {format_point(self.position)} toward vertex "
+                             f"{vertex} {format_point(V[vertex])} leaves the polygon",
+                             field="toward")
+        first = len(self.trace)
+        limit = length
+        while True:
+            self._move(None, vertex, limit)
+            rec = self.trace[-1]
+            if limit is not None:
+                limit = self.remaining
+            if rec.reason != "event" or (limit is not None and sign(limit) == 0):
+                return self.trace[first:]
+
+    def _move(self, cmd: Command | None, vertex: int, length_limit: Any) -> Observation:
+        """The motion primitive: from the position toward ``vertex`` for ``length_limit``
+        (``None``: until reached), stopping at the first event point."""
+        P = self.street.polygon
+        V = P.vertices
+        p = self.position
+        target = V[vertex]
+        if self._vertex_at(self.on) == vertex:
+            return self._arrive_in_place(cmd, vertex)
+        # the motion is m(lam) = o + lam (target - o) for lam from lam0 on
+        if vertex == self.anchor_vertex and self.anchor is not None:
+            o, lam0 = self.anchor, self.anchor_param
+        else:
+            o, lam0 = p, Q(0)
+        full = distance(o, target)
+        max_param: Any = Q(1)
+        if length_limit is not None and sign(lam0 + length_limit / full - 1) < 0:
+            max_param = lam0 + length_limit / full
+        self._stretches = []
+        cands = self._candidates(o, target, vertex, lam0, max_param, self.on)
+        bounds: list[tuple[Any, frozenset[int]]] = [(lam0, self.on), *cands]
+        if not cands or not (cands[-1][0] is max_param or sign(cands[-1][0] - max_param) == 0):
+            bounds.append((max_param, frozenset()))
+        events: list[WorldEvent] = []
+        current = self.reading
+        stop: tuple[Any, frozenset[int]] | None = None
+        reason = ""
+        truth_at: Any = None
+        before_at = self.state_point  # where the reading before the next change holds
+        for i in range(len(bounds) - 1):
+            (lo, lo_on), (hi, _) = bounds[i], bounds[i + 1]
+            mid = _point_at(o, target, (lo + hi) / 2)
+            piece = self._read(mid)
+            if _signature(piece) != _signature(current):
+                events += self._classify(current, piece, self._exact_point(o, target, lo, lo_on),
+                                         lo_on, before_at, mid)
+                current = piece
+                if i > 0:  # a change at the start is the turn itself: report it with the stop
+                    stop, reason, truth_at = (lo, lo_on), "event", mid
+                    self.sensed, before_at = (o, target, lo, hi), mid
+                    break
+            # the same gaps: keep the newest reading all the same (its order and collinear
+            # groups are what the robot sees now; the signature leaves them out)
+            current, before_at = piece, mid
+        if stop is None:  # no event on the way: the move ends at max_param
+            end_on = bounds[-1][1]
+            stop = (max_param, end_on)
+            end = self._exact_point(o, target, max_param, end_on)
+            at_end: list[WorldEvent] = []
+            if end_on:
+                final = self._read(end)  # the end is a vertex (rational) or lies on a line
+                touched = self._touched(final, end, end_on)
+                if _signature(final) != _signature(current) or any(
+                        self.gnt.nodes.get(w) is None or not self.gnt.nodes[w].primitive
+                        for w in touched):
+                    at_end = self._classify(current, final, end, end_on, before_at, end,
+                                            touched)
+                    current = final
+                elif max_param == 1:
+                    # reached a vertex with the same gaps: the robot's sensor state is now the
+                    # vertex's own reading, whose cyclic order can differ from the last piece's
+                    # (gaps on one ray through the vertex collapse into its collinear groups)
+                    current = final
+            events += at_end
+            reached = max_param == 1
+            reason = "reached" if reached else ("event" if at_end else "length")
+            truth_at = end if (reached or not end_on) else None
+            # the sensor state is the last piece's when the robot stops on a segment that
+            # changes nothing; else the reading at the stop itself
+            self.sensed = (o, target, bounds[-2][0], max_param) if (
+                end_on and not at_end and not reached) else None
+        self.state_point = before_at if self.sensed is not None else (
+            self._exact_point(o, target, stop[0], stop[1]))
+        stop_param, stop_on = stop
+        # a stop inside a stretch the motion runs along (an inflection ray walked toward its
+        # vertex, say) stays on that segment: provenance for the next move's first change
+        stop_on = stop_on | {i for lo_s, hi_s, i in self._stretches
+                             if sign(stop_param - lo_s) >= 0 and sign(hi_s - stop_param) >= 0}
+        walked = full * (stop_param - lam0)
+        if length_limit is not None:
+            self.remaining = length_limit - walked
+        here = self._exact_point(o, target, stop_param, stop_on)
+        if stop_param == 1 or self._vertex_at(stop_on) is not None:
+            # a vertex: the position is rational again, and a new anchor starts there
+            self.anchor = self.anchor_vertex = self.anchor_param = None
+        else:
+            self.anchor, self.anchor_vertex, self.anchor_param = o, vertex, stop_param
+        self.position = here
+        self.on = self._segs_through_rational(here) if self._is_rational(here) else stop_on
+        self.reading = current
+        self.segments.append(walked)
+        self.path.append(here)
+        truth = None
+        if self.record_truth:
+            # ground truth where the robot's sensor state is defined: at the stop when it is a
+            # generic point or a vertex, else in the open piece it has just crossed into
+            if truth_at is None:
+                nxt = cands[cands.index(stop) + 1][0] if stop in cands and \
+                    cands.index(stop) + 1 < len(cands) else max_param
+                truth_at = _point_at(o, target, (stop_param + nxt) / 2)
+            truth = self.truth(truth_at)
+        self.trace.append(MoveRecord(cmd, p, vertex, here, reason, walked, tuple(events), truth))
+        views = _event_views(events)
+        return self.observe(reason, views)
+
+    def _arrive_in_place(self, cmd: Command | None, vertex: int) -> Observation:
+        """The robot already stands on the commanded vertex (it passed through it and the gap
+        showed in the piece beyond): a move of length 0 that reaches it."""
+        assert self.reading is not None
+        here = self.street.polygon.vertices[vertex]
+        final = self._read(here)
+        touched = self._touched(final, here, self.on)
+        events = self._classify(self.reading, final, here, self.on, self.state_point, here,
+                                touched) if (
+            _signature(final) != _signature(self.reading) or any(
+                not self.gnt.nodes[w].primitive for w in touched if w in self.gnt.nodes)
+        ) else []
+        self.reading = final
+        self.sensed = None
+        self.state_point = here
+        self.anchor = self.anchor_vertex = self.anchor_param = None
+        self.segments.append(Q(0))
+        self.path.append(here)
+        truth = self.truth(here) if self.record_truth else None
+        self.trace.append(MoveRecord(cmd, here, vertex, here, "reached", Q(0), tuple(events),
+                                     truth))
+        views = _event_views(events)
+        return self.observe("reached", views)
+
+    def _exact_point(self, o: Point, v: Point, lam: Any, on: frozenset[int]) -> Point:
+        """The motion's point at ``lam``: the rational vertex itself when provenance says the
+        robot is on one (so later tests there are rational), else the constructed point."""
+        w = self._vertex_at(on)
+        if w is not None:
+            return self.street.polygon.vertices[w]
+        return _point_at(o, v, lam)
+
+    @staticmethod
+    def _is_rational(q: Point) -> bool:
+        return all(not hasattr(c, "summary") for c in q)
+
+    def unexplained(self) -> list[WorldEvent]:
+        """Events no critical line explained (each makes the walk's claims undecided)."""
+        return [e for r in self.trace for e in r.events if e.kind.startswith("unexplained")]
+
+    def path_length(self) -> Any:
+        return exact_sum(self.segments) if self.segments else Q(0)
+
+    def at_target(self) -> bool:
+        t = self.street.polygon.vertices[self.street.t]
+        return self.position == t
+
+
+_FOUR = {"appearance", "disappearance", "merge", "split"}
+
+
+def _event_views(events: list[WorldEvent]) -> tuple[EventView, ...]:
+    """What the robot is told of the events: the four kinds, handles only (an unexplained
+    change still tells the robot what its sensor saw)."""
+    out = []
+    for e in events:
+        kind = e.kind.removeprefix("unexplained-")
+        if e.change is not None and kind in _FOUR:
+            out.append(EventView(EventKind(kind), e.change.before, e.change.after, 0))
+    return tuple(out)
+
+
+def _signature(r: GapReading) -> tuple[Any, ...]:
+    # the gaps and the target flag; the cyclic order's starting point is a convention of the
+    # sensor and changes with no event, so it is left out
+    return (frozenset((g.vertex, g.label.value) for g in r.gaps), bool(r.target_visible))
