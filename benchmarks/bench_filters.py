@@ -29,8 +29,9 @@ import statistics
 import time
 from functools import cmp_to_key
 
-from exactstreet.geometry import filters
-from exactstreet.geometry.polygon import Polygon, find_simplicity_violation
+from exactstreet.geometry import filters, simplicity_filtered
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.simplicity import find_simplicity_violation
 from exactstreet.numbers.rational import Q
 
 
@@ -195,12 +196,12 @@ def main() -> None:
             pts = [(Q(x), Q(y)) for x, y in SHAPES[name](size)]
             n = len(pts)
             filters.STATS.reset()
-            verdict = filters.find_simplicity_violation_fast(pts)
+            verdict = simplicity_filtered.find_simplicity_violation_fast(pts)
             assert verdict is None, (name, n, verdict)
             counters = (f"bbox_pairs={filters.STATS.bbox_pairs} "
                         f"exact_pairs={filters.STATS.exact_pairs} "
                         f"exact_turns={filters.STATS.exact_turns}")
-            fast = _median_time(lambda pts=pts: filters.find_simplicity_violation_fast(pts),
+            fast = _median_time(lambda pts=pts: simplicity_filtered.find_simplicity_violation_fast(pts),
                                 args.repeats)
             ref = (_median_time(lambda pts=pts: find_simplicity_violation(pts), 1)
                    if n <= ref_simple_max else None)

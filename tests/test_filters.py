@@ -15,9 +15,10 @@ from hypothesis import strategies as st
 from profiles import n_examples
 
 from exactstreet.errors import InvalidPolygonError
-from exactstreet.geometry import filters
+from exactstreet.geometry import filters, floats, rayshoot, simplicity_filtered
 from exactstreet.geometry.kernel import SegmentsRelation, segments_relation
-from exactstreet.geometry.polygon import Polygon, _adjacent_violation, find_simplicity_violation
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.simplicity import adjacent_violation, find_simplicity_violation
 from exactstreet.numbers.rational import Q
 
 U = Fraction(1, 2**53)
@@ -106,14 +107,14 @@ def _really_violates(pts, report) -> bool:
     n = len(pts)
     if (j - i) % n == 1 or (i - j) % n == 1:  # a spike at the shared vertex
         k = j if (j - i) % n == 1 else i
-        return _adjacent_violation(pts, k) is not None
+        return adjacent_violation(pts, k) is not None
     rel = segments_relation(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n])
     return rel != SegmentsRelation.DISJOINT and msg.startswith(("edges", "vertex"))
 
 
 def _agree_simplicity(pts) -> None:
     ref = find_simplicity_violation(pts)
-    fast = filters.find_simplicity_violation_fast(pts)
+    fast = simplicity_filtered.find_simplicity_violation_fast(pts)
     assert (ref is None) == (fast is None), (ref, fast)
     if fast is not None:
         assert _really_violates(pts, fast), fast
@@ -124,7 +125,7 @@ def _agree_simplicity(pts) -> None:
 
 @given(star_polygons())
 def test_alternatives_simplicity_on_stars(pts):
-    assert filters.find_simplicity_violation_fast(pts) is None
+    assert simplicity_filtered.find_simplicity_violation_fast(pts) is None
     assert find_simplicity_violation(pts) is None
 
 
@@ -191,7 +192,7 @@ def test_every_violation_kind_is_reported():
              "spike": ("spike",)}
     for name, raw in cases.items():
         pts = [(Q(x), Q(y)) for x, y in raw]
-        fast = filters.find_simplicity_violation_fast(pts)
+        fast = simplicity_filtered.find_simplicity_violation_fast(pts)
         assert fast is not None and any(w in fast[0] for w in words[name]), (name, fast)
         assert _really_violates(pts, fast)
 
@@ -225,12 +226,12 @@ def test_fallback_counted_near_degenerate_simplicity():
         return pts + [(Q(0), Q(10))]
 
     filters.STATS.reset()
-    assert filters.find_simplicity_violation_fast(comb(eps)) is None
+    assert simplicity_filtered.find_simplicity_violation_fast(comb(eps)) is None
     assert filters.STATS.exact_pairs >= 20
     assert find_simplicity_violation(comb(eps)) is None
     filters.STATS.reset()
     touching = comb(Q(0))  # every tip exactly on the floor
-    report = filters.find_simplicity_violation_fast(touching)
+    report = simplicity_filtered.find_simplicity_violation_fast(touching)
     assert report is not None and "touches edge 0" in report[0]
     _agree_simplicity(touching)
     _agree_simplicity(comb(-eps))  # every tip 2**-100 below the floor: crossings
@@ -340,7 +341,7 @@ def test_extreme_coordinates():
 def test_out_of_range_goes_to_the_reference():
     pts = [(Q(0), Q(0)), (Q(2) ** 300, Q(0)), (Q(0), Q(2) ** 300)]
     filters.STATS.reset()
-    assert filters.find_simplicity_violation_fast(pts) is None
+    assert simplicity_filtered.find_simplicity_violation_fast(pts) is None
     P = Polygon.from_points(pts)
     assert filters.ray_first_exit_fast(P, (Q(1), Q(1)), (Q(1), Q(0))) == P.ray_exit((1, 1), (1, 0))
     assert filters.STATS.reference_fallbacks == 2
@@ -393,7 +394,7 @@ def test_bound_orientation(tri):
     det = (fx[2] - fx[0]) * (fx[5] - fx[1]) - (fx[3] - fx[1]) * (fx[4] - fx[0])
     m = max(abs(v) for v in (ax, ay, bx, by, cx, cy))
     assert abs(Fraction(det) - exact) <= 49 * U * m * m  # Lemma 1
-    sign = int(filters.orientation_filter(*fx)[0])
+    sign = int(floats.orientation_filter(*fx)[0])
     assert sign == 0 or sign == (exact > 0) - (exact < 0)
 
 
@@ -412,7 +413,7 @@ def test_bound_ray_side_and_projection(tri, dq):
 def test_conversion_is_correctly_rounded():
     # the two neighbours of a half-way point, and the half-way point itself (ties to even)
     for q in (Q(2**54 + 3, 4), Q(2**54 + 1, 4), Q(2**54 + 2, 4), Q(1, 3), Q(-(2**127) + 1, 3)):
-        f = filters._to_float(q)
+        f = floats.to_float(q)
         err = abs(Fraction(f) - Fraction(int(q.numerator), int(q.denominator)))
         for g in (np.nextafter(f, np.inf), np.nextafter(f, -np.inf)):
             assert err <= abs(Fraction(float(g)) - Fraction(int(q.numerator),
@@ -422,9 +423,9 @@ def test_conversion_is_correctly_rounded():
 def test_an_underflowed_coordinate_is_outside_the_range():
     # 2^-1100 rounds to 0.0: the filters must not treat it as the exact 0 of Lemma 1
     tiny = Q(1, 2**1100)
-    assert filters._floats([Q(1), tiny]) is None
-    assert filters._point_floats((tiny, Q(1))) is None
-    assert filters._point_floats((Q(0), Q(1))) == (0.0, 1.0)
+    assert floats.float_array([Q(1), tiny]) is None
+    assert filters.point_floats((tiny, Q(1))) is None
+    assert filters.point_floats((Q(0), Q(1))) == (0.0, 1.0)
 
 
 # -- the ray tree of exactstreet.geometry.rayshoot against the exact scan ---------------------------------
@@ -511,20 +512,18 @@ def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
 @settings(max_examples=n_examples(30))
 @given(degenerate_polygons(max_size=30))
 def test_alternatives_ray_hits_iter(pts):
-    """Polygon.ray_hits_iter through the tree (threshold forced down) lists exactly the hits
+    """rayshoot.ray_hits_iter through the tree (threshold forced down) lists exactly the hits
     of the reference Polygon.ray_hits: collinear runs, rays through vertices, crossings."""
-    from exactstreet.geometry import polygon as polygon_module
-
     P = Polygon.from_points(pts)
-    old = polygon_module.RAY_TREE_THRESHOLD
-    polygon_module.RAY_TREE_THRESHOLD = 3
+    old = rayshoot.RAY_TREE_THRESHOLD
+    rayshoot.RAY_TREE_THRESHOLD = 3
     try:
         for o, d in _rays_for(P) + [((Q(0), Q(0)), w) for w in P.vertices[:8]]:
             if d[0] == 0 and d[1] == 0:
                 continue
-            assert list(P.ray_hits_iter(o, d)) == P.ray_hits(o, d)
+            assert list(rayshoot.ray_hits_iter(P, o, d)) == P.ray_hits(o, d)
     finally:
-        polygon_module.RAY_TREE_THRESHOLD = old
+        rayshoot.RAY_TREE_THRESHOLD = old
 
 
 def test_ray_hits_iter_along_a_grazing_comb():
@@ -533,4 +532,4 @@ def test_ray_hits_iter_along_a_grazing_comb():
     for k in range(0, P.n, 3):
         v, w = V[k], V[(k + 1) % P.n]
         d = (v[0] - w[0], v[1] - w[1])
-        assert list(P.ray_hits_iter(v, d)) == P.ray_hits(v, d)
+        assert list(rayshoot.ray_hits_iter(P, v, d)) == P.ray_hits(v, d)

@@ -15,7 +15,8 @@ from profiles import n_examples
 
 from exactstreet import testing as T
 from exactstreet.geometry.kernel import cross
-from exactstreet.geometry.polygon import Polygon, find_simplicity_violation
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.simplicity import find_simplicity_violation
 from exactstreet.numbers.rational import Q
 from exactstreet.streets.street import decide_street
 

@@ -6,7 +6,8 @@ from hypothesis import strategies as st
 
 from exactstreet.errors import InvalidPolygonError
 from exactstreet.geometry.kernel import Orientation
-from exactstreet.geometry.polygon import Location, Polygon, find_simplicity_violation
+from exactstreet.geometry.polygon import Location, Polygon
+from exactstreet.geometry.simplicity import find_simplicity_violation
 from exactstreet.numbers.rational import Q
 
 SQUARE = [(0, 0), (4, 0), (4, 4), (0, 4)]

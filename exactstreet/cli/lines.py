@@ -15,7 +15,8 @@ import argparse
 from typing import Any
 
 from ..geometry.critical import CriticalLine, critical_lines
-from ..geometry.polygon import Hit, Polygon, format_point
+from ..geometry.polygon import Hit, Polygon
+from ..geometry.simplicity import format_point
 from ..streets.formats import StreetInput
 from .common import EXIT_OK, add_input_arguments, emit_json, input_header, load_input, point_json
 from .see import check_svg, write_svg

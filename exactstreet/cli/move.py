@@ -18,7 +18,8 @@ import argparse
 from typing import Any
 
 from ..errors import InputError
-from ..geometry.polygon import Polygon, format_point
+from ..geometry.polygon import Polygon
+from ..geometry.simplicity import format_point
 from ..numbers.algebraic import is_real, to_decimal
 from ..numbers.exact_text import canonical
 from ..numbers.rational import parse_rational, rational_to_str

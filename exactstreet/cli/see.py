@@ -19,7 +19,8 @@ from typing import Any
 
 from ..errors import InputError
 from ..geometry.kernel import Point
-from ..geometry.polygon import Location, Polygon, format_point
+from ..geometry.polygon import Location, Polygon
+from ..geometry.simplicity import format_point
 from ..geometry.visibility import visibility_polygon
 from ..numbers.rational import parse_rational
 from ..robot.gaps import GapLabel, GapReading, sense_gaps

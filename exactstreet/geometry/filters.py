@@ -34,72 +34,37 @@ from __future__ import annotations
 
 import weakref
 from collections.abc import Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ..numbers.rational import Q
-from .kernel import Point, SegmentsRelation, cross, on_segment, ray_segment_hit, segments_relation
-from .polygon import (
-    Hit,
-    Location,
-    Polygon,
-    _adjacent_violation,
-    _describe,
-    find_simplicity_violation,
+from .floats import (
+    ORIENT_FACTOR,
+    RAY_FACTOR,
+    RAY_FACTOR_WIDE,
+    STATS,
+    certified_sign,
+    dyadic_grid,
+    dyadic_span,
+    float_above,
+    float_array,
+    in_range,
+    to_float,
+)
+from .kernel import Point, cross, on_segment, ray_segment_hit
+from .polygon import Hit, Location, Polygon
+from .simplicity import (
     format_point,
 )
 
 __all__ = [
-    "STATS",
-    "FilterStats",
-    "find_simplicity_violation_fast",
     "locate_fast",
-    "orientation_filter",
     "ray_exits_fast",
     "ray_first_exit_fast",
     "ray_first_hit_fast",
 ]
-
-#: ``64 u`` with ``u = 2**-53``: the orientation filter's bound is ``_ORIENT_FACTOR * M**2``.
-_ORIENT_FACTOR = 2.0**-47
-#: ``32 u``: the ray side / projection bound is ``_RAY_FACTOR * D * M``.
-_RAY_FACTOR = 2.0**-48
-#: ``64 u``: the same, widened so that one more rounding of ``value -+ bound`` stays outside.
-_RAY_FACTOR_WIDE = 2.0**-47
-#: Range (R) of the proof: nonzero converted magnitudes must lie in ``[_LOW, _HIGH]``.
-_LOW, _HIGH = 2.0**-250, 2.0**250
-#: Candidate edge pairs handled per numpy block in the simplicity test.
-_PAIR_BLOCK = 1 << 20
-
-
-@dataclass
-class FilterStats:
-    """Counters of the work the filters did (for tests and benchmarks; not thread-safe)."""
-
-    #: Candidate edge pairs that survived bounding-box pruning.
-    bbox_pairs: int = 0
-    #: Edge pairs the orientation filter could not certify disjoint (decided exactly).
-    exact_pairs: int = 0
-    #: Vertex turns (spike test) the filter could not certify non-collinear.
-    exact_turns: int = 0
-    #: Rays shot by the fast ray functions.
-    rays: int = 0
-    #: Vertex sides (w.r.t. a ray line) the filter could not certify (decided exactly).
-    exact_sides: int = 0
-    #: Edge hits evaluated exactly (candidates for the first hit).
-    exact_hits: int = 0
-    #: Calls handed to the exact reference because input is outside range (R).
-    reference_fallbacks: int = 0
-
-    def reset(self) -> None:
-        for f in fields(self):
-            setattr(self, f.name, 0)
-
-
-#: Module-wide counters; reset with ``STATS.reset()``.
-STATS = FilterStats()
 
 #: The filtered fast paths for moves and Real query points (:func:`segments_maybe_meeting`,
 #: :func:`point_sides`, :func:`locate_ball`).  Set to ``False`` only to measure or test the
@@ -108,193 +73,11 @@ STATS = FilterStats()
 FAST_PATHS = True
 
 
-# -- conversion --------------------------------------------------------------------------------
-
-
-def _float_above(q: Any) -> float:
-    """A float certainly >= the rational ``q`` (the nearest float, one ulp up)."""
-    return float(np.nextafter(_to_float(Q(q)), np.inf))
-
-
-def _to_float(q: Any) -> float:
-    """The double nearest to the rational ``q`` (CPython's ``int / int`` is correctly rounded).
-
-    Raises ``OverflowError`` beyond the double range.
-    """
-    num, den = int(q.numerator), int(q.denominator)
-    return num / den if den != 1 else float(num)
-
-
-def _in_range(f: float) -> bool:
-    a = abs(f)
-    return a == 0.0 or _LOW <= a <= _HIGH
-
-
-def _floats(values: Sequence[Any]) -> np.ndarray | None:
-    """Correctly rounded doubles of ``values``, or ``None`` when one is outside range (R)."""
-    try:
-        arr = np.array([_to_float(v) for v in values], dtype=np.float64)
-    except OverflowError:
-        return None
-    a = np.abs(arr)
-    if not bool(np.all((a == 0.0) | ((a >= _LOW) & (a <= _HIGH)))):
-        return None
-    # a non-zero rational that rounds to 0.0 has underflowed: outside range (R) too
-    if any(f == 0.0 and v != 0 for f, v in zip(arr.tolist(), values, strict=True)):
-        return None
-    return arr
-
-
-def orientation_filter(ax: Any, ay: Any, bx: Any, by: Any, cx: Any, cy: Any) -> np.ndarray:
-    """Certified signs of orientation determinants, vectorised over float arrays.
-
-    Arguments are doubles (arrays or scalars) obtained by correctly rounded conversion of
-    rationals within range (R).  Returns an ``int8`` array: ``+1``/``-1`` where the sign of
-    ``(bx-ax)(cy-ay) - (by-ay)(cx-ax)`` is certified equal to that of the exact determinant of
-    the rationals, ``0`` where it is not (the caller decides those exactly).  ``0`` is also the
-    answer for an exactly zero determinant: the filter never claims collinearity.
-
-    >>> orientation_filter(0.0, 0.0, 1.0, 0.0, 0.0, 1.0).tolist()
-    [1]
-    >>> orientation_filter(0.0, 0.0, 1.0, 1.0, 2.0, 2.0).tolist()
-    [0]
-    """
-    ax, ay, bx, by, cx, cy = (np.atleast_1d(np.asarray(v, dtype=np.float64))
-                              for v in (ax, ay, bx, by, cx, cy))
-    det = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-    m = np.maximum.reduce([np.abs(v) for v in (ax, ay, bx, by, cx, cy)])
-    return _certified_sign(det, (m * m) * _ORIENT_FACTOR)
-
-
-def _certified_sign(value: np.ndarray, bound: np.ndarray | float) -> np.ndarray:
-    # |fl - exact| < bound is proven, so |fl| > bound fixes the exact sign; otherwise 0
-    return ((value > bound).astype(np.int8) - (value < -bound).astype(np.int8))
-
-
-# -- simplicity ---------------------------------------------------------------------------------
-
-
-def _candidate_blocks(lo: np.ndarray, hi: np.ndarray):
-    """Yield blocks ``(I, J)`` of index pairs ``I != J`` whose closed intervals ``[lo, hi]``
-    intersect, each unordered pair once (sort by ``lo``, then a searchsorted sweep)."""
-    n = len(lo)
-    order = np.argsort(lo, kind="stable")
-    slo, shi = lo[order], hi[order]
-    end = np.searchsorted(slo, shi, side="right")
-    cnt = end - np.arange(n) - 1
-    csum = np.cumsum(cnt)
-    start = 0
-    while start < n:
-        # the largest stop with at most _PAIR_BLOCK pairs in [start, stop), at least one position
-        base = int(csum[start - 1]) if start else 0
-        stop = int(np.searchsorted(csum, base + _PAIR_BLOCK, side="right"))
-        stop = min(max(stop, start + 1), n)
-        c = cnt[start:stop]
-        tot = int(c.sum())
-        if tot:
-            pos = np.repeat(np.arange(start, stop), c)
-            first = np.repeat(np.cumsum(c) - c, c)
-            other = pos + 1 + (np.arange(tot) - first)
-            yield order[pos], order[other]
-        start = stop
-
-
-def _pair_count(lo: np.ndarray, hi: np.ndarray) -> int:
-    slo = np.sort(lo)
-    return int((np.searchsorted(slo, hi, side="right")
-                - np.searchsorted(slo, lo, side="left")).sum())
-
-
-def find_simplicity_violation_fast(pts: Sequence[Point]) -> tuple[str, tuple[int, ...]] | None:
-    """The reason the closed chain ``pts`` is not simple, with the edges at fault, or ``None``.
-
-    Same contract and the same verdict as
-    :func:`exactstreet.geometry.polygon.find_simplicity_violation` (the O(n^2) exact reference): ``pts``
-    holds at least 3 pairwise distinct rational points, not all collinear.  A spike is found
-    first, and it is the reference's spike (the lowest vertex index).  Among several violating
-    edge pairs the one reported may differ from the reference's, but it does violate: every
-    report comes from the exact kernel.
-
-    Method: candidate pairs by bounding-box overlap (sort-and-sweep along the axis with fewer
-    overlaps, in numpy blocks; exact, because rounding to nearest is monotone), then a float
-    orientation filter with a proven error bound certifies most pairs disjoint; the rest go to
-    :func:`~exactstreet.geometry.kernel.segments_relation`.  Input outside range (R) of
-    ``docs/filters.md`` goes to the reference.
-
-    Time: O(n log n + K) numpy work for K bounding-box overlaps (O(n^2) in the worst case),
-    plus exact work on the pairs the filter cannot certify.
-
-    >>> find_simplicity_violation_fast([(0, 0), (2, 0), (2, 2), (0, 2)]) is None
-    True
-    >>> find_simplicity_violation_fast([(0, 0), (2, 2), (2, 0), (0, 2)])[1]
-    (0, 2)
-    """
-    n = len(pts)
-    xs = _floats([p[0] for p in pts])
-    ys = _floats([p[1] for p in pts])
-    if xs is None or ys is None:
-        STATS.reference_fallbacks += 1
-        return find_simplicity_violation(pts)
-    mv = np.maximum(np.abs(xs), np.abs(ys))
-
-    # spikes: a fold-back needs a zero turn at the vertex, which the filter never certifies
-    prev = np.roll(np.arange(n), 1)
-    nxt = np.roll(np.arange(n), -1)
-    turn = orientation_filter(xs, ys, xs[prev], ys[prev], xs[nxt], ys[nxt])
-    unsure = np.flatnonzero(turn == 0)
-    STATS.exact_turns += len(unsure)
-    for k in unsure.tolist():
-        msg = _adjacent_violation(pts, k)
-        if msg:
-            return msg, ((k - 1) % n, k)
-
-    bx, by = xs[nxt], ys[nxt]
-    ex, ey = bx - xs, by - ys  # the first roundings of the determinant, shared by all pairs
-    xlo, xhi = np.minimum(xs, bx), np.maximum(xs, bx)
-    ylo, yhi = np.minimum(ys, by), np.maximum(ys, by)
-    me = np.maximum(mv, mv[nxt])
-    if _pair_count(ylo, yhi) < _pair_count(xlo, xhi):
-        xlo, xhi, ylo, yhi = ylo, yhi, xlo, xhi
-
-    for ii, jj in _candidate_blocks(xlo, xhi):
-        gap = np.abs(ii - jj)
-        keep = (ylo[ii] <= yhi[jj]) & (ylo[jj] <= yhi[ii]) & (gap != 1) & (gap != n - 1)
-        ii, jj = ii[keep], jj[keep]
-        if not len(ii):
-            continue
-        STATS.bbox_pairs += len(ii)
-        m = np.maximum(me[ii], me[jj])
-        bound = (m * m) * _ORIENT_FACTOR
-        # Lemma (docs/filters.md): if both ends of one segment are certified strictly on one
-        # side of the other's line, the exact relation is DISJOINT
-        ax, ay, exi, eyi = xs[ii], ys[ii], ex[ii], ey[ii]
-        o1 = _certified_sign(exi * (ys[jj] - ay) - eyi * (xs[jj] - ax), bound)
-        o2 = _certified_sign(exi * (by[jj] - ay) - eyi * (bx[jj] - ax), bound)
-        rest = (o1 * o2) <= 0
-        ii, jj, bound = ii[rest], jj[rest], bound[rest]
-        if not len(ii):
-            continue
-        cx, cy, exj, eyj = xs[jj], ys[jj], ex[jj], ey[jj]
-        o3 = _certified_sign(exj * (ys[ii] - cy) - eyj * (xs[ii] - cx), bound)
-        o4 = _certified_sign(exj * (by[ii] - cy) - eyj * (bx[ii] - cx), bound)
-        rest = (o3 * o4) <= 0
-        ii, jj = ii[rest], jj[rest]
-        if not len(ii):
-            continue
-        lo, hi = np.minimum(ii, jj), np.maximum(ii, jj)
-        for i, j in sorted(zip(lo.tolist(), hi.tolist(), strict=True)):
-            STATS.exact_pairs += 1
-            kind = segments_relation(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n])
-            if kind != SegmentsRelation.DISJOINT:
-                return _describe(kind, i, j, pts), (i, j)
-    return None
-
-
 # -- per-polygon float cache ----------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class _Arrays:
+class PolygonArrays:
     xs: np.ndarray
     ys: np.ndarray
     #: max(|x|, |y|) per vertex.
@@ -313,38 +96,38 @@ class _Arrays:
     grid: int | None
 
 
-_CACHE: weakref.WeakKeyDictionary[Polygon, _Arrays | None] = weakref.WeakKeyDictionary()
+_CACHE: weakref.WeakKeyDictionary[Polygon, PolygonArrays | None] = weakref.WeakKeyDictionary()
 
 
-def _arrays(polygon: Polygon) -> _Arrays | None:
+def polygon_arrays(polygon: Polygon) -> PolygonArrays | None:
     """The polygon's float arrays (cached by identity), or ``None`` outside range (R)."""
     try:
         return _CACHE[polygon]
     except KeyError:
         pass
     verts = polygon.vertices
-    xs = _floats([v[0] for v in verts])
-    ys = _floats([v[1] for v in verts])
-    arr: _Arrays | None = None
+    xs = float_array([v[0] for v in verts])
+    ys = float_array([v[1] for v in verts])
+    arr: PolygonArrays | None = None
     if xs is not None and ys is not None:
         mv = np.maximum(np.abs(xs), np.abs(ys))
         bx, by = np.roll(xs, -1), np.roll(ys, -1)
-        arr = _Arrays(xs, ys, mv, float(mv.max()),
+        arr = PolygonArrays(xs, ys, mv, float(mv.max()),
                       np.minimum(xs, bx), np.maximum(xs, bx),
                       np.minimum(ys, by), np.maximum(ys, by),
                       np.maximum(mv, np.roll(mv, -1)),
                       {v: k for k, v in enumerate(verts)},
-                      _grid([c for v in verts for c in v], 24))
+                      dyadic_grid([c for v in verts for c in v], 24))
     _CACHE[polygon] = arr
     return arr
 
 
-def _point_floats(p: Point) -> tuple[float, float] | None:
+def point_floats(p: Point) -> tuple[float, float] | None:
     try:
-        fx, fy = _to_float(Q(p[0])), _to_float(Q(p[1]))
+        fx, fy = to_float(Q(p[0])), to_float(Q(p[1]))
     except OverflowError:
         return None
-    if _in_range(fx) and _in_range(fy) and (fx != 0.0 or p[0] == 0) and (
+    if in_range(fx) and in_range(fy) and (fx != 0.0 or p[0] == 0) and (
             fy != 0.0 or p[1] == 0):  # a non-zero coordinate rounded to 0.0 has underflowed
         return fx, fy
     return None
@@ -353,7 +136,7 @@ def _point_floats(p: Point) -> tuple[float, float] | None:
 # -- point location ---------------------------------------------------------------------------
 
 
-def _boundary_feature_fast(polygon: Polygon, arr: _Arrays, o: Point,
+def _boundary_feature_fast(polygon: Polygon, arr: PolygonArrays, o: Point,
                            of: tuple[float, float]) -> tuple[str, int] | None:
     """Same answer as :meth:`Polygon.boundary_feature`."""
     k = arr.index.get((o[0], o[1]))
@@ -367,9 +150,9 @@ def _boundary_feature_fast(polygon: Polygon, arr: _Arrays, o: Point,
     n = polygon.n
     nx = (near + 1) % n
     m = np.maximum(arr.me[near], max(abs(ox), abs(oy)))
-    sign = _certified_sign((arr.xs[nx] - arr.xs[near]) * (oy - arr.ys[near])
+    sign = certified_sign((arr.xs[nx] - arr.xs[near]) * (oy - arr.ys[near])
                            - (arr.ys[nx] - arr.ys[near]) * (ox - arr.xs[near]),
-                           (m * m) * _ORIENT_FACTOR)
+                           (m * m) * ORIENT_FACTOR)
     for e in near[sign == 0].tolist():
         STATS.exact_sides += 1
         if on_segment(o, *polygon.edge(e)):
@@ -377,7 +160,7 @@ def _boundary_feature_fast(polygon: Polygon, arr: _Arrays, o: Point,
     return None
 
 
-def _vertex_y_cmp(polygon: Polygon, arr: _Arrays, py: Any, pyf: float) -> np.ndarray:
+def _vertex_y_cmp(polygon: Polygon, arr: PolygonArrays, py: Any, pyf: float) -> np.ndarray:
     """Exact sign of ``vy - py`` for every vertex: from the floats when they differ
     (monotone rounding), exactly when they are equal."""
     cmp = (arr.ys > pyf).astype(np.int8) - (arr.ys < pyf).astype(np.int8)
@@ -387,7 +170,7 @@ def _vertex_y_cmp(polygon: Polygon, arr: _Arrays, py: Any, pyf: float) -> np.nda
     return cmp
 
 
-def _winding_fast(polygon: Polygon, arr: _Arrays, p: Point, pf: tuple[float, float]) -> int:
+def _winding_fast(polygon: Polygon, arr: PolygonArrays, p: Point, pf: tuple[float, float]) -> int:
     """Winding number of ``p`` (not on the boundary) by the half-open rule of
     :meth:`Polygon.locate`."""
     n = polygon.n
@@ -401,9 +184,9 @@ def _winding_fast(polygon: Polygon, arr: _Arrays, p: Point, pf: tuple[float, flo
     px, py = pf
     nx = (cand + 1) % n
     m = np.maximum(arr.me[cand], max(abs(px), abs(py)))
-    sign = _certified_sign((arr.xs[nx] - arr.xs[cand]) * (py - arr.ys[cand])
+    sign = certified_sign((arr.xs[nx] - arr.xs[cand]) * (py - arr.ys[cand])
                            - (arr.ys[nx] - arr.ys[cand]) * (px - arr.xs[cand]),
-                           (m * m) * _ORIENT_FACTOR)
+                           (m * m) * ORIENT_FACTOR)
     for pos in np.flatnonzero(sign == 0).tolist():
         STATS.exact_sides += 1
         a, b = polygon.edge(int(cand[pos]))
@@ -422,8 +205,8 @@ def locate_fast(polygon: Polygon, p: Point, /) -> Location:
     >>> locate_fast(P, (2, 2)).name, locate_fast(P, (4, 1)).name, locate_fast(P, (5, 1)).name
     ('INTERIOR', 'BOUNDARY', 'EXTERIOR')
     """
-    arr = _arrays(polygon)
-    pf = _point_floats(p)
+    arr = polygon_arrays(polygon)
+    pf = point_floats(p)
     if arr is None or pf is None:
         STATS.reference_fallbacks += 1
         return polygon.locate(p)
@@ -435,53 +218,16 @@ def locate_fast(polygon: Polygon, p: Point, /) -> Location:
 # -- ray shooting ------------------------------------------------------------------------------
 
 
-def _dyadic(q: Any) -> tuple[int, int] | None:
-    """``(k, e)`` with ``q = k * 2**e`` and ``k`` odd (``(0, 0)`` for zero), or ``None``."""
-    num, den = int(q.numerator), int(q.denominator)
-    if den & (den - 1):
-        return None
-    if num == 0:
-        return (0, 0)
-    low = (num & -num).bit_length() - 1
-    return (num >> low, low - (den.bit_length() - 1))
-
-
-def _span(values: Sequence[Any]) -> tuple[int, int] | None:
-    """``(g, top)``: every value is an integer multiple of ``2**g`` and below ``2**top`` in
-    magnitude (``g`` as large, ``top`` as small as the values allow), or ``None`` when a value
-    is not dyadic.  All zero: ``(0, -1)``."""
-    g: int | None = None
-    top = -1
-    for v in values:
-        kd = _dyadic(v)
-        if kd is None:
-            return None
-        k, e = kd
-        if k:
-            g = e if g is None else min(g, e)
-            top = max(top, abs(k).bit_length() + e)
-    return (0 if g is None else g), top
-
-
-def _grid(values: Sequence[Any], bits: int) -> int | None:
-    """The grid exponent ``g`` of the values when they all lie below ``2**(g + bits)``, else
-    ``None`` (Lemma 3 of ``docs/filters.md``: on such grids the float evaluations are exact)."""
-    sp = _span(values)
-    if sp is None or sp[1] - sp[0] > bits:
-        return None
-    return sp[0]
-
-
 def _on_grid(g: int, o: Point, d: Point) -> bool:
     """The hypotheses of Lemma 3 for a ray: ``o`` on the polygon's grid ``2**g`` and below
     ``2**(g + 24)``; ``d`` on some grid ``2**h`` and below ``2**(h + 25)``."""
-    so = _span((o[0], o[1]))
+    so = dyadic_span((o[0], o[1]))
     if so is None or (so[1] >= 0 and (so[0] < g or so[1] > g + 24)):
         return False
-    return _grid((d[0], d[1]), 25) is not None
+    return dyadic_grid((d[0], d[1]), 25) is not None
 
 
-def _cone_contains_vec(arr: _Arrays, ks: np.ndarray, dxf: float, dyf: float) -> np.ndarray:
+def _cone_contains_vec(arr: PolygonArrays, ks: np.ndarray, dxf: float, dyf: float) -> np.ndarray:
     """:meth:`Polygon.cone_contains` for the vertices ``ks``, valid only on a grid (Lemma 3:
     every cross and dot product below is then computed exactly)."""
     n = len(arr.xs)
@@ -500,7 +246,7 @@ def _cone_contains_vec(arr: _Arrays, ks: np.ndarray, dxf: float, dyf: float) -> 
                              np.where(same, (c_ud == 0) & d_ud, c_ud >= 0)))
 
 
-def _first_hit(polygon: Polygon, arr: _Arrays, o: Point, d: Point,
+def _first_hit(polygon: Polygon, arr: PolygonArrays, o: Point, d: Point,
                of: tuple[float, float], df: tuple[float, float], *, exit_only: bool) -> Hit | None:
     """The first hit of ``ray_hits`` (``exit_only``: the first one that ``ray_exit`` accepts),
     or ``None`` when there is none."""
@@ -514,7 +260,7 @@ def _first_hit(polygon: Polygon, arr: _Arrays, o: Point, d: Point,
     # on a common grid (Lemma 3) the float side is the exact side; else |error| < 32 u D M
     exact = arr.grid is not None and _on_grid(arr.grid, o, d)
     side = dxf * (ys - oy) - dyf * (xs - ox)
-    glob = 0.0 if exact else _RAY_FACTOR * (dm * max(arr.m_all, mo))
+    glob = 0.0 if exact else RAY_FACTOR * (dm * max(arr.m_all, mo))
     sgn = (side > glob).view(np.int8) - (side < -glob).view(np.int8)
     if exact:
         zero = np.flatnonzero(sgn == 0)
@@ -524,7 +270,7 @@ def _first_hit(polygon: Polygon, arr: _Arrays, o: Point, d: Point,
         if len(unsure):
             # refine with the vertex's own magnitude before going exact
             loc = side[unsure]
-            b = _RAY_FACTOR * (dm * np.maximum(arr.mv[unsure], mo))
+            b = RAY_FACTOR * (dm * np.maximum(arr.mv[unsure], mo))
             sgn[unsure] = (loc > b).view(np.int8) - (loc < -b).view(np.int8)
             unsure = unsure[np.abs(loc) <= b]
             o0, o1, d0, d1 = o[0], o[1], d[0], d[1]
@@ -579,7 +325,7 @@ def _first_hit(polygon: Polygon, arr: _Arrays, o: Point, d: Point,
         return best
     nx = cand + 1
     nx[-1] %= n
-    mwide = _RAY_FACTOR_WIDE * dm
+    mwide = RAY_FACTOR_WIDE * dm
     ta = dxf * (xs[cand] - ox) + dyf * (ys[cand] - oy)
     tb = dxf * (xs[nx] - ox) + dyf * (ys[nx] - oy)
     ba = mwide * np.maximum(arr.mv[cand], mo)
@@ -590,7 +336,7 @@ def _first_hit(polygon: Polygon, arr: _Arrays, o: Point, d: Point,
     hi = np.maximum(ta + ba, tb + bb)
     keep = hi > 0.0  # hi <= 0: the crossing is not beyond the origin, no hit
     if best_t is not None:
-        keep &= lo <= _to_float(Q(best_t))  # lo > fl(t*) implies lo > t* (monotone rounding)
+        keep &= lo <= to_float(Q(best_t))  # lo > fl(t*) implies lo > t* (monotone rounding)
     cand, lo, ta, tb = cand[keep], lo[keep], ta[keep], tb[keep]
     if not len(cand):
         return best
@@ -617,20 +363,20 @@ def _first_hit(polygon: Polygon, arr: _Arrays, o: Point, d: Point,
             first = int(ahead[np.argmin(est[ahead])])
             edge_hit(int(cand[first]))
             if best_t is not None:
-                keep = lo <= _float_above(best_t)
+                keep = lo <= float_above(best_t)
                 keep[first] = False
                 cand, lo = cand[keep], lo[keep]
     order = np.argsort(lo, kind="stable")
     # the pruning bound must not be below the exact best: a correctly rounded float can be one
     # ulp under it, so step one ulp up (then every skipped candidate is provably farther)
-    limit = _float_above(best_t) if best_t is not None else None
+    limit = float_above(best_t) if best_t is not None else None
     for e, low in zip(cand[order].tolist(), lo[order].tolist(), strict=True):
         if limit is not None and low > limit:
             break
         before = best_t
         edge_hit(e)
         if best_t is not before:
-            limit = _float_above(best_t)
+            limit = float_above(best_t)
     return best
 
 
@@ -638,8 +384,8 @@ def _prepare(polygon: Polygon, o: Point, d: Point):
     if d[0] == 0 and d[1] == 0:
         raise ValueError("ray direction is the zero vector")
     STATS.rays += 1
-    arr = _arrays(polygon)
-    of, df = _point_floats(o), _point_floats(d)
+    arr = polygon_arrays(polygon)
+    of, df = point_floats(o), point_floats(d)
     if arr is None or of is None or df is None:
         return None
     return arr, of, df
@@ -743,18 +489,18 @@ def point_ball(p: Point, /, bits: int = 96) -> tuple[float, float, float] | None
             else:
                 mid = Q(enclosure(c, 0)[0]) if is_real(c) else Q(c)
                 half = Q(0)
-            f = _to_float(mid)
+            f = to_float(mid)
         except (OverflowError, ArithmeticError, ValueError):
             return None
         except Exception:  # noqa: BLE001 - parameters, undecided: no filter, the exact path
             return None
-        if not _in_range(f) or (f == 0.0 and mid != 0):
+        if not in_range(f) or (f == 0.0 and mid != 0):
             return None
         e = abs(mid - Q(f)) + half  # Q(float) is exact
         if e > err:
             err = e
         out.append(f)
-    r = _float_above(err) if err else 0.0
+    r = float_above(err) if err else 0.0
     return out[0], out[1], r
 
 
@@ -779,11 +525,11 @@ def segment_arrays(segments: Sequence[tuple[Point, Point]], /) -> SegmentArrays:
     ok = np.ones(k, dtype=bool)
     for i, (a, b) in enumerate(segments):
         try:
-            row = [_to_float(Q(c)) for c in (a[0], a[1], b[0], b[1])]
+            row = [to_float(Q(c)) for c in (a[0], a[1], b[0], b[1])]
         except (OverflowError, TypeError, ValueError):
             ok[i] = False
             continue
-        if all(_in_range(f) and (f != 0.0 or c == 0)
+        if all(in_range(f) and (f != 0.0 or c == 0)
                for f, c in zip(row, (a[0], a[1], b[0], b[1]), strict=True)):
             vals[i] = row
         else:
@@ -799,8 +545,8 @@ def _ball_orientation(px: Any, py: Any, qx: Any, qy: Any, sx: Any, sy: Any, m: A
     (max norm) of doubles given, or are rationals whose doubles are given (Lemma 4 of
     ``docs/filters.md``): ``m`` bounds the doubles' magnitudes; 0 where uncertain."""
     det = (qx - px) * (sy - py) - (qy - py) * (sx - px)
-    bound = (m * m) * _ORIENT_FACTOR + 32.0 * r * (m + r)
-    return _certified_sign(det, bound)
+    bound = (m * m) * ORIENT_FACTOR + 32.0 * r * (m + r)
+    return certified_sign(det, bound)
 
 
 def segments_maybe_meeting(arrs: SegmentArrays, a: Point, b: Point, /) -> np.ndarray:
@@ -839,7 +585,7 @@ def segments_maybe_meeting(arrs: SegmentArrays, a: Point, b: Point, /) -> np.nda
     return np.flatnonzero(~missed)
 
 
-def _ball_margin(arr: _Arrays, ball: tuple[float, float, float]) -> np.ndarray:
+def _ball_margin(arr: PolygonArrays, ball: tuple[float, float, float]) -> np.ndarray:
     # per-vertex margin of Lemma 4's box tests: conversion of the vertex (2u of its
     # magnitude), the ball radius, and the roundings of the test itself
     px, py, r = ball
@@ -862,7 +608,7 @@ def locate_ball(polygon: Polygon, p: Point, /) -> tuple[Location, tuple[str, int
     """
     if not FAST_PATHS:
         return None
-    arr = _arrays(polygon)
+    arr = polygon_arrays(polygon)
     ball = point_ball(p)
     if arr is None or ball is None:
         return None
@@ -923,7 +669,7 @@ def point_sides(polygon: Polygon, o: Point, d: Point, /
     """
     if not FAST_PATHS:
         return None
-    arr = _arrays(polygon)
+    arr = polygon_arrays(polygon)
     bo, bd = point_ball(o), point_ball(d)
     if arr is None or bo is None or bd is None:
         return None
@@ -935,10 +681,10 @@ def point_sides(polygon: Polygon, o: Point, d: Point, /
     m = np.maximum(arr.mv, max(abs(ox), abs(oy)))
     side = dx * (arr.ys - oy) - dy * (arr.xs - ox)
     rr = rd + ro
-    bound = (big_d * m) * _RAY_FACTOR + 8.0 * rr * (m + big_d + rr)
+    bound = (big_d * m) * RAY_FACTOR + 8.0 * rr * (m + big_d + rr)
     proj = dx * (arr.xs - ox) + dy * (arr.ys - oy)
     # interval ends: twice the bound survives the rounding of proj -+ bound (Lemma 2)
-    return _certified_sign(side, bound), proj - 2.0 * bound, proj + 2.0 * bound
+    return certified_sign(side, bound), proj - 2.0 * bound, proj + 2.0 * bound
 
 
 def real_interval(x: Any, /, bits: int = 64) -> tuple[float, float] | None:
@@ -951,7 +697,7 @@ def real_interval(x: Any, /, bits: int = 64) -> tuple[float, float] | None:
         return None
     try:
         lo, hi = enclosure(x, bits) if is_real(x) else (Q(x), Q(x))
-        return (float(np.nextafter(_to_float(Q(lo)), -np.inf)),
-                float(np.nextafter(_to_float(Q(hi)), np.inf)))
+        return (float(np.nextafter(to_float(Q(lo)), -np.inf)),
+                float(np.nextafter(to_float(Q(hi)), np.inf)))
     except Exception:  # noqa: BLE001 - parameters, undecided, overflow: the exact path
         return None

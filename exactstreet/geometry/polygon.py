@@ -17,35 +17,31 @@ from enum import IntEnum
 from typing import Any
 
 from ..errors import InvalidPolygonError
-from ..numbers.rational import Q, rational_to_str
+from ..numbers.rational import Q
 from .kernel import (
     Orientation,
     Point,
     SegmentsRelation,
     cross,
     direction_in_closed_sweep,
-    dot,
     exact_div,
     on_segment,
     orientation,
     ray_segment_hit,
     segments_relation,
 )
+from .simplicity import find_simplicity_violation, format_point
 
 __all__ = [
     "Hit",
     "Location",
     "Polygon",
-    "find_simplicity_violation",
-    "format_point",
 ]
 
 #: Below this many vertices the O(n^2) exact simplicity test is used directly; above it the
 #: filtered, vectorised test of :mod:`exactstreet.geometry.filters` (which falls back to this one's
 #: predicates on every pair its float filter cannot certify).
 FAST_SIMPLICITY_THRESHOLD = 64
-#: From this many vertices on, :meth:`Polygon.ray_hits_iter` walks through the ray tree.
-RAY_TREE_THRESHOLD = 64
 
 
 class Location(IntEnum):
@@ -67,66 +63,6 @@ class Hit:
     point: Point
     vertex: int | None = None
     edge: int | None = None
-
-
-def format_point(p: Point) -> str:
-    """Exact text ``(x, y)`` of a point, for messages."""
-    return f"({_num_str(p[0])}, {_num_str(p[1])})"
-
-
-def _num_str(x: Any) -> str:
-    if isinstance(x, int) or type(x) is Q:
-        return rational_to_str(Q(x))
-    return str(x)  # an algebraic number prints its own exact form
-
-
-def _describe(kind: SegmentsRelation, i: int, j: int, pts: Sequence[Point]) -> str:
-    n = len(pts)
-    ai, bi, aj, bj = pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]
-    if kind == SegmentsRelation.OVERLAP:
-        return f"edges {i} and {j} overlap (self-touching)"
-    if kind == SegmentsRelation.CROSS:
-        from .kernel import lines_intersection
-
-        x = lines_intersection(ai, bi, aj, bj)
-        return f"edges {i} and {j} cross at {format_point(x)} (self-intersection)"
-    for v, seg, idx in ((i, (aj, bj), j), ((i + 1) % n, (aj, bj), j),
-                        (j, (ai, bi), i), ((j + 1) % n, (ai, bi), i)):
-        if on_segment(pts[v], *seg):
-            return f"vertex {v} {format_point(pts[v])} touches edge {idx} (self-touching)"
-    return f"edges {i} and {j} touch (self-touching)"  # pragma: no cover - unreachable
-
-
-def _adjacent_violation(pts: Sequence[Point], k: int) -> str | None:
-    """At vertex ``k``: do its two edges fold back onto each other (a spike)?"""
-    n = len(pts)
-    u, w, v = pts[k - 1], pts[k], pts[(k + 1) % n]
-    if cross(w, u, v) == 0 and dot(w, u, v) > 0:
-        return (f"vertex {k} {format_point(w)} is a spike: edges {(k - 1) % n} and {k} "
-                "overlap (self-touching)")
-    return None
-
-
-def find_simplicity_violation(pts: Sequence[Point]) -> tuple[str, tuple[int, ...]] | None:
-    """The first reason the closed chain ``pts`` is not simple, with the edges at fault, or
-    ``None``.  Reference method: every pair of edges, exact predicates, O(n^2).
-
-    Assumes at least 3 pairwise distinct points.
-    """
-    n = len(pts)
-    for k in range(n):
-        msg = _adjacent_violation(pts, k)
-        if msg:
-            return msg, ((k - 1) % n, k)
-    for i in range(n):
-        ai, bi = pts[i], pts[(i + 1) % n]
-        for j in range(i + 2, n):
-            if i == 0 and j == n - 1:
-                continue  # adjacent through vertex 0
-            kind = segments_relation(ai, bi, pts[j], pts[(j + 1) % n])
-            if kind != SegmentsRelation.DISJOINT:
-                return _describe(kind, i, j, pts), (i, j)
-    return None
 
 
 def _twice_signed_area(pts: Sequence[Point]) -> Any:
@@ -177,7 +113,7 @@ class Polygon:
             raise InvalidPolygonError("zero area: all vertices are collinear",
                                       vertices=tuple(range(n)))
         if n >= FAST_SIMPLICITY_THRESHOLD:
-            from .filters import find_simplicity_violation_fast
+            from .simplicity_filtered import find_simplicity_violation_fast
 
             bad = find_simplicity_violation_fast(pts)
         else:
@@ -358,52 +294,6 @@ class Polygon:
                     hits.append(Hit(lam, (o[0] + lam * d[0], o[1] + lam * d[1]), edge=k))
         hits.sort(key=lambda h: h.param)
         return hits
-
-    def ray_hits_iter(self, o: Point, d: Point, /):  # type: ignore[no-untyped-def]
-        """The hits of :meth:`ray_hits`, the same exact :class:`Hit` objects' values, one at a
-        time: for callers that stop at the first hit that matters (a window's cut).
-
-        From :data:`RAY_TREE_THRESHOLD` vertices on, each next hit is a shot from the previous
-        hit's vertex through the ray tree of :mod:`exactstreet.geometry.rayshoot` (the open ray beyond
-        a vertex on it is the ray from that vertex), or, along an edge lying on the ray, that
-        edge's far end (no other boundary point lies inside it); after a crossing inside an
-        edge the next shot starts at the crossing (its own edge is met there at parameter 0,
-        which an open ray does not count).  Time per hit: one shot, O(log n) typical.
-
-        >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
-        >>> [h.vertex for h in P.ray_hits_iter((0, 4), (1, -1))]
-        [3, 1]
-        """
-        if self.n < RAY_TREE_THRESHOLD:
-            yield from self.ray_hits(o, d)
-            return
-        from .rayshoot import ray_first_hit_tree
-
-        if d[0] == 0 and d[1] == 0:
-            raise ValueError("ray direction is the zero vector")
-        dd = d[0] * d[0] + d[1] * d[1]
-        V, n = self.vertices, self.n
-        cur, k = o, None
-        for _ in range(2 * n + 1):  # a ray meets each vertex and each edge at most once
-            h = None
-            if k is not None:  # from a vertex: an edge along the ray leads to its far end
-                v = V[k]
-                for u in ((k + 1) % n, k - 1 if k else n - 1):
-                    w = V[u]
-                    ex, ey = w[0] - v[0], w[1] - v[1]
-                    if ex * d[1] - ey * d[0] == 0 and ex * d[0] + ey * d[1] > 0:
-                        h = Hit(None, w, vertex=u)
-                        break
-            if h is None:
-                try:
-                    h = ray_first_hit_tree(self, cur, d)
-                except ValueError:
-                    return  # no boundary point beyond (ray_hits would end its list here)
-            x, y = h.point
-            yield Hit(exact_div((x - o[0]) * d[0] + (y - o[1]) * d[1], dd), h.point,
-                      vertex=h.vertex, edge=h.edge)
-            cur, k = (V[h.vertex], h.vertex) if h.vertex is not None else (h.point, None)
-        raise AssertionError("more hits than boundary features: the walk went back")
 
     def ray_first_hit(self, o: Point, d: Point, /) -> Hit:
         """The first boundary point met by the open ray from ``o`` (a touch counts)."""

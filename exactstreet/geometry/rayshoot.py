@@ -41,12 +41,17 @@ from typing import Any
 import numpy as np
 
 from ..numbers.rational import Q
-from .filters import _RAY_FACTOR, _RAY_FACTOR_WIDE, STATS, _arrays, _point_floats, _to_float
-from .kernel import Point, ray_segment_hit
-from .polygon import Hit, Polygon, format_point
+from .filters import point_floats, polygon_arrays
+from .floats import RAY_FACTOR, RAY_FACTOR_WIDE, STATS, to_float
+from .kernel import Point, exact_div, ray_segment_hit
+from .polygon import Hit, Polygon
+from .simplicity import format_point
 
-__all__ = ["LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "TREE_STATS", "RayTree", "ray_first_hit_tree",
-           "ray_tree"]
+__all__ = ["LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "RAY_TREE_THRESHOLD", "TREE_STATS", "RayTree",
+           "ray_first_hit_tree", "ray_hits_iter", "ray_tree"]
+
+#: From this many vertices on, :func:`ray_hits_iter` walks through the ray tree.
+RAY_TREE_THRESHOLD = 64
 
 
 @dataclass
@@ -157,7 +162,7 @@ class RayTree:
             if s is not None:
                 return s
             f = dx * (ys[k] - oy) - dy * (xs[k] - ox)
-            b = _RAY_FACTOR * (D * max(mv[k], mo))
+            b = RAY_FACTOR * (D * max(mv[k], mo))
             if f > b:
                 s = 1
             elif f < -b:
@@ -214,12 +219,12 @@ class RayTree:
                     t = (v[0] - o0) * d0 + (v[1] - o1) * d1
                     if t > 0 and (best_t is None or t < best_t):
                         best, best_t = Hit(Q(t) / dd, v, vertex=e), t
-                        limit = math.nextafter(_to_float(Q(t)), math.inf)
+                        limit = math.nextafter(to_float(Q(t)), math.inf)
                 if se * sf < 0:
                     ta = dx * (xs[e] - ox) + dy * (ys[e] - oy)
                     tb = dx * (xs[f] - ox) + dy * (ys[f] - oy)
-                    ba = _RAY_FACTOR_WIDE * (D * max(mv[e], mo))
-                    bb = _RAY_FACTOR_WIDE * (D * max(mv[f], mo))
+                    ba = RAY_FACTOR_WIDE * (D * max(mv[e], mo))
+                    bb = RAY_FACTOR_WIDE * (D * max(mv[f], mo))
                     if max(ta + ba, tb + bb) <= 0.0:
                         continue  # the crossing is behind the origin (Lemma 2)
                     if min(ta - ba, tb - bb) > limit:
@@ -231,7 +236,7 @@ class RayTree:
                         if best_t is None or t < best_t:
                             best = Hit(lam, (o0 + lam * d0, o1 + lam * d1), edge=e)
                             best_t = t
-                            limit = math.nextafter(_to_float(Q(t)), math.inf)
+                            limit = math.nextafter(to_float(Q(t)), math.inf)
         return best
 
 
@@ -247,7 +252,7 @@ def ray_tree(polygon: Polygon, /) -> RayTree | None:
         return _TREES[polygon]
     except KeyError:
         pass
-    arr = _arrays(polygon)
+    arr = polygon_arrays(polygon)
     tree = RayTree(polygon, arr) if arr is not None else None
     _TREES[polygon] = tree
     return tree
@@ -264,7 +269,7 @@ def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /) -> Hit:
     if d[0] == 0 and d[1] == 0:
         raise ValueError("ray direction is the zero vector")
     tree = ray_tree(polygon)
-    of, df = _point_floats(o), _point_floats(d)
+    of, df = point_floats(o), point_floats(d)
     if tree is None or of is None or df is None:
         from .filters import ray_first_hit_fast
 
@@ -290,3 +295,48 @@ def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /) -> Hit:
         raise ValueError(f"the ray from {format_point(o)} meets no boundary: is the origin "
                          "inside the polygon?")
     return hit
+
+
+def ray_hits_iter(polygon: Polygon, o: Point, d: Point, /):  # type: ignore[no-untyped-def]
+    """The hits of :meth:`Polygon.ray_hits`, the same exact :class:`Hit` objects' values, one at a
+    time: for callers that stop at the first hit that matters (a window's cut).
+
+    From :data:`RAY_TREE_THRESHOLD` vertices on, each next hit is a shot from the previous
+    hit's vertex through the ray tree of :mod:`exactstreet.geometry.rayshoot` (the open ray beyond
+    a vertex on it is the ray from that vertex), or, along an edge lying on the ray, that
+    edge's far end (no other boundary point lies inside it); after a crossing inside an
+    edge the next shot starts at the crossing (its own edge is met there at parameter 0,
+    which an open ray does not count).  Time per hit: one shot, O(log n) typical.
+
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> [h.vertex for h in ray_hits_iter(P, (0, 4), (1, -1))]
+    [3, 1]
+    """
+    if polygon.n < RAY_TREE_THRESHOLD:
+        yield from polygon.ray_hits(o, d)
+        return
+    if d[0] == 0 and d[1] == 0:
+        raise ValueError("ray direction is the zero vector")
+    dd = d[0] * d[0] + d[1] * d[1]
+    V, n = polygon.vertices, polygon.n
+    cur, k = o, None
+    for _ in range(2 * n + 1):  # a ray meets each vertex and each edge at most once
+        h = None
+        if k is not None:  # from a vertex: an edge along the ray leads to its far end
+            v = V[k]
+            for u in ((k + 1) % n, k - 1 if k else n - 1):
+                w = V[u]
+                ex, ey = w[0] - v[0], w[1] - v[1]
+                if ex * d[1] - ey * d[0] == 0 and ex * d[0] + ey * d[1] > 0:
+                    h = Hit(None, w, vertex=u)
+                    break
+        if h is None:
+            try:
+                h = ray_first_hit_tree(polygon, cur, d)
+            except ValueError:
+                return  # no boundary point beyond (ray_hits would end its list here)
+        x, y = h.point
+        yield Hit(exact_div((x - o[0]) * d[0] + (y - o[1]) * d[1], dd), h.point,
+                  vertex=h.vertex, edge=h.edge)
+        cur, k = (V[h.vertex], h.vertex) if h.vertex is not None else (h.point, None)
+    raise AssertionError("more hits than boundary features: the walk went back")

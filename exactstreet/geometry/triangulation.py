@@ -25,7 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from .filters import _ORIENT_FACTOR, _arrays
+from .filters import polygon_arrays
+from .floats import ORIENT_FACTOR
 from .kernel import cross
 from .polygon import Polygon
 
@@ -50,7 +51,7 @@ def _orient_sign(P: Polygon, fl, i: int, j: int, k: int) -> int:
         xs, ys, mv = fl
         m = max(mv[i], mv[j], mv[k])
         det = (xs[j] - xs[i]) * (ys[k] - ys[i]) - (ys[j] - ys[i]) * (xs[k] - xs[i])
-        b = (m * m) * _ORIENT_FACTOR
+        b = (m * m) * ORIENT_FACTOR
         if det > b:
             return 1
         if det < -b:
@@ -77,7 +78,7 @@ def _any_in_triangle(P: Polygon, np_, alive, u: int, v: int, w: int, box) -> boo
     for a, b in ((u, v), (v, w), (w, u)):
         m = np.maximum(pm, max(mv[a], mv[b]))
         det = (xs[b] - xs[a]) * (py - ys[a]) - (ys[b] - ys[a]) * (px - xs[a])
-        bound = (m * m) * _ORIENT_FACTOR
+        bound = (m * m) * ORIENT_FACTOR
         inside &= det >= -bound  # certified negative: outside
         unsure |= np.abs(det) <= bound
     if bool(np.any(inside & ~unsure)):
@@ -91,7 +92,7 @@ def _any_in_triangle(P: Polygon, np_, alive, u: int, v: int, w: int, box) -> boo
 
 def _ear_clip(P: Polygon) -> list[tuple[int, int, int]]:
     n = P.n
-    arr = _arrays(P)
+    arr = polygon_arrays(P)
     fl = None if arr is None else (arr.xs.tolist(), arr.ys.tolist(), arr.mv.tolist())
     if fl is None:  # outside range (R): one cell, every test exact
         xs = ys = [0.0] * n

@@ -46,7 +46,8 @@ from ..numbers.algebraic import enclosure, is_real
 from ..numbers.rational import Q, parse_rational
 from .filters import locate_ball, point_sides
 from .kernel import Point, cross, exact_div
-from .polygon import Location, Polygon, format_point
+from .polygon import Location, Polygon
+from .simplicity import format_point
 
 __all__ = [
     "CriticalRay",
@@ -575,11 +576,12 @@ def _locate_triangle(T: Any, q: Point) -> tuple[int, int | None]:
     ``None``): float orientation filter over all triangles, exact for the candidates."""
     import numpy as np
 
-    from .filters import _ORIENT_FACTOR, _arrays, _point_floats
+    from .filters import point_floats, polygon_arrays
+    from .floats import ORIENT_FACTOR
 
     P = T.polygon
     V = P.vertices
-    arr, qf = _arrays(P), _point_floats(q)
+    arr, qf = polygon_arrays(P), point_floats(q)
     if arr is not None and qf is not None:
         tri = T.arrays
         qx, qy = qf
@@ -590,7 +592,7 @@ def _locate_triangle(T: Any, q: Point) -> tuple[int, int | None]:
             m = np.maximum(np.maximum(arr.mv[a], arr.mv[b]), mq)
             det = (arr.xs[b] - arr.xs[a]) * (qy - arr.ys[a]) - (arr.ys[b] - arr.ys[a]) * (
                 qx - arr.xs[a])
-            neg |= det < -(m * m) * _ORIENT_FACTOR  # certified: q is right of side j
+            neg |= det < -(m * m) * ORIENT_FACTOR  # certified: q is right of side j
         cands = np.flatnonzero(~neg).tolist()
     else:
         cands = range(len(T.tris))

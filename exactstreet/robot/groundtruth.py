@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 from ..geometry.polygon import Polygon
+from ..geometry.rayshoot import ray_hits_iter
 from ..numbers.rational import Q
 from ..streets.street import Street
 from .gaps import Gap, GapLabel, GapReading, sense_gaps
@@ -87,7 +88,7 @@ def _cut(polygon: Polygon, p: Any, gap: Gap) -> tuple[Any, int | None, int | Non
     gv = V[g]
     d = (gv[0] - p[0], gv[1] - p[1])
     side = 1 if gap.label == GapLabel.L else -1
-    for h in polygon.ray_hits_iter(gv, d):  # in order, usually stopped at the first
+    for h in ray_hits_iter(polygon, gv, d):  # in order, usually stopped at the first
         if h.vertex is None:
             return h.point, None, h.edge
         w = h.vertex

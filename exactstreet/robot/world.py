@@ -40,7 +40,7 @@ from ..errors import InputError
 from ..geometry.critical import CriticalLine, critical_lines
 from ..geometry.filters import real_interval, segment_arrays, segments_maybe_meeting
 from ..geometry.kernel import Point
-from ..geometry.polygon import format_point
+from ..geometry.simplicity import format_point
 from ..geometry.visibility import exact_point, is_visible
 from ..numbers.algebraic import distance, exact_sum, point_toward, pow2, sign
 from ..numbers.rational import Q

@@ -36,7 +36,8 @@ from typing import Literal
 
 from ..errors import InputError
 from ..geometry.kernel import Point
-from ..geometry.polygon import Hit, Polygon, format_point
+from ..geometry.polygon import Hit, Polygon
+from ..geometry.simplicity import format_point
 from ..numbers.rational import Q
 
 __all__ = [

@@ -58,7 +58,8 @@ from functools import cmp_to_key
 from typing import Any
 
 from ..geometry.kernel import Point, cross
-from ..geometry.polygon import Location, Polygon, format_point
+from ..geometry.polygon import Location, Polygon
+from ..geometry.simplicity import format_point
 from ..numbers.rational import Q
 from .street import Chain, Street, StreetDecision, Witness
 
