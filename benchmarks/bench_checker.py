@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from timing import median_time  # benchmarks/timing.py (the script directory is on sys.path)
 
-from exactstreet import checker, claims
+from exactstreet import checker, claims, registry
 from exactstreet.certificates import certificate as certificates  # noqa: E402
 from exactstreet.streets import examples, formats
 
@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     ratios, checks = [], []
     for name in examples.STREETS:
         street = formats.parse_json(examples.load(name)).street()
-        t_pipe, decision = median_time(lambda s=street: claims.decide(s, args.claim), repeats)
+        t_pipe, decision = median_time(lambda s=street: registry.decide(s, args.claim), repeats)
         entries = [(args.claim, claims.WalkParams(), decision)]
         t_build, text = median_time(
             lambda s=street, e=entries: certificates.dumps(certificates.certificate_for(s, e)),

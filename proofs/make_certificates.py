@@ -40,7 +40,7 @@ def _params(d: dict[str, Any]) -> Any:
 
 
 def main() -> int:
-    from exactstreet.claims import decide
+    from exactstreet.registry import decide
     from exactstreet.streets.builders import instance_from_json
 
     try:

@@ -26,7 +26,7 @@ def _params_json(params: Any) -> dict[str, Any]:
 
 def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str,
           decision: Any = None) -> None:
-    from exactstreet.claims import scope_of
+    from exactstreet.claims.scope import scope_of
     from exactstreet.cli.common import write_atomic  # nothing half-written on disk
     from exactstreet.streets.builders import instance_to_json
 
@@ -45,8 +45,9 @@ def write(name: str, inst: Any, claim: str, params: Any, verdict: Any, note: str
 
 def t_funnel_small() -> None:
     sys.path.insert(0, str(ROOT))
-    from exactstreet.claims import WalkParams, decide
+    from exactstreet.claims import WalkParams
     from exactstreet.numbers.rational import Q
+    from exactstreet.registry import decide
     from tests.claims.funnels import t_funnel
 
     inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
@@ -65,7 +66,8 @@ STAIRCASE = {"vertices": [[-1, -1], [-2, -1], [-2, 0], [-3, 0], [-3, 1], [-4, 1]
 
 
 def identify_staircase() -> None:
-    from exactstreet.claims import WalkParams, decide
+    from exactstreet.claims import WalkParams
+    from exactstreet.registry import decide
     from exactstreet.streets.builders import instance_from_json
 
     inst = instance_from_json(STAIRCASE, "degenerate-staircase")
@@ -86,7 +88,8 @@ REPLACED = {"vertices": [["5/2", "-8"], ["-17/2", "-16"], ["7/3", "-1/6"], ["7/2
 
 
 def update_rules_replaced() -> None:
-    from exactstreet.claims import WalkParams, decide
+    from exactstreet.claims import WalkParams
+    from exactstreet.registry import decide
     from exactstreet.streets.builders import instance_from_json
 
     inst = instance_from_json(REPLACED, "replaced-g_r")
@@ -103,8 +106,9 @@ def update_rules_replaced() -> None:
 
 def rand_small() -> None:
     sys.path.insert(0, str(ROOT))
-    from exactstreet.claims import WalkParams, decide
+    from exactstreet.claims import WalkParams
     from exactstreet.numbers.rational import Q
+    from exactstreet.registry import decide
     from tests.claims.funnels import t_funnel
 
     inst = t_funnel(Q(1, 20), 10, Q(1, 100), Q(1, 20), 1, 1)
@@ -120,7 +124,8 @@ def staircase_arrival() -> None:
     """The arrival rule (docs/policies.md): on the rising staircase the paper's rule 1 keeps
     one funnel (det-ratio-9 holds, ratio 4.009), restart-on-arrival starts one per nose and
     refutes it (ratio 11.59): a refutation of the variant, not of the paper."""
-    from exactstreet.claims import WalkParams, decide
+    from exactstreet.claims import WalkParams
+    from exactstreet.registry import decide
     from exactstreet.streets.builders import StreetInstance
     from exactstreet.streets.families import STAIRCASE_FIGURE, staircase
 
@@ -137,7 +142,7 @@ def staircase_arrival() -> None:
 
 
 def recompute(name: str, claim: str, params: Any, note: str) -> None:
-    from exactstreet.claims import decide
+    from exactstreet.registry import decide
     from exactstreet.streets.builders import instance_from_json
 
     inst = instance_from_json(json.loads((INSTANCES / f"{name}.json").read_text()), name)

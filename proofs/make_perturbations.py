@@ -21,8 +21,8 @@ OUT_MD = ROOT / "proofs" / "perturbations.md"
 
 
 def run(name: str, fast: bool) -> dict[str, Any]:
-    from exactstreet.claims import decide
     from exactstreet.claims.perturb import DIRECTIONS, MAGNITUDES, survival
+    from exactstreet.registry import decide
     from proofs.make_certificates import _params
 
     inst = json.loads((INSTANCES / f"{name}.json").read_text())

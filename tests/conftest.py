@@ -95,7 +95,7 @@ class VerdictLog:
             raise ValueError(f"unknown verdict status {v.status!r}")
         VERDICTS[v.claim][v.status] += 1
         if v.status == "refuted":
-            from exactstreet.claims import scope_of
+            from exactstreet.claims.scope import scope_of
 
             kind, why = scope_of(verdict, **scope)
             REFUTED_SCOPES[v.claim][kind] += 1

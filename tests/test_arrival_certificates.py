@@ -11,7 +11,8 @@ import pytest
 
 from exactstreet import checker
 from exactstreet.certificates.certificate import certificate_for, dumps
-from exactstreet.claims import WalkParams, decide
+from exactstreet.claims import WalkParams
+from exactstreet.registry import decide
 from exactstreet.streets.families import STAIRCASE_FIGURE, staircase
 
 

@@ -6,7 +6,7 @@ from importlib import resources
 
 import pytest
 
-from exactstreet import checker, claims
+from exactstreet import checker, registry
 from exactstreet.certificates import certificate as certificates
 from exactstreet.claims import Decision, Verdict, WalkParams
 from exactstreet.errors import InputError
@@ -20,7 +20,7 @@ def funnel_street():
 
 @pytest.fixture(scope="module")
 def funnel_cert(funnel_street):
-    d = claims.decide(funnel_street, "det-ratio-9")
+    d = registry.decide(funnel_street, "det-ratio-9")
     return certificates.certificate_for(funnel_street, [("det-ratio-9", WalkParams(), d)],
                                         extra={"by": "test"})
 
@@ -122,7 +122,7 @@ def test_uncheckable_claims_are_refused(funnel_street):
 
 
 def test_claim_and_verdict_must_agree(funnel_street):
-    d = claims.decide(funnel_street, "terminates")
+    d = registry.decide(funnel_street, "terminates")
     with pytest.raises(InputError):
         certificates.certificate_for(funnel_street, [("det-ratio-9", WalkParams(), d)])
 

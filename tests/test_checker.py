@@ -18,7 +18,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import checker, claims, testing
+from exactstreet import checker, claims, registry, testing
 from exactstreet.certificates import certificate as certificates
 from exactstreet.streets import examples, formats
 
@@ -32,7 +32,7 @@ def _street(name):
 def _cert(name, ids=("det-ratio-9", "target-behind", "terminates")):
     street = _street(name)
     p = claims.WalkParams()
-    return certificates.certificate_for(street, [(c, p, claims.decide(street, c)) for c in ids])
+    return certificates.certificate_for(street, [(c, p, registry.decide(street, c)) for c in ids])
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +68,7 @@ def test_funnel_certificate_is_valid_and_verdicts_rederived(funnel):
 @pytest.mark.parametrize("name", examples.STREETS)
 def test_every_bundled_street_certifies(name):
     street = _street(name)
-    d = claims.decide(street, "det-ratio-9")
+    d = registry.decide(street, "det-ratio-9")
     cert = json.loads(certificates.dumps(certificates.certificate_for(
         street, [("det-ratio-9", claims.WalkParams(), d)])))
     r = checker.check(cert)
@@ -515,7 +515,7 @@ def _small_cert():
 def test_generated_streets_certify(inst):
     street = inst.street()
     p = claims.WalkParams()
-    entries = [(c, p, claims.decide(street, c)) for c in ("det-ratio-9", "target-behind")]
+    entries = [(c, p, registry.decide(street, c)) for c in ("det-ratio-9", "target-behind")]
     r = checker.check(json.loads(certificates.dumps(certificates.certificate_for(street,
                                                                                  entries))))
     assert r.valid, r.failing_step
@@ -555,7 +555,7 @@ def flat():
                                             "s": 0, "t": 2})).street()
     p = claims.WalkParams()
     return json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
 
 
 def test_a_shortest_path_straight_through_a_flat_vertex_is_taut(flat):
@@ -640,7 +640,7 @@ def test_straight_through_a_flat_vertex_in_any_direction(verts, s, flat_v, t):
     street = formats.parse_json(json.dumps({"vertices": verts, "s": s, "t": t})).street()
     p = claims.WalkParams()
     c = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
     _walk(c)["shortest"]["vertices"] = [s, flat_v, t]
     r = checker.check(c)
     assert r.valid, r.failing_step
@@ -655,7 +655,7 @@ def test_a_bend_after_a_straight_vertex_is_still_checked():
                                             "s": 0, "t": 3})).street()
     p = claims.WalkParams()
     cert = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
     assert checker.check(cert).valid
     forged = _consistent_shortest(cert, [0, 1, 2, 3])
     assert _rejected(forged) == ("claims[0].walk.shortest.vertices[2]: the path is not taut at "
@@ -671,7 +671,7 @@ def test_a_consistent_non_shortest_path_is_rejected_in_the_mirror_too():
     street = formats.parse_json(json.dumps({k: inst[k] for k in ("vertices", "s", "t")})).street()
     p = claims.WalkParams()
     cert = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
     assert checker.check(cert).valid  # (the mirrored walk holds: its first side is the other)
     forged = _detour_certificate(cert, 2)
     _rejected(forged, "claims[0].walk.shortest.vertices[1]", "not taut at vertex 2")

@@ -16,7 +16,7 @@ from importlib import resources
 import pytest
 from test_checker import check_alone
 
-from exactstreet import checker, claims
+from exactstreet import checker, claims, registry
 from exactstreet.certificates import certificate as certificates
 from exactstreet.streets import examples, formats
 
@@ -26,7 +26,7 @@ RAND = "rand-ratio-5.33"
 def _certify(name):
     street = formats.parse_json(examples.load(name)).street()
     p = claims.WalkParams(strategy="randomized")
-    d = claims.decide(street, RAND, p)
+    d = registry.decide(street, RAND, p)
     return json.loads(certificates.dumps(certificates.certificate_for(street, [(RAND, p, d)])))
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from exactstreet import checker, claims
+from exactstreet import checker, claims, registry
 from exactstreet.certificates import certificate as certificates
 from exactstreet.cli import main
 from exactstreet.numbers.rational import Q
@@ -32,7 +32,7 @@ def _street(name):
 
 def _cert(name, ids, params):
     street = _street(name)
-    entries = [(c, params, claims.decide(street, c, params)) for c in ids]
+    entries = [(c, params, registry.decide(street, c, params)) for c in ids]
     return json.loads(certificates.dumps(certificates.certificate_for(street, entries)))
 
 
@@ -195,7 +195,7 @@ def test_reading_unknown_or_against_the_claim_is_rejected(lopsided):
     street = _street("narrow-funnel")
     p = claims.WalkParams()
     c = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("update-rules", p, claims.decide(street, "update-rules", p))])))
+        street, [("update-rules", p, registry.decide(street, "update-rules", p))])))
     assert checker.check(c).valid
     _params(c)["reading"] = "scan"
     _rejected(c, "claims[0].params.reading", "oracle")

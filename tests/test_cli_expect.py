@@ -88,10 +88,10 @@ def test_checkpoint_of_another_street_exit_2(tmp_path, capsys):
 
 
 def test_interrupt_exit_130_then_resume(tmp_path, capsys, monkeypatch):
-    import exactstreet.expectation as ex
+    import exactstreet.expectation.runs as ex
 
     calls = {"n": 0}
-    real = ex._evaluate
+    real = ex.evaluate_box
 
     def flaky(*a, **k):
         calls["n"] += 1
@@ -99,7 +99,7 @@ def test_interrupt_exit_130_then_resume(tmp_path, capsys, monkeypatch):
             raise KeyboardInterrupt  # Ctrl-C inside a box's walk
         return real(*a, **k)
 
-    monkeypatch.setattr(ex, "_evaluate", flaky)
+    monkeypatch.setattr(ex, "evaluate_box", flaky)
     cp = tmp_path / "t.json"
     code, out, err = _run(capsys, "t-funnel", "--tol", "1e-2", "--checkpoint", str(cp))
     assert code == 130 and err.count("\n") == 1

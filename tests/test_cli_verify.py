@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from exactstreet import claims
+from exactstreet import claims, registry
 from exactstreet.certificates import certificate as certificates
 from exactstreet.cli import main
 from exactstreet.streets import examples, formats
@@ -18,7 +18,7 @@ def cert():
     street = formats.parse_json(examples.load("l-turn")).street()
     ids = ("det-ratio-9", "terminates")
     return json.loads(certificates.dumps(certificates.certificate_for(
-        street, [(c, claims.WalkParams(), claims.decide(street, c)) for c in ids])))
+        street, [(c, claims.WalkParams(), registry.decide(street, c)) for c in ids])))
 
 
 def _write(tmp_path, obj, name="c.json"):

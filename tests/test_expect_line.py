@@ -127,12 +127,13 @@ def test_bound_sequence_approaches_krt():
 @pytest.mark.slow
 @pytest.mark.parametrize("a", [3])
 def test_enclosure_against_line_bound(a):
-    from exactstreet.expectation import _arb, expected_ratio
+    from exactstreet.expectation import expected_ratio
+    from exactstreet.expectation.enclosures import to_arb
 
     e = expected_ratio(slot_funnel(a), tol=Q(1, 100), max_pieces=400)
     U = line_upper_bound(a)
     # proved: E[R] <= U, so the enclosure's lower end cannot exceed U
-    assert (_arb(e.lo) <= U.upper()) is True, (e.lo, U)
+    assert (to_arb(e.lo) <= U.upper()) is True, (e.lo, U)
     assert e.hi is not None, e.undecided
     # observed convergence: the enclosure lies within 1e-2 of the line-search bound
-    assert (U - _arb(e.hi) < _arb(Q(1, 100))) is True, (e.hi, U)
+    assert (U - to_arb(e.hi) < to_arb(Q(1, 100))) is True, (e.hi, U)

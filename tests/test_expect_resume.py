@@ -12,16 +12,10 @@ from fractions import Fraction
 import pytest
 
 from exactstreet.errors import InputError
-from exactstreet.expectation import (
-    Box,
-    Cut,
-    Piece,
-    _box_to_journal,
-    _piece_to_journal,
-    _real_to_json,
-    curve_points,
-    expected_ratio,
-)
+from exactstreet.expectation import Box, Cut, Piece, expected_ratio
+from exactstreet.expectation.boxes import curve_points
+from exactstreet.expectation.enclosures import real_to_json
+from exactstreet.expectation.runs import _box_to_journal, _piece_to_journal
 from exactstreet.numbers.algebraic import exact_root, param, sqrt
 from exactstreet.numbers.rational import Q
 from exactstreet.streets import examples
@@ -220,7 +214,7 @@ def test_cut_with_an_exact_root_round_trips_exactly():
     c = back.cut
     assert (c.k, c.s, c.alpha, c.beta, c.pivot, c.pivot_sign) == (0, -1, alpha, beta, "5 m - r", -1)
     assert c.mu == mu  # exact equality, decided
-    assert _real_to_json(c.mu) == _real_to_json(mu)  # and the same expression structure
+    assert real_to_json(c.mu) == real_to_json(mu)  # and the same expression structure
     # a cut without its exact root reads back as mu = None (the side rule's other routes)
     plain = json.loads(text)
     del plain["cut"]["mu"]
@@ -239,7 +233,7 @@ def test_cut_with_an_exact_root_round_trips_exactly():
         Box.from_json(old)
     assert "pivot_sign" in str(info.value)
     # a parameter expression is never stored as a constant
-    assert _real_to_json(5 * m - sqrt(26)) is None
+    assert real_to_json(5 * m - sqrt(26)) is None
 
 
 def test_piece_round_trip_keeps_exact_figures():

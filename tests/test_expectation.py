@@ -14,12 +14,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet import claims
+from exactstreet import claims, registry
 from exactstreet.expectation import (
     Box,
-    _integrate,
-    _transition,
-    _walk_box,
     compare_enclosure,
     decimal_down,
     decimal_up,
@@ -27,6 +24,9 @@ from exactstreet.expectation import (
     line_search_ratio,
     monte_carlo,
 )
+from exactstreet.expectation.integration import integrate
+from exactstreet.expectation.subdivision import _transition
+from exactstreet.expectation.walk import walk_box
 from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length
 from exactstreet.numbers.algebraic import (
     ForkNeeded,
@@ -466,10 +466,10 @@ def test_integrate_a_later_funnel_in_the_outer_factor_too(monkeypatch):
     from exactstreet import expectation
 
     def both(R, box, ms):
-        new, _ = _integrate(R, box, ms)
+        new, _ = integrate(R, box, ms)
         with monkeypatch.context() as mp:
             mp.setattr(expectation, "_outer_leading_term", lambda *a: None)
-            old, _ = _integrate(R, box, ms)
+            old, _ = integrate(R, box, ms)
         return new, old
 
     with flint.ctx.workprec(200):
@@ -492,16 +492,16 @@ def test_integrate_known_functions():
     box = Box((0,), (Q(1),), (Q(2),))
     m = param("m1", 1, 2)
     with flint.ctx.workprec(200):
-        ball, _ = _integrate(m * m, box, (m,))  # R = m^2: (1/2)(3/2)/ln 2
+        ball, _ = integrate(m * m, box, (m,))  # R = m^2: (1/2)(3/2)/ln 2
         assert ball.contains(3 / (4 * flint.arb(2).log()))
         assert ball.rad() < 1e-3  # one wide box: the remainder is bounded over all of it
         # R = sqrt(m): (sqrt(2) - 1)/ln 2, and a wide box: the remainder term matters
-        ball, _ = _integrate(sqrt(m), box, (m,))
+        ball, _ = integrate(sqrt(m), box, (m,))
         assert ball.contains((flint.arb(2).sqrt() - 1) / flint.arb(2).log())
         assert ball.rad() < 1e-3
         half = Box((0,), (Q(1),), (Q(17, 16),))
         m2 = param("m1", 1, Q(17, 16))
-        ball, _ = _integrate(sqrt(m2), half, (m2,))
+        ball, _ = integrate(sqrt(m2), half, (m2,))
         exact = (flint.arb(17).sqrt() / 4 - 1) / flint.arb(2).log()
         assert ball.contains(exact) and ball.rad() < 1e-15
 
@@ -514,7 +514,7 @@ def test_parametric_walk_matches_exact_walks():
     sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
     box = Box((1,), (Q(3, 2),), (Q(25, 16),))
     with PieceContext():
-        run = _walk_box(street, box, "oracle", 1, sp, 200)
+        run = walk_box(street, box, "oracle", 1, sp, 200)
     assert run.outcome == "reached"
     (m,) = run.params
     for point in (Q(3, 2), Q(49, 32), Q(25, 16)):
@@ -554,7 +554,7 @@ def test_decimal_rounding_is_outward():
 
 
 def test_claim_wired_into_decide():
-    d = claims.decide(_street("l-turn"), "rand-ratio-5.33", claims.WalkParams())
+    d = registry.decide(_street("l-turn"), "rand-ratio-5.33", claims.WalkParams())
     assert d.verdict.status == "holds"
     assert d.verdict.figures["enclosure_lo"] == d.verdict.figures["enclosure_hi"] == "1"
 

@@ -6,9 +6,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from exactstreet.claims import WalkParams, decide
+from exactstreet.claims import WalkParams
 from exactstreet.claims.perturb import DIRECTIONS, MAGNITUDES, perturbations, survival
 from exactstreet.numbers.rational import Q
+from exactstreet.registry import decide
 
 INSTANCES = Path(__file__).resolve().parents[1] / "proofs" / "instances"
 

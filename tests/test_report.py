@@ -21,7 +21,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from exactstreet import claims
+from exactstreet import claims, registry
 from exactstreet.errors import InputError
 from exactstreet.numbers.algebraic import sqrt
 from exactstreet.numbers.rational import Q
@@ -44,7 +44,7 @@ def funnel():
         wanted = ["terminates", "target-behind"]
         if strategy == "deterministic":
             wanted = ["street-check", *wanted, "det-ratio-9"]
-        entries += [(c, p, claims.decide(street, c, p)) for c in wanted]
+        entries += [(c, p, registry.decide(street, c, p)) for c in wanted]
         if strategy == "randomized":  # one draw against 1 + 3/ln 2 (not the expectation)
             w = entries[-2][2].walk
             entries.append(("rand-ratio-5.33-draw", p, claims.Decision(claims.rand_ratio(w), w)))
@@ -176,7 +176,7 @@ def t_funnel():
     the walk as a thin line; the report adds zoomed views."""
     street = _street("t-funnel")
     p = claims.WalkParams(strategy="deterministic")
-    entries = [(c, p, claims.decide(street, c, p)) for c in ("terminates", "det-ratio-9")]
+    entries = [(c, p, registry.decide(street, c, p)) for c in ("terminates", "det-ratio-9")]
     page = report.render_report(street, entries, title="t-funnel report")
     return SimpleNamespace(street=street, entries=entries, page=page,
                            walk=report.walks_of(entries)[0].walk)
@@ -295,7 +295,7 @@ def test_tables_are_exact(funnel):
 
 def test_no_walk_draws_the_street():
     street = _street("l-pocket")  # not a street: no walk is decided
-    entries = [(c, claims.WalkParams(), claims.decide(street, c)) for c in
+    entries = [(c, claims.WalkParams(), registry.decide(street, c)) for c in
                ("street-check", "terminates")]
     assert entries[1][2].walk is None
     page = report.render_report(street, entries, title="l-pocket")

@@ -10,9 +10,10 @@ from dataclasses import replace
 import pytest
 
 from exactstreet.checker import check
-from exactstreet.claims import WalkParams, decide
+from exactstreet.claims import WalkParams
 from exactstreet.errors import InputError
 from exactstreet.numbers.rational import Q
+from exactstreet.registry import decide
 from exactstreet.search import (
     CheckpointError,
     Disk,

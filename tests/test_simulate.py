@@ -8,7 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as hst
 from profiles import n_examples
 
-from exactstreet.claims import compare_with_randomized_bound, walk_verdicts
+from exactstreet.claims import walk_verdicts
+from exactstreet.claims.verdicts import compare_with_randomized_bound
 from exactstreet.geometry.polygon import Polygon
 from exactstreet.numbers.algebraic import sign, sqrt
 from exactstreet.numbers.rational import Q
@@ -229,7 +230,8 @@ def test_staircase_mirror_walks_alike():
 def test_staircases_rules_never_more_funnels_than_restart(inst, unit, randomized):
     # on every drawn staircase (either side) both variants reach t, the paper's rule keeps t
     # behind g_l or g_r (oracle start) and starts no more funnels than restart-on-arrival
-    from exactstreet.claims import WalkParams, recorded_walk, target_behind
+    from exactstreet.claims import WalkParams, recorded_walk
+    from exactstreet.claims.verdicts import target_behind
 
     S = inst.street()
     out = {}

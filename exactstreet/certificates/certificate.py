@@ -34,7 +34,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 from typing import Any
 
-from ..claims import Decision, WalkParams
+from ..claims.walks import Decision, WalkParams
 from ..errors import InputError
 from ..files import strict_json_loads
 from ..numbers.algebraic import enclosure, is_real, orientation, to_decimal
@@ -315,21 +315,16 @@ def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
     """The walk of one decided box, written as constructions in the step factors ``m_k``.
 
     The walk is run again over the whole box exactly as the expectation runs it
-    (:func:`exactstreet.expectation._walk_box`: the paper's policy with placeholder ``eps`` per
-    funnel, the world :class:`~exactstreet.expectation._ParamWorld` that walks a stage of
+    (:func:`exactstreet.expectation.walk.walk_box`: the paper's policy with placeholder ``eps`` per
+    funnel, the world :class:`~exactstreet.expectation.walk.ParamWorld` that walks a stage of
     funnel ``k`` as ``a_i u m_k``), keeping each command and the policy's funnel stage.
     Raises :class:`~exactstreet.errors.InputError` when the box's walk no longer decides (the
     expectation changed under the certificate)."""
-    from .. import expectation as ex
+    from ..expectation.enclosures import PLACEHOLDER as placeholder
+    from ..expectation.walk import ParamWorld as world_cls
     from ..numbers.algebraic import PieceContext, SplitNeeded, param, substitute
     from ..policies import FunnelStrategy
 
-    world_cls = getattr(ex, "_ParamWorld", None)
-    placeholder = getattr(ex, "_PLACEHOLDER", None)
-    if world_cls is None or placeholder is None:
-        raise InputError("exactstreet.expectation no longer exposes its parametric world "
-                         "(_ParamWorld, _PLACEHOLDER): the expectation cannot be certified",
-                         field="claim")
     ms = [param(f"m{k + 1}", a, b) for k, (a, b) in enumerate(zip(box.lo, box.hi,
                                                                   strict=True))]
     schedule = [(Fraction(k + 1, placeholder), c) for k, c in enumerate(box.coins)]
@@ -416,7 +411,7 @@ def _expectation_json(street: Any, params: WalkParams, decision: Decision) -> di
     certified expectation")."""
     import flint
 
-    from ..expectation import PREC
+    from ..expectation.enclosures import PREC
     from ..geometry.shortest_path import shortest_path
 
     e = _expectation_for(street, params, decision)
@@ -479,7 +474,7 @@ def certificate_for(street: Any, entries: Sequence[tuple[str, WalkParams, Decisi
                         "figures": dict(v.figures)},
         }
         if v.status == "refuted":  # informative: whose failure it is (docs/semantics.md)
-            from ..claims import scope_of
+            from ..claims.scope import scope_of
 
             ep = effective_params(claim, params)
             kind, why = scope_of(decision, street=street, reading=ep.reading,

@@ -71,7 +71,7 @@ def survival(vertices: Sequence[tuple[Any, Any]], s: int, t: int,
     perturbation (48 by default)."""
     from ..geometry.polygon import Polygon
     from ..streets.street import Street, decide_street
-    from . import degeneracies, scope_of
+    from .scope import degeneracies, scope_of
 
     out: list[Outcome] = []
     for k, role, m, d, W in perturbations(vertices, s, **kw):

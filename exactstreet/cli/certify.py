@@ -40,18 +40,12 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from ..claims import (
-    CLAIMS,
-    Decision,
-    Verdict,
-    WalkParams,
-    check_claim_id,
-    decide,
-    rand_ratio,
-)
+from ..claims.verdicts import CLAIMS, Verdict, check_claim_id, rand_ratio
+from ..claims.walks import Decision, WalkParams
 from ..errors import InputError, UndecidedError
 from ..files import DEFAULT_OUTPUT_DIR, check_output_path
 from ..numbers.rational import parse_rational
+from ..registry import decide
 from ..streets.examples import DEFAULT
 from ..streets.formats import FORMATS, StreetInput
 from .common import (
@@ -281,7 +275,7 @@ def _table(entries: list[tuple[str, WalkParams, Decision]],
             text += f" (ratio {v.figures['ratio']})"
         if v.status == "refuted" and claim != "street-check":
             from ..certificates.certificate import effective_params
-            from ..claims import scope_of
+            from ..claims.scope import scope_of
 
             ep = effective_params(claim, params)
             text += f" [{scope_of(d, street=None, reading=ep.reading, arrival=ep.arrival)[0]}]"

@@ -129,7 +129,9 @@ def _rat(q: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..expectation import decimal_down, decimal_up, expected_ratio, monte_carlo
+    from ..expectation.crosscheck import monte_carlo
+    from ..expectation.enclosures import decimal_down, decimal_up
+    from ..expectation.runs import expected_ratio
     from ..streets.street import decide_street
 
     tol = parse_tol(args.tol)
@@ -277,7 +279,8 @@ def write_plot(e: Any, path: str) -> None:
     except ImportError:
         raise InputError("--plot needs matplotlib (pip install 'exactstreet[report]')",
                          field="plot") from None
-    from ..expectation import curve_points, decimal_down, decimal_up
+    from ..expectation.boxes import curve_points
+    from ..expectation.enclosures import decimal_down, decimal_up
 
     pts = curve_points(e)
     fig, ax = plt.subplots(figsize=(7, 4))

@@ -228,7 +228,7 @@ def _point_text(p: Any) -> str:
 
 
 def _verdicts(walk: Any, opts: WalkOptions) -> list[Any]:
-    from ..claims import walk_verdicts
+    from ..claims.verdicts import walk_verdicts
 
     return walk_verdicts(walk, reading=opts.reading, randomized=opts.randomized)
 

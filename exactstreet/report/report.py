@@ -45,7 +45,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, NamedTuple
 
-from ..claims import CLAIMS, Decision, WalkParams
+from ..claims.verdicts import CLAIMS
+from ..claims.walks import Decision, WalkParams
 from ..numbers.algebraic import is_real, to_decimal
 from ..numbers.rational import Q, rational_to_str
 from ..robot.sensor import MoveToTarget, MoveToward

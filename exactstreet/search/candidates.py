@@ -42,7 +42,7 @@ import random
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-from ..claims import Decision, WalkParams
+from ..claims.walks import Decision, WalkParams
 from ..errors import InputError
 from ..geometry.polygon import Polygon
 from ..numbers.rational import Q

@@ -29,7 +29,7 @@ from dataclasses import replace
 from math import gcd
 from typing import Any
 
-from ..claims import WalkParams
+from ..claims.walks import WalkParams
 from ..numbers.rational import Q
 from ..streets.builders import StreetInstance
 from .candidates import params_to_json

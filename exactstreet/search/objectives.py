@@ -35,20 +35,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..claims import (
-    CLAIMS,
-    Decision,
-    Verdict,
-    WalkParams,
-    decide,
-    det_ratio_additive,
-    funnel_runs,
-    ratio_at_most,
-    recorded_walk,
-)
+from ..claims.corrected import det_ratio_additive
+from ..claims.funnels import funnel_runs
+from ..claims.verdicts import CLAIMS, Verdict, ratio_at_most
+from ..claims.walks import Decision, WalkParams, recorded_walk
 from ..errors import InputError, UndecidedError
 from ..numbers.algebraic import enclosure, sign, to_decimal
 from ..numbers.rational import Q
+from ..registry import decide
 from ..streets.street import decide_street
 
 __all__ = ["CLIMB_FROM", "MIN_SCALE", "OBJECTIVES", "SEARCH_CLAIMS", "Objective", "better",

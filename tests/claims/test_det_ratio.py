@@ -13,8 +13,9 @@ proofs/derivations/line_search.py).  The corrected statements, each its own prop
 import pytest
 from hypothesis import example, given
 
-from exactstreet.claims import WalkParams, decide, det_ratio_additive
+from exactstreet.claims import WalkParams, det_ratio_additive
 from exactstreet.numbers.algebraic import sign
+from exactstreet.registry import decide
 
 from ._common import budget, load_instance, walk_streets
 from .funnels import t_funnel, t_funnels

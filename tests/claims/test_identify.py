@@ -12,8 +12,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet.claims import Verdict, decide
+from exactstreet.claims import Verdict
 from exactstreet.numbers.algebraic import sign
+from exactstreet.registry import decide
 
 from ._common import budget, load_instance, walk_streets
 

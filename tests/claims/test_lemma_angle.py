@@ -11,7 +11,8 @@ Two exact forms (exactstreet.claims):
 import pytest
 from hypothesis import given
 
-from exactstreet.claims import decide, lemma_angle_family
+from exactstreet.claims import lemma_angle_family
+from exactstreet.registry import decide
 
 from ._common import budget, walk_streets
 from .funnels import symmetric_t_funnels

@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet.claims import WalkParams, decide
+from exactstreet.claims import WalkParams
+from exactstreet.registry import decide
 
 from ._common import budget, walk_streets
 
@@ -40,6 +41,6 @@ def test_the_check_catches_hidden_memory():
             return super().step(obs)
 
     inst, _ = load_instance("det-ratio-9-t-funnel-small")
-    rec = claims._Recorder(lambda: Leaky("oracle"), True)
+    rec = claims.Recorder(lambda: Leaky("oracle"), True)
     simulate(inst.street(), rec, oracle=True)
     assert rec.mismatch is not None and "steps_seen" in rec.mismatch

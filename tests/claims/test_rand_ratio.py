@@ -19,18 +19,15 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet.claims import (
+from exactstreet.claims import Decision, Verdict, WalkParams, walk_for
+from exactstreet.claims.verdicts import (
     RANDOMIZED_BOUND_TEXT,
-    Decision,
-    Verdict,
-    WalkParams,
     compare_with_randomized_bound,
-    decide,
     rand_ratio,
-    walk_for,
 )
 from exactstreet.numbers.algebraic import sign, to_decimal
 from exactstreet.numbers.rational import Q, parse_rational
+from exactstreet.registry import decide
 from exactstreet.testing import corridors, zigzag_funnels
 
 from ._common import DEEP, budget, load_instance, walk_streets

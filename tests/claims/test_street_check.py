@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet.claims import decide
+from exactstreet.registry import decide
 from exactstreet.testing import degenerate_streets, non_streets, random_streets
 
 from ._common import budget

@@ -14,7 +14,8 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from exactstreet.claims import WalkParams, decide
+from exactstreet.claims import WalkParams
+from exactstreet.registry import decide
 from exactstreet.testing import instance_from_json
 
 from ._common import budget, load_instance, walk_streets

@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet.claims import WalkParams, decide
+from exactstreet.claims import WalkParams
+from exactstreet.registry import decide
 
 from ._common import budget, walk_streets
 

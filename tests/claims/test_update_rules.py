@@ -13,7 +13,7 @@ test_target_behind.py.
 import pytest
 from hypothesis import example, given
 
-from exactstreet.claims import decide
+from exactstreet.registry import decide
 from exactstreet.testing import instance_from_json
 
 from ._common import budget, load_instance, walk_streets

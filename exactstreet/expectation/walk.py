@@ -1,0 +1,187 @@
+"""The parametric walk: one exact walk for a whole box of draws (docs/expect.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from fractions import Fraction
+from typing import Any, Literal
+
+from ..errors import InputError, UndecidedError
+from ..numbers.algebraic import (
+    PieceContext,
+    Side,
+    SideUndecided,
+    depends_on_parameters,
+    param,
+    parameters,
+    sign_if_constant,
+    substitute,
+)
+from ..policies import FunnelStrategy
+from ..policies.strategy import LostTarget
+from ..robot.sensor import MoveToward
+from ..robot.world import World
+from ..streets.street import Street
+from .boxes import Box
+from .enclosures import PLACEHOLDER
+
+# -- the parametric walk -----------------------------------------------------------------------
+
+
+class ParamWorld(World):
+    """The world with the step factor of funnel ``k`` replaced by the parameter ``m_k``: a stage
+    command carrying the placeholder ``eps`` of funnel ``k`` walks ``length * unit * m_k``."""
+
+    factors: dict[Fraction, Any]
+    #: Readings and truths taken at a point moved to its box centre (a count for reports).
+    centred: int = 0
+
+    def _cell_point(self, p: Any) -> Any:
+        """``p`` at the box centre when ``p(m)`` lies, for every ``m`` of the box, off every
+        line through two vertices of the polygon; else ``None``.
+
+        Then ``p(m)`` traces a continuous path inside one open cell of the arrangement of
+        those lines, on which the combinatorial visibility — which vertices are seen, which
+        are gaps with which labels in which angular order, whether ``t`` is seen — is constant
+        (docs/expect.md, "readings"), so the reading at the centre is the reading for every
+        ``m``: the walk's branches inside the sensor's sweep, which depend on where in the cell
+        the point is, cannot split the box any more."""
+        if not any(depends_on_parameters(c) for c in p):
+            return None
+        V = self.street.polygon.vertices
+        px, py = p
+        ctx = PieceContext._active
+        side = ctx.side if ctx is not None and ctx.pivot is not None else None
+        for i in range(len(V)):
+            for j in range(i + 1, len(V)):
+                (ax, ay), (bx, by) = V[i], V[j]
+                o = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+                # a sign proved constant over the box by balls alone (no split, no fork)
+                if sign_if_constant(o):
+                    continue
+                # on a side of a transition the point crosses a line through two vertices
+                # at m*, not on the side: the side rule proves the sign on the open side
+                # (that orientation has a low degree, unlike the sweep's slope comparisons
+                # at the point, which all have a pole at m*)
+                if side is None or parameters(o) != (side.param,) or not _side_sign(o, side,
+                                                                                     ctx.pivot):
+                    return None
+        # the centre of the part of the box the walk describes (a side's rational part)
+        zones = getattr(self, "zones", {})
+        centre = [(m, sum(zones.get(m._q.ident, (m._q.lo, m._q.hi))) / 2)
+                  for m in self.factors.values()]
+        self.centred += 1
+        return (substitute(p[0], centre), substitute(p[1], centre))
+
+    def _read(self, p: Any) -> Any:
+        q = self._cell_point(p)
+        if q is None:
+            return super()._read(p)
+        return replace(super()._read(q), point=p)
+
+    def truth(self, at: Any = None) -> Any:
+        q = None if at is None else self._cell_point(at)
+        return super().truth(at if q is None else q)
+
+    def execute(self, cmd: Any) -> Any:
+        f = self.factors.get(cmd.eps) if isinstance(cmd, MoveToward) else None
+        if f is None or cmd.resume or cmd.length is None:
+            # a resumed stage walks the world's exact remainder, already in terms of m_k
+            return super().execute(cmd)
+        base = self.unit
+        self.unit = base * f
+        try:
+            return super().execute(replace(cmd, eps=Fraction(0), factor=None))
+        finally:
+            self.unit = base
+
+
+#: The form degree cap of the side rule in the reading cell test: an orientation of the point
+#: with two vertices has a low degree; a larger form means an expensive proof (minutes on
+#: funnel-split) for a shortcut the parametric reading can do without.
+_CELL_FORM_DEGREE = 16
+
+
+def _side_sign(x: Any, side: Side, pivot: Any) -> int:
+    """The sign of ``x`` on the open side by the side rule, 0 when it is not proved."""
+    from ..numbers.algebraic import _decide_side
+
+    try:
+        return _decide_side(x, side, pivot, _CELL_FORM_DEGREE)
+    except (SideUndecided, UndecidedError):
+        return 0
+
+
+class NeedFunnel(Exception):  # noqa: N818 - a request to the subdivision loop
+    pass
+
+
+class Inconsistent(Exception):  # noqa: N818 - a fork branch no draw follows (premise P)
+    pass
+
+
+@dataclass
+class Run:
+    outcome: Literal["reached", "undecided"]
+    ratio: Any = None
+    params: tuple[Any, ...] = ()
+    detail: str = ""
+
+
+def walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_moves: int,
+              extra: tuple[tuple[int, Any], ...] = (), *, arrival: str = "rules") -> Run:
+    """One walk over the whole box (``extra``: further funnels as full-range parameters, used
+    by fork branches).  Raises SplitNeeded / ForkNeeded / NeedFunnel."""
+    ms: list[Any] = [param(f"m{k + 1}", a, b)
+                     for k, (a, b) in enumerate(zip(box.lo, box.hi, strict=True))]
+    coins = list(box.coins)
+    for coin, m in extra:
+        coins.append(coin)
+        ms.append(m)
+    zones: dict[int, tuple[Any, Any]] = {}
+    if box.cut is not None:
+        # a one-sided walk: the pivot takes the side's sign, later signs of the cut factor
+        # alone go to the side rule (algebraic._decide_side)
+        c = box.cut
+        ctx = PieceContext._active
+        if ctx is None:
+            raise RuntimeError("a one-sided walk needs an active PieceContext")
+        ctx.side = Side(ms[c.k], c.s, c.alpha, c.beta, c.mu)
+        # a forked one-sided walk (_forked on a side) appends its branch's choices
+        if c.pivot_sign not in (-1, 1):
+            raise RuntimeError("a cut without the pivot's sign on its side")
+        ctx.fork, ctx.choices = True, (c.pivot_sign,) + (ctx.choices if ctx.side_fork else ())
+        zones[ms[c.k]._q.ident] = c.zone(box.lo[c.k], box.hi[c.k])
+    schedule = [(Fraction(k + 1, PLACEHOLDER), coins[k]) for k in range(len(coins))]
+    policy = FunnelStrategy(reading, randomized=True, schedule=schedule,
+                            arrival=arrival)  # type: ignore[arg-type]
+    world = ParamWorld(street, unit=unit, oracle=reading == "oracle",
+                        record_truth=reading == "oracle")
+    world.factors = {e: m for (e, _), m in zip(schedule, ms, strict=True)}
+    world.zones = zones
+    try:
+        obs = world.observe()
+        cmd = policy.start(obs)
+        for _ in range(max_moves):
+            obs = world.execute(cmd)
+            if world.at_target():
+                break
+            cmd = policy.step(obs)
+        else:
+            return Run("undecided", detail=f"t not reached within {max_moves} moves")
+    except InputError as exc:
+        if exc.field == "schedule":
+            raise NeedFunnel() from None
+        raise
+    except LostTarget as exc:
+        return Run("undecided", detail=f"the robot is lost: {exc}")
+    except UndecidedError as exc:
+        return Run("undecided", detail=f"undecided predicate: {exc}")
+    odd = world.unexplained()
+    if odd:
+        ctx = PieceContext._active
+        if ctx is not None and ctx.forked and (ctx.side is None or ctx.used > 1):
+            raise Inconsistent(f"a change no critical line explains ({odd[0].kind})")
+        return Run("undecided", detail=f"a change no critical line explains ({odd[0].kind})")
+    return Run("reached", world.path_length() / sp, tuple(ms))
