@@ -368,7 +368,7 @@ def test_interval_square_roots_decide_signs():
 
 def test_a_true_zero_is_undecided_not_guessed():
     r2 = checker.sqrt(Fraction(2))
-    with pytest.raises(checker._Undecided):
+    with pytest.raises(checker.CheckUndecided):
         checker.sign(r2 * r2 - 2)
 
 
@@ -399,7 +399,7 @@ def test_simplicity(verts, ok):
     if ok:
         checker.check_simple(vs, "v")
     else:
-        with pytest.raises(checker._Fail):
+        with pytest.raises(checker.CheckFailed):
             checker.check_simple(vs, "v")
 
 
@@ -414,7 +414,7 @@ def test_segment_inside_on_a_notch():
         checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                checker.Pt(*map(Fraction, b)), "s")
     for a, b in outside:
-        with pytest.raises(checker._Fail):
+        with pytest.raises(checker.CheckFailed):
             checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                    checker.Pt(*map(Fraction, b)), "s")
 
@@ -425,14 +425,17 @@ def test_loads_refuses_floats():
 
 
 def check_alone(tmp_path, cert):
-    """checker.py alone on ``cert``, in a fresh interpreter (``python -I``): the printed
-    ``valid verdicts imported`` line, where ``imported`` lists the modules of the rest of the
-    package or of gmpy2/flint/numpy/sympy that got loaded (must be none)."""
+    """The checker package alone on ``cert``, in a fresh interpreter (``python -I``), loaded
+    from its folder under another name (so no ``exactstreet`` package is imported around it):
+    the printed ``valid verdicts imported`` line, where ``imported`` lists the modules of the
+    rest of the package or of gmpy2/flint/numpy/sympy that got loaded (must be none)."""
     path = tmp_path / "c.json"
     path.write_text(json.dumps(cert))
+    init = Path(checker.__file__)
     code = (
         "import sys, importlib.util\n"
-        f"spec = importlib.util.spec_from_file_location('chk', {str(checker.__file__)!r})\n"
+        f"spec = importlib.util.spec_from_file_location('chk', {str(init)!r}, "
+        f"submodule_search_locations=[{str(init.parent)!r}])\n"
         "m = importlib.util.module_from_spec(spec); sys.modules['chk'] = m\n"
         "spec.loader.exec_module(m)\n"
         f"r = m.check_file({str(path)!r})\n"
@@ -601,7 +604,7 @@ def _consistent_shortest(cert, vertices):
     verdict recomputed for it (no check that it lies in P)."""
     c = copy.deepcopy(cert)
     P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
-    S = checker._sum([checker.dist(P.pts[a], P.pts[b])
+    S = checker.exact_sum([checker.dist(P.pts[a], P.pts[b])
                       for a, b in zip(vertices, vertices[1:], strict=False)])
     s_lo, s_hi = checker.enclosure(S, 80)
     pad = Fraction(1, 1 << 80)

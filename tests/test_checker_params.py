@@ -182,7 +182,7 @@ def test_seeded_draws_replay_the_strategy():
 
     pol = FunnelStrategy("oracle", randomized=True, seed=11)
     mine = [pol._fresh() for _ in range(4)]
-    theirs = checker._seeded_draws(11, 4)
+    theirs = checker.seeded_draws(11, 4)
     assert [(f.factor, f.first) for f in mine] == \
         [(m, "right" if x == 1 else "left") for m, x in theirs]
     assert all(Fraction(1) <= m < 2 for m, _ in theirs)
@@ -396,24 +396,24 @@ def test_a_stage_record_that_is_not_an_object(lopsided):
 
 def test_funnel_draws_follow_the_parameters():
     det = checker.Params("deterministic", "oracle", Fraction(1), None, "left", None, 200, None)
-    ms, sides, why = checker._funnel_draws(det, 3)
+    ms, sides, why = checker.funnel_draws(det, 3)
     assert ms == [1, 1, 1] and sides == ["left"] * 3 and why == "params.first"
     eps = checker.Params("randomized", "oracle", Fraction(1), Fraction(1, 2), "right", None, 200,
                          None)
-    ms, sides, _ = checker._funnel_draws(eps, 2)
+    ms, sides, _ = checker.funnel_draws(eps, 2)
     lo, hi = checker.enclosure(ms[0], 60)
     assert abs(lo - Fraction(14142135623730950488, 10**19)) < Fraction(1, 10**18)
     assert lo * lo < 2 < hi * hi and sides == ["right", "right"]
     seeded = checker.Params("randomized", "oracle", Fraction(1), None, "right", None, 200, None)
-    ms, sides, why = checker._funnel_draws(seeded, 2)
-    assert (ms, sides) == ([m for m, _ in checker._seeded_draws(0, 2)],
-                           ["right" if x else "left" for _, x in checker._seeded_draws(0, 2)])
+    ms, sides, why = checker.funnel_draws(seeded, 2)
+    assert (ms, sides) == ([m for m, _ in checker.seeded_draws(0, 2)],
+                           ["right" if x else "left" for _, x in checker.seeded_draws(0, 2)])
     assert why == "the seed's coin"
 
 
 def test_two_to_a_rational_power():
     for eps, want in ((Fraction(0), Fraction(1)), (Fraction(5, 2), None), (Fraction(3, 4), None)):
-        got = checker._two_to(eps)
+        got = checker.two_to(eps)
         lo, hi = checker.enclosure(got, 80)
         x = (lo + hi) / 2
         # x^(den) = 2^(num), to 20 digits
