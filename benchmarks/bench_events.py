@@ -40,8 +40,8 @@ import time
 from exactstreet.geometry import filters
 from exactstreet.geometry.critical import critical_lines
 from exactstreet.geometry.visibility import is_visible
-from exactstreet.numbers import algebraic
 from exactstreet.numbers.algebraic import point_toward
+from exactstreet.numbers.algebraic import real as algebraic_real
 from exactstreet.numbers.rational import Q
 from exactstreet.robot.gaps import sense_gaps
 from exactstreet.robot.world import World
@@ -51,14 +51,14 @@ ROUTES: collections.Counter[str] = collections.Counter()
 
 
 def _count_routes() -> None:
-    inner = algebraic._decide
+    inner = algebraic_real.SIGN_DECISION[0]
 
-    def counted(x, routes=algebraic._ROUTES):  # type: ignore[no-untyped-def]
+    def counted(x, routes=algebraic_real.ROUTES):  # type: ignore[no-untyped-def]
         d = inner(x, routes)
         ROUTES[d.route if d.route != "ball" else f"ball@{d.precision}"] += 1
         return d
 
-    algebraic._decide = counted  # type: ignore[assignment]
+    algebraic_real.SIGN_DECISION[0] = counted
 
 
 def _next_vertex(P, p, s, t):  # type: ignore[no-untyped-def]

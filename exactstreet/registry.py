@@ -2,8 +2,8 @@
 
 Based on: docs/design.md §3 (one entry point per claim id).  The claims read off one walk are
 decided here from :mod:`exactstreet.claims.verdicts`; the others by the decider this table names:
-``memoryless`` (:mod:`exactstreet.claims.memoryless`), ``lemma-angle``
-(:mod:`exactstreet.claims.lemma_angle`) and ``rand-ratio-5.33``, the certified expectation
+``memoryless`` (:mod:`exactstreet.claims.memory`), ``lemma-angle``
+(:mod:`exactstreet.claims.funnel_angle`) and ``rand-ratio-5.33``, the certified expectation
 (:mod:`exactstreet.expectation`).  This module sits above both packages, so neither needs the
 other to register itself: the table is the one place that knows every claim.
 """
@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from .claims.lemma_angle import lemma_angle
-from .claims.memoryless import memoryless
+from .claims.funnel_angle import lemma_angle
+from .claims.memory import memoryless
 from .claims.verdicts import (
     CLAIMS,
     Verdict,

@@ -21,6 +21,7 @@ from exactstreet.numbers.algebraic import (
     Real,
     crossing_parameter,
     decide_sign,
+    decision,
     distance,
     enclosure,
     exact_sum,
@@ -30,6 +31,7 @@ from exactstreet.numbers.algebraic import (
     point_toward,
     pow2,
     root,
+    routes,
     separation_bits,
     sign,
     sqrt,
@@ -136,7 +138,7 @@ def test_exact_zeros_by_default_routes(name):
 
 @pytest.mark.parametrize("name", list(EXACT_ZEROS))
 def test_exact_zeros_by_the_sympy_route(name, monkeypatch):
-    monkeypatch.setattr(algebraic, "SYMPY_MAX_DEGREE", 64)
+    monkeypatch.setattr(routes, "SYMPY_MAX_DEGREE", 64)
     assert decide_sign(EXACT_ZEROS[name](), routes=("sympy",)) == (0, "sympy", 64)
 
 
@@ -438,8 +440,9 @@ def test_undecided_is_reported_not_guessed(monkeypatch):
     q = point_toward(p, (7, 3), Q(2))
     zero = distance(p, q) - 2  # exactly zero; its bound needs about 10,700 bits
     assert separation_bits(zero) > 4096
-    monkeypatch.setattr(algebraic, "MAX_PRECISION", 4096)
-    monkeypatch.setattr(algebraic, "SYMPY_MAX_DEGREE", 1)
+    monkeypatch.setattr(decision, "MAX_PRECISION", 4096)  # the balls' budget
+    monkeypatch.setattr(routes, "MAX_PRECISION", 4096)  # the sympy route's cross-check
+    monkeypatch.setattr(routes, "SYMPY_MAX_DEGREE", 1)
     with pytest.raises(UndecidedError, match=r"nodes, \d+ distinct radicals"):
         sign(zero)
     monkeypatch.undo()
@@ -574,10 +577,10 @@ def test_formal_route_reduces_radicals_and_falls_through_on_dependent_atoms():
 
 def test_formal_route_gives_up_beyond_its_budget(monkeypatch):
     p, v = _chained_position(3), (Q(11), Q(-2))
-    monkeypatch.setattr(algebraic, "FORMAL_MAX_WORK", 50)
+    monkeypatch.setattr(routes, "FORMAL_MAX_WORK", 50)
     algebraic.clear_zero_cache()
     l1, l2 = _two_crossings(p, v)
-    assert algebraic._formal_fraction(l1 - l2) is None
+    assert routes._formal_fraction(l1 - l2) is None
     # ... and the decision falls through to the bound (10,095 bits, within the budget)
     assert decide_sign(l1 - l2) == (0, "bound", 16384)
     algebraic.clear_zero_cache()
@@ -607,5 +610,5 @@ def test_formal_zero_is_sound_on_random_differences(a, b):
     # whenever the expansion claims zero, sympy agrees
     (x, sx), (y, sy) = a, b
     e = x * y - y * x + x - y
-    if is_real(e) and algebraic._formal_zero(e):
+    if is_real(e) and routes.formal_zero(e):
         assert sympy_sign(sx - sy) == 0

@@ -34,7 +34,6 @@ from exactstreet.numbers.algebraic import (
     Side,
     SideUndecided,
     SplitNeeded,
-    _decide_side,
     exact_root,
     param,
     sign_if_constant,
@@ -43,6 +42,7 @@ from exactstreet.numbers.algebraic import (
     taylor,
     zero_count_bound,
 )
+from exactstreet.numbers.algebraic.piece_sign import decide_side
 from exactstreet.numbers.rational import Q
 from exactstreet.policies import FunnelStrategy
 from exactstreet.robot.simulate import simulate
@@ -144,16 +144,16 @@ def test_side_rule_signs_at_an_exact_transition():
     for s in (-1, 1):
         m, side = _sqrt2_side(s)
         # vanishes at m* = sqrt 2 exactly: the sign of the side times that of the derivative
-        assert _decide_side((m - sqrt(2)) * (m + 3), side) == s
+        assert decide_side((m - sqrt(2)) * (m + 3), side) == s
         # a pole at m*: the rational form's numerator and denominator are signed separately
         # (building the quotient decides its divisor by the side rule: the context)
         with PieceContext(side=side):
             x = 1 / (m - sqrt(2)) + 3 * s  # no root on the side: 1/(m - sqrt 2) has sign s
-        assert _decide_side(x, side) == s
+        assert decide_side(x, side) == s
     m, side = _sqrt2_side(-1)
     # a second root inside the side (5/4 < sqrt 2): not decided
     with pytest.raises(SideUndecided):
-        _decide_side(m - Q(5, 4), side)
+        decide_side(m - Q(5, 4), side)
 
 
 def test_quotient_of_two_copies_of_one_parametric_expression_is_one():
@@ -211,17 +211,17 @@ def test_cleared_rule_signs_a_pole_at_an_inexact_transition():
     with PieceContext(side=side, choices=(-1,)):
         assert (m - sqrt(2)).sign() == -1  # the pivot: the divisor below takes its sign
         x = 1 / (m - sqrt(2)) - 3
-    assert _decide_side(x, side) == -1
+    assert decide_side(x, side) == -1
     up = Side(m, 1, Q(1414213, 10**6), Q(1414214, 10**6), None)
     with PieceContext(side=up, choices=(1,)):
         assert (m - sqrt(2)).sign() == 1
         y = 1 / (m - sqrt(2)) + 3
         # a numerator that vanishes at m* as well: the cleared rule does not decide it
         z = (m - sqrt(2)) * (m - 1) / (m - sqrt(2)) - Q(2, 5)
-    assert _decide_side(y, up) == 1
-    from exactstreet.numbers.algebraic import _side_sign_cleared
+    assert decide_side(y, up) == 1
+    from exactstreet.numbers.algebraic.sides import side_sign_cleared
 
-    assert _side_sign_cleared(z, up) is None
+    assert side_sign_cleared(z, up) is None
 
 
 def test_exact_root_of_an_affine_pivot():
@@ -372,23 +372,23 @@ def test_radical_transition_decided_by_a_norm_rule(monkeypatch, rule):
     # and a derivative ball containing 0, so only a norm rule decides it: the integer norm rule
     # (tried first), or with it switched off the deflated norm rule.  Both sides' ratio balls
     # must contain the exact walks' ratios at rational points of the side.
-    from exactstreet.numbers import algebraic
+    from exactstreet.numbers.algebraic import piece_sign, radical
 
     calls = []
     if rule == "deflated norm":
-        monkeypatch.setattr(algebraic, "_side_sign_norm", lambda *a: None)
-        real = algebraic._side_sign_deflated
-        monkeypatch.setattr(algebraic, "_side_sign_deflated",
+        monkeypatch.setattr(piece_sign, "side_sign_norm", lambda *a: None)
+        real = radical._side_sign_deflated
+        monkeypatch.setattr(radical, "_side_sign_deflated",
                             lambda *a: calls.append(1) or real(*a))
     else:
-        real_norm = algebraic._side_sign_norm
+        real_norm = piece_sign.side_sign_norm
 
         def norm(*a):
             got = real_norm(*a)
             calls.append(got)
             return got
 
-        monkeypatch.setattr(algebraic, "_side_sign_norm", norm)
+        monkeypatch.setattr(piece_sign, "side_sign_norm", norm)
     street, box, out = _narrow_transition("funnel", 0, 1153047266)
     assert any(c is not None for c in calls), f"the {rule} rule decided nothing: not covered"
     assert all(p.box.cut.mu is None and p.box.cut.alpha < p.box.cut.beta for p in out)
@@ -402,7 +402,7 @@ def test_polynomial_range_taylor_form_is_sound_and_tight():
     # the interval lies in the ball; a sign change inside is never excluded.
     from math import comb
 
-    from exactstreet.numbers.algebraic import _poly_range
+    from exactstreet.numbers.algebraic.radical import _poly_range
 
     a, d, r = Q(13, 10), Q(1, 10**9), Q(1, 1 << 10)
     coeffs = [comb(20, k) * (-a) ** (20 - k) for k in range(21)]
@@ -428,7 +428,9 @@ def test_polynomial_range_taylor_form_is_sound_and_tight():
 
 
 def test_formal_zero_with_parameters_as_free_atoms():
-    from exactstreet.numbers.algebraic import _formal_zero, _formally_zero, decide_sign
+    from exactstreet.numbers.algebraic import decide_sign
+    from exactstreet.numbers.algebraic.pieces import formally_zero
+    from exactstreet.numbers.algebraic.routes import formal_zero
 
     m = param("m", 1, 2)
     # a nested radical of m over a radical constant: zero only through y^2 = radicand, which
@@ -436,8 +438,8 @@ def test_formal_zero_with_parameters_as_free_atoms():
     c = m / sqrt(26) + 1
     y = sqrt(c * c + (4 - 5 * m / sqrt(26)) ** 2)
     x = (y * y - c * c) * 3 / (c + 2) - 3 * (4 - 5 * m / sqrt(26)) ** 2 / (c + 2)
-    assert not _formally_zero(x)
-    assert _formal_zero(x, params=True)
+    assert not formally_zero(x)
+    assert formal_zero(x, params=True)
     with PieceContext(fork=False):
         # the integer elimination degenerates on it (a resultant is 0), so the grid with the
         # norm's zero bound proves it first (session 6); the formal route, asserted above,
@@ -445,7 +447,7 @@ def test_formal_zero_with_parameters_as_free_atoms():
         got = decide_sign(x)
         assert got.sign == 0 and got.route in ("zero-grid", "zero-formal")
     # not identically zero: the expansion proves nothing, the sign is decided otherwise
-    assert not _formal_zero(y * y - c * c, params=True)
+    assert not formal_zero(y * y - c * c, params=True)
     with pytest.raises(SplitNeeded):
         (y - 2 * m).sign()
 

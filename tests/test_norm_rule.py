@@ -1,4 +1,4 @@
-"""The integer norm rule of one-sided walks (algebraic._side_sign_norm, docs/expect.md section 5):
+"""The integer norm rule of one-sided walks (algebraic.side_sign_norm, docs/expect.md section 5):
 a later sign that vanishes at an irrational transition m* together with the pivot, with several
 radicals of the parameter, is signed on each side; a sign with another root on the side is not.
 References: exact signs at rational points of the side (slow and obviously correct), and, for
@@ -13,22 +13,24 @@ from hypothesis import strategies as st
 from profiles import n_examples
 
 from exactstreet.numbers.algebraic import (
-    _DEGENERATE,
     PieceContext,
     Side,
     SideUndecided,
-    _decide_side,
-    _exact_sign_at,
-    _norm_polynomial,
-    _side_sign_norm,
-    _side_sign_radical,
-    _transition_root,
     norm_zero_bound,
     param,
     sqrt,
     substitute,
     zero_count_bound,
 )
+from exactstreet.numbers.algebraic.norm import (
+    DEGENERATE,
+    _norm_polynomial,
+    _transition_root,
+    side_sign_norm,
+)
+from exactstreet.numbers.algebraic.piece_sign import decide_side
+from exactstreet.numbers.algebraic.radical import side_sign_radical
+from exactstreet.numbers.algebraic.sides import exact_sign_at
 from exactstreet.numbers.rational import Q
 
 # the pivot g = sqrt(m) + sqrt(2m + 1) - 3 has its root at m* = 26 - 6 sqrt(17) = 1.26137...
@@ -60,7 +62,7 @@ def _past_the_pivot(s):
 def _reference_sign(x, m, side, count=12):
     """The sign of x at `count` rational points of the side's rational part, all equal."""
     z0, z1 = side.zone
-    signs = {_exact_sign_at(x, m, z0 + (z1 - z0) * Q(k, count)) for k in range(1, count + 1)}
+    signs = {exact_sign_at(x, m, z0 + (z1 - z0) * Q(k, count)) for k in range(1, count + 1)}
     assert len(signs) == 1, signs
     return signs.pop()
 
@@ -81,9 +83,9 @@ def test_a_later_sign_with_three_radicals_vanishing_at_m_star(s):
         h = sqrt(m + 5) - 2  # positive on the box
         # g * h written out, so no product's sign is implied: it vanishes at m* with g
         f = sqrt(m) * h + sqrt(2 * m + 1) * h - 3 * h
-    assert _side_sign_radical(f, side, g) is None  # one radical only: the old rule cannot
-    assert _side_sign_norm(f, side, g) == s
-    assert _decide_side(f, side, g) == s
+    assert side_sign_radical(f, side, g) is None  # one radical only: the old rule cannot
+    assert side_sign_norm(f, side, g) == s
+    assert decide_side(f, side, g) == s
     assert _reference_sign(f, m, side) == s
 
 
@@ -92,9 +94,9 @@ def test_a_second_root_on_the_side_is_not_signed():
         z0, z1 = side.zone
         c = (z0 + z1) / 2  # a root of f strictly inside the side: its sign changes there
         f = (sqrt(m) + sqrt(2 * m + 1)) * (m - c)
-    assert _side_sign_norm(f, side, g) is None
+    assert side_sign_norm(f, side, g) is None
     with pytest.raises(SideUndecided):
-        _decide_side(f, side, g)
+        decide_side(f, side, g)
 
 
 @pytest.mark.parametrize("s", [-1, 1])
@@ -103,7 +105,7 @@ def test_a_root_within_2_to_the_minus_300_of_m_star_is_separated(s):
     # away from f's root); on the side below f changes sign, so it must not be signed
     with _past_the_pivot(s) as (m, side, g):
         f = g + Q(1, 2**300)
-    got = _side_sign_norm(f, side, g)
+    got = side_sign_norm(f, side, g)
     if s == 1:
         assert got == 1 == _reference_sign(f, m, side)
     else:
@@ -137,7 +139,7 @@ def test_the_norm_polynomial_vanishes_at_a_planted_zero(script, k):
     x = _expression(m, script)
     planted = x - substitute(x, [(m, m0)])  # zero at m0, with constant radicals as atoms
     poly = _norm_polynomial(planted, m)
-    if poly is None or poly is _DEGENERATE:  # over the budget, or a resultant 0: no claim
+    if poly is None or poly is DEGENERATE:  # over the budget, or a resultant 0: no claim
         return
     assert poly != 0
     assert flint.fmpq_poly(poly)(flint.fmpq(int(m0.numerator), int(m0.denominator))) == 0
@@ -169,7 +171,7 @@ def _nested_identity(m, depth):
 
 
 def test_identically_zero_proved_by_the_norm_zero_bound():
-    from exactstreet.numbers.algebraic import _identically_zero
+    from exactstreet.numbers.algebraic.piece_sign import _identically_zero
 
     m = param("m", 1, 2)
     x = _nested_identity(m, 16)

@@ -37,7 +37,8 @@ from typing import Any
 from ..claims.walks import Decision, WalkParams
 from ..errors import InputError
 from ..files import strict_json_loads
-from ..numbers.algebraic import enclosure, is_real, orientation, to_decimal
+from ..numbers.algebraic.constructions import orientation
+from ..numbers.algebraic.real import enclosure, is_real, to_decimal
 from ..numbers.rational import Q, rational_to_str
 from ..robot.sensor import MoveToTarget, MoveToward
 from ..robot.world import World
@@ -322,7 +323,8 @@ def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
     expectation changed under the certificate)."""
     from ..expectation.enclosures import PLACEHOLDER as placeholder
     from ..expectation.walk import ParamWorld as world_cls
-    from ..numbers.algebraic import PieceContext, SplitNeeded, param, substitute
+    from ..numbers.algebraic.pieces import PieceContext, substitute
+    from ..numbers.algebraic.real import SplitNeeded, param
     from ..policies import FunnelStrategy
 
     ms = [param(f"m{k + 1}", a, b) for k, (a, b) in enumerate(zip(box.lo, box.hi,

@@ -39,7 +39,7 @@ shortest path of ``k`` vertices; each sign costs O(size of the expression) at ea
 
 from __future__ import annotations
 
-from .check import FORMAT, VERSION, CheckResult, check, check_file, loads, param_report
+from .certificate import FORMAT, VERSION, CheckResult, check, check_file, loads, param_report
 from .expectation import box_probability, ln_enclosure
 from .fields import KNOWN_CLAIMS
 from .geometry import Poly, Pt, check_simple, dist, segment_inside

@@ -11,8 +11,8 @@ where a claim fails are in :data:`CORRECTED` (``det-ratio-9-additive``), kept ap
 paper's ids.  Every comparison with a constant is exact (:mod:`exactstreet.numbers.algebraic`).
 
 The modules: :mod:`.verdicts` (the verdict of one walk per claim, the claim ids),
-:mod:`.walks` (how a claim walks: parameters, the recorded walk), :mod:`.memoryless`,
-:mod:`.funnels`, :mod:`.lemma_angle`, :mod:`.corrected` and :mod:`.scope`.  One claim id is
+:mod:`.walks` (how a claim walks: parameters, the recorded walk), :mod:`.memory` (``memoryless``),
+:mod:`.funnels`, :mod:`.funnel_angle` (``lemma-angle``), :mod:`.corrected` and :mod:`.scope`.  One claim id is
 decided by the explicit table of :mod:`exactstreet.registry` (:func:`exactstreet.registry.decide`),
 which sits above this package and :mod:`exactstreet.expectation`.
 """
@@ -20,9 +20,9 @@ which sits above this package and :mod:`exactstreet.expectation`.
 from __future__ import annotations
 
 from .corrected import CORRECTED, det_ratio_additive
+from .funnel_angle import lemma_angle, lemma_angle_family, opening_angle_cos
 from .funnels import FunnelRun, funnel_runs, line_search_length
-from .lemma_angle import lemma_angle, lemma_angle_family, opening_angle_cos
-from .memoryless import memoryless
+from .memory import memoryless
 from .scope import SCOPES, degeneracies, scope_of
 from .verdicts import (
     CLAIMS,

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..numbers.algebraic import sign, to_decimal
+from ..numbers.algebraic.real import sign, to_decimal
 from .verdicts import Verdict, undecided_verdict
 from .walks import Decision, WalkParams, recorded_walk
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..numbers.algebraic import sign
+from ..numbers.algebraic.real import sign
 from ..robot.simulate import Walk
 from .walks import Recorder, WalkParams
 
@@ -38,7 +38,7 @@ class FunnelRun:
 def funnel_runs(walk: Walk, rec: Recorder, params: WalkParams, /) -> list[FunnelRun]:
     """The funnels of a recorded walk, from the policy's states (which move ran in which
     funnel, and at which stage).  Time O(moves)."""
-    from ..numbers.algebraic import pow2
+    from ..numbers.algebraic.real import pow2
 
     runs: list[FunnelRun] = []
     cur: list[int] = []
@@ -91,6 +91,6 @@ def line_search_length(x: Any, on_first_side: bool, factor: Any, /, *, a1: Any =
 
 
 def point_distance(p: Any, q: Any) -> Any:
-    from ..numbers.algebraic import sqrt
+    from ..numbers.algebraic.real import sqrt
 
     return sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from ..numbers.algebraic import sign, to_decimal
+from ..numbers.algebraic.real import sign, to_decimal
 from ..robot.simulate import Walk
 
 __all__ = [
@@ -129,7 +129,7 @@ def compare_with_randomized_bound(x: Any, /) -> int:
     """
     import flint
 
-    from ..numbers.algebraic import enclosure
+    from ..numbers.algebraic.real import enclosure
 
     def ball(q: Any) -> Any:  # an exact rational as an arb (exact when it is dyadic)
         return flint.arb(flint.fmpq(int(q.numerator), int(q.denominator)))

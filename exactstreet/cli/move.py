@@ -20,7 +20,7 @@ from typing import Any
 from ..errors import InputError
 from ..geometry.polygon import Polygon
 from ..geometry.simplicity import format_point
-from ..numbers.algebraic import is_real, to_decimal
+from ..numbers.algebraic.real import is_real, to_decimal
 from ..numbers.exact_text import canonical
 from ..numbers.rational import parse_rational, rational_to_str
 from ..robot.events import motion_events

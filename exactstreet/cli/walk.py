@@ -37,7 +37,7 @@ from typing import Any
 
 from ..errors import InputError
 from ..geometry.polygon import Polygon
-from ..numbers.algebraic import sign, to_decimal
+from ..numbers.algebraic.real import sign, to_decimal
 from ..numbers.exact_text import canonical, construction_text
 from ..numbers.rational import Q, parse_rational, rational_to_str
 from ..streets.formats import StreetInput, input_vertices

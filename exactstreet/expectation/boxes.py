@@ -12,9 +12,7 @@ import flint
 
 from ..claims.verdicts import RANDOMIZED_BOUND_TEXT, Verdict
 from ..errors import InputError
-from ..numbers.algebraic import (
-    to_decimal,
-)
+from ..numbers.algebraic.real import to_decimal
 from ..numbers.rational import Q
 from ..streets.street import Street
 from .enclosures import (

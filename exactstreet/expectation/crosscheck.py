@@ -48,7 +48,7 @@ def monte_carlo(street: Street, /, *, samples: int = 64, seed: int = 0, reading:
     with seeds ``seed, seed+1, ...``: factor ``2^eps`` and coin per funnel) with the ordinary
     simulator and return the mean with a CLT interval (``z = 3.29``: 99.9 %).  Each ratio is
     exact; the mean uses 2^-60-enclosures of them (that error is added to the interval)."""
-    from ..numbers.algebraic import enclosure
+    from ..numbers.algebraic.real import enclosure
 
     if samples < 2:
         raise InputError("samples must be at least 2", field="samples")

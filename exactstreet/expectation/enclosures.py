@@ -10,9 +10,7 @@ from typing import Any, Literal
 import flint
 
 from ..errors import InputError
-from ..numbers.algebraic import (
-    is_real,
-)
+from ..numbers.algebraic.real import is_real
 from ..numbers.rational import Q
 
 __all__ = [
@@ -134,7 +132,7 @@ def real_to_json(x: Any) -> dict[str, Any] | None:
     """``{"q": "p/q"}`` for a rational, ``{"nodes": [...]}`` for a constant :class:`Real`
     (:func:`~exactstreet.numbers.algebraic.to_dag`), ``None`` for an expression of a parameter (never
     stored)."""
-    from ..numbers.algebraic import to_dag
+    from ..numbers.algebraic.pieces import to_dag
 
     if not is_real(x):
         return {"q": q_text(x)}
@@ -144,7 +142,7 @@ def real_to_json(x: Any) -> dict[str, Any] | None:
 
 def real_from_json(obj: Any, where: str) -> Any:
     """The exact constant of :func:`real_to_json` (InputError for a malformed one)."""
-    from ..numbers.algebraic import Real, root
+    from ..numbers.algebraic.real import Real, root
 
     if isinstance(obj, dict) and "q" in obj:
         return q_field(obj["q"], "q", where)

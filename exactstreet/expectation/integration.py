@@ -9,12 +9,8 @@ from typing import Any
 import flint
 
 from ..errors import UndecidedError
-from ..numbers.algebraic import (
-    SplitNeeded,
-    is_real,
-    substitute,
-    taylor,
-)
+from ..numbers.algebraic.pieces import substitute, taylor
+from ..numbers.algebraic.real import SplitNeeded, is_real
 from ..numbers.rational import Q
 from .boxes import Box, Cut
 from .enclosures import ORDER, PREC, to_arb
@@ -34,13 +30,13 @@ def ratio_range(ratio: Any, ms: tuple[Any, ...], cut: Cut | None = None) -> Any:
         return taylor(ratio, p, (info.lo, info.hi), 1, prec=PREC).coeffs()[0]
     q = ms[cut.k]._q
     j0, j1 = (q.lo, cut.beta) if cut.s < 0 else (cut.alpha, q.hi)
-    from ..numbers.algebraic import _series
+    from ..numbers.algebraic.pieces import taylor_series
 
     with flint.ctx.workprec(PREC):
         ball_j = to_arb(j0).union(to_arb(j1))
         if p is ms[cut.k]:
-            return _series(ratio, {}, p, ball_j, 1, PREC).coeffs()[0]
-        return _series(ratio, {q.ident: ball_j}, p, to_arb(info.lo).union(to_arb(info.hi)), 1,
+            return taylor_series(ratio, {}, p, ball_j, 1, PREC).coeffs()[0]
+        return taylor_series(ratio, {q.ident: ball_j}, p, to_arb(info.lo).union(to_arb(info.hi)), 1,
                        PREC).coeffs()[0]
 
 
@@ -49,7 +45,7 @@ def rational_if_exact(x: Any) -> Any:
     ratio of sums of square roots is often exactly 1), else ``x`` unchanged."""
     if not is_real(x):
         return x
-    from ..numbers.algebraic import enclosure, sign
+    from ..numbers.algebraic.real import enclosure, sign
 
     lo, hi = enclosure(x, 64)
     mid = Fraction((lo + hi) / 2)
@@ -62,7 +58,7 @@ def rational_if_exact(x: Any) -> Any:
 
 
 def exact_ball(x: Any) -> Any:
-    from ..numbers.algebraic import enclosure
+    from ..numbers.algebraic.real import enclosure
 
     lo, hi = enclosure(x, PREC - 8)
     return to_arb(lo).union(to_arb(hi))
@@ -124,7 +120,7 @@ def _taylor_integral(f: Any, p: Any, a: Any, b: Any) -> tuple[Any, Any]:
     for k, coef in enumerate(at_c[:ORDER]):
         if k % 2 == 0 and k > 0:
             rest += coef * 2 * h ** (k + 1) / (k + 1)
-    # arb_series drops trailing exact zeros (ctx.cap was raised to the order in _series, so
+    # arb_series drops trailing exact zeros (ctx.cap was raised to the order in taylor_series, so
     # nothing is truncated): a missing coefficient is exactly 0
     rem = over[ORDER] if len(over) > ORDER else flint.arb(0)
     if not rem.is_finite():

@@ -14,9 +14,7 @@ import flint
 from ..errors import InputError
 from ..files import strict_json_loads
 from ..geometry.shortest_path import shortest_path, shortest_path_length
-from ..numbers.algebraic import (
-    clear_zero_cache,
-)
+from ..numbers.algebraic.piece_sign import clear_zero_cache
 from ..numbers.rational import Q
 from ..streets.street import Street, decide_street
 from .boxes import INITIAL_LEVEL, Box, Expectation, Piece

@@ -9,17 +9,9 @@ from typing import Any
 import flint
 
 from ..errors import UndecidedError
-from ..numbers.algebraic import (
-    ForkNeeded,
-    PieceContext,
-    SideUndecided,
-    SplitNeeded,
-    exact_root,
-    is_real,
-    param,
-    parameters,
-    taylor,
-)
+from ..numbers.algebraic.pieces import PieceContext, SideUndecided, taylor
+from ..numbers.algebraic.real import ForkNeeded, SplitNeeded, is_real, param, parameters
+from ..numbers.algebraic.sides import exact_root
 from ..numbers.rational import Q
 from ..policies.strategy import LostTarget
 from ..streets.street import Street
@@ -119,13 +111,13 @@ def _constant_candidate(g: Any) -> bool:
     """Whether ``g``, a function of one parameter, has the same non-zero exact sign at both ends
     and the centre of its interval: a heuristic for *where to split* only (every sign used is
     still proved on the smaller boxes)."""
-    from ..numbers.algebraic import _exact_sign_at
+    from ..numbers.algebraic.sides import exact_sign_at
 
     ps = parameters(g)
     if len(ps) != 1:
         return False
     info = ps[0]._q
-    signs = {_exact_sign_at(g, ps[0], v) for v in (info.lo, (info.lo + info.hi) / 2, info.hi)}
+    signs = {exact_sign_at(g, ps[0], v) for v in (info.lo, (info.lo + info.hi) / 2, info.hi)}
     return len(signs) == 1 and signs != {0} and signs != {None}
 
 
@@ -164,10 +156,10 @@ def _isolate(g: Any, p: Any, a: Any, b: Any, bits: int = 200) -> tuple[Any, Any]
     ``g(c) = g'(xi)(c - r)``, so ``r in c - g(c)/g'([lo, hi])``; intersected with the current
     interval it stays an enclosure; a step that does not halve the width bisects instead
     (on the exact sign at the midpoint)."""
-    from ..numbers.algebraic import _exact_sign_at, _slope_over
+    from ..numbers.algebraic.sides import exact_sign_at, slope_over
 
     lo, hi = Q(a), Q(b)
-    s_lo = _exact_sign_at(g, p, lo)
+    s_lo = exact_sign_at(g, p, lo)
     prec = bits + 64
     for _ in range(60):
         if hi - lo <= Q(1, 1 << bits):
@@ -175,7 +167,7 @@ def _isolate(g: Any, p: Any, a: Any, b: Any, bits: int = 200) -> tuple[Any, Any]
         width = hi - lo
         c = (lo + hi) / 2
         with flint.ctx.workprec(prec):
-            d = _slope_over(g, p, lo, hi, prec)
+            d = slope_over(g, p, lo, hi, prec)
             gc = taylor(g, p, c, 1, prec=prec).coeffs()
             gc = gc[0] if gc else flint.arb(0)
             if d is not None and (d > 0 or d < 0) and gc.is_finite():
@@ -185,7 +177,7 @@ def _isolate(g: Any, p: Any, a: Any, b: Any, bits: int = 200) -> tuple[Any, Any]
                     if n_lo <= n_hi and n_hi - n_lo <= width / 2:
                         lo, hi = n_lo, n_hi
                         continue
-        sc = _exact_sign_at(g, p, c)
+        sc = exact_sign_at(g, p, c)
         if sc is None:
             break
         if sc == 0:
@@ -204,12 +196,8 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     with ``m_k != m*`` (almost every draw) lies on one side.  Each side's walk takes the
     pivot's sign and decides the later signs of ``m_k`` alone by the side rule
     (:func:`~exactstreet.numbers.algebraic._decide_side`); both must succeed, else ``None``."""
-    from ..numbers.algebraic import (
-        _exact_sign_at,
-        _monotone_sign,
-        _rational_numerator,
-        _rational_sign,
-    )
+    from ..numbers.algebraic.radical import rational_numerator, rational_sign
+    from ..numbers.algebraic.sides import exact_sign_at, monotone_sign
 
     if box.cut is not None or box.depth == 0:
         return None
@@ -228,10 +216,10 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
         return None
     # the root is that of g itself (strictly monotone) or of its cleared numerator N (g = N/D,
     # D != 0 on the box: the rational rule of algebraic)
-    if _monotone_sign(g) == (None,):
+    if monotone_sign(g) == (None,):
         root_of = g
-    elif _rational_sign(g) == (None,):
-        nd = _rational_numerator(g)
+    elif rational_sign(g) == (None,):
+        nd = rational_numerator(g)
         assert nd is not None
         root_of = nd[0]
     else:
@@ -243,8 +231,8 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     mu = exact_root(root_of, ps[0], a, b)
     # the pivot's sign on each side, exactly at a rational point of it: -1 on the left for an
     # increasing pivot, +1 for a decreasing one (g = N/D changes sign only at N's root inside)
-    left = _exact_sign_at(g, ps[0], (a + alpha) / 2)
-    right = _exact_sign_at(g, ps[0], (beta + b) / 2)
+    left = exact_sign_at(g, ps[0], (a + alpha) / 2)
+    right = exact_sign_at(g, ps[0], (beta + b) / 2)
     if left is None or right is None or left * right != -1:
         return None
     out: list[Any] = []

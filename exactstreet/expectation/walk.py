@@ -8,16 +8,14 @@ from fractions import Fraction
 from typing import Any, Literal
 
 from ..errors import InputError, UndecidedError
-from ..numbers.algebraic import (
+from ..numbers.algebraic.pieces import (
     PieceContext,
     Side,
     SideUndecided,
-    depends_on_parameters,
-    param,
-    parameters,
     sign_if_constant,
     substitute,
 )
+from ..numbers.algebraic.real import depends_on_parameters, param, parameters
 from ..policies import FunnelStrategy
 from ..policies.strategy import LostTarget
 from ..robot.sensor import MoveToward
@@ -105,10 +103,10 @@ _CELL_FORM_DEGREE = 16
 
 def _side_sign(x: Any, side: Side, pivot: Any) -> int:
     """The sign of ``x`` on the open side by the side rule, 0 when it is not proved."""
-    from ..numbers.algebraic import _decide_side
+    from ..numbers.algebraic.piece_sign import decide_side
 
     try:
-        return _decide_side(x, side, pivot, _CELL_FORM_DEGREE)
+        return decide_side(x, side, pivot, _CELL_FORM_DEGREE)
     except (SideUndecided, UndecidedError):
         return 0
 
@@ -142,7 +140,7 @@ def walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mov
     zones: dict[int, tuple[Any, Any]] = {}
     if box.cut is not None:
         # a one-sided walk: the pivot takes the side's sign, later signs of the cut factor
-        # alone go to the side rule (algebraic._decide_side)
+        # alone go to the side rule (algebraic.decide_side)
         c = box.cut
         ctx = PieceContext._active
         if ctx is None:

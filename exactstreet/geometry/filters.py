@@ -473,7 +473,7 @@ def point_ball(p: Point, /, bits: int = 96) -> tuple[float, float, float] | None
     >>> point_ball((1, Q(1, 3)))[2] > 0
     True
     """
-    from ..numbers.algebraic import (  # layer 0; imported here to keep import cheap
+    from ..numbers.algebraic.real import (  # layer 0; imported here to keep import cheap
         enclosure,
         is_real,
     )
@@ -691,7 +691,7 @@ def real_interval(x: Any, /, bits: int = 64) -> tuple[float, float] | None:
     """Doubles ``lo <= x <= hi`` for an exact number ``x`` (rational or
     :class:`~exactstreet.numbers.algebraic.Real`), or ``None`` (no enclosure, or beyond the double
     range).  Certified: a ball enclosure rounded outward by one ulp each way."""
-    from ..numbers.algebraic import enclosure, is_real
+    from ..numbers.algebraic.real import enclosure, is_real
 
     if not FAST_PATHS:
         return None

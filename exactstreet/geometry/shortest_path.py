@@ -205,7 +205,7 @@ def shortest_path(polygon: Polygon, s: int, t: int, /) -> list[int]:
 
 def shortest_path_length(polygon: Polygon, path: Sequence[int]):  # type: ignore[no-untyped-def]
     """Exact length of a vertex chain: a sum of square roots (an algebraic number)."""
-    from ..numbers.algebraic import sqrt
+    from ..numbers.algebraic.real import sqrt
 
     V = polygon.vertices
     total = 0

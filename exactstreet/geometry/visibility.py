@@ -42,7 +42,7 @@ from fractions import Fraction
 from typing import Any
 
 from ..errors import InputError
-from ..numbers.algebraic import enclosure, is_real
+from ..numbers.algebraic.real import enclosure, is_real
 from ..numbers.rational import Q, parse_rational
 from .filters import locate_ball, point_sides
 from .kernel import Point, cross, exact_div

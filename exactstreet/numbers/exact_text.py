@@ -44,10 +44,10 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from .algebraic import _DIV, _LEAF, _MUL, _NEG, _ROOT, _SUB, _text, is_real
-from .algebraic import enclosure as _enclosure
-from .algebraic import sign as _sign
-from .algebraic import sqrt as _real_sqrt
+from .algebraic.real import DIV, LEAF, MUL, NEG, ROOT, SUB, expression_text, is_real
+from .algebraic.real import enclosure as _enclosure
+from .algebraic.real import sign as _sign
+from .algebraic.real import sqrt as _real_sqrt
 from .rational import Q, rational_to_str
 
 __all__ = ["DEFAULT_BUDGET", "DEFAULT_MAX_CHARS", "ExactText", "canonical", "construction_text"]
@@ -100,7 +100,7 @@ def construction_text(x: Any, /, limit: int = CONSTRUCTION_LIMIT) -> ExactText:
     """The expression tree of ``x`` as text, cut at ``limit`` characters."""
     if not is_real(x):
         return ExactText(rational_to_str(Q(x)), "rational")
-    text = _text(x, limit)
+    text = expression_text(x, limit)
     return ExactText(text, "construction", complete=not text.endswith("…"))
 
 
@@ -430,29 +430,29 @@ def _content(a: dict) -> Any:
 
 
 def _to_tower(x: Any, tower: _Tower) -> dict:
-    from .algebraic import _postorder
+    from .algebraic.real import postorder
 
     memo: dict[int, dict] = {}
-    for n in _postorder(x):
+    for n in postorder(x):
         op = n._op
-        if op == _LEAF:
+        if op == LEAF:
             e = tower.const(n._q)
-        elif op == _NEG:
+        elif op == NEG:
             e = tower.scale(memo[id(n._args[0])], -1)
-        elif op == _ROOT:
+        elif op == ROOT:
             if n._k != 2:
                 raise _GiveUp(f"a root of index {n._k} (only square roots are simplified)")
             e = tower.sqrt(memo[id(n._args[0])])
-        elif op > _ROOT:
+        elif op > ROOT:
             raise _GiveUp("a parameter in the expression")
         else:
             a, b = memo[id(n._args[0])], memo[id(n._args[1])]
-            if op == _MUL:
+            if op == MUL:
                 e = tower.mul(a, b)
-            elif op == _DIV:
+            elif op == DIV:
                 e = tower.mul(a, tower.inv(b))
             else:
-                e = tower.add(a, b, -1 if op == _SUB else 1)
+                e = tower.add(a, b, -1 if op == SUB else 1)
         memo[id(n)] = e
     return memo[id(x)]
 

@@ -47,7 +47,7 @@ from typing import Any, NamedTuple
 
 from ..claims.verdicts import CLAIMS
 from ..claims.walks import Decision, WalkParams
-from ..numbers.algebraic import is_real, to_decimal
+from ..numbers.algebraic.real import is_real, to_decimal
 from ..numbers.rational import Q, rational_to_str
 from ..robot.sensor import MoveToTarget, MoveToward
 from ..robot.simulate import Walk
@@ -113,7 +113,7 @@ def number_text(x: Any, /, digits: int = 9) -> str:
     """
     if is_real(x):
         from ..errors import UndecidedError
-        from ..numbers.algebraic import enclosure, sign
+        from ..numbers.algebraic.real import enclosure, sign
 
         if x.is_rational():
             return rational_to_str(enclosure(x, 0)[0])

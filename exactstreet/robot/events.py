@@ -25,7 +25,7 @@ from typing import Any
 
 from ..geometry.critical import CriticalLine
 from ..geometry.kernel import Point, exact_div
-from ..numbers.algebraic import distance
+from ..numbers.algebraic.constructions import distance
 from ..numbers.rational import Q
 from ..streets.street import Street
 from .gaps import GapReading

@@ -307,7 +307,7 @@ def swept_pieces(polygon: Polygon, path: Sequence[Any], /,
 
 
 def _in_cone(cone: tuple[Any, Any], v: Any) -> bool:
-    from ..numbers.algebraic import sign
+    from ..numbers.algebraic.real import sign
 
     d1, d2 = cone
     c = sign(_cross2(d1, d2))
@@ -366,7 +366,7 @@ def pocket_region(polygon: Polygon, pk: PocketedGap, /) -> list[Any]:
 
 def _rational_between(a: Any, b: Any) -> Any:
     """A small rational strictly between ``a < b``."""
-    from ..numbers.algebraic import enclosure, is_real
+    from ..numbers.algebraic.real import enclosure, is_real
 
     if not is_real(a) and not is_real(b):
         return (a + b) / 2
@@ -380,7 +380,7 @@ def _rational_between(a: Any, b: Any) -> Any:
 
 
 def _rational_point(q: Any) -> bool:
-    from ..numbers.algebraic import is_real
+    from ..numbers.algebraic.real import is_real
 
     return not is_real(q[0]) and not is_real(q[1])
 
@@ -399,7 +399,7 @@ def _compare(a: Any, b: Any) -> int | None:
     separation bound within budget); ``None`` when those cannot decide (an equality of two
     algebraic expressions the budget cannot certify)."""
     from ..errors import UndecidedError
-    from ..numbers.algebraic import decide_sign, enclosure, is_real
+    from ..numbers.algebraic.real import decide_sign, enclosure, is_real
 
     if a is b:
         return 0
@@ -418,7 +418,7 @@ def _compare(a: Any, b: Any) -> int | None:
 
 
 def _key(x: Any) -> Any:
-    from ..numbers.algebraic import enclosure, is_real
+    from ..numbers.algebraic.real import enclosure, is_real
 
     if not is_real(x):
         return x

@@ -42,7 +42,8 @@ from ..geometry.filters import real_interval, segment_arrays, segments_maybe_mee
 from ..geometry.kernel import Point
 from ..geometry.simplicity import format_point
 from ..geometry.visibility import exact_point, is_visible
-from ..numbers.algebraic import distance, exact_sum, point_toward, pow2, sign
+from ..numbers.algebraic.constructions import distance, exact_sum, point_toward
+from ..numbers.algebraic.real import pow2, sign
 from ..numbers.rational import Q
 from ..streets.street import Street
 from .gaps import GapLabel, GapReading, sense_gaps
@@ -521,7 +522,7 @@ class World:
         provenance: a segment through the target vertex is met at ``lam = 1``, decided on its
         rational data; parallel segments not through the start are never met.
         """
-        from ..numbers.algebraic import crossing_parameter
+        from ..numbers.algebraic.constructions import crossing_parameter
 
         w = (v[0] - o[0], v[1] - o[1])
         dd = w[0] * w[0] + w[1] * w[1]

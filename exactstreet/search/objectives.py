@@ -40,7 +40,7 @@ from ..claims.funnels import funnel_runs
 from ..claims.verdicts import CLAIMS, Verdict, ratio_at_most
 from ..claims.walks import Decision, WalkParams, recorded_walk
 from ..errors import InputError, UndecidedError
-from ..numbers.algebraic import enclosure, sign, to_decimal
+from ..numbers.algebraic.real import enclosure, sign, to_decimal
 from ..numbers.rational import Q
 from ..registry import decide
 from ..streets.street import decide_street
@@ -56,7 +56,7 @@ Margin = tuple[int, Any]
 
 
 def _distance(p: Any, q: Any) -> Any:
-    from ..numbers.algebraic import sqrt
+    from ..numbers.algebraic.real import sqrt
 
     return sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
 

@@ -18,7 +18,7 @@ from typing import Any
 from ..claims.verdicts import CLAIMS
 from ..claims.walks import Decision, WalkParams
 from ..errors import UndecidedError
-from ..numbers.algebraic import to_decimal
+from ..numbers.algebraic.real import to_decimal
 from ..registry import decide
 from ..streets.builders import StreetInstance, instance_to_json
 from .candidates import OBJECTIVES, build_street, climb, draw_candidate, params_to_json, rng_for

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..numbers.algebraic import sign, to_decimal
+from ..numbers.algebraic.real import sign, to_decimal
 from .funnels import funnel_runs, line_search_length, point_distance
 from .verdicts import Verdict
 from .walks import Decision, WalkParams, recorded_walk, walk_for

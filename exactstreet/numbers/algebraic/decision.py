@@ -1,0 +1,96 @@
+"""The sign decision: balls at rising precision, then the exact routes, in the order
+:func:`decide_routes` documents; piece mode for parameter-dependent values.
+"""
+
+from __future__ import annotations
+
+from ...errors import UndecidedError
+from ..rational import Q
+from .norm import norm_sign
+from .piece_sign import decide_piece
+from .real import (
+    MAX_PRECISION,
+    ROUTES,
+    SIGN_DECISION,
+    START_PRECISION,
+    Real,
+    SignDecision,
+    ball_interval,
+    bound_info,
+    collapse_to_zero,
+    eval_ball,
+)
+from .routes import FORMAL_MIN_BITS, formal_zero, linear_zero, sympy_sign
+
+
+def decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
+    if x._sign is not None:
+        return SignDecision(x._sign, "cached", 0)
+    if x._dep:
+        return decide_piece(x)
+    for r in routes:
+        if r not in ROUTES:
+            raise ValueError(f"unknown route {r!r}; choose from {ROUTES}")
+    bits = None  # None: not computed; -1: beyond the budget
+    nonzero = False  # proved by the linear route: only the balls' sign is missing
+    linear_tried = "linear" not in routes
+    formal_tried = "formal" not in routes
+    norm_tried = "norm" not in routes
+    prec = START_PRECISION
+    if routes != ("sympy",):
+        while prec <= MAX_PRECISION:
+            ball = eval_ball(x, prec)
+            if ball > 0 or ball < 0:
+                s = 1 if ball > 0 else -1
+                x._sign = s
+                return SignDecision(s, "ball" if not nonzero else "linear", prec)
+            # the exact routes are consulted only when a ball failed: easy decisions never
+            # pay for them
+            if not linear_tried:
+                linear_tried = True
+                zero = linear_zero(x)
+                if zero:
+                    collapse_to_zero(x)
+                    return SignDecision(0, "linear", prec)
+                nonzero = zero is False
+            if bits is None and ("bound" in routes or not formal_tried) and not nonzero:
+                # a ball of radius below 2**-B needs about B bits beyond the magnitude of x
+                bits = bound_info(x).bits
+                if bits >= MAX_PRECISION:
+                    bits = -1
+            # where the bound is expensive: the roots of a polynomial multiple, isolated
+            if not norm_tried and not nonzero and (bits is not None and (
+                    bits < 0 or bits > FORMAL_MIN_BITS) or "bound" not in routes):
+                norm_tried = True
+                got = norm_sign(x, ball)
+                if got is not None:
+                    if got == 0:
+                        collapse_to_zero(x)
+                    else:
+                        x._sign = got
+                    return SignDecision(got, "norm", prec)
+            if not formal_tried and not nonzero:
+                formal_tried = True
+                # only where the bound is expensive (or not allowed): a small bound decides a
+                # zero at about B bits, more cheaply than the expansion
+                if (bits < 0 or bits > FORMAL_MIN_BITS or "bound" not in routes) \
+                        and formal_zero(x):
+                    collapse_to_zero(x)
+                    return SignDecision(0, "formal", prec)
+            bound_usable = "bound" in routes and bits is not None and bits >= 0
+            if bound_usable and not nonzero:
+                iv = ball_interval(ball)
+                if iv is not None and max(-iv[0], iv[1]) < Q(1, 1 << bits):
+                    collapse_to_zero(x)
+                    return SignDecision(0, "bound", prec)
+            if "ball" not in routes and not nonzero and not bound_usable:
+                break
+            prec *= 2
+    if "sympy" in routes and not nonzero:
+        decided = sympy_sign(x)
+        if decided is not None:
+            return decided
+    raise UndecidedError(f"sign undecided within {MAX_PRECISION} bits: {x.summary()}")
+
+
+SIGN_DECISION[0] = decide_routes

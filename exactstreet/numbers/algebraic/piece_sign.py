@@ -1,0 +1,272 @@
+"""The sign of a parameter-dependent value over its box (piece mode), the identically-zero
+test, and the sign on one side of a transition: the rules of :mod:`.pieces`, :mod:`.sides`,
+:mod:`.norm` and :mod:`.radical` in their order.
+"""
+
+from __future__ import annotations
+
+import math
+
+import flint
+
+from ...errors import UndecidedError
+from .norm import DEGENERATE, ROOTS, box_sign_norm, norm_zero_bound, side_sign_norm
+from .pieces import (
+    PieceContext,
+    Side,
+    SideUndecided,
+    formally_zero,
+    grid_of_points,
+    mean_value_ball,
+    normal_key,
+    substitute,
+    zero_count_bound,
+)
+from .radical import rational_sign, side_sign_radical
+from .real import (
+    PIECE_PRECISIONS,
+    STRUCTURE,
+    ZERO_CACHE,
+    ZERO_TEST_MAX_POINTS,
+    ForkNeeded,
+    Real,
+    SignDecision,
+    SplitNeeded,
+    collapse_to_zero,
+    eval_ball,
+    parameters,
+    sign,
+    structure_key,
+)
+from .routes import FORMAL_CACHE, formal_zero
+from .sides import exact_sign_at, monotone_sign, side_sign_cleared, side_sign_rational, slope_over
+
+__all__ = [
+    "clear_zero_cache",
+]
+
+def decide_piece(x: Real) -> SignDecision:
+    """The sign of a parameter-dependent ``x``, constant over its box (section comment)."""
+    ctx = PieceContext._active
+    for prec in PIECE_PRECISIONS:
+        ball = eval_ball(x, prec)
+        if ball > 0 or ball < 0:
+            x._sign = 1 if ball > 0 else -1
+            if ctx is not None:
+                ctx.stats["ball"] += 1
+            return SignDecision(x._sign, "ball", prec)
+        # a ball whose radius comes from the parameters' widths does not shrink with more
+        # bits (nor one whose divisor's ball holds 0): go on only while precision matters
+        if not ball.is_finite() or ball.rad() > flint.arb(2) ** (-prec // 2):
+            break
+    mv = mean_value_ball(x, PIECE_PRECISIONS[0])
+    if mv > 0 or mv < 0:
+        x._sign = 1 if mv > 0 else -1
+        if ctx is not None:
+            ctx.stats["ball"] += 1
+        return SignDecision(x._sign, "mean-value", PIECE_PRECISIONS[0])
+    zero: bool | None = None
+    grid_tried = False
+    side = ctx.side if ctx is not None else None
+    mono = monotone_sign(x)
+    if mono is None and (ctx is None or not ctx.forked):
+        # not after a fork or a side's pivot: these rules need every radicand and divisor
+        # decided on the whole box
+        mono = box_sign_norm(x)
+        if mono is DEGENERATE:
+            mono = None
+            zero = _identically_zero(x, ctx, cached=False)
+            if zero:
+                collapse_to_zero(x)
+                if ctx is not None:
+                    ctx.stats["zero"] += 1
+                return SignDecision(0, "zero-grid", 0)
+            grid_tried = True
+        if mono is None:
+            mono = rational_sign(x)
+    if mono is not None:
+        if mono[0] is not None:
+            x._sign = mono[0]
+            if ctx is not None:
+                ctx.stats["monotone"] += 1
+            return SignDecision(x._sign, "monotone", 0)
+        zero = False  # strictly monotone: not identically zero
+    if zero is None and (formally_zero(x) or formal_zero(x, params=True)):
+        # an identity of the ring: valid on the whole box, in any fork branch
+        collapse_to_zero(x)
+        if ctx is not None:
+            ctx.stats["zero"] += 1
+        return SignDecision(0, "zero-formal", 0)
+    if zero is None and not grid_tried and (ctx is None or not ctx.forked or side is not None):
+        zero = _identically_zero(x, ctx)
+        if zero:
+            collapse_to_zero(x)
+            if ctx is not None:
+                ctx.stats["zero"] += 1
+            return SignDecision(0, "zero-grid", 0)
+    if side is not None and (ctx.pivot is not None or ctx.used >= len(ctx.choices)):
+        # beyond the pivot: the sign on the side is proved, or the side walk fails (a plain
+        # one-sided walk) or forks on it (a forked one, ``side_fork``)
+        key, s0 = normal_key(x, ctx.intern)
+        got = ctx.forced_sign(x, key, s0)
+        if got is not None:
+            return got
+        if parameters(x) == (side.param,):
+            try:
+                s = decide_side(x, side, ctx.pivot)
+            except SideUndecided:
+                if not ctx.side_fork:
+                    raise
+            else:
+                ctx.stats["side"] += 1
+                x._sign = s
+                return SignDecision(s, "side", 0)
+        elif not ctx.side_fork:
+            ctx.stats["split"] += 1
+            raise SplitNeeded(x, parameters(x))
+        got = ctx.next_choice(x, key, s0)
+        if got is not None:
+            return got
+        # zero False: a non-zero point of the side (the grid lies in its rational part), and x
+        # is analytic on the open side, so its zeros there have measure zero
+        raise ForkNeeded(x, (-1, 1) if zero is False else (-1, 0, 1))
+    if ctx is not None and ctx.fork:
+        # one choice per distinct expression: the same value rebuilt (or a rational multiple
+        # of it) takes the sign already chosen, so a branch never contradicts itself there
+        key, s0 = normal_key(x, ctx.intern)
+        got = ctx.forced_sign(x, key, s0) or ctx.next_choice(x, key, s0)
+        if got is not None:
+            return got
+        outcomes = (-1, 1) if (zero is False and not ctx.forked) else (-1, 0, 1)
+        raise ForkNeeded(x, outcomes)
+    if ctx is not None:
+        ctx.stats["split"] += 1
+    exc = SplitNeeded(x, parameters(x))
+    # proved: one parameter, strictly monotone (or its cleared numerator), opposite end signs
+    exc.transition = mono == (None,)
+    raise exc
+
+
+def _identically_zero(x: Real, ctx: PieceContext | None, cached: bool = True) -> bool | None:
+    """``True``: ``x`` vanishes on its whole box (proved on a grid, docs/expect.md);
+    ``False``: it does not (a grid point where it is not zero); ``None``: not shown either way
+    (more than :data:`ZERO_TEST_MAX_POINTS` points needed, or an exact sign undecided).
+    ``cached=False`` skips the reuse of earlier proofs: the grid's exact signs collapse
+    constant sub-expressions that ``x`` shares, so a reused proof leaves ``x``'s later balls a
+    little wider, and a run's pieces would depend on which boxes came before (a resumed run or
+    a worker process would differ in the last bits)."""
+    import itertools
+
+    params = parameters(x)
+    counts = [zero_count_bound(x, p) + 1 for p in params]
+    if len(params) == 1 and counts[0] > ZERO_TEST_MAX_POINTS:
+        # the degree bound is a Bezout product; the norm's degree is often far smaller
+        tight = norm_zero_bound(x, params[0])
+        if tight is not None:
+            counts = [min(counts[0], tight + 1)]
+    total = math.prod(counts)
+    # the grid's first point (all midpoints) is tested in any case: a non-zero value there
+    # proves x is not identically zero, whatever the bound
+    side = ctx.side if ctx is not None else None
+    # in a one-sided walk the cut parameter's grid lies in the side's rational part, where
+    # every node of x is defined and analytic (docs/expect.md section 5)
+    infos = [p._q._replace(lo=side.zone[0], hi=side.zone[1])
+             if side is not None and p._q.ident == side.param._q.ident else p._q
+             for p in params]
+    key = structure_key(x)
+    for known in ZERO_CACHE.get(key, ()) if cached else ():
+        # the same expression (structure, parameters by name) was proved identically zero on
+        # a box overlapping this one in positive length: it vanishes on the overlap, and x is
+        # real-analytic on its (connected) box, so it vanishes on all of it (identity theorem)
+        if all(info.name == k[0] and max(info.lo, k[1]) < min(info.hi, k[2])
+               for info, k in zip(infos, known, strict=True)):
+            return True
+    grids = [grid_of_points(info, c if total <= ZERO_TEST_MAX_POINTS else 1)
+             for info, c in zip(infos, counts, strict=True)]
+    for point in itertools.product(*grids):
+        if ctx is not None:
+            ctx.stats["grid_points"] += 1
+        try:
+            v = substitute(x, zip(params, point, strict=True))
+            s = sign(v)
+        except (UndecidedError, ZeroDivisionError, ValueError):
+            return None
+        if s != 0:
+            return False
+    if total > ZERO_TEST_MAX_POINTS:
+        return None
+    known_boxes = ZERO_CACHE.setdefault(key, [])
+    if len(known_boxes) < 64:
+        known_boxes.append(tuple((i.name, i.lo, i.hi) for i in infos))
+    return True
+
+
+def clear_zero_cache() -> None:
+    """Forget the identically-zero proofs kept across walks (memory only: they stay true)."""
+    ZERO_CACHE.clear()
+    STRUCTURE.clear()
+    FORMAL_CACHE.clear()
+    # keyed by structure keys, which are re-used once STRUCTURE is cleared: a stale entry
+    # would give one pivot another's root
+    ROOTS.clear()
+
+
+def decide_side(x: Real, side: Side, pivot: Real | None = None, cap: int | None = None
+                 ) -> int:
+    """The sign of ``x`` (a function of the cut parameter alone) on the open side, or
+    :class:`SideUndecided`.
+
+    Proof (docs/expect.md section 5).  Let ``J`` be the side with its sliver (``[lo, beta]``
+    or ``[alpha, hi]``), ``e`` the side's outer (rational) end and ``f`` the other end of ``J``.
+    If :func:`slope_over` proves ``x`` differentiable on ``J`` with ``x' != 0``, ``x`` is
+    strictly monotone on ``J``: equal signs at ``e`` and ``f`` (or ``x(f) = 0``) give the sign
+    on all of the side; ``x(e) = 0`` gives the sign of ``x'`` times the direction from ``e``
+    into the side.  If the signs at ``e`` and ``f`` are opposite, the root ``r`` of ``x`` lies
+    in ``J``; with ``m*`` exact, ``x(m*) = 0`` means ``r = m*`` and ``x(m) = x'(xi)(m - m*)``
+    has the sign ``s * sign(x')`` on the side; ``x(m*)`` of the sign of ``x(e)`` means ``r`` is
+    beyond ``m*``: the sign of ``x(e)``.  Anything else (a second transition inside the side,
+    or ``r`` and ``m*`` not separated) is not decided."""
+    p = side.param
+    info = p._q
+    lo, hi = (info.lo, side.beta) if side.s < 0 else (side.alpha, info.hi)
+    e, f = (lo, hi) if side.s < 0 else (hi, lo)
+    d = slope_over(x, p, lo, hi)
+    if d is None or not (d > 0 or d < 0):
+        got = side_sign_cleared(x, side)
+        if got is not None:
+            return got
+        if side.mu is not None:
+            got = side_sign_rational(x, side)
+            if got is not None:
+                return got
+        elif pivot is not None:
+            got = _side_sign_by_pivot(x, side, pivot, cap)
+            if got is not None:
+                return got
+        raise SideUndecided(x, "not proved monotone on the side")
+    ds = 1 if d > 0 else -1
+    s_e, s_f = exact_sign_at(x, p, e), exact_sign_at(x, p, f)
+    if s_e is None or s_f is None:
+        raise SideUndecided(x, "an end sign is undecided")
+    if s_e == 0:
+        return ds * (1 if side.s < 0 else -1)
+    if s_e == s_f or s_f == 0:
+        return s_e
+    if side.mu is not None:
+        s_mu = exact_sign_at(x, p, side.mu)
+        if s_mu == 0:
+            return side.s * ds
+        if s_mu == s_e:
+            return s_e
+    elif pivot is not None:
+        got = _side_sign_by_pivot(x, side, pivot, cap)
+        if got is not None:
+            return got
+    raise SideUndecided(x, "a root on the side not proved equal to the transition")
+
+
+def _side_sign_by_pivot(x: Real, side: Side, pivot: Real, cap: int | None) -> int | None:
+    """The side rules that know ``m*`` only as the pivot's root: the integer norm rule, then
+    the one-radical rules (:func:`side_sign_radical`); ``None`` when neither proves it."""
+    got = side_sign_norm(x, side, pivot)
+    return got if got is not None else side_sign_radical(x, side, pivot, cap)

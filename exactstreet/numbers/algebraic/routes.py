@@ -1,0 +1,516 @@
+"""The exact routes of a sign decision of a constant :class:`~.real.Real`: the linear route (Q-linear
+combinations of square roots of rationals), the formal route (a quotient of polynomials in
+the radicals) and the sympy route (minimal polynomial).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ...errors import UndecidedError
+from ..rational import Q
+from .real import (
+    ADD,
+    LEAF,
+    MAX_PRECISION,
+    MUL,
+    NEG,
+    PARAM,
+    ROOT,
+    START_PRECISION,
+    SUB,
+    Real,
+    SignDecision,
+    ball_interval,
+    bound_info,
+    collapse_to_zero,
+    eval_ball,
+    int_root,
+    postorder,
+    structure_key,
+)
+
+__all__ = [
+    "FORMAL_MAX_POLY_TERMS",
+    "FORMAL_MAX_WORK",
+    "FORMAL_MIN_BITS",
+    "LINEAR_MAX_TERMS",
+    "LINEAR_MAX_TESTS",
+    "SYMPY_MAX_DEGREE",
+    "SYMPY_MAX_NODES",
+]
+
+#: The sympy route is tried only when the degree bound ``D`` is at most this ...
+SYMPY_MAX_DEGREE = 16
+#: ... and the expression has at most this many distinct nodes (sympy has no time-out).
+SYMPY_MAX_NODES = 40
+# -- the linear route: Q-linear combinations of square roots of rationals ----------------------
+
+_SMALL_PRIMES = [p for p in range(2, 1000) if all(p % d for d in range(2, int(p**0.5) + 1))]
+#: Largest number of terms, and of pairwise square tests, the linear route accepts.
+LINEAR_MAX_TERMS = 1 << 14
+LINEAR_MAX_TESTS = 1 << 20
+
+
+def _linear_form(x: Real) -> dict[int, Any] | None:
+    """``x`` as ``sum c_m * sqrt(m)`` over positive integers ``m`` (``m = 1``: the rational
+    part), when ``x`` is built from rationals, square roots of rationals, ``+ -``, and ``*``
+    and ``/`` by rationals or (``*``) by such forms; else None."""
+    forms: dict[int, dict[int, Any]] = {}
+    for n in postorder(x):
+        op = n._op
+        if op == LEAF:
+            f = {1: n._q} if n._q else {}
+        elif op == ROOT:
+            a = n._args[0]
+            if n._k != 2 or a._op != LEAF:
+                return None
+            num, den = int(a._q.numerator), int(a._q.denominator)
+            f = {num * den: Q(1, den)}  # sqrt(num/den) = sqrt(num*den)/den
+        else:
+            fa = forms[id(n._args[0])]
+            if op == NEG:
+                f = {m: -c for m, c in fa.items()}
+            elif op in (ADD, SUB):
+                f = dict(fa)
+                sgn = 1 if op == ADD else -1
+                for m, c in forms[id(n._args[1])].items():
+                    f[m] = f.get(m, 0) + sgn * c
+            elif op == MUL:
+                fb = forms[id(n._args[1])]
+                if len(fa) * len(fb) > LINEAR_MAX_TERMS:
+                    return None
+                f = {}
+                for m1, c1 in fa.items():
+                    for m2, c2 in fb.items():
+                        # sqrt(m1)*sqrt(m2) = g*sqrt(m1*m2/g**2) with g = gcd(m1, m2)
+                        g = math.gcd(m1, m2)
+                        m = (m1 // g) * (m2 // g)
+                        f[m] = f.get(m, 0) + c1 * c2 * g
+            else:
+                fb = forms[id(n._args[1])]
+                if len(fb) != 1 or 1 not in fb:
+                    return None  # division by an irrational
+                inv = 1 / Q(fb[1])
+                f = {m: c * inv for m, c in fa.items()}
+            f = {m: c for m, c in f.items() if c}
+        if len(f) > LINEAR_MAX_TERMS:
+            return None
+        forms[id(n)] = f
+    return forms[id(x)]
+
+
+def _square_free_small(m: int) -> tuple[int, int, int]:
+    """``m = s**2 * core * rest`` with ``core`` a square-free product of primes below 1000 and
+    ``rest`` free of such primes; returns ``(s, core, rest)``."""
+    s, core = 1, 1
+    for p in _SMALL_PRIMES:
+        if m < p:
+            break
+        e = 0
+        while m % p == 0:
+            m //= p
+            e += 1
+        s *= p ** (e // 2)
+        if e % 2:
+            core *= p
+    return s, core, m
+
+
+def linear_zero(x: Real) -> bool | None:
+    """Whether ``x`` is zero, when it is a linear combination of square roots of rationals.
+
+    Besicovitch (1940): square roots of positive integers no two of which have a square
+    ratio are linearly independent over Q.  Grouping the radicands into classes of square
+    ratio (``sqrt(m) = (isqrt(m*r)/r) * sqrt(r)`` for ``m*r`` a square) therefore makes the
+    combination zero iff every class coefficient is zero.  None: not such a combination, or
+    beyond :data:`LINEAR_MAX_TERMS` / :data:`LINEAR_MAX_TESTS`."""
+    form = _linear_form(x)
+    if form is None:
+        return None
+    groups: dict[tuple[int, int], list[tuple[int, Any]]] = {}  # (core, rest) -> [(s, c)]
+    for m, c in form.items():
+        s, core, rest = _square_free_small(m)
+        groups.setdefault((core, rest), []).append((s, c))
+    # sqrt(m) = s*sqrt(core)*sqrt(rest); classes may still merge through rest (large primes)
+    by_core: dict[int, list[tuple[int, Any]]] = {}
+    for (core, rest), terms in groups.items():
+        by_core.setdefault(core, []).append((rest, sum(s * c for s, c in terms)))
+    tests = 0
+    for items in by_core.values():
+        reps: list[list[Any]] = []  # [rest, coefficient of sqrt(core*rest)]
+        for rest, c in items:
+            for rep in reps:
+                tests += 1
+                if tests > LINEAR_MAX_TESTS:
+                    return None
+                r, exact = int_root(rest * rep[0], 2)
+                if exact:
+                    rep[1] += c * Q(r, rep[0])
+                    break
+            else:
+                reps.append([rest, c])
+        if any(rep[1] for rep in reps):
+            return False
+    return True
+
+
+# -- the formal route: the value as a quotient of polynomials in its radicals ------------------
+#
+# Every node ``E`` is written ``E = N / D`` with ``N``, ``D`` polynomials over Q in *atoms*, the
+# distinct radical nodes (interned by the form of their radicand), such that substituting the
+# atoms' values gives ``E`` exactly and ``D``'s value is not 0.  The steps are identities of real
+# numbers: ``a/b + c/d = (ad + cb)/(bd)``, ``(a/b)(c/d) = ac/(bd)``, ``(a/b)/(c/d) = ad/(bc)``
+# (``b, d != 0`` by induction, ``c != 0`` since every divisor was decided non-zero when its node
+# was built), and for an atom ``r = root_k(N_a / D_a)`` the defining identity ``r**k = N_a / D_a``
+# lowers every exponent of ``r`` below ``k`` (``D_a != 0``).  A zero polynomial ``N`` then proves
+# ``E = 0``: evaluation at the atoms' values is a ring homomorphism ``Q[atoms] -> R``.  A non-zero
+# ``N`` proves nothing (the atoms may be algebraically dependent: ``sqrt(2)*sqrt(3)`` and
+# ``sqrt(6)``, or ``sqrt(x*x)`` and ``x``) and the decision falls through to the other routes.
+
+#: Total work (monomial operations) of one formal expansion, and the largest number of terms of
+#: one of its polynomials; beyond either the formal route gives up.
+FORMAL_MAX_WORK = 1 << 18
+FORMAL_MAX_POLY_TERMS = 1 << 12
+#: The formal route is tried only for zero tests whose separation bound needs more bits than
+#: this: smaller bounds are decided cheaply by a ball at about that precision.
+FORMAL_MIN_BITS = 1 << 12
+
+_Mono = tuple  # sorted atom indices, with repetition (the exponents)
+_ONE: dict[Any, Any] = {(): 1}
+
+
+class _FormalBudget(Exception):  # noqa: N818 - internal control flow, never escapes
+    """The expansion exceeded :data:`FORMAL_MAX_WORK` or :data:`FORMAL_MAX_POLY_TERMS`."""
+
+
+def _add_term(f: dict, m: Any, c: Any) -> None:
+    """``f += c * m`` in place, a zero coefficient removed (polynomials stay canonical)."""
+    v = f.get(m, 0) + c
+    if v:
+        f[m] = v
+    else:
+        f.pop(m, None)
+
+
+def _mono_mul(m1: Any, m2: Any) -> Any:
+    """The product of two monomials (sorted atom multisets)."""
+    return tuple(sorted(m1 + m2)) if m1 and m2 else m1 or m2
+
+
+def _capped(f: dict) -> dict:
+    if len(f) > FORMAL_MAX_POLY_TERMS:
+        raise _FormalBudget
+    return f
+
+
+class _FormalRing:
+    """Quotients of polynomials over Z in interned radical atoms, reduced by ``r**k = N_a/D_a``.
+
+    A polynomial is a dict monomial -> non-zero int; a quotient a pair ``(N, D)`` without
+    common integer content and with ``D``'s first coefficient (monomials sorted) positive, so
+    that equal quotients of one shape compare equal."""
+
+    def __init__(self) -> None:
+        self.intern: dict[Any, int] = {}
+        self.index: list[int] = []  # atom -> its root index k
+        self.radicand: list[tuple[dict, dict]] = []  # atom -> (N_a, D_a), reduced
+        self.rational: list[bool] = []  # atom -> whether its radicand is rational
+        self.work = 0
+
+    def _spend(self, n: int) -> None:
+        self.work += n
+        if self.work > FORMAL_MAX_WORK:
+            raise _FormalBudget
+
+    def add(self, p: dict, q: dict, sgn: int = 1) -> dict:
+        self._spend(len(q))
+        f = dict(p)
+        for m, c in q.items():
+            _add_term(f, m, c if sgn > 0 else -c)
+        return _capped(f)
+
+    def mul(self, p: dict, q: dict) -> dict:
+        if p is _ONE:
+            return q
+        if q is _ONE:
+            return p
+        self._spend(len(p) * len(q))
+        f: dict = {}
+        for m1, c1 in p.items():
+            for m2, c2 in q.items():
+                _add_term(f, _mono_mul(m1, m2), c1 * c2)
+        return _capped(f)
+
+    def power(self, p: dict, e: int) -> dict:
+        out = _ONE
+        for _ in range(e):
+            out = self.mul(out, p)
+        return out
+
+    def _lower(self, p: dict, t: int) -> tuple[dict, int]:
+        """``(P', q)`` with ``p = P' / D_t**q`` and ``t``'s exponents in ``P'`` below its index
+        (``p = sum c m' (N_t/D_t)**q_m``; ``N_t, D_t`` involve older atoms only)."""
+        if not p:
+            return p, 0
+        k = self.index[t]
+        na, da = self.radicand[t]
+        split = []
+        for m, c in p.items():
+            e = m.count(t)
+            if e >= k:
+                rest = list(m)
+                for _ in range(e // k * k):
+                    rest.remove(t)
+                split.append((e // k, tuple(rest), c))
+            else:
+                split.append((0, m, c))
+        qmax = max(q for q, _, _ in split)
+        self._spend(len(split))
+        factors: dict[int, dict] = {}
+        out: dict = {}
+        for q, m, c in split:
+            factor = factors.get(q)
+            if factor is None:
+                factor = factors[q] = self.mul(self.power(na, q), self.power(da, qmax - q))
+            self._spend(len(factor))
+            for m2, c2 in factor.items():  # out += c m factor, in place
+                _add_term(out, _mono_mul(m, m2), c * c2)
+        return _capped(out), qmax
+
+    def reduce(self, n: dict, d: dict) -> tuple[dict, dict]:
+        """The quotient ``n / d`` with every atom's exponent below its index, and integer
+        coefficients without common content, ``d``'s first one positive.
+
+        Atoms are lowered from the newest down: lowering ``t`` multiplies by polynomials in
+        older atoms only, so ``t`` never comes back in excess and the loop ends."""
+        while n:
+            top = -1
+            for p in (n, d):
+                for m in p:
+                    for t in m:
+                        if t > top and m.count(t) >= self.index[t]:
+                            top = t
+            if top < 0:
+                break
+            n, qn = self._lower(n, top)
+            d, qd = self._lower(d, top)
+            da = self.radicand[top][1]
+            # (n / D**qn) / (d / D**qd) = n D**qd / (d D**qn): cancel the common power
+            if qn > qd:
+                d = self.mul(d, self.power(da, qn - qd))
+            elif qd > qn:
+                n = self.mul(n, self.power(da, qd - qn))
+        if not n:
+            return {}, _ONE
+        if not d:  # pragma: no cover - impossible: d's value is not 0 (defensive: give up)
+            raise _FormalBudget
+        if len(d) == 1:
+            (m,) = d
+            if m and all(self.rational[t] for t in m):
+                # rationalise a monomial denominator of roots of rationals: times
+                # prod t**(k - e) it becomes a rational (cheaper sums later)
+                extra = tuple(sorted(t for t in set(m)
+                                     for _ in range(-m.count(t) % self.index[t])))
+                return self.reduce(self.mul(n, {extra: 1}), self.mul(d, {extra: 1}))
+        # integer coefficients without common content, d's first one positive
+        g = 0
+        for p in (n, d):
+            for v in p.values():
+                g = math.gcd(g, v)
+                if g == 1:
+                    break
+        if d[min(d)] < 0:
+            g = -g
+        if g != 1:
+            n = {m: v // g for m, v in n.items()}
+            d = {m: v // g for m, v in d.items()}
+        if n == d:
+            return _ONE, _ONE
+        if d == _ONE:
+            d = _ONE
+        return n, d
+
+    def free(self, key: Any) -> tuple[dict, dict]:
+        """A free atom (a parameter): no relation, never lowered."""
+        t = self.intern.get(key)
+        if t is None:
+            t = self.intern[key] = len(self.index)
+            self.index.append(1 << 62)
+            self.radicand.append((_ONE, _ONE))
+            self.rational.append(False)
+        return {(t,): 1}, _ONE
+
+    def atom(self, k: int, n: dict, d: dict) -> tuple[dict, dict]:
+        """The quotient of the real ``k``-th root of ``n / d`` (a positive value)."""
+        if all(not m for m in n) and all(not m for m in d):
+            # a rational radicand a/b: root_k(a/b) = root_k(a b**(k-1)) / b, small squares out
+            a = Q(n[()], d[()])
+            num, den = int(a.numerator), int(a.denominator)
+            m, s = num * den ** (k - 1), 1
+            if k == 2:
+                s, core, rest = _square_free_small(m)
+                m = core * rest
+            if m == 1:
+                return self.reduce({(): s}, {(): den})
+            key: Any = (k, m)
+            n, d = {(): m}, _ONE
+        else:
+            # equal radicand quotients (same shape) have equal values, hence equal roots
+            key, s, den = (k, frozenset(n.items()), frozenset(d.items())), 1, 1
+        t = self.intern.get(key)
+        if t is None:
+            t = self.intern[key] = len(self.index)
+            self.index.append(k)
+            self.radicand.append((n, d))
+            self.rational.append(type(key[1]) is int)
+        return self.reduce({(t,): s}, {(): den})
+
+
+def _formal_fraction(x: Real, params: bool = False) -> tuple[dict, dict] | None:
+    """``(N, D)`` with ``x = N / D`` over the radical atoms (section comment), or None beyond
+    :data:`FORMAL_MAX_WORK` / :data:`FORMAL_MAX_POLY_TERMS`, or when ``x`` depends on a
+    parameter and ``params`` is false (with ``params``, a parameter is a free atom: see
+    :func:`formal_zero`).  Time: O(``FORMAL_MAX_WORK``)."""
+    ring = _FormalRing()
+    forms: dict[int, tuple[dict, dict]] = {}
+    try:
+        for n in postorder(x):
+            op = n._op
+            if op == LEAF:
+                num, den = int(n._q.numerator), int(n._q.denominator)
+                f = ({(): num} if num else {}), ({(): den} if den != 1 else _ONE)
+            elif op == PARAM:
+                if not params:
+                    return None  # parameter-dependent signs are decided by pieces
+                f = ring.free(("p", n._q.ident))
+            elif op == ROOT:
+                f = ring.atom(n._k, *forms[id(n._args[0])])
+            elif op == NEG:
+                na, da = forms[id(n._args[0])]
+                f = {m: -c for m, c in na.items()}, da
+            else:
+                (na, da), (nb, db) = forms[id(n._args[0])], forms[id(n._args[1])]
+                if op in (ADD, SUB):
+                    sgn = 1 if op == ADD else -1
+                    if da == db:
+                        f = ring.reduce(ring.add(na, nb, sgn), da)
+                    else:
+                        f = ring.reduce(ring.add(ring.mul(na, db), ring.mul(nb, da), sgn),
+                                        ring.mul(da, db))
+                elif op == MUL:
+                    f = ring.reduce(ring.mul(na, nb), ring.mul(da, db))
+                else:
+                    if not nb:  # pragma: no cover - a divisor was decided non-zero
+                        return None
+                    f = ring.reduce(ring.mul(na, db), ring.mul(da, nb))
+            forms[id(n)] = f
+    except _FormalBudget:
+        return None
+    return forms[id(x)]
+
+
+#: Outcomes of :func:`formal_zero` by structure key (:func:`structure_key`): a walk asks the
+#: same zero test, rebuilt, at every step.  Equal structure means equal value, so a proof is
+#: reused; a failure only skips a route.  Cleared by :func:`clear_zero_cache`.
+FORMAL_CACHE: dict[int, bool] = {}
+
+
+def formal_zero(x: Real, params: bool = False) -> bool:
+    """Whether the numerator of :func:`_formal_fraction` is the zero polynomial: a proof that
+    ``x == 0``; ``False`` proves nothing.
+
+    ``params``: parameters are free atoms (no relation).  Every step of the expansion is then
+    an identity of functions on the whole box — each radicand was decided positive and each
+    divisor non-zero over the box when its node was built, so ``r**k = radicand`` and every
+    quotient hold at every point, and the denominator ``D`` is non-zero at every point (a
+    product of denominators and of divisors' numerators) — so a zero numerator proves ``x``
+    identically zero on the box.  This is what decides the coincidences of a parametric walk
+    that hold only through a radical's square (two critical lines crossed at one point of a
+    step of length ``u * m``)."""
+    key = structure_key(x) * 2 + params
+    known = FORMAL_CACHE.get(key)
+    if known is None:
+        f = _formal_fraction(x, params)
+        known = f is not None and not f[0]
+        if len(FORMAL_CACHE) >= 1 << 12:
+            FORMAL_CACHE.clear()
+        FORMAL_CACHE[key] = known
+    return known
+
+
+# -- the sympy route ---------------------------------------------------------------------------
+
+
+def _to_sympy(x: Real) -> Any:
+    import sympy
+
+    memo: dict[int, Any] = {}
+    for n in postorder(x):
+        op = n._op
+        if op == LEAF:
+            e = sympy.Rational(int(n._q.numerator), int(n._q.denominator))
+        else:
+            a = memo[id(n._args[0])]
+            if op == NEG:
+                e = -a
+            elif op == ROOT:
+                e = sympy.root(a, n._k)  # principal root of a positive real: the real root
+            else:
+                b = memo[id(n._args[1])]
+                e = a + b if op == ADD else a - b if op == SUB else a * b if op == MUL \
+                    else a / b
+        memo[id(n)] = e
+    return memo[id(x)]
+
+
+def sympy_sign(x: Real) -> SignDecision | None:
+    """Sign from sympy's minimal polynomial ``P`` of ``x``, cross-checked against balls.
+
+    ``deg P == 1`` gives the rational value ``-a0/a1`` (it must lie in the ball).  Otherwise
+    ``x`` is irrational, hence non-zero, and (Cauchy's bound applied to the reversed
+    polynomial) ``|x| >= |a0| / (|a0| + max |a_i|)``; balls then decide the sign, and a ball
+    inside that bound contradicts sympy, which is reported."""
+    info = bound_info(x)
+    if info.degree > SYMPY_MAX_DEGREE or info.nodes > SYMPY_MAX_NODES:
+        return None
+    import sympy
+
+    sym = sympy.Symbol("x")
+    try:
+        poly = sympy.minimal_polynomial(_to_sympy(x), sym, polys=True)
+    except (NotImplementedError, ValueError):  # pragma: no cover - sympy gave up
+        return None
+    coeffs = [int(c) for c in poly.clear_denoms()[1].all_coeffs()]  # leading first
+    prec = START_PRECISION
+    if len(coeffs) == 2:
+        # x is the rational -a0/a1, which must lie in every ball of x
+        value = Q(-coeffs[1], coeffs[0])
+        iv = ball_interval(eval_ball(x, prec))
+        while iv is None and prec < MAX_PRECISION:
+            prec *= 2
+            iv = ball_interval(eval_ball(x, prec))
+        if iv is None or not iv[0] <= value <= iv[1]:
+            raise UndecidedError(f"sympy's minimal polynomial {poly.as_expr()} contradicts "
+                                 f"the ball at {prec} bits: {x.summary()}")
+        if value == 0:
+            collapse_to_zero(x)
+            return SignDecision(0, "sympy", prec)
+        x._sign = 1 if value > 0 else -1
+        return SignDecision(x._sign, "sympy", prec)
+    a0 = abs(coeffs[-1])
+    if a0 == 0:  # pragma: no cover - a minimal polynomial of degree >= 2 has a0 != 0
+        return None
+    lower = Q(a0, a0 + max(abs(c) for c in coeffs[:-1]))
+    while prec <= MAX_PRECISION:
+        ball = eval_ball(x, prec)
+        if ball > 0 or ball < 0:
+            x._sign = 1 if ball > 0 else -1
+            return SignDecision(x._sign, "sympy", prec)
+        iv = ball_interval(ball)
+        if iv is not None and max(-iv[0], iv[1]) < lower:
+            raise UndecidedError(f"sympy's minimal polynomial {poly.as_expr()} contradicts "
+                                 f"the ball at {prec} bits: {x.summary()}")
+        prec *= 2
+    return None  # pragma: no cover - the bound above is reached long before MAX_PRECISION
