@@ -1,6 +1,18 @@
-"""The architecture of docs/design.md §5, enforced: a module may import only modules of its own
-or a lower layer; policies see only the sensor; the certificate checker only the standard
-library.  A new module must be given a layer here, so the map cannot silently fall behind."""
+"""The architecture of docs/design.md §5, enforced: the folders of ``exactstreet/`` are its layers.
+
+* a module may import only modules of its own or a lower layer (:data:`LAYERS`, by top-level
+  folder or module), and no import cycle exists between modules at all, counting imports inside
+  functions (a cycle within one layer is still a cycle);
+* no private name (``_x``) is imported from another module;
+* policies see only the sensor (``robot.sensor``) and import nothing dynamically (no
+  ``importlib``, no ``__import__``): what a policy can reach is what its import lines say;
+* no production module imports ``exactstreet.testing`` or hypothesis (the test extra);
+* the certificate checker (the package ``exactstreet/checker/``) imports only the standard
+  library and itself;
+* the map names every module and only modules that exist, so it cannot silently fall behind.
+
+Each rule is also run on a throwaway package that breaks it, so that it is seen to fail.
+"""
 
 import ast
 import sys
@@ -10,72 +22,212 @@ PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 
 #: layer of each top-level module or sub-package of exactstreet, lowest first
 LAYERS = {
-    "__version__": 0,  # exactstreet/__init__.py holds only the version
-    "errors": 0, "files": 0, "rational": 0, "realroots": 0, "algebraic": 0, "examples": 0,
-    "exact_text": 0,
-    "kernel": 1,
-    "polygon": 2, "filters": 2, "rayshoot": 2, "triangulation": 2,
-    "street": 3, "street_reference": 3, "visibility": 3, "gaps": 3, "critical": 3,
-    "shortest_path": 3, "formats": 3, "groundtruth": 3, "builders": 3, "families": 3,
-    "motion": 4, "events": 4, "gnt": 4, "world": 4,
-    "sensor": 0, "policies": 5,
-    "simulate": 6,
-    "claims": 7, "expectation": 7,
-    "certificates": 8, "checker": 8, "perturb": 8,
-    "search": 9, "report": 9, "testing": 9, "cli": 9, "draw": 9,
+    "__init__": 0,  # exactstreet/__init__.py holds only the version
+    "errors": 0,
+    "checker": 0,  # the independent checker: the standard library only
+    "files": 1,
+    "numbers": 1,
+    "geometry": 2,
+    "streets": 3,
+    "robot": 4,
+    "policies": 5,
+    "claims": 6,
+    "expectation": 7,
+    "registry": 8, "certificates": 8, "report": 8,
+    "search": 9, "testing": 9,
+    "cli": 10,
 }
+
+#: what a policy may import from the package
+POLICY_SEES = ("exactstreet.robot.sensor", "exactstreet.policies", "exactstreet.errors")
+
+#: the shape the layers must keep (issue 19)
+MIN_SUBPACKAGES, MAX_TOP_MODULES, MAX_MODULE_LINES = 6, 8, 1500
+
+
+def _module_name(path, root=PACKAGE):
+    parts = ["exactstreet", *path.relative_to(root).with_suffix("").parts]
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
 def _modules(root=PACKAGE):
-    for path in sorted(root.rglob("*.py")):
-        rel = path.relative_to(root)
-        if rel.name == "__init__.py" and len(rel.parts) == 1:
-            continue
-        yield rel.parts[0].removesuffix(".py"), path
+    """``{dotted name: path}`` of every module of the package under ``root``."""
+    return {_module_name(p, root): p for p in sorted(root.rglob("*.py"))}
+
+
+def _top(name):
+    """The top-level entry of ``exactstreet.a.b`` (``"a"``), ``"__init__"`` for the package."""
+    parts = name.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
 
 
 def _imports(path, root=PACKAGE):
-    """The absolute module name of every import in ``path``."""
+    """``(module, names, node)`` for every import in ``path``: the absolute module name, the
+    names imported from it (empty for ``import m``) and the AST node, at any depth."""
     tree = ast.parse(path.read_text())
-    pkg_parts = ["exactstreet", *path.relative_to(root).parent.parts]
+    name = _module_name(path, root)
+    pkg = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             for alias in node.names:
-                yield alias.name
+                yield alias.name, (), node
         elif isinstance(node, ast.ImportFrom):
             if node.level:
-                base = pkg_parts[: len(pkg_parts) - node.level + 1]
+                base = pkg[: len(pkg) - node.level + 1]
                 mod = ".".join(base + ([node.module] if node.module else []))
-                if node.module is None:
-                    for alias in node.names:
-                        yield f"{mod}.{alias.name}"
-                    continue
-                yield mod
             else:
-                yield node.module or ""
+                mod = node.module or ""
+            yield mod, tuple(a.name for a in node.names), node
 
 
-def _target(name):
-    parts = name.split(".")
-    return parts[1] if parts[0] == "exactstreet" and len(parts) > 1 else None
-
-
-def test_every_module_has_a_layer():
-    missing = sorted({top for top, _ in _modules()} - set(LAYERS))
-    assert not missing, f"give these modules a layer in tests/test_layers.py: {missing}"
-
-
-def _upward_imports(root=PACKAGE):
-    bad = []
-    for top, path in _modules(root):
-        for name in _imports(path, root):
-            tgt = _target(name)
-            if tgt is None or tgt == top:
+def _graph(root=PACKAGE):
+    """Module -> the package modules it imports (``from pkg import mod`` counts as ``mod``)."""
+    mods = _modules(root)
+    graph = {}
+    for name, path in mods.items():
+        out = set()
+        for mod, names, _ in _imports(path, root):
+            if not mod.startswith("exactstreet"):
                 continue
-            if LAYERS.get(tgt, 99) > LAYERS.get(top, -1):
-                bad.append(f"{path.relative_to(root)} imports {name} (layer {LAYERS.get(tgt)}"
-                           f" above {LAYERS.get(top)})")
+            subs = [f"{mod}.{n}" for n in names if f"{mod}.{n}" in mods]
+            out.update(subs or ([mod] if mod in mods else []))
+            if not subs and mod not in mods and names == ():
+                # import a.b.c: the deepest existing module
+                parts = mod.split(".")
+                while parts and ".".join(parts) not in mods:
+                    parts.pop()
+                if parts:
+                    out.add(".".join(parts))
+        out.discard(name)
+        graph[name] = out
+    return graph
+
+
+def _cycles(graph):
+    """The strongly connected components with more than one module (Tarjan, iterative)."""
+    index, low, on, stack, found = {}, {}, set(), [], []
+    counter = 0
+    for start in sorted(graph):
+        if start in index:
+            continue
+        work = [(start, iter(sorted(graph[start])))]
+        index[start] = low[start] = counter
+        counter += 1
+        stack.append(start)
+        on.add(start)
+        while work:
+            v, it = work[-1]
+            for w in it:
+                if w not in graph:
+                    continue
+                if w not in index:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on.add(w)
+                    work.append((w, iter(sorted(graph[w]))))
+                    break
+                if w in on:
+                    low[v] = min(low[v], index[w])
+            else:
+                work.pop()
+                if work:
+                    low[work[-1][0]] = min(low[work[-1][0]], low[v])
+                if low[v] == index[v]:
+                    comp = []
+                    while True:
+                        w = stack.pop()
+                        on.discard(w)
+                        comp.append(w)
+                        if w == v:
+                            break
+                    if len(comp) > 1:
+                        found.append(sorted(comp))
+    return found
+
+
+def _upward_imports(root=PACKAGE, layers=LAYERS):
+    bad = []
+    for name, targets in _graph(root).items():
+        for tgt in sorted(targets):
+            a, b = _top(name), _top(tgt)
+            if a != b and layers.get(b, 99) > layers.get(a, -1):
+                bad.append(f"{name} imports {tgt} (layer {layers.get(b)} above {layers.get(a)})")
     return bad
+
+
+def _private_imports(root=PACKAGE):
+    bad = []
+    for name, path in _modules(root).items():
+        for mod, names, node in _imports(path, root):
+            if not mod.startswith("exactstreet") or mod == name:
+                continue
+            for n in names:
+                if n.startswith("_") and not n.startswith("__"):
+                    bad.append(f"{name} imports the private name {n} from {mod} "
+                               f"(line {node.lineno})")
+    return bad
+
+
+def _stale_entries(root=PACKAGE, layers=LAYERS):
+    return sorted(k for k in layers if k != "__init__"
+                  and not (root / f"{k}.py").exists() and not (root / k / "__init__.py").exists())
+
+
+def _policy_violations(root=PACKAGE):
+    bad = []
+    for name, path in _modules(root).items():
+        if _top(name) != "policies":
+            continue
+        for mod, names, _ in _imports(path, root):
+            if mod.startswith("exactstreet"):
+                seen = [f"{mod}.{n}" if f"{mod}.{n}" in _modules(root) else mod for n in names] \
+                    or [mod]
+                for m in seen:
+                    if not any(m == ok or m.startswith(ok + ".") for ok in POLICY_SEES):
+                        bad.append(f"{name} imports {m}")
+            elif mod.split(".")[0] in {"numpy", "sympy", "flint", "gmpy2"}:
+                bad.append(f"{name} imports {mod}: a policy has no use for numbers")
+            elif mod.split(".")[0] == "importlib" or "import_module" in names:
+                bad.append(f"{name} imports {mod}: no dynamic imports in a policy")
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Name) and node.id == "__import__":
+                bad.append(f"{name} calls __import__ (line {node.lineno})")
+    return bad
+
+
+def _test_only_imports(root=PACKAGE):
+    """Production modules that import hypothesis or exactstreet.testing (the test extra)."""
+    bad = []
+    for name, path in _modules(root).items():
+        if _top(name) == "testing":
+            continue
+        for mod, names, _ in _imports(path, root):
+            hit = [m for m in [mod, *(f"{mod}.{n}" for n in names)]
+                   if m == "exactstreet.testing" or m.startswith("exactstreet.testing.")]
+            if mod.split(".")[0] == "hypothesis" or hit:
+                bad.append(f"{name} imports {mod}")
+    return bad
+
+
+def _checker_violations(root=PACKAGE):
+    stdlib = set(sys.stdlib_module_names)
+    bad = []
+    for name, path in _modules(root).items():
+        if _top(name) != "checker":
+            continue
+        for mod, _, _ in _imports(path, root):
+            inside = mod == "exactstreet.checker" or mod.startswith("exactstreet.checker.")
+            if not inside and mod.split(".")[0] not in stdlib:
+                bad.append(f"{name} imports {mod}")
+    return bad
+
+
+def test_every_module_has_a_layer_and_every_layer_exists():
+    missing = sorted({_top(m) for m in _modules()} - set(LAYERS))
+    assert not missing, f"give these modules a layer in tests/test_layers.py: {missing}"
+    stale = _stale_entries()
+    assert not stale, f"tests/test_layers.py names modules that do not exist: {stale}"
 
 
 def test_imports_go_down_the_layers():
@@ -83,55 +235,94 @@ def test_imports_go_down_the_layers():
     assert not bad, "\n".join(bad)
 
 
+def test_no_import_cycles():
+    found = _cycles(_graph())
+    assert not found, "import cycles:\n" + "\n".join(" <-> ".join(c) for c in found)
+
+
+def test_no_private_name_crosses_modules():
+    bad = _private_imports()
+    assert not bad, "\n".join(bad)
+
+
 def test_policies_see_only_the_sensor():
-    allowed = {"sensor", "policies", "errors"}
-    bad = []
-    for top, path in _modules():
-        if top != "policies":
-            continue
-        for name in _imports(path):
-            tgt = _target(name)
-            if tgt is not None and tgt not in allowed:
-                bad.append(f"{path.name} imports {name}")
-            if tgt is None and name.split(".")[0] in {"numpy", "sympy", "flint", "gmpy2"}:
-                bad.append(f"{path.name} imports {name}: a policy has no use for numbers")
+    bad = _policy_violations()
     assert not bad, "\n".join(bad)
 
 
 def test_checker_uses_only_the_standard_library():
-    path = PACKAGE / "checker.py"
-    assert path.exists(), "the independent checker is exactstreet/checker/__init__.py"
-    stdlib = set(sys.stdlib_module_names)
-    bad = [n for n in _imports(path) if n.split(".")[0] not in stdlib]
-    assert not bad, f"checker.py imports outside the standard library: {bad}"
+    assert (PACKAGE / "checker" / "__init__.py").exists(), \
+        "the independent checker is the package exactstreet/checker/"
+    bad = _checker_violations()
+    assert not bad, "the checker imports outside the standard library:\n" + "\n".join(bad)
 
 
-def test_the_layer_check_can_fail(tmp_path):
-    # an upward import, relative and absolute, in a throwaway package must be caught
-    (tmp_path / "kernel.py").write_text("from .street import Street\n")
-    (tmp_path / "polygon.py").write_text("import exactstreet.robot.simulate\n")
-    (tmp_path / "street.py").write_text("from .kernel import orientation\n")
-    bad = _upward_imports(tmp_path)
-    assert len(bad) == 2 and "kernel.py imports exactstreet.streets.street" in bad[0]
-
-
-def _test_only_imports(root=PACKAGE):
-    """Production modules that import hypothesis or exactstreet.testing (the test extra)."""
-    bad = []
-    for top, path in _modules(root):
-        if top == "testing":
-            continue
-        for name in _imports(path, root):
-            if name.split(".")[0] == "hypothesis" or _target(name) == "testing":
-                bad.append(f"{path.relative_to(root)} imports {name}")
-    return bad
-
-
-def test_no_production_module_needs_the_test_extra(tmp_path):
-    # hypothesis is in the test extra only: the builders the search uses are exactstreet.streets.builders
+def test_no_production_module_needs_the_test_extra():
+    # hypothesis is in the test extra only: the builders the search uses are streets.builders
     bad = _test_only_imports()
     assert not bad, "\n".join(bad)
-    (tmp_path / "search").mkdir()
-    (tmp_path / "search" / "candidates.py").write_text("from ..testing import star_polygon\n")
-    (tmp_path / "report.py").write_text("import hypothesis.strategies\n")
-    assert len(_test_only_imports(tmp_path)) == 2
+
+
+def test_the_layout_keeps_its_shape():
+    subpackages = [p.parent.name for p in PACKAGE.glob("*/__init__.py")]
+    top_modules = list(PACKAGE.glob("*.py"))
+    assert len(subpackages) >= MIN_SUBPACKAGES, subpackages
+    assert len(top_modules) <= MAX_TOP_MODULES, sorted(p.name for p in top_modules)
+    long = {str(p.relative_to(PACKAGE)): n for p in PACKAGE.rglob("*.py")
+            if (n := len(p.read_text().splitlines())) > MAX_MODULE_LINES}
+    assert not long, f"split these modules along their sections: {long}"
+
+
+def _package(tmp_path, files):
+    root = tmp_path / "exactstreet"
+    for rel, text in files.items():
+        f = root / rel
+        f.parent.mkdir(parents=True, exist_ok=True)
+        for d in f.relative_to(root).parents:
+            init = root / d / "__init__.py"
+            if not init.exists():
+                init.write_text("")
+        f.write_text(text)
+    return root
+
+
+def test_the_layer_checks_can_fail(tmp_path):
+    root = _package(tmp_path, {
+        # an upward import, relative and absolute
+        "geometry/kernel.py": "from ..streets.street import Street\n",
+        "geometry/polygon.py": "import exactstreet.robot.simulate\n",
+        "streets/street.py": "from ..geometry.kernel import orientation\n",
+        "robot/simulate.py": "",
+        # a cycle inside one layer, through an import inside a function
+        "numbers/a.py": "def f():\n    from .b import g\n",
+        "numbers/b.py": "from . import a\n_secret = 1\n",
+        # a private name across modules
+        "numbers/c.py": "from .b import _secret\n",
+        # a policy reaching past the sensor, dynamically and by its import lines
+        "policies/strategy.py": ("import importlib\nfrom ..robot.world import World\n"
+                                 "from ..robot import sensor\n"
+                                 "W = __import__('exactstreet.robot.world')\n"),
+        "robot/sensor.py": "", "robot/world.py": "",
+        # the checker importing the pipeline and numpy
+        "checker/walk.py": "import numpy\nfrom ..numbers import a\nfrom .fields import get\n",
+        "checker/fields.py": "import json\n",
+        # the test extra in production
+        "search/candidates.py": "from ..testing import star_polygon\n",
+        "report/report.py": "import hypothesis.strategies\n",
+        "testing/__init__.py": "import hypothesis\n",
+    })
+    up = _upward_imports(root)
+    assert any("exactstreet.geometry.kernel imports exactstreet.streets.street" in b for b in up)
+    assert any("exactstreet.geometry.polygon imports exactstreet.robot.simulate" in b for b in up)
+    cycles = _cycles(_graph(root))  # the upward kernel -> street import closes a cycle too
+    assert ["exactstreet.numbers.a", "exactstreet.numbers.b"] in cycles and len(cycles) == 2
+    assert [b.split(" (")[0] for b in _private_imports(root)] == [
+        "exactstreet.numbers.c imports the private name _secret from exactstreet.numbers.b"]
+    pol = _policy_violations(root)
+    assert len(pol) == 3 and any("importlib" in b for b in pol)
+    assert any("robot.world" in b for b in pol) and any("__import__" in b for b in pol)
+    assert sorted(_checker_violations(root)) == [
+        "exactstreet.checker.walk imports exactstreet.numbers",
+        "exactstreet.checker.walk imports numpy"]
+    assert len(_test_only_imports(root)) == 2
+    assert _stale_entries(root, {"numbers": 1, "motion": 4, "checker": 0}) == ["motion"]

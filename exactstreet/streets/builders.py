@@ -11,11 +11,11 @@ from them are described in :mod:`exactstreet.testing`.
 * :class:`StreetInstance`, :func:`instance_to_json`, :func:`instance_from_json`: a polygon with
   ``s``, ``t`` as a user gives it, and its file form.
 * :func:`thicken_monotone`, :func:`star_polygon`, :func:`monotone_polygon` and the lattice
-  corridors and rooms behind the strategies (``_lattice_walk``, ``_thicken_lattice``,
-  ``_room``): the geometry of the families.
-* ``_transform``, ``_reorder``: the *presentation* step (an invertible integer linear map, a
+  corridors and rooms behind the strategies (``lattice_walk``, ``thicken_lattice``,
+  ``room_polygon``): the geometry of the families.
+* ``transform``, ``reorder``: the *presentation* step (an invertible integer linear map, a
   rational scale and translation, a cyclic shift, a reversal), which preserves simplicity,
-  visibility and so street-ness; ``_insert_flat`` adds straight-angle vertices.
+  visibility and so street-ness; ``insert_flat`` adds straight-angle vertices.
 * Deterministic builders for benchmarks: :func:`zigzag_street` (``4k + 2`` vertices),
   :func:`spiral_street` (``2k + 4``), :func:`comb_street` (``8k + 4``).
 """
@@ -108,7 +108,7 @@ def instance_from_json(data: dict[str, Any], /, family: str = "json") -> StreetI
 _DIRS = ((1, 0), (0, 1), (-1, 0), (0, -1))  # counter-clockwise order: a left turn is +1
 
 
-def _lattice_walk(first_len: int, turns: Sequence[tuple[bool, int]]) -> list[Point]:
+def lattice_walk(first_len: int, turns: Sequence[tuple[bool, int]]) -> list[Point]:
     """The turning points of a self-avoiding lattice walk, starting at the origin going ``+x``.
 
     Invariant: the current end is the *unique* extreme point of the walk in the current
@@ -129,7 +129,7 @@ def _lattice_walk(first_len: int, turns: Sequence[tuple[bool, int]]) -> list[Poi
     return pts
 
 
-def _thicken_lattice(path: Sequence[Point], scale: int = 4, w: int = 1
+def thicken_lattice(path: Sequence[Point], scale: int = 4, w: int = 1
                      ) -> tuple[list[Point], int]:
     """Counter-clockwise walls of the walk ``path`` scaled by ``scale``, half-width ``w``.
 
@@ -158,7 +158,7 @@ def _thicken_lattice(path: Sequence[Point], scale: int = 4, w: int = 1
     return right + left[::-1], m
 
 
-def _corner_indices(m: int, s_left: bool, t_left: bool) -> tuple[int, int]:
+def corner_indices(m: int, s_left: bool, t_left: bool) -> tuple[int, int]:
     """Indices of a start corner and an end corner in ``[R_0..R_m, L_m..L_0]``."""
     s = 2 * m + 1 if s_left else 0
     t = m + 1 if t_left else m
@@ -183,7 +183,7 @@ def thicken_monotone(steps: Sequence[Point], a: int, b: int) -> tuple[list[Point
 
 
 @dataclass(frozen=True)
-class _Pocket:
+class Pocket:
     """A histogram pocket under the wall ``y = 0``: mouth ``[a, b]``, floor points below."""
 
     a: int
@@ -194,14 +194,14 @@ class _Pocket:
         return [(self.a, 0), *self.floor, (self.b, 0)]
 
 
-def _mirror(bottom: Sequence[_Pocket], width: int) -> list[_Pocket]:
-    """Top-wall pockets (in the rotated frame of :func:`_room`) that lie exactly above the
+def mirrored(bottom: Sequence[Pocket], width: int) -> list[Pocket]:
+    """Top-wall pockets (in the rotated frame of :func:`room_polygon`) that lie exactly above the
     bottom ones, reflected."""
-    return [_Pocket(width - p.b, width - p.a, tuple((width - x, y) for x, y in reversed(p.floor)))
+    return [Pocket(width - p.b, width - p.a, tuple((width - x, y) for x, y in reversed(p.floor)))
             for p in reversed(bottom)]
 
 
-def _room(width: int, height: int, bottom: Sequence[_Pocket], top: Sequence[_Pocket],
+def room_polygon(width: int, height: int, bottom: Sequence[Pocket], top: Sequence[Pocket],
           left: tuple[int, int, int] | None, right: tuple[int, int, int] | None,
           pick: int) -> tuple[list[Point], int, int]:
     """A ``width x height`` room with pockets, counter-clockwise, and ``s``, ``t`` indices.
@@ -246,7 +246,7 @@ def _room(width: int, height: int, bottom: Sequence[_Pocket], top: Sequence[_Poc
     return V, s, t
 
 
-def _convex_hull(pts: Sequence[Point]) -> list[Point]:
+def convex_hull(pts: Sequence[Point]) -> list[Point]:
     """Strictly convex hull, counter-clockwise (Andrew's monotone chain, exact)."""
     P = sorted(set(pts))
     if len(P) < 3:
@@ -318,7 +318,7 @@ def monotone_polygon(xs_gaps: Sequence[int], heights: Sequence[tuple[bool, int]]
 
 # -- presentation: affine map, scale, shift, reversal ------------------------------------------
 
-_MATRICES: tuple[tuple[int, int, int, int], ...] = (
+MATRICES: tuple[tuple[int, int, int, int], ...] = (
     (1, 0, 0, 1),   # identity first: shrinks toward it
     (0, -1, 1, 0),  # rotations by 90, 180, 270 degrees
     (-1, 0, 0, -1),
@@ -332,13 +332,13 @@ _MATRICES: tuple[tuple[int, int, int, int], ...] = (
 )
 
 
-def _transform(V: Sequence[Point], m: tuple[int, int, int, int], den: int,
+def transform(V: Sequence[Point], m: tuple[int, int, int, int], den: int,
                off: tuple[int, int]) -> list[tuple[Any, Any]]:
     a, b, c, d = m
     return [(Q(a * x + b * y + off[0]) / den, Q(c * x + d * y + off[1]) / den) for x, y in V]
 
 
-def _reorder(V: Sequence[Any], s: int, t: int, shift: int, reverse: bool
+def reorder(V: Sequence[Any], s: int, t: int, shift: int, reverse: bool
              ) -> tuple[list[Any], int, int]:
     n = len(V)
     W = list(V)
@@ -356,7 +356,7 @@ def _instance(V: Sequence[Point], s: int, t: int, family: str) -> StreetInstance
 # -- straight-angle vertices ----------------------------------------------------------
 
 
-def _insert_flat(inst: StreetInstance, edges: Sequence[tuple[int, int, int]]) -> StreetInstance:
+def insert_flat(inst: StreetInstance, edges: Sequence[tuple[int, int, int]]) -> StreetInstance:
     """Insert straight-angle vertices: ``(edge, num, den)`` puts ``a + num/den (b - a)`` on input
     edge ``edge`` (``0 < num < den``).  The point set, ``s`` and ``t`` are unchanged."""
     V = list(inst.vertices)
@@ -412,14 +412,14 @@ def spiral_street(turns: int, *, from_center: bool = False) -> StreetInstance:
     10
     """
     _checked("turns", turns, 0)
-    V, m = _thicken_lattice(_spiral_walk(turns))
+    V, m = thicken_lattice(_spiral_walk(turns))
     centre, outer = 0, m  # right-wall corners of the start (centre) and end caps
     s, t = (centre, outer) if from_center else (outer, centre)
     return _instance(V, s, t, "spiral")
 
 
 def _spiral_walk(turns: int) -> list[Point]:
-    # closed form of _lattice_walk(1, [(True, 0)] * turns): lengths 1, 1, 2, 2, 3, 3, ...
+    # closed form of lattice_walk(1, [(True, 0)] * turns): lengths 1, 1, 2, 2, 3, 3, ...
     pts: list[Point] = [(0, 0), (1, 0)]
     for i in range(1, turns + 1):
         dx, dy = _DIRS[i % 4]
@@ -441,8 +441,8 @@ def comb_street(n_teeth: int, *, depth: int = 3) -> StreetInstance:
     """
     _checked("n_teeth", n_teeth, 0)
     _checked("depth", depth, 1)
-    bottom = [_Pocket(2 * i + 1, 2 * i + 2, ((2 * i + 1, -depth), (2 * i + 2, -depth)))
+    bottom = [Pocket(2 * i + 1, 2 * i + 2, ((2 * i + 1, -depth), (2 * i + 2, -depth)))
               for i in range(n_teeth)]
     width = 2 * n_teeth + 1
-    V, s, t = _room(width, 2, bottom, _mirror(bottom, width), None, None, 1)
+    V, s, t = room_polygon(width, 2, bottom, mirrored(bottom, width), None, None, 1)
     return _instance(V, s, t, "comb")

@@ -65,25 +65,25 @@ from ..geometry.kernel import Point
 from ..geometry.polygon import Polygon
 from ..numbers.rational import Q
 from ..streets.builders import (
-    _MATRICES,
+    MATRICES,
+    Pocket,
     StreetInstance,
-    _convex_hull,
-    _corner_indices,
-    _insert_flat,
-    _lattice_walk,
-    _mirror,
-    _Pocket,
-    _reorder,
-    _room,
-    _thicken_lattice,
-    _transform,
     comb_street,
+    convex_hull,
+    corner_indices,
+    insert_flat,
     instance_from_json,
     instance_to_json,
+    lattice_walk,
+    mirrored,
     monotone_polygon,
+    reorder,
+    room_polygon,
     spiral_street,
     star_polygon,
+    thicken_lattice,
     thicken_monotone,
+    transform,
     zigzag_street,
 )
 from ..streets.street import street_pairs
@@ -134,12 +134,12 @@ def _check_range(lo_name: str, lo: object, hi_name: str, hi: object, least: int)
 def _present(draw: Any, V: Sequence[Point], s: int, t: int, family: str) -> StreetInstance:
     """Draw the presentation.  Shrinks toward: identity map, denominator 1, no translation, no
     shift, no reversal."""
-    m = draw(st.sampled_from(_MATRICES))
+    m = draw(st.sampled_from(MATRICES))
     den = draw(st.integers(1, 7))
     off = (draw(st.integers(-20, 20)), draw(st.integers(-20, 20)))
     shift = draw(st.integers(0, len(V) - 1))
     reverse = draw(st.booleans())
-    W, s2, t2 = _reorder(_transform(V, m, den, off), s, t, shift, reverse)
+    W, s2, t2 = reorder(transform(V, m, den, off), s, t, shift, reverse)
     return StreetInstance(tuple(W), s2, t2, family)
 
 
@@ -151,8 +151,8 @@ def _corridor(draw: Any, min_turns: int, max_turns: int, max_extra: int) -> Stre
     k = draw(st.integers(min_turns, max_turns))
     first = 1 + draw(st.integers(0, max_extra))
     turns = [(draw(st.booleans()), draw(st.integers(0, max_extra))) for _ in range(k)]
-    V, m = _thicken_lattice(_lattice_walk(first, turns))
-    s, t = _corner_indices(m, draw(st.booleans()), draw(st.booleans()))
+    V, m = thicken_lattice(lattice_walk(first, turns))
+    s, t = corner_indices(m, draw(st.booleans()), draw(st.booleans()))
     return draw(_present(V, s, t, "corridor"))
 
 
@@ -180,9 +180,9 @@ def _spiral(draw: Any, min_turns: int, max_turns: int, max_extra: int) -> Street
     k = draw(st.integers(min_turns, max_turns))
     left = draw(st.booleans())
     extras = [draw(st.integers(0, max_extra)) for _ in range(k)]
-    V, m = _thicken_lattice(_lattice_walk(1, [(not left, e) for e in extras]))
+    V, m = thicken_lattice(lattice_walk(1, [(not left, e) for e in extras]))
     outside_in = draw(st.booleans())
-    a, b = _corner_indices(m, draw(st.booleans()), draw(st.booleans()))
+    a, b = corner_indices(m, draw(st.booleans()), draw(st.booleans()))
     s, t = (b, a) if outside_in else (a, b)
     return draw(_present(V, s, t, "spiral"))
 
@@ -243,7 +243,7 @@ def zigzag_funnels(min_teeth: int = 1, max_teeth: int = 6, *, max_step: int = 4
 
 
 def _draw_pockets(draw: Any, count: int, max_floor: int, grid: int, max_depth: int
-                  ) -> tuple[list[_Pocket], int]:
+                  ) -> tuple[list[Pocket], int]:
     """Histogram pockets from ``x = 0`` rightward; returns them and the x after the last gap."""
     x = 0
     out = []
@@ -255,7 +255,7 @@ def _draw_pockets(draw: Any, count: int, max_floor: int, grid: int, max_depth: i
         # floor x-coordinates: non-decreasing in [a, b], at most the two ends repeated
         inner = sorted({a + draw(st.integers(0, width)) for _ in range(k)})
         floor = tuple((fx, -grid * (1 + draw(st.integers(0, max_depth - 1)))) for fx in inner)
-        out.append(_Pocket(a, b, floor))
+        out.append(Pocket(a, b, floor))
         x = b
     return out, x + grid
 
@@ -283,8 +283,8 @@ def _room_strategy(draw: Any, max_pockets: int, max_floor: int, grid: int, mirro
     width = max(wb, wt, grid) + grid * draw(st.integers(0, 2))
     height = max(hl, hr) + grid * draw(st.integers(0, 2))
     if mirrored:  # the top pockets are the bottom ones reflected in y = height / 2
-        top = _mirror(bottom, width)
-    V, s, t = _room(width, height, bottom, top, left, right, draw(st.integers(0, 5)))
+        top = mirrored(bottom, width)
+    V, s, t = room_polygon(width, height, bottom, top, left, right, draw(st.integers(0, 5)))
     return draw(_present(V, s, t, family))
 
 
@@ -341,7 +341,7 @@ def _random_street(draw: Any, max_vertices: int) -> StreetInstance:
     if pairs:
         s, t = pairs[draw(st.integers(0, len(pairs) - 1))]
         return draw(_present(V, s, t, f"random-{kind}"))
-    H = _convex_hull(V)
+    H = convex_hull(V)
     s = draw(st.integers(0, len(H) - 1))
     t = (s + 1 + draw(st.integers(0, len(H) - 2))) % len(H)
     return draw(_present(H, s, t, f"random-{kind}-hull"))
@@ -415,14 +415,14 @@ def _l_pocket_room(draw: Any, max_pockets: int) -> StreetInstance:
                (a + c, 0)]
         end = a + c
     after, x2 = _draw_pockets(draw, draw(st.integers(0, max_pockets)), 1, 1, 3)
-    after = [_Pocket(p.a + end, p.b + end, tuple((fx + end, fy) for fx, fy in p.floor))
+    after = [Pocket(p.a + end, p.b + end, tuple((fx + end, fy) for fx, fy in p.floor))
              for p in after]
     width = end + x2 + draw(st.integers(0, 2))
     top, wt = _draw_pockets(draw, draw(st.integers(0, max_pockets)), 2, 1, 3)
     width = max(width, wt)
     height = 1 + draw(st.integers(0, 4))
-    bottom = [*before, _Pocket(a, a + c, ()), *after]
-    V, s, t = _room(width, height, bottom, top, None, None, draw(st.integers(0, 3)))
+    bottom = [*before, Pocket(a, a + c, ()), *after]
+    V, s, t = room_polygon(width, height, bottom, top, None, None, draw(st.integers(0, 3)))
     # splice the L shape in place of the placeholder pocket (its two mouth vertices)
     k = V.index((a, 0))
     V[k:k + 2] = pts
@@ -437,7 +437,7 @@ def _same_cap_corridor(draw: Any, max_turns: int) -> StreetInstance:
     chain is the cap alone, and the far cap cannot see it round the first turn."""
     k = draw(st.integers(1, max_turns))
     turns = [(draw(st.booleans()), draw(st.integers(0, 2))) for _ in range(k)]
-    V, m = _thicken_lattice(_lattice_walk(1 + draw(st.integers(0, 2)), turns))
+    V, m = thicken_lattice(lattice_walk(1 + draw(st.integers(0, 2)), turns))
     if draw(st.booleans()):
         s, t = 0, 2 * m + 1     # start cap
     else:
@@ -496,7 +496,7 @@ def _with_flat(draw: Any, base: st.SearchStrategy[StreetInstance], max_inserted:
     for _ in range(count):
         den = draw(st.sampled_from((2, 3, 4, 5)))
         edges.append((draw(st.integers(0, inst.n - 1)), draw(st.integers(1, den - 1)), den))
-    return _insert_flat(inst, edges)
+    return insert_flat(inst, edges)
 
 
 def with_flat_vertices(base: st.SearchStrategy[StreetInstance], *, max_inserted: int = 4
@@ -538,7 +538,7 @@ def _reflex_endpoint_room(draw: Any, max_pockets: int) -> StreetInstance:
     left, hl = _draw_side(draw, True, grid)
     right, hr = _draw_side(draw, True, grid)
     width, height = max(wb, 2 * grid), max(hl, hr)
-    V, s, t = _room(width, height, bottom, _mirror(bottom, width), left, right,
+    V, s, t = room_polygon(width, height, bottom, mirrored(bottom, width), left, right,
                     draw(st.integers(0, 3)))
     return draw(_present(V, s, t, "degenerate-room"))
 
