@@ -1,4 +1,5 @@
-"""Cost of one exact sign decision of exactstreet.numbers.algebraic, by route, against a rational baseline.
+"""Cost of one exact sign decision of exactstreet.numbers.algebraic, by route, against a rational
+baseline.
 
 Run: ``python benchmarks/bench_algebraic.py``.  Each case builds a *fresh* expression per
 repetition (a decided sign is cached on its node), so build cost is included; the figures are

@@ -4,8 +4,8 @@ Run: ``python benchmarks/bench_checker.py [--repeats 3] [--claim det-ratio-9] [-
 
 For each bundled street: the pipeline (:func:`exactstreet.claims.decide`: the exact walk, the
 shortest path, the verdict), building the certificate
-(:func:`exactstreet.certificates.certificate.certificate_for` + JSON text), and the independent check
-(:func:`exactstreet.checker.check` on the parsed JSON, which rebuilds every point with its own
+(:func:`exactstreet.certificates.certificate.certificate_for` + JSON text), and the independent
+check (:func:`exactstreet.checker.check` on the parsed JSON, which rebuilds every point with its own
 interval arithmetic).  Reported per street: medians of the three, the check/pipeline ratio (the
 baseline is the pipeline, measured in the same run), the certificate's size and its number of
 path vertices; then the median ratio and the worst check time.  The goal is a check well under

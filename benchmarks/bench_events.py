@@ -11,9 +11,9 @@ number of readings per move.
 Readings: the time of one ``sense_gaps`` at a rational point against the same at a Real point
 of a metric step (the baseline of the ratio is measured in the same run, STYLE item 11).
 
-Sign decisions: every decision of :mod:`exactstreet.numbers.algebraic` is counted by route (``cached``,
-``ball`` by precision, ``linear``, ``bound``, ``sympy``) by wrapping its decision function for
-the run; algebraic exposes no counters of its own.
+Sign decisions: every decision of :mod:`exactstreet.numbers.algebraic` is counted by route
+(``cached``, ``ball`` by precision, ``linear``, ``bound``, ``sympy``) by wrapping its decision
+function for the run; algebraic exposes no counters of its own.
 
 Timings are floats: measurements, not geometry.  ``--baseline`` walks again with
 ``filters.FAST_PATHS`` off (the exact path the filters replace; the grouping of crossing

@@ -1,5 +1,6 @@
-"""Benchmark: the filtered, vectorised queries of :mod:`exactstreet.geometry.filters` against their exact
-references in :mod:`exactstreet.geometry.polygon`, with the baseline in the same run (STYLE.md item 11).
+"""Benchmark: the filtered, vectorised queries of :mod:`exactstreet.geometry.filters` against their
+exact references in :mod:`exactstreet.geometry.polygon`, with the baseline in the same run (STYLE.md
+item 11).
 
 Run ``python benchmarks/bench_filters.py [--quick] [--repeats R]``.  For each shape and size it
 prints the median time of the fast and of the reference method (the reference only up to the
@@ -201,8 +202,9 @@ def main() -> None:
             counters = (f"bbox_pairs={filters.STATS.bbox_pairs} "
                         f"exact_pairs={filters.STATS.exact_pairs} "
                         f"exact_turns={filters.STATS.exact_turns}")
-            fast = _median_time(lambda pts=pts: simplicity_filtered.find_simplicity_violation_fast(pts),
-                                args.repeats)
+            fast = _median_time(
+                lambda pts=pts: simplicity_filtered.find_simplicity_violation_fast(pts),
+                args.repeats)
             ref = (_median_time(lambda pts=pts: find_simplicity_violation(pts), 1)
                    if n <= ref_simple_max else None)
             fits.setdefault(f"{name}/simple", []).append((n, fast))

@@ -2,8 +2,8 @@
 
 For every ``proofs/instances/<name>.json`` with its ``<name>.verdict.json`` (claim and walk
 parameters), decide the claim again with :func:`exactstreet.claims.decide` and, when
-:mod:`exactstreet.certificates.certificate` is importable and the claim is certifiable there, write the
-certificate with ``certificate_for(street, [(claim, params, decision)])`` and
+:mod:`exactstreet.certificates.certificate` is importable and the claim is certifiable there, write
+the certificate with ``certificate_for(street, [(claim, params, decision)])`` and
 ``write_certificate``.  ``rand-ratio-5.33`` (the certified expectation) is certified by its
 subdivision: every box with its probability, its proved contribution and its walk as
 constructions in the step factors, which the checker re-verifies over the whole box

@@ -1,6 +1,6 @@
 """(Re)create the committed counterexamples of ``proofs/instances/``: each instance in the
-exactstreet file format (:func:`exactstreet.streets.builders.instance_to_json`) and a verdict JSON (the
-claim, the parameters of the walk, the verdict exactstreet gives, with exact figures).
+exactstreet file format (:func:`exactstreet.streets.builders.instance_to_json`) and a verdict JSON
+(the claim, the parameters of the walk, the verdict exactstreet gives, with exact figures).
 
 Run from the project root: ``python3 -m proofs.make_instances``.  The instances are built by
 the T-funnel family (``tests/claims/funnels.py``) or, for shrunk hypothesis counterexamples,

@@ -1,7 +1,7 @@
 """Laws of the exact reals, and agreement with slow oracles (sympy; exact integer arithmetic).
 
-Every decision of :mod:`exactstreet.numbers.algebraic` is exact; these tests check it against sympy on
-random expressions, on near-zero differences no float resolves, and on expressions that are
+Every decision of :mod:`exactstreet.numbers.algebraic` is exact; these tests check it against sympy
+on random expressions, on near-zero differences no float resolves, and on expressions that are
 exactly zero by an identity (decided by the separation bound)."""
 
 import math

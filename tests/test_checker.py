@@ -399,7 +399,7 @@ def test_simplicity(verts, ok):
     if ok:
         checker.check_simple(vs, "v")
     else:
-        with pytest.raises(checker.CheckFailed):
+        with pytest.raises(checker.Fail):
             checker.check_simple(vs, "v")
 
 
@@ -414,7 +414,7 @@ def test_segment_inside_on_a_notch():
         checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                checker.Pt(*map(Fraction, b)), "s")
     for a, b in outside:
-        with pytest.raises(checker.CheckFailed):
+        with pytest.raises(checker.Fail):
             checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                    checker.Pt(*map(Fraction, b)), "s")
 
@@ -605,7 +605,7 @@ def _consistent_shortest(cert, vertices):
     c = copy.deepcopy(cert)
     P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
     S = checker.exact_sum([checker.dist(P.pts[a], P.pts[b])
-                      for a, b in zip(vertices, vertices[1:], strict=False)])
+                           for a, b in zip(vertices, vertices[1:], strict=False)])
     s_lo, s_hi = checker.enclosure(S, 80)
     pad = Fraction(1, 1 << 80)
     entry = c["claims"][0]

@@ -122,7 +122,7 @@ def test_nothing_cites_notes_outside_the_repository() -> None:
 
 
 def test_slug_follows_github() -> None:
-    assert _slug("5. Visibility and the gap sensor (`exactstreet.geometry.visibility`, `x.gaps`)") == \
+    assert _slug("5. Visibility and the gap sensor (`exactstreet.visibility`, `x.gaps`)") == \
         "5-visibility-and-the-gap-sensor-exactstreetvisibility-xgaps"
     assert _slug("`exactstreet certify` and the HTML report") == \
         "exactstreet-certify-and-the-html-report"

@@ -1,7 +1,7 @@
 """Canonical exact text (:mod:`exactstreet.numbers.exact_text`) denotes the number the walk built.
 
-Planted radical expressions are decided exactly (:func:`exactstreet.numbers.algebraic.decide_sign` of the
-difference between the parsed text and the construction); the bundled walks' ratios, whose
+Planted radical expressions are decided exactly (:func:`exactstreet.numbers.algebraic.decide_sign`
+of the difference between the parsed text and the construction); the bundled walks' ratios, whose
 difference is beyond the exact sign routes, by certified enclosures of both at 2,000 bits, and
 their minimal polynomials by exact root isolation.
 """

@@ -1,5 +1,5 @@
-"""The float-filtered queries of :mod:`exactstreet.geometry.filters` agree exactly with their references
-in :mod:`exactstreet.geometry.polygon` (``test_alternatives_*``), their error bounds hold
+"""The float-filtered queries of :mod:`exactstreet.geometry.filters` agree exactly with their
+references in :mod:`exactstreet.geometry.polygon` (``test_alternatives_*``), their error bounds hold
 (``test_bound_*``), and the filters do give up, and fall back exactly, where they must."""
 
 from __future__ import annotations
@@ -428,7 +428,8 @@ def test_an_underflowed_coordinate_is_outside_the_range():
     assert filters.point_floats((Q(0), Q(1))) == (0.0, 1.0)
 
 
-# -- the ray tree of exactstreet.geometry.rayshoot against the exact scan ---------------------------------
+# -- the ray tree of exactstreet.geometry.rayshoot against the exact scan
+# ---------------------------------
 
 
 def _agree_tree(P, o, d) -> None:

@@ -4,8 +4,8 @@ Based on: Tabatabaei and Ghodsi, section 3.1 (stages ``a_1 = 1``, ``a_2 = 3``, `
 odd stages toward ``g_r``) and docs/design.md section 2.7 (the robot stops at every event point).
 Each expected point is derived in the docstring from the geometry alone - a metric step
 ``p + d (g - p) / |g - p|`` toward a named vertex, or the crossing of the motion with a named
-line - and built here with :mod:`exactstreet.numbers.algebraic` (``sqrt`` and field operations only), never
-read from the simulator.  Equality is exact: ``sign(a - b) == 0``.
+line - and built here with :mod:`exactstreet.numbers.algebraic` (``sqrt`` and field operations
+only), never read from the simulator.  Equality is exact: ``sign(a - b) == 0``.
 """
 
 from __future__ import annotations

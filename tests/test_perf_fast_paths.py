@@ -1,7 +1,8 @@
 """The filtered fast paths of moves and Real readings give the exact path's answers.
 
 ``filters.FAST_PATHS`` switches off :func:`~exactstreet.geometry.filters.segments_maybe_meeting`,
-:func:`~exactstreet.geometry.filters.locate_ball`, :func:`~exactstreet.geometry.filters.point_sides` and
+:func:`~exactstreet.geometry.filters.locate_ball`, :func:`~exactstreet.geometry.filters.point_sides`
+and
 :func:`~exactstreet.geometry.filters.real_interval`; with it off every decision is the exact one.
 Walks, locations and visibility at rational, Real and degenerate points must agree.
 """

@@ -1,5 +1,5 @@
-"""Exact real-root isolation (exactstreet.numbers.realroots) against sympy's Sturm-sequence root count,
-the slow and obviously correct reference, on planted rational and irrational roots, roots at
+"""Exact real-root isolation (exactstreet.numbers.realroots) against sympy's Sturm-sequence root
+count, the slow and obviously correct reference, on planted rational and irrational roots, roots at
 the interval's ends and repeated roots."""
 
 import flint

@@ -1,5 +1,5 @@
-"""The HTML report (:mod:`exactstreet.report.report`): funnel stages read from the commands, the stops
-drawn, exact table figures, a self-contained page with the documented ids and classes
+"""The HTML report (:mod:`exactstreet.report.report`): funnel stages read from the commands, the
+stops drawn, exact table figures, a self-contained page with the documented ids and classes
 (``docs/report.md``), and a real headless browser (Debian's ``chromium``) rendering it.
 
 The hand-checked walk: ``funnel`` (a T: ``s = (1, -1)`` at the bottom of the stem, ``t`` at the

@@ -1,8 +1,8 @@
 """Street decision: hand-checked cases, and method A (components) against method B (visibility).
 
 Method A is :func:`exactstreet.streets.street.decide_street` (Das-Heffernan-Narasimhan components),
-method B is :func:`exactstreet.streets.street_reference.decide_street_by_visibility` (direct exact weak
-visibility).  Claim ``street-check`` of docs/design.md section 3.
+method B is :func:`exactstreet.streets.street_reference.decide_street_by_visibility` (direct exact
+weak visibility).  Claim ``street-check`` of docs/design.md section 3.
 
 FINDING F1 (see ``docs/semantics.md``, section 3): when the extension ray of a reflex vertex
 first touches the boundary at a vertex it *grazes* (the closed cone there contains the ray

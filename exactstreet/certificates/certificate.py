@@ -1,7 +1,7 @@
 """Certificates: the pipeline's verdicts written with the exact data an independent checker needs.
 
 Based on: docs/design.md sections 1, 3 and 5; the format is ``docs/certificates.md`` and the JSON
-Schema ``exactstreet/schemas/certificate-1.schema.json``; :mod:`exactstreet.checker` re-derives
+Schema ``exactstreet/certificates/schemas/certificate-1.schema.json``; :mod:`exactstreet.checker` re-derives
 every verdict from a certificate with its own code (standard library only).
 
 One certificate holds one instance (the polygon's input vertices as exact strings, ``s``, ``t``,

@@ -4,7 +4,7 @@ Based on: docs/certificates.md (certificates that anyone can re-check; this
 module imports **only the Python standard library** — nothing of exactstreet, no numpy, gmpy2
 or flint — so that a bug in the pipeline cannot hide in the checker; ``tests/test_layers.py``
 enforces it).  The certificate format is ``docs/certificates.md`` and
-``exactstreet/schemas/certificate-1.schema.json``.
+``exactstreet/certificates/schemas/certificate-1.schema.json``.
 
 What it proves, with its own code and its own certified arithmetic:
 
@@ -45,8 +45,8 @@ from .fields import KNOWN_CLAIMS
 from .geometry import Poly, Pt, check_simple, dist, segment_inside
 from .numbers import (
     MAX_PRECISION,
-    CheckFailed,
     CheckUndecided,
+    Fail,
     Num,
     add,
     compare_randomized_bound,
@@ -74,7 +74,7 @@ from .walk import (
 )
 
 __all__ = [
-    "CheckFailed",
+    "Fail",
     "CheckResult",
     "CheckUndecided",
     "FORMAT",

@@ -19,7 +19,7 @@ from .fields import (
     point_field,
 )
 from .geometry import Poly, check_simple
-from .numbers import CheckFailed, CheckUndecided
+from .numbers import CheckUndecided, Fail
 from .walk import Params, check_arrival_param, check_params, walk_verdict
 
 __all__ = [
@@ -138,12 +138,12 @@ def check(cert: Any) -> CheckResult:
     reports: list[dict[str, str]] = []
     try:
         if not isinstance(cert, dict):
-            raise CheckFailed("$", "a certificate is a JSON object")
+            raise Fail("$", "a certificate is a JSON object")
         if cert.get("format") != FORMAT:
-            raise CheckFailed("format", f"expected {FORMAT!r}")
+            raise Fail("format", f"expected {FORMAT!r}")
         if cert.get("version") != VERSION:
-            raise CheckFailed("version", f"this checker reads version {VERSION}, got "
-                                   f"{cert.get('version')!r}")
+            raise Fail("version", f"this checker reads version {VERSION}, got "
+                                  f"{cert.get('version')!r}")
         inst = get_field(cert, "instance", "$", dict)
         raw_v = get_field(inst, "vertices", "instance", list)
         verts = [point_field(p, f"instance.vertices[{i}]") for i, p in enumerate(raw_v)]
@@ -152,36 +152,36 @@ def check(cert: Any) -> CheckResult:
         s = index_field(get_field(inst, "s", "instance"), P.n, "instance.s")
         t = index_field(get_field(inst, "t", "instance"), P.n, "instance.t")
         if s == t:
-            raise CheckFailed("instance.t", "s and t must be distinct")
+            raise Fail("instance.t", "s and t must be distinct")
         entries = get_field(cert, "claims", "$", list)
         if not entries:
-            raise CheckFailed("claims", "no claim entries")
+            raise Fail("claims", "no claim entries")
         for i, e in enumerate(entries):
             where = f"claims[{i}]"
             claim = get_field(e, "claim", where, str)
             verdict = get_field(e, "verdict", where, dict)
             status = get_field(verdict, "status", f"{where}.verdict", str)
             if status not in ("holds", "refuted", "undecided"):
-                raise CheckFailed(f"{where}.verdict.status", f"unknown status {status!r}")
+                raise Fail(f"{where}.verdict.status", f"unknown status {status!r}")
             if get_field(verdict, "claim", f"{where}.verdict") != claim:
-                raise CheckFailed(f"{where}.verdict.claim", "differs from the entry's claim")
+                raise Fail(f"{where}.verdict.claim", "differs from the entry's claim")
             if claim not in KNOWN_CLAIMS:
-                raise CheckFailed(f"{where}.claim", f"unknown claim {claim!r}")
+                raise Fail(f"{where}.claim", f"unknown claim {claim!r}")
             expect = claim == EXPECTATION_CLAIM
             if claim not in WALK_CLAIMS and not expect and (status != "undecided"
                                                             or "walk" in e):
-                raise CheckFailed(f"{where}.claim", f"claim {claim!r} cannot be re-derived by this "
-                                              "checker (only an undecided verdict may name it)")
+                raise Fail(f"{where}.claim", f"claim {claim!r} cannot be re-derived by this "
+                                             "checker (only an undecided verdict may name it)")
             if expect and "walk" in e:
-                raise CheckFailed(f"{where}.walk", f"{claim} is certified by its expectation, not "
-                                             "by one walk")
+                raise Fail(f"{where}.walk", f"{claim} is certified by its expectation, not "
+                                            "by one walk")
             prm = check_params(claim, get_field(e, "params", where), f"{where}.params")
             prm.arrival = check_arrival_param(claim, e["params"], f"{where}.params")
             data = e.get("expectation") if expect else e.get("walk")
             if data is None:
                 if status != "undecided":
                     need = "expectation" if expect else "walk"
-                    raise CheckFailed(f"{where}.{need}", f"a {status} verdict needs its {need}")
+                    raise Fail(f"{where}.{need}", f"a {status} verdict needs its {need}")
                 verdicts.append((claim, "undecided"))
                 reports.append({"verdict": "not re-derived: an undecided verdict without "
                                            "data asserts nothing"})
@@ -194,16 +194,16 @@ def check(cert: Any) -> CheckResult:
                 else:
                     got = walk_verdict(claim, P, s, t, data, f"{where}.walk", verdict, prm)
             except CheckUndecided as exc:
-                raise CheckFailed(where, str(exc)) from None
+                raise Fail(where, str(exc)) from None
             if got != status and status != "undecided":
-                raise CheckFailed(f"{where}.verdict.status",
-                            f"stated {status}, re-derived {got}")
+                raise Fail(f"{where}.verdict.status",
+                           f"stated {status}, re-derived {got}")
             if status == "undecided" and got != "undecided":
-                raise CheckFailed(f"{where}.verdict.status",
-                            f"stated undecided, but the certificate decides it: {got}")
+                raise Fail(f"{where}.verdict.status",
+                           f"stated undecided, but the certificate decides it: {got}")
             verdicts.append((claim, got))
             reports.append(param_report(claim, prm, data, expect))
-    except CheckFailed as exc:
+    except Fail as exc:
         return CheckResult(False, str(exc), verdicts, expectations, reports)
     except RecursionError:  # pragma: no cover - evaluation is iterative
         return CheckResult(False, "$: the certificate is too deeply nested", verdicts)

@@ -13,8 +13,8 @@ from .geometry import Poly, check_events
 from .numbers import (
     BOX_PRECISION,
     MAX_PRECISION,
-    CheckFailed,
     CheckUndecided,
+    Fail,
     NeedMore,
     SplitBox,
     box_cap,
@@ -100,19 +100,19 @@ def _parse_box(raw: Any, where: str) -> tuple[tuple[int, ...], list[tuple[Fracti
     coins = get_field(raw, "coins", where, list)
     ms = get_field(raw, "m", where, list)
     if len(coins) != len(ms):
-        raise CheckFailed(where, f"{len(coins)} coins for {len(ms)} step-factor intervals")
+        raise Fail(where, f"{len(coins)} coins for {len(ms)} step-factor intervals")
     out: list[tuple[Fraction, Fraction]] = []
     for k, c in enumerate(coins):
         if c not in (0, 1) or isinstance(c, bool):
-            raise CheckFailed(f"{where}.coins[{k}]", "a coin is 0 or 1")
+            raise Fail(f"{where}.coins[{k}]", "a coin is 0 or 1")
     for k, iv in enumerate(ms):
         if not isinstance(iv, list) or len(iv) != 2:
-            raise CheckFailed(f"{where}.m[{k}]", "expected [lo, hi]")
+            raise Fail(f"{where}.m[{k}]", "expected [lo, hi]")
         a = parse_rational(iv[0], f"{where}.m[{k}][0]")
         b = parse_rational(iv[1], f"{where}.m[{k}][1]")
         if not 1 <= a < b <= 2:
-            raise CheckFailed(f"{where}.m[{k}]", "a step-factor interval is [lo, hi] with "
-                                           "1 <= lo < hi <= 2")
+            raise Fail(f"{where}.m[{k}]", "a step-factor interval is [lo, hi] with "
+                                          "1 <= lo < hi <= 2")
         out.append((a, b))
     return tuple(coins), out
 
@@ -131,8 +131,8 @@ def _check_tiling(boxes: list[tuple[tuple[int, ...], list[tuple[Fraction, Fracti
             mu *= b - a
         total += mu
     if total != 1:
-        raise CheckFailed(where, f"the boxes do not tile the probability space: their uniform "
-                           f"measure sums to {total}, not 1")
+        raise Fail(where, f"the boxes do not tile the probability space: their uniform "
+                          f"measure sums to {total}, not 1")
     order = sorted((k for k in range(len(boxes)) if boxes[k][0]),
                    key=lambda k: (boxes[k][0][0], boxes[k][1][0][0]))
     for x, i in enumerate(order):
@@ -143,8 +143,8 @@ def _check_tiling(boxes: list[tuple[tuple[int, ...], list[tuple[Fraction, Fracti
                 break
             if all(ci[k] == cj[k] and max(bi[k][0], bj[k][0]) < min(bi[k][1], bj[k][1])
                    for k in range(min(len(ci), len(cj)))):
-                raise CheckFailed(where, f"the boxes do not tile the probability space: boxes {i} "
-                                   f"and {j} overlap")
+                raise Fail(where, f"the boxes do not tile the probability space: boxes {i} "
+                                  f"and {j} overlap")
 
 
 def _piece_stages(moves: list[Any], coins: tuple[int, ...], where: str
@@ -157,14 +157,14 @@ def _piece_stages(moves: list[Any], coins: tuple[int, ...], where: str
     many funnels as the box draws."""
     def first(k: int, w: str) -> tuple[str, str]:
         if not 0 <= k < len(coins):
-            raise CheckFailed(f"{w}.stage.funnel", f"funnel {k}, but the box draws {len(coins)} "
-                                             "funnel(s)")
+            raise Fail(f"{w}.stage.funnel", f"funnel {k}, but the box draws {len(coins)} "
+                                            "funnel(s)")
         return ("right" if coins[k] == 1 else "left"), f"coin X = {coins[k]}"
 
     out, funnels = stage_records(moves, first, where)
     if funnels != len(coins):
-        raise CheckFailed(f"{where}.moves", f"the walk starts {funnels} funnel(s), the box draws "
-                                      f"{len(coins)}")
+        raise Fail(f"{where}.moves", f"the walk starts {funnels} funnel(s), the box draws "
+                                     f"{len(coins)}")
     return out
 
 
@@ -193,7 +193,7 @@ def _piece_over(P: Poly, s: int, t: int, walk: Any, stages: list[Any],
     vs = [var(k, a, b) for k, (a, b) in enumerate(box)]
     moves = get_field(walk, "moves", where, list)
     if len(stages) != len(moves):  # pragma: no cover - parsed from the same list
-        raise CheckFailed(f"{where}.moves", "stage records do not match the moves")
+        raise Fail(f"{where}.moves", "stage records do not match the moves")
 
     def left(mi: int, seg_len: list[Any]) -> Any:
         st = stages[mi]
@@ -203,7 +203,7 @@ def _piece_over(P: Poly, s: int, t: int, walk: Any, stages: list[Any],
 
     def step_length(i: int, node: Any, seg_len: list[Any], w: str) -> Any:
         if i - 1 >= len(stages) or stages[i - 1] is None:
-            raise CheckFailed(w, "a metric step outside a funnel stage (its move has no stage)")
+            raise Fail(w, "a metric step outside a funnel stage (its move has no stage)")
         return left(i - 1, seg_len)
 
     W = build_path(P, s, t, walk, where, step_length, approx=False)
@@ -213,10 +213,10 @@ def _piece_over(P: Poly, s: int, t: int, walk: Any, stages: list[Any],
         if st is not None and node.get("at") != "step":
             if sign(left(mi, W.seg_len) - W.seg_len[mi],
                     f"the stage left at {where}.path[{mi + 1}]") <= 0:
-                raise CheckFailed(f"{where}.path[{mi + 1}]", "the move walks past the end of its "
-                                                       "funnel stage")
+                raise Fail(f"{where}.path[{mi + 1}]", "the move walks past the end of its "
+                                                      "funnel stage")
     if not W.reached:
-        raise CheckFailed(f"{where}.path", "the piece's walk does not end at t")
+        raise Fail(f"{where}.path", "the piece's walk does not end at t")
     return W, div(exact_sum(W.seg_len), S)
 
 
@@ -230,8 +230,8 @@ def _piece_leaves(P: Poly, s: int, t: int, walk: Any, stages: list[Any],
         return [(box, W, R)]
     except SplitBox as exc:
         if depth >= MAX_BOX_SPLITS:
-            raise CheckFailed(where, f"{exc}: undecided over sub-boxes {MAX_BOX_SPLITS} halvings "
-                               "deep") from None
+            raise Fail(where, f"{exc}: undecided over sub-boxes {MAX_BOX_SPLITS} halvings "
+                              "deep") from None
         lo_half, hi_half = _halves(box)
         return (_piece_leaves(P, s, t, walk, stages, lo_half, unit, S, where, depth + 1)
                 + _piece_leaves(P, s, t, walk, stages, hi_half, unit, S, where, depth + 1))
@@ -274,8 +274,8 @@ def _close_at(x: Any, centre: list[tuple[Fraction, Fraction]], text: Any, where:
             continue
         if hi - lo <= Fraction(1, 1 << 44):
             if not (d - DECIMAL_TOLERANCE <= lo and hi <= d + DECIMAL_TOLERANCE):
-                raise CheckFailed(where, f"the stated {what} {text} disagrees with the construction "
-                                   "at the box centre")
+                raise Fail(where, f"the stated {what} {text} disagrees with the construction "
+                                  "at the box centre")
             return
         p *= 2
     raise CheckUndecided(f"no enclosure of the {what} at {where}")
@@ -290,7 +290,7 @@ def _show(x: Fraction | None) -> str:
 
 
 def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
-                         verdict: Any, out: list[Any] | None = None) -> str:
+                        verdict: Any, out: list[Any] | None = None) -> str:
     """Claim ``rand-ratio-5.33`` from its certified expectation (docs/certificates.md,
     "The certified expectation"): the tiling, each box's probability, each piece's walk
     rebuilt over its box, the checker's own enclosure ``[lo', hi']`` of ``E[R]`` (refined over
@@ -302,13 +302,13 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
                                   f"{where}.params") or "rules"
     unit = parse_rational(get_field(ex, "unit", w0), f"{w0}.unit")
     if unit <= 0:
-        raise CheckFailed(f"{w0}.unit", "the step unit must be positive")
+        raise Fail(f"{w0}.unit", "the step unit must be positive")
     pu = get_field(entry, "params", where, dict).get("unit")
     if pu is not None and (parse_rational(str(pu), f"{where}.params.unit") != unit):
-        raise CheckFailed(f"{w0}.unit", f"differs from params.unit {pu!r}")
+        raise Fail(f"{w0}.unit", f"differs from params.unit {pu!r}")
     raw = get_field(ex, "pieces", w0, list)
     if not raw:
-        raise CheckFailed(f"{w0}.pieces", "no pieces")
+        raise Fail(f"{w0}.pieces", "no pieces")
     # 1. the tiling and the stated sums (exact)
     boxes = [_parse_box(p, f"{w0}.pieces[{k}]") for k, p in enumerate(raw)]
     _check_tiling(boxes, f"{w0}.pieces")
@@ -319,18 +319,18 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
         hi_raw = get_field(p, "hi", w)
         hi = None if hi_raw is None else parse_rational(hi_raw, f"{w}.hi")
         if lo < 0 or (hi is not None and hi < lo):
-            raise CheckFailed(w, "the stated contribution [lo, hi] is not an interval of [0, inf)")
+            raise Fail(w, "the stated contribution [lo, hi] is not an interval of [0, inf)")
         stated.append((lo, hi))
     enc = get_field(ex, "enclosure", w0, list)
     if len(enc) != 2:
-        raise CheckFailed(f"{w0}.enclosure", "expected [lo, hi]")
+        raise Fail(f"{w0}.enclosure", "expected [lo, hi]")
     e_lo = parse_rational(enc[0], f"{w0}.enclosure[0]")
     e_hi = None if enc[1] is None else parse_rational(enc[1], f"{w0}.enclosure[1]")
     sum_lo = sum((a for a, _ in stated), Fraction(0))
     sum_hi = None if any(b is None for _, b in stated) else sum(
         (b for _, b in stated if b is not None), Fraction(0))
     if e_lo != sum_lo or e_hi != sum_hi:
-        raise CheckFailed(f"{w0}.enclosure", "is not the sum of the pieces' stated contributions")
+        raise Fail(f"{w0}.enclosure", "is not the sum of the pieces' stated contributions")
     # 2. probabilities (the checker's own logarithms)
     probs = []
     for k, (coins, box) in enumerate(boxes):
@@ -338,18 +338,18 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
         pr = box_probability(coins, box)
         st = get_field(raw[k], "probability", w, list)
         if len(st) != 2:
-            raise CheckFailed(f"{w}.probability", "expected [lo, hi]")
+            raise Fail(f"{w}.probability", "expected [lo, hi]")
         s0 = parse_rational(st[0], f"{w}.probability[0]")
         s1 = parse_rational(st[1], f"{w}.probability[1]")
         if not (s0 <= pr[1] and pr[0] <= s1):
-            raise CheckFailed(f"{w}.probability", f"the stated probability [{_show(s0)}, "
-                                            f"{_show(s1)}] disagrees with the checker's "
-                                            f"[{_show(pr[0])}, {_show(pr[1])}]")
+            raise Fail(f"{w}.probability", f"the stated probability [{_show(s0)}, "
+                                           f"{_show(s1)}] disagrees with the checker's "
+                                           f"[{_show(pr[0])}, {_show(pr[1])}]")
         probs.append(pr)
     # the shortest path, once for every piece
     S = check_shortest(P, s, t, get_field(ex, "shortest", w0), f"{w0}.shortest")
     check_within(S, get_field(ex["shortest"], "length", f"{w0}.shortest"), f"{w0}.shortest.length",
-            "shortest path length")
+                 "shortest path length")
     # 3. every piece's walk over its box; the ratio's range over its (sub-)boxes
     #: leaves: (piece, sub-box, R, [P lo, P hi], [R lo, R hi])
     leaves: list[tuple[int, list[tuple[Fraction, Fraction]], Any, tuple[Fraction, Fraction],
@@ -360,19 +360,19 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
         coins, box = boxes[k]
         kind = get_field(p, "kind", w, str)
         if kind not in ("exact", "taylor", "forked", "undecided"):
-            raise CheckFailed(f"{w}.kind", f"unknown kind {kind!r}")
+            raise Fail(f"{w}.kind", f"unknown kind {kind!r}")
         if (kind == "exact" and coins) or (kind in ("taylor", "forked") and not coins):
-            raise CheckFailed(f"{w}.kind", "an exact piece is the one box of a walk with no funnel, "
-                                     "a taylor or forked piece draws a funnel")
+            raise Fail(f"{w}.kind", "an exact piece is the one box of a walk with no funnel, "
+                                    "a taylor or forked piece draws a funnel")
         walk = p.get("walk")
         if kind in ("forked", "undecided"):
             if walk is not None:
-                raise CheckFailed(f"{w}.walk", f"a {kind} piece has no single walk")
+                raise Fail(f"{w}.walk", f"a {kind} piece has no single walk")
             # R >= 1 on any box: the robot's path runs from s to t, at least the shortest path
             open_mass[k] = probs[k][0]
             continue
         if not isinstance(walk, dict):
-            raise CheckFailed(f"{w}.walk", f"a {kind} piece needs its walk")
+            raise Fail(f"{w}.walk", f"a {kind} piece needs its walk")
         wk = f"{w}.walk"
         moves = get_field(walk, "moves", wk, list)
         stages = _piece_stages(moves, coins, wk)
@@ -380,7 +380,7 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
             try:
                 got = _piece_leaves(P, s, t, walk, stages, box, unit, S, wk)
             except ZeroDivisionError:
-                raise CheckFailed(wk, "division by zero") from None
+                raise Fail(wk, "division by zero") from None
             resumed = [None if st is None else bool(m["stage"]["resume"])
                        for st, m in zip(stages, moves, strict=True)]
             arrival_checks(P, got[0][1].pts, moves, arrival, resumed, wk)
@@ -391,7 +391,7 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
             if isinstance(node, dict) and "approx" in node:
                 ap = node["approx"]
                 if not isinstance(ap, list) or len(ap) != 2:
-                    raise CheckFailed(f"{wk}.path[{i}].approx", "expected [x, y]")
+                    raise Fail(f"{wk}.path[{i}].approx", "expected [x, y]")
                 pt = home[1].pts[i]
                 for c, val in enumerate((pt.x, pt.y)):
                     _close_at(val, centre, ap[c], f"{wk}.path[{i}].approx[{c}]", "coordinate")
@@ -403,13 +403,13 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
             r_lo = min(lf[4][0] for lf in leaves if lf[0] == k)
             r_hi = max(lf[4][1] for lf in leaves if lf[0] == k)
             if not (isinstance(ratio, list) and len(ratio) == 2):
-                raise CheckFailed(f"{w}.ratio", "expected [lo, hi]")
+                raise Fail(f"{w}.ratio", "expected [lo, hi]")
             a = parse_rational(ratio[0], f"{w}.ratio[0]")
             b = parse_rational(ratio[1], f"{w}.ratio[1]")
             if not (a <= r_hi and r_lo <= b):
-                raise CheckFailed(f"{w}.ratio", f"the stated ratio range [{_show(a)}, {_show(b)}] "
-                                          f"misses the checker's [{_show(r_lo)}, "
-                                          f"{_show(r_hi)}]")
+                raise Fail(f"{w}.ratio", f"the stated ratio range [{_show(a)}, {_show(b)}] "
+                                         f"misses the checker's [{_show(r_lo)}, "
+                                         f"{_show(r_hi)}]")
     # 4. the enclosure of E[R], refined where it is widest until the verdict is decided
     l0, l1 = ln2_enclosure(PROB_BITS)
     c_lo, c_hi = 1 + 3 / l1, 1 + 3 / l0
@@ -451,34 +451,34 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
             mine = (sum((parts[i][0] for i, lf in enumerate(leaves) if lf[0] == k), Fraction(0)),
                     sum((parts[i][1] for i, lf in enumerate(leaves) if lf[0] == k), Fraction(0)))
         if not _meets(*stated[k], *mine):
-            raise CheckFailed(f"{w0}.pieces[{k}].lo", f"the stated contribution [{_show(stated[k][0])}, "
-                                               f"{_show(stated[k][1])}] does not meet the "
-                                               f"checker's [{_show(mine[0])}, "
-                                               f"{_show(mine[1])}]")
+            raise Fail(f"{w0}.pieces[{k}].lo", f"the stated contribution [{_show(stated[k][0])}, "
+                                              f"{_show(stated[k][1])}] does not meet the "
+                                              f"checker's [{_show(mine[0])}, "
+                                              f"{_show(mine[1])}]")
     if not _meets(e_lo, e_hi, lo_, hi_):
-        raise CheckFailed(f"{w0}.enclosure", f"the stated enclosure [{_show(e_lo)}, {_show(e_hi)}] "
-                                       f"does not meet the checker's [{_show(lo_)}, "
-                                       f"{_show(hi_)}]")
+        raise Fail(f"{w0}.enclosure", f"the stated enclosure [{_show(e_lo)}, {_show(e_hi)}] "
+                                      f"does not meet the checker's [{_show(lo_)}, "
+                                      f"{_show(hi_)}]")
     figures = verdict.get("figures", {}) if isinstance(verdict, dict) else {}
     if not isinstance(figures, dict):
-        raise CheckFailed(f"{where}.verdict.figures", "expected an object")
+        raise Fail(f"{where}.verdict.figures", "expected an object")
     if "bound" in figures and figures["bound"] != RANDOMIZED_BOUND_TEXT:
-        raise CheckFailed(f"{where}.verdict.figures.bound",
-                    f"the bound of rand-ratio-5.33 is {RANDOMIZED_BOUND_TEXT!r}")
+        raise Fail(f"{where}.verdict.figures.bound",
+                   f"the bound of rand-ratio-5.33 is {RANDOMIZED_BOUND_TEXT!r}")
     if "pieces" in figures and figures["pieces"] != str(len(raw)):
-        raise CheckFailed(f"{where}.verdict.figures.pieces", f"the certificate has {len(raw)} pieces")
+        raise Fail(f"{where}.verdict.figures.pieces", f"the certificate has {len(raw)} pieces")
     for key, end, down in (("enclosure_lo", e_lo, True), ("enclosure_hi", e_hi, False)):
         if key not in figures:
             continue
         if end is None:
             if figures[key] != "inf":
-                raise CheckFailed(f"{where}.verdict.figures.{key}", "the enclosure has no upper end")
+                raise Fail(f"{where}.verdict.figures.{key}", "the enclosure has no upper end")
             continue
         d = parse_rational(figures[key], f"{where}.verdict.figures.{key}")
         if (d > end if down else d < end) or abs(d - end) > DECIMAL_TOLERANCE:
-            raise CheckFailed(f"{where}.verdict.figures.{key}", f"the stated {key} {figures[key]} "
-                                                          "is not the enclosure's end rounded "
-                                                          "outward")
+            raise Fail(f"{where}.verdict.figures.{key}", f"the stated {key} {figures[key]} "
+                                                         "is not the enclosure's end rounded "
+                                                         "outward")
     if out is not None:
         out.append((lo_, hi_, len(leaves)))
     if lo_ > c_hi:
@@ -487,8 +487,8 @@ def expectation_verdict(P: Poly, s: int, t: int, entry: Any, where: str,
         return "holds"
     status = verdict.get("status") if isinstance(verdict, dict) else None
     if status in ("holds", "refuted"):
-        raise CheckFailed(f"{where}.verdict.status",
-                    f"stated {status}, but the checker's enclosure [{_show(lo_)}, "
-                    f"{_show(hi_)}] of E[R] does not decide it against 1 + 3/ln 2 (cannot "
-                    "confirm)")
+        raise Fail(f"{where}.verdict.status",
+                   f"stated {status}, but the checker's enclosure [{_show(lo_)}, "
+                   f"{_show(hi_)}] of E[R] does not decide it against 1 + 3/ln 2 (cannot "
+                   "confirm)")
     return "undecided"

@@ -10,7 +10,7 @@ from fractions import Fraction
 from typing import Any
 
 from .fields import get_field, index_field, point_field
-from .numbers import CheckFailed, is_q, sign, sqrt
+from .numbers import Fail, is_q, sign, sqrt
 
 __all__ = [
     "Poly",
@@ -150,26 +150,26 @@ def check_simple(verts: list[Any], where: str) -> None:
     disjoint, adjacent edges meeting only at their common vertex."""
     n = len(verts)
     if n < 3:
-        raise CheckFailed(where, f"a polygon needs at least 3 vertices, got {n}")
+        raise Fail(where, f"a polygon needs at least 3 vertices, got {n}")
     seen: dict[Any, int] = {}
     for i, p in enumerate(verts):
         if p in seen:
-            raise CheckFailed(f"{where}[{i}]", f"repeats vertex {seen[p]}")
+            raise Fail(f"{where}[{i}]", f"repeats vertex {seen[p]}")
         seen[p] = i
     if all(cross_q(verts[0], verts[1], p) == 0 for p in verts[2:]):
-        raise CheckFailed(where, "zero area: all vertices are collinear")
+        raise Fail(where, "zero area: all vertices are collinear")
     for i in range(n):
         a, b, c = verts[i - 1], verts[i], verts[(i + 1) % n]
         ab = (a[0] - b[0], a[1] - b[1])
         cb = (c[0] - b[0], c[1] - b[1])
         if ab[0] * cb[1] - ab[1] * cb[0] == 0 and ab[0] * cb[0] + ab[1] * cb[1] > 0:
-            raise CheckFailed(f"{where}[{i}]", "a spike: its two edges overlap")
+            raise Fail(f"{where}[{i}]", "a spike: its two edges overlap")
     for i in range(n):
         for j in range(i + 2, n):
             if i == 0 and j == n - 1:
                 continue
             if _seg_rel_q(verts[i], verts[(i + 1) % n], verts[j], verts[(j + 1) % n]):
-                raise CheckFailed(where, f"edges {i} and {j} meet: the polygon is not simple")
+                raise Fail(where, f"edges {i} and {j} meet: the polygon is not simple")
 
 
 def _in_cone(P: Poly, w: int, p: Pt, q: Pt, what: str) -> bool:
@@ -208,8 +208,8 @@ def segment_inside(P: Poly, p: Pt, q: Pt, where: str) -> None:
         if s1 * s2 < 0:
             s3, s4 = orient(A, B, p, what), orient(A, B, q, what)
             if s3 * s4 < 0:
-                raise CheckFailed(where, f"the segment crosses edge ({ia}, {ib}): it leaves the "
-                                   f"polygon")
+                raise Fail(where, f"the segment crosses edge ({ia}, {ib}): it leaves the "
+                                  f"polygon")
     d2 = dot_pt(p, q, q)
     contacts: list[int] = []
     start_vertex: int | None = None
@@ -233,7 +233,7 @@ def segment_inside(P: Poly, p: Pt, q: Pt, where: str) -> None:
     # the first piece, from p
     if start_vertex is not None:
         if not _in_cone(P, start_vertex, p, q, what):
-            raise CheckFailed(where, f"the segment leaves the polygon at vertex {start_vertex}")
+            raise Fail(where, f"the segment leaves the polygon at vertex {start_vertex}")
     else:
         for (ia, ib) in P.edges():
             A, B = verts[ia], verts[ib]
@@ -244,10 +244,10 @@ def segment_inside(P: Poly, p: Pt, q: Pt, where: str) -> None:
                 continue
             # p on edge (A, B): the direction must not point to its right (outside)
             if orient(A, B, q, what) < 0:
-                raise CheckFailed(where, f"the segment leaves the polygon across edge ({ia}, {ib})")
+                raise Fail(where, f"the segment leaves the polygon across edge ({ia}, {ib})")
     for w in contacts:
         if not _in_cone(P, w, p, q, what):
-            raise CheckFailed(where, f"the segment leaves the polygon at vertex {w}")
+            raise Fail(where, f"the segment leaves the polygon at vertex {w}")
 
 
 # -- critical segments, re-derived -----------------------------------------------------------
@@ -348,7 +348,7 @@ def _critical_ok(P: Poly, t: int, kind: str, verts: list[int], a: Any, b: Any) -
             return f"the line of {u} and {w} is not tangent at both"
         try:
             segment_inside(P, P.pts[u], P.pts[w], "bitangent")
-        except CheckFailed:
+        except Fail:
             return f"vertices {u} and {w} do not see each other"
         return None
     if kind in ("target-seen", "target-lost"):
@@ -367,28 +367,28 @@ def check_events(P: Poly, t: int, W: Any, moves: list[Any], where: str) -> None:
         evs = get_field(m, "events", f"{where}.moves[{i}]", list)
         if m.get("reason") == "event" and not any(
                 isinstance(ev, dict) and ev.get("at") == "stop" for ev in evs):
-            raise CheckFailed(f"{where}.moves[{i}].events", "the move stopped at an event, but no "
-                                                      "event is listed at its stop")
+            raise Fail(f"{where}.moves[{i}].events", "the move stopped at an event, but no "
+                                                     "event is listed at its stop")
         for j, ev in enumerate(evs):
             w = f"{where}.moves[{i}].events[{j}]"
             kind = get_field(ev, "kind", w, str)
             at = get_field(ev, "at", w, str)
             if at not in ("start", "stop"):
-                raise CheckFailed(f"{w}.at", "expected 'start' or 'stop'")
+                raise Fail(f"{w}.at", "expected 'start' or 'stop'")
             vs = [index_field(v, P.n, f"{w}.vertices[{k}]")
                   for k, v in enumerate(get_field(ev, "vertices", w, list))]
             line = ev.get("line")
             if line is None:
                 continue
             if not isinstance(line, list) or len(line) != 2:
-                raise CheckFailed(f"{w}.line", "expected two points")
+                raise Fail(f"{w}.line", "expected two points")
             a, b = point_field(line[0], f"{w}.line[0]"), point_field(line[1], f"{w}.line[1]")
             if a == b:
-                raise CheckFailed(f"{w}.line", "a single point is not a line")
+                raise Fail(f"{w}.line", "a single point is not a line")
             pt = W.pts[i + 1] if at == "stop" else W.pts[i]
             if orient(Pt(*a), Pt(*b), pt, f"the event point at {w}") != 0:
-                raise CheckFailed(w, f"the event's point (path[{i + 1 if at == 'stop' else i}]) is "
-                               "not on its line")
+                raise Fail(w, f"the event's point (path[{i + 1 if at == 'stop' else i}]) is "
+                              "not on its line")
             why = _critical_ok(P, t, kind, vs, a, b)
             if why:
-                raise CheckFailed(f"{w}.line", f"not a critical segment of a {kind}: {why}")
+                raise Fail(f"{w}.line", f"not a critical segment of a {kind}: {why}")

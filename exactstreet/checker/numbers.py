@@ -10,7 +10,7 @@ from fractions import Fraction
 from typing import Any
 
 __all__ = [
-    "CheckFailed",
+    "Fail",
     "CheckUndecided",
     "MAX_PRECISION",
     "Num",
@@ -34,7 +34,7 @@ MAX_PRECISION = 1 << 12
 #: Largest ``k`` of ``root(x, k)`` evaluated by an integer k-th root (powers of 2 use square
 #: roots, any size).
 MAX_ROOT_INDEX = 4096
-class CheckFailed(Exception):
+class Fail(Exception):
     """A failing step: ``where`` (a JSON path) and why."""
 
     def __init__(self, where: str, why: str) -> None:
@@ -79,14 +79,14 @@ def parse_rational(text: Any, where: str) -> Fraction:
     """An exact rational from a certificate string: ``"3"``, ``"-7/2"``, ``"0.125"`` (the
     format's only spelling of a number; a JSON number is refused)."""
     if not isinstance(text, str) or not text or len(text) > 4000:
-        raise CheckFailed(where, "expected an exact rational string")
+        raise Fail(where, "expected an exact rational string")
     t = text.strip()
     if any(c not in "0123456789+-/." for c in t) or t.count("/") > 1:
-        raise CheckFailed(where, f"not an exact rational: {text!r}")
+        raise Fail(where, f"not an exact rational: {text!r}")
     try:
         q = Fraction(t)
     except (ValueError, ZeroDivisionError):
-        raise CheckFailed(where, f"not an exact rational: {text!r}") from None
+        raise Fail(where, f"not an exact rational: {text!r}") from None
     return q
 
 

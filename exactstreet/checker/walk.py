@@ -22,8 +22,8 @@ from .geometry import (
     segment_inside,
 )
 from .numbers import (
-    CheckFailed,
     CheckUndecided,
+    Fail,
     SplitBox,
     add,
     compare_randomized_bound,
@@ -60,23 +60,23 @@ def _event_line(moves: list[Any], i: int, node: Any, w: str) -> tuple[Any, Any]:
     j = get_field(node, "event", w)
     evs = get_field(moves[i - 1], "events", f"{w}: its move", list) if i - 1 < len(moves) else []
     if isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < len(evs):
-        raise CheckFailed(f"{w}.event", f"the crossing names event {j!r}, which move {i - 1} does "
-                                  "not list")
+        raise Fail(f"{w}.event", f"the crossing names event {j!r}, which move {i - 1} does "
+                                 "not list")
     ev = evs[j]
     if not isinstance(ev, dict):
-        raise CheckFailed(f"{w}.event", "the named event is not an object")
+        raise Fail(f"{w}.event", "the named event is not an object")
     line = ev.get("line")
     if ev.get("at") != "stop" or not isinstance(line, list) or len(line) != 2:
-        raise CheckFailed(f"{w}.event", "the named event has no critical line at the stop")
+        raise Fail(f"{w}.event", "the named event has no critical line at the stop")
     a = point_field(line[0], f"{w}: event line[0]")
     b = point_field(line[1], f"{w}: event line[1]")
     if a == b:
-        raise CheckFailed(f"{w}.event", "the event's line is a single point")
+        raise Fail(f"{w}.event", "the event's line is a single point")
     return a, b
 
 
 def build_path(P: Poly, s: int, t: int, walk: Any, where: str, step_length: Any,
-                approx: bool = True) -> RebuiltWalk:
+               approx: bool = True) -> RebuiltWalk:
     """Re-construct every path vertex from its construction and check every segment.
 
     ``step_length(i, node, seg_len, w)`` is the length left of the metric step that ends at
@@ -86,9 +86,9 @@ def build_path(P: Poly, s: int, t: int, walk: Any, where: str, step_length: Any,
     raw = get_field(walk, "path", where, list)
     moves = get_field(walk, "moves", where, list)
     if len(moves) != len(raw) - 1:
-        raise CheckFailed(f"{where}.moves", f"{len(moves)} moves for {len(raw) - 1} path segments")
+        raise Fail(f"{where}.moves", f"{len(moves)} moves for {len(raw) - 1} path segments")
     if not raw:
-        raise CheckFailed(f"{where}.path", "the path is empty")
+        raise Fail(f"{where}.path", "the path is empty")
     pts: list[Pt] = []
     seg_len: list[Any] = []
     n = P.n
@@ -97,7 +97,7 @@ def build_path(P: Poly, s: int, t: int, walk: Any, where: str, step_length: Any,
         at = get_field(node, "at", w, str)
         if i == 0:
             if at != "vertex" or index_field(get_field(node, "vertex", w), n, f"{w}.vertex") != s:
-                raise CheckFailed(w, "the path does not start at s")
+                raise Fail(w, "the path does not start at s")
             pts.append(P.pts[s])
             continue
         prev = pts[-1]
@@ -107,7 +107,7 @@ def build_path(P: Poly, s: int, t: int, walk: Any, where: str, step_length: Any,
             v = index_field(get_field(node, "toward", w), n, f"{w}.toward")
             V = P.pts[v]
             if prev.rational and prev.q() == V.q():
-                raise CheckFailed(w, "a move toward the vertex the robot stands on")
+                raise Fail(w, "a move toward the vertex the robot stands on")
             lines = [k for k in prev.lines if known_on(V, k)]
             if prev.rational:
                 lines.append((prev.q(), V.q()))
@@ -116,10 +116,10 @@ def build_path(P: Poly, s: int, t: int, walk: Any, where: str, step_length: Any,
                 if at == "step":
                     d = step_length(i, node, seg_len, w)
                     if sign(d, f"the step length at {w}") <= 0:
-                        raise CheckFailed(w, "the step length left is not positive")
+                        raise Fail(w, "the step length left is not positive")
                     if sign(d - full, f"the step length at {w}") >= 0:
-                        raise CheckFailed(w, "the step reaches or passes the vertex (a stop at the "
-                                       "vertex is written as the vertex)")
+                        raise Fail(w, "the step reaches or passes the vertex (a stop at the "
+                                      "vertex is written as the vertex)")
                     f = div(d, full)
                 elif at == "cross":
                     a, b = _event_line(moves, i, node, w)
@@ -128,28 +128,28 @@ def build_path(P: Poly, s: int, t: int, walk: Any, where: str, step_length: Any,
                     wx, wy = V.x - prev.x, V.y - prev.y
                     den = e[0] * wy - e[1] * wx
                     if sign(den, f"the crossing at {w}") == 0:
-                        raise CheckFailed(w, "the motion is parallel to the stated line")
+                        raise Fail(w, "the motion is parallel to the stated line")
                     f = div(e[0] * (a[1] - prev.y) - e[1] * (a[0] - prev.x), den)
                     if sign(f, f"the crossing at {w}") <= 0 or \
                             sign(f - 1, f"the crossing at {w}") >= 0:
-                        raise CheckFailed(w, "the crossing is not strictly between the start and "
-                                       "the vertex")
+                        raise Fail(w, "the crossing is not strictly between the start and "
+                                      "the vertex")
                     lines.append((a, b))
                 else:
-                    raise CheckFailed(f"{w}.at", f"unknown construction {at!r}")
+                    raise Fail(f"{w}.at", f"unknown construction {at!r}")
                 pt = Pt(prev.x + f * (V.x - prev.x), prev.y + f * (V.y - prev.y), lines,
                         (prev, V))
                 if at == "cross":
                     tt = dot_pt(A, B, pt)
                     if sign(tt, f"the crossing at {w}") < 0 or \
                             sign(tt - dot_pt(A, B, B), f"the crossing at {w}") > 0:
-                        raise CheckFailed(w, "the crossing is not on the stated critical segment")
+                        raise Fail(w, "the crossing is not on the stated critical segment")
             except ZeroDivisionError:
-                raise CheckFailed(w, "division by zero") from None
+                raise Fail(w, "division by zero") from None
         if approx and "approx" in node:
             ap = node["approx"]
             if not isinstance(ap, list) or len(ap) != 2:
-                raise CheckFailed(f"{w}.approx", "expected [x, y]")
+                raise Fail(f"{w}.approx", "expected [x, y]")
             for k, c in enumerate((pt.x, pt.y)):
                 decimal_close(c, ap[k], f"{w}.approx[{k}]", "coordinate")
         segment_inside(P, prev, pt, f"{w} (segment from path[{i - 1}])")
@@ -174,10 +174,10 @@ def check_shortest(P: Poly, s: int, t: int, raw: Any, where: str) -> Any:
     vs = get_field(raw, "vertices", where, list)
     idx = [index_field(v, P.n, f"{where}.vertices[{i}]") for i, v in enumerate(vs)]
     if len(idx) < 2 or idx[0] != s or idx[-1] != t:
-        raise CheckFailed(f"{where}.vertices", "the shortest path must run from s to t")
+        raise Fail(f"{where}.vertices", "the shortest path must run from s to t")
     for i in range(len(idx) - 1):
         if idx[i] == idx[i + 1]:
-            raise CheckFailed(f"{where}.vertices[{i + 1}]", "repeats the previous vertex")
+            raise Fail(f"{where}.vertices[{i + 1}]", "repeats the previous vertex")
         segment_inside(P, P.pts[idx[i]], P.pts[idx[i + 1]],
                        f"{where}.vertices[{i}..{i + 1}]")
     for i in range(1, len(idx) - 1):
@@ -188,7 +188,7 @@ def check_shortest(P: Poly, s: int, t: int, raw: Any, where: str) -> Any:
         if turn == 0:
             if wa[0] * wb[0] + wa[1] * wb[1] < 0:
                 continue  # straight through w
-            raise CheckFailed(f"{where}.vertices[{i}]", "the path turns back")
+            raise Fail(f"{where}.vertices[{i}]", "the path turns back")
         # taut: the exterior wedge at w (between its edges) lies in the convex side of the turn
         e1, e2 = P.v[P.succ(idx[i])], P.v[P.pred(idx[i])]
 
@@ -199,14 +199,14 @@ def check_shortest(P: Poly, s: int, t: int, raw: Any, where: str) -> Any:
             return (c1 >= 0 and c2 >= 0) if turn < 0 else (c1 <= 0 and c2 <= 0)
 
         if not (P.reflex(idx[i]) and in_wedge(e1) and in_wedge(e2)):
-            raise CheckFailed(f"{where}.vertices[{i}]",
-                        f"the path is not taut at vertex {idx[i]}: it can be shortened")
+            raise Fail(f"{where}.vertices[{i}]",
+                       f"the path is not taut at vertex {idx[i]}: it can be shortened")
     return exact_sum([dist(P.pts[idx[i]], P.pts[idx[i + 1]]) for i in range(len(idx) - 1)])
 
 
 def _pair(raw: Any, n: int, where: str) -> tuple[int | None, int | None]:
     if not isinstance(raw, list) or len(raw) != 2:
-        raise CheckFailed(where, "expected [g_l, g_r]")
+        raise Fail(where, "expected [g_l, g_r]")
     return tuple(None if v is None else index_field(v, n, f"{where}[{k}]")  # type: ignore[return-value]
                  for k, v in enumerate(raw))
 
@@ -248,12 +248,12 @@ def check_params(claim: str, params: Any, where: str) -> Params:
     "Walk parameters"): the ratio claims the strategy, ``update-rules`` the oracle reading,
     ``identify-<r>`` the reading ``r``."""
     if not isinstance(params, dict):
-        raise CheckFailed(where, "expected an object")
+        raise Fail(where, "expected an object")
     for key in params:
         if key not in PARAM_FIELDS:
-            raise CheckFailed(f"{where}.{key}", f"unknown walk parameter {key!r} (this checker knows "
-                                          f"{', '.join(PARAM_FIELDS)}): it cannot tell whether "
-                                          "the verdict depends on it")
+            raise Fail(f"{where}.{key}", f"unknown walk parameter {key!r} (this checker knows "
+                                         f"{', '.join(PARAM_FIELDS)}): it cannot tell whether "
+                                         "the verdict depends on it")
     need = {"det-ratio-9": ("strategy", "deterministic"),
             "rand-ratio-5.33-draw": ("strategy", "randomized"),
             "rand-ratio-5.33": ("strategy", "randomized"),
@@ -261,13 +261,13 @@ def check_params(claim: str, params: Any, where: str) -> Params:
     if claim.startswith("identify-"):
         need = ("reading", claim.removeprefix("identify-"))
     if need and params.get(need[0]) != need[1]:
-        raise CheckFailed(f"{where}.{need[0]}", f"{claim} is about the {need[1]} {need[0]}, the "
-                                          f"certificate says {params.get(need[0])!r}")
+        raise Fail(f"{where}.{need[0]}", f"{claim} is about the {need[1]} {need[0]}, the "
+                                         f"certificate says {params.get(need[0])!r}")
 
     def one_of(key: str, allowed: tuple[str, ...], default: Any = None) -> Any:
         v = params.get(key, default)
         if v not in allowed:
-            raise CheckFailed(f"{where}.{key}", f"expected one of {', '.join(allowed)}, got {v!r}")
+            raise Fail(f"{where}.{key}", f"expected one of {', '.join(allowed)}, got {v!r}")
         return v
 
     strategy = one_of("strategy", ("deterministic", "randomized"))
@@ -275,23 +275,23 @@ def check_params(claim: str, params: Any, where: str) -> Params:
     first = one_of("first", ("left", "right"), "right")
     raw_unit = params.get("unit", 1)
     if isinstance(raw_unit, bool) or not isinstance(raw_unit, (int, str)):
-        raise CheckFailed(f"{where}.unit", "expected an exact rational")
+        raise Fail(f"{where}.unit", "expected an exact rational")
     unit = parse_rational(str(raw_unit), f"{where}.unit")
     if unit <= 0:
-        raise CheckFailed(f"{where}.unit", "the step unit must be positive")
+        raise Fail(f"{where}.unit", "the step unit must be positive")
     eps = params.get("eps")
     if eps is not None:
         if isinstance(eps, bool) or not isinstance(eps, (int, str)):
-            raise CheckFailed(f"{where}.eps", "expected an exact rational or null")
+            raise Fail(f"{where}.eps", "expected an exact rational or null")
         eps = parse_rational(str(eps), f"{where}.eps")
         if not 0 <= eps < 1:
-            raise CheckFailed(f"{where}.eps", f"eps lies in [0, 1), got {eps}")
+            raise Fail(f"{where}.eps", f"eps lies in [0, 1), got {eps}")
     seed = params.get("seed")
     if isinstance(seed, bool) or not (seed is None or isinstance(seed, (int, str))):
-        raise CheckFailed(f"{where}.seed", "expected an integer, a string or null")
+        raise Fail(f"{where}.seed", "expected an integer, a string or null")
     mm = params.get("max_moves", 200)
     if isinstance(mm, bool) or not isinstance(mm, int) or mm < 1:
-        raise CheckFailed(f"{where}.max_moves", "expected a positive integer")
+        raise Fail(f"{where}.max_moves", "expected a positive integer")
     arrival = params.get("arrival")
     if arrival is not None:
         one_of("arrival", ARRIVALS)
@@ -347,12 +347,12 @@ def _walk_stages(P: Poly, walk: Any, p: Params, where: str) -> tuple[list[Any], 
     moves = get_field(walk, "moves", where, list)
     path = get_field(walk, "path", where, list)
     if len(moves) > p.max_moves:
-        raise CheckFailed(f"{where}.moves", f"{len(moves)} moves, but params.max_moves is "
-                                      f"{p.max_moves}")
+        raise Fail(f"{where}.moves", f"{len(moves)} moves, but params.max_moves is "
+                                     f"{p.max_moves}")
     for mi, m in enumerate(moves):
         if not isinstance(m, dict) or "stage" not in m:
-            raise CheckFailed(f"{where}.moves[{mi}].stage", "missing (this checker derives every "
-                                                      "metric step from its funnel stage)")
+            raise Fail(f"{where}.moves[{mi}].stage", "missing (this checker derives every "
+                                                     "metric step from its funnel stage)")
     draws: list[tuple[Any, str]] = []
 
     def draw(k: int) -> tuple[Any, str]:
@@ -363,7 +363,7 @@ def _walk_stages(P: Poly, walk: Any, p: Params, where: str) -> tuple[list[Any], 
 
     def first(k: int, w: str) -> tuple[str, str]:
         if k >= MAX_STAGE:
-            raise CheckFailed(f"{w}.stage.funnel", f"funnels are 0..{MAX_STAGE - 1}, got {k}")
+            raise Fail(f"{w}.stage.funnel", f"funnels are 0..{MAX_STAGE - 1}, got {k}")
         return draw(k)[1], funnel_draws(p, 0)[2]
 
     stages, funnels = stage_records(moves, first, where)
@@ -375,9 +375,9 @@ def _walk_stages(P: Poly, walk: Any, p: Params, where: str) -> tuple[list[Any], 
         # a stage may end exactly at a polygon vertex (written as the vertex), so only the
         # metric step itself is bound to its reason
         if (at == "step" and reason != "length") or (reason == "length" and at == "cross"):
-            raise CheckFailed(f"{w}.reason", f"a move that stops at a metric step is a 'length' "
-                                       f"stop, and a 'length' stop is no crossing; stated "
-                                       f"{reason!r} at a {at!r} stop")
+            raise Fail(f"{w}.reason", f"a move that stops at a metric step is a 'length' "
+                                      f"stop, and a 'length' stop is no crossing; stated "
+                                      f"{reason!r} at a {at!r} stop")
         if st is None:
             continue
         side = m["stage"]["side"]
@@ -385,8 +385,8 @@ def _walk_stages(P: Poly, walk: Any, p: Params, where: str) -> tuple[list[Any], 
         want = g[1] if side == "right" else g[0]
         got = get_field(m, "toward", w)
         if want is None or got != want:
-            raise CheckFailed(f"{w}.toward", f"a stage toward the {side} heads for the robot's "
-                                       f"g_{side[0]} = {want!r} (g_before), not {got!r}")
+            raise Fail(f"{w}.toward", f"a stage toward the {side} heads for the robot's "
+                                      f"g_{side[0]} = {want!r} (g_before), not {got!r}")
     unit = p.unit
 
     def left(mi: int, seg_len: list[Any]) -> Any:
@@ -407,7 +407,7 @@ def check_arrival_param(claim: str, params: Any, where: str) -> str | None:
         return None
     a = params.get("arrival")
     if a not in ARRIVALS:
-        raise CheckFailed(f"{where}.arrival", f"expected one of {', '.join(ARRIVALS)}, got {a!r}")
+        raise Fail(f"{where}.arrival", f"expected one of {', '.join(ARRIVALS)}, got {a!r}")
     return str(a)
 
 
@@ -425,7 +425,7 @@ def _label_seen(P: Poly, p: Pt, b: int) -> str | None:
 
 
 def arrival_checks(P: Poly, pts: list[Pt], moves: list[Any], arrival: str,
-                    resumed: list[bool | None], where: str) -> None:
+                   resumed: list[bool | None], where: str) -> None:
     """The strategy's behaviour at a reached vertex, re-derived from the stated stop facts.
 
     At a stop where a funnel stage (``resumed[i]`` not ``None``) reached the vertex ``v`` it
@@ -446,8 +446,8 @@ def arrival_checks(P: Poly, pts: list[Pt], moves: list[Any], arrival: str,
         w = f"{where}.moves[{i + 1}]"
         if arrival == "restart":
             if nxt:
-                raise CheckFailed(w, "arrival=restart starts a new funnel at the reached vertex "
-                               f"{v}, but this move resumes the stage")
+                raise Fail(w, "arrival=restart starts a new funnel at the reached vertex "
+                              f"{v}, but this move resumes the stage")
             continue
         evs = [e for e in m.get("events", []) if isinstance(e, dict) and e.get("at") == "stop"]
         kids = [e["vertices"][1] for e in evs if e.get("kind") == "split"
@@ -461,23 +461,23 @@ def arrival_checks(P: Poly, pts: list[Pt], moves: list[Any], arrival: str,
             continue
         rule1 = bool(kids) and all(lb == own for lb in labels)
         if rule1 and not others and not nxt:
-            raise CheckFailed(w, f"arrival=rules: at the reached vertex {v} every gap split off it "
-                           f"has its label {own} (rule 1), so the stage goes on, but this "
-                           "move starts a new one")
+            raise Fail(w, f"arrival=rules: at the reached vertex {v} every gap split off it "
+                          f"has its label {own} (rule 1), so the stage goes on, but this "
+                          "move starts a new one")
         if not rule1 and nxt:
-            raise CheckFailed(w, f"arrival=rules: at the reached vertex {v} the funnel ends (rule "
-                           f"{'2' if kids else '3'}), but this move resumes the stage")
+            raise Fail(w, f"arrival=rules: at the reached vertex {v} the funnel ends (rule "
+                          f"{'2' if kids else '3'}), but this move resumes the stage")
 
 
 def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
-                  verdict: Any, p: Params | None = None) -> str:
+                 verdict: Any, p: Params | None = None) -> str:
     if p is None:  # pragma: no cover - check() always passes the parsed parameters
-        raise CheckFailed(where, "no walk parameters")
+        raise Fail(where, "no walk parameters")
     stages, left, _ = _walk_stages(P, walk, p, where)
 
     def step_length(i: int, node: Any, seg_len: list[Any], w: str) -> Any:
         if stages[i - 1] is None:
-            raise CheckFailed(w, "a metric step outside a funnel stage (its move has no stage)")
+            raise Fail(w, "a metric step outside a funnel stage (its move has no stage)")
         return left(i - 1, seg_len)
 
     W = build_path(P, s, t, walk, where, step_length)
@@ -487,8 +487,8 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
             # a stop at a vertex or an event may coincide with the stage's end, not pass it
             if sign(left(mi, W.seg_len) - W.seg_len[mi],
                     f"the stage left at {where}.path[{mi + 1}]") < 0:
-                raise CheckFailed(f"{where}.path[{mi + 1}]", "the move walks past the end of its "
-                                                       "funnel stage")
+                raise Fail(f"{where}.path[{mi + 1}]", "the move walks past the end of its "
+                                                      "funnel stage")
     resumed = [m["stage"].get("resume") if isinstance(m, dict) and isinstance(
         m.get("stage"), dict) and isinstance(m["stage"].get("resume"), bool) else None
         for m in walk["moves"]]
@@ -502,11 +502,11 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
             ext = _pair(get_field(tr, "extremes", f"{where}.start.truth"), P.n,
                         f"{where}.start.truth.extremes")
             if g != ext:
-                raise CheckFailed(f"{where}.start.g", f"the oracle reading names Klein's extremes "
-                                                f"{list(ext)} at s, the certificate {list(g)}")
+                raise Fail(f"{where}.start.g", f"the oracle reading names Klein's extremes "
+                                               f"{list(ext)} at s, the certificate {list(g)}")
     stated_reached = get_field(walk, "reached", where, bool)
     if stated_reached and not W.reached:
-        raise CheckFailed(f"{where}.reached", "stated true, but the path does not end at t")
+        raise Fail(f"{where}.reached", "stated true, but the path does not end at t")
     if W.reached and not stated_reached:
         # the pipeline withheld judgement (e.g. a change no critical line explains): the walk
         # is then treated as not reached, and its claims re-derive as undecided
@@ -515,11 +515,11 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
     check_within(L, get_field(walk, "length", where), f"{where}.length", "path length")
     figures = verdict.get("figures", {}) if isinstance(verdict, dict) else {}
     if not isinstance(figures, dict):
-        raise CheckFailed(f"{where}.verdict.figures", "expected an object")
+        raise Fail(f"{where}.verdict.figures", "expected an object")
     bound = {"det-ratio-9": "9", "rand-ratio-5.33-draw": RANDOMIZED_BOUND_TEXT}.get(claim)
     if "bound" in figures and figures["bound"] != bound:
-        raise CheckFailed(f"{where}.verdict.figures.bound",
-                    f"the bound of {claim} is {bound!r}, not {figures['bound']!r}")
+        raise Fail(f"{where}.verdict.figures.bound",
+                   f"the bound of {claim} is {bound!r}, not {figures['bound']!r}")
     if claim in ("terminates",):
         return "holds" if W.reached else "undecided"
     if claim in ("det-ratio-9", "rand-ratio-5.33-draw"):
@@ -527,7 +527,7 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
             return "undecided"
         S = check_shortest(P, s, t, get_field(walk, "shortest", where), f"{where}.shortest")
         check_within(S, get_field(walk["shortest"], "length", f"{where}.shortest"),
-                f"{where}.shortest.length", "shortest path length")
+                     f"{where}.shortest.length", "shortest path length")
         ratio = div(L, S)
         check_within(ratio, get_field(walk, "ratio", where), f"{where}.ratio", "ratio")
         for key, val in (("ratio", ratio), ("path_length", L), ("shortest_length", S)):
@@ -561,12 +561,12 @@ def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: RebuiltWalk, w
         npr = truth.get("non_primitive")
         npr = None if npr is None else _pair(npr, n, f"{w}.truth.non_primitive")
         if tv and hv is not None:
-            raise CheckFailed(f"{w}.truth", "t is visible but a gap is said to hide it")
+            raise Fail(f"{w}.truth", "t is visible but a gap is said to hide it")
         if not tv and hv is None:
-            raise CheckFailed(f"{w}.truth", "t is hidden but no gap is said to hide it")
+            raise Fail(f"{w}.truth", "t is hidden but no gap is said to hide it")
         for v in (hv, *ext, *(npr or ())):
             if v is not None and not P.reflex(v):
-                raise CheckFailed(f"{w}.truth", f"vertex {v} is not reflex: it cannot be a gap")
+                raise Fail(f"{w}.truth", f"vertex {v} is not reflex: it cannot be a gap")
         at_stop = truth.get("at_stop", False)
         if at_stop is True:
             pt = W.pts[i]
@@ -574,11 +574,11 @@ def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: RebuiltWalk, w
             visible = True
             try:
                 segment_inside(P, pt, T, f"{w}.truth (sight line to t)")
-            except CheckFailed:
+            except Fail:
                 visible = False
             if visible != tv:
-                raise CheckFailed(f"{w}.truth.target_visible",
-                            f"stated {tv}, recomputed {visible} from the stop point")
+                raise Fail(f"{w}.truth.target_visible",
+                           f"stated {tv}, recomputed {visible} from the stop point")
             if hv is not None and not (pt.rational and pt.q() == P.v[hv]):
                 segment_inside(P, pt, P.pts[hv], f"{w}.truth (sight line to the hiding gap)")
         facts.append((after, (tv, hv, ext, npr)))
@@ -608,7 +608,7 @@ def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: RebuiltWalk, w
     # identify-<reading>: at s the reading names v_l, v_r
     s_after, s_tr = facts[0]
     if s_tr is None:
-        raise CheckFailed(f"{where}.start.truth", "the truth at s is needed")
+        raise Fail(f"{where}.start.truth", "the truth at s is needed")
     if s_tr[0]:
         return "holds"
     return "holds" if s_after == s_tr[2] else "refuted"
@@ -627,7 +627,7 @@ def stage_length(i: int) -> Fraction:
 
 
 def stage_records(moves: list[Any], first: Any, where: str
-            ) -> tuple[list[tuple[int, int, int] | None], int]:
+                  ) -> tuple[list[tuple[int, int, int] | None], int]:
     """The stage records of ``moves`` checked against the strategy's rules (see
     :func:`_piece_stages`); ``first(k, where)`` is the side of funnel ``k``'s odd stages and
     what names it.  Returns the per-move stages and the number of funnels started."""
@@ -646,31 +646,31 @@ def stage_records(moves: list[Any], first: Any, where: str
         side = get_field(st, "side", f"{w}.stage", str)
         resume = get_field(st, "resume", f"{w}.stage", bool)
         if k < 0:
-            raise CheckFailed(f"{w}.stage.funnel", f"funnels are numbered from 0, got {k}")
+            raise Fail(f"{w}.stage.funnel", f"funnels are numbered from 0, got {k}")
         if not 1 <= i <= MAX_STAGE:
-            raise CheckFailed(f"{w}.stage.index", f"stages are 1..{MAX_STAGE}, got {i}")
+            raise Fail(f"{w}.stage.index", f"stages are 1..{MAX_STAGE}, got {i}")
         if resume:
             if prev is None or prev[:2] != (k, i):
-                raise CheckFailed(f"{w}.stage", "a resumed stage must continue the previous move's "
-                                          "stage")
+                raise Fail(f"{w}.stage", "a resumed stage must continue the previous move's "
+                                         "stage")
             start = prev[2]
         elif i == 1:
             if k != funnels:
-                raise CheckFailed(f"{w}.stage.funnel", f"funnel {k} starts after {funnels} "
-                                                 "funnel(s): funnels start in order")
+                raise Fail(f"{w}.stage.funnel", f"funnel {k} starts after {funnels} "
+                                                "funnel(s): funnels start in order")
             funnels += 1
             start = mi
         else:
             if prev is None or prev[:2] != (k, i - 1):
-                raise CheckFailed(f"{w}.stage.index", f"stage {i} of funnel {k} must directly "
-                                                f"follow its stage {i - 1}")
+                raise Fail(f"{w}.stage.index", f"stage {i} of funnel {k} must directly "
+                                               f"follow its stage {i - 1}")
             start = mi
         side0, why = first(k, w)
         want = side0 if i % 2 == 1 else ("left" if side0 == "right" else "right")
         if side != want:
-            raise CheckFailed(f"{w}.stage.side", f"stage {i} of funnel {k} heads {side!r}, but {why} "
-                                           f"puts its odd stages on the {side0} (this stage: "
-                                           f"{want})")
+            raise Fail(f"{w}.stage.side", f"stage {i} of funnel {k} heads {side!r}, but {why} "
+                                          f"puts its odd stages on the {side0} (this stage: "
+                                          f"{want})")
         prev = (k, i, start)
         out.append(prev)
     return out, funnels

@@ -12,9 +12,10 @@ paper's ids.  Every comparison with a constant is exact (:mod:`exactstreet.numbe
 
 The modules: :mod:`.verdicts` (the verdict of one walk per claim, the claim ids),
 :mod:`.walks` (how a claim walks: parameters, the recorded walk), :mod:`.memory` (``memoryless``),
-:mod:`.funnels`, :mod:`.funnel_angle` (``lemma-angle``), :mod:`.corrected` and :mod:`.scope`.  One claim id is
-decided by the explicit table of :mod:`exactstreet.registry` (:func:`exactstreet.registry.decide`),
-which sits above this package and :mod:`exactstreet.expectation`.
+:mod:`.funnels`, :mod:`.funnel_angle` (``lemma-angle``), :mod:`.corrected` and :mod:`.scope`.  One
+claim id is decided by the explicit table of :mod:`exactstreet.registry`
+(:func:`exactstreet.registry.decide`), which sits above this package and
+:mod:`exactstreet.expectation`.
 """
 
 from __future__ import annotations

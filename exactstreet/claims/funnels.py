@@ -77,8 +77,8 @@ def line_search_length(x: Any, on_first_side: bool, factor: Any, /, *, a1: Any =
     """Length of the paper's zig-zag on a line (opening angle pi) until it reaches the point at
     distance ``x > 0`` on the first side (``on_first_side``) or the other one: stage ``i`` walks
     ``factor * a_i`` (``a_1``, ``a_2``, ``a_i = ratio * a_{i-1}``), odd stages toward the first
-    side.  Exact (:func:`~exactstreet.numbers.algebraic.sign`).  Based on: Baeza-Yates, Culberson and
-    Rawlins' doubling walk, as the proof of the paper's Theorem 2 uses it."""
+    side.  Exact (:func:`~exactstreet.numbers.algebraic.sign`).  Based on: Baeza-Yates, Culberson
+    and Rawlins' doubling walk, as the proof of the paper's Theorem 2 uses it."""
     pos, walked, i = 0, 0, 1
     target = x if on_first_side else -x
     while True:

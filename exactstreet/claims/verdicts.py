@@ -124,8 +124,8 @@ def compare_with_randomized_bound(x: Any, /) -> int:
 
     ``1 + 3/ln 2`` is transcendental (``ln 2`` is, by Lindemann), so it never equals an algebraic
     number and rising-precision balls always separate them: the loop terminates, and each answer
-    is proved by disjoint enclosures (``arb`` for the constant, :func:`~exactstreet.numbers.algebraic.
-    enclosure` for ``x``).
+    is proved by disjoint enclosures (``arb`` for the constant,
+    :func:`~exactstreet.numbers.algebraic. enclosure` for ``x``).
     """
     import flint
 

@@ -6,7 +6,8 @@ bundled example :data:`exactstreet.streets.examples.DEFAULT`): every claim id of
 strategy asked (``--strategy both``, the default: the deterministic one and the randomized one
 with ``--seed`` or a fixed ``--eps``), then
 
-* the certificate (:func:`exactstreet.certificates.certificate.certificate_for`) is written to ``-o CERT``
+* the certificate (:func:`exactstreet.certificates.certificate.certificate_for`) is written to ``-o
+  CERT``
   (default ``exactstreet-out/<name>.cert.json``), atomically;
 * the HTML report (:mod:`exactstreet.report.report`) beside it, ``<stem>.report.html``, or to
   ``--report OUT.html`` (``--no-report``: none), atomically;
@@ -237,10 +238,10 @@ def certifiable(entries: list[tuple[str, WalkParams, Decision]], names: tuple[st
                 ) -> list[tuple[str, WalkParams, Decision]]:
     """The entries a certificate holds: the claims the checker re-derives (``names``), with
     their walks (``rand-ratio-5.33``: with its expectation's subdivision, which
-    :func:`exactstreet.certificates.certificate.certificate_for` writes), or ``undecided``, asserting
-    nothing.  The others are reported, not certified
-    (:func:`exactstreet.certificates.certificate.certificate_for` refuses a decided one, and the checker
-    refuses any entry of a claim it cannot re-derive)."""
+    :func:`exactstreet.certificates.certificate.certificate_for` writes), or ``undecided``,
+    asserting nothing.  The others are reported, not certified
+    (:func:`exactstreet.certificates.certificate.certificate_for` refuses a decided one, and the
+    checker refuses any entry of a claim it cannot re-derive)."""
     return [e for e in entries if e[0] in names
             and (e[2].walk is not None or e[2].verdict.status == "undecided"
                  or e[0] == "rand-ratio-5.33")]

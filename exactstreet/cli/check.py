@@ -30,7 +30,8 @@ from .common import (
 __all__ = ["METHODS", "decide", "register", "run", "witness_json"]
 
 #: ``components``: the characterisation of Das, Heffernan and Narasimhan (fast, the default);
-#: ``visibility``: the independent exact method of :mod:`exactstreet.streets.street_reference` (slow).
+#: ``visibility``: the independent exact method of :mod:`exactstreet.streets.street_reference`
+#: (slow).
 METHODS = ("components", "visibility")
 
 

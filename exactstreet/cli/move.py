@@ -6,9 +6,9 @@ Tree after each (the world's classifier: :mod:`exactstreet.robot.events`, ``docs
 vertex ``N``; ``--toward`` an input vertex index; ``--length`` an exact rational length (the
 robot stops early at the vertex) or ``all`` (default: until the vertex).  Output uses input
 indices.  Exact forms: rationals as ``"p/q"``, algebraic numbers in the canonical form of
-:mod:`exactstreet.numbers.exact_text` (``docs/exact-text.md``), each with a certified decimal for reading.
-Gaps are listed in words, one a line (``gap 1 at vertex 2, label R (hidden region on the right),
-non-primitive``); ``--compact`` gives the one-line form ``#1:2Rn`` (handle, vertex, label,
+:mod:`exactstreet.numbers.exact_text` (``docs/exact-text.md``), each with a certified decimal for
+reading. Gaps are listed in words, one a line (``gap 1 at vertex 2, label R (hidden region on the
+right), non-primitive``); ``--compact`` gives the one-line form ``#1:2Rn`` (handle, vertex, label,
 ``p``/``n``; merged children in parentheses) that ``docs/events.md`` describes.
 """
 

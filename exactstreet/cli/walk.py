@@ -24,9 +24,9 @@ lost robot), a claim undecided, or a scale of the sweep not reached; the reason 
 full (standard error).  JSON keys are listed in ``docs/cli-walk.md``.
 
 Exact forms: rationals as ``"p/q"``; algebraic numbers as the expression text of
-:mod:`exactstreet.numbers.algebraic` written out as a tree, cut at :data:`EXACT_TEXT_LIMIT` characters
-(then ``exact_complete`` is ``false``; the moves' walked lengths and vertices still determine
-every point exactly).
+:mod:`exactstreet.numbers.algebraic` written out as a tree, cut at :data:`EXACT_TEXT_LIMIT`
+characters (then ``exact_complete`` is ``false``; the moves' walked lengths and vertices still
+determine every point exactly).
 """
 
 from __future__ import annotations

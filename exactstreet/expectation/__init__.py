@@ -12,12 +12,13 @@ every bound proved, is in ``docs/expect.md``; in short:
   ``m`` enters the geometry algebraically (a stage is ``a_i * u * m`` long).
 * **Parametric walk.**  A *box* fixes the coins of the first ``j`` funnels and an interval for
   each ``m_k``.  The walk runs once for the whole box: ``m_k`` is an
-  :func:`~exactstreet.numbers.algebraic.param` leaf, every sign the world takes is decided over the box
-  (constant sign by a ball, or identically zero by an exact grid test), else
+  :func:`~exactstreet.numbers.algebraic.param` leaf, every sign the world takes is decided over the
+  box (constant sign by a ball, or identically zero by an exact grid test), else
   :class:`~exactstreet.numbers.algebraic.SplitNeeded` and the box is halved.  The policy is the
   paper's, unchanged: it gets a schedule of placeholder ``eps`` values that the world of this
-  module (:class:`~exactstreet.expectation.walk.ParamWorld`) recognises and turns into the step factor ``m_k``.  A walk that
-  needs a funnel beyond the box's ``j`` makes ``2 x 2^initial`` child boxes.
+  module (:class:`~exactstreet.expectation.walk.ParamWorld`) recognises and turns into the step
+  factor ``m_k``.  A walk that needs a funnel beyond the box's ``j`` makes ``2 x 2^initial`` child
+  boxes.
 * **Integration.**  On a decided box the ratio ``R(m)`` is one algebraic function; its
   integral against the density is enclosed by a Taylor expansion at the box's centre (arb
   series) with a Lagrange remainder bounded over the whole box.

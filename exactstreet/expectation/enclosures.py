@@ -130,8 +130,8 @@ _REAL_OPS = ("q", "+", "-", "*", "/", "neg", "root")
 
 def real_to_json(x: Any) -> dict[str, Any] | None:
     """``{"q": "p/q"}`` for a rational, ``{"nodes": [...]}`` for a constant :class:`Real`
-    (:func:`~exactstreet.numbers.algebraic.to_dag`), ``None`` for an expression of a parameter (never
-    stored)."""
+    (:func:`~exactstreet.numbers.algebraic.to_dag`), ``None`` for an expression of a parameter
+    (never stored)."""
     from ..numbers.algebraic.pieces import to_dag
 
     if not is_real(x):

@@ -37,7 +37,7 @@ def ratio_range(ratio: Any, ms: tuple[Any, ...], cut: Cut | None = None) -> Any:
         if p is ms[cut.k]:
             return taylor_series(ratio, {}, p, ball_j, 1, PREC).coeffs()[0]
         return taylor_series(ratio, {q.ident: ball_j}, p, to_arb(info.lo).union(to_arb(info.hi)), 1,
-                       PREC).coeffs()[0]
+                             PREC).coeffs()[0]
 
 
 def rational_if_exact(x: Any) -> Any:

@@ -24,14 +24,14 @@ from .walk import Inconsistent, NeedFunnel, Run, walk_box
 
 
 def evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
-              ) -> Piece | list[Any]:
+                 ) -> Piece | list[Any]:
     """The piece of ``box``, or what to evaluate instead: boxes (a split, the next funnel, the
     two sides of a transition) and pieces."""
     stats["walks"] += 1
     try:
         with PieceContext(fork=False) as ctx:
             run = walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
-                            cfg["max_moves"], arrival=cfg.get("arrival", "rules"))
+                           cfg["max_moves"], arrival=cfg.get("arrival", "rules"))
         stats["zero_proofs"] += ctx.stats["zero"]
         stats["monotone"] += ctx.stats["monotone"]
         stats["side_rule"] += ctx.stats["side"]
@@ -86,8 +86,8 @@ def evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str,
         if not is_real(r):
             return Piece(box, "exact", r, r, r, r, exact=r)
         ball = exact_ball(r)
-        return Piece(box, "exact", ball_lower(ball), ball_upper(ball), ball_lower(ball), ball_upper(ball),
-                     exact=r)
+        return Piece(box, "exact", ball_lower(ball), ball_upper(ball), ball_lower(ball),
+                     ball_upper(ball), exact=r)
     if box.cut is not None and box.cut.k == box.depth - 1:
         return _integrate_side(run, box)
     ball, curve = integrate(run.ratio, box, run.params)
@@ -205,7 +205,7 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     try:
         with PieceContext(fork=True):
             walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"], cfg["max_moves"],
-                      arrival=cfg.get("arrival", "rules"))
+                     arrival=cfg.get("arrival", "rules"))
         return None
     except ForkNeeded as exc:
         g = exc.expr
@@ -291,7 +291,7 @@ def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
         try:
             with PieceContext(fork=True, choices=choices, side_fork=box.cut is not None):
                 run = walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
-                                cfg["max_moves"], extra, arrival=cfg.get("arrival", "rules"))
+                               cfg["max_moves"], extra, arrival=cfg.get("arrival", "rules"))
         except ForkNeeded as exc:
             stack.extend((choices + (o,), extra) for o in exc.outcomes)
             continue

@@ -128,7 +128,7 @@ class Run:
 
 
 def walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_moves: int,
-              extra: tuple[tuple[int, Any], ...] = (), *, arrival: str = "rules") -> Run:
+             extra: tuple[tuple[int, Any], ...] = (), *, arrival: str = "rules") -> Run:
     """One walk over the whole box (``extra``: further funnels as full-range parameters, used
     by fork branches).  Raises SplitNeeded / ForkNeeded / NeedFunnel."""
     ms: list[Any] = [param(f"m{k + 1}", a, b)

@@ -24,8 +24,8 @@ a fast floating-point evaluation whose sign is trusted only when its magnitude e
   coordinate of ``v`` and ``o``); the filter uses ``32 u D~ M~``, and doubles it (``64 u``) where
   an interval end must itself survive one more rounding.
 
-Every function here returns exactly what its reference in :mod:`exactstreet.geometry.polygon` returns
-(the same exact :class:`~exactstreet.geometry.polygon.Hit`), except that
+Every function here returns exactly what its reference in :mod:`exactstreet.geometry.polygon`
+returns (the same exact :class:`~exactstreet.geometry.polygon.Hit`), except that
 :func:`find_simplicity_violation_fast` may report a different violating pair when there are
 several.  :data:`STATS` counts how often the filters could not certify and fell back.
 """
@@ -113,11 +113,11 @@ def polygon_arrays(polygon: Polygon) -> PolygonArrays | None:
         mv = np.maximum(np.abs(xs), np.abs(ys))
         bx, by = np.roll(xs, -1), np.roll(ys, -1)
         arr = PolygonArrays(xs, ys, mv, float(mv.max()),
-                      np.minimum(xs, bx), np.maximum(xs, bx),
-                      np.minimum(ys, by), np.maximum(ys, by),
-                      np.maximum(mv, np.roll(mv, -1)),
-                      {v: k for k, v in enumerate(verts)},
-                      dyadic_grid([c for v in verts for c in v], 24))
+                            np.minimum(xs, bx), np.maximum(xs, bx),
+                            np.minimum(ys, by), np.maximum(ys, by),
+                            np.maximum(mv, np.roll(mv, -1)),
+                            {v: k for k, v in enumerate(verts)},
+                            dyadic_grid([c for v in verts for c in v], 24))
     _CACHE[polygon] = arr
     return arr
 
@@ -151,8 +151,8 @@ def _boundary_feature_fast(polygon: Polygon, arr: PolygonArrays, o: Point,
     nx = (near + 1) % n
     m = np.maximum(arr.me[near], max(abs(ox), abs(oy)))
     sign = certified_sign((arr.xs[nx] - arr.xs[near]) * (oy - arr.ys[near])
-                           - (arr.ys[nx] - arr.ys[near]) * (ox - arr.xs[near]),
-                           (m * m) * ORIENT_FACTOR)
+                          - (arr.ys[nx] - arr.ys[near]) * (ox - arr.xs[near]),
+                          (m * m) * ORIENT_FACTOR)
     for e in near[sign == 0].tolist():
         STATS.exact_sides += 1
         if on_segment(o, *polygon.edge(e)):
@@ -185,8 +185,8 @@ def _winding_fast(polygon: Polygon, arr: PolygonArrays, p: Point, pf: tuple[floa
     nx = (cand + 1) % n
     m = np.maximum(arr.me[cand], max(abs(px), abs(py)))
     sign = certified_sign((arr.xs[nx] - arr.xs[cand]) * (py - arr.ys[cand])
-                           - (arr.ys[nx] - arr.ys[cand]) * (px - arr.xs[cand]),
-                           (m * m) * ORIENT_FACTOR)
+                          - (arr.ys[nx] - arr.ys[cand]) * (px - arr.xs[cand]),
+                          (m * m) * ORIENT_FACTOR)
     for pos in np.flatnonzero(sign == 0).tolist():
         STATS.exact_sides += 1
         a, b = polygon.edge(int(cand[pos]))

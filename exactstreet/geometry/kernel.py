@@ -5,7 +5,8 @@ the named predicates (which return enums or bools and never construct) and const
 return exact rationals) of this module.  Every function is exact on rational input: no float is
 used, so degenerate configurations (collinear points, touching segments) are decided, not guessed.
 
-A point is a pair ``(x, y)`` of rationals (``Q`` of :mod:`exactstreet.numbers.rational`, or ``int``).
+A point is a pair ``(x, y)`` of rationals (``Q`` of :mod:`exactstreet.numbers.rational`, or
+``int``).
 """
 
 from __future__ import annotations
@@ -38,8 +39,8 @@ def exact_div(num: Any, den: Any, /) -> Any:
     """``num / den`` exactly: integers divide into a rational, never a float.
 
     Every function of the kernel is generic over exact ordered fields — rationals, and the
-    algebraic numbers of :mod:`exactstreet.numbers.algebraic` for robot positions after metric steps —
-    so divisions go through here rather than through ``Q(...)``.
+    algebraic numbers of :mod:`exactstreet.numbers.algebraic` for robot positions after metric steps
+    — so divisions go through here rather than through ``Q(...)``.
     """
     if isinstance(num, int) and isinstance(den, int):
         return Q(num, den)

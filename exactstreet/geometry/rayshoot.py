@@ -1,8 +1,8 @@
 """Ray shooting through a bounding-volume tree built once per polygon, behind the float filter.
 
 The answer is exactly :meth:`exactstreet.geometry.polygon.Polygon.ray_first_hit` (the same exact
-:class:`~exactstreet.geometry.polygon.Hit`); only the search for it changes.  The argument, and why this
-structure rather than a trapezoidal map or a triangulation walk, is in ``docs/scale.md``.  In
+:class:`~exactstreet.geometry.polygon.Hit`); only the search for it changes.  The argument, and why
+this structure rather than a trapezoidal map or a triangulation walk, is in ``docs/scale.md``.  In
 short:
 
 * The tree.  Edges are split at the median of their box centres along the longer side of the
@@ -19,15 +19,16 @@ short:
   projection is below ``-2**-45 D M`` (everything is behind the origin), or when every corner's
   projection exceeds (rounded up) the best exact hit found so far plus that bound.
 * Leaves.  The vertex sides and the candidate crossings are decided with the per-vertex filter
-  of :mod:`exactstreet.geometry.filters` (bound ``32 u D M``; exact below it), and every candidate that
-  could come first is evaluated exactly (:func:`~exactstreet.geometry.kernel.ray_segment_hit`), compared
-  exactly with the best so far.  Vertex ``k`` is examined with edge ``k`` only: if that edge's
-  node is skipped, the skip itself proves vertex ``k`` is not a better hit.
+  of :mod:`exactstreet.geometry.filters` (bound ``32 u D M``; exact below it), and every candidate
+  that could come first is evaluated exactly (:func:`~exactstreet.geometry.kernel.ray_segment_hit`),
+  compared exactly with the best so far.  Vertex ``k`` is examined with edge ``k`` only: if that
+  edge's node is skipped, the skip itself proves vertex ``k`` is not a better hit.
 
 Cost: O(log n) node visits for a ray whose neighbourhood is not crowded with boxes it passes
 near, O(n) in the worst case (a ray grazing the boxes of every edge); the exact work is the
 same as the O(n) filtered scan's or less.  Input outside range (R) of ``docs/filters.md`` goes
-to :func:`exactstreet.geometry.filters.ray_first_hit_fast` (which itself falls back to the reference).
+to :func:`exactstreet.geometry.filters.ray_first_hit_fast` (which itself falls back to the
+reference).
 """
 
 from __future__ import annotations

@@ -60,8 +60,8 @@ def find_simplicity_violation_fast(pts: Sequence[Point]) -> tuple[str, tuple[int
     """The reason the closed chain ``pts`` is not simple, with the edges at fault, or ``None``.
 
     Same contract and the same verdict as
-    :func:`exactstreet.geometry.polygon.find_simplicity_violation` (the O(n^2) exact reference): ``pts``
-    holds at least 3 pairwise distinct rational points, not all collinear.  A spike is found
+    :func:`exactstreet.geometry.polygon.find_simplicity_violation` (the O(n^2) exact reference):
+    ``pts`` holds at least 3 pairwise distinct rational points, not all collinear.  A spike is found
     first, and it is the reference's spike (the lowest vertex index).  Among several violating
     edge pairs the one reported may differ from the reference's, but it does violate: every
     report comes from the exact kernel.

@@ -2,8 +2,8 @@
 
 Method: ear clipping over a uniform grid of the remaining vertices (an ear test looks only at
 the vertices in the grid cells under the ear's bounding box), every orientation sign through
-the proven float filter of :mod:`exactstreet.geometry.filters` with the exact kernel below its bound.
-A vertex ``v`` with neighbours ``u, w`` in the remaining polygon is an ear when
+the proven float filter of :mod:`exactstreet.geometry.filters` with the exact kernel below its
+bound. A vertex ``v`` with neighbours ``u, w`` in the remaining polygon is an ear when
 ``orient(u, v, w) > 0`` and no other remaining vertex lies in the closed triangle ``u v w``:
 then no edge can cross the diagonal ``u w`` either (it would have to enter and leave the
 triangle through that one side), so the diagonal is inside.  A straight (flat) vertex is never

@@ -8,11 +8,12 @@ Visibility_2 package is the model for the two outputs (regularized region, needl
 
 Every decision is an exact sign of a cross or dot product; no angle is computed.  Angular order
 is decided by a half-plane bit and an exact cotangent.  The polygon's vertices are rationals; the
-query point may have :class:`~exactstreet.numbers.algebraic.Real` coordinates (a robot position after a
-metric step), and then every sign is decided exactly by :mod:`exactstreet.numbers.algebraic` (balls,
-then its exact routes).  All code below is generic: divisions go through
-:func:`~exactstreet.geometry.kernel.exact_div`, sorting uses only exact comparisons.  Cost: a reading at
-a Real point is about 10-15 times one at a rational point (``benchmarks/bench_events.py``).
+query point may have :class:`~exactstreet.numbers.algebraic.Real` coordinates (a robot position
+after a metric step), and then every sign is decided exactly by :mod:`exactstreet.numbers.algebraic`
+(balls, then its exact routes).  All code below is generic: divisions go through
+:func:`~exactstreet.geometry.kernel.exact_div`, sorting uses only exact comparisons.  Cost: a
+reading at a Real point is about 10-15 times one at a rational point
+(``benchmarks/bench_events.py``).
 
 Terms used throughout (``q`` the query point, directions are vectors from ``q``):
 
@@ -141,8 +142,8 @@ class VisibilityRegion:
 
 
 def _coordinate(x: Any, field: str) -> Any:
-    """One exact coordinate: an :class:`~exactstreet.numbers.algebraic.Real` is kept as it is (a robot
-    position after a metric step), anything else goes through
+    """One exact coordinate: an :class:`~exactstreet.numbers.algebraic.Real` is kept as it is (a
+    robot position after a metric step), anything else goes through
     :func:`~exactstreet.numbers.rational.parse_rational` (so floats stay refused)."""
     if is_real(x):
         # a Real known to be rational (a leaf) is unwrapped: every predicate on it then runs
@@ -158,8 +159,8 @@ def _coordinate(x: Any, field: str) -> Any:
 
 def exact_point(p: Any, name: str, /) -> Point:
     """A point as the kernel takes it: two exact coordinates (rational, or
-    :class:`~exactstreet.numbers.algebraic.Real`); strings and integers are parsed exactly, floats and
-    anything else refused with an :class:`~exactstreet.errors.InputError` naming ``name``.
+    :class:`~exactstreet.numbers.algebraic.Real`); strings and integers are parsed exactly, floats
+    and anything else refused with an :class:`~exactstreet.errors.InputError` naming ``name``.
 
     >>> exact_point(("1/2", 3), "p")
     (mpq(1,2), mpq(3,1))
@@ -279,8 +280,8 @@ def is_visible(polygon: Polygon, p: Any, q: Any, /) -> bool:
     Based on: docs/design.md section 2.2 (closed visibility).  Time: O(n).
 
     ``p`` and ``q`` may be anywhere in the closed polygon (interior, on an edge, at a vertex),
-    with rational or :class:`~exactstreet.numbers.algebraic.Real` coordinates.  Degenerate cases, all
-    decided exactly: ``p == q`` sees itself; a segment grazing a reflex or convex vertex, or
+    with rational or :class:`~exactstreet.numbers.algebraic.Real` coordinates.  Degenerate cases,
+    all decided exactly: ``p == q`` sees itself; a segment grazing a reflex or convex vertex, or
     running along edges, is visible; a segment leaving the polygon at a vertex (even for a
     zero-length stretch outside) is not.  Raises
     :class:`~exactstreet.errors.InputError` naming a point outside the polygon.
@@ -794,8 +795,8 @@ def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) ->
     edges reached, plus the expansion and an O(n) numpy point location (``docs/scale.md``).
 
     ``q`` is any exact point of the closed polygon (rational coordinates, or
-    :class:`~exactstreet.numbers.algebraic.Real` ones): interior, on an edge, or at a vertex (convex,
-    flat or reflex).  For a boundary query only the directions of the closed cone of
+    :class:`~exactstreet.numbers.algebraic.Real` ones): interior, on an edge, or at a vertex
+    (convex, flat or reflex).  For a boundary query only the directions of the closed cone of
     directions into the polygon are swept, from the direction of the edge leaving ``q``
     counter-clockwise to the edge arriving at ``q``.  Degenerate cases are decided exactly:
     several vertices on one ray from ``q`` (one critical direction, vertices by distance), edges

@@ -1,8 +1,8 @@
 """Exact values as a person reads them: a simplified radical form, else a minimal polynomial.
 
-A :class:`~exactstreet.numbers.algebraic.Real` is the *construction* of a number: the expression tree
-the walk built (``sqrt(260) * (1 / sqrt(260))`` and tens of thousands of characters more for the
-ratio of one walk).  :func:`canonical` rewrites it, exactly, in one of these forms:
+A :class:`~exactstreet.numbers.algebraic.Real` is the *construction* of a number: the expression
+tree the walk built (``sqrt(260) * (1 / sqrt(260))`` and tens of thousands of characters more for
+the ratio of one walk).  :func:`canonical` rewrites it, exactly, in one of these forms:
 
 ``rational``
     ``p/q`` in lowest terms.

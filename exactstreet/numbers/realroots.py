@@ -8,8 +8,8 @@ and has its parity; ``V = 0`` proves no root and ``V = 1`` exactly one.  For a s
 ``P`` bisection ends with every interval at ``V <= 1`` (the two-circle theorem).  Every step is
 exact (python-flint's ``fmpq_poly``); nothing here rounds.
 
-Used by the integer norm rule of :mod:`exactstreet.numbers.algebraic` (docs/expect.md section 5): the
-zeros of a parametric sign on a transition's side are among the real roots of one polynomial
+Used by the integer norm rule of :mod:`exactstreet.numbers.algebraic` (docs/expect.md section 5):
+the zeros of a parametric sign on a transition's side are among the real roots of one polynomial
 over the integers, and this module decides exactly whether any lies on the side.
 """
 

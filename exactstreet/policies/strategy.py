@@ -46,8 +46,8 @@ behind a new one).
   a second split of the old ``g_l`` into an ``R`` gap still sets ``g_r`` (rule 2).
 
 "Itself" of a split is the handle that stays (``(m,) -> (m, b)``) or, for a split restoring a
-merged node's children, the near child, which :mod:`exactstreet.robot.gnt` lists first.  The label of
-the other gap is read from the observation.  Outside the paper (each case appended to ``log``):
+merged node's children, the near child, which :mod:`exactstreet.robot.gnt` lists first.  The label
+of the other gap is read from the observation.  Outside the paper (each case appended to ``log``):
 
 * the other gap of a split is no longer observed (split and gone at one point): the near part
   keeps the role, the other gap is ignored;

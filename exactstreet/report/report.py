@@ -24,8 +24,8 @@ test looks for):
 **Numbers.**  The coordinates inside the SVG pictures are floats, for drawing only: nothing is
 decided from them (:mod:`exactstreet.report.draw` converts them, and only there).  Every number in a
 table is either an exact string (a rational, ``"12/5"``) or, for an algebraic number, a decimal
-correctly rounded by :func:`~exactstreet.numbers.algebraic.to_decimal` — every printed digit is proved —
-marked with ``≈``.  The figures of a verdict are copied as the claim wrote them.
+correctly rounded by :func:`~exactstreet.numbers.algebraic.to_decimal` — every printed digit is
+proved — marked with ``≈``.  The figures of a verdict are copied as the claim wrote them.
 
 **Funnel stage of a move** is read from the command the strategy gave (the trace keeps it): a
 stage command walks ``a_i`` units and the ``a_i`` strictly increase, so the length names ``i``; a

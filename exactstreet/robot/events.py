@@ -14,7 +14,8 @@ world from any start point along one straight motion, stopping at every event po
 on (:meth:`~exactstreet.robot.world.World.walk_toward`), and records each event point with the
 reading and the tree just after it: what ``exactstreet move`` prints.
 
-Every point is exact: rational, or an :class:`~exactstreet.numbers.algebraic.Real` after a metric step.
+Every point is exact: rational, or an :class:`~exactstreet.numbers.algebraic.Real` after a metric
+step.
 """
 
 from __future__ import annotations

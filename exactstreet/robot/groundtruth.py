@@ -149,8 +149,8 @@ class GroundTruth:
 def ground_truth(street: Street, p: Any, /) -> GroundTruth:
     """Pockets, the gap hiding ``t``, and Klein's extremes at ``p``.
 
-    ``p`` may have rational or :class:`~exactstreet.numbers.algebraic.Real` coordinates (every step is
-    generic).  Time: O(g n log n) for ``g`` gaps.  When ``t`` is invisible exactly one pocket
+    ``p`` may have rational or :class:`~exactstreet.numbers.algebraic.Real` coordinates (every step
+    is generic).  Time: O(g n log n) for ``g`` gaps.  When ``t`` is invisible exactly one pocket
     holds it (the pockets of distinct gaps are disjoint); if none does, an ``AssertionError``
     reports the broken invariant rather than a guess.
 
@@ -487,14 +487,14 @@ def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenP
     :class:`~exactstreet.errors.UndecidedError` when two algebraic coordinates cannot be told
     apart (an exact zero test beyond the budget): reported, never guessed.
 
-    Proven filters (certified double enclosures, :func:`~exactstreet.geometry.filters.real_interval`)
-    skip work that cannot change the answer: a segment's box test against the region's box is
-    decided by the doubles when they are conclusive (else exactly, as before); a pair of
-    segments whose boxes are proven apart does not cross, and a crossing, which lies in both
-    boxes, is dropped when their common part is proven outside the region's box (so outside
-    the closed region); a slab proven outside the region's ``x`` range is skipped (no region
-    edge spans it: nothing is sampled there, nothing found ambiguous).  Dropping critical
-    ``x`` outside the closed region keeps the decomposition's argument: in a slab free of
+    Proven filters (certified double enclosures,
+    :func:`~exactstreet.geometry.filters.real_interval`) skip work that cannot change the answer: a
+    segment's box test against the region's box is decided by the doubles when they are conclusive
+    (else exactly, as before); a pair of segments whose boxes are proven apart does not cross, and a
+    crossing, which lies in both boxes, is dropped when their common part is proven outside the
+    region's box (so outside the closed region); a slab proven outside the region's ``x`` range is
+    skipped (no region edge spans it: nothing is sampled there, nothing found ambiguous).  Dropping
+    critical ``x`` outside the closed region keeps the decomposition's argument: in a slab free of
     segment ends and of the arrangement's vertices that lie *in the closed region*, every
     segment piece inside the region spans the slab (it cannot end, cross a segment or leave
     the region there), so each face of the region still meets the sampled vertical line.

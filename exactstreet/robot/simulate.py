@@ -5,8 +5,8 @@ observations; the loop translates its commands into exact moves of :class:`~exac
 World` and records, at every stop, the policy's ``g_l``/``g_r`` (as gap vertices) beside the
 ground truth (the gap hiding ``t``, Klein's ``v_l``, ``v_r``).  A walk that does not reach ``t``
 within ``max_moves`` ends ``undecided`` with that reason rather than hanging; an exact predicate
-that cannot be decided within the budget of :mod:`exactstreet.numbers.algebraic` ends it ``undecided``
-too, with the expression that could not be decided.
+that cannot be decided within the budget of :mod:`exactstreet.numbers.algebraic` ends it
+``undecided`` too, with the expression that could not be decided.
 """
 
 from __future__ import annotations

@@ -18,8 +18,8 @@ the line — so a strategy sees every change once.  A change between that state 
 piece of the next move (the robot turned on a critical line) is reported with the next move's
 first stop.
 
-Positions are exact: rational, or :class:`~exactstreet.numbers.algebraic.Real` after a metric step (a
-stop at an event stays in the field of the previous point).  The path length is an exact sum.
+Positions are exact: rational, or :class:`~exactstreet.numbers.algebraic.Real` after a metric step
+(a stop at an event stays in the field of the previous point).  The path length is an exact sum.
 
 This is the one event classifier of exactstreet: :meth:`World.walk_toward` (and
 :func:`exactstreet.robot.events.motion_events`, ``exactstreet move``) runs it along a whole straight
@@ -232,7 +232,8 @@ class World:
     def _most_advanced_non_primitive(self, G: Any) -> tuple[int | None, int | None, bool]:
         """The paper's ``g_l``/``g_r`` at the reading of ``G``: among the non-primitive ``L``
         gaps on ``L`` (``R`` on ``R``), the one closest to ``t`` along its chain — Klein's
-        ranking (:mod:`exactstreet.robot.groundtruth`) over the gaps the tree holds non-primitive."""
+        ranking (:mod:`exactstreet.robot.groundtruth`) over the gaps the tree holds
+        non-primitive."""
         if G.target_visible:
             return None, None, True
         left = {k: i for i, k in enumerate(self.street.left_chain())}

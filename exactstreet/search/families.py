@@ -117,7 +117,8 @@ def _tower_mutate(genes: Genes, rng: random.Random) -> Genes:
 register_family(Family("t-tower", _tower_draw, _tower_build, _tower_mutate), weight=2)
 
 
-# -- rising staircases (exactstreet.streets.families) ------------------------------------------------
+# -- rising staircases (exactstreet.streets.families)
+# ------------------------------------------------
 
 
 def _stair_draw(rng: random.Random) -> Genes:

@@ -5,8 +5,8 @@ boundaries), and a result depends only on ``(claim, seed, index, options)``: tha
 the local pool, dask and ray interchangeable (:mod:`.executors`).
 
 Based on: ``docs/claims.md`` (a verdict is holds / refuted with a certificate / undecided with
-why); :func:`exactstreet.claims.decide`; :mod:`exactstreet.certificates.certificate` when present (else the
-instance, parameters and exact verdict, marked ``"kind": "verdict"``).
+why); :func:`exactstreet.claims.decide`; :mod:`exactstreet.certificates.certificate` when present
+(else the instance, parameters and exact verdict, marked ``"kind": "verdict"``).
 """
 
 from __future__ import annotations
@@ -46,8 +46,8 @@ def _verdict_json(d: Decision) -> dict[str, Any]:
 
 
 def certificate_dict(street: Any, claim: str, params: WalkParams, d: Decision) -> dict[str, Any]:
-    """The certificate of a refutation: :func:`exactstreet.certificates.certificate.certificate_for` when
-    that module exists, else the exact verdict (re-checkable with ``exactstreet walk``).
+    """The certificate of a refutation: :func:`exactstreet.certificates.certificate.certificate_for`
+    when that module exists, else the exact verdict (re-checkable with ``exactstreet walk``).
 
     A corrected claim (``det-ratio-9-additive``, ``det-ratio-9-min-scale``) is not one the
     checker knows: its certificate is the walk's ``det-ratio-9`` entry (refuted too, since

@@ -17,7 +17,8 @@ the robot stays below it).  The mirror (``side="left"``) reflects the street in 
 axis and reverses the vertex order, so the staircase is on the ``g_l`` side.
 
 Every coordinate is an exact rational; the builders return plain data (vertices in input order,
-``s``, ``t``) and :func:`staircase_street` the validated :class:`~exactstreet.streets.street.Street`.
+``s``, ``t``) and :func:`staircase_street` the validated
+:class:`~exactstreet.streets.street.Street`.
 """
 
 from __future__ import annotations
@@ -46,7 +47,8 @@ class Built:
     params: tuple[tuple[str, Any], ...]
 
     def street(self) -> Any:
-        """The validated :class:`~exactstreet.streets.street.Street` (raises if the build were wrong)."""
+        """The validated :class:`~exactstreet.streets.street.Street` (raises if the build were
+        wrong)."""
         from ..geometry.polygon import Polygon
         from .street import Street
 

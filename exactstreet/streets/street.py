@@ -23,8 +23,8 @@ touch without looking past it was our first reading of the characterisation, and
 grazing rays: FINDING F1 of ``docs/semantics.md`` (found by the independent method), kept as a
 regression in ``tests/test_street.py``.  The converse (no component refutes ⇒ street) is the
 theorem of Das, Heffernan and Narasimhan for general position; it is checked against the
-independent method of :mod:`exactstreet.streets.street_reference`, degenerate inputs included, rather
-than trusted.
+independent method of :mod:`exactstreet.streets.street_reference`, degenerate inputs included,
+rather than trusted.
 """
 
 from __future__ import annotations
@@ -54,7 +54,8 @@ __all__ = [
 Chain = Literal["L", "R"]
 
 #: From this many vertices on, ray shooting uses the float-filtered scan of
-#: :mod:`exactstreet.geometry.filters` (exact answers, certified filter) instead of the plain exact scan.
+#: :mod:`exactstreet.geometry.filters` (exact answers, certified filter) instead of the plain exact
+#: scan.
 FAST_RAYS_THRESHOLD = 64
 
 

@@ -281,8 +281,8 @@ def decide_street_by_visibility(street: Street) -> StreetDecision:
     open interval between consecutive critical points is tested with :func:`sees_chain` against
     the other chain.  Time: O(n^3) test points, O(n^2 log n) each: O(n^5 log n).
 
-    Returns a :class:`~exactstreet.streets.street.StreetDecision` with ``method="visibility"``.  When
-    it is not a street the witness is the midpoint of a failing open interval, with the maximal
+    Returns a :class:`~exactstreet.streets.street.StreetDecision` with ``method="visibility"``.
+    When it is not a street the witness is the midpoint of a failing open interval, with the maximal
     run of failing intervals and critical points around it on that edge as ``segment`` (an open
     sub-segment of the chain all of whose points see no point of the other chain);
     ``component`` is ``None``.  Degenerate cases: see the module docstring; ``s`` and ``t``

@@ -48,8 +48,8 @@ street-ness and every degeneracy, while exercising clockwise input and ``"p/q"``
 
 The builders themselves (the geometry, the presentation step, the deterministic
 :func:`zigzag_street`, :func:`spiral_street`, :func:`comb_street` and :class:`StreetInstance`)
-are in :mod:`exactstreet.streets.builders`, which needs no hypothesis; they are re-exported here.  This
-module is for tests only: hypothesis is in the ``test`` extra, and no production module imports
+are in :mod:`exactstreet.streets.builders`, which needs no hypothesis; they are re-exported here.
+This module is for tests only: hypothesis is in the ``test`` extra, and no production module imports
 this one (``tests/test_layers.py``).
 """
 
@@ -349,8 +349,8 @@ def _random_street(draw: Any, max_vertices: int) -> StreetInstance:
 
 def random_streets(max_vertices: int = 20) -> st.SearchStrategy[StreetInstance]:
     """Random star-shaped and x-monotone polygons (at most ``max_vertices``) with ``(s, t)``
-    drawn among the pairs that make a street (:func:`exactstreet.streets.street.street_pairs`), or, when
-    no pair does, the convex hull of the vertices with any pair.
+    drawn among the pairs that make a street (:func:`exactstreet.streets.street.street_pairs`), or,
+    when no pair does, the convex hull of the vertices with any pair.
 
     Note that these are streets by the decision procedure, not by an independent construction:
     use the other families to test the decision itself.
@@ -587,7 +587,8 @@ def streets(*, max_vertices: int = 20) -> st.SearchStrategy[StreetInstance]:
                      degenerate_streets(), random_streets(max_vertices))
 
 
-# -- the staircase family (exactstreet.streets.families; the arrival rule) ----------------------------
+# -- the staircase family (exactstreet.streets.families; the arrival rule)
+# ----------------------------
 
 
 @st.composite

@@ -1,6 +1,6 @@
-"""The component method of :mod:`exactstreet.streets.street` as it was before the shared ray structure
-(``components_reference``): every ray shot is an O(n) scan, and a grazing ray is followed to
-its exit by re-scanning every boundary point of its line with the plain
+"""The component method of :mod:`exactstreet.streets.street` as it was before the shared ray
+structure (``components_reference``): every ray shot is an O(n) scan, and a grazing ray is followed
+to its exit by re-scanning every boundary point of its line with the plain
 :meth:`~exactstreet.geometry.polygon.Polygon.ray_hits` and testing each vertex cone.  O(n) per ray,
 O(n^2) on a comb whose teeth are grazed by every earlier tooth's ray.  Used only by
 ``tests/test_street.py::test_alternatives_components`` and ``benchmarks/bench_street.py``.

@@ -1,5 +1,5 @@
-"""Brute-force references for :mod:`exactstreet.geometry.visibility` and :mod:`exactstreet.robot.gaps`, and the
-private polygon generators of their tests.
+"""Brute-force references for :mod:`exactstreet.geometry.visibility` and
+:mod:`exactstreet.robot.gaps`, and the private polygon generators of their tests.
 
 Reference methods (all exact, none shares code with the sweep):
 
@@ -167,8 +167,9 @@ def _line_on_ray(pts, k, q, d):
 
 def critical_rays_ref(pts, q):
     """Records ``(direction, vertices, before, after, exit)`` of every critical direction, in
-    the order of :func:`exactstreet.geometry.visibility.visibility_polygon` (interior: counter-clockwise
-    from the positive x-axis; boundary: counter-clockwise across the cone at ``q``)."""
+    the order of :func:`exactstreet.geometry.visibility.visibility_polygon` (interior:
+    counter-clockwise from the positive x-axis; boundary: counter-clockwise across the cone at
+    ``q``)."""
     q = _fp(q)
     pts = [_fp(v) for v in pts]
     dirs = [((v[0] - q[0], v[1] - q[1]), i) for i, v in enumerate(pts) if v != q]

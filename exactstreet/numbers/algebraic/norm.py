@@ -43,8 +43,8 @@ __all__ = [
 # leaves ``P(m)`` over the integers with ``P(m) = U N(m)`` wherever the relations hold, i.e.
 # wherever ``x`` is defined: every zero of ``x`` is a root of ``P``.  Each intermediate ``F``
 # is replaced by its square-free part (same zeros).  Exact real-root isolation of ``P``'s
-# irreducible factors (:mod:`exactstreet.numbers.realroots`) then shows whether ``x`` can vanish on the
-# open side; ``m*`` itself is the one root, in its isolating interval, of one irreducible
+# irreducible factors (:mod:`exactstreet.numbers.realroots`) then shows whether ``x`` can vanish on
+# the open side; ``m*`` itself is the one root, in its isolating interval, of one irreducible
 # factor ``q*`` of the pivot's own polynomial, so a factor of ``P`` other than ``q*`` never
 # vanishes at ``m*`` and ``q*``'s only root there is ``m*``.  No ball of a sign that vanishes
 # at ``m*`` is needed, and the proof does not depend on the number of radicals.

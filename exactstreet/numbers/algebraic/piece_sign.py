@@ -212,7 +212,7 @@ def clear_zero_cache() -> None:
 
 
 def decide_side(x: Real, side: Side, pivot: Real | None = None, cap: int | None = None
-                 ) -> int:
+                ) -> int:
     """The sign of ``x`` (a function of the cut parameter alone) on the open side, or
     :class:`SideUndecided`.
 

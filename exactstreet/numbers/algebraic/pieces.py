@@ -370,7 +370,7 @@ def taylor(x: Any, p: Real, center: Any, order: int, /, *, prec: int = 128) -> A
 
 
 def taylor_series(x: Any, assign: dict[int, Any], var: Real | None, center: Any, order: int,
-            prec: int) -> Any:
+                  prec: int) -> Any:
     """``x`` as an ``arb_series`` in ``var`` (``center + t``; ``None``: a constant series) with
     the parameters of ids in ``assign`` replaced by the given balls and every other parameter by
     its interval.  Nodes independent of both use the cached ball."""

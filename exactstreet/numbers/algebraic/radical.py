@@ -178,7 +178,7 @@ def _ry_real(e: Any, p: Real, y: Real) -> Any:
 
 
 def side_sign_radical(x: Real, side: Side, pivot: Real, cap: int | None = None
-                       ) -> int | None:
+                      ) -> int | None:
     """The sign of ``x`` on the open side when ``m*`` is known only as the pivot's root
     (section comment above); ``None`` when not proved."""
     p = side.param

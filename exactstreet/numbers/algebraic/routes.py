@@ -1,5 +1,5 @@
-"""The exact routes of a sign decision of a constant :class:`~.real.Real`: the linear route (Q-linear
-combinations of square roots of rationals), the formal route (a quotient of polynomials in
+"""The exact routes of a sign decision of a constant :class:`~.real.Real`: the linear route
+(Q-linear combinations of square roots of rationals), the formal route (a quotient of polynomials in
 the radicals) and the sympy route (minimal polynomial).
 """
 
