@@ -1,8 +1,8 @@
 """Certificates: the pipeline's verdicts written with the exact data an independent checker needs.
 
 Based on: docs/design.md sections 1, 3 and 5; the format is ``docs/certificates.md`` and the JSON
-Schema ``exactstreet/certificates/schemas/certificate-1.schema.json``; :mod:`exactstreet.checker` re-derives
-every verdict from a certificate with its own code (standard library only).
+Schema ``exactstreet/certificates/schemas/certificate-1.schema.json``; :mod:`exactstreet.checker`
+re-derives every verdict from a certificate with its own code (standard library only).
 
 One certificate holds one instance (the polygon's input vertices as exact strings, ``s``, ``t``,
 input indices) and a list of claim entries.  A walk claim's entry carries the walk as
