@@ -136,7 +136,7 @@ def test_effective_params_follow_decide():
 
 def test_schema_validates_real_certificates(funnel_cert):
     jsonschema = pytest.importorskip("jsonschema")
-    schema = json.loads(resources.files("exactstreet").joinpath(
+    schema = json.loads(resources.files("exactstreet.certificates").joinpath(
         "schemas/certificate-1.schema.json").read_text())
     jsonschema.Draft202012Validator.check_schema(schema)
     jsonschema.validate(json.loads(certificates.dumps(funnel_cert)), schema)

@@ -99,7 +99,7 @@ def test_no_funnel_street_holds_exactly(lturn):
 
 def test_schema_validates_the_expectation_certificate(tfunnel, lturn):
     jsonschema = pytest.importorskip("jsonschema")
-    schema = json.loads(resources.files("exactstreet").joinpath(
+    schema = json.loads(resources.files("exactstreet.certificates").joinpath(
         "schemas/certificate-1.schema.json").read_text())
     for cert in (tfunnel, lturn):
         jsonschema.validate(cert, schema)

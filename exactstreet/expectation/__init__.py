@@ -26,7 +26,7 @@ every bound proved, is in ``docs/expect.md``; in short:
   (monotone or rational rule of :mod:`~exactstreet.numbers.algebraic`) is cut at the pivot's root
   ``m*`` (isolated to ``2^-200``, exact when the cleared numerator has degree <= 2): each side
   is a box with a :class:`Cut`, walked with the pivot's sign and every later sign proved on
-  the side (``algebraic._decide_side``); tried at a few widths and at ``fork_width``
+  the side (``algebraic.piece_sign.decide_side``); tried at a few widths and at ``fork_width``
   (docs/expect.md section 5).
 * **Forks.**  A box narrower than ``fork_width`` whose sign stays undecided is not split
   further: every sign outcome is run (a fork), and the box's contribution is bounded by the

@@ -208,8 +208,8 @@ class Piece:
 
     @classmethod
     def from_json(cls, obj: Any, *, where: str = "piece") -> Piece:
-        """A piece as a checkpoint stores it (``expectation._piece_to_journal``): the box, kind,
-        exact ``lo``/``hi`` and ratio range, runs, detail, the drawing curve (floats) and the
+        """A piece as a checkpoint stores it (``expectation.runs._piece_to_journal``): the box,
+        kind, exact ``lo``/``hi`` and ratio range, runs, detail, the drawing curve (floats) and the
         exact ratio of a piece without funnel.  The proved figures are read back exactly, so
         the piece means what it meant.  InputError naming the key if malformed."""
         def q(key: str) -> Any:

@@ -195,7 +195,8 @@ def _transition(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, 
     opposite exact signs at the ends: ``g`` has exactly one root ``m*`` there, and every draw
     with ``m_k != m*`` (almost every draw) lies on one side.  Each side's walk takes the
     pivot's sign and decides the later signs of ``m_k`` alone by the side rule
-    (:func:`~exactstreet.numbers.algebraic._decide_side`); both must succeed, else ``None``."""
+    (:func:`~exactstreet.numbers.algebraic.piece_sign.decide_side`); both must succeed, else
+    ``None``."""
     from ..numbers.algebraic.radical import rational_numerator, rational_sign
     from ..numbers.algebraic.sides import exact_sign_at, monotone_sign
 

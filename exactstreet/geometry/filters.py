@@ -6,7 +6,8 @@ a fast floating-point evaluation whose sign is trusted only when its magnitude e
 *proven* bound on its error; every other case is decided by the exact kernel
 (:mod:`exactstreet.geometry.kernel`).  The proof of the bounds is in ``docs/filters.md``; a summary:
 
-* Conversion.  A rational ``x`` is converted with :func:`_to_float`: Python's ``int / int``
+* Conversion.  A rational ``x`` is converted with :func:`~exactstreet.geometry.floats.to_float`:
+  Python's ``int / int``
   true division, which CPython rounds correctly (round to nearest).  ``float(mpq)`` is not used:
   gmpy2 up to 2.1 implements it with GMP's ``mpq_get_d``, which truncates.  Rounding to nearest
   is monotone, which makes the float bounding-box tests below *exact* (``x <= y`` implies

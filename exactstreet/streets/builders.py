@@ -194,7 +194,7 @@ class Pocket:
         return [(self.a, 0), *self.floor, (self.b, 0)]
 
 
-def mirrored(bottom: Sequence[Pocket], width: int) -> list[Pocket]:
+def mirror_pockets(bottom: Sequence[Pocket], width: int) -> list[Pocket]:
     """Top-wall pockets (in the rotated frame of :func:`room_polygon`) that lie exactly above the
     bottom ones, reflected."""
     return [Pocket(width - p.b, width - p.a, tuple((width - x, y) for x, y in reversed(p.floor)))
@@ -444,5 +444,5 @@ def comb_street(n_teeth: int, *, depth: int = 3) -> StreetInstance:
     bottom = [Pocket(2 * i + 1, 2 * i + 2, ((2 * i + 1, -depth), (2 * i + 2, -depth)))
               for i in range(n_teeth)]
     width = 2 * n_teeth + 1
-    V, s, t = room_polygon(width, 2, bottom, mirrored(bottom, width), None, None, 1)
+    V, s, t = room_polygon(width, 2, bottom, mirror_pockets(bottom, width), None, None, 1)
     return _instance(V, s, t, "comb")

@@ -75,7 +75,7 @@ from ..streets.builders import (
     instance_from_json,
     instance_to_json,
     lattice_walk,
-    mirrored,
+    mirror_pockets,
     monotone_polygon,
     reorder,
     room_polygon,
@@ -283,7 +283,7 @@ def _room_strategy(draw: Any, max_pockets: int, max_floor: int, grid: int, mirro
     width = max(wb, wt, grid) + grid * draw(st.integers(0, 2))
     height = max(hl, hr) + grid * draw(st.integers(0, 2))
     if mirrored:  # the top pockets are the bottom ones reflected in y = height / 2
-        top = mirrored(bottom, width)
+        top = mirror_pockets(bottom, width)
     V, s, t = room_polygon(width, height, bottom, top, left, right, draw(st.integers(0, 5)))
     return draw(_present(V, s, t, family))
 
@@ -538,7 +538,7 @@ def _reflex_endpoint_room(draw: Any, max_pockets: int) -> StreetInstance:
     left, hl = _draw_side(draw, True, grid)
     right, hr = _draw_side(draw, True, grid)
     width, height = max(wb, 2 * grid), max(hl, hr)
-    V, s, t = room_polygon(width, height, bottom, mirrored(bottom, width), left, right,
+    V, s, t = room_polygon(width, height, bottom, mirror_pockets(bottom, width), left, right,
                     draw(st.integers(0, 3)))
     return draw(_present(V, s, t, "degenerate-room"))
 
