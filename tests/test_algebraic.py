@@ -21,7 +21,6 @@ from exactstreet.numbers.algebraic import (
     Real,
     crossing_parameter,
     decide_sign,
-    decision,
     distance,
     enclosure,
     exact_sum,
@@ -37,6 +36,7 @@ from exactstreet.numbers.algebraic import (
     sqrt,
     to_decimal,
 )
+from exactstreet.numbers.algebraic import decision as decision_module
 from exactstreet.numbers.rational import Q, rational_to_decimal
 
 # -- strategies: each value is drawn together with its sympy twin --------------------------------
@@ -440,7 +440,7 @@ def test_undecided_is_reported_not_guessed(monkeypatch):
     q = point_toward(p, (7, 3), Q(2))
     zero = distance(p, q) - 2  # exactly zero; its bound needs about 10,700 bits
     assert separation_bits(zero) > 4096
-    monkeypatch.setattr(decision, "MAX_PRECISION", 4096)  # the balls' budget
+    monkeypatch.setattr(decision_module, "MAX_PRECISION", 4096)  # the balls' budget
     monkeypatch.setattr(routes, "MAX_PRECISION", 4096)  # the sympy route's cross-check
     monkeypatch.setattr(routes, "SYMPY_MAX_DEGREE", 1)
     with pytest.raises(UndecidedError, match=r"nodes, \d+ distinct radicals"):

@@ -465,12 +465,12 @@ def test_integrate_a_later_funnel_in_the_outer_factor_too(monkeypatch):
     # The inner expansion's leading term is integrated in m1 by Taylor as well; before, its
     # ball over m1 made the width linear in the *outer* width, whatever the inner one (measured
     # at m2 in [1, 257/256]: 7.0e-4 before, 1.8e-7 now)
-    from exactstreet import expectation
+    from exactstreet.expectation import integration
 
     def both(R, box, ms):
         new, _ = integrate(R, box, ms)
         with monkeypatch.context() as mp:
-            mp.setattr(expectation, "_outer_leading_term", lambda *a: None)
+            mp.setattr(integration, "_outer_leading_term", lambda *a: None)
             old, _ = integrate(R, box, ms)
         return new, old
 
