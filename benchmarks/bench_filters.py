@@ -1,5 +1,6 @@
-"""Benchmark: the filtered, vectorised queries of :mod:`exactstreet.filters` against their exact
-references in :mod:`exactstreet.polygon`, with the baseline in the same run (STYLE.md item 11).
+"""Benchmark: the filtered, vectorised queries of :mod:`exactstreet.geometry.filters` against their
+exact references in :mod:`exactstreet.geometry.polygon`, with the baseline in the same run (STYLE.md
+item 11).
 
 Run ``python benchmarks/bench_filters.py [--quick] [--repeats R]``.  For each shape and size it
 prints the median time of the fast and of the reference method (the reference only up to the
@@ -29,9 +30,10 @@ import statistics
 import time
 from functools import cmp_to_key
 
-from exactstreet import filters
-from exactstreet.polygon import Polygon, find_simplicity_violation
-from exactstreet.rational import Q
+from exactstreet.geometry import filters, simplicity_filtered
+from exactstreet.geometry.polygon import Polygon
+from exactstreet.geometry.simplicity import find_simplicity_violation
+from exactstreet.numbers.rational import Q
 
 
 def zigzag(n: int) -> list[tuple[int, int]]:
@@ -195,13 +197,14 @@ def main() -> None:
             pts = [(Q(x), Q(y)) for x, y in SHAPES[name](size)]
             n = len(pts)
             filters.STATS.reset()
-            verdict = filters.find_simplicity_violation_fast(pts)
+            verdict = simplicity_filtered.find_simplicity_violation_fast(pts)
             assert verdict is None, (name, n, verdict)
             counters = (f"bbox_pairs={filters.STATS.bbox_pairs} "
                         f"exact_pairs={filters.STATS.exact_pairs} "
                         f"exact_turns={filters.STATS.exact_turns}")
-            fast = _median_time(lambda pts=pts: filters.find_simplicity_violation_fast(pts),
-                                args.repeats)
+            fast = _median_time(
+                lambda pts=pts: simplicity_filtered.find_simplicity_violation_fast(pts),
+                args.repeats)
             ref = (_median_time(lambda pts=pts: find_simplicity_violation(pts), 1)
                    if n <= ref_simple_max else None)
             fits.setdefault(f"{name}/simple", []).append((n, fast))

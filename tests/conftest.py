@@ -104,7 +104,7 @@ class VerdictLog:
         if v.status not in ("holds", "refuted", "undecided"):
             raise ValueError(f"unknown verdict status {v.status!r}")
         if v.status == "refuted":
-            from exactstreet.claims import scope_of
+            from exactstreet.claims.scope import scope_of
 
             kind, why = scope_of(verdict, **scope)
             if kind not in ("paper", "reading", "variant", "degeneracy"):

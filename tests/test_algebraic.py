@@ -1,7 +1,7 @@
 """Laws of the exact reals, and agreement with slow oracles (sympy; exact integer arithmetic).
 
-Every decision of :mod:`exactstreet.algebraic` is exact; these tests check it against sympy on
-random expressions, on near-zero differences no float resolves, and on expressions that are
+Every decision of :mod:`exactstreet.numbers.algebraic` is exact; these tests check it against sympy
+on random expressions, on near-zero differences no float resolves, and on expressions that are
 exactly zero by an identity (decided by the separation bound)."""
 
 import math
@@ -14,8 +14,10 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import algebraic
-from exactstreet.algebraic import (
+from exactstreet.errors import UndecidedError
+from exactstreet.geometry.kernel import orientation as kernel_orientation
+from exactstreet.numbers import algebraic
+from exactstreet.numbers.algebraic import (
     Real,
     crossing_parameter,
     decide_sign,
@@ -28,14 +30,14 @@ from exactstreet.algebraic import (
     point_toward,
     pow2,
     root,
+    routes,
     separation_bits,
     sign,
     sqrt,
     to_decimal,
 )
-from exactstreet.errors import UndecidedError
-from exactstreet.kernel import orientation as kernel_orientation
-from exactstreet.rational import Q, rational_to_decimal
+from exactstreet.numbers.algebraic import decision as decision_module
+from exactstreet.numbers.rational import Q, rational_to_decimal
 
 # -- strategies: each value is drawn together with its sympy twin --------------------------------
 
@@ -136,7 +138,7 @@ def test_exact_zeros_by_default_routes(name):
 
 @pytest.mark.parametrize("name", list(EXACT_ZEROS))
 def test_exact_zeros_by_the_sympy_route(name, monkeypatch):
-    monkeypatch.setattr(algebraic, "SYMPY_MAX_DEGREE", 64)
+    monkeypatch.setattr(routes, "SYMPY_MAX_DEGREE", 64)
     assert decide_sign(EXACT_ZEROS[name](), routes=("sympy",)) == (0, "sympy", 64)
 
 
@@ -438,8 +440,9 @@ def test_undecided_is_reported_not_guessed(monkeypatch):
     q = point_toward(p, (7, 3), Q(2))
     zero = distance(p, q) - 2  # exactly zero; its bound needs about 10,700 bits
     assert separation_bits(zero) > 4096
-    monkeypatch.setattr(algebraic, "MAX_PRECISION", 4096)
-    monkeypatch.setattr(algebraic, "SYMPY_MAX_DEGREE", 1)
+    monkeypatch.setattr(decision_module, "MAX_PRECISION", 4096)  # the balls' budget
+    monkeypatch.setattr(routes, "MAX_PRECISION", 4096)  # the sympy route's cross-check
+    monkeypatch.setattr(routes, "SYMPY_MAX_DEGREE", 1)
     with pytest.raises(UndecidedError, match=r"nodes, \d+ distinct radicals"):
         sign(zero)
     monkeypatch.undo()
@@ -487,7 +490,7 @@ def test_float_is_for_drawing_only():
 def test_summary_of_a_huge_rational_stays_short():
     # 3^(2^17) has about 62,500 digits: beyond Python's default integer-to-text limit, which
     # made the undecided message itself raise ValueError
-    from exactstreet.algebraic import sqrt
+    from exactstreet.numbers.algebraic import sqrt
 
     huge = Q(3) ** (2**17)
     x = sqrt(Q(2)) + huge / (huge + 1)
@@ -574,10 +577,10 @@ def test_formal_route_reduces_radicals_and_falls_through_on_dependent_atoms():
 
 def test_formal_route_gives_up_beyond_its_budget(monkeypatch):
     p, v = _chained_position(3), (Q(11), Q(-2))
-    monkeypatch.setattr(algebraic, "FORMAL_MAX_WORK", 50)
+    monkeypatch.setattr(routes, "FORMAL_MAX_WORK", 50)
     algebraic.clear_zero_cache()
     l1, l2 = _two_crossings(p, v)
-    assert algebraic._formal_fraction(l1 - l2) is None
+    assert routes._formal_fraction(l1 - l2) is None
     # ... and the decision falls through to the bound (10,095 bits, within the budget)
     assert decide_sign(l1 - l2) == (0, "bound", 16384)
     algebraic.clear_zero_cache()
@@ -607,5 +610,5 @@ def test_formal_zero_is_sound_on_random_differences(a, b):
     # whenever the expansion claims zero, sympy agrees
     (x, sx), (y, sy) = a, b
     e = x * y - y * x + x - y
-    if is_real(e) and algebraic._formal_zero(e):
+    if is_real(e) and routes.formal_zero(e):
         assert sympy_sign(sx - sy) == 0

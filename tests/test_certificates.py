@@ -6,9 +6,11 @@ from importlib import resources
 
 import pytest
 
-from exactstreet import certificates, checker, claims, examples, formats
+from exactstreet import checker, registry
+from exactstreet.certificates import certificate as certificates
 from exactstreet.claims import Decision, Verdict, WalkParams
 from exactstreet.errors import InputError
+from exactstreet.streets import examples, formats
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +20,7 @@ def funnel_street():
 
 @pytest.fixture(scope="module")
 def funnel_cert(funnel_street):
-    d = claims.decide(funnel_street, "det-ratio-9")
+    d = registry.decide(funnel_street, "det-ratio-9")
     return certificates.certificate_for(funnel_street, [("det-ratio-9", WalkParams(), d)],
                                         extra={"by": "test"})
 
@@ -120,7 +122,7 @@ def test_uncheckable_claims_are_refused(funnel_street):
 
 
 def test_claim_and_verdict_must_agree(funnel_street):
-    d = claims.decide(funnel_street, "terminates")
+    d = registry.decide(funnel_street, "terminates")
     with pytest.raises(InputError):
         certificates.certificate_for(funnel_street, [("det-ratio-9", WalkParams(), d)])
 
@@ -134,7 +136,7 @@ def test_effective_params_follow_decide():
 
 def test_schema_validates_real_certificates(funnel_cert):
     jsonschema = pytest.importorskip("jsonschema")
-    schema = json.loads(resources.files("exactstreet").joinpath(
+    schema = json.loads(resources.files("exactstreet.certificates").joinpath(
         "schemas/certificate-1.schema.json").read_text())
     jsonschema.Draft202012Validator.check_schema(schema)
     jsonschema.validate(json.loads(certificates.dumps(funnel_cert)), schema)

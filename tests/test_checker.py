@@ -18,7 +18,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
-from exactstreet import certificates, checker, claims, examples, formats, testing
+from exactstreet import checker, claims, registry, testing
+from exactstreet.certificates import certificate as certificates
+from exactstreet.streets import examples, formats
 
 # -- fixtures ---------------------------------------------------------------------------------
 
@@ -30,7 +32,7 @@ def _street(name):
 def _cert(name, ids=("det-ratio-9", "target-behind", "terminates")):
     street = _street(name)
     p = claims.WalkParams()
-    return certificates.certificate_for(street, [(c, p, claims.decide(street, c)) for c in ids])
+    return certificates.certificate_for(street, [(c, p, registry.decide(street, c)) for c in ids])
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +68,7 @@ def test_funnel_certificate_is_valid_and_verdicts_rederived(funnel):
 @pytest.mark.parametrize("name", examples.STREETS)
 def test_every_bundled_street_certifies(name):
     street = _street(name)
-    d = claims.decide(street, "det-ratio-9")
+    d = registry.decide(street, "det-ratio-9")
     cert = json.loads(certificates.dumps(certificates.certificate_for(
         street, [("det-ratio-9", claims.WalkParams(), d)])))
     r = checker.check(cert)
@@ -366,7 +368,7 @@ def test_interval_square_roots_decide_signs():
 
 def test_a_true_zero_is_undecided_not_guessed():
     r2 = checker.sqrt(Fraction(2))
-    with pytest.raises(checker._Undecided):
+    with pytest.raises(checker.CheckUndecided):
         checker.sign(r2 * r2 - 2)
 
 
@@ -397,7 +399,7 @@ def test_simplicity(verts, ok):
     if ok:
         checker.check_simple(vs, "v")
     else:
-        with pytest.raises(checker._Fail):
+        with pytest.raises(checker.Fail):
             checker.check_simple(vs, "v")
 
 
@@ -412,7 +414,7 @@ def test_segment_inside_on_a_notch():
         checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                checker.Pt(*map(Fraction, b)), "s")
     for a, b in outside:
-        with pytest.raises(checker._Fail):
+        with pytest.raises(checker.Fail):
             checker.segment_inside(P, checker.Pt(*map(Fraction, a)),
                                    checker.Pt(*map(Fraction, b)), "s")
 
@@ -423,14 +425,17 @@ def test_loads_refuses_floats():
 
 
 def check_alone(tmp_path, cert):
-    """checker.py alone on ``cert``, in a fresh interpreter (``python -I``): the printed
-    ``valid verdicts imported`` line, where ``imported`` lists the modules of the rest of the
-    package or of gmpy2/flint/numpy/sympy that got loaded (must be none)."""
+    """The checker package alone on ``cert``, in a fresh interpreter (``python -I``), loaded
+    from its folder under another name (so no ``exactstreet`` package is imported around it):
+    the printed ``valid verdicts imported`` line, where ``imported`` lists the modules of the
+    rest of the package or of gmpy2/flint/numpy/sympy that got loaded (must be none)."""
     path = tmp_path / "c.json"
     path.write_text(json.dumps(cert))
+    init = Path(checker.__file__)
     code = (
         "import sys, importlib.util\n"
-        f"spec = importlib.util.spec_from_file_location('chk', {str(checker.__file__)!r})\n"
+        f"spec = importlib.util.spec_from_file_location('chk', {str(init)!r}, "
+        f"submodule_search_locations=[{str(init.parent)!r}])\n"
         "m = importlib.util.module_from_spec(spec); sys.modules['chk'] = m\n"
         "spec.loader.exec_module(m)\n"
         f"r = m.check_file({str(path)!r})\n"
@@ -513,7 +518,7 @@ def _small_cert():
 def test_generated_streets_certify(inst):
     street = inst.street()
     p = claims.WalkParams()
-    entries = [(c, p, claims.decide(street, c)) for c in ("det-ratio-9", "target-behind")]
+    entries = [(c, p, registry.decide(street, c)) for c in ("det-ratio-9", "target-behind")]
     r = checker.check(json.loads(certificates.dumps(certificates.certificate_for(street,
                                                                                  entries))))
     assert r.valid, r.failing_step
@@ -553,7 +558,7 @@ def flat():
                                             "s": 0, "t": 2})).street()
     p = claims.WalkParams()
     return json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
 
 
 def test_a_shortest_path_straight_through_a_flat_vertex_is_taut(flat):
@@ -599,8 +604,8 @@ def _consistent_shortest(cert, vertices):
     verdict recomputed for it (no check that it lies in P)."""
     c = copy.deepcopy(cert)
     P = checker.Poly([tuple(Fraction(x) for x in v) for v in c["instance"]["vertices"]])
-    S = checker._sum([checker.dist(P.pts[a], P.pts[b])
-                      for a, b in zip(vertices, vertices[1:], strict=False)])
+    S = checker.exact_sum([checker.dist(P.pts[a], P.pts[b])
+                           for a, b in zip(vertices, vertices[1:], strict=False)])
     s_lo, s_hi = checker.enclosure(S, 80)
     pad = Fraction(1, 1 << 80)
     entry = c["claims"][0]
@@ -638,7 +643,7 @@ def test_straight_through_a_flat_vertex_in_any_direction(verts, s, flat_v, t):
     street = formats.parse_json(json.dumps({"vertices": verts, "s": s, "t": t})).street()
     p = claims.WalkParams()
     c = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
     _walk(c)["shortest"]["vertices"] = [s, flat_v, t]
     r = checker.check(c)
     assert r.valid, r.failing_step
@@ -653,7 +658,7 @@ def test_a_bend_after_a_straight_vertex_is_still_checked():
                                             "s": 0, "t": 3})).street()
     p = claims.WalkParams()
     cert = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
     assert checker.check(cert).valid
     forged = _consistent_shortest(cert, [0, 1, 2, 3])
     assert _rejected(forged) == ("claims[0].walk.shortest.vertices[2]: the path is not taut at "
@@ -669,7 +674,7 @@ def test_a_consistent_non_shortest_path_is_rejected_in_the_mirror_too():
     street = formats.parse_json(json.dumps({k: inst[k] for k in ("vertices", "s", "t")})).street()
     p = claims.WalkParams()
     cert = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("det-ratio-9", p, claims.decide(street, "det-ratio-9", p))])))
+        street, [("det-ratio-9", p, registry.decide(street, "det-ratio-9", p))])))
     assert checker.check(cert).valid  # (the mirrored walk holds: its first side is the other)
     forged = _detour_certificate(cert, 2)
     _rejected(forged, "claims[0].walk.shortest.vertices[1]", "not taut at vertex 2")

@@ -16,7 +16,9 @@ from importlib import resources
 import pytest
 from test_checker import check_alone
 
-from exactstreet import certificates, checker, claims, examples, formats
+from exactstreet import checker, claims, registry
+from exactstreet.certificates import certificate as certificates
+from exactstreet.streets import examples, formats
 
 RAND = "rand-ratio-5.33"
 
@@ -24,7 +26,7 @@ RAND = "rand-ratio-5.33"
 def _certify(name):
     street = formats.parse_json(examples.load(name)).street()
     p = claims.WalkParams(strategy="randomized")
-    d = claims.decide(street, RAND, p)
+    d = registry.decide(street, RAND, p)
     return json.loads(certificates.dumps(certificates.certificate_for(street, [(RAND, p, d)])))
 
 
@@ -97,7 +99,7 @@ def test_no_funnel_street_holds_exactly(lturn):
 
 def test_schema_validates_the_expectation_certificate(tfunnel, lturn):
     jsonschema = pytest.importorskip("jsonschema")
-    schema = json.loads(resources.files("exactstreet").joinpath(
+    schema = json.loads(resources.files("exactstreet.certificates").joinpath(
         "schemas/certificate-1.schema.json").read_text())
     for cert in (tfunnel, lturn):
         jsonschema.validate(cert, schema)

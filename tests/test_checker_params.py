@@ -14,9 +14,11 @@ from pathlib import Path
 
 import pytest
 
-from exactstreet import certificates, checker, claims, examples, formats
+from exactstreet import checker, claims, registry
+from exactstreet.certificates import certificate as certificates
 from exactstreet.cli import main
-from exactstreet.rational import Q
+from exactstreet.numbers.rational import Q
+from exactstreet.streets import examples, formats
 
 PROOFS = Path(__file__).parents[1] / "proofs" / "instances"
 
@@ -30,7 +32,7 @@ def _street(name):
 
 def _cert(name, ids, params):
     street = _street(name)
-    entries = [(c, params, claims.decide(street, c, params)) for c in ids]
+    entries = [(c, params, registry.decide(street, c, params)) for c in ids]
     return json.loads(certificates.dumps(certificates.certificate_for(street, entries)))
 
 
@@ -180,7 +182,7 @@ def test_seeded_draws_replay_the_strategy():
 
     pol = FunnelStrategy("oracle", randomized=True, seed=11)
     mine = [pol._fresh() for _ in range(4)]
-    theirs = checker._seeded_draws(11, 4)
+    theirs = checker.seeded_draws(11, 4)
     assert [(f.factor, f.first) for f in mine] == \
         [(m, "right" if x == 1 else "left") for m, x in theirs]
     assert all(Fraction(1) <= m < 2 for m, _ in theirs)
@@ -193,7 +195,7 @@ def test_reading_unknown_or_against_the_claim_is_rejected(lopsided):
     street = _street("narrow-funnel")
     p = claims.WalkParams()
     c = json.loads(certificates.dumps(certificates.certificate_for(
-        street, [("update-rules", p, claims.decide(street, "update-rules", p))])))
+        street, [("update-rules", p, registry.decide(street, "update-rules", p))])))
     assert checker.check(c).valid
     _params(c)["reading"] = "scan"
     _rejected(c, "claims[0].params.reading", "oracle")
@@ -394,24 +396,24 @@ def test_a_stage_record_that_is_not_an_object(lopsided):
 
 def test_funnel_draws_follow_the_parameters():
     det = checker.Params("deterministic", "oracle", Fraction(1), None, "left", None, 200, None)
-    ms, sides, why = checker._funnel_draws(det, 3)
+    ms, sides, why = checker.funnel_draws(det, 3)
     assert ms == [1, 1, 1] and sides == ["left"] * 3 and why == "params.first"
     eps = checker.Params("randomized", "oracle", Fraction(1), Fraction(1, 2), "right", None, 200,
                          None)
-    ms, sides, _ = checker._funnel_draws(eps, 2)
+    ms, sides, _ = checker.funnel_draws(eps, 2)
     lo, hi = checker.enclosure(ms[0], 60)
     assert abs(lo - Fraction(14142135623730950488, 10**19)) < Fraction(1, 10**18)
     assert lo * lo < 2 < hi * hi and sides == ["right", "right"]
     seeded = checker.Params("randomized", "oracle", Fraction(1), None, "right", None, 200, None)
-    ms, sides, why = checker._funnel_draws(seeded, 2)
-    assert (ms, sides) == ([m for m, _ in checker._seeded_draws(0, 2)],
-                           ["right" if x else "left" for _, x in checker._seeded_draws(0, 2)])
+    ms, sides, why = checker.funnel_draws(seeded, 2)
+    assert (ms, sides) == ([m for m, _ in checker.seeded_draws(0, 2)],
+                           ["right" if x else "left" for _, x in checker.seeded_draws(0, 2)])
     assert why == "the seed's coin"
 
 
 def test_two_to_a_rational_power():
     for eps, want in ((Fraction(0), Fraction(1)), (Fraction(5, 2), None), (Fraction(3, 4), None)):
-        got = checker._two_to(eps)
+        got = checker.two_to(eps)
         lo, hi = checker.enclosure(got, 80)
         x = (lo + hi) / 2
         # x^(den) = 2^(num), to 20 digits

@@ -1,5 +1,5 @@
 """The certified expected ratio (exactstreet.expectation) and the parameter layer it stands on
-(exactstreet.algebraic: param, piece-mode signs, zero tests, Taylor series).
+(exactstreet.numbers.algebraic: param, piece-mode signs, zero tests, Taylor series).
 
 Fast tests only in the default run; the full funnel enclosures with their Monte Carlo and
 exact-walk cross-checks are ``test_funnel_enclosure_contains_monte_carlo`` (marker ``slow``),
@@ -14,14 +14,26 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from exactstreet import claims, examples
-from exactstreet.algebraic import (
+from exactstreet import claims, registry
+from exactstreet.expectation import (
+    Box,
+    compare_enclosure,
+    decimal_down,
+    decimal_up,
+    expected_ratio,
+    line_search_ratio,
+    monte_carlo,
+)
+from exactstreet.expectation.integration import integrate
+from exactstreet.expectation.subdivision import _transition
+from exactstreet.expectation.walk import walk_box
+from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length
+from exactstreet.numbers.algebraic import (
     ForkNeeded,
     PieceContext,
     Side,
     SideUndecided,
     SplitNeeded,
-    _decide_side,
     exact_root,
     param,
     sign_if_constant,
@@ -30,23 +42,12 @@ from exactstreet.algebraic import (
     taylor,
     zero_count_bound,
 )
-from exactstreet.expectation import (
-    Box,
-    _integrate,
-    _transition,
-    _walk_box,
-    compare_enclosure,
-    decimal_down,
-    decimal_up,
-    expected_ratio,
-    line_search_ratio,
-    monte_carlo,
-)
-from exactstreet.formats import parse_json
+from exactstreet.numbers.algebraic.piece_sign import decide_side
+from exactstreet.numbers.rational import Q
 from exactstreet.policies import FunnelStrategy
-from exactstreet.rational import Q
-from exactstreet.shortest_path import shortest_path, shortest_path_length
-from exactstreet.simulate import simulate
+from exactstreet.robot.simulate import simulate
+from exactstreet.streets import examples
+from exactstreet.streets.formats import parse_json
 
 
 def _street(name):
@@ -143,16 +144,16 @@ def test_side_rule_signs_at_an_exact_transition():
     for s in (-1, 1):
         m, side = _sqrt2_side(s)
         # vanishes at m* = sqrt 2 exactly: the sign of the side times that of the derivative
-        assert _decide_side((m - sqrt(2)) * (m + 3), side) == s
+        assert decide_side((m - sqrt(2)) * (m + 3), side) == s
         # a pole at m*: the rational form's numerator and denominator are signed separately
         # (building the quotient decides its divisor by the side rule: the context)
         with PieceContext(side=side):
             x = 1 / (m - sqrt(2)) + 3 * s  # no root on the side: 1/(m - sqrt 2) has sign s
-        assert _decide_side(x, side) == s
+        assert decide_side(x, side) == s
     m, side = _sqrt2_side(-1)
     # a second root inside the side (5/4 < sqrt 2): not decided
     with pytest.raises(SideUndecided):
-        _decide_side(m - Q(5, 4), side)
+        decide_side(m - Q(5, 4), side)
 
 
 def test_quotient_of_two_copies_of_one_parametric_expression_is_one():
@@ -210,17 +211,17 @@ def test_cleared_rule_signs_a_pole_at_an_inexact_transition():
     with PieceContext(side=side, choices=(-1,)):
         assert (m - sqrt(2)).sign() == -1  # the pivot: the divisor below takes its sign
         x = 1 / (m - sqrt(2)) - 3
-    assert _decide_side(x, side) == -1
+    assert decide_side(x, side) == -1
     up = Side(m, 1, Q(1414213, 10**6), Q(1414214, 10**6), None)
     with PieceContext(side=up, choices=(1,)):
         assert (m - sqrt(2)).sign() == 1
         y = 1 / (m - sqrt(2)) + 3
         # a numerator that vanishes at m* as well: the cleared rule does not decide it
         z = (m - sqrt(2)) * (m - 1) / (m - sqrt(2)) - Q(2, 5)
-    assert _decide_side(y, up) == 1
-    from exactstreet.algebraic import _side_sign_cleared
+    assert decide_side(y, up) == 1
+    from exactstreet.numbers.algebraic.sides import side_sign_cleared
 
-    assert _side_sign_cleared(z, up) is None
+    assert side_sign_cleared(z, up) is None
 
 
 def test_exact_root_of_an_affine_pivot():
@@ -371,23 +372,23 @@ def test_radical_transition_decided_by_a_norm_rule(monkeypatch, rule):
     # and a derivative ball containing 0, so only a norm rule decides it: the integer norm rule
     # (tried first), or with it switched off the deflated norm rule.  Both sides' ratio balls
     # must contain the exact walks' ratios at rational points of the side.
-    from exactstreet import algebraic
+    from exactstreet.numbers.algebraic import piece_sign, radical
 
     calls = []
     if rule == "deflated norm":
-        monkeypatch.setattr(algebraic, "_side_sign_norm", lambda *a: None)
-        real = algebraic._side_sign_deflated
-        monkeypatch.setattr(algebraic, "_side_sign_deflated",
+        monkeypatch.setattr(piece_sign, "side_sign_norm", lambda *a: None)
+        real = radical._side_sign_deflated
+        monkeypatch.setattr(radical, "_side_sign_deflated",
                             lambda *a: calls.append(1) or real(*a))
     else:
-        real_norm = algebraic._side_sign_norm
+        real_norm = piece_sign.side_sign_norm
 
         def norm(*a):
             got = real_norm(*a)
             calls.append(got)
             return got
 
-        monkeypatch.setattr(algebraic, "_side_sign_norm", norm)
+        monkeypatch.setattr(piece_sign, "side_sign_norm", norm)
     street, box, out = _narrow_transition("funnel", 0, 1153047266)
     assert any(c is not None for c in calls), f"the {rule} rule decided nothing: not covered"
     assert all(p.box.cut.mu is None and p.box.cut.alpha < p.box.cut.beta for p in out)
@@ -401,7 +402,7 @@ def test_polynomial_range_taylor_form_is_sound_and_tight():
     # the interval lies in the ball; a sign change inside is never excluded.
     from math import comb
 
-    from exactstreet.algebraic import _poly_range
+    from exactstreet.numbers.algebraic.radical import _poly_range
 
     a, d, r = Q(13, 10), Q(1, 10**9), Q(1, 1 << 10)
     coeffs = [comb(20, k) * (-a) ** (20 - k) for k in range(21)]
@@ -427,7 +428,9 @@ def test_polynomial_range_taylor_form_is_sound_and_tight():
 
 
 def test_formal_zero_with_parameters_as_free_atoms():
-    from exactstreet.algebraic import _formal_zero, _formally_zero, decide_sign
+    from exactstreet.numbers.algebraic import decide_sign
+    from exactstreet.numbers.algebraic.pieces import formally_zero
+    from exactstreet.numbers.algebraic.routes import formal_zero
 
     m = param("m", 1, 2)
     # a nested radical of m over a radical constant: zero only through y^2 = radicand, which
@@ -435,8 +438,8 @@ def test_formal_zero_with_parameters_as_free_atoms():
     c = m / sqrt(26) + 1
     y = sqrt(c * c + (4 - 5 * m / sqrt(26)) ** 2)
     x = (y * y - c * c) * 3 / (c + 2) - 3 * (4 - 5 * m / sqrt(26)) ** 2 / (c + 2)
-    assert not _formally_zero(x)
-    assert _formal_zero(x, params=True)
+    assert not formally_zero(x)
+    assert formal_zero(x, params=True)
     with PieceContext(fork=False):
         # the integer elimination degenerates on it (a resultant is 0), so the grid with the
         # norm's zero bound proves it first (session 6); the formal route, asserted above,
@@ -444,7 +447,7 @@ def test_formal_zero_with_parameters_as_free_atoms():
         got = decide_sign(x)
         assert got.sign == 0 and got.route in ("zero-grid", "zero-formal")
     # not identically zero: the expansion proves nothing, the sign is decided otherwise
-    assert not _formal_zero(y * y - c * c, params=True)
+    assert not formal_zero(y * y - c * c, params=True)
     with pytest.raises(SplitNeeded):
         (y - 2 * m).sign()
 
@@ -462,13 +465,13 @@ def test_integrate_a_later_funnel_in_the_outer_factor_too(monkeypatch):
     # The inner expansion's leading term is integrated in m1 by Taylor as well; before, its
     # ball over m1 made the width linear in the *outer* width, whatever the inner one (measured
     # at m2 in [1, 257/256]: 7.0e-4 before, 1.8e-7 now)
-    from exactstreet import expectation
+    from exactstreet.expectation import integration
 
     def both(R, box, ms):
-        new, _ = _integrate(R, box, ms)
+        new, _ = integrate(R, box, ms)
         with monkeypatch.context() as mp:
-            mp.setattr(expectation, "_outer_leading_term", lambda *a: None)
-            old, _ = _integrate(R, box, ms)
+            mp.setattr(integration, "_outer_leading_term", lambda *a: None)
+            old, _ = integrate(R, box, ms)
         return new, old
 
     with flint.ctx.workprec(200):
@@ -491,16 +494,16 @@ def test_integrate_known_functions():
     box = Box((0,), (Q(1),), (Q(2),))
     m = param("m1", 1, 2)
     with flint.ctx.workprec(200):
-        ball, _ = _integrate(m * m, box, (m,))  # R = m^2: (1/2)(3/2)/ln 2
+        ball, _ = integrate(m * m, box, (m,))  # R = m^2: (1/2)(3/2)/ln 2
         assert ball.contains(3 / (4 * flint.arb(2).log()))
         assert ball.rad() < 1e-3  # one wide box: the remainder is bounded over all of it
         # R = sqrt(m): (sqrt(2) - 1)/ln 2, and a wide box: the remainder term matters
-        ball, _ = _integrate(sqrt(m), box, (m,))
+        ball, _ = integrate(sqrt(m), box, (m,))
         assert ball.contains((flint.arb(2).sqrt() - 1) / flint.arb(2).log())
         assert ball.rad() < 1e-3
         half = Box((0,), (Q(1),), (Q(17, 16),))
         m2 = param("m1", 1, Q(17, 16))
-        ball, _ = _integrate(sqrt(m2), half, (m2,))
+        ball, _ = integrate(sqrt(m2), half, (m2,))
         exact = (flint.arb(17).sqrt() / 4 - 1) / flint.arb(2).log()
         assert ball.contains(exact) and ball.rad() < 1e-15
 
@@ -513,7 +516,7 @@ def test_parametric_walk_matches_exact_walks():
     sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
     box = Box((1,), (Q(3, 2),), (Q(25, 16),))
     with PieceContext():
-        run = _walk_box(street, box, "oracle", 1, sp, 200)
+        run = walk_box(street, box, "oracle", 1, sp, 200)
     assert run.outcome == "reached"
     (m,) = run.params
     for point in (Q(3, 2), Q(49, 32), Q(25, 16)):
@@ -553,7 +556,7 @@ def test_decimal_rounding_is_outward():
 
 
 def test_claim_wired_into_decide():
-    d = claims.decide(_street("l-turn"), "rand-ratio-5.33", claims.WalkParams())
+    d = registry.decide(_street("l-turn"), "rand-ratio-5.33", claims.WalkParams())
     assert d.verdict.status == "holds"
     assert d.verdict.figures["enclosure_lo"] == d.verdict.figures["enclosure_hi"] == "1"
 

@@ -15,8 +15,8 @@ import flint
 
 from exactstreet import checker, paper
 from exactstreet.claims import compare_with_randomized_bound, line_search_length
+from exactstreet.numbers.rational import Q
 from exactstreet.policies import FunnelStrategy
-from exactstreet.rational import Q
 
 
 def test_the_checker_agrees_with_the_paper_module():

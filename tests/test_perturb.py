@@ -1,4 +1,4 @@
-"""exactstreet.perturb: exact moves of s and its neighbours, and the verdict there with its
+"""exactstreet.claims.perturb: exact moves of s and its neighbours, and the verdict there with its
 scope (issue 17; proofs/perturbations.md)."""
 
 from __future__ import annotations
@@ -6,9 +6,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from exactstreet.claims import WalkParams, decide
-from exactstreet.perturb import DIRECTIONS, MAGNITUDES, perturbations, survival
-from exactstreet.rational import Q
+from exactstreet.claims import WalkParams
+from exactstreet.claims.perturb import DIRECTIONS, MAGNITUDES, perturbations, survival
+from exactstreet.numbers.rational import Q
+from exactstreet.registry import decide
 
 INSTANCES = Path(__file__).resolve().parents[1] / "proofs" / "instances"
 
@@ -57,7 +58,7 @@ def test_jitter_moves_every_vertex_and_breaks_the_lattice_collinearities():
     # leaves none (so its before-the-fix refutation there was not theirs)
     from itertools import combinations
 
-    from exactstreet.perturb import jitter
+    from exactstreet.claims.perturb import jitter
     from proofs.make_perturbations import JITTER_PATTERNS
 
     inst = _load("target-behind-arrival-two-l-children")

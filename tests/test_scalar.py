@@ -6,10 +6,10 @@ import doctest
 from fractions import Fraction
 from pathlib import Path
 
-import exactstreet.scalar as scalar_mod
-from exactstreet.algebraic import Real, pow2, sqrt
-from exactstreet.rational import Q
-from exactstreet.scalar import Rational, Scalar, is_real
+import exactstreet.numbers.scalar as scalar_mod
+from exactstreet.numbers.algebraic import Real, pow2, sqrt
+from exactstreet.numbers.rational import Q
+from exactstreet.numbers.scalar import Rational, Scalar, is_real
 
 PACKAGE = Path(__file__).resolve().parents[1] / "exactstreet"
 

@@ -8,7 +8,7 @@ import pytest
 from conftest import REFUTED_SCOPES, VERDICTS, UnscopedRefutation, VerdictLog, verdict_table
 
 from exactstreet.claims import Verdict
-from exactstreet.families import funnel_train
+from exactstreet.streets.families import funnel_train
 
 CLAIM = "test-verdict-table-only"
 

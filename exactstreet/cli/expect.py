@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..rational import Q, rational_to_str
+from ..numbers.rational import Q, rational_to_str
 from .common import (
     EXIT_NOT_STREET,
     EXIT_OK,
@@ -129,8 +129,10 @@ def _rat(q: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..expectation import decimal_down, decimal_up, expected_ratio, monte_carlo
-    from ..street import decide_street
+    from ..expectation.crosscheck import monte_carlo
+    from ..expectation.enclosures import decimal_down, decimal_up
+    from ..expectation.runs import expected_ratio
+    from ..streets.street import decide_street
 
     tol = parse_tol(args.tol)
     unit = parse_tol(args.unit, "unit")
@@ -277,7 +279,8 @@ def write_plot(e: Any, path: str) -> None:
     except ImportError:
         raise InputError("--plot needs matplotlib (pip install 'exactstreet[report]')",
                          field="plot") from None
-    from ..expectation import curve_points, decimal_down, decimal_up
+    from ..expectation.boxes import curve_points
+    from ..expectation.enclosures import decimal_down, decimal_up
 
     pts = curve_points(e)
     fig, ax = plt.subplots(figsize=(7, 4))

@@ -35,23 +35,17 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..algebraic import enclosure, sign, to_decimal
-from ..claims import (
-    CLAIMS,
-    CORRECTED,
-    Decision,
-    Verdict,
-    WalkParams,
-    decide,
-    det_ratio_additive,
-    funnel_runs,
-    ratio_at_most,
-    recorded_walk,
-)
+from ..claims.corrected import CORRECTED, det_ratio_additive
+from ..claims.funnels import funnel_runs
+from ..claims.verdicts import CLAIMS, Verdict, ratio_at_most
+from ..claims.walks import Decision, WalkParams, recorded_walk
 from ..errors import InputError, UndecidedError
+from ..numbers.algebraic.real import enclosure, sign, to_decimal
+from ..numbers.rational import Q
+from ..numbers.scalar import Scalar, ScalarPoint
 from ..paper import DETERMINISTIC_BOUND, DETERMINISTIC_BOUND_TEXT
-from ..rational import Q
-from ..street import decide_street
+from ..registry import decide
+from ..streets.street import decide_street
 
 __all__ = ["CLIMB_FROM", "MIN_SCALE", "OBJECTIVES", "SEARCH_CLAIMS", "Objective", "better",
            "check_search_claim", "decide_min_scale", "decider", "margin", "promising"]
@@ -63,8 +57,8 @@ ADDITIVE = "det-ratio-9-additive"
 Margin = tuple[int, Any]
 
 
-def _distance(p: Any, q: Any) -> Any:
-    from ..algebraic import sqrt
+def _distance(p: ScalarPoint, q: ScalarPoint) -> Scalar:
+    from ..numbers.algebraic.real import sqrt
 
     return sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
 

@@ -1,5 +1,5 @@
 """Is the deterministic strategy competitive, ``path <= c * shortest + d``?  No: on the funnel
-train (:func:`exactstreet.families.funnel_train`) every level adds ``ell(eps) ~ 2u`` to the
+train (:func:`exactstreet.streets.families.funnel_train`) every level adds ``ell(eps) ~ 2u`` to the
 path and ``sigma_SP(eps) ~ 5.24 eps`` to the shortest path (proofs/claims/competitive.md).
 
 Checked here, exactly: the train is a street; the walk (paper's rules at arrival, and the
@@ -18,7 +18,6 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
-from exactstreet.algebraic import distance, enclosure, point_toward, sign, to_decimal
 from exactstreet.claims import (
     Verdict,
     WalkParams,
@@ -26,8 +25,9 @@ from exactstreet.claims import (
     det_ratio_additive,
     recorded_walk,
 )
-from exactstreet.families import funnel_train
-from exactstreet.street import decide_street
+from exactstreet.numbers.algebraic import distance, enclosure, point_toward, sign, to_decimal
+from exactstreet.streets.families import funnel_train
+from exactstreet.streets.street import decide_street
 from proofs.derivations.competitive import (
     c_sym,
     eps,
@@ -173,7 +173,7 @@ def test_locality():
 @pytest.mark.parametrize("pattern", [(1, 0), (7, 3)])
 def test_the_growth_survives_moving_every_vertex(pattern):
     """The refutation is not a coincidence of the train's right angles: with every vertex moved
-    by ``10^-8`` (``exactstreet.perturb.jitter``) each level still adds more than 3/2 to
+    by ``10^-8`` (``exactstreet.claims.perturb.jitter``) each level still adds more than 3/2 to
     ``path - 9 SP``, one funnel per level, each train in general position, scope ``paper``.
     All 64 patterns and sizes: ``python3 -m proofs.make_perturbations --train``
     (proofs/perturbations.md)."""
