@@ -41,7 +41,7 @@ def _params(d: dict[str, Any]) -> Any:
 
 def main() -> int:
     from exactstreet.builders import instance_from_json
-    from exactstreet.claims import decide
+    from exactstreet.claims import CORRECTED, decide, det_ratio_additive
 
     try:
         from exactstreet import certificates
@@ -56,11 +56,23 @@ def main() -> int:
         inst = instance_from_json(json.loads((INSTANCES / f"{name}.json").read_text()), name)
         street = inst.street()
         claim, params = rec["claim"], _params(rec["params"])
-        decision = decide(street, claim, params)
+        if claim in CORRECTED:  # decided by its own decider, certified by its det-ratio-9 walk
+            decision = det_ratio_additive(street, params)
+        else:
+            decision = decide(street, claim, params)
         if decision.verdict.status != rec["status"]:
             print(f"{name}: {claim} is now {decision.verdict.status}, the dossier says "
                   f"{rec['status']}: stale")
             stale += 1
+            continue
+        if claim in CORRECTED:
+            from exactstreet.search.worker import certificate_dict
+
+            out = CERTS / f"{name}.cert.json"
+            certificates.write_certificate(out, certificate_dict(street, claim, params,
+                                                                 decision))
+            print(f"wrote {out.relative_to(ROOT)}: {claim} {decision.verdict.status} (the "
+                  "checker re-derives its det-ratio-9 walk)")
             continue
         if claim not in certificates.CERTIFIABLE:
             print(f"{name}: {claim} {decision.verdict.status} ({decision.verdict.detail}); not "

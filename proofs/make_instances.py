@@ -136,6 +136,41 @@ def staircase_arrival() -> None:
               "as a split of g_r at the reached nose", d)
 
 
+#: The restart variant's counterexample to the corrected Theorem D (proofs/claims/det-ratio-9.md,
+#: "The restart variant"): the staircase of exactstreet.families with the mouth far left and just
+#: above the top nose, walked at unit 1, so that every funnel reaches the next nose in its third
+#: stage (after walking 3u toward the mouth) instead of its first.
+ADDITIVE_RESTART = {"steps": 6, "mouth_x": -4, "unit": 1}
+
+
+def additive_staircase() -> None:
+    """``det-ratio-9-additive`` on :data:`ADDITIVE_RESTART` under both arrival rules: refuted
+    under restart (6 funnels, path 77.0 > 9 SP + 2uF = 57.3), holds under the paper's rules (one
+    funnel, path 19.0)."""
+    from fractions import Fraction
+
+    from exactstreet.builders import StreetInstance
+    from exactstreet.claims import WalkParams, det_ratio_additive
+    from exactstreet.families import staircase
+
+    fig = ADDITIVE_RESTART
+    rise, shrink, steps = Fraction(1, 2), 10, fig["steps"]
+    top = sum(rise / shrink ** i for i in range(steps))
+    clearance = rise / shrink ** (steps - 1) / 100
+    b = staircase(steps, mouth=(fig["mouth_x"], top + clearance), shrink=shrink)
+    inst = StreetInstance(b.vertices, b.s, b.t, b.family)
+    for arrival in ("restart", "rules"):
+        p = WalkParams(unit=fig["unit"], arrival=arrival)
+        d = det_ratio_additive(inst.street(), p)
+        write(f"det-ratio-9-additive-staircase-{arrival}", inst, "det-ratio-9-additive", p,
+              d.verdict, f"rising staircase, {steps} steps, rises 1/2, 1/20, ..., treads 3, the "
+              f"mouth at (-4, top + last rise/100), t one unit into the pocket, unit 1, "
+              f"arrival={arrival}: under restart every funnel walks 1u toward the next nose, "
+              "3u toward the mouth and on to the nose (arrival in stage 3, a restart there), "
+              "so D rises by a tread per funnel; under the rules the splits at the noses keep "
+              "one funnel", d)
+
+
 #: Reported as a refutation of target-behind with the oracle reading (issue 17 review): a
 #: regular staircase rising to the left, s = (1, 1) next to the reflex vertex 2 = (0, 1).  The
 #: first move reaches vertex 2 (g_r; no g_l at s), whose pocket opens into one R gap (4) and two
@@ -180,6 +215,7 @@ def main() -> None:
     update_rules_replaced()
     staircase_arrival()
     arrival_two_l_children()
+    additive_staircase()
     print(f"wrote {sorted(p.name for p in INSTANCES.glob('*.json'))}")
 
 
