@@ -436,17 +436,20 @@ def test_the_corrected_claims_are_search_claims():
         check_search_claim("det-ratio-9-addditive")
 
 
-def test_min_scale_is_vacuous_on_a_funnel_shallower_than_the_unit():
-    # the committed det-ratio-9 counterexample's shape: the funnel ends 1/20 from s, far below
-    # the unit, so the ratio 20.8 says nothing against the minimum-scale form
+def test_min_scale_is_vacuous_on_a_second_stage_funnel_below_a_quarter_unit():
+    # the committed det-ratio-9 counterexample's shape: the funnel ends in its second stage
+    # having come only 1/20 toward t (M < u/4), exempt from Corollary D', so the ratio 20.8
+    # says nothing against the minimum-scale form
     small = _t_funnel("1/20", arm_l="1/20")
     p = WalkParams()
     d = OBJECTIVES["det-ratio-9-min-scale"].decide(small, p)
     assert decide(small, "det-ratio-9", p).verdict.status == "refuted"
     assert d.verdict.status == "holds" and d.verdict.figures["applies"] == "no", d.verdict.detail
     m = OBJECTIVES["det-ratio-9-min-scale"].margin(d, p)
-    assert m[0] == 0 and sign(m[1]) < 0  # depth / u - 1 < 0
-    # a unit-deep funnel: the statement applies, the ratio is compared with 9
+    assert m[0] == 0 and sign(m[1]) < 0  # 4M/u - 1 < 0
+    assert d.verdict.figures["exempt"] == "1: second-stage-shallow"
+    # the corner a unit away: M = 1 >= u/4, the statement applies, the ratio is compared
+    # with 9
     deep = _t_funnel(1)
     d = OBJECTIVES["det-ratio-9-min-scale"].decide(deep, p)
     assert d.verdict.figures["applies"] == "yes" and d.verdict.status == "holds"

@@ -17,13 +17,14 @@ The claims (``docs/search.md``, "Objectives"):
     - 9``, positive exactly when the claim is refuted, and unchanged when street and unit are
     scaled together.
 ``det-ratio-9-min-scale`` (corrected)
-    ratio <= 9 *when every funnel of the walk is at least u deep*: the straight distance from
-    where a funnel starts to where it ends (its critical point, or ``t``) is at least ``u``.
-    In a T-funnel this is the distance from the robot to the critical corner, the form the
-    claims suite tests on ``t_funnels(min_a=1)``.  A walk with a shallower funnel satisfies the
-    statement vacuously (``holds``, figure ``applies = no``).  Margin, compared
-    lexicographically: ``(1, ratio - 9)`` when it applies, else ``(0, min depth / u - 1)``
-    (the climb first deepens the funnels, then raises the ratio).
+    Corollary D' as proved (proofs/claims/det-ratio-9.md): ratio <= 9 *unless a funnel ends in
+    its first stage walked away from t, or in its second stage with M_f < u/4* (``M_f`` the
+    largest net length the funnel walked toward the side hiding ``t``; :func:`funnel_scales`).
+    A walk with such a funnel satisfies the statement vacuously (``holds``, figure
+    ``applies = no``).  Margin, compared lexicographically: ``(1, ratio - 9)`` when it
+    applies, else ``(0, g)``, ``g < 0`` the sum over exempt funnels of ``-1`` (first stage) or
+    ``4 M_f / u - 1`` (second stage): the climb first leaves the exemptions, then raises the
+    ratio.
 
 Margins are exact algebraic numbers; the climb compares them by proved rational enclosures
 (:func:`better`), never by floats.  A walk that does not reach ``t`` has no margin (``None``).
@@ -35,7 +36,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..algebraic import enclosure, sign, to_decimal
+from ..algebraic import enclosure, sign
 from ..claims import (
     CLAIMS,
     Decision,
@@ -51,8 +52,9 @@ from ..errors import InputError, UndecidedError
 from ..rational import Q
 from ..street import decide_street
 
-__all__ = ["CLIMB_FROM", "MIN_SCALE", "OBJECTIVES", "SEARCH_CLAIMS", "Objective", "better",
-           "check_search_claim", "decide_min_scale", "decider", "margin", "promising"]
+__all__ = ["CLIMB_FROM", "MIN_SCALE", "OBJECTIVES", "SEARCH_CLAIMS", "FunnelScale", "Objective",
+           "better", "check_search_claim", "decide_min_scale", "decider", "funnel_scales",
+           "margin", "promising"]
 
 MIN_SCALE = "det-ratio-9-min-scale"
 ADDITIVE = "det-ratio-9-additive"
@@ -61,57 +63,95 @@ ADDITIVE = "det-ratio-9-additive"
 Margin = tuple[int, Any]
 
 
-def _distance(p: Any, q: Any) -> Any:
-    from ..algebraic import sqrt
+@dataclass(frozen=True)
+class FunnelScale:
+    """One funnel of a walk as Corollary D' reads it (proofs/claims/det-ratio-9.md): its last
+    stage, ``N`` (length walked toward the side hiding ``t`` minus the length walked toward the
+    other side), ``M = max(0, max N)`` and the exemption, if any: ``"first-stage-away"`` (it
+    ended in its first stage, walked away from ``t``) or ``"second-stage-shallow"`` (it ended
+    in its second stage with ``M < u/4``), else ``None``."""
 
-    return sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2)
+    index: int
+    last_stage: int
+    N: Any
+    M: Any
+    exempt: str | None
+
+
+def funnel_scales(street: Any, walk: Any, rec: Any, params: WalkParams, /) -> list[FunnelScale]:
+    """the funnel conditions of Corollary D' on a recorded walk, from the runs of
+    :func:`~exactstreet.claims.funnel_runs`: a move counts toward ``t``'s side when it heads for
+    the vertex of the gap whose pocket holds ``t`` at the move's start (the ground truth), as in
+    the proof's audit (``proofs.derivations.det_additive``).  Every comparison is an exact sign.
+    Time: one ground-truth query per funnel move."""
+    from ..groundtruth import ground_truth
+
+    out: list[FunnelScale] = []
+    for run in funnel_runs(walk, rec, params):
+        N: Any = 0
+        M: Any = 0
+        for i in range(run.first, run.last + 1):
+            r = walk.steps[i].record
+            G = ground_truth(street, r.start)
+            hiding = None if G.target_visible else G.pockets[G.target_gap].gap.vertex
+            N = N + r.length if hiding is not None and r.toward == hiding else N - r.length
+            if sign(N - M) > 0:
+                M = N
+        stage = rec.records[run.last][1].funnel.stage
+        exempt = None
+        if stage == 1 and sign(N) < 0:
+            exempt = "first-stage-away"
+        elif stage == 2 and sign(4 * M - run.factor) < 0:
+            exempt = "second-stage-shallow"
+        out.append(FunnelScale(run.index, stage, N, M, exempt))
+    return out
 
 
 def decide_min_scale(street: Any, params: WalkParams | None = None, /) -> Decision:
-    """``det-ratio-9-min-scale`` on ``street`` (module docstring): the deterministic walk, its
-    funnels' depths against the unit, and its ratio against 9.  Figures: ``ratio``,
-    ``funnels``, ``min_depth``, ``shallowest`` (1-based), ``unit``, ``applies``.
-    Time: one recorded walk, O(moves) more."""
+    """``det-ratio-9-min-scale`` on ``street``: Corollary D' as proved (module docstring) —
+    ratio <= 9 unless some funnel ends in its first stage walked away from ``t`` or in its
+    second stage with ``M_f < u/4``.  Figures: ``ratio``, ``funnels``, ``unit``, ``applies``,
+    ``exempt`` (the exempt funnels, 1-based, with the reason).  Time: one recorded walk and
+    one ground-truth query per funnel move."""
     claim = MIN_SCALE
     p = replace(params or WalkParams(), strategy="deterministic")
     if not decide_street(street).street:
         return Decision(Verdict(claim, "undecided", "the polygon is not a street for (s, t)"))
     walk, rec = recorded_walk(street, p)
-    if not walk.reached:
-        v = ratio_at_most(walk, claim, 9, "9")  # undecided, with the walk's reason
-        return Decision(v, walk)
-    runs = funnel_runs(walk, rec, p)
-    depths = [_distance(r.start, r.end) for r in runs]
-    shallowest = None
-    for k, d in enumerate(depths):
-        if shallowest is None or sign(d - depths[shallowest]) < 0:
-            shallowest = k
     base = ratio_at_most(walk, claim, 9, "9")
-    figures = dict(base.figures, funnels=str(len(runs)), unit=str(p.unit))
-    if shallowest is not None:
-        figures["min_depth"] = to_decimal(depths[shallowest], 15)
-        figures["shallowest"] = str(shallowest + 1)
-    applies = shallowest is None or sign(depths[shallowest] - p.unit) >= 0
-    figures["applies"] = "yes" if applies else "no"
-    if not applies:
-        v = Verdict(claim, "holds", f"vacuous: funnel {shallowest + 1} is "
-                    f"{figures['min_depth']} deep, less than the unit {p.unit} (ratio "
+    if not walk.reached:
+        return Decision(base, walk)  # undecided, with the walk's reason
+    scales = funnel_scales(street, walk, rec, p)
+    exempt = [f for f in scales if f.exempt is not None]
+    figures = dict(base.figures, funnels=str(len(scales)), unit=str(p.unit))
+    figures["applies"] = "no" if exempt else "yes"
+    figures["exempt"] = ", ".join(f"{f.index + 1}: {f.exempt}" for f in exempt) or "none"
+    if exempt:
+        v = Verdict(claim, "holds", f"vacuous: funnel(s) {figures['exempt']} (ratio "
                     f"{figures['ratio']})", figures)
     elif base.status == "refuted":
-        v = Verdict(claim, "refuted", f"every one of {len(runs)} funnels is at least the unit "
-                    f"{p.unit} deep, and the {base.detail}", figures)
+        v = Verdict(claim, "refuted", f"none of {len(scales)} funnels is exempt (none ends in "
+                    f"its first stage walked away from t, none in its second with M < u/4), "
+                    f"and the {base.detail}", figures)
     else:
-        v = Verdict(claim, base.status, f"{base.detail}; every one of {len(runs)} funnels is "
-                    f"at least the unit {p.unit} deep", figures)
-    return ScaleDecision(v, walk, min_depth=None if shallowest is None else depths[shallowest])
+        v = Verdict(claim, base.status, f"{base.detail}; none of {len(scales)} funnels is "
+                    "exempt", figures)
+    # how far the walk is from the corollary's scope: -1 per first-stage exemption, 4M/u - 1
+    # for a second-stage one (the climb's tier 0)
+    gap = None
+    for f in exempt:
+        g = Q(-1) if f.exempt == "first-stage-away" else 4 * f.M / p.unit - 1
+        gap = g if gap is None else gap + g
+    return ScaleDecision(v, walk, scope_gap=gap)
 
 
 @dataclass(frozen=True)
 class ScaleDecision(Decision):
-    """A :class:`~exactstreet.claims.Decision` with the exact depth of the shallowest funnel
-    (the JSON figures hold only its decimal text)."""
+    """A :class:`~exactstreet.claims.Decision` with how far the walk is from the
+    scope: the sum over exempt funnels of ``-1`` (first stage, away) or ``4M/u - 1`` (second
+    stage, ``M < u/4``); ``None`` when no funnel is exempt."""
 
-    min_depth: Any = None
+    scope_gap: Any = None
 
 
 @dataclass(frozen=True)
@@ -143,8 +183,8 @@ def _min_scale_margin(d: Decision, p: WalkParams) -> Margin | None:
         return None
     if d.verdict.figures.get("applies") == "yes":
         return (1, w.ratio - 9)
-    depth = getattr(d, "min_depth", None)
-    return None if depth is None else (0, depth / p.unit - 1)
+    gap = getattr(d, "scope_gap", None)
+    return None if gap is None else (0, gap)
 
 
 OBJECTIVES: dict[str, Objective] = {
@@ -152,8 +192,9 @@ OBJECTIVES: dict[str, Objective] = {
                              lambda s, p: decide(s, "det-ratio-9", p), _ratio_margin),
     ADDITIVE: Objective(ADDITIVE, "deterministic path <= 9 x shortest path + 2u x (number of "
                         "funnels)", det_ratio_additive, _additive_margin),
-    MIN_SCALE: Objective(MIN_SCALE, "deterministic path <= 9 x shortest path when every "
-                         "funnel is at least u deep", decide_min_scale, _min_scale_margin),
+    MIN_SCALE: Objective(MIN_SCALE, "deterministic path <= 9 x shortest path unless a funnel "
+                         "ends in its first stage walked away from t or in its second with "
+                         "M < u/4 (Corollary D')", decide_min_scale, _min_scale_margin),
 }
 
 #: Every claim id ``exactstreet search`` accepts: the paper's (``exactstreet.claims``) and the
@@ -183,10 +224,11 @@ def margin(claim: str, d: Decision, p: WalkParams, /) -> Margin | None:
 
 
 #: The climb starts only from a candidate whose margin is at least this (tier 1: a ratio, or
-#: the additive form's corrected ratio, of at least 3; tier 0: a shallowest funnel at least
-#: half the unit deep).  Below, a draw is far from refuting (a corridor's ratio near 1) and a
-#: fresh draw is the better use of the time: the random draws refute about a third of the
-#: det-ratio-9 candidates, so climbing everything was slower than drawing (docs/search.md).
+#: the additive form's corrected ratio, of at least 3; tier 0: the exemptions of Corollary D'
+#: summing to at least -1/2, e.g. one second-stage funnel with M >= u/8).  Below, a draw is
+#: far from refuting (a corridor's ratio near 1) and a fresh draw is the better use of the
+#: time: the random draws refute about a third of the det-ratio-9 candidates, so climbing
+#: everything was slower than drawing (docs/search.md).
 CLIMB_FROM = {1: Q(-6), 0: Q(-1, 2)}
 
 

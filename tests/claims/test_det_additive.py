@@ -20,7 +20,7 @@ import pytest
 import sympy as sp
 from hypothesis import given
 
-from exactstreet.claims import Verdict, WalkParams
+from exactstreet.claims import Verdict, WalkParams, det_ratio_additive
 from exactstreet.families import funnel_train, staircase
 from proofs.derivations.det_additive import M_sym, audit, ell, m_sym, zigzag_inequality
 
@@ -146,3 +146,57 @@ def test_audit_randomized_draws(verdicts, name, build, unit, eps, first):
     ``path <= 9 SP + 2 * 2^eps u F <= 9 SP + 4u F`` (proofs/claims/rand-ratio-5.33.md)."""
     p = WalkParams(strategy="randomized", eps=eps, first=first, unit=unit)
     _check(audit(build(), p), verdicts, f"{name} eps={eps} first={first}")
+
+
+def test_the_restart_variant_refutes_theorem_d_where_lemma_5_fails(verdicts):
+    """proofs/claims/det-ratio-9.md, "The restart variant": on the committed staircase each
+    funnel restarts at the next nose (the other gap's vertex) in stage 3, so A3 fails and with
+    it both conclusions, while every proved lemma, A1 and the zig-zag inequality still hold;
+    under the paper's rules the same street satisfies everything."""
+    inst, rec = load_instance("det-ratio-9-additive-staircase-restart")
+    assert rec["status"] == "refuted" and rec["params"]["arrival"] == "restart"
+    street = inst.street()
+    a = audit(street, WalkParams(unit=1, arrival="restart"))
+    assert a.R1 and a.R2 and a.A1 and a.A2 and a.Z, a.notes
+    assert not a.A3 and len(a.funnels) == 6
+    assert not a.conclusion and not a.refined
+    _check(a, verdicts, "staircase restart (A3 fails)")
+    rules = WalkParams(unit=1, arrival="rules")
+    d = det_ratio_additive(street, rules)
+    assert d.verdict.status == "holds" and d.verdict.figures["funnels"] == "1"
+    # the audit's D at every stop can exceed the algebraic budget here (an exact sign it
+    # then reports undecided, never guesses); when it finishes, everything must hold
+    r = audit(street, rules)
+    if r.undecided is None:
+        assert r.A3 and r.conclusion and r.refined and len(r.funnels) == 1
+    _check(r, verdicts, "staircase rules", may_be_undecided=True)
+
+
+@pytest.mark.parametrize(("a", "applies"), [("1/10", False), ("1/4", True), ("1/2", True)])
+def test_the_search_objective_is_corollary_d_prime(a, applies):
+    """``det-ratio-9-min-scale`` (exactstreet.search.objectives) exempts exactly the funnels
+    Corollary D' exempts: a T-funnel ending in stage 2 with ``M = a`` is exempt iff
+    ``a < u/4`` (``a = 1/4`` is the boundary, not exempt)."""
+    from exactstreet.search.objectives import decide_min_scale
+
+    d = decide_min_scale(t_funnel(a, 10, "1/100", "1/10", 1, 1).street(), WalkParams())
+    assert d.verdict.figures["applies"] == ("yes" if applies else "no"), d.verdict.detail
+    assert d.verdict.status == "holds"
+    if not applies:
+        assert "second-stage-shallow" in d.verdict.figures["exempt"]
+
+
+def test_corollary_d_prime_refuted_under_restart_only():
+    from exactstreet.search.objectives import decide_min_scale
+
+    street = load_instance("det-ratio-9-additive-staircase-restart")[0].street()
+    d = decide_min_scale(street, WalkParams(unit=1, arrival="restart"))
+    assert d.verdict.figures["applies"] == "yes" and d.verdict.status == "refuted"
+    assert decide_min_scale(street, WalkParams(unit=1)).verdict.status == "holds"
+    # the dossier's unit-4 figure: every funnel ends in its first stage walked away from t
+    from exactstreet.families import STAIRCASE_FIGURE as F
+
+    fig = staircase(F["steps"], mouth=F["mouth"], pocket=F["pocket"]).street()
+    d = decide_min_scale(fig, WalkParams(unit=F["unit"], arrival="restart"))
+    assert d.verdict.figures["applies"] == "no" and "first-stage-away" in \
+        d.verdict.figures["exempt"]
