@@ -549,3 +549,27 @@ def test_the_climb_starts_only_from_a_promising_candidate():
         assert climbed == (sign(m[1] - CLIMB_FROM[1]) >= 0), (i, r["figures"])
         seen.add(climbed)
     assert seen == {True, False}  # both cases met
+
+
+def test_the_restart_staircase_family_holds_the_dossiers_counterexample():
+    """proofs/claims/det-ratio-9.md, "The restart variant": the family the corrected claims'
+    stream draws builds the committed counterexample from its genes, and candidate 14 of seed 0
+    (a draw of that family at unit 1, the first refutation the measured runs found) refutes
+    the additive form under restart."""
+    from pathlib import Path
+
+    from exactstreet.search.families import CORRECTED_WEIGHTS
+
+    assert CORRECTED_WEIGHTS["restart-staircase"] > 0
+    genes = (("steps", 6), ("tread", Q(3)), ("rise", Q(1, 2)), ("shrink", Q(10)),
+             ("mouth_x", Q(-4)), ("mouth_y", Q(2)), ("low", True), ("pocket", Q(1)),
+             ("height", Q(5)), ("side", "right"))
+    V, s, t = FAMILIES["restart-staircase"].build(genes)
+    root = Path(__file__).resolve().parents[1] / "proofs" / "instances"
+    committed = instance_from_json(json.loads(
+        (root / "det-ratio-9-additive-staircase-restart.json").read_text()))
+    assert tuple(V) == committed.vertices and (s, t) == (committed.s, committed.t)
+    c = draw_candidate("det-ratio-9-additive", 0, 14)
+    assert c.origin == "restart-staircase" and c.params.arrival == "restart"
+    d = OBJECTIVES["det-ratio-9-additive"].decide(build_street(c.instance), c.params)
+    assert d.verdict.status == "refuted", d.verdict.detail

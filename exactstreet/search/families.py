@@ -126,20 +126,28 @@ def _stair_draw(rng: random.Random) -> Genes:
     top = rise * shrink / (shrink - 1)  # above every nose however many steps
     tread = Q(rng.randint(2, 6))
     ay = top + Q(rng.randint(1, 4), rng.choice((2, 4)))
-    ax = Q(rng.randint(-4 * 2, 2 * int(tread) - 1), 2)  # left of the first nose
-    return (("steps", rng.randint(2, 5)), ("tread", tread), ("rise", rise), ("shrink", shrink),
-            ("mouth_x", ax), ("mouth_y", ay), ("pocket", Q(rng.randint(1, 3))),
-            ("height", ay + Q(rng.randint(1, 4))), ("side", rng.choice(("right", "left"))))
+    ax = Q(rng.randint(-8 * 2, 2 * int(tread) - 1), 2)  # left of the first nose
+    # ``low``: the mouth just above the top nose (``mouth_y`` is then ignored): walking
+    # toward it the robot stays below the noses, so a funnel can reach the next nose in its
+    # third stage (proofs/claims/det-ratio-9.md, "The restart variant")
+    return (("steps", rng.randint(2, 8)), ("tread", tread), ("rise", rise), ("shrink", shrink),
+            ("mouth_x", ax), ("mouth_y", ay), ("low", rng.random() < 0.5),
+            ("pocket", Q(rng.randint(1, 3))), ("height", ay + Q(rng.randint(1, 4))),
+            ("side", rng.choice(("right", "left"))))
 
 
 def _stair_build(genes: Genes) -> Built | None:
     from ..families import staircase
 
     g = dict(genes)
+    ay = g["mouth_y"]
+    if g.get("low") and g["shrink"] > 1 and g["steps"] >= 1:
+        r = g["rise"] / g["shrink"] ** (g["steps"] - 1)  # the last rise
+        ay = sum((g["rise"] / g["shrink"] ** i for i in range(g["steps"])), Q(0)) + r / 100
     try:
         b = staircase(g["steps"], tread=g["tread"], rise=g["rise"], shrink=g["shrink"],
-                      mouth=(g["mouth_x"], g["mouth_y"]), pocket=g["pocket"],
-                      height=g["height"], side=g["side"])
+                      mouth=(g["mouth_x"], ay), pocket=g["pocket"],
+                      height=max(g["height"], ay + 1), side=g["side"])
     except ValueError:  # genes outside the family's range: no street
         return None
     return list(b.vertices), b.s, b.t
@@ -147,7 +155,10 @@ def _stair_build(genes: Genes) -> Built | None:
 
 def _stair_mutate(genes: Genes, rng: random.Random) -> Genes:
     g = dict(genes)
-    name = rng.choice(("steps", "tread", "mouth_x", "mouth_y", "pocket", "height", "shrink"))
+    name = rng.choice(("steps", "tread", "mouth_x", "mouth_y", "low", "pocket", "height",
+                       "shrink"))
+    if name == "low":
+        return _set(genes, name, not g.get("low", False))
     if name == "steps":
         return _set(genes, name, max(1, min(8, g[name] + rng.choice((-1, 1)))))
     if name == "mouth_x":
@@ -159,3 +170,21 @@ def _stair_mutate(genes: Genes, rng: random.Random) -> Genes:
 
 
 register_family(Family("staircase", _stair_draw, _stair_build, _stair_mutate), weight=3)
+
+
+def _restart_stair_draw(rng: random.Random) -> Genes:
+    """The staircase near the restart variant's counterexample (proofs/claims/det-ratio-9.md,
+    "The restart variant"): the mouth low (just above the top nose) and 3 to 8 units left of
+    ``s``, treads of 2 to 4, steep shrinking (8 to 20): at unit 1 a funnel walks 1u toward the
+    next nose, 3u toward the mouth without an event, and reaches the nose in its third stage.
+    The genes are the staircase's, so the climb moves them the same way."""
+    rise, shrink = Q(1, 2), Q(rng.choice((8, 10, 20)))
+    ay = rise * shrink / (shrink - 1) + 1  # ignored while ``low``; used if the climb flips it
+    return (("steps", rng.randint(3, 8)), ("tread", Q(rng.randint(4, 8), 2)), ("rise", rise),
+            ("shrink", shrink), ("mouth_x", Q(rng.randint(-16, -6), 2)), ("mouth_y", ay),
+            ("low", True), ("pocket", Q(rng.randint(1, 3))), ("height", ay + 1),
+            ("side", rng.choice(("right", "left"))))
+
+
+register_family(Family("restart-staircase", _restart_stair_draw, _stair_build, _stair_mutate),
+                weight=2)
