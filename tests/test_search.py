@@ -437,17 +437,20 @@ def test_the_corrected_claims_are_search_claims():
         check_search_claim("det-ratio-9-addditive")
 
 
-def test_min_scale_is_vacuous_on_a_funnel_shallower_than_the_unit():
-    # the committed det-ratio-9 counterexample's shape: the funnel ends 1/20 from s, far below
-    # the unit, so the ratio 20.8 says nothing against the minimum-scale form
+def test_min_scale_is_vacuous_on_a_second_stage_funnel_below_a_quarter_unit():
+    # the committed det-ratio-9 counterexample's shape: the funnel ends in its second stage
+    # having come only 1/20 toward t (M < u/4), exempt from Corollary D', so the ratio 20.8
+    # says nothing against the minimum-scale form
     small = _t_funnel("1/20", arm_l="1/20")
     p = WalkParams()
     d = OBJECTIVES["det-ratio-9-min-scale"].decide(small, p)
     assert decide(small, "det-ratio-9", p).verdict.status == "refuted"
     assert d.verdict.status == "holds" and d.verdict.figures["applies"] == "no", d.verdict.detail
     m = OBJECTIVES["det-ratio-9-min-scale"].margin(d, p)
-    assert m[0] == 0 and sign(m[1]) < 0  # depth / u - 1 < 0
-    # a unit-deep funnel: the statement applies, the ratio is compared with 9
+    assert m[0] == 0 and sign(m[1]) < 0  # 4M/u - 1 < 0
+    assert d.verdict.figures["exempt"] == "1: second-stage-shallow"
+    # the corner a unit away: M = 1 >= u/4, the statement applies, the ratio is compared
+    # with 9
     deep = _t_funnel(1)
     d = OBJECTIVES["det-ratio-9-min-scale"].decide(deep, p)
     assert d.verdict.figures["applies"] == "yes" and d.verdict.status == "holds"
@@ -547,3 +550,27 @@ def test_the_climb_starts_only_from_a_promising_candidate():
         assert climbed == (sign(m[1] - CLIMB_FROM[1]) >= 0), (i, r["figures"])
         seen.add(climbed)
     assert seen == {True, False}  # both cases met
+
+
+def test_the_restart_staircase_family_holds_the_dossiers_counterexample():
+    """proofs/claims/det-ratio-9.md, "The restart variant": the family the corrected claims'
+    stream draws builds the committed counterexample from its genes, and candidate 14 of seed 0
+    (a draw of that family at unit 1, the first refutation the measured runs found) refutes
+    the additive form under restart."""
+    from pathlib import Path
+
+    from exactstreet.search.families import CORRECTED_WEIGHTS
+
+    assert CORRECTED_WEIGHTS["restart-staircase"] > 0
+    genes = (("steps", 6), ("tread", Q(3)), ("rise", Q(1, 2)), ("shrink", Q(10)),
+             ("mouth_x", Q(-4)), ("mouth_y", Q(2)), ("low", True), ("pocket", Q(1)),
+             ("height", Q(5)), ("side", "right"))
+    V, s, t = FAMILIES["restart-staircase"].build(genes)
+    root = Path(__file__).resolve().parents[1] / "proofs" / "instances"
+    committed = instance_from_json(json.loads(
+        (root / "det-ratio-9-additive-staircase-restart.json").read_text()))
+    assert tuple(V) == committed.vertices and (s, t) == (committed.s, committed.t)
+    c = draw_candidate("det-ratio-9-additive", 0, 14)
+    assert c.origin == "restart-staircase" and c.params.arrival == "restart"
+    d = OBJECTIVES["det-ratio-9-additive"].decide(build_street(c.instance), c.params)
+    assert d.verdict.status == "refuted", d.verdict.detail
