@@ -342,7 +342,7 @@ def _arrays(polygon: Polygon) -> _Arrays | None:
 def _point_floats(p: Point) -> tuple[float, float] | None:
     try:
         fx, fy = _to_float(Q(p[0])), _to_float(Q(p[1]))
-    except OverflowError:
+    except (OverflowError, TypeError):  # TypeError: an algebraic coordinate (the exact path)
         return None
     if _in_range(fx) and _in_range(fy) and (fx != 0.0 or p[0] == 0) and (
             fy != 0.0 or p[1] == 0):  # a non-zero coordinate rounded to 0.0 has underflowed

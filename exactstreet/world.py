@@ -31,7 +31,6 @@ tabled, with the reasons found by the stateful property test, in ``docs/events.m
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -39,11 +38,12 @@ from typing import Any
 from .algebraic import distance, exact_sum, point_toward, pow2, sign
 from .critical import CriticalLine, critical_lines
 from .errors import InputError
-from .filters import real_interval, segment_arrays, segments_maybe_meeting
+from .filters import segment_arrays, segments_maybe_meeting
 from .gaps import GapLabel, GapReading, sense_gaps
 from .gnt import GapNavigationTree, GntChange
 from .groundtruth import ground_truth, pocket_of
 from .kernel import Point
+from .nextevent import group_candidates
 from .polygon import format_point
 from .rational import Q
 from .sensor import (
@@ -573,40 +573,9 @@ class World:
                 continue
             found.append((lam, i))
         # keep lo < lam <= max_param, sort (stably: the first found of equal parameters is
-        # the group's representative) and group equal ones.  Certified float enclosures
-        # decide every comparison of disjoint intervals; the rest are exact signs, as before
-        # (the old pairwise grouping made O(k^2) exact tests, zero tests among them)
-        box = {}
-        for key, x in (("lo", lo), ("hi", max_param)):
-            box[key] = real_interval(x)
-
-        def cmp(a: tuple[Any, Any], b: tuple[Any, Any]) -> int:
-            if a[0] is b[0]:
-                return 0
-            ia, ib = a[1], b[1]
-            if ia is not None and ib is not None:
-                if ia[1] < ib[0]:
-                    return -1
-                if ib[1] < ia[0]:
-                    return 1
-            return sign(a[0] - b[0])
-
-        kept: list[tuple[tuple[Any, Any], int]] = []
-        for lam, i in found:
-            iv = real_interval(lam)
-            if cmp((lam, iv), (lo, box["lo"])) <= 0 or cmp((lam, iv), (max_param, box["hi"])) > 0:
-                continue
-            kept.append(((lam, iv), i))
-        kept.sort(key=functools.cmp_to_key(lambda a, b: cmp(a[0], b[0])))
-        groups: list[tuple[Any, set[int]]] = []
-        last: tuple[Any, Any] | None = None
-        for li, i in kept:
-            if last is not None and cmp(last, li) == 0:
-                groups[-1][1].add(i)
-            else:
-                groups.append((li[0], {i}))
-                last = li
-        return [(lam, frozenset(ix)) for lam, ix in groups]
+        # the group's representative) and group equal ones, never comparing parameters equal
+        # by construction (nextevent, Lemma E1; the old sort is nextevent.group_reference)
+        return group_candidates(found, lo, max_param, self.segs, v, on)
 
     # -- commands -------------------------------------------------------------------------------
 
