@@ -53,7 +53,8 @@ from typing import Any
 from .algebraic import sign
 from .filters import real_interval
 
-__all__ = ["USE_REFERENCE", "group_candidates", "group_reference", "line_key"]
+__all__ = ["USE_REFERENCE", "group_candidates", "group_reference", "line_key",
+           "restoring_first", "restoring_first_reference"]
 
 #: Tests and benchmarks set this to run :func:`group_reference` in place of
 #: :func:`group_candidates` (the old path, kept as the reference).
@@ -208,3 +209,82 @@ def group_candidates(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any,
         first = min(g)  # the representative: the first found of the group, as the old sort
         out.append((found[first][0], frozenset(found[p][1] for p in g)))
     return out
+
+
+def restoring_first(lines: Sequence[Any], pair: Any, partner: Any) -> Any:
+    """The order in which ``World._classify`` takes the critical lines through an event point:
+    repeatedly the first pending line (in ``lines`` order) that *restores* — a pair line
+    ``(a, b)`` whose gap ``a`` is the merge of ``a`` and ``b`` — else the first pending one.
+
+    ``pair(c)``: ``(a, b)`` for a pair line, ``None`` otherwise; ``partner(x)``: the ``b`` with
+    node ``x``'s children exactly ``{x, b}``, else ``None``, read from the tree *now*.  The
+    caller applies its tree operations between the yields; they touch only the nodes of the
+    yielded line's ``a`` and ``b`` (appear, merge, split of that pair), so only those two
+    vertices are looked at again.  Pending lines are indexed by pair, so each step is O(1)
+    amortized instead of the scan ``next(c for c in pending if restores(c))`` (O(k) per step,
+    O(k^2) for the k lines through one point: 68 M calls on a comb of 1,000 vertices).  The
+    scan is kept as :func:`restoring_first_reference`; ``tests/test_nextevent.py`` compares
+    both on random trees changed between the steps."""
+    import heapq
+
+    if USE_REFERENCE:
+        yield from restoring_first_reference(lines, pair, partner)
+        return
+    k = len(lines)
+    pending = [True] * k
+    by_pair: dict[Any, list[int]] = {}
+    pairs = [pair(c) for c in lines]
+    for pos, pr in enumerate(pairs):
+        if pr is not None:
+            by_pair.setdefault(pr, []).append(pos)
+    heads = dict.fromkeys(by_pair, 0)  # first index of each list that may still be pending
+    ready: list[int] = []  # positions that restored when last looked at (checked on pop)
+
+    def look(x: Any) -> None:
+        b = partner(x)
+        if b is None:
+            return
+        lst = by_pair.get((x, b))
+        if lst is None:
+            return
+        h = heads[(x, b)]
+        while h < len(lst) and not pending[lst[h]]:
+            h += 1
+        heads[(x, b)] = h
+        if h < len(lst):
+            heapq.heappush(ready, lst[h])
+
+    for x in {pr[0] for pr in pairs if pr is not None}:
+        look(x)
+    first = 0
+    for _ in range(k):
+        pos = None
+        while ready:
+            q = heapq.heappop(ready)
+            pr = pairs[q]
+            if pending[q] and partner(pr[0]) == pr[1]:
+                pos = q
+                break
+        if pos is None:
+            while not pending[first]:
+                first += 1
+            pos = first
+        pending[pos] = False
+        yield lines[pos]
+        pr = pairs[pos]
+        if pr is not None:
+            for x in pr:
+                look(x)
+
+
+def restoring_first_reference(lines: Sequence[Any], pair: Any, partner: Any) -> Any:
+    """The old scan of ``World._classify`` (the reference of :func:`restoring_first`)."""
+    def restores(c: Any) -> bool:
+        pr = pair(c)
+        return pr is not None and partner(pr[0]) == pr[1]
+
+    pending = list(lines)
+    while pending:
+        c = next((c for c in pending if restores(c)), pending[0])
+        pending.remove(c)
+        yield c

@@ -43,7 +43,7 @@ from .gaps import GapLabel, GapReading, sense_gaps
 from .gnt import GapNavigationTree, GntChange
 from .groundtruth import ground_truth, pocket_of
 from .kernel import Point
-from .nextevent import group_candidates
+from .nextevent import group_candidates, restoring_first
 from .polygon import format_point
 from .rational import Q
 from .sensor import (
@@ -427,17 +427,15 @@ class World:
         #    gap at one point undo its merges last-in first-out: the split that restores the
         #    node's remembered children goes first, so the next one finds its own merge (in
         #    index order the inner split would come first and restore nothing)
-        def restores(c: CriticalLine) -> bool:
-            if not pair_line(c):
-                return False
-            a, b = pair_of(c)
-            node = self.gnt.nodes.get(a)
-            return node is not None and {k.vertex for k in node.children} == {a, b}
+        def partner(x: int) -> int | None:
+            # a pair line (a, b) restores when node a's children are exactly {a, b}: b
+            node = self.gnt.nodes.get(x)
+            kids = set() if node is None else {k.vertex for k in node.children}
+            return next(iter(kids - {x})) if len(kids) == 2 and x in kids else None
 
-        pending = list(lines)
-        while pending:
-            c = next((c for c in pending if restores(c)), pending[0])
-            pending.remove(c)
+        # the order of the old scan next(c for c in pending if restores(c)), indexed by pair
+        for c in restoring_first(lines, lambda c: pair_of(c) if pair_line(c) else None,
+                                 partner):
             if not pair_line(c):
                 continue
             a, b = pair_of(c)

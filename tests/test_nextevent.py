@@ -11,16 +11,23 @@ fixed ``eps`` (algebraic steps).  No timing here: ``benchmarks/bench_nextevent.p
 """
 
 import json
+import random
 
 import pytest
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from profiles import n_examples
 
 from exactstreet import examples, nextevent
 from exactstreet import world as world_module
 from exactstreet.algebraic import to_decimal
 from exactstreet.builders import comb_street, instance_from_json, spiral_street, zigzag_street
-from exactstreet.nextevent import group_reference, line_key
+from exactstreet.nextevent import (
+    group_reference,
+    line_key,
+    restoring_first,
+    restoring_first_reference,
+)
 from exactstreet.policies import FunnelStrategy
 from exactstreet.rational import Q
 from exactstreet.simulate import simulate
@@ -150,3 +157,31 @@ def monkeypatch_session():
     mp = pytest.MonkeyPatch()
     yield mp
     mp.undo()
+
+
+@settings(max_examples=n_examples(200), deadline=None)
+@given(lines=st.lists(st.one_of(st.none(), st.tuples(st.integers(0, 4), st.integers(0, 4))
+                               .filter(lambda p: p[0] != p[1])), max_size=14),
+       start=st.dictionaries(st.integers(0, 4), st.integers(0, 4), max_size=5),
+       seed=st.integers(0, 2**32))
+def test_restoring_first_matches_the_scan(lines, start, seed):
+    """The indexed order of ``World._classify``'s pending lines against the old scan, on
+    random pair lines and random trees that change, between the steps, only at the vertices
+    of the line just taken (as the classifier's appear / merge / split do)."""
+    items = [(k, pr) for k, pr in enumerate(lines)]  # distinct objects, in order
+    runs = []
+    for impl in (restoring_first, restoring_first_reference):
+        state = dict(start)
+        rng = random.Random(seed)
+        gen = impl(items, lambda c: c[1], lambda x, state=state: state.get(x))
+        order = []
+        for c in gen:
+            order.append(c[0])
+            if c[1] is not None:
+                for x in c[1]:
+                    r = rng.randrange(3)
+                    state[x] = None if r == 0 else rng.randrange(5) if r == 1 else \
+                        state.get(x)
+        runs.append(order)
+    assert runs[0] == runs[1]
+    assert sorted(runs[0]) == list(range(len(lines)))
