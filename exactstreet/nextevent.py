@@ -52,8 +52,11 @@ from typing import Any
 
 from .algebraic import sign
 from .filters import real_interval
+from .rational import Q
 
-__all__ = ["USE_REFERENCE", "group_candidates", "group_reference", "line_key",
+Q1 = Q(1)
+
+__all__ = ["USE_REFERENCE", "ends_at_vertex", "group_candidates", "group_reference", "line_key",
            "restoring_first", "restoring_first_reference"]
 
 #: Tests and benchmarks set this to run :func:`group_reference` in place of
@@ -129,7 +132,6 @@ def group_candidates(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any,
     ``v`` the motion's rational target point, ``on`` the segments through the start."""
     if USE_REFERENCE:
         return group_reference(found, lo, max_param)
-    from .rational import Q
 
     # 1. classes: a key per candidate (None: a class of its own)
     points: dict[Any, int] = {}  # rational point on the motion -> its class
@@ -209,6 +211,19 @@ def group_candidates(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any,
         first = min(g)  # the representative: the first found of the group, as the old sort
         out.append((found[first][0], frozenset(found[p][1] for p in g)))
     return out
+
+
+def ends_at_vertex(group: tuple[Any, frozenset[int]], max_param: Any, vertex: int,
+                   segs: Sequence[tuple[str, Any, Any, Any]]) -> bool:
+    """Whether the candidate group ``(lam, indices)`` is met where a motion toward ``vertex``
+    with ``max_param`` the rational 1 ends, known from provenance: the group holds
+    ``vertex``'s own segment, met at ``lam = 1`` exactly.  Its representative ``lam`` may be
+    another member's expression equal to 1 (a line through the vertex found first), whose
+    comparison with ``max_param`` was a formal zero test (21 of 28 s of a zig-zag walk of 50
+    vertices).  ``False`` proves nothing (the caller compares exactly)."""
+    if type(max_param) is not type(Q1) or max_param != 1:
+        return False
+    return any(segs[i][0] == "vertex" and segs[i][1] == vertex for i in group[1])
 
 
 def restoring_first(lines: Sequence[Any], pair: Any, partner: Any) -> Any:

@@ -328,6 +328,32 @@ def _between(u: Point, v: Point) -> Point:
     return (-u[1], u[0])  # exactly pi: u turned by a right angle
 
 
+def _between_clear(u: Point, v: Point, edges: list[tuple[Any, Any]]) -> Point:
+    """A direction strictly inside the counter-clockwise open sweep from ``u`` to ``v``, as
+    :func:`_between`, parallel to none of the edge vectors ``edges`` *by a 64-bit ball* when
+    one of a few positive combinations ``a u + b v`` is (a sweep of less than pi), else
+    :func:`_between`'s.  For an algebraic query the initial active list tests every edge for
+    being parallel to this ray (``den == 0``); ``u + v`` can be parallel to an edge by
+    construction (the query on the line through the two vertices' midpoint along an edge, as
+    at the zig-zag's sample points), and that exact zero test of a deep tower is what left
+    zig-zag walks of 50 and 66 vertices undecided (issue 18).  Any ray of the open sector
+    gives the same sweep (the order of the active edges is the same along every one of them),
+    so only the cost changes.  Floats never decide: a candidate is taken only when every ball
+    excludes 0, and the sweep then decides each ``den`` exactly as before."""
+    w = _between(u, v)
+    if not any(is_real(c) for c in (*u, *v)) or not u[0] * v[1] - u[1] * v[0] > 0:
+        return w
+    for a, b in ((1, 1), (2, 1), (1, 2), (3, 1), (1, 3), (3, 2), (2, 3)):
+        cand = (a * u[0] + b * v[0], a * u[1] + b * v[1])
+        for ex, ey in edges:
+            lo, hi = enclosure(cand[0] * ey - cand[1] * ex, 64)
+            if not (lo > 0 or hi < 0):
+                break
+        else:
+            return cand
+    return w
+
+
 def _angle_key(rx: Any, ry: Any) -> tuple[int, int, Any]:
     """Exact sort key of the counter-clockwise angle of ``(rx, ry)`` in ``[0, 2*pi)``: the
     half-plane bit, then (inside a half) the negated cotangent, which increases with the angle
@@ -493,6 +519,10 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
     # sector s lies between directions s and s + 1 (cyclically for an interior query)
     mids = [_between(dirs[s], dirs[(s + 1) % m]) for s in range(m if cyclic else m - 1)]
     init_sector = m - 1 if cyclic else 0
+    if mids and (is_real(qx) or is_real(qy)):
+        mids[init_sector] = _between_clear(
+            dirs[init_sector], dirs[(init_sector + 1) % m],
+            [(ex_[e], ey_[e]) for e in edge_set if e not in skip_e and num_[e] != 0])
     w0 = mids[init_sector]
     active = []
     for e in edge_set:

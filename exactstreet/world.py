@@ -43,7 +43,7 @@ from .gaps import GapLabel, GapReading, sense_gaps
 from .gnt import GapNavigationTree, GntChange
 from .groundtruth import ground_truth, pocket_of
 from .kernel import Point
-from .nextevent import group_candidates, restoring_first
+from .nextevent import ends_at_vertex, group_candidates, restoring_first
 from .polygon import format_point
 from .rational import Q
 from .sensor import (
@@ -663,7 +663,8 @@ class World:
         self._stretches = []
         cands = self._candidates(o, target, vertex, lam0, max_param, self.on)
         bounds: list[tuple[Any, frozenset[int]]] = [(lam0, self.on), *cands]
-        if not cands or not (cands[-1][0] is max_param or sign(cands[-1][0] - max_param) == 0):
+        if not cands or not (cands[-1][0] is max_param or ends_at_vertex(
+                cands[-1], max_param, vertex, self.segs) or sign(cands[-1][0] - max_param) == 0):
             bounds.append((max_param, frozenset()))
         events: list[WorldEvent] = []
         current = self.reading
@@ -724,7 +725,7 @@ class World:
         if length_limit is not None:
             self.remaining = length_limit - walked
         here = self._exact_point(o, target, stop_param, stop_on)
-        if stop_param == 1 or self._vertex_at(stop_on) is not None:
+        if self._vertex_at(stop_on) is not None or stop_param == 1:
             # a vertex: the position is rational again, and a new anchor starts there
             self.anchor = self.anchor_vertex = self.anchor_param = None
         else:
