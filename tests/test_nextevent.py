@@ -185,3 +185,67 @@ def test_restoring_first_matches_the_scan(lines, start, seed):
         runs.append(order)
     assert runs[0] == runs[1]
     assert sorted(runs[0]) == list(range(len(lines)))
+
+
+def test_ends_at_vertex_only_where_the_last_group_is_at_one(monkeypatch):
+    """``ends_at_vertex`` answers by provenance; where it says yes the exact comparison the
+    world skipped must give zero (checked here, on walks whose groups meet the target)."""
+    from exactstreet.algebraic import sign
+
+    said = []
+    real = nextevent.ends_at_vertex
+
+    def spy(group, max_param, vertex, segs):
+        got = real(group, max_param, vertex, segs)
+        if got:
+            assert sign(group[0] - max_param) == 0
+        said.append(got)
+        return got
+
+    monkeypatch.setattr(world_module, "ends_at_vertex", spy)
+    for inst in (zigzag_street(4), comb_street(2), spiral_street(6)):
+        simulate(inst.street(), _det(), oracle=True, max_moves=60)
+        simulate(inst.street(), _rand(), oracle=True, max_moves=60)
+    assert any(said) and not all(said)
+
+
+def test_sweep_first_ray_changes_no_reading(monkeypatch):
+    """The sweep's first ray at an algebraic query (``visibility._between_clear``) against
+    plain ``_between``: the same gaps, labels and cyclic order at every sample point a
+    zig-zag walk reads (towers of square roots, rays parallel to edges by construction)."""
+    from exactstreet import visibility
+    from exactstreet.algebraic import is_real
+    from exactstreet.gaps import sense_gaps
+
+    inst = zigzag_street(5)
+    street = inst.street()
+    points = []
+    read = world_module.World._read
+
+    def spy(self, p):
+        if any(is_real(c) for c in p):
+            points.append(p)
+        return read(self, p)
+
+    monkeypatch.setattr(world_module.World, "_read", spy)
+    simulate(street, _det(), oracle=True, max_moves=60)
+    assert len(points) > 5
+    P, t = street.polygon, street.polygon.vertices[street.t]
+
+    def gaps(p):
+        r = sense_gaps(P, p, target=t)
+        return [(g.vertex, g.label.value) for g in r.gaps], bool(r.target_visible)
+
+    new = [gaps(p) for p in points]
+    monkeypatch.setattr(visibility, "_between_clear", lambda u, v, edges: visibility._between(u, v))
+    old = [gaps(p) for p in points]
+    assert new == old
+
+
+def test_ends_at_vertex_needs_the_targets_own_segment_and_one():
+    segs = [("vertex", 3, (Q(0), Q(0)), (Q(0), Q(0))), ("vertex", 5, (Q(1), Q(0)), (Q(1), Q(0))),
+            ("line", None, (Q(0), Q(0)), (Q(2), Q(2)))]
+    assert nextevent.ends_at_vertex((Q(1), frozenset({1, 2})), Q(1), 5, segs)
+    assert not nextevent.ends_at_vertex((Q(1), frozenset({0, 2})), Q(1), 5, segs)
+    assert not nextevent.ends_at_vertex((Q(1), frozenset({1})), Q(1, 2), 5, segs)
+    assert not nextevent.ends_at_vertex((Q(1), frozenset({1})), 1, 5, segs)  # not a Q: exact
