@@ -50,7 +50,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from .algebraic import sign
+from .algebraic import is_real, sign
 from .filters import real_interval
 from .rational import Q
 
@@ -64,6 +64,7 @@ __all__ = ["USE_REFERENCE", "ends_at_vertex", "group_candidates", "group_referen
 USE_REFERENCE = False
 
 
+@functools.lru_cache(maxsize=1 << 16)
 def line_key(a: Any, b: Any) -> tuple[int, int, int]:
     """The supporting line of the rational points ``a != b`` as primitive integers
     ``(A, B, C)``, ``A x + B y = C``, with ``(A, B)``'s first non-zero entry positive: equal
@@ -129,8 +130,13 @@ def group_candidates(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any,
                      on: frozenset[int]) -> list[tuple[Any, frozenset[int]]]:
     """What :func:`group_reference` returns, with the candidates of one crossing class
     (Lemma E1) never compared: ``found`` are ``(lam, index into segs)`` in the order found,
-    ``v`` the motion's rational target point, ``on`` the segments through the start."""
-    if USE_REFERENCE:
+    ``v`` the motion's rational target point, ``on`` the segments through the start.  With
+    every parameter rational (a motion from a rational point) it is :func:`group_reference`
+    itself: no comparison is a zero test of an expression there."""
+    if USE_REFERENCE or not (is_real(lo) or is_real(max_param) or any(
+            is_real(lam) for lam, _ in found)):
+        # rational parameters: every comparison is a cheap exact one (no zero test of an
+        # expression), and the classes would only cost their rational tests
         return group_reference(found, lo, max_param)
 
     # 1. classes: a key per candidate (None: a class of its own)
