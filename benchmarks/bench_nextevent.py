@@ -9,7 +9,9 @@ prints the median wall time of the new and the old path, their ratio, the walk's
 moves, and, from one more instrumented run of the new path, the time in sign decisions that
 ended in zero (by every route but a cached one: the exact zero tests), as a share of the walk.
 The old path is skipped once its predicted time (the last measured one times the growth of n
-squared) exceeds ``--budget`` seconds.  Timings are floats: measurements, not geometry.
+squared) exceeds ``--budget`` seconds, and always with ``--budget 0`` (the old path takes
+more than 20 minutes on the zig-zag of 50 vertices).  Timings are floats: measurements, not
+geometry.
 
 Usage: python benchmarks/bench_nextevent.py [--sizes 10,18,26,34,50,98] [--families
 zigzag,comb,spiral] [--repeat 3] [--budget 120] [--max-moves 400]
@@ -93,7 +95,7 @@ def main() -> None:
             inst = FAMILIES[fam](n)
             street = inst.street()
             predicted = None if prev is None else prev[1] * (inst.n / prev[0]) ** 2
-            run_old = predicted is None or predicted <= args.budget
+            run_old = args.budget > 0 and (predicted is None or predicted <= args.budget)
             new_t, old_t = [], []
             w = None
             for _ in range(args.repeat):  # interleaved: the load hits both alike
