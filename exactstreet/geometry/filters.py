@@ -126,7 +126,7 @@ def polygon_arrays(polygon: Polygon) -> PolygonArrays | None:
 def point_floats(p: Point) -> tuple[float, float] | None:
     try:
         fx, fy = to_float(Q(p[0])), to_float(Q(p[1]))
-    except OverflowError:
+    except (OverflowError, TypeError):  # TypeError: an algebraic coordinate (the exact path)
         return None
     if in_range(fx) and in_range(fy) and (fx != 0.0 or p[0] == 0) and (
             fy != 0.0 or p[1] == 0):  # a non-zero coordinate rounded to 0.0 has underflowed

@@ -31,14 +31,13 @@ tabled, with the reasons found by the stateful property test, in ``docs/events.m
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 from ..errors import InputError
 from ..geometry.critical import CriticalLine, critical_lines
-from ..geometry.filters import real_interval, segment_arrays, segments_maybe_meeting
+from ..geometry.filters import segment_arrays, segments_maybe_meeting
 from ..geometry.kernel import Point
 from ..geometry.simplicity import format_point
 from ..geometry.visibility import exact_point, is_visible
@@ -50,6 +49,7 @@ from ..streets.street import Street
 from .gaps import GapLabel, GapReading, sense_gaps
 from .gnt import GapNavigationTree, GntChange
 from .groundtruth import ground_truth, pocket_of
+from .nextevent import ends_at_vertex, group_candidates, restoring_first
 from .sensor import (
     Command,
     EventKind,
@@ -415,40 +415,9 @@ class World:
                 continue
             found.append((lam, i))
         # keep lo < lam <= max_param, sort (stably: the first found of equal parameters is
-        # the group's representative) and group equal ones.  Certified float enclosures
-        # decide every comparison of disjoint intervals; the rest are exact signs, as before
-        # (the old pairwise grouping made O(k^2) exact tests, zero tests among them)
-        box = {}
-        for key, x in (("lo", lo), ("hi", max_param)):
-            box[key] = real_interval(x)
-
-        def cmp(a: tuple[Any, Any], b: tuple[Any, Any]) -> int:
-            if a[0] is b[0]:
-                return 0
-            ia, ib = a[1], b[1]
-            if ia is not None and ib is not None:
-                if ia[1] < ib[0]:
-                    return -1
-                if ib[1] < ia[0]:
-                    return 1
-            return sign(a[0] - b[0])
-
-        kept: list[tuple[tuple[Any, Any], int]] = []
-        for lam, i in found:
-            iv = real_interval(lam)
-            if cmp((lam, iv), (lo, box["lo"])) <= 0 or cmp((lam, iv), (max_param, box["hi"])) > 0:
-                continue
-            kept.append(((lam, iv), i))
-        kept.sort(key=functools.cmp_to_key(lambda a, b: cmp(a[0], b[0])))
-        groups: list[tuple[Any, set[int]]] = []
-        last: tuple[Any, Any] | None = None
-        for li, i in kept:
-            if last is not None and cmp(last, li) == 0:
-                groups[-1][1].add(i)
-            else:
-                groups.append((li[0], {i}))
-                last = li
-        return [(lam, frozenset(ix)) for lam, ix in groups]
+        # the group's representative) and group equal ones, never comparing parameters equal
+        # by construction (nextevent, Lemma E1; the old sort is nextevent.group_reference)
+        return group_candidates(found, lo, max_param, self.segs, v, on)
 
     # -- commands -------------------------------------------------------------------------------
 
@@ -539,7 +508,8 @@ class World:
         self._stretches = []
         cands = self._candidates(o, target, vertex, lam0, max_param, self.on)
         bounds: list[tuple[Any, frozenset[int]]] = [(lam0, self.on), *cands]
-        if not cands or not (cands[-1][0] is max_param or sign(cands[-1][0] - max_param) == 0):
+        if not cands or not (cands[-1][0] is max_param or ends_at_vertex(
+                cands[-1], max_param, vertex, self.segs) or sign(cands[-1][0] - max_param) == 0):
             bounds.append((max_param, frozenset()))
         events: list[WorldEvent] = []
         current = self.reading
@@ -600,7 +570,7 @@ class World:
         if length_limit is not None:
             self.remaining = length_limit - walked
         here = self._exact_point(o, target, stop_param, stop_on)
-        if stop_param == 1 or self._vertex_at(stop_on) is not None:
+        if self._vertex_at(stop_on) is not None or stop_param == 1:
             # a vertex: the position is rational again, and a new anchor starts there
             self.anchor = self.anchor_vertex = self.anchor_param = None
         else:
@@ -758,6 +728,14 @@ class _Change:
         node = self.gnt.nodes.get(a)
         return node is not None and {k.vertex for k in node.children} == {a, b}
 
+    def partner(self, x: int) -> int | None:
+        """The ``b`` such that a split along a pair line ``(x, b)`` restores the children
+        remembered by a merge (node ``x``'s children are exactly ``{x, b}``), else ``None``:
+        :meth:`restores` as :func:`~exactstreet.robot.nextevent.restoring_first` asks it."""
+        node = self.gnt.nodes.get(x)
+        kids = set() if node is None else {k.vertex for k in node.children}
+        return next(iter(kids - {x})) if len(kids) == 2 and x in kids else None
+
     # -- the rules, in the order of RULES -------------------------------------------------------
 
     def ends_in_place(self) -> None:
@@ -809,10 +787,11 @@ class _Change:
         split that restores the node's remembered children (:meth:`restores`) goes first, so
         the next one finds its own merge (in index order the inner split would come first and
         restore nothing)."""
-        pending = list(self.lines)
-        while pending:
-            c = next((c for c in pending if self.restores(c)), pending[0])
-            pending.remove(c)
+        # the order of the scan next(c for c in pending if restores(c)), indexed by pair
+        # (robot/nextevent.restoring_first: O(1) amortized a step instead of O(k))
+        for c in restoring_first(self.lines,
+                                 lambda c: self.pair_of(c) if self.pair_line(c) else None,
+                                 self.partner):
             if not self.pair_line(c):
                 continue
             self.appears_along_its_edge(c)
