@@ -1,0 +1,101 @@
+"""Tests that kill the mutants of exactstreet/checker.py that the other checker tests let
+survive (docs/certificates.md, "Mutation testing").
+
+Each test names the mutant class it kills.  They tamper committed certificates
+(proofs/certificates) or call one checker function, and assert the exact failing step or value,
+so a mutant that changes what is checked, or only what the failure says, fails here.
+"""
+
+import copy
+import json
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from exactstreet import checker
+
+CERTS = Path(__file__).parents[1] / "proofs" / "certificates"
+
+
+def _load(name):
+    return checker.loads((CERTS / f"{name}.cert.json").read_text())
+
+
+def _fails(cert, step):
+    r = checker.check(cert)
+    assert not r.valid, "the tampered certificate was accepted"
+    assert r.failing_step == step, r.failing_step
+    return r
+
+
+# -- loads -------------------------------------------------------------------------------------
+
+def test_loads_names_the_float_literal():
+    with pytest.raises(ValueError) as e:
+        checker.loads('{"version": 1.0}')
+    assert str(e.value) == "float literal 1.0 in a certificate (exact numbers are strings)"
+
+
+@pytest.mark.parametrize("text", ['{"x": NaN}', '{"x": Infinity}', '{"x": -Infinity}'])
+def test_loads_refuses_nan_and_infinity(text):
+    # json reads these non-standard constants as floats unless parse_constant refuses them
+    with pytest.raises(ValueError, match=r"^float literal -?(NaN|Infinity) in a certificate"):
+        checker.loads(text)
+
+
+def test_loads_names_a_repeated_key_exactly():
+    with pytest.raises(ValueError) as e:
+        checker.loads('{"a": {"b": 1, "b": 2}}')
+    assert str(e.value) == ("the key 'b' appears twice in one object of the certificate "
+                            "(give it once)")
+
+
+# -- the ratio's comparison with the randomized bound 1 + 3/ln 2 ----------------------------------
+
+@pytest.fixture(scope="module")
+def bound_4096():
+    """The checker's own enclosure ``[c_lo, c_hi]`` of ``1 + 3/ln 2`` at its last precision
+    (4096 bits = MAX_PRECISION)."""
+    assert checker.MAX_PRECISION == 4096
+    l0, l1 = checker.ln2_enclosure(4096)
+    return 1 + 3 / l1, 1 + 3 / l0
+
+
+def test_a_ratio_just_below_the_bound_is_below(bound_4096):
+    # 2^-100 below the bound: undecided at 64 bits, decided at 128; a wrong upper end of the
+    # constant (1 - 3/ln 2, 1 + 3 ln 2) or a precision that stops growing says otherwise
+    c_lo, _ = bound_4096
+    assert checker.compare_randomized_bound(c_lo - Fraction(1, 1 << 100), "x") == -1
+    assert checker.compare_randomized_bound(Fraction(4), "x") == -1
+    assert checker.compare_randomized_bound(Fraction(6), "x") == 1
+
+
+def test_a_ratio_decided_only_at_the_last_precision(bound_4096):
+    # 2^-2500 from the bound: only the 4096-bit step decides it (2048 bits cannot), so the
+    # precision ladder must be 64, 128, ..., 4096 inclusive
+    c_lo, c_hi = bound_4096
+    assert checker.compare_randomized_bound(c_hi + Fraction(1, 1 << 2500), "x") == 1
+    with pytest.raises(checker._Undecided) as e:
+        checker.compare_randomized_bound(c_lo, "the ratio")
+    assert str(e.value) == "could not compare the ratio with 1 + 3/ln 2"
+
+
+# -- the step factors and sides from the parameters -----------------------------------------------
+
+def _params(**kw):
+    base = dict(strategy="deterministic", reading="oracle", unit=Fraction(1), eps=None,
+                first="right", seed=None, max_moves=200, arrival="rules")
+    base.update(kw)
+    return checker.Params(**base)
+
+
+def test_funnel_draws_say_where_the_side_comes_from():
+    assert checker._funnel_draws(_params(), 2) == ([1, 1], ["right", "right"], "params.first")
+    ms, sides, why = checker._funnel_draws(_params(strategy="randomized", eps=Fraction(1, 2),
+                                                   first="left"), 2)
+    assert (sides, why) == (["left", "left"], "params.first")
+    lo, hi = checker.enclosure(ms[0], 40)  # 2^(1/2)
+    assert lo * lo <= 2 <= hi * hi and hi - lo <= Fraction(1, 1 << 40)
+    _, _, why = checker._funnel_draws(_params(strategy="randomized", seed=3), 1)
+    assert why == "the seed's coin"
