@@ -99,3 +99,65 @@ def test_funnel_draws_say_where_the_side_comes_from():
     assert lo * lo <= 2 <= hi * hi and hi - lo <= Fraction(1, 1 << 40)
     _, _, why = checker._funnel_draws(_params(strategy="randomized", seed=3), 1)
     assert why == "the seed's coin"
+
+
+def test_seeded_sides_of_both_coins_match_the_strategy():
+    # the pipeline's own draws (FunnelStrategy) against the checker's replay, over enough funnels
+    # that both coins occur: a replay that never says "right" (or says it for X = 2) differs
+    from exactstreet.policies import FunnelStrategy
+
+    for seed in (0, 11):
+        pol = FunnelStrategy("oracle", randomized=True, seed=seed)
+        mine = [pol._fresh() for _ in range(8)]
+        ms, sides, why = checker._funnel_draws(_params(strategy="randomized", seed=seed), 8)
+        assert ms == [f.factor for f in mine] and sides == [f.first for f in mine]
+        assert set(sides) == {"left", "right"} and why == "the seed's coin"
+
+
+# -- the walk's stage records (_walk_stages) -------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def tfunnel():
+    """det-ratio-9 on t-funnel-small: three moves, funnel 0 stages 1 (right, a metric step) and
+    2 (left, reaches vertex 7), then the move to t."""
+    c = _load("det-ratio-9-t-funnel-small")
+    assert checker.check(c).valid
+    return c
+
+
+def _walk(cert, k=0):
+    return cert["claims"][k]["walk"]
+
+
+@pytest.mark.parametrize("key, value, step", [
+    ("moves", None, "claims[0].walk: missing field 'moves'"),
+    ("moves", {"a": 1}, "claims[0].walk.moves: expected list"),
+    ("path", None, "claims[0].walk: missing field 'path'"),
+    ("path", {"a": 1}, "claims[0].walk.path: expected list"),
+])
+def test_walk_without_its_moves_or_path(tfunnel, key, value, step):
+    c = copy.deepcopy(tfunnel)
+    if value is None:
+        del _walk(c)[key]
+    else:
+        _walk(c)[key] = value
+    _fails(c, step)
+
+
+# -- tautness of the stated shortest path (check_shortest) -----------------------------------------
+
+def _tfunnel_poly():
+    inst = json.loads((Path(__file__).parents[1] / "proofs" / "instances"
+                       / "det-ratio-9-t-funnel-small.json").read_text())
+    return checker.Poly([checker._point_q([str(x), str(y)], "v") for x, y in inst["vertices"]])
+
+
+@pytest.mark.parametrize("path", [[4, 2, 3], [0, 7, 8]])
+def test_not_taut_by_a_small_margin_on_the_left_turn(path):
+    # a left turn (cross > 0) at a reflex vertex whose edge leaves the wedge by a cross product
+    # of only 1/100 (1/2000): the sign decides, not the size
+    P = _tfunnel_poly()
+    with pytest.raises(checker._Fail) as e:
+        checker.check_shortest(P, path[0], path[-1], {"vertices": path}, "sp")
+    assert str(e.value) == (f"sp.vertices[1]: the path is not taut at vertex {path[1]}: it can "
+                            "be shortened")
