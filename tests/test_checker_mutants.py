@@ -51,36 +51,6 @@ def test_loads_names_a_repeated_key_exactly():
                             "(give it once)")
 
 
-# -- the ratio's comparison with the randomized bound 1 + 3/ln 2 ----------------------------------
-
-@pytest.fixture(scope="module")
-def bound_4096():
-    """The checker's own enclosure ``[c_lo, c_hi]`` of ``1 + 3/ln 2`` at its last precision
-    (4096 bits = MAX_PRECISION)."""
-    assert checker.MAX_PRECISION == 4096
-    l0, l1 = checker.ln2_enclosure(4096)
-    return 1 + 3 / l1, 1 + 3 / l0
-
-
-def test_a_ratio_just_below_the_bound_is_below(bound_4096):
-    # 2^-100 below the bound: undecided at 64 bits, decided at 128; a wrong upper end of the
-    # constant (1 - 3/ln 2, 1 + 3 ln 2) or a precision that stops growing says otherwise
-    c_lo, _ = bound_4096
-    assert checker.compare_randomized_bound(c_lo - Fraction(1, 1 << 100), "x") == -1
-    assert checker.compare_randomized_bound(Fraction(4), "x") == -1
-    assert checker.compare_randomized_bound(Fraction(6), "x") == 1
-
-
-def test_a_ratio_decided_only_at_the_last_precision(bound_4096):
-    # 2^-2500 from the bound: only the 4096-bit step decides it (2048 bits cannot), so the
-    # precision ladder must be 64, 128, ..., 4096 inclusive
-    c_lo, c_hi = bound_4096
-    assert checker.compare_randomized_bound(c_hi + Fraction(1, 1 << 2500), "x") == 1
-    with pytest.raises(checker._Undecided) as e:
-        checker.compare_randomized_bound(c_lo, "the ratio")
-    assert str(e.value) == "could not compare the ratio with 1 + 3/ln 2"
-
-
 # -- the step factors and sides from the parameters -----------------------------------------------
 
 def _params(**kw):
@@ -161,3 +131,53 @@ def test_not_taut_by_a_small_margin_on_the_left_turn(path):
         checker.check_shortest(P, path[0], path[-1], {"vertices": path}, "sp")
     assert str(e.value) == (f"sp.vertices[1]: the path is not taut at vertex {path[1]}: it can "
                             "be shortened")
+
+
+# -- params.arrival (check_arrival_param) ----------------------------------------------------------
+
+def test_a_missing_arrival_is_named_exactly(tfunnel):
+    c = copy.deepcopy(tfunnel)
+    del c["claims"][0]["params"]["arrival"]
+    _fails(c, "claims[0].params.arrival: expected one of rules, restart, got None")
+
+
+def test_street_check_needs_no_arrival(tfunnel):
+    # street-check does not walk: its parameters need no arrival rule (an undecided entry)
+    c = copy.deepcopy(tfunnel)
+    c["claims"] = [{"claim": "street-check",
+                    "params": {"strategy": "deterministic", "reading": "oracle"},
+                    "verdict": {"claim": "street-check", "status": "undecided"}}]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("street-check", "undecided")]
+    assert checker.check_arrival_param("det-ratio-9", None, "p") is None
+
+
+# -- the ratio's comparison with the randomized bound 1 + 3/ln 2 ----------------------------------
+
+@pytest.fixture(scope="module")
+def bound_4096():
+    """The checker's own enclosure ``[c_lo, c_hi]`` of ``1 + 3/ln 2`` at its last precision
+    (4096 bits = MAX_PRECISION)."""
+    assert checker.MAX_PRECISION == 4096
+    l0, l1 = checker.ln2_enclosure(4096)
+    return 1 + 3 / l1, 1 + 3 / l0
+
+
+def test_a_ratio_just_below_the_bound_is_below(bound_4096):
+    # 2^-100 below the bound: undecided at 64 bits, decided at 128; a wrong upper end of the
+    # constant (1 - 3/ln 2, 1 + 3 ln 2) or a precision that stops growing says otherwise
+    c_lo, _ = bound_4096
+    assert checker.compare_randomized_bound(c_lo - Fraction(1, 1 << 100), "x") == -1
+    assert checker.compare_randomized_bound(Fraction(4), "x") == -1
+    assert checker.compare_randomized_bound(Fraction(6), "x") == 1
+
+
+def test_a_ratio_decided_only_at_the_last_precision(bound_4096):
+    # 2^-2500 from the bound: only the 4096-bit step decides it (2048 bits cannot), so the
+    # precision ladder must be 64, 128, ..., 4096 inclusive
+    c_lo, c_hi = bound_4096
+    assert checker.compare_randomized_bound(c_hi + Fraction(1, 1 << 2500), "x") == 1
+    with pytest.raises(checker._Undecided) as e:
+        checker.compare_randomized_bound(c_lo, "the ratio")
+    assert str(e.value) == "could not compare the ratio with 1 + 3/ln 2"
