@@ -103,7 +103,8 @@ def _walk(cert, k=0):
     ("moves", None, "claims[0].walk: missing field 'moves'"),
     ("moves", {"a": 1}, "claims[0].walk.moves: expected list"),
     ("path", None, "claims[0].walk: missing field 'path'"),
-    ("path", {"a": 1}, "claims[0].walk.path: expected list"),
+    # an object with as many keys as path nodes: read as a list it would fail elsewhere
+    ("path", {"a": 1, "b": 2, "c": 3, "d": 4}, "claims[0].walk.path: expected list"),
 ])
 def test_walk_without_its_moves_or_path(tfunnel, key, value, step):
     c = copy.deepcopy(tfunnel)
