@@ -182,3 +182,7 @@ def test_a_ratio_decided_only_at_the_last_precision(bound_4096):
     with pytest.raises(checker._Undecided) as e:
         checker.compare_randomized_bound(c_lo, "the ratio")
     assert str(e.value) == "could not compare the ratio with 1 + 3/ln 2"
+    # an end of the constant's enclosure is not past it: the comparisons are strict (a ratio
+    # equal to c_hi is undecided too, not "above")
+    with pytest.raises(checker._Undecided):
+        checker.compare_randomized_bound(c_hi, "the ratio")
