@@ -1,5 +1,5 @@
-"""Tests that kill the mutants of exactstreet/checker.py that the other checker tests let
-survive (docs/certificates.md, "Mutation testing").
+"""Tests that kill the mutants of the checker (exactstreet/checker/; one checker.py when mutmut
+ran) that the other checker tests let survive (docs/certificates.md, "Mutation testing").
 
 Each test names the mutant class it kills.  They tamper committed certificates
 (proofs/certificates) or call one checker function, and assert the exact failing step or value,
@@ -14,6 +14,8 @@ from pathlib import Path
 import pytest
 
 from exactstreet import checker
+from exactstreet.checker.fields import point_field
+from exactstreet.checker.walk import check_arrival_param, check_shortest
 
 CERTS = Path(__file__).parents[1] / "proofs" / "certificates"
 
@@ -61,13 +63,13 @@ def _params(**kw):
 
 
 def test_funnel_draws_say_where_the_side_comes_from():
-    assert checker._funnel_draws(_params(), 2) == ([1, 1], ["right", "right"], "params.first")
-    ms, sides, why = checker._funnel_draws(_params(strategy="randomized", eps=Fraction(1, 2),
+    assert checker.funnel_draws(_params(), 2) == ([1, 1], ["right", "right"], "params.first")
+    ms, sides, why = checker.funnel_draws(_params(strategy="randomized", eps=Fraction(1, 2),
                                                    first="left"), 2)
     assert (sides, why) == (["left", "left"], "params.first")
     lo, hi = checker.enclosure(ms[0], 40)  # 2^(1/2)
     assert lo * lo <= 2 <= hi * hi and hi - lo <= Fraction(1, 1 << 40)
-    _, _, why = checker._funnel_draws(_params(strategy="randomized", seed=3), 1)
+    _, _, why = checker.funnel_draws(_params(strategy="randomized", seed=3), 1)
     assert why == "the seed's coin"
 
 
@@ -79,7 +81,7 @@ def test_seeded_sides_of_both_coins_match_the_strategy():
     for seed in (0, 11):
         pol = FunnelStrategy("oracle", randomized=True, seed=seed)
         mine = [pol._fresh() for _ in range(8)]
-        ms, sides, why = checker._funnel_draws(_params(strategy="randomized", seed=seed), 8)
+        ms, sides, why = checker.funnel_draws(_params(strategy="randomized", seed=seed), 8)
         assert ms == [f.factor for f in mine] and sides == [f.first for f in mine]
         assert set(sides) == {"left", "right"} and why == "the seed's coin"
 
@@ -120,7 +122,7 @@ def test_walk_without_its_moves_or_path(tfunnel, key, value, step):
 def _tfunnel_poly():
     inst = json.loads((Path(__file__).parents[1] / "proofs" / "instances"
                        / "det-ratio-9-t-funnel-small.json").read_text())
-    return checker.Poly([checker._point_q([str(x), str(y)], "v") for x, y in inst["vertices"]])
+    return checker.Poly([point_field([str(x), str(y)], "v") for x, y in inst["vertices"]])
 
 
 @pytest.mark.parametrize("path", [[4, 2, 3], [0, 7, 8]])
@@ -128,8 +130,8 @@ def test_not_taut_by_a_small_margin_on_the_left_turn(path):
     # a left turn (cross > 0) at a reflex vertex whose edge leaves the wedge by a cross product
     # of only 1/100 (1/2000): the sign decides, not the size
     P = _tfunnel_poly()
-    with pytest.raises(checker._Fail) as e:
-        checker.check_shortest(P, path[0], path[-1], {"vertices": path}, "sp")
+    with pytest.raises(checker.Fail) as e:
+        check_shortest(P, path[0], path[-1], {"vertices": path}, "sp")
     assert str(e.value) == (f"sp.vertices[1]: the path is not taut at vertex {path[1]}: it can "
                             "be shortened")
 
@@ -151,7 +153,7 @@ def test_street_check_needs_no_arrival(tfunnel):
     r = checker.check(c)
     assert r.valid, r.failing_step
     assert r.verdicts == [("street-check", "undecided")]
-    assert checker.check_arrival_param("det-ratio-9", None, "p") is None
+    assert check_arrival_param("det-ratio-9", None, "p") is None
 
 
 # -- the ratio's comparison with the randomized bound 1 + 3/ln 2 ----------------------------------
@@ -179,10 +181,10 @@ def test_a_ratio_decided_only_at_the_last_precision(bound_4096):
     # precision ladder must be 64, 128, ..., 4096 inclusive
     c_lo, c_hi = bound_4096
     assert checker.compare_randomized_bound(c_hi + Fraction(1, 1 << 2500), "x") == 1
-    with pytest.raises(checker._Undecided) as e:
+    with pytest.raises(checker.CheckUndecided) as e:
         checker.compare_randomized_bound(c_lo, "the ratio")
     assert str(e.value) == "could not compare the ratio with 1 + 3/ln 2"
     # an end of the constant's enclosure is not past it: the comparisons are strict (a ratio
     # equal to c_hi is undecided too, not "above")
-    with pytest.raises(checker._Undecided):
+    with pytest.raises(checker.CheckUndecided):
         checker.compare_randomized_bound(c_hi, "the ratio")
