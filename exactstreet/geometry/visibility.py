@@ -42,7 +42,7 @@ from enum import IntEnum
 from fractions import Fraction
 from typing import Any
 
-from ..errors import InputError
+from ..errors import InputError, UndecidedError
 from ..numbers.algebraic.real import enclosure, is_real
 from ..numbers.rational import Q, parse_rational
 from .filters import locate_ball, point_sides
@@ -348,7 +348,13 @@ def _between_clear(u: Point, v: Point, edges: list[tuple[Any, Any]]) -> Point:
     for a, b in ((1, 1), (2, 1), (1, 2), (3, 1), (1, 3), (3, 2), (2, 3)):
         cand = (a * u[0] + b * v[0], a * u[1] + b * v[1])
         for ex, ey in edges:
-            lo, hi = enclosure(cand[0] * ey - cand[1] * ex, 64)
+            try:
+                lo, hi = enclosure(cand[0] * ey - cand[1] * ex, 64)
+            except UndecidedError:
+                # a query that depends on the expectation's parameters (a box's walk) has no
+                # number to enclose: keep _between's ray, the old path, whose exact tests the
+                # parametric sign decision answers (or splits the box on)
+                return w
             if not (lo > 0 or hi < 0):
                 break
         else:
