@@ -66,15 +66,6 @@ def main() -> int:
                   f"{rec['status']}: stale")
             stale += 1
             continue
-        if claim in CORRECTED:
-            from exactstreet.search.worker import certificate_dict
-
-            out = CERTS / f"{name}.cert.json"
-            certificates.write_certificate(out, certificate_dict(street, claim, params,
-                                                                 decision))
-            print(f"wrote {out.relative_to(ROOT)}: {claim} {decision.verdict.status} (the "
-                  "checker re-derives its det-ratio-9 walk)")
-            continue
         if claim not in certificates.CERTIFIABLE:
             print(f"{name}: {claim} {decision.verdict.status} ({decision.verdict.detail}); not "
                   "certifiable by the checker, verdict JSON only")

@@ -53,7 +53,8 @@ CERT_VERSION = 1
 FORMAT = "exactstreet-certificate"
 #: Claims whose entries the checker re-derives (any claim may be certified ``undecided``).
 CERTIFIABLE = ("det-ratio-9", "rand-ratio-5.33-draw", "terminates", "target-behind",
-               "update-rules", "identify-scan", "identify-adjacent", "rand-ratio-5.33")
+               "update-rules", "identify-scan", "identify-adjacent", "rand-ratio-5.33",
+               "det-ratio-9-additive")
 #: The claim certified by its expectation's subdivision, not by one walk.
 EXPECTATION_CLAIM = "rand-ratio-5.33"
 

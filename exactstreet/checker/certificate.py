@@ -65,7 +65,8 @@ def param_report(claim: str, p: Params, data: Any, expect: bool) -> dict[str, st
     its consistency with the certificate's stated facts, or the verdict does not depend on it
     (docs/certificates.md, "Walk parameters").  Every key of :data:`PARAM_FIELDS` is present."""
     r: dict[str, str] = {}
-    fixed = {"det-ratio-9": "strategy", "rand-ratio-5.33-draw": "strategy",
+    fixed = {"det-ratio-9": "strategy", "det-ratio-9-additive": "strategy",
+             "rand-ratio-5.33-draw": "strategy",
              "rand-ratio-5.33": "strategy", "update-rules": "reading"}.get(claim)
     if claim.startswith("identify-"):
         fixed = "reading"
@@ -127,6 +128,10 @@ def param_report(claim: str, p: Params, data: Any, expect: bool) -> dict[str, st
                       "and that the listed events are all the events along the path, are taken "
                       "from the certificate (its stage records are checked against the "
                       "strategy's rules)")
+    if claim == "det-ratio-9-additive":
+        r["funnels"] = (f"{CONSISTENCY}: F, the funnels of 9 SP + 2uF, is counted from the stage "
+                        "records (when a funnel starts is the strategy's decision, as above); the "
+                        "path, the shortest path, u and the comparison are re-derived")
     return r
 
 

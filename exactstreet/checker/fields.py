@@ -16,12 +16,15 @@ __all__ = [
 #: Claim ids of docs/claims.md (and the per-draw randomized claim).
 KNOWN_CLAIMS = ("street-check", "target-behind", "update-rules", "identify-scan",
                 "identify-adjacent", "terminates", "det-ratio-9", "rand-ratio-5.33",
-                "rand-ratio-5.33-draw", "lemma-angle", "memoryless")
+                "rand-ratio-5.33-draw", "lemma-angle", "memoryless", "det-ratio-9-additive")
 #: The claim re-derived from a certified expectation (its entry's ``expectation``).
 EXPECTATION_CLAIM = "rand-ratio-5.33"
 #: Claims whose verdict this checker re-derives from a walk.
 WALK_CLAIMS = ("det-ratio-9", "rand-ratio-5.33-draw", "terminates", "target-behind",
-               "update-rules", "identify-scan", "identify-adjacent")
+               "update-rules", "identify-scan", "identify-adjacent",
+               # the corrected deterministic bound (proofs/claims/det-ratio-9.md, Theorem D):
+               # path <= 9 SP + 2uF, F the funnels of the walk's stage records
+               "det-ratio-9-additive")
 
 # -- the certificate -------------------------------------------------------------------------
 

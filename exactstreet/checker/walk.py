@@ -258,6 +258,7 @@ def check_params(claim: str, params: Any, where: str) -> Params:
                                          f"{', '.join(PARAM_FIELDS)}): it cannot tell whether "
                                          "the verdict depends on it")
     need = {"det-ratio-9": ("strategy", "deterministic"),
+            "det-ratio-9-additive": ("strategy", "deterministic"),
             "rand-ratio-5.33-draw": ("strategy", "randomized"),
             "rand-ratio-5.33": ("strategy", "randomized"),
             "update-rules": ("reading", "oracle")}.get(claim)
@@ -521,6 +522,8 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
         raise Fail(f"{where}.verdict.figures", "expected an object")
     bound = {"det-ratio-9": str(DETERMINISTIC_BOUND),
              "rand-ratio-5.33-draw": RANDOMIZED_BOUND_TEXT}.get(claim)
+    if claim == "det-ratio-9-additive":
+        return _additive_verdict(P, s, t, walk, W, L, stages, p, figures, where)
     if "bound" in figures and figures["bound"] != bound:
         raise Fail(f"{where}.verdict.figures.bound",
                    f"the bound of {claim} is {bound!r}, not {figures['bound']!r}")
@@ -541,6 +544,30 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
             return "holds" if sign(L - DETERMINISTIC_BOUND * S, "ratio - 9") <= 0 else "refuted"
         return "holds" if compare_randomized_bound(ratio, "the ratio") < 0 else "refuted"
     return _behaviour_verdict(claim, P, t, walk, W, where)
+
+
+def _additive_verdict(P: Poly, s: int, t: int, walk: Any, W: RebuiltWalk, L: Any,
+                      stages: list[Any], p: Params, figures: dict[str, Any], where: str) -> str:
+    """``det-ratio-9-additive``: ``L <= 9 S + 2 u F`` (Theorem D of
+    proofs/claims/det-ratio-9.md), ``F`` the number of funnels the stage records number (funnel
+    ``k`` is the ``k``-th started, in order: :func:`stage_records` checks it), ``u`` the
+    parameters' unit.  ``F`` rests on the stated decisions like the rest of the walk (when a
+    funnel starts is the strategy's decision, checked for consistency with the rebuilt path and
+    its events); ``L``, ``S`` and the comparison are the checker's own."""
+    if not W.reached:
+        return "undecided"
+    S = check_shortest(P, s, t, get_field(walk, "shortest", where), f"{where}.shortest")
+    check_within(S, get_field(walk["shortest"], "length", f"{where}.shortest"),
+                 f"{where}.shortest.length", "shortest path length")
+    F = len({st[0] for st in stages if st is not None})  # (funnel, stage, first move)
+    if "funnels" in figures and figures["funnels"] != str(F):
+        raise Fail(f"{where}.verdict.figures.funnels",
+                   f"the stage records number {F} funnels, the verdict says {figures['funnels']!r}")
+    bound = DETERMINISTIC_BOUND * S + 2 * p.unit * F
+    for key, val in (("path_length", L), ("shortest_length", S), ("bound", bound)):
+        if key in figures:
+            decimal_close(val, figures[key], f"{where}.verdict.figures.{key}", key)
+    return "holds" if sign(L - bound, "path - (9 SP + 2uF)") <= 0 else "refuted"
 
 
 def _behaviour_verdict(claim: str, P: Poly, t: int, walk: Any, W: RebuiltWalk, where: str) -> str:

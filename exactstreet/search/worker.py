@@ -49,17 +49,18 @@ def certificate_dict(street: Any, claim: str, params: WalkParams, d: Decision) -
     """The certificate of a refutation: :func:`exactstreet.certificates.certificate.certificate_for`
     when that module exists, else the exact verdict (re-checkable with ``exactstreet walk``).
 
-    A corrected claim (``det-ratio-9-additive``, ``det-ratio-9-min-scale``) is not one the
-    checker knows: its certificate is the walk's ``det-ratio-9`` entry (refuted too, since
+    ``det-ratio-9-additive`` is certified as itself (the checker re-derives ``9 SP + 2uF``).
+    ``det-ratio-9-min-scale`` is not one the checker knows: its certificate is the walk's
+    ``det-ratio-9`` entry (refuted too, since
     either refutation makes the ratio exceed 9; the checker re-walks it and re-derives the
     path, the shortest path and the ratio), with the corrected claim's verdict under
     ``extra``, marked as not re-derived by the checker (the funnel count and depths)."""
     try:
-        from ..certificates.certificate import certificate_for
+        from ..certificates.certificate import CERTIFIABLE, certificate_for
     except ImportError:
         return {"kind": "verdict", "claim": claim, "params": params_to_json(params),
                 "verdict": _verdict_json(d)}
-    if claim in CLAIMS:
+    if claim in CLAIMS or claim in CERTIFIABLE:
         return certificate_for(street, [(claim, params, d)])
     base = decide(street, "det-ratio-9", params)
     return certificate_for(street, [("det-ratio-9", params, base)], extra={
