@@ -9,7 +9,9 @@
 * no production module imports ``exactstreet.testing`` or hypothesis (the test extra);
 * the certificate checker (the package ``exactstreet/checker/``) imports only the standard
   library and itself;
-* the map names every module and only modules that exist, so it cannot silently fall behind.
+* the map names every module and only modules that exist, so it cannot silently fall behind;
+* an ``Observation`` (``robot.sensor``) holds no coordinate: its fields' type annotations,
+  walked recursively, admit no number type but integers in the label fields (:data:`LABEL_FIELDS`).
 
 Each rule is also run on a throwaway package that breaks it, so that it is seen to fail.
 """
@@ -328,3 +330,92 @@ def test_the_layer_checks_can_fail(tmp_path):
         "exactstreet.checker.walk imports numpy"]
     assert len(_test_only_imports(root)) == 2
     assert _stale_entries(root, {"numbers": 1, "motion": 4, "checker": 0}) == ["motion"]
+
+
+# -- the wall: an Observation holds no coordinate ----------------------------------------------
+
+#: The fields of the sensor's dataclasses whose integers are *labels* (opaque gap handles:
+#: ``handle``, ``before``, ``after``, ``collinear``, ``oracle``) or *ordinals* (``point_index``:
+#: which of a move's event points, counted from 0).  An integer anywhere else could carry a
+#: coordinate or a distance, so it is refused; so is every other number type (``float``,
+#: ``Fraction``, the kernel's ``Q``, ``Real``, ``Scalar``, a ``Point``), ``Any`` (a ``Point`` is
+#: ``tuple[Any, Any]``) and any class this walk does not know.  What is allowed: ``bool``,
+#: ``str``, ``None``, a ``Literal`` of strings, an enum whose values are strings, and tuples,
+#: unions and dataclasses of these, walked recursively.
+LABEL_FIELDS = frozenset({"handle", "before", "after", "collinear", "oracle", "point_index"})
+
+
+def _coordinates(cls, label_fields=LABEL_FIELDS):
+    """What in the dataclass ``cls`` (and the dataclasses its fields hold, recursively) could
+    hold a coordinate: ``["where: type", ...]``, empty when nothing can."""
+    import dataclasses
+    import enum
+    import types
+    import typing
+
+    bad, seen = [], set()
+
+    def walk(tp, where, label):
+        origin = typing.get_origin(tp)
+        if tp is type(None) or tp is bool or tp is str or tp is Ellipsis:
+            return
+        if origin is typing.Literal:
+            bad.extend(f"{where}: Literal[{a!r}]" for a in typing.get_args(tp)
+                       if not isinstance(a, (str, bool)) and a is not None)
+            return
+        if origin in (typing.Union, types.UnionType, tuple):
+            for a in typing.get_args(tp):
+                walk(a, where, label)
+            return
+        if tp is int:
+            if not label:
+                bad.append(f"{where}: int (not a label field: {sorted(label_fields)})")
+            return
+        if isinstance(tp, type) and issubclass(tp, enum.Enum):
+            bad.extend(f"{where}: {tp.__name__}.{m.name} = {m.value!r}" for m in tp
+                       if not isinstance(m.value, str))
+            return
+        if isinstance(tp, type) and dataclasses.is_dataclass(tp):
+            if tp not in seen:
+                seen.add(tp)
+                hints = typing.get_type_hints(tp)
+                for f in dataclasses.fields(tp):
+                    walk(hints[f.name], f"{tp.__name__}.{f.name}", f.name in label_fields)
+            return
+        bad.append(f"{where}: {tp!r}")
+
+    walk(cls, cls.__name__, False)
+    return bad
+
+
+def test_an_observation_holds_no_coordinate():
+    from exactstreet.robot.sensor import Observation
+
+    bad = _coordinates(Observation)
+    assert not bad, "the sensor reports something that can hold a coordinate:\n" + "\n".join(bad)
+
+
+def test_the_coordinate_check_can_fail():
+    from dataclasses import dataclass
+    from fractions import Fraction
+    from typing import Any
+
+    from exactstreet.numbers.scalar import Scalar
+
+    @dataclass(frozen=True)
+    class Seen:
+        handle: int  # a label: allowed
+        position: tuple[Any, Any]  # a kernel Point
+        depth: Fraction | None
+        rank: int  # an int outside the label fields
+
+    @dataclass(frozen=True)
+    class Obs:
+        gaps: tuple[Seen, ...]
+        where: Scalar
+        ok: bool = True
+
+    bad = _coordinates(Obs)
+    assert {b.split(":")[0] for b in bad} == {"Seen.position", "Seen.depth", "Seen.rank",
+                                               "Obs.where"}, bad
+    assert any("Real" in b for b in bad) and any("Fraction" in b for b in bad), bad
