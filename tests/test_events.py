@@ -313,12 +313,13 @@ def test_events_explain_every_change_degenerate(m):
 
 def test_every_row_of_the_rule_table_is_one_named_rule():
     """docs/events.md, "Classification and GNT rules": every row of the table is named (in
-    quotes) by the docstring of a rule of ``world._Change``, every rule names a row, and the
-    rules run in ``_Change.RULES`` (the pair-line ones through ``along_pair_lines``)."""
+    quotes) by the docstring of a rule of ``classify.EventClassifier``, every rule names a row,
+    and the rules run in ``EventClassifier.RULES`` (the pair-line ones through
+    ``along_pair_lines``)."""
     import re
     from pathlib import Path
 
-    from exactstreet.robot.world import _Change
+    from exactstreet.robot.classify import EventClassifier
 
     def plain(text):
         return " ".join(text.replace("``", "").replace("`", "").replace("**", "").split())
@@ -328,8 +329,9 @@ def test_every_row_of_the_rule_table_is_one_named_rule():
     rows = {plain(line.split("|")[1]) for line in table.splitlines()
             if line.startswith("| ") and not line.startswith("| change") and "---" not in line}
     assert len(rows) == 10, rows
-    rules = list(_Change.RULES) + [_Change.appears_along_its_edge, _Change.merge_along,
-                                   _Change.split_along]
+    rules = list(EventClassifier.RULES) + [EventClassifier.appears_along_its_edge,
+                                           EventClassifier.merge_along,
+                                           EventClassifier.split_along]
     named = {}
     for rule in rules:
         head = plain(rule.__doc__.split("\n\n")[0])

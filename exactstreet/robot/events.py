@@ -29,9 +29,10 @@ from ..geometry.kernel import Point, exact_div
 from ..numbers.algebraic.constructions import distance
 from ..numbers.rational import Q
 from ..streets.street import Street
+from .classify import WorldEvent
 from .gaps import GapReading
 from .gnt import GapNode
-from .world import World, WorldEvent
+from .world import World
 
 __all__ = ["EventPoint", "Motion", "motion_events", "param_for_length"]
 
