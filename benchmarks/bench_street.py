@@ -1,10 +1,10 @@
 """Benchmark: the street check (read + validate + decide) on generated zig-zag streets.
 
-Run: ``python benchmarks/bench_street.py [--sizes 10 100 1000 10000] [--quick]``, or
-``python benchmarks/bench_street.py --compare --sizes 100 1000 10000 [--cgal]`` for the old
-path (one O(n) scan per ray and per graze, ``tests/reference/street_ref.py``) against the new
-one (ray tree and shared trails, ``docs/scale.md``) on the comb, zig-zag and star families, with
-ratios, fitted exponents and CGAL's ``is_simple`` in the same run.
+Run: ``python benchmarks/bench_street.py [--sizes 10 100 1000 10000] [--quick]``,
+or ``python benchmarks/bench_street.py --compare --sizes 100 1000 10000 [--cgal]`` for the
+old path (one O(n) scan per ray and per graze, ``tests/reference/components_reference.py``)
+against the new one (ray tree and shared trails, ``docs/scale.md``) on the comb, zig-zag and
+star families, with ratios, fitted exponents and CGAL's ``is_simple`` in the same run.
 
 The streets are zig-zag corridors built here with integer coordinates: the lower wall runs
 through ``(4k, 4 (k mod 2))``, the upper wall is the lower one shifted up by 3, so every
@@ -14,8 +14,8 @@ JSON text and validating the polygon (:func:`exactstreet.streets.formats.parse_j
 :func:`exactstreet.streets.street.decide_street`.  Reported: median over repeats, the fitted
 scaling exponent (least-squares slope of log time against log n, display only), and, in the
 same run, the slow independent method
-(:func:`exactstreet.streets.street_reference.decide_street_by_visibility`) on the sizes where it is
-tolerable, as a ratio to the fast one.  Goal: n = 10 000 in under 5 s.
+(:func:`exactstreet.streets.street_by_visibility.decide_street_by_visibility`) on the sizes
+where it is tolerable, as a ratio to the fast one.  Goal: n = 10 000 in under 5 s.
 """
 
 from __future__ import annotations
@@ -98,19 +98,19 @@ def _cgal_is_simple_ms(pts) -> float | None:
 
 
 def compare(args: argparse.Namespace) -> int:
-    """Old path (tests/reference/street_ref.py: O(n) scan per ray and per graze) against the
-    new one (ray tree + shared trails), same polygons, interleaved repeats, medians."""
+    """Old path (tests/reference/components_reference.py: O(n) scan per ray and per graze)
+    against the new one (ray tree + shared trails), same polygons, interleaved repeats, medians."""
     import time
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-    from reference.street_ref import components_reference
+    from reference.components_reference import components_reference
 
     from exactstreet.geometry.polygon import Polygon
     from exactstreet.streets.street import Street
     from exactstreet.streets.street import components as components_new
 
     print("decide = components + refutation tests; each run on a freshly built Polygon (so the "
-          "new path pays for building its tree); old = tests/reference/street_ref.py")
+          "new path pays for building its tree); old = tests/reference/components_reference.py")
     print(f"{'family':>7} {'n':>6} {'new s':>9} {'old s':>9} {'old/new':>8} {'cgal ms':>8} "
           f"{'new/cgal':>9}")
     for fam in args.families.split(","):
@@ -225,9 +225,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"goal n = 10000 in < 5 s: {verdict} ({fast_at[10000]:.2f} s)")
 
     try:
-        from exactstreet.streets.street_reference import decide_street_by_visibility
+        from exactstreet.streets.street_by_visibility import decide_street_by_visibility
     except ImportError:
-        print("reference method: exactstreet.streets.street_reference missing, no ratio")
+        print("reference method: exactstreet.streets.street_by_visibility missing, no ratio")
         return 0
     print(f"{'n':>6} {'fast s':>10} {'reference s':>12} {'reference / fast':>17}")
     for n in args.reference_sizes:

@@ -299,7 +299,7 @@ def main(argv=None) -> int:
     if args.see:
         return see_times(args)
     sizes = [int(s) for s in args.sizes.split(",")]
-    from reference.visibility_ref import critical_rays_ref
+    from reference.visibility_reference import critical_rays_reference
 
     binary = cgal_binary() if args.cgal else None
     workdir = Path(tempfile.mkdtemp(prefix="exactstreet_bench_"))
@@ -324,7 +324,7 @@ def main(argv=None) -> int:
             predicted = None if ref_last is None else ref_last[1] * (P.n / ref_last[0]) ** 3
             if predicted is None or predicted <= args.ref_budget:
                 t0 = time.perf_counter()
-                rays = critical_rays_ref(P.vertices, qq)
+                rays = critical_rays_reference(P.vertices, qq)
                 t_ref = time.perf_counter() - t0
                 ref_last = (P.n, t_ref)
                 ok = rays == [(r.direction, r.vertices, r.before, r.after, r.exit)

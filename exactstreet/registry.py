@@ -47,7 +47,7 @@ DECIDERS: dict[str, Any] = {
 
 def _street_check(street: Street, params: WalkParams) -> Decision:
     from .streets.street import decide_street
-    from .streets.street_reference import decide_street_by_visibility
+    from .streets.street_by_visibility import decide_street_by_visibility
 
     a, b = decide_street(street), decide_street_by_visibility(street)
     figures = {"components": str(a.street).lower(), "visibility": str(b.street).lower()}

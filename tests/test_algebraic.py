@@ -13,6 +13,8 @@ import sympy
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
+from reference.sqrt_sum_sign_reference import sqrt_sum_sign_reference
+from reference.to_decimal_reference import to_decimal_reference
 
 from exactstreet.errors import UndecidedError
 from exactstreet.geometry.kernel import orientation as kernel_orientation
@@ -155,22 +157,14 @@ def test_the_bound_is_needed_for_zero():
         decide_sign(sqrt(8) - 2 * sqrt(2), routes=("ball",))
 
 
-def sqrt_sum_oracle(a, b, c):
-    """sign(sqrt(a) + sqrt(b) - sqrt(c)) for rationals, exactly: square once, then again."""
-    t = c - a - b  # sign(2 sqrt(ab) - t)
-    if t < 0:
-        return 1
-    return (4 * a * b > t * t) - (4 * a * b < t * t)
-
-
 @given(st.integers(1, 10**6), st.integers(1, 10**6), st.integers(8, 60), st.booleans())
 @example(2, 3, 30, True)
-def test_near_zero_sqrt_sums(a, b, k, up):
+def test_alternatives_sqrt_sum_sign(a, b, k, up):
     # c within 10**-k of (sqrt a + sqrt b)**2: the difference is about 10**-k / sqrt(c)
     exact = a + b + 2 * sympy.sqrt(a * b)
     c = Q(int(sympy.floor(exact * 10**k)) + up, 10**k)
     x = sqrt(a) + sqrt(b) - sqrt(c)
-    expected = sqrt_sum_oracle(Q(a), Q(b), c)
+    expected = sqrt_sum_sign_reference(Q(a), Q(b), c)
     assert sign(x) == expected
     assert (x > 0) == (expected > 0) and (x == 0) == (expected == 0)
 
@@ -181,7 +175,7 @@ def test_a_float_decision_would_be_wrong():
     as_float = math.sqrt(2) + math.sqrt(3) - math.sqrt(float(c))
     assert as_float >= 0  # the float says "not below": wrong
     x = sqrt(2) + sqrt(3) - sqrt(c)
-    assert sign(x) == sqrt_sum_oracle(Q(2), Q(3), c) == -1
+    assert sign(x) == sqrt_sum_sign_reference(Q(2), Q(3), c) == -1
     lo, hi = enclosure(x, 120)
     assert -Q(1, 10**30) < lo <= hi < -Q(1, 10**32)
 
@@ -230,9 +224,9 @@ def test_min_max_abs_return_operands():
 
 @settings(max_examples=n_examples(40))
 @given(exprs, st.integers(0, 40))
-def test_to_decimal_vs_sympy(pair, digits):
+def test_alternatives_to_decimal(pair, digits):
     x, sx = pair
-    expected = to_decimal_oracle(sx, digits) if sympy_sign(sx) else "0"
+    expected = to_decimal_reference(sx, digits) if sympy_sign(sx) else "0"
     assert to_decimal(x, digits) == expected
 
 
@@ -373,17 +367,8 @@ def test_length_sum_vs_sympy(pts):
     oracle = sum((sympy.sqrt((sym(q[0]) - sym(p[0])) ** 2 + (sym(q[1]) - sym(p[1])) ** 2)
                   for p, q in zip(pts, pts[1:], strict=False)), sympy.Integer(0))
     assert sign(total) == (1 if oracle != 0 else 0)
-    assert to_decimal(total, 25) == to_decimal_oracle(oracle, 25)
+    assert to_decimal(total, 25) == to_decimal_reference(oracle, 25)
     assert total == exact_sum(distance(p, q) for p, q in zip(pts, pts[1:], strict=False))
-
-
-def to_decimal_oracle(e, digits):
-    """Rounding of sympy's value at 60 guard digits.  (Not ``sympy.floor(e*10**d + 1/2)``: on
-    sqrt(89) + 43/4 + sqrt(1865)/4 at 25 digits it answers ...387 for ...385600...)"""
-    v = sympy.N(e, digits + 60 + max(0, int(sympy.N(abs(e), 5) + 1).bit_length()))
-    f = Fraction(str(v)) if v != 0 else Fraction(0)
-    n = math.floor(abs(f) * 10**digits + Fraction(1, 2))
-    return rational_to_decimal(Q(n if f >= 0 else -n, 10**digits), digits)
 
 
 # -- the fast path, errors, reports ----------------------------------------------------------------

@@ -5,12 +5,12 @@ import shutil
 import subprocess
 
 import pytest
+from reference.all_pairs_reference import all_pairs_reference
 
 from exactstreet.cli import main
 from exactstreet.geometry.polygon import Polygon
 from exactstreet.streets import examples
 from exactstreet.streets.formats import dump_json, input_vertices, parse_json
-from exactstreet.streets.street import Street, decide_street
 
 KEYS = {"valid", "street", "n_vertices", "orientation", "reason", "witness", "s", "t",
         "method", "source", "name", "format"}
@@ -111,16 +111,10 @@ def test_options_override_s_t(capsys):
     assert code == 0
 
 
-def _brute_pairs(vertices):
-    P = Polygon.from_points(vertices)
-    return sorted((s, t) for s in range(P.n) for t in range(P.n)
-                  if s != t and decide_street(Street.from_input(P, s, t)).street)
-
-
 @pytest.mark.parametrize("name", ["l-turn", "funnel", "notch", "u-turn", "degenerate-collinear",
                                   "l-pocket"])
 @pytest.mark.parametrize("reverse", [False, True])
-def test_all_pairs_equals_brute_force(tmp_path, capsys, name, reverse):
+def test_alternatives_all_pairs(tmp_path, capsys, name, reverse):
     data = json.loads(examples.load(name))
     if reverse:
         data = _reverse(data)
@@ -128,7 +122,7 @@ def test_all_pairs_equals_brute_force(tmp_path, capsys, name, reverse):
     path = tmp_path / "p.json"
     path.write_text(json.dumps({"vertices": data["vertices"]}))  # no s, t needed
     code, obj = _check_json(capsys, str(path), "--all-pairs")
-    expected = _brute_pairs(verts)
+    expected = all_pairs_reference(verts)
     assert [tuple(p) for p in obj["pairs"]] == expected
     assert obj["street"] is None and obj["n_pairs"] == len(expected)
     assert code == (0 if expected else 1)
@@ -141,7 +135,7 @@ def test_all_pairs_with_given_pair_and_human_output(capsys):
 
 
 def test_method_visibility_agrees(capsys):
-    pytest.importorskip("exactstreet.streets.street_reference")
+    pytest.importorskip("exactstreet.streets.street_by_visibility")
     for name in ("funnel", "l-pocket", "notch"):
         a = _check_json(capsys, name)
         b = _check_json(capsys, name, "--method", "visibility")
@@ -149,7 +143,7 @@ def test_method_visibility_agrees(capsys):
 
 
 def test_method_visibility_all_pairs(capsys):
-    pytest.importorskip("exactstreet.streets.street_reference")
+    pytest.importorskip("exactstreet.streets.street_by_visibility")
     _, a = _check_json(capsys, "l-turn", "--all-pairs")
     _, b = _check_json(capsys, "l-turn", "--all-pairs", "--method", "visibility")
     assert a["pairs"] == b["pairs"]

@@ -44,8 +44,8 @@ def test_verdict(name):
 
 
 @pytest.mark.parametrize("name", examples.names())
-def test_verdict_by_the_reference_method(name):
-    reference = pytest.importorskip("exactstreet.streets.street_reference")
+def test_alternatives_street_on_examples(name):
+    reference = pytest.importorskip("exactstreet.streets.street_by_visibility")
     inp = parse_json(examples.load(name))
     assert reference.decide_street_by_visibility(inp.street()).street is (
         name in examples.STREETS)

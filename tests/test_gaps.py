@@ -5,12 +5,12 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
-from reference.visibility_ref import (
+from reference.visibility_reference import (
     any_polygon,
-    critical_rays_ref,
-    gaps_ref,
+    critical_rays_reference,
+    gaps_reference,
     query_points,
-    segment_in_polygon_ref,
+    segment_in_polygon_reference,
     spike_polygons,
 )
 
@@ -101,10 +101,10 @@ def instances(draw):
 def test_alternatives_gaps(inst):
     P, p = inst
     R = sense_gaps(P, p)
-    assert [(g.vertex, g.label.value, g.window[1]) for g in R.gaps] == gaps_ref(P.vertices, p)
+    assert [(g.vertex, g.label.value, g.window[1]) for g in R.gaps] == gaps_reference(P.vertices, p)
     for g in R.gaps:
         assert g.window[0] == g.point == P.vertices[g.vertex]
-        assert segment_in_polygon_ref(P.vertices, p, g.window[1])
+        assert segment_in_polygon_reference(P.vertices, p, g.window[1])
 
 
 @SETTINGS
@@ -114,7 +114,7 @@ def test_gaps_are_exactly_the_depth_jumps(inst):
     sides differ); for a single gap, the near side is the label's side."""
     P, p = inst
     R = sense_gaps(P, p)
-    rays = critical_rays_ref(P.vertices, p)
+    rays = critical_rays_reference(P.vertices, p)
     gap_vertices = {g.vertex for g in R.gaps}
     for _, vs, before, after, _ in rays:
         here = [v for v in vs if v in gap_vertices]

@@ -12,8 +12,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
-from reference import visibility_ref
-from reference.visibility_ref import any_polygon, query_points
+from reference import visibility_reference
+from reference.visibility_reference import any_polygon, query_points
 
 from exactstreet.errors import InputError
 from exactstreet.geometry.critical import critical_lines
@@ -184,12 +184,12 @@ def _generic_F(x, den=None):
 
 def _generic_contacts(pts, o, d):
     # as the reference's, with an exact sort-and-merge instead of a set (a Real is unhashable)
-    cr = visibility_ref._cr
+    cr = visibility_reference._cr
     ts = []
     for v in pts:
         if cr(o, (o[0] + d[0], o[1] + d[1]), v) == 0:
             ts.append(((v[0] - o[0]) * d[0] + (v[1] - o[1]) * d[1]) / (d[0] ** 2 + d[1] ** 2))
-    for a, b in visibility_ref._edges(pts):
+    for a, b in visibility_reference._edges(pts):
         ex, ey = b[0] - a[0], b[1] - a[1]
         den = d[0] * ey - d[1] * ex
         if den == 0:
@@ -208,12 +208,12 @@ def _generic_contacts(pts, o, d):
 
 @pytest.fixture
 def generic_reference(monkeypatch):
-    """The reference of ``tests/reference/visibility_ref.py`` made generic: its conversions let
-    a Real through and its one set of parameters becomes a sorted list."""
-    monkeypatch.setattr(visibility_ref, "_f", _generic_f)
-    monkeypatch.setattr(visibility_ref, "F", _generic_F)
-    monkeypatch.setattr(visibility_ref, "_contacts_on_line", _generic_contacts)
-    return visibility_ref
+    """The reference of ``tests/reference/visibility_reference.py`` made generic: its
+    conversions let a Real through and its one set of parameters becomes a sorted list."""
+    monkeypatch.setattr(visibility_reference, "_f", _generic_f)
+    monkeypatch.setattr(visibility_reference, "F", _generic_F)
+    monkeypatch.setattr(visibility_reference, "_contacts_on_line", _generic_contacts)
+    return visibility_reference
 
 
 @pytest.mark.parametrize("shape", ["L", "notch"])
@@ -225,9 +225,9 @@ def test_alternatives_gaps_at_real_points(generic_reference, shape):
               if shape == "L" else [c[0] for c in CELLS] + [(Q(6), 5 + sqrt(3) / 7)])
     for p in points:
         R = sense_gaps(P, p)
-        ref = generic_reference.gaps_ref(P.vertices, p)
+        ref = generic_reference.gaps_reference(P.vertices, p)
         assert [(g.vertex, g.label.value, g.window[1]) for g in R.gaps] == ref
-        rays = generic_reference.critical_rays_ref(P.vertices, p)
+        rays = generic_reference.critical_rays_reference(P.vertices, p)
         V = visibility_polygon(P, p)
         assert [(r.vertices, r.before, r.after, r.exit) for r in V.rays] == [
             (vs, b, a, e) for _, vs, b, a, e in rays]
@@ -237,7 +237,7 @@ def test_reference_is_generic_only_when_patched():
     # without the patch the reference refuses algebraic numbers: the fixture is what makes it
     # generic (documented in docs/events.md)
     with pytest.raises(Exception):  # noqa: B017 - any refusal will do
-        visibility_ref.gaps_ref(L_SHAPE, (Real(1) + R2 - R2, Q(1)))
+        visibility_reference.gaps_reference(L_SHAPE, (Real(1) + R2 - R2, Q(1)))
 
 
 def test_street_of_notch_is_a_street():

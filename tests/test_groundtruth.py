@@ -103,7 +103,7 @@ def _witness_free(bad):
 @given(st.one_of(streets(), degenerate_streets()),
        st.lists(st.tuples(st.integers(0, 50), st.sampled_from([None, 1, 2, 3, Q(1, 2)])),
                 max_size=6))
-def test_cached_flag_check_equals_the_reference(inst, moves):
+def test_alternatives_unseen_point(inst, moves):
     """``check_flags`` with the walk's cache (pieces computed once, stored answers, witnesses
     reused, proven filters in the decomposition) against the reference (``cache=None``:
     everything recomputed, the exhaustive decomposition), at every stop of generated walks,

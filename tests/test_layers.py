@@ -6,7 +6,10 @@
 * no private name (``_x``) is imported from another module;
 * policies see only the sensor (``robot.sensor``) and import nothing dynamically (no
   ``importlib``, no ``__import__``): what a policy can reach is what its import lines say;
-* no production module imports ``exactstreet.testing`` or hypothesis (the test extra);
+* no production module imports ``exactstreet.testing`` or hypothesis (the test extra), nor
+  anything of ``tests/`` (the references of ``tests/reference/``);
+* alternatives follow one convention (docs/testing.md): ``name`` in the package,
+  ``name_reference`` in ``tests/reference/``, reached from a test ``test_alternatives_*``;
 * the certificate checker (the package ``exactstreet/checker/``) imports only the standard
   library and itself;
 * the map names every module and only modules that exist, so it cannot silently fall behind;
@@ -200,8 +203,13 @@ def _policy_violations(root=PACKAGE):
     return bad
 
 
+#: top-level names under tests/ that production must not import (the references among them)
+TEST_TREE = ("tests", "reference", "profiles", "conftest", "line_streets", "deep_world")
+
+
 def _test_only_imports(root=PACKAGE):
-    """Production modules that import hypothesis or exactstreet.testing (the test extra)."""
+    """Production modules that import hypothesis, exactstreet.testing (the test extra) or a
+    module of tests/ (the references of tests/reference/ first)."""
     bad = []
     for name, path in _modules(root).items():
         if _top(name) == "testing":
@@ -209,7 +217,7 @@ def _test_only_imports(root=PACKAGE):
         for mod, names, _ in _imports(path, root):
             hit = [m for m in [mod, *(f"{mod}.{n}" for n in names)]
                    if m == "exactstreet.testing" or m.startswith("exactstreet.testing.")]
-            if mod.split(".")[0] == "hypothesis" or hit:
+            if mod.split(".")[0] in ("hypothesis", *TEST_TREE) or hit:
                 bad.append(f"{name} imports {mod}")
     return bad
 
@@ -313,6 +321,7 @@ def test_the_layer_checks_can_fail(tmp_path):
         # the test extra in production
         "search/candidates.py": "from ..testing import star_polygon\n",
         "report/report.py": "import hypothesis.strategies\n",
+        "report/draw.py": "from reference.components_reference import components_reference\n",
         "testing/__init__.py": "import hypothesis\n",
     })
     up = _upward_imports(root)
@@ -328,7 +337,7 @@ def test_the_layer_checks_can_fail(tmp_path):
     assert sorted(_checker_violations(root)) == [
         "exactstreet.checker.walk imports exactstreet.numbers",
         "exactstreet.checker.walk imports numpy"]
-    assert len(_test_only_imports(root)) == 2
+    assert len(_test_only_imports(root)) == 3
     assert _stale_entries(root, {"numbers": 1, "motion": 4, "checker": 0}) == ["motion"]
 
 
@@ -419,3 +428,82 @@ def test_the_coordinate_check_can_fail():
     assert {b.split(":")[0] for b in bad} == {"Seen.position", "Seen.depth", "Seen.rank",
                                                "Obs.where"}, bad
     assert any("Real" in b for b in bad) and any("Fraction" in b for b in bad), bad
+
+
+# -- alternatives: name in the package, name_reference in tests/reference/ ---------------------
+
+TESTS = Path(__file__).resolve().parent
+
+
+def _alternatives_violations(tests=TESTS, package=PACKAGE):
+    """Where the convention of docs/testing.md is broken: a module of ``tests/reference/`` not
+    named ``*_reference.py`` or defining no ``*_reference`` function; a ``*_reference``
+    function no ``test_alternatives_*`` reaches (directly, through a helper or fixture of its
+    test module, or through another reference); a package module named ``*_reference``."""
+    bad, refs, calls = [], {}, {}
+
+    def names(node):
+        return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)} | {
+            n.attr for n in ast.walk(node) if isinstance(n, ast.Attribute)}
+
+    for p in sorted((tests / "reference").glob("*.py")):
+        if p.name == "__init__.py":
+            continue
+        defs = [n for n in ast.parse(p.read_text()).body if isinstance(n, ast.FunctionDef)]
+        mine = [n for n in defs if n.name.endswith("_reference")]
+        if not p.stem.endswith("_reference") or not mine:
+            bad.append(f"tests/reference/{p.name}: a reference module is <name>_reference.py "
+                       "and defines <name>_reference")
+        for n in mine:
+            refs[n.name] = p.name
+        for n in defs:
+            calls[n.name] = names(n)
+    reached = set()
+    for p in sorted(tests.glob("test_*.py")):
+        funcs = {n.name: n for n in ast.parse(p.read_text()).body
+                 if isinstance(n, ast.FunctionDef)}
+        for name, fn in funcs.items():
+            if not name.startswith("test_alternatives_"):
+                continue
+            todo, seen = [fn], set()
+            while todo:  # the test, the module's helpers and fixtures it names
+                f = todo.pop()
+                seen.add(f.name)
+                found = names(f) | {a.arg for a in f.args.args}
+                reached |= found
+                todo += [funcs[x] for x in found if x in funcs and x not in seen]
+    todo = [r for r in refs if r in reached]
+    while todo:  # references used by reached references
+        for x in calls.get(todo.pop(), ()):
+            if x in refs and x not in reached:
+                reached.add(x)
+                todo.append(x)
+    bad += [f"{r} (tests/reference/{refs[r]}) is compared by no test_alternatives_* test"
+            for r in sorted(set(refs) - reached)]
+    bad += [f"{p.relative_to(package)}: the suffix _reference is for tests/reference/"
+            for p in sorted(package.rglob("*_reference.py"))]
+    return bad
+
+
+def test_alternatives_follow_one_convention():
+    bad = _alternatives_violations()
+    assert not bad, "\n".join(bad)
+
+
+def test_the_alternatives_check_can_fail(tmp_path):
+    tests = tmp_path / "tests"
+    (tests / "reference").mkdir(parents=True)
+    (tests / "reference" / "__init__.py").write_text("")
+    (tests / "reference" / "a_ref.py").write_text("def a_ref(x):\n    return x\n")
+    (tests / "reference" / "b_reference.py").write_text(
+        "def b_reference(x):\n    return c_reference(x)\n\n\n"
+        "def c_reference(x):\n    return x\n\n\ndef d_reference(x):\n    return x\n")
+    (tests / "test_b.py").write_text(
+        "def helper():\n    return b_reference(1)\n\n\n"
+        "def test_alternatives_b():\n    assert helper()\n\n\n"
+        "def test_d():\n    assert d_reference(1)\n")
+    package = _package(tmp_path, {"streets/street_reference.py": ""})
+    bad = _alternatives_violations(tests, package)
+    assert len(bad) == 3, bad
+    assert bad[0].startswith("tests/reference/a_ref.py")
+    assert bad[1].startswith("d_reference") and "streets/street_reference.py" in bad[2]

@@ -53,12 +53,12 @@ def _trace(inst, moves):
 
 
 @pytest.mark.parametrize("inst", [zigzag_street(3), comb_street(2)], ids=["zigzag", "comb"])
-def test_walks_agree_with_the_exact_path(inst):
+def test_alternatives_fast_paths_on_walks(inst):
     fast, slow = _both(lambda: _trace(inst, 4))
     assert fast == slow and fast
 
 
-def test_locations_and_visibility_agree_at_degenerate_points():
+def test_alternatives_fast_paths_at_degenerate_points():
     P = Polygon.from_points(L_SHAPE)
     r2 = sqrt(2)
     pts = [(Q(x, 2), Q(y, 2)) for x in range(0, 9) for y in range(0, 9)]

@@ -1,8 +1,8 @@
 """Street decision: hand-checked cases, and method A (components) against method B (visibility).
 
 Method A is :func:`exactstreet.streets.street.decide_street` (Das-Heffernan-Narasimhan components),
-method B is :func:`exactstreet.streets.street_reference.decide_street_by_visibility` (direct exact
-weak visibility).  Claim ``street-check`` of docs/design.md section 3.
+method B is :func:`exactstreet.streets.street_by_visibility.decide_street_by_visibility`
+(direct exact weak visibility).  Claim ``street-check`` of docs/design.md section 3.
 
 FINDING F1 (see ``docs/semantics.md``, section 3): when the extension ray of a reflex vertex
 first touches the boundary at a vertex it *grazes* (the closed cone there contains the ray
@@ -35,7 +35,7 @@ from exactstreet.geometry.polygon import Location, Polygon
 from exactstreet.numbers.rational import Q
 from exactstreet.streets import street as street_module
 from exactstreet.streets.street import Street, components, decide_street, street_pairs
-from exactstreet.streets.street_reference import (
+from exactstreet.streets.street_by_visibility import (
     critical_parameters,
     decide_street_by_visibility,
     sees_chain,
@@ -421,7 +421,7 @@ def _degenerate(P: Polygon) -> bool:
 @example(F1_SPIKE)
 @example(NOTCH)
 @example(POCKET_FLAT)
-def test_alternatives(pts: list[tuple[int, int]]) -> None:
+def test_alternatives_street(pts: list[tuple[int, int]]) -> None:
     """A and B agree on every ordered pair (s, t); B's pairs are symmetric."""
     P = Polygon.from_points(pts)
     pairs_b = set(street_pairs_by_visibility(P))
@@ -527,7 +527,7 @@ def test_component_witness_sees_nothing(pts: list[tuple[int, int]], subs: list[A
 def _components_equal(P: Polygon) -> list[Any]:
     """components() and components_reference() agree field by field (the seen positions as
     tuples, the exit hit with its parameter from the reflex vertex)."""
-    from reference.street_ref import components_reference
+    from reference.components_reference import components_reference
 
     got, want = components(P), components_reference(P)
     assert len(got) == len(want)

@@ -6,14 +6,14 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
-from reference.visibility_ref import (
+from reference.visibility_reference import (
     any_polygon,
-    critical_rays_ref,
-    locate_ref,
+    critical_rays_reference,
+    locate_reference,
     query_points,
-    region_contains_ref,
-    region_ref,
-    segment_in_polygon_ref,
+    region_contains_reference,
+    region_reference,
+    segment_in_polygon_reference,
     spike_polygons,
     visibility_polygon_reference,
 )
@@ -142,7 +142,7 @@ def _rays_as_tuples(V):
 def test_alternatives_sweep_records(inst):
     P, q = inst
     V = visibility_polygon(P, q, needles=True)
-    assert _rays_as_tuples(V) == critical_rays_ref(P.vertices, q)
+    assert _rays_as_tuples(V) == critical_rays_reference(P.vertices, q)
 
 
 @st.composite
@@ -157,7 +157,7 @@ def spike_instances(draw):
 def test_alternatives_region(inst):
     P, q = inst
     V = visibility_polygon(P, q, needles=True)
-    cycle, needles = region_ref(P.vertices, q)
+    cycle, needles = region_reference(P.vertices, q)
     assert V.boundary == cycle
     assert list(V.needles) == needles
 
@@ -165,7 +165,7 @@ def test_alternatives_region(inst):
 @settings(max_examples=n_examples(15), suppress_health_check=[HealthCheck.filter_too_much,
                                                   HealthCheck.too_slow])
 @given(instances(), st.data())
-def test_region_is_the_closed_visibility_region(inst, data):
+def test_alternatives_region_contains(inst, data):
     """A point is in the region plus needles iff the segment to it lies in P (brute force)."""
     P, q = inst
     V = visibility_polygon(P, q, needles=True)
@@ -174,7 +174,7 @@ def test_region_is_the_closed_visibility_region(inst, data):
     for _ in range(6):
         samples.append(data.draw(query_points(P, kinds=("interior", "edge", "collinear"))))
     for x in samples:
-        assert region_contains_ref(V.boundary, V.needles, x) == segment_in_polygon_ref(
+        assert region_contains_reference(V.boundary, V.needles, x) == segment_in_polygon_reference(
             P.vertices, q, x), x
 
 
@@ -185,7 +185,7 @@ def test_alternatives_is_visible(data):
     p = data.draw(query_points(P))
     q = data.draw(query_points(P))
     seen = is_visible(P, p, q)
-    assert seen == segment_in_polygon_ref(P.vertices, p, q)
+    assert seen == segment_in_polygon_reference(P.vertices, p, q)
     assert seen == is_visible(P, q, p)  # symmetry
     if hasattr(P, "contains_segment"):  # the polygon module's own reference, when present
         assert seen == P.contains_segment(p, q)
@@ -233,8 +233,8 @@ def test_boundary_is_ccw_star_shaped_and_query_on_or_inside(inst):
     area2 = sum(cyc[i][0] * cyc[(i + 1) % k][1] - cyc[(i + 1) % k][0] * cyc[i][1]
                 for i in range(k))
     assert area2 > 0
-    assert locate_ref(cyc, q) != "exterior"
-    assert (locate_ref(cyc, q) == "boundary") == (V.location == Location.BOUNDARY)
+    assert locate_reference(cyc, q) != "exterior"
+    assert (locate_reference(cyc, q) == "boundary") == (V.location == Location.BOUNDARY)
 
 
 # -- the expansion over a triangulation against today's sweep ---------------------------------
@@ -278,7 +278,7 @@ def test_alternatives_expansion(inst):
     P, q = inst
     with _Forced():
         _same_as_sweep(P, (Q(q[0]), Q(q[1])))
-        cycle, needles = region_ref(P.vertices, q)
+        cycle, needles = region_reference(P.vertices, q)
         assert visibility_polygon(P, q, needles=True).boundary == cycle
 
 
@@ -332,7 +332,7 @@ def test_alternatives_expansion_on_large_degenerate_queries(family):
             queries.append((a[0] + lam * (q0[0] - a[0]), a[1] + lam * (q0[1] - a[1])))
     queries += [V[5], ((V[7][0] + V[8][0]) / 2, (V[7][1] + V[8][1]) / 2)]
     for q in queries:
-        if locate_ref(V, q) != "exterior":
+        if locate_reference(V, q) != "exterior":
             _same_as_sweep(P, q)
 
 

@@ -30,7 +30,7 @@ from .common import (
 __all__ = ["METHODS", "decide", "register", "run", "witness_json"]
 
 #: ``components``: the characterisation of Das, Heffernan and Narasimhan (fast, the default);
-#: ``visibility``: the independent exact method of :mod:`exactstreet.streets.street_reference`
+#: ``visibility``: the independent exact method of :mod:`exactstreet.streets.street_by_visibility`
 #: (slow).
 METHODS = ("components", "visibility")
 
@@ -52,7 +52,7 @@ def register(sub: Any) -> None:
 def decide(street: Street, method: str = "components") -> StreetDecision:
     """The street decision by ``method`` (the reference method is imported only when used)."""
     if method == "visibility":
-        from ..streets.street_reference import decide_street_by_visibility
+        from ..streets.street_by_visibility import decide_street_by_visibility
 
         return decide_street_by_visibility(street)
     return decide_street(street)

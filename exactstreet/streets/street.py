@@ -23,7 +23,7 @@ touch without looking past it was our first reading of the characterisation, and
 grazing rays: FINDING F1 of ``docs/semantics.md`` (found by the independent method), kept as a
 regression in ``tests/test_street.py``.  The converse (no component refutes ⇒ street) is the
 theorem of Das, Heffernan and Narasimhan for general position; it is checked against the
-independent method of :mod:`exactstreet.streets.street_reference`, degenerate inputs included,
+independent method of :mod:`exactstreet.streets.street_by_visibility`, degenerate inputs included,
 rather than trusted.
 """
 
@@ -326,7 +326,7 @@ def components(polygon: Polygon) -> list[Component]:
     families whatever their degeneracy (see ``docs/scale.md`` for the bound).
     Degenerate cases: a ray through a vertex stops there (the first boundary point counts, as
     the soundness lemma needs); collinear consecutive vertices are not reflex.  The reference
-    (one O(n) scan per ray and per graze) is ``tests/reference/street_ref.py``.
+    (one O(n) scan per ray and per graze) is ``tests/reference/components_reference.py``.
     """
     out: list[Component] = []
     n = polygon.n

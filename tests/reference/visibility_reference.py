@@ -51,7 +51,7 @@ def _edges(pts):
     return [(pts[k], pts[(k + 1) % n]) for k in range(n)]
 
 
-def locate_ref(pts, p) -> str:
+def locate_reference(pts, p) -> str:
     """``"boundary"``, ``"interior"`` or ``"exterior"`` of point ``p`` for the vertex cycle
     ``pts`` (any orientation)."""
     pts = [_fp(v) for v in pts]
@@ -91,21 +91,21 @@ def _at(o, d, t):
     return (o[0] + t * d[0], o[1] + t * d[1])
 
 
-def segment_in_polygon_ref(pts, p, q) -> bool:
+def segment_in_polygon_reference(pts, p, q) -> bool:
     """Whether the closed segment ``pq`` lies in the closed polygon ``pts``."""
     pts, p, q = [_fp(v) for v in pts], _fp(p), _fp(q)
-    if locate_ref(pts, p) == "exterior" or locate_ref(pts, q) == "exterior":
+    if locate_reference(pts, p) == "exterior" or locate_reference(pts, q) == "exterior":
         return False
     if p == q:
         return True
     d = (q[0] - p[0], q[1] - p[1])
     ts = [t for t in _contacts_on_line(pts, p, d) if 0 < t < 1]
     cuts = [F(0), *ts, F(1)]
-    return all(locate_ref(pts, _at(p, d, (t0 + t1) / 2)) != "exterior"
+    return all(locate_reference(pts, _at(p, d, (t0 + t1) / 2)) != "exterior"
                for t0, t1 in zip(cuts, cuts[1:], strict=False))
 
 
-def exit_ref(pts, o, d):
+def exit_reference(pts, o, d):
     """Parameter of the point where the ray ``o + t*d`` (``o`` in the closed polygon) leaves
     the closed polygon; 0 when the ray starts outside."""
     pts, o, d = [_fp(v) for v in pts], _fp(o), _fp(d)
@@ -113,7 +113,7 @@ def exit_ref(pts, o, d):
     cuts = [F(0), *ts]
     for k, t0 in enumerate(cuts):
         t1 = cuts[k + 1] if k + 1 < len(cuts) else t0 + 1
-        if locate_ref(pts, _at(o, d, (t0 + t1) / 2)) == "exterior":
+        if locate_reference(pts, _at(o, d, (t0 + t1) / 2)) == "exterior":
             return t0
     raise AssertionError("unbounded polygon?")
 
@@ -165,7 +165,7 @@ def _line_on_ray(pts, k, q, d):
     return _at(q, d, t)
 
 
-def critical_rays_ref(pts, q):
+def critical_rays_reference(pts, q):
     """Records ``(direction, vertices, before, after, exit)`` of every critical direction, in
     the order of :func:`exactstreet.geometry.visibility.visibility_polygon` (interior:
     counter-clockwise from the positive x-axis; boundary: counter-clockwise across the cone at
@@ -183,12 +183,13 @@ def critical_rays_ref(pts, q):
             groups[-1][1].append(i)
         else:
             groups.append((d, [i]))
-    boundary = locate_ref(pts, q) == "boundary"
+    boundary = locate_reference(pts, q) == "boundary"
     if boundary:
-        groups = [g for g in groups if exit_ref(pts, q, g[0]) > 0]
+        groups = [g for g in groups if exit_reference(pts, q, g[0]) > 0]
         m = len(groups)
         outside = [s for s in range(m)
-                   if exit_ref(pts, q, _strictly_between(groups[s][0], groups[(s + 1) % m][0]))
+                   if exit_reference(pts, q,
+                                     _strictly_between(groups[s][0], groups[(s + 1) % m][0]))
                    == 0]
         assert len(outside) == 1, outside
         s0 = (outside[0] + 1) % m
@@ -201,7 +202,7 @@ def critical_rays_ref(pts, q):
     for i, (d, vs) in enumerate(groups):
         before = None if boundary and i == 0 else _line_on_ray(pts, front[i - 1], q, d)
         after = None if boundary and i == m - 1 else _line_on_ray(pts, front[i], q, d)
-        ex = _at(q, d, exit_ref(pts, q, d))
+        ex = _at(q, d, exit_reference(pts, q, d))
         out.append((d, tuple(vs), before, after, ex))
     return out
 
@@ -219,13 +220,13 @@ def _clean_cycle(points):
     return tuple(keep[s:] + keep[:s])
 
 
-def region_ref(pts, q):
+def region_reference(pts, q):
     """``(cycle, needles)``: the regularized region with no collinear vertices, from its
     lexicographically smallest point, and the needles, from the rays of
-    :func:`critical_rays_ref`."""
+    :func:`critical_rays_reference`."""
     q = _fp(q)
-    rays = critical_rays_ref(pts, q)
-    boundary = locate_ref([_fp(v) for v in pts], q) == "boundary"
+    rays = critical_rays_reference(pts, q)
+    boundary = locate_reference([_fp(v) for v in pts], q) == "boundary"
     seq = [q] if boundary else []
     needles = []
     for d, _, before, after, ex in rays:
@@ -241,7 +242,7 @@ def region_ref(pts, q):
     return _clean_cycle(seq), needles
 
 
-def gaps_ref(pts, p):
+def gaps_reference(pts, p):
     """Gaps from the definition: ``[(vertex, label, exit)]`` for each reflex vertex ``v != p``
     seen from ``p`` such that the ray from ``p`` continues past ``v`` inside the polygon, the
     label being the side of ``v``'s edges.  In the sensor's order (angular, then distance)."""
@@ -252,10 +253,10 @@ def gaps_ref(pts, p):
     for i, v in enumerate(pts):
         if v == p or _cr(pts[i - 1], v, pts[(i + 1) % n]) >= 0:
             continue  # not a reflex vertex of the counter-clockwise polygon
-        if not segment_in_polygon_ref(pts, p, v):
+        if not segment_in_polygon_reference(pts, p, v):
             continue
         d = (v[0] - p[0], v[1] - p[1])
-        te = exit_ref(pts, p, d)
+        te = exit_reference(pts, p, d)
         if te <= 1:
             continue  # the ray stops at v
         sides = {(_cr(p, v, w) > 0) - (_cr(p, v, w) < 0) for w in (pts[i - 1], pts[(i + 1) % n])}
@@ -264,16 +265,16 @@ def gaps_ref(pts, p):
         found.append((i, "L" if sides == {1} else "R", _at(p, d, te)))
     # sensor order: by the order of critical directions, then by distance
     order = {}
-    for r, (_, vs, *_rest) in enumerate(critical_rays_ref(pts, p)):
+    for r, (_, vs, *_rest) in enumerate(critical_rays_reference(pts, p)):
         for k, v in enumerate(vs):
             order[v] = (r, k)
     found.sort(key=lambda g: order[g[0]])
     return found
 
 
-def region_contains_ref(cycle, needles, x) -> bool:
+def region_contains_reference(cycle, needles, x) -> bool:
     """Whether ``x`` lies in the closed region bounded by ``cycle`` or on one of ``needles``."""
-    return locate_ref(cycle, x) != "exterior" or any(_on_seg(x, a, b) for a, b in needles)
+    return locate_reference(cycle, x) != "exterior" or any(_on_seg(x, a, b) for a, b in needles)
 
 
 # -- private generators of the tests ---------------------------------------------------------
@@ -471,7 +472,7 @@ def query_points(draw, P, kinds=("vertex", "edge", "interior", "collinear", "inf
             return draw(st.nothing())
         a, b = pts[u], pts[w]
         q = _at(a, (a[0] - b[0], a[1] - b[1]), draw(fr))
-    if locate_ref(pts, q) == "exterior":
+    if locate_reference(pts, q) == "exterior":
         return draw(st.nothing())
     return q
 
