@@ -80,7 +80,7 @@ def identify_staircase() -> None:
         write(f"{claim}-staircase", inst, claim, p, d.verdict, note, d)
 
 
-#: Found by the walk triage over generated streets (tests/data/findings/, oracle reading): rule 1
+#: Found by the walk triage over generated streets (tests/data/regressions/, oracle reading): rule 1
 #: replaces g_r by the R gap split off it; that gap then disappears, and the old g_r is again
 #: the most advanced non-primitive R gap, but no rule gives it back.
 REPLACED = {"vertices": [["5/2", "-8"], ["-17/2", "-16"], ["7/3", "-1/6"], ["7/2", "-3"],

@@ -209,7 +209,7 @@ def test_lopsided_funnel_below_the_unit():
     oracle names C for g_l).  Toward C along y = 1 it stops at A (the gaps at A change), then
     reaches C and, t in view, t.  Legs sqrt(404), 21, 1, 1; shortest sqrt(5) + 2; ratio
     (sqrt(404) + 23)/(sqrt(5) + 2) = 10.17... > 9: the doubling bound needs the target at
-    least one unit away (tests/data/findings/det-ratio-9-street-below-the-unit.json)."""
+    least one unit away (tests/data/regressions/det-ratio-9-street-below-the-unit.json)."""
     s, A, B = (Q(0), Q(-1)), (Q(-1), Q(1)), (Q(20), Q(1))
     C, t = (Q(-2), Q(1)), (Q(-2), Q(0))
     w = simulate(_street("lopsided-funnel"), FunnelStrategy("oracle"), unit=64, oracle=True)

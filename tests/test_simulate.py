@@ -68,15 +68,8 @@ def test_comparison_with_one_plus_three_over_ln_two():
 
 # -- world findings: minimal failing repros (the world is being reworked elsewhere) -------------
 
-#: A generated zig-zag street (``exactstreet.testing.zigzag_funnels``, exploration seed 1, #244).
-#: The oracle walk's second move, toward g_r = vertex 12, passes exactly through the vertex of
-#: g_l (vertex 6, (-9, 3/2)).
-PASS_THROUGH = {
-    "vertices": [["-35/2", "15/2"], ["-35/2", 7], ["-31/2", 7], ["-29/2", 5], [-12, "9/2"],
-                 [-11, 2], [-9, "3/2"], ["-17/2", "1/2"], ["-15/2", "5/2"], [-8, "7/2"],
-                 [-10, 4], [-11, "13/2"], ["-27/2", 7], ["-29/2", 9], ["-33/2", 9],
-                 ["-33/2", "19/2"]],
-    "s": 7, "t": 15}
+#: Stored in tests/data/regressions/ (docs/testing.md, "Regression instances").
+REGRESSIONS = Path(__file__).parent / "data" / "regressions"
 
 
 def test_the_gap_hiding_t_is_never_primitive():
@@ -90,7 +83,10 @@ def test_the_gap_hiding_t_is_never_primitive():
     from exactstreet.robot.world import World
     from exactstreet.testing import instance_from_json
 
-    S = instance_from_json(PASS_THROUGH).street()
+    # the oracle walk's second move, toward g_r = vertex 12, passes exactly through the vertex
+    # of g_l (vertex 6, (-9, 3/2))
+    data = json.loads((REGRESSIONS / "oracle-walk-through-a-gap-vertex.json").read_text())
+    S = instance_from_json(data).street()
     world, policy = World(S, oracle=True), FunnelStrategy("oracle")
     cmd = policy.start(world.observe())
     for _ in range(40):
@@ -118,9 +114,9 @@ def test_a_six_stage_zigzag_is_decided():
     assert w.reached, w.outcome
 
 
-# -- findings: minimal instances that refute a claim of the paper (tests/data/findings/) --------
+# -- findings: minimal instances that refute a claim of the paper (tests/data/regressions/) ----
 
-FINDINGS = sorted((Path(__file__).parent / "data" / "findings").glob("*.json"))
+FINDINGS = sorted(p for p in REGRESSIONS.glob("*.json") if "claim" in json.loads(p.read_text()))
 
 
 @pytest.mark.parametrize("path", FINDINGS, ids=lambda p: p.stem)
