@@ -1,2 +1,2 @@
-"""Streets: the street decision, its reference, input formats, bundled examples and
-builders of street families."""
+"""Streets: the street decision and its independent second method, input formats, bundled
+examples and builders of street families."""

@@ -1,4 +1,4 @@
-"""Method B: the street decision by direct, exact weak-visibility computation (reference only).
+"""Method B: the street decision by direct, exact weak-visibility computation (independent).
 
 Based on: R. Klein, "Walking an unknown street with bounded detour", CGTA 1(6), 1992 (the
 definition: ``(P, s, t)`` is a street iff every point of ``L`` sees some point of ``R`` and vice
@@ -7,8 +7,9 @@ through pairs of vertices (B. Aronov, L. J. Guibas, M. Teichmann, L. Zhang, "Vis
 and maintenance in simple polygons", DCG 27, 2002, section 2: the combinatorial visibility from a
 point is constant in each cell).  This module shares no logic with the component method of
 :mod:`exactstreet.streets.street`; it uses only the exact kernel predicates and the polygon's point
-location, ray hits and vertex cones.  It is slow on purpose (O(n^5 log n)) and meant for tests
-(``street-check`` of docs/design.md section 3).
+location, ray hits and vertex cones.  It is slow on purpose (O(n^5 log n)): the cross-check
+of ``exactstreet check --method visibility`` and of claim ``street-check`` (docs/design.md
+section 3), not a test-only reference (those live in ``tests/reference/``, docs/testing.md).
 
 **What a boundary point sees.**  For a point ``x`` of the closed polygon and a direction ``d``
 into ``P`` at ``x``, the points of the ray ``x + lam d`` that ``x`` sees form a closed interval
