@@ -507,3 +507,16 @@ def test_the_alternatives_check_can_fail(tmp_path):
     assert len(bad) == 3, bad
     assert bad[0].startswith("tests/reference/a_ref.py")
     assert bad[1].startswith("d_reference") and "streets/street_reference.py" in bad[2]
+
+
+def test_the_architecture_page_names_every_module():
+    """docs/architecture.md lists every module of the package (one line each) and no other."""
+    import re
+
+    page = (PACKAGE.parent / "docs" / "architecture.md").read_text()
+    tree = page.split("## The tree")[1].split("\n## ")[0]
+    listed = set(re.findall(r"^- `([\w/]+\.py)` — ", tree, re.M))
+    listed |= {f"{m}.py" for m in re.findall(r"^\*\*`(\w+)\.py`\*\*", tree, re.M)}
+    actual = {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")}
+    assert not actual - listed, f"docs/architecture.md misses {sorted(actual - listed)}"
+    assert not listed - actual, f"docs/architecture.md names gone modules {sorted(listed - actual)}"
