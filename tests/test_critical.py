@@ -1,25 +1,6 @@
-"""Critical lines against a slow, obviously-correct reference built on the gap sensor.
-
-Reference (shares no code with :mod:`exactstreet.geometry.critical`):
-
-The reference is ``tests/reference/critical_lines_reference.py``:
-
-* **end / exit** of a ray: every boundary contact of the line (edge crossings, vertices; an edge
-  along the line gives its endpoints), the first positive one is ``end``; the exit is where the
-  first piece between contacts whose midpoint is outside begins (``tests/reference``).
-* **inflection rays**: for each reflex vertex ``r`` (exact orientation of its corner) and each
-  neighbour ``q``, the ray beyond ``r`` away from ``q``; at the midpoint of ``r`` and ``end`` the
-  sensor must see ``r`` as a gap (docs/design.md §2.3: on an inflection ray the gap still
-  exists, seen along its edge).
-* **bitangent complements**: for every ordered pair ``(u, w)`` of reflex vertices not joined by
-  an edge (an edge split by straight-angle vertices is one edge: the region, the sensor and so
-  the events are the same without those vertices, and the pair's complements are that edge's
-  inflection rays, listed once, as inflection rays; see ``docs/semantics.md`` section 4), the
-  ray beyond ``u`` away from ``w``, when it starts into the polygon; it is a
-  complement iff at the midpoint ``x`` of ``u`` and ``end`` the sensor sees ``u`` *and* ``w`` as
-  gaps on one ray (``x``, ``u``, ``w`` collinear: ``u`` tangent, ``w`` tangent, ``uw`` inside).
-  ``same-side`` iff their labels agree; ``degenerate`` iff a neighbour of ``u`` or ``w`` lies on
-  the line.
+"""Critical lines against a slow, obviously-correct reference built on the gap sensor:
+``tests/reference/critical_lines_reference.py`` (shares no code with
+:mod:`exactstreet.geometry.critical`; its docstring says how each kind of line is found).
 """
 
 import pytest

@@ -188,6 +188,32 @@ def _stage_record(cmd: MoveToward, stage: dict[str, Any] | None, funnels: int, t
     return {"funnel": stage["funnel"], "index": idx, "side": side}, funnels
 
 
+def _events_json(P: Any, world: Any, r: Any, i: int, inp: Any,
+                 target_segs: list[tuple[Any, Any]]) -> tuple[list[dict[str, Any]],
+                                                              list[tuple[Any, Any] | None]]:
+    """The events of move ``i`` (record ``r``) as certificate JSON, and the line each one lies
+    on: its critical line, or for a target event off a vertex the target segment through its
+    point (one of ``target_segs``), else none.  Every event is at the move's start or stop."""
+    events: list[dict[str, Any]] = []
+    lines: list[tuple[Any, Any] | None] = []
+    for e in r.events:
+        line = None
+        if e.line is not None:
+            line = (e.line.origin, e.line.exit.point)
+        elif e.kind in ("target-seen", "target-lost") and _vertex_of(P, e.point) is None:
+            line = _line_through(world, e.point, target_segs)
+        lines.append(line)
+        where = "stop" if _same_point(e.point, r.stop) else \
+            "start" if _same_point(e.point, r.start) else None
+        if where is None:
+            raise InputError(f"move {i + 1}: an event at neither end of the move", field="walk")
+        events.append({"kind": e.kind, "at": where,
+                       "vertices": [inp(v) for v in e.vertices],
+                       "line": None if line is None else
+                       [[_q(line[0][0]), _q(line[0][1])], [_q(line[1][0]), _q(line[1][1])]]})
+    return events, lines
+
+
 def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
     P = street.polygon
     inp = P.input_index
@@ -222,25 +248,8 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
                                            step.policy_before, i)
         else:
             stage = None
-        events = []
-        lines: list[tuple[Any, Any] | None] = []
-        for e in r.events:
-            line = None
-            if e.line is not None:
-                line = (e.line.origin, e.line.exit.point)
-            elif e.kind in ("target-seen", "target-lost") and _vertex_of(P, e.point) is None:
-                line = _line_through(world, e.point,
-                                     [(a, b) for kind, _, a, b in world.segs if kind == "target"])
-            lines.append(line)
-            where = "stop" if _same_point(e.point, r.stop) else \
-                "start" if _same_point(e.point, r.start) else None
-            if where is None:
-                raise InputError(f"move {i + 1}: an event at neither end of the move",
-                                 field="walk")
-            events.append({"kind": e.kind, "at": where,
-                           "vertices": [inp(v) for v in e.vertices],
-                           "line": None if line is None else
-                           [[_q(line[0][0]), _q(line[0][1])], [_q(line[1][0]), _q(line[1][1])]]})
+        events, lines = _events_json(P, world, r, i, inp, [
+            (a, b) for kind, _, a, b in world.segs if kind == "target"])
         node = _stop_node(P, r, lines, events, inp)
         if not node:
             if stage is None:
@@ -357,27 +366,9 @@ def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
             path: list[dict[str, Any]] = [{"at": "vertex", "vertex": inp(street.s)}]
             moves: list[dict[str, Any]] = []
             for i, (cmd, stage, r, on) in enumerate(steps):
-                events, lines = [], []
-                for e in r.events:
-                    line = None
-                    if e.line is not None:
-                        line = (e.line.origin, e.line.exit.point)
-                    elif e.kind in ("target-seen", "target-lost") and \
-                            _vertex_of(P, e.point) is None:
-                        line = _line_through(world, e.point, [
-                            (world.segs[j][2], world.segs[j][3]) for j in sorted(on)
-                            if world.segs[j][0] == "target"])
-                    lines.append(line)
-                    where = "stop" if _same_point(e.point, r.stop) else \
-                        "start" if _same_point(e.point, r.start) else None
-                    if where is None:
-                        raise InputError(f"move {i + 1}: an event at neither end of the move",
-                                         field="walk")
-                    events.append({"kind": e.kind, "at": where,
-                                   "vertices": [inp(v) for v in e.vertices],
-                                   "line": None if line is None else
-                                   [[_q(line[0][0]), _q(line[0][1])],
-                                    [_q(line[1][0]), _q(line[1][1])]]})
+                events, lines = _events_json(P, world, r, i, inp, [
+                    (world.segs[j][2], world.segs[j][3]) for j in sorted(on)
+                    if world.segs[j][0] == "target"])
                 is_stage = isinstance(cmd, MoveToward) and cmd.eps in funnel_of
                 node = _stop_node(P, r, lines, events, inp)
                 if not node:
