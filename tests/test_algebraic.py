@@ -17,7 +17,7 @@ from reference.sqrt_sum_sign_reference import sqrt_sum_sign_reference
 from reference.to_decimal_reference import to_decimal_reference
 
 from exactstreet.errors import UndecidedError
-from exactstreet.geometry.kernel import orientation as kernel_orientation
+from exactstreet.geometry.kernel import orientation
 from exactstreet.numbers import algebraic
 from exactstreet.numbers.algebraic import (
     Real,
@@ -28,7 +28,6 @@ from exactstreet.numbers.algebraic import (
     exact_sum,
     is_real,
     length_sum,
-    orientation,
     point_toward,
     pow2,
     root,
@@ -341,11 +340,6 @@ def test_crossing_parameter_from_an_algebraic_start(p, v, d, a, b):
     if lam is not None:
         z = (r[0] + lam * (v[0] - r[0]), r[1] + lam * (v[1] - r[1]))
         assert orientation(a, b, z) == 0
-
-
-@given(points, points, points)
-def test_orientation_agrees_with_the_kernel(a, b, c):
-    assert orientation(a, b, c) == int(kernel_orientation(a, b, c))
 
 
 @settings(max_examples=n_examples(40))

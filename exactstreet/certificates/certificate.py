@@ -37,7 +37,7 @@ from typing import Any
 from ..claims.walks import Decision, WalkParams
 from ..errors import InputError
 from ..files import strict_json_loads
-from ..numbers.algebraic.constructions import orientation
+from ..geometry.kernel import orientation
 from ..numbers.algebraic.real import enclosure, is_real, to_decimal
 from ..numbers.rational import Q, rational_to_str
 from ..robot.sensor import MoveToTarget, MoveToward

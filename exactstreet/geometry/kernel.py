@@ -1,4 +1,4 @@
-"""Exact planar predicates and constructions on rational points.
+"""Exact planar predicates and constructions on rational and algebraic points.
 
 Based on: the kernel/traits split of CGAL's Kernel_23 — algorithms reach geometry only through
 the named predicates (which return enums or bools and never construct) and constructions (which
@@ -6,7 +6,15 @@ return exact rationals) of this module.  Every function is exact on rational inp
 used, so degenerate configurations (collinear points, touching segments) are decided, not guessed.
 
 A point is a pair ``(x, y)`` of rationals (``Q`` of :mod:`exactstreet.numbers.rational`, or
-``int``).
+``int``), or of real algebraic numbers (:class:`~exactstreet.numbers.algebraic.Real`: a robot
+position after a metric step).
+
+The orientation predicate is the one home of that decision for both kinds of point, filtered as
+CGAL's filtered predicates are (docs/architecture.md, "The kernel"): on rational points a float
+evaluation certified by Lemma 1 of ``docs/filters.md`` (:func:`~exactstreet.geometry.floats.
+orientation_sign`) answers first and the exact determinant runs only where it cannot; on a point
+with a ``Real`` coordinate the determinant is built from the coordinates and its sign decided by
+:func:`exactstreet.numbers.algebraic.sign` (balls first, exact where they cannot tell).
 """
 
 from __future__ import annotations
@@ -14,7 +22,9 @@ from __future__ import annotations
 from enum import IntEnum
 from typing import Any
 
+from ..numbers.algebraic import is_real, sign
 from ..numbers.rational import Q
+from .floats import orientation_sign
 
 __all__ = [
     "exact_div",
@@ -100,7 +110,12 @@ def squared_distance(a: Point, b: Point, /) -> Any:
 
 
 def orientation(a: Point, b: Point, c: Point, /) -> Orientation:
-    """Exact orientation of the triple ``a, b, c``.
+    """Exact orientation of the triple ``a, b, c`` (rational or algebraic coordinates).
+
+    Rational points: the float filter of Lemma 1 (``docs/filters.md``) decides when its proven
+    bound certifies the sign, else the exact determinant.  A point with a ``Real`` coordinate:
+    the exact sign of the same determinant through the algebraic sign decision.  The answer is
+    an :class:`Orientation`, an ``IntEnum`` (``== 0``, ``> 0``, ``int(...)`` work as on a sign).
 
     Time: O(1).  Degenerate case: coinciding points are :attr:`Orientation.COLLINEAR`.
 
@@ -109,9 +124,18 @@ def orientation(a: Point, b: Point, c: Point, /) -> Orientation:
     >>> orientation((0, 0), (2, 2), (1, 1))
     <Orientation.COLLINEAR: 0>
     """
+    if is_real(a[0]) or is_real(a[1]) or is_real(b[0]) or is_real(b[1]) \
+            or is_real(c[0]) or is_real(c[1]):
+        return _ORIENTATIONS[sign(cross(a, b, c)) + 1]
+    s = orientation_sign(a[0], a[1], b[0], b[1], c[0], c[1])
+    if s:
+        return _ORIENTATIONS[s + 1]
     det = cross(a, b, c)
     return Orientation.COUNTERCLOCKWISE if det > 0 else (
         Orientation.CLOCKWISE if det < 0 else Orientation.COLLINEAR)
+
+
+_ORIENTATIONS = (Orientation.CLOCKWISE, Orientation.COLLINEAR, Orientation.COUNTERCLOCKWISE)
 
 
 def on_segment(p: Point, a: Point, b: Point, /) -> bool:

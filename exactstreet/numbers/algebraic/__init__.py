@@ -46,7 +46,6 @@ from .constructions import (
     distance,
     exact_sum,
     length_sum,
-    orientation,
     point_toward,
 )
 
@@ -131,7 +130,6 @@ __all__ = [
     "is_real",
     "length_sum",
     "norm_zero_bound",
-    "orientation",
     "param",
     "param_info",
     "parameters",

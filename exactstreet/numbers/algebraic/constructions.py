@@ -1,5 +1,14 @@
 """Geometry-facing constructions on exact points: sums, distances, a point at a distance along
-a direction, crossing parameters and the orientation of three points.
+a direction and crossing parameters.
+
+The orientation predicate is not here: :func:`exactstreet.geometry.kernel.orientation` is its
+one home, for rational and algebraic points alike (it decides a ``Real`` determinant through
+:func:`~.real.sign`).  These constructions stay in ``numbers/`` (issue 19 asked whether they
+should move to the kernel): they build new numbers from coordinates (a square root of a sum of
+squares, a quotient, a balanced sum) and decide nothing geometric, so they need only this
+package's ``sqrt``, ``sign`` and ``as_number``; their one production caller,
+:mod:`exactstreet.robot.world`, sits above both layers.  Moving them would only re-export them
+from ``geometry/`` (the tests import them from here) without removing a hop from a robot step.
 """
 
 from __future__ import annotations
@@ -14,7 +23,6 @@ __all__ = [
     "distance",
     "exact_sum",
     "length_sum",
-    "orientation",
     "point_toward",
 ]
 
@@ -138,19 +146,3 @@ def crossing_parameter(p: Any, v: Any, a: Any, b: Any, /) -> Any | None:
     if sign(den) == 0:
         return None
     return (ex * (ay - py) - ey * (ax - px)) / den
-
-
-def orientation(a: Any, b: Any, c: Any, /) -> int:
-    """Exact orientation of ``a, b, c`` for points with rational or Real coordinates: 1 if ``c``
-    lies left of the directed line ``a -> b``, -1 if right, 0 if collinear (or two coincide).
-
-    Plain ints, since this module sits below the kernel; the kernel wraps them in its
-    ``Orientation`` enum.  Time: O(1) constructions and one exact sign.
-
-    >>> orientation((0, 0), (1, 1), (sqrt(2), sqrt(2))), orientation((0, 0), (1, 0), (0, 1))
-    (0, 1)
-    """
-    ax, ay = _point(a, "a")
-    bx, by = _point(b, "b")
-    cx, cy = _point(c, "c")
-    return sign((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
