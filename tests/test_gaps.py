@@ -164,3 +164,70 @@ def test_collinear_flags_and_order(inst):
         if g.ray == h.ray:  # same angle: by distance
             assert (g.point[0] - p[0]) ** 2 + (g.point[1] - p[1]) ** 2 < (
                 (h.point[0] - p[0]) ** 2 + (h.point[1] - p[1]) ** 2)
+
+
+# -- input is parsed at the boundary, never in the walk loop (issue 19) -------------------------
+
+
+def _street(name="wide-funnel"):
+    import json
+
+    from exactstreet.numbers.rational import Q
+    from exactstreet.streets.examples import load
+    from exactstreet.streets.street import Street
+
+    d = json.loads(load(name))
+    P = Polygon.from_points([tuple(Q(c) for c in v) for v in d["vertices"]])
+    return Street.from_input(P, d["s"], d["t"])
+
+
+def _stop_walk():
+    from exactstreet.policies import FunnelStrategy
+    from exactstreet.robot.simulate import simulate
+
+    S = _street()
+    return S, simulate(S, FunnelStrategy("scan", randomized=True, seed=3))
+
+
+def test_walk_loop_parses_no_input(monkeypatch):
+    """A whole walk (readings, events, ground truth at every stop) with the input parsers made
+    to fail: the loop passes exact points to read_gaps / windows_at / visible_between /
+    ground_truth_at, and only the boundary (sense_gaps, is_visible, ...) parses."""
+    from exactstreet.geometry import visibility
+    from exactstreet.robot import gaps, groundtruth, world
+
+    def refuse(*args):
+        raise AssertionError(f"input parsed inside the walk loop: {args!r}")
+
+    S = _street()  # the street is built (parsed) before the patch
+    for mod in (visibility, gaps, groundtruth, world):
+        if hasattr(mod, "exact_point"):
+            monkeypatch.setattr(mod, "exact_point", refuse)
+    monkeypatch.setattr(visibility, "parse_rational", refuse)
+    from exactstreet.policies import FunnelStrategy
+    from exactstreet.robot.simulate import simulate
+
+    w = simulate(S, FunnelStrategy("scan", randomized=True, seed=3))
+    assert w.reached and len(w.steps) > 2
+
+
+def test_alternatives_read_gaps():
+    """The loop's entry points answer as the boundary's do, at every stop of a walk (Real
+    stops after metric steps included) and toward every vertex."""
+    from exactstreet.geometry.visibility import is_visible, visible_between, windows_at, windows_of
+    from exactstreet.numbers.algebraic import is_real
+    from exactstreet.robot.gaps import read_gaps
+    from exactstreet.robot.groundtruth import ground_truth, ground_truth_at
+
+    S, w = _stop_walk()
+    P, V = S.polygon, S.polygon.vertices
+    assert any(is_real(c) for p in w.path for c in p)
+    for q in w.path:
+        t = V[S.t]
+        a, b = read_gaps(P, q, target=t), sense_gaps(P, q, target=t)
+        assert (a.point, a.location, a.gaps, a.target_visible) == \
+            (b.point, b.location, b.gaps, b.target_visible)
+        assert windows_at(P, q) == windows_of(P, q)
+        assert ground_truth_at(S, q) == ground_truth(S, q)
+        for v in V:
+            assert visible_between(P, q, v) == is_visible(P, q, v)

@@ -55,9 +55,12 @@ __all__ = [
     "Side",
     "VisibilityRegion",
     "Window",
+    "canonical_point",
     "exact_point",
     "is_visible",
     "visibility_polygon",
+    "visible_between",
+    "windows_at",
     "windows_of",
 ]
 
@@ -141,26 +144,47 @@ class VisibilityRegion:
 # -- input ------------------------------------------------------------------------------------
 
 
-def _coordinate(x: Any, field: str) -> Any:
-    """One exact coordinate: an :class:`~exactstreet.numbers.algebraic.Real` is kept as it is (a
-    robot position after a metric step), anything else goes through
-    :func:`~exactstreet.numbers.rational.parse_rational` (so floats stay refused)."""
+def _canonical(x: Any) -> Any:
+    """One exact number in the kernel's form, with no parsing: a
+    :class:`~exactstreet.numbers.algebraic.Real` known to be rational becomes that rational (every
+    predicate on it then runs on plain rationals: the enclosure of a rational is the rational
+    itself), any other ``Real`` is kept (a robot position after a metric step), a rational
+    (``Q``, ``Fraction``, ``int``) becomes a ``Q``.  An exact rational computed by the program (an
+    event point, a midpoint) may exceed the input bound ``MAX_BITS``, which guards parsed input and
+    the float filters; no float filter ever sees a query point."""
     if is_real(x):
-        # a Real known to be rational (a leaf) is unwrapped: every predicate on it then runs
-        # on plain rationals (the enclosure of a rational is the rational itself)
         return enclosure(x, 0)[0] if x.is_rational() else x
-    if type(x) is Q or isinstance(x, Fraction):
-        # an exact rational computed by the program (an event point, a midpoint) may exceed
-        # the input bound MAX_BITS, which guards parsed input and the float filters; no float
-        # filter ever sees a query point
-        return Q(x.numerator, x.denominator)
+    return Q(x.numerator, x.denominator)
+
+
+def canonical_point(p: Point, /) -> Point:
+    """A point the program computed (rational or ``Real`` coordinates) in the kernel's form, with
+    no input parsing: what the walk loop passes to :func:`visible_between` and
+    :func:`windows_at`.  Parsing is :func:`exact_point`'s, at the boundary.
+
+    >>> canonical_point((Q(1, 2), 3))
+    (mpq(1,2), mpq(3,1))
+    """
+    return (_canonical(p[0]), _canonical(p[1]))
+
+
+def _coordinate(x: Any, field: str) -> Any:
+    """One coordinate of input: an exact number (``Real``, ``Q``, ``Fraction``) is put in the
+    kernel's form by :func:`_canonical`, anything else goes through
+    :func:`~exactstreet.numbers.rational.parse_rational` (so floats stay refused)."""
+    if is_real(x) or type(x) is Q or isinstance(x, Fraction):
+        return _canonical(x)
     return parse_rational(x, field)
 
 
 def exact_point(p: Any, name: str, /) -> Point:
-    """A point as the kernel takes it: two exact coordinates (rational, or
+    """A point of input as the kernel takes it: two exact coordinates (rational, or
     :class:`~exactstreet.numbers.algebraic.Real`); strings and integers are parsed exactly, floats
     and anything else refused with an :class:`~exactstreet.errors.InputError` naming ``name``.
+
+    The boundary: the public entry points (:func:`is_visible`, :func:`windows_of`,
+    :func:`visibility_polygon`, and above them ``robot.gaps.sense_gaps``) parse here once; the
+    walk loop passes exact points to :func:`visible_between` and :func:`windows_at` instead.
 
     >>> exact_point(("1/2", 3), "p")
     (mpq(1,2), mpq(3,1))
@@ -292,8 +316,19 @@ def is_visible(polygon: Polygon, p: Any, q: Any, /) -> bool:
     >>> is_visible(P, (0, 2), (4, 2))  # grazes the reflex vertex (2, 2), runs along an edge
     True
     """
-    p = exact_point(p, "p")
-    q = exact_point(q, "q")
+    return visible_between(polygon, exact_point(p, "p"), exact_point(q, "q"))
+
+
+def visible_between(polygon: Polygon, p: Point, q: Point, /) -> bool:
+    """:func:`is_visible` for points the program computed (no input parsing: they are put in
+    the kernel's form by :func:`canonical_point`); what the walk loop calls.
+
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> visible_between(P, (Q(1), Q(3)), (Q(3), Q(1)))
+    True
+    """
+    p = canonical_point(p)
+    q = canonical_point(q)
     _, feat = _locate(polygon, p, "p")
     _locate(polygon, q, "q")
     if p == q:
@@ -878,7 +913,18 @@ def windows_of(polygon: Polygon, q: Any, /) -> tuple[Point, Location, tuple[Wind
     >>> loc.name, [(w.vertex, w.side.name) for w in ws]
     ('INTERIOR', [(3, 'RIGHT')])
     """
-    qp = exact_point(q, "q")
+    return windows_at(polygon, exact_point(q, "q"))
+
+
+def windows_at(polygon: Polygon, q: Point, /) -> tuple[Point, Location, tuple[Window, ...]]:
+    """:func:`windows_of` for a point the program computed (no input parsing, only
+    :func:`canonical_point`); what the walk loop's gap sensor calls.
+
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> [(w.vertex, w.side.name) for w in windows_at(P, (Q(3), Q(1)))[2]]
+    [(3, 'RIGHT')]
+    """
+    qp = canonical_point(q)
     hit = _recall(polygon, qp)
     if hit is not None:
         location, rays = hit

@@ -20,7 +20,7 @@ from typing import Any, ClassVar
 from ..geometry.critical import CriticalLine
 from ..geometry.kernel import Point
 from ..geometry.polygon import Polygon
-from ..geometry.visibility import is_visible
+from ..geometry.visibility import visible_between
 from ..numbers.algebraic.real import sign
 from ..numbers.scalar import ScalarPoint
 from ..streets.street import Street
@@ -139,7 +139,7 @@ class EventClassifier:
     # -- exact tests and the lines' pairs -------------------------------------------------------
 
     def hidden_at(self, q: Point, b: int) -> bool:
-        return not is_visible(self.P, q, self.P.vertices[b])
+        return not visible_between(self.P, q, self.P.vertices[b])
 
     def held(self, q: Point, gaps: dict[int, Any], a: int, b: int) -> bool:
         """Whether the pocket of gap ``a`` at ``q`` (a sample of a piece) holds vertex ``b``:

@@ -42,9 +42,9 @@ from typing import Any
 
 from ..geometry.kernel import Point
 from ..geometry.polygon import Location, Polygon
-from ..geometry.visibility import Side, is_visible, windows_of
+from ..geometry.visibility import Side, exact_point, is_visible, visible_between, windows_at
 
-__all__ = ["Gap", "GapLabel", "GapReading", "sense_gaps", "target_visible"]
+__all__ = ["Gap", "GapLabel", "GapReading", "read_gaps", "sense_gaps", "target_visible"]
 
 
 class GapLabel(StrEnum):
@@ -111,7 +111,22 @@ def sense_gaps(polygon: Polygon, p: Any, /, *, target: Any = None) -> GapReading
     >>> [g.label.value for g in sense_gaps(P, (0, 2)).gaps]  # on the inflection ray of (2, 2)
     ['L']
     """
-    q, location, windows = windows_of(polygon, p)
+    # the boundary: input is parsed here, once; the walk loop calls read_gaps with exact points
+    q = exact_point(p, "q")
+    return read_gaps(polygon, q, target=None if target is None else exact_point(target, "q"))
+
+
+def read_gaps(polygon: Polygon, q: Point, /, *, target: Point | None = None) -> GapReading:
+    """:func:`sense_gaps` at a point the program computed (the robot's position: rational or
+    ``Real`` coordinates) and an exact target: no input parsing.  What ``World`` reads at every
+    stop of the walk loop.
+
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> R = read_gaps(P, P.vertices[1], target=P.vertices[4])  # from (4, 0), t = (2, 4)
+    >>> R.labels(), R.target_visible
+    ('R', False)
+    """
+    q, location, windows = windows_at(polygon, q)
     gaps: list[Gap] = []
     ray_of: list[Any] = []
     for w in windows:
@@ -127,7 +142,7 @@ def sense_gaps(polygon: Polygon, p: Any, /, *, target: Any = None) -> GapReading
     for g in gaps:
         counts[g.ray] = counts.get(g.ray, 0) + 1
     gaps = [Gap(g.vertex, g.point, g.label, g.window, g.ray, counts[g.ray] > 1) for g in gaps]
-    seen = None if target is None else is_visible(polygon, q, target)
+    seen = None if target is None else visible_between(polygon, q, target)
     return GapReading(q, location, location == Location.INTERIOR, tuple(gaps), seen)
 
 

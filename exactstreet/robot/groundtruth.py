@@ -39,15 +39,17 @@ from typing import Any, NamedTuple
 
 from ..geometry.polygon import Polygon
 from ..geometry.rayshoot import ray_hits_iter
+from ..geometry.visibility import exact_point
 from ..numbers.rational import Q
 from ..streets.street import Street
-from .gaps import Gap, GapLabel, GapReading, sense_gaps
+from .gaps import Gap, GapLabel, GapReading, read_gaps
 
 __all__ = [
     "GroundTruth",
     "PocketedGap",
     "SeenPiece",
     "ground_truth",
+    "ground_truth_at",
     "is_seen",
     "pocket_of",
     "pocket_region",
@@ -160,9 +162,23 @@ def ground_truth(street: Street, p: Any, /) -> GroundTruth:
     >>> G.target_visible, G.pockets[G.target_gap].gap.vertex, G.v_r, G.v_l
     (False, 3, 0, None)
     """
+    # the boundary: ``p`` is parsed here, once; the walk loop calls ground_truth_at
+    return ground_truth_at(street, exact_point(p, "q"))
+
+
+def ground_truth_at(street: Street, q: Any, /) -> GroundTruth:
+    """:func:`ground_truth` at a point the program computed (the robot's position or a stop:
+    rational or ``Real`` coordinates): no input parsing.  What ``World.truth`` asks at every
+    stop of the walk loop.
+
+    >>> from exactstreet.geometry.polygon import Polygon
+    >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> ground_truth_at(Street(P, 1, 4), P.vertices[1]).target_visible
+    False
+    """
     polygon, n = street.polygon, street.n
     t = polygon.vertices[street.t]
-    reading = sense_gaps(polygon, p, target=t)
+    reading = read_gaps(polygon, q, target=t)
     pockets = tuple(pocket_of(polygon, reading.point, g) for g in reading.gaps)
     seen = bool(reading.target_visible)
     target_gap = None
@@ -506,6 +522,7 @@ def unseen_point(polygon: Polygon, region: Sequence[Any], pieces: Sequence[SeenP
     ``cache`` (a walk's dict, see :func:`swept_pieces`) keeps the segments' double boxes.
 
     >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
+    >>> from exactstreet.robot.gaps import sense_gaps
     >>> x = (Q(3), Q(1))  # in the lower arm; the gap at (2, 2) hides part of the upper arm
     >>> region = pocket_region(P, pocket_of(P, x, sense_gaps(P, x).gaps[0]))
     >>> unseen_point(P, region, swept_pieces(P, [x]))

@@ -48,9 +48,9 @@ from ..numbers.rational import Q
 from ..numbers.scalar import Scalar, ScalarPoint
 from ..streets.street import Street
 from .classify import EventClassifier, WorldEvent, lines_through, on_segment, vertex_at
-from .gaps import GapLabel, GapReading, sense_gaps
+from .gaps import GapLabel, GapReading, read_gaps
 from .gnt import GapNavigationTree
-from .groundtruth import ground_truth
+from .groundtruth import ground_truth_at
 from .nextevent import ends_at_vertex, group_candidates
 from .sensor import (
     Command,
@@ -201,10 +201,10 @@ class World:
 
     def _read(self, p: ScalarPoint) -> GapReading:
         P = self.street.polygon
-        return sense_gaps(P, p, target=P.vertices[self.street.t])
+        return read_gaps(P, p, target=P.vertices[self.street.t])
 
     def truth(self, at: ScalarPoint | None = None) -> StopTruth:
-        G = ground_truth(self.street, self.position if at is None else at)
+        G = ground_truth_at(self.street, self.position if at is None else at)
         def vertex(i: int | None) -> int | None:
             return None if i is None else G.pockets[i].gap.vertex
         g_l, g_r, known = self._most_advanced_non_primitive(G)
