@@ -3,7 +3,8 @@ certified signs, and each polygon's cached float arrays.
 
 Based on: docs/design.md section 4 and ``docs/filters.md`` (the proofs of the bounds; a summary
 is in :mod:`exactstreet.geometry.filters`).  Every filtered predicate of this package
-(:mod:`~exactstreet.geometry.simplicity_filtered`, :mod:`~exactstreet.geometry.filters`,
+(:func:`exactstreet.geometry.kernel.orientation`,
+:mod:`~exactstreet.geometry.simplicity_filtered`, :mod:`~exactstreet.geometry.filters`,
 :mod:`~exactstreet.geometry.rayshoot`, :mod:`~exactstreet.geometry.triangulation`,
 :mod:`~exactstreet.geometry.visibility`) trusts a float sign only through these bounds.
 """
