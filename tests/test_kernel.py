@@ -12,7 +12,6 @@ from reference.orientation_reference import (
     orientation_reference,
 )
 
-from exactstreet.geometry.floats import orientation_filter, orientation_sign, to_float
 from exactstreet.geometry.kernel import (
     Orientation,
     SegmentsRelation,
@@ -197,7 +196,6 @@ def test_alternatives_orientation_near_degenerate(tri, perm):
 def test_alternatives_orientation_out_of_range(a, b, x, k):
     c = [(x, b[1]), (b[0], x), (x, x)][k % 3]
     tri = [(a, b, c), (c, a, b), (b, c, a)][k // 2 % 3]
-    assert orientation_sign(*(v for p in tri for v in p)) == 0  # the filter stays out
     assert orientation(*tri) == orientation_rational_reference(*tri)
 
 
@@ -231,15 +229,4 @@ def test_orientation_at_walk_stops_meets_reals():
     assert any(is_real(x) for _, path in walk_stops() for p in path for x in p)
 
 
-@given(near_line)
-def test_scalar_filter_is_the_vectorised_one(tri):
-    """orientation_sign evaluates Lemma 1 exactly as orientation_filter does."""
-    fx = [to_float(v) for p in tri for v in p]
-    assert orientation_sign(*(v for p in tri for v in p)) == int(orientation_filter(*fx)[0])
 
-
-def test_filter_decides_generic_and_leaves_degenerate():
-    assert orientation_sign(0, 0, 1, 0, 0, 1) == 1
-    assert orientation_sign(Q(1, 3), 0, 0, Q(1, 3), 0, 0) == 1  # a non-dyadic generic triple
-    assert orientation_sign(0, 0, Q(1, 3), Q(1, 3), Q(2, 3), Q(2, 3)) == 0  # collinear: exact
-    assert orientation_sign(0, 0, 1, 1, 2, 2 + Fraction(1, 2**60)) == 0  # below the bound

@@ -23,7 +23,6 @@ __all__ = [
     "FilterStats",
     "STATS",
     "orientation_filter",
-    "orientation_sign",
 ]
 
 #: ``64 u`` with ``u = 2**-53``: the orientation filter's bound is ``ORIENT_FACTOR * M**2``.
@@ -119,38 +118,6 @@ def orientation_filter(ax: Any, ay: Any, bx: Any, by: Any, cx: Any, cy: Any) -> 
     return certified_sign(det, (m * m) * ORIENT_FACTOR)
 
 
-def orientation_sign(ax: Any, ay: Any, bx: Any, by: Any, cx: Any, cy: Any) -> int:
-    """The certified sign of one rational orientation determinant, or ``0`` (not certified).
-
-    The scalar twin of :func:`orientation_filter` (Lemma 1 of ``docs/filters.md``): the same
-    correctly rounded conversion, the same range (R) (outside it, or when a nonzero rational
-    rounds to 0.0, the answer is ``0``), the same evaluation order and the same bound
-    ``fl(M~ * M~) * 2**-47``, in Python floats (IEEE binary64, one rounding per operation, no
-    fused multiply-add), so the two agree on every input.  ``0`` is also the answer for a zero
-    determinant: the filter never claims collinearity.  The kernel's ``orientation`` calls it
-    before the exact determinant.
-
-    >>> orientation_sign(0, 0, 1, 0, 0, 1), orientation_sign(0, 0, 1, 1, 2, 2)
-    (1, 0)
-    """
-    try:
-        fs = (to_float(ax), to_float(ay), to_float(bx), to_float(by), to_float(cx), to_float(cy))
-    except OverflowError:
-        return 0
-    m = 0.0
-    for f, q in zip(fs, (ax, ay, bx, by, cx, cy), strict=True):
-        a = abs(f)
-        if a == 0.0:
-            if q != 0:
-                return 0  # underflowed: outside range (R)
-        elif not _LOW <= a <= _HIGH:
-            return 0
-        elif a > m:
-            m = a
-    fax, fay, fbx, fby, fcx, fcy = fs
-    det = (fbx - fax) * (fcy - fay) - (fby - fay) * (fcx - fax)
-    bound = (m * m) * ORIENT_FACTOR
-    return 1 if det > bound else (-1 if det < -bound else 0)
 
 
 def certified_sign(value: np.ndarray, bound: np.ndarray | float) -> np.ndarray:

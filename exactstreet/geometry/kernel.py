@@ -9,12 +9,12 @@ A point is a pair ``(x, y)`` of rationals (``Q`` of :mod:`exactstreet.numbers.ra
 ``int``), or of real algebraic numbers (:class:`~exactstreet.numbers.algebraic.Real`: a robot
 position after a metric step).
 
-The orientation predicate is the one home of that decision for both kinds of point, filtered as
-CGAL's filtered predicates are (docs/architecture.md, "The kernel"): on rational points a float
-evaluation certified by Lemma 1 of ``docs/filters.md`` (:func:`~exactstreet.geometry.floats.
-orientation_sign`) answers first and the exact determinant runs only where it cannot; on a point
-with a ``Real`` coordinate the determinant is built from the coordinates and its sign decided by
-:func:`exactstreet.numbers.algebraic.sign` (balls first, exact where they cannot tell).
+The orientation predicate is the one home of that decision for both kinds of point
+(docs/architecture.md, "The kernel"): on rational points the exact determinant (gmpy2 makes it
+cheaper than a per-call float filter; the proven float filters of ``docs/filters.md`` run in the
+numpy batch paths); on a point with a ``Real`` coordinate the determinant is built from the
+coordinates and its sign decided by :func:`exactstreet.numbers.algebraic.sign`, whose ball
+arithmetic is the filter (balls first, exact where they cannot tell).
 """
 
 from __future__ import annotations
@@ -24,7 +24,6 @@ from typing import Any
 
 from ..numbers.algebraic import is_real, sign
 from ..numbers.rational import Q
-from .floats import orientation_sign
 
 __all__ = [
     "exact_div",
@@ -112,8 +111,8 @@ def squared_distance(a: Point, b: Point, /) -> Any:
 def orientation(a: Point, b: Point, c: Point, /) -> Orientation:
     """Exact orientation of the triple ``a, b, c`` (rational or algebraic coordinates).
 
-    Rational points: the float filter of Lemma 1 (``docs/filters.md``) decides when its proven
-    bound certifies the sign, else the exact determinant.  A point with a ``Real`` coordinate:
+    Rational points: the exact determinant (a per-call float filter costs more than it saves
+    here, see the comment below).  A point with a ``Real`` coordinate:
     the exact sign of the same determinant through the algebraic sign decision.  The answer is
     an :class:`Orientation`, an ``IntEnum`` (``== 0``, ``> 0``, ``int(...)`` work as on a sign).
 
@@ -127,9 +126,11 @@ def orientation(a: Point, b: Point, c: Point, /) -> Orientation:
     if is_real(a[0]) or is_real(a[1]) or is_real(b[0]) or is_real(b[1]) \
             or is_real(c[0]) or is_real(c[1]):
         return _ORIENTATIONS[sign(cross(a, b, c)) + 1]
-    s = orientation_sign(a[0], a[1], b[0], b[1], c[0], c[1])
-    if s:
-        return _ORIENTATIONS[s + 1]
+    # rationals: the exact determinant itself.  A per-call float filter (Lemma 1 of
+    # docs/filters.md, as CGAL's filtered predicates have) was measured here at 4x the cost of
+    # the gmpy2 determinant on small rationals (6 vs 1.5 us; break-even near 64-bit
+    # coordinates): the filters pay in the numpy batch paths, not per triple in Python
+    # (docs/architecture.md, "The kernel")
     det = cross(a, b, c)
     return Orientation.COUNTERCLOCKWISE if det > 0 else (
         Orientation.CLOCKWISE if det < 0 else Orientation.COLLINEAR)
