@@ -188,3 +188,64 @@ def test_a_ratio_decided_only_at_the_last_precision(bound_4096):
     # equal to c_hi is undecided too, not "above")
     with pytest.raises(checker.CheckUndecided):
         checker.compare_randomized_bound(c_hi, "the ratio")
+
+
+# -- the walk parameters (check_params) ------------------------------------------------------------
+
+@pytest.mark.parametrize("change, step", [
+    # a message dropped (mutants 3, 38, 114, 129) or the tested type loosened (65: unit True or
+    # a list would reach parse_rational, which words it otherwise)
+    (["x"], "claims[0].params: expected an object"),
+    ({"first": "up"}, "claims[0].params.first: expected one of left, right, got 'up'"),
+    ({"seed": [3]}, "claims[0].params.seed: expected an integer, a string or null"),
+    ({"max_moves": 0}, "claims[0].params.max_moves: expected a positive integer"),
+    ({"unit": True}, "claims[0].params.unit: expected an exact rational"),
+    ({"unit": [1]}, "claims[0].params.unit: expected an exact rational"),
+    # parse_rational names the parameter (94: where=None)
+    ({"eps": "abc"}, "claims[0].params.eps: not an exact rational: 'abc'"),
+    # the claim's fixed parameter, named in both places (28, 29, 30)
+    ({"strategy": "randomized"}, "claims[0].params.strategy: det-ratio-9 is about the "
+                                 "deterministic strategy, the certificate says 'randomized'"),
+])
+def test_bad_params_are_named_exactly(tfunnel, change, step):
+    c = copy.deepcopy(tfunnel)
+    if isinstance(change, dict):
+        c["claims"][0]["params"].update(change)
+    else:
+        c["claims"][0]["params"] = change
+    _fails(c, step)
+
+
+def test_identify_claims_fix_the_reading():
+    # identify-<r> is about the reading r (mutants 15: no fixed reading, 16: the prefix not
+    # removed): the committed identify-scan certificate is valid, and says 'oracle' is refused
+    c = _load("identify-scan-staircase")
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.params[0]["reading"].startswith("consistency only: identify-scan is about the scan "
+                                             "reading (checked); ")
+    c["claims"][0]["params"]["reading"] = "oracle"
+    _fails(c, "claims[0].params.reading: identify-scan is about the scan reading, the "
+              "certificate says 'oracle'")
+
+
+def test_max_moves_defaults_to_200_and_may_be_1(tfunnel):
+    # the pipeline's default of 200 moves (122: 201), and 1 is a positive integer (126, 127)
+    c = copy.deepcopy(tfunnel)
+    del c["claims"][0]["params"]["max_moves"]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.params[0]["max_moves"] == "re-derived: the walk has 3 <= 200 moves"
+    base = {"strategy": "deterministic", "reading": "oracle", "arrival": "rules"}
+    assert checker.check_params("terminates", dict(base, max_moves=1), "p").max_moves == 1
+    c["claims"][0]["params"]["max_moves"] = 1
+    _fails(c, "claims[0].walk.moves: 3 moves, but params.max_moves is 1")
+
+
+@pytest.mark.parametrize("arrival", ["rules", "restart", None])
+def test_check_params_returns_the_arrival_rule(arrival):
+    # check() overwrites Params.arrival with check_arrival_param's answer, so through check()
+    # mutants 132, 133 and 146 (arrival read as None) are masked; the function's own result
+    # must still carry the rule it validated
+    p = {"strategy": "deterministic", "reading": "oracle", "arrival": arrival}
+    assert checker.check_params("terminates", p, "p").arrival == arrival
