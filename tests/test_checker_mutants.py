@@ -249,3 +249,105 @@ def test_check_params_returns_the_arrival_rule(arrival):
     # must still carry the rule it validated
     p = {"strategy": "deterministic", "reading": "oracle", "arrival": arrival}
     assert checker.check_params("terminates", p, "p").arrival == arrival
+
+
+# -- what a verdict rests on (param_report) --------------------------------------------------------
+
+_SENSOR = ("the checker has no gap sensor: the robot's g_l, g_r under this reading are taken from "
+           "the certificate")
+_AT_S = " (at s they are checked against the stated extremes)"
+_NO_STAGE = "not used: the walk has no funnel stage"
+_HOW = "re-derived: every metric step is a_i u m_k, derived by the checker"
+_STAGED = {"moves": [{"stage": {"funnel": 0}}, {"stage": None}]}
+
+
+def _report(claim, expect=False, data=_STAGED, **kw):
+    return checker.param_report(claim, _params(**kw), data, expect)
+
+
+def test_param_report_of_a_deterministic_staged_walk_in_full():
+    assert _report("det-ratio-9") == {
+        "verdict": "re-derived: from the rebuilt walk and the stated stop facts",
+        "strategy": "re-derived: det-ratio-9 is about the deterministic strategy",
+        "eps": "not used: the deterministic strategy does not draw",
+        "seed": "not used: the deterministic strategy does not draw",
+        "first": "re-derived: odd stages head for the right",
+        "unit": _HOW,
+        "max_moves": "re-derived: the walk has 2 <= 200 moves",
+        "reading": "consistency only: " + _SENSOR + _AT_S,
+        "arrival": ("re-derived: at every stop where a funnel stage reaches its gap's vertex, "
+                    "whether the next move resumes the stage follows from the checker's own "
+                    "labels of the gaps there (rules 1-3; a stop whose labels it cannot decide "
+                    "is left unchecked)"),
+        "s": "re-derived: the path and the shortest path start at s",
+        "t": "re-derived: a reached walk ends at t; the shortest path ends at t",
+        "decisions": ("consistency only: when funnels start and end, which gaps the robot holds, "
+                      "and that the listed events are all the events along the path, are taken "
+                      "from the certificate (its stage records are checked against the "
+                      "strategy's rules)"),
+    }
+
+
+_UNSTAGED = {"moves": [{}, {"stage": None}]}  # a move without a stage key is no stage either
+
+
+@pytest.mark.parametrize("claim, kw, data, want", [
+    # a claim that fixes nothing (mutant 55), a walk without stages (15, 17, 30), no moves at
+    # all (19, 21, 53), a reading other than the oracle (63, 65, 67), the restart rule (71)
+    ("terminates", dict(reading="scan", arrival="restart"), {},
+     {"strategy": "re-derived: step factor m_k = 1 in every funnel", "first": _NO_STAGE,
+      "unit": _NO_STAGE, "max_moves": "re-derived: the walk has 0 <= 200 moves",
+      "reading": "consistency only: " + _SENSOR,
+      "arrival": ("re-derived: no move after a reached gap vertex resumes its stage (the restart "
+                  "variant)")}),
+    ("terminates", {}, _UNSTAGED, {"first": _NO_STAGE, "unit": _NO_STAGE}),
+    # eps given (32, 35, 37, 38, 52); no arrival rule (74)
+    ("terminates", dict(strategy="randomized", eps=Fraction(1, 2), first="left", arrival=None),
+     _STAGED,
+     {"strategy": "re-derived: step factor m_k = 2^eps in every funnel",
+      "eps": "re-derived: m_k = 2^1/2", "first": "re-derived: odd stages head for the left",
+      "seed": "not used: eps is given", "unit": _HOW,
+      "arrival": "not used: the claim does not walk"}),
+    ("terminates", dict(strategy="randomized", eps=Fraction(1, 2)), _UNSTAGED,
+     {"eps": _NO_STAGE, "first": _NO_STAGE, "unit": _NO_STAGE}),
+    # seeded (40, 43-47)
+    ("terminates", dict(strategy="randomized"), _STAGED,
+     {"strategy": "re-derived: every funnel draws (m_k, X_k) from the seed",
+      "seed": "re-derived: the checker replays the draws of random.Random(0)",
+      "eps": "not used: the seed draws the step factors",
+      "first": "not used: the seed's coin X_k names the side"}),
+    ("terminates", dict(strategy="randomized", seed=3), _STAGED,
+     {"seed": "re-derived: the checker replays the draws of random.Random(3)"}),
+    ("terminates", dict(strategy="randomized", seed="3"), _STAGED,
+     {"seed": "re-derived: the checker replays the draws of random.Random('3')"}),
+    ("terminates", dict(strategy="randomized", seed=3), _UNSTAGED, {"seed": _NO_STAGE}),
+    # the claims that fix the reading (2, 3, 5, 61, 62)
+    ("identify-scan", dict(reading="scan"), _STAGED,
+     {"reading": "consistency only: identify-scan is about the scan reading (checked); "
+                 + _SENSOR}),
+    ("update-rules", {}, _STAGED,
+     {"reading": "consistency only: update-rules is about the oracle reading (checked); "
+                 + _SENSOR + _AT_S}),
+    ("rand-ratio-5.33-draw", dict(strategy="randomized", seed=3), _STAGED,
+     {"strategy": "re-derived: rand-ratio-5.33-draw is about the randomized strategy"}),
+])
+def test_param_report_per_parameter(claim, kw, data, want):
+    got = _report(claim, data=data, **kw)
+    assert {k: got[k] for k in want} == want
+
+
+def test_param_report_of_the_certified_expectation():
+    # expect: E[R] over every draw (7, 9, 10, 11), the oracle's check at s is a walk's (66, 68)
+    got = _report("rand-ratio-5.33", expect=True, data={}, strategy="randomized")
+    assert {k: got[k] for k in ("verdict", "strategy", "unit", "eps", "first", "seed",
+                                "max_moves", "reading")} == {
+        "verdict": "re-derived: E[R] enclosed over the checked boxes of every draw",
+        "strategy": "re-derived: rand-ratio-5.33 is about the randomized strategy",
+        "unit": ("re-derived: every metric step of every box's walk is a_i u m_k, derived by "
+                 "the checker"),
+        "eps": "not used: E[R] is over all draws (coins and step factors: the boxes)",
+        "first": "not used: E[R] is over all draws (coins and step factors: the boxes)",
+        "seed": "not used: E[R] is over all draws (coins and step factors: the boxes)",
+        "max_moves": "not used: every box's walk is checked to reach t, in any number of moves",
+        "reading": "consistency only: " + _SENSOR,
+    }
