@@ -351,3 +351,23 @@ def test_param_report_of_the_certified_expectation():
         "max_moves": "not used: every box's walk is checked to reach t, in any number of moves",
         "reading": "consistency only: " + _SENSOR,
     }
+
+
+# -- the arrival rule at a reached vertex (arrival_checks) -----------------------------------------
+
+@pytest.mark.parametrize("name, stated, step", [
+    # the first reached stop is move 2 of 16 (47): every move up to the last but one is looked
+    # at (mutants 2, 3), a move that is no reached stop is skipped, not the end (10, 19, 28),
+    # and the failing move is the next one (21, 22)
+    ("det-ratio-9-additive-staircase-rules", "restart",
+     "claims[0].walk.moves[3]: arrival=restart starts a new funnel at the reached vertex 2, but "
+     "this move resumes the stage"),
+    ("det-ratio-9-additive-staircase-restart", "rules",
+     "claims[0].walk.moves[3]: arrival=rules: at the reached vertex 2 every gap split off it has "
+     "its label R (rule 1), so the stage goes on, but this move starts a new one"),
+])
+def test_the_other_arrival_rule_fails_at_the_first_reached_vertex(name, stated, step):
+    c = _load(name)
+    assert checker.check(c).valid
+    c["claims"][0]["params"]["arrival"] = stated
+    _fails(c, step)
