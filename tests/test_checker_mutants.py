@@ -371,3 +371,55 @@ def test_the_other_arrival_rule_fails_at_the_first_reached_vertex(name, stated, 
     assert checker.check(c).valid
     c["claims"][0]["params"]["arrival"] = stated
     _fails(c, step)
+
+
+@pytest.mark.parametrize("n, step", [
+    # 512 funnels (0..511) pass the funnel limit and fail later; the 513th is refused there,
+    # named exactly (_walk_stages 50: `k > MAX_STAGE`, 51-55: the step or message changed)
+    (512, "claims[0].walk.moves[0].reason: a move that stops at a metric step is a 'length' "
+          "stop, and a 'length' stop is no crossing; stated None at a 'step' stop"),
+    (513, "claims[0].walk.moves[512].stage.funnel: funnels are 0..511, got 512"),
+])
+def test_at_most_512_funnels(tfunnel, n, step):
+    assert checker.walk.MAX_STAGE == 512
+    c = copy.deepcopy(tfunnel)
+    c["claims"][0]["params"]["max_moves"] = 1000
+    _walk(c)["moves"] = [{"stage": {"funnel": k, "index": 1, "side": "right", "resume": False}}
+                         for k in range(n)]
+    _fails(c, step)
+
+
+def _set(key, value, k=None):
+    def change(e):
+        obj = e["walk"] if k is None else e["walk"]["moves"][k]
+        if value is None:
+            del obj[key]
+        else:
+            obj[key] = value
+    return change
+
+
+@pytest.mark.parametrize("change, step", [
+    # a path shorter than the moves (_walk_stages 83, 86, 88, 91: path[mi + 1] read past its end)
+    (lambda e: e["walk"].update(path=e["walk"]["path"][:3]),
+     "claims[0].walk.moves: 3 moves for 2 path segments"),
+    # the last move's stop is a metric step (87: the last node not looked at)
+    (lambda e: e["walk"]["path"][3].update(at="step"),
+     "claims[0].walk.moves[2].reason: a move that stops at a metric step is a 'length' stop, and "
+     "a 'length' stop is no crossing; stated 'reached' at a 'step' stop"),
+    # the stage move's stated gaps and target, named exactly (112, 118, 131)
+    (_set("g_before", None, 0), "claims[0].walk.moves[0]: missing field 'g_before'"),
+    (_set("g_before", [1], 0), "claims[0].walk.moves[0].g_before: expected [g_l, g_r]"),
+    (_set("toward", None, 0), "claims[0].walk.moves[0]: missing field 'toward'"),
+    # the ratio's stated enclosure and figure (walk_verdict 245, 246, 253, 260)
+    (_set("ratio", None), "claims[0].walk: missing field 'ratio'"),
+    (_set("ratio", ["1", "2"]), "claims[0].walk.ratio: the recomputed ratio is not in the stated "
+                                "enclosure"),
+    (lambda e: e["verdict"]["figures"].update(ratio="99.0"),
+     "claims[0].walk.verdict.figures.ratio: the stated ratio 99.0 disagrees with the recomputed "
+     "value"),
+])
+def test_tampered_walk_facts_are_named_exactly(tfunnel, change, step):
+    c = copy.deepcopy(tfunnel)
+    change(c["claims"][0])
+    _fails(c, step)
