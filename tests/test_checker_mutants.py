@@ -1,5 +1,6 @@
-"""Tests that kill the mutants of the checker (exactstreet/checker/; one checker.py when mutmut
-ran) that the other checker tests let survive (docs/certificates.md, "Mutation testing").
+"""Tests that kill the mutants of the checker (exactstreet/checker/; one checker.py in mutmut's
+first run, the package in its second) that the other checker tests let survive
+(docs/certificates.md, "Mutation testing").
 
 Each test names the mutant class it kills.  They tamper committed certificates
 (proofs/certificates) or call one checker function, and assert the exact failing step or value,
