@@ -1,5 +1,6 @@
-"""Tests that kill the mutants of the checker (exactstreet/checker/; one checker.py when mutmut
-ran) that the other checker tests let survive (docs/certificates.md, "Mutation testing").
+"""Tests that kill the mutants of the checker (exactstreet/checker/; one checker.py in mutmut's
+first run, the package in its second) that the other checker tests let survive
+(docs/certificates.md, "Mutation testing").
 
 Each test names the mutant class it kills.  They tamper committed certificates
 (proofs/certificates) or call one checker function, and assert the exact failing step or value,
@@ -188,3 +189,253 @@ def test_a_ratio_decided_only_at_the_last_precision(bound_4096):
     # equal to c_hi is undecided too, not "above")
     with pytest.raises(checker.CheckUndecided):
         checker.compare_randomized_bound(c_hi, "the ratio")
+
+
+# -- the walk parameters (check_params) ------------------------------------------------------------
+
+@pytest.mark.parametrize("change, step", [
+    # a message dropped (mutants 3, 38, 114, 129) or the tested type loosened (65: unit True or
+    # a list would reach parse_rational, which words it otherwise)
+    (["x"], "claims[0].params: expected an object"),
+    ({"first": "up"}, "claims[0].params.first: expected one of left, right, got 'up'"),
+    ({"seed": [3]}, "claims[0].params.seed: expected an integer, a string or null"),
+    ({"max_moves": 0}, "claims[0].params.max_moves: expected a positive integer"),
+    ({"unit": True}, "claims[0].params.unit: expected an exact rational"),
+    ({"unit": [1]}, "claims[0].params.unit: expected an exact rational"),
+    # parse_rational names the parameter (94: where=None)
+    ({"eps": "abc"}, "claims[0].params.eps: not an exact rational: 'abc'"),
+    # the claim's fixed parameter, named in both places (28, 29, 30)
+    ({"strategy": "randomized"}, "claims[0].params.strategy: det-ratio-9 is about the "
+                                 "deterministic strategy, the certificate says 'randomized'"),
+])
+def test_bad_params_are_named_exactly(tfunnel, change, step):
+    c = copy.deepcopy(tfunnel)
+    if isinstance(change, dict):
+        c["claims"][0]["params"].update(change)
+    else:
+        c["claims"][0]["params"] = change
+    _fails(c, step)
+
+
+def test_identify_claims_fix_the_reading():
+    # identify-<r> is about the reading r (mutants 15: no fixed reading, 16: the prefix not
+    # removed): the committed identify-scan certificate is valid, and says 'oracle' is refused
+    c = _load("identify-scan-staircase")
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.params[0]["reading"].startswith("consistency only: identify-scan is about the scan "
+                                             "reading (checked); ")
+    c["claims"][0]["params"]["reading"] = "oracle"
+    _fails(c, "claims[0].params.reading: identify-scan is about the scan reading, the "
+              "certificate says 'oracle'")
+
+
+def test_max_moves_defaults_to_200_and_may_be_1(tfunnel):
+    # the pipeline's default of 200 moves (122: 201), and 1 is a positive integer (126, 127)
+    c = copy.deepcopy(tfunnel)
+    del c["claims"][0]["params"]["max_moves"]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.params[0]["max_moves"] == "re-derived: the walk has 3 <= 200 moves"
+    base = {"strategy": "deterministic", "reading": "oracle", "arrival": "rules"}
+    assert checker.check_params("terminates", dict(base, max_moves=1), "p").max_moves == 1
+    c["claims"][0]["params"]["max_moves"] = 1
+    _fails(c, "claims[0].walk.moves: 3 moves, but params.max_moves is 1")
+
+
+@pytest.mark.parametrize("arrival", ["rules", "restart", None])
+def test_check_params_returns_the_arrival_rule(arrival):
+    # check() overwrites Params.arrival with check_arrival_param's answer, so through check()
+    # mutants 132, 133 and 146 (arrival read as None) are masked; the function's own result
+    # must still carry the rule it validated
+    p = {"strategy": "deterministic", "reading": "oracle", "arrival": arrival}
+    assert checker.check_params("terminates", p, "p").arrival == arrival
+
+
+# -- what a verdict rests on (param_report) --------------------------------------------------------
+
+_SENSOR = ("the checker has no gap sensor: the robot's g_l, g_r under this reading are taken from "
+           "the certificate")
+_AT_S = " (at s they are checked against the stated extremes)"
+_NO_STAGE = "not used: the walk has no funnel stage"
+_HOW = "re-derived: every metric step is a_i u m_k, derived by the checker"
+_STAGED = {"moves": [{"stage": {"funnel": 0}}, {"stage": None}]}
+
+
+def _report(claim, expect=False, data=_STAGED, **kw):
+    return checker.param_report(claim, _params(**kw), data, expect)
+
+
+def test_param_report_of_a_deterministic_staged_walk_in_full():
+    assert _report("det-ratio-9") == {
+        "verdict": "re-derived: from the rebuilt walk and the stated stop facts",
+        "strategy": "re-derived: det-ratio-9 is about the deterministic strategy",
+        "eps": "not used: the deterministic strategy does not draw",
+        "seed": "not used: the deterministic strategy does not draw",
+        "first": "re-derived: odd stages head for the right",
+        "unit": _HOW,
+        "max_moves": "re-derived: the walk has 2 <= 200 moves",
+        "reading": "consistency only: " + _SENSOR + _AT_S,
+        "arrival": ("re-derived: at every stop where a funnel stage reaches its gap's vertex, "
+                    "whether the next move resumes the stage follows from the checker's own "
+                    "labels of the gaps there (rules 1-3; a stop whose labels it cannot decide "
+                    "is left unchecked)"),
+        "s": "re-derived: the path and the shortest path start at s",
+        "t": "re-derived: a reached walk ends at t; the shortest path ends at t",
+        "decisions": ("consistency only: when funnels start and end, which gaps the robot holds, "
+                      "and that the listed events are all the events along the path, are taken "
+                      "from the certificate (its stage records are checked against the "
+                      "strategy's rules)"),
+    }
+
+
+_UNSTAGED = {"moves": [{}, {"stage": None}]}  # a move without a stage key is no stage either
+
+
+@pytest.mark.parametrize("claim, kw, data, want", [
+    # a claim that fixes nothing (mutant 55), a walk without stages (15, 17, 30), no moves at
+    # all (19, 21, 53), a reading other than the oracle (63, 65, 67), the restart rule (71)
+    ("terminates", dict(reading="scan", arrival="restart"), {},
+     {"strategy": "re-derived: step factor m_k = 1 in every funnel", "first": _NO_STAGE,
+      "unit": _NO_STAGE, "max_moves": "re-derived: the walk has 0 <= 200 moves",
+      "reading": "consistency only: " + _SENSOR,
+      "arrival": ("re-derived: no move after a reached gap vertex resumes its stage (the restart "
+                  "variant)")}),
+    ("terminates", {}, _UNSTAGED, {"first": _NO_STAGE, "unit": _NO_STAGE}),
+    # eps given (32, 35, 37, 38, 52); no arrival rule (74)
+    ("terminates", dict(strategy="randomized", eps=Fraction(1, 2), first="left", arrival=None),
+     _STAGED,
+     {"strategy": "re-derived: step factor m_k = 2^eps in every funnel",
+      "eps": "re-derived: m_k = 2^1/2", "first": "re-derived: odd stages head for the left",
+      "seed": "not used: eps is given", "unit": _HOW,
+      "arrival": "not used: the claim does not walk"}),
+    ("terminates", dict(strategy="randomized", eps=Fraction(1, 2)), _UNSTAGED,
+     {"eps": _NO_STAGE, "first": _NO_STAGE, "unit": _NO_STAGE}),
+    # seeded (40, 43-47)
+    ("terminates", dict(strategy="randomized"), _STAGED,
+     {"strategy": "re-derived: every funnel draws (m_k, X_k) from the seed",
+      "seed": "re-derived: the checker replays the draws of random.Random(0)",
+      "eps": "not used: the seed draws the step factors",
+      "first": "not used: the seed's coin X_k names the side"}),
+    ("terminates", dict(strategy="randomized", seed=3), _STAGED,
+     {"seed": "re-derived: the checker replays the draws of random.Random(3)"}),
+    ("terminates", dict(strategy="randomized", seed="3"), _STAGED,
+     {"seed": "re-derived: the checker replays the draws of random.Random('3')"}),
+    ("terminates", dict(strategy="randomized", seed=3), _UNSTAGED, {"seed": _NO_STAGE}),
+    # the claims that fix the reading (2, 3, 5, 61, 62)
+    ("identify-scan", dict(reading="scan"), _STAGED,
+     {"reading": "consistency only: identify-scan is about the scan reading (checked); "
+                 + _SENSOR}),
+    ("update-rules", {}, _STAGED,
+     {"reading": "consistency only: update-rules is about the oracle reading (checked); "
+                 + _SENSOR + _AT_S}),
+    ("rand-ratio-5.33-draw", dict(strategy="randomized", seed=3), _STAGED,
+     {"strategy": "re-derived: rand-ratio-5.33-draw is about the randomized strategy"}),
+])
+def test_param_report_per_parameter(claim, kw, data, want):
+    got = _report(claim, data=data, **kw)
+    assert {k: got[k] for k in want} == want
+
+
+def test_param_report_of_the_certified_expectation():
+    # expect: E[R] over every draw (7, 9, 10, 11), the oracle's check at s is a walk's (66, 68)
+    got = _report("rand-ratio-5.33", expect=True, data={}, strategy="randomized")
+    assert {k: got[k] for k in ("verdict", "strategy", "unit", "eps", "first", "seed",
+                                "max_moves", "reading")} == {
+        "verdict": "re-derived: E[R] enclosed over the checked boxes of every draw",
+        "strategy": "re-derived: rand-ratio-5.33 is about the randomized strategy",
+        "unit": ("re-derived: every metric step of every box's walk is a_i u m_k, derived by "
+                 "the checker"),
+        "eps": "not used: E[R] is over all draws (coins and step factors: the boxes)",
+        "first": "not used: E[R] is over all draws (coins and step factors: the boxes)",
+        "seed": "not used: E[R] is over all draws (coins and step factors: the boxes)",
+        "max_moves": "not used: every box's walk is checked to reach t, in any number of moves",
+        "reading": "consistency only: " + _SENSOR,
+    }
+
+
+# -- the arrival rule at a reached vertex (arrival_checks) -----------------------------------------
+
+@pytest.mark.parametrize("name, stated, step", [
+    # the first reached stop is move 2 of 16 (47): every move up to the last but one is looked
+    # at (mutants 2, 3), a move that is no reached stop is skipped, not the end (10, 19, 28),
+    # and the failing move is the next one (21, 22)
+    ("det-ratio-9-additive-staircase-rules", "restart",
+     "claims[0].walk.moves[3]: arrival=restart starts a new funnel at the reached vertex 2, but "
+     "this move resumes the stage"),
+    ("det-ratio-9-additive-staircase-restart", "rules",
+     "claims[0].walk.moves[3]: arrival=rules: at the reached vertex 2 every gap split off it has "
+     "its label R (rule 1), so the stage goes on, but this move starts a new one"),
+])
+def test_the_other_arrival_rule_fails_at_the_first_reached_vertex(name, stated, step):
+    c = _load(name)
+    assert checker.check(c).valid
+    c["claims"][0]["params"]["arrival"] = stated
+    _fails(c, step)
+
+
+@pytest.mark.parametrize("n, step", [
+    # 512 funnels (0..511) pass the funnel limit and fail later; the 513th is refused there,
+    # named exactly (_walk_stages 50: `k > MAX_STAGE`, 51-55: the step or message changed)
+    (512, "claims[0].walk.moves[0].reason: a move that stops at a metric step is a 'length' "
+          "stop, and a 'length' stop is no crossing; stated None at a 'step' stop"),
+    (513, "claims[0].walk.moves[512].stage.funnel: funnels are 0..511, got 512"),
+])
+def test_at_most_512_funnels(tfunnel, n, step):
+    assert checker.walk.MAX_STAGE == 512
+    c = copy.deepcopy(tfunnel)
+    c["claims"][0]["params"]["max_moves"] = 1000
+    _walk(c)["moves"] = [{"stage": {"funnel": k, "index": 1, "side": "right", "resume": False}}
+                         for k in range(n)]
+    _fails(c, step)
+
+
+def _set(key, value, k=None):
+    def change(e):
+        obj = e["walk"] if k is None else e["walk"]["moves"][k]
+        if value is None:
+            del obj[key]
+        else:
+            obj[key] = value
+    return change
+
+
+@pytest.mark.parametrize("change, step", [
+    # a path shorter than the moves (_walk_stages 83, 86, 88, 91: path[mi + 1] read past its end)
+    (lambda e: e["walk"].update(path=e["walk"]["path"][:3]),
+     "claims[0].walk.moves: 3 moves for 2 path segments"),
+    # the last move's stop is a metric step (87: the last node not looked at)
+    (lambda e: e["walk"]["path"][3].update(at="step"),
+     "claims[0].walk.moves[2].reason: a move that stops at a metric step is a 'length' stop, and "
+     "a 'length' stop is no crossing; stated 'reached' at a 'step' stop"),
+    # the stage move's stated gaps and target, named exactly (112, 118, 131)
+    (_set("g_before", None, 0), "claims[0].walk.moves[0]: missing field 'g_before'"),
+    (_set("g_before", [1], 0), "claims[0].walk.moves[0].g_before: expected [g_l, g_r]"),
+    (_set("toward", None, 0), "claims[0].walk.moves[0]: missing field 'toward'"),
+    # the ratio's stated enclosure and figure (walk_verdict 245, 246, 253, 260)
+    (_set("ratio", None), "claims[0].walk: missing field 'ratio'"),
+    (_set("ratio", ["1", "2"]), "claims[0].walk.ratio: the recomputed ratio is not in the stated "
+                                "enclosure"),
+    (lambda e: e["verdict"]["figures"].update(ratio="99.0"),
+     "claims[0].walk.verdict.figures.ratio: the stated ratio 99.0 disagrees with the recomputed "
+     "value"),
+])
+def test_tampered_walk_facts_are_named_exactly(tfunnel, change, step):
+    c = copy.deepcopy(tfunnel)
+    change(c["claims"][0])
+    _fails(c, step)
+
+
+def test_a_draw_above_the_randomized_bound_is_refuted(tfunnel):
+    # the t-funnel walk drawn with eps = 0 (m_k = 2^0 = 1) is the deterministic one, ratio 20.79
+    # > 1 + 3/ln 2: rand-ratio-5.33-draw is refuted (walk_verdict 278: `or True`, always holds)
+    c = copy.deepcopy(tfunnel)
+    e = c["claims"][0]
+    e["claim"] = e["verdict"]["claim"] = "rand-ratio-5.33-draw"
+    e["params"].update(strategy="randomized", eps="0")
+    del e["verdict"]["figures"]["bound"]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("rand-ratio-5.33-draw", "refuted")]
+    e["verdict"]["status"] = "holds"
+    _fails(c, "claims[0].verdict.status: stated holds, re-derived refuted")
