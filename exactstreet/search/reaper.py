@@ -100,7 +100,8 @@ def reap(token: str, quiet: float = 2.0, limit: float = 60.0,
          known: dict[int, int] | None = None) -> None:
     """``SIGKILL`` the marked processes, again and again 50 ms apart, until none has been seen
     for ``quiet`` seconds (a dying raylet may still start an agent: on a loaded machine one was
-    seen start more than a second after the search died), or ``limit`` seconds have passed."""
+    seen start more than a second after the search died), or ``limit`` seconds have passed.
+    ``known`` (pid -> start time, from :func:`descendants`) are killed too while they live."""
     start = last_seen = time.monotonic()
     while True:
         now = time.monotonic()
