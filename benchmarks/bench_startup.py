@@ -7,9 +7,9 @@ same import path as the installed ``exactstreet`` script), interleaved with the 
 ``python -c pass`` so that a burst of load on this shared machine hits both.  Reported: the
 median wall time of each and its ratio to the baseline's median.  The target of issue 16 is
 ``--version`` and ``check`` on a small street within 6x the baseline.  Also listed: which of
-the heavy packages (hypothesis, dask, ray, sympy, matplotlib, numpy) each command imported, from
-``sys.modules`` at exit.  No assertion: this prints figures only (``tests/test_cli_startup.py``
-checks the imports, never a time).
+the heavy packages (hypothesis, dask, ray, sympy, matplotlib, numpy, flint) each command
+imported, from ``sys.modules`` at exit.  No assertion: this prints figures only
+(``tests/test_cli_startup.py`` checks the imports, never a time).
 
 Note: an editable install (``pip install -e``) adds an import hook that loads
 ``importlib.metadata`` at every start-up (some milliseconds); a regular install has none.
@@ -23,7 +23,7 @@ import subprocess
 import sys
 import time
 
-HEAVY = ("hypothesis", "dask", "ray", "sympy", "matplotlib", "numpy")
+HEAVY = ("hypothesis", "dask", "ray", "sympy", "matplotlib", "numpy", "flint")
 
 COMMANDS = {
     "--version": ["--version"],

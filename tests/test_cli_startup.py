@@ -2,7 +2,8 @@
 
 ``exactstreet --version`` and ``check`` on a small street must not load the heavy packages
 (hypothesis is a test tool; dask and ray serve ``search``; sympy the algebraic numbers of the
-walk; matplotlib the plots).  Checked from ``sys.modules`` in a fresh interpreter, never by a
+walk; python-flint the algebraic numbers' balls, which a check on rational input never needs;
+matplotlib the plots).  Checked from ``sys.modules`` in a fresh interpreter, never by a
 timing (``benchmarks/bench_startup.py`` carries the figures).
 """
 
@@ -12,7 +13,7 @@ import sys
 
 import pytest
 
-HEAVY = ("hypothesis", "dask", "ray", "sympy", "matplotlib")
+HEAVY = ("hypothesis", "dask", "ray", "sympy", "matplotlib", "flint")
 
 _PROBE = """
 import json, sys
@@ -39,10 +40,10 @@ def test_light_commands_load_no_heavy_package(argv):
 
 
 def test_the_probe_sees_a_heavy_import():
-    # the same probe must see what a command does load (the walk: numpy, for its certified
-    # filters), or the test above is blind
+    # the same probe must see what a command does load (the walk: numpy for its certified
+    # filters, flint for the balls of its algebraic positions), or the test above is blind
     got = _loaded("walk", "l-turn", heavy=(*HEAVY, "numpy"))
-    assert got["code"] == 0 and got["heavy"] == ["numpy"]
+    assert got["code"] == 0 and sorted(got["heavy"]) == ["flint", "numpy"]
 
 
 def test_help_still_lists_every_command(capsys):

@@ -20,9 +20,9 @@ arithmetic is the filter (balls first, exact where they cannot tell).
 from __future__ import annotations
 
 from enum import IntEnum
+from fractions import Fraction
 from typing import Any
 
-from ..numbers.algebraic import is_real, sign
 from ..numbers.rational import Q
 
 __all__ = [
@@ -123,9 +123,14 @@ def orientation(a: Point, b: Point, c: Point, /) -> Orientation:
     >>> orientation((0, 0), (2, 2), (1, 1))
     <Orientation.COLLINEAR: 0>
     """
-    if is_real(a[0]) or is_real(a[1]) or is_real(b[0]) or is_real(b[1]) \
-            or is_real(c[0]) or is_real(c[1]):
-        return _ORIENTATIONS[sign(cross(a, b, c)) + 1]
+    if not (type(a[0]) in _RATIONAL and type(a[1]) in _RATIONAL and type(b[0]) in _RATIONAL
+            and type(b[1]) in _RATIONAL and type(c[0]) in _RATIONAL and type(c[1]) in _RATIONAL):
+        # a Real coordinate: the algebraic sign decision, imported here so that a command on
+        # rational input (``exactstreet check``) does not load flint and the algebraic package
+        from ..numbers.algebraic import is_real, sign
+
+        if any(is_real(x) for x in (*a, *b, *c)):
+            return _ORIENTATIONS[sign(cross(a, b, c)) + 1]
     # rationals: the exact determinant itself.  A per-call float filter (Lemma 1 of
     # docs/filters.md, as CGAL's filtered predicates have) was measured here at 4x the cost of
     # the gmpy2 determinant on small rationals (6 vs 1.5 us; break-even near 64-bit
@@ -137,6 +142,9 @@ def orientation(a: Point, b: Point, c: Point, /) -> Orientation:
 
 
 _ORIENTATIONS = (Orientation.CLOCKWISE, Orientation.COLLINEAR, Orientation.COUNTERCLOCKWISE)
+#: The exact rational types of a coordinate (the kernel's ``Q``, ``Fraction``, ``int``): a
+#: triple of these never needs the algebraic sign decision.
+_RATIONAL = frozenset({int, Fraction, type(Q(0))})
 
 
 def on_segment(p: Point, a: Point, b: Point, /) -> bool:
