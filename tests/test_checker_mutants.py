@@ -439,3 +439,162 @@ def test_a_draw_above_the_randomized_bound_is_refuted(tfunnel):
     assert r.verdicts == [("rand-ratio-5.33-draw", "refuted")]
     e["verdict"]["status"] = "holds"
     _fails(c, "claims[0].verdict.status: stated holds, re-derived refuted")
+
+
+# -- the strategy at a reached vertex (arrival_checks) ---------------------------------------------
+#
+# No committed certificate has a funnel stage that reaches its vertex with a rule 2 or 3 ending
+# (target-behind-arrival-two-l-children reaches vertex 2 with a rule-2 split, but on the move
+# from s, which has no stage, so the check skips it; a stage given to that move is refused
+# earlier, by the stage records).  These tests call arrival_checks on that stop's own geometry:
+# the polygon of target-behind-arrival-two-l-children, the move from s = vertex 1 to vertex 2,
+# whose own label is R, and the gaps split off 2 there, 4 (R) and 8, 10 (L).
+
+@pytest.fixture(scope="module")
+def two_l():
+    """The polygon of target-behind-arrival-two-l-children and its move 0's stop events."""
+    from exactstreet.checker.geometry import Poly
+    from exactstreet.checker.walk import _label_seen
+
+    c = _load("target-behind-arrival-two-l-children")
+    P = Poly([(Fraction(x), Fraction(y)) for x, y in c["instance"]["vertices"]])
+    m = c["claims"][0]["walk"]["moves"][0]
+    assert (m["toward"], m["reason"], m["stage"]) == (2, "reached", None)
+    # the labels the cases below rest on, the checker's own
+    assert _label_seen(P, P.pts[1], 2) == "R"
+    assert [_label_seen(P, P.pts[2], b) for b in (4, 8, 10)] == ["R", "L", "L"]
+    return P, m["events"]
+
+
+def _ev(kind, *vertices, at="stop"):
+    return {"kind": kind, "at": at, "vertices": list(vertices), "line": None}
+
+
+def _stop(events, toward=2):
+    m = {"command": "toward", "toward": toward, "reason": "reached"}
+    if events is not None:
+        m["events"] = events
+    return m
+
+
+_NEXT = {"command": "toward", "toward": 4, "reason": "length", "events": []}
+_RULE1 = [_ev("split", 2, 4), _ev("reached", 2)]   # 4 has 2's label R: the stage goes on
+_RULE3 = [_ev("reached", 2)]                        # no split: the funnel ends
+_ENDS = ("arrival=rules: at the reached vertex 2 the funnel ends (rule {}), but this move "
+         "resumes the stage")
+_GOES_ON = ("arrival=rules: at the reached vertex 2 every gap split off it has its label R "
+            "(rule 1), so the stage goes on, but this move starts a new one")
+
+
+def _arrive(P, moves, resumed, pts=None, arrival="rules"):
+    from exactstreet.checker.walk import arrival_checks
+
+    if pts is None:
+        pts = [P.pts[1], P.pts[2]] + [P.pts[2]] * (len(moves) - 1)
+    arrival_checks(P, pts, moves, arrival, resumed, "w")
+
+
+def _arrive_fails(P, moves, resumed, message, **kw):
+    with pytest.raises(checker.Fail) as e:
+        _arrive(P, moves, resumed, **kw)
+    assert str(e.value) == message
+
+
+def test_rule2_split_ends_the_funnel(two_l):
+    # the certificate's own split (4 R, 8 and 10 L): a resumed next stage is refused, at the next
+    # move, with rule 2 (3: the last but one move not looked at; 84: `bool(kids) or`, read as
+    # rule 1; 98-102: the step, the message, the rule number); not resuming is accepted
+    P, events = two_l
+    _arrive_fails(P, [_stop(events), _NEXT], [False, True], "w.moves[1]: " + _ENDS.format(2))
+    _arrive(P, [_stop(events), _NEXT], [False, False])
+
+
+@pytest.mark.parametrize("events", [_RULE3, [], None], ids=["reached-only", "none", "no-events"])
+def test_rule3_no_split_ends_the_funnel(two_l, events):
+    # no split off 2: rule 3 (103: the rule number; 31, 33: a move without `events` read as None)
+    P, _ = two_l
+    _arrive_fails(P, [_stop(events), _NEXT], [False, True], "w.moves[1]: " + _ENDS.format(3))
+
+
+def test_rule1_split_goes_on(two_l):
+    P, _ = two_l
+    _arrive(P, [_stop(_RULE1), _NEXT], [False, True])
+    _arrive_fails(P, [_stop(_RULE1), _NEXT], [False, False], "w.moves[1]: " + _GOES_ON)
+
+
+def test_arrival_of_a_move_without_a_stage_is_not_checked(two_l):
+    # the certificate's own case: move 0 has no stage (5: `and` for `or`, checked anyway)
+    P, events = two_l
+    _arrive(P, [_stop(events), _NEXT], [None, True])
+
+
+def test_arrival_with_no_next_stage_or_no_vertex_is_not_checked(two_l):
+    # 16 (`and` for `or`): a next move without a stage (rule 1 would otherwise demand a resume),
+    # and a `toward` that is not a vertex index (restart would otherwise refuse the resume)
+    P, _ = two_l
+    _arrive(P, [_stop(_RULE1), _NEXT], [False, None])
+    _arrive(P, [_stop(_RULE1, toward="2"), _NEXT], [False, True], arrival="restart")
+
+
+def test_skipped_arrivals_do_not_end_the_check(two_l):
+    # a stop that is skipped, then a checked rule-2 stop whose next move resumes: refused at
+    # moves[2] (19: `break` after a non-vertex `toward`; 82: `break` after an undecided label)
+    P, events = two_l
+    moves = [_stop(_RULE1, toward=None), _stop(events), _NEXT]
+    _arrive_fails(P, moves, [False, False, True], "w.moves[2]: " + _ENDS.format(2),
+                  pts=[P.pts[0], P.pts[1], P.pts[2], P.pts[2]])
+    # move 0 starts at its vertex 2 itself: 2's label seen from there is undecided
+    moves = [_stop(events), _stop(events), _NEXT]
+    _arrive_fails(P, moves, [False, False, True], "w.moves[2]: " + _ENDS.format(2),
+                  pts=[P.pts[2], P.pts[1], P.pts[2], P.pts[2]])
+
+
+def test_restart_checks_every_arrival(two_l):
+    # 28 (`break` after the first arrival under restart)
+    P, events = two_l
+    moves = [_stop(events), _stop(events), _NEXT]
+    _arrive_fails(P, moves, [False, False, True], "w.moves[2]: arrival=restart starts a new "
+                  "funnel at the reached vertex 2, but this move resumes the stage",
+                  pts=[P.pts[0], P.pts[1], P.pts[2], P.pts[2]], arrival="restart")
+
+
+@pytest.mark.parametrize("extra", [_ev("appearance", 2, at="start"), "a text"],
+                         ids=["start-event", "not-an-object"])
+def test_events_not_at_the_stop_are_not_the_stops(two_l, extra):
+    # 34 (`or` for `and`: an event at the move's start, or not an object, counted at the stop)
+    P, _ = two_l
+    _arrive_fails(P, [_stop([extra, *_RULE1]), _NEXT], [False, False], "w.moves[1]: " + _GOES_ON)
+
+
+@pytest.mark.parametrize("odd", [_ev("split", 2, 4, 8), _ev("merge", 2, 4)],
+                         ids=["three-vertices", "not-a-split"])
+def test_only_splits_of_two_vertices_are_children(two_l, odd):
+    # 40 (a split of three vertices), 41 (an event of another kind naming [2, 4]) read as the
+    # rule-1 split [2, 4]: the stop is a rule-3 one (no split of v into one gap)
+    P, _ = two_l
+    _arrive_fails(P, [_stop([odd, *_RULE3]), _NEXT], [False, True],
+                  "w.moves[1]: " + _ENDS.format(3))
+
+
+@pytest.mark.parametrize("other", [
+    _ev("target-seen", 7),                                   # 48, 49: others read as empty
+    _ev("split", 4, 8),                                      # 53, 54: a split of another vertex
+    {"kind": "split", "at": "stop", "line": None},           # 56, 58: a split without vertices
+], ids=["target-seen", "split-elsewhere", "split-without-vertices"])
+def test_rule1_with_other_stop_events_may_start_anew(two_l, other):
+    # something else happens at the stop: rule 1 alone does not decide, a new stage is accepted
+    P, _ = two_l
+    _arrive(P, [_stop([*_RULE1, other]), _NEXT], [False, False])
+
+
+def test_undecided_labels_leave_the_stop_unchecked(two_l):
+    # a label seen from the vertex itself is undecided (both sides' orientations are 0); the
+    # stops below would be refused (rule 2, resumed) with the labels decided.  78: 2's own label
+    # undecided (the move starts at 2); 77: the child 8's label undecided (seen from 8 itself)
+    from exactstreet.checker.walk import _label_seen
+
+    P, events = two_l
+    assert _label_seen(P, P.pts[2], 2) is None and _label_seen(P, P.pts[8], 8) is None
+    _arrive(P, [_stop(events), _NEXT], [False, True], pts=[P.pts[2], P.pts[2], P.pts[2]])
+    _arrive(P, [_stop([_ev("split", 2, 8)]), _NEXT], [False, True],
+            pts=[P.pts[1], P.pts[8], P.pts[8]])
