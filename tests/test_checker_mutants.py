@@ -598,3 +598,15 @@ def test_undecided_labels_leave_the_stop_unchecked(two_l):
     _arrive(P, [_stop(events), _NEXT], [False, True], pts=[P.pts[2], P.pts[2], P.pts[2]])
     _arrive(P, [_stop([_ev("split", 2, 8)]), _NEXT], [False, True],
             pts=[P.pts[1], P.pts[8], P.pts[8]])
+
+
+def test_a_stage_move_after_a_move_without_a_stage_is_checked():
+    # target-behind-arrival-two-l-children: move 0 (from s) has no stage, move 1 is funnel 0's
+    # first stage; its heading is still checked against g_before (_walk_stages 107: `break`
+    # for `continue` after the stage-less move)
+    c = _load("target-behind-arrival-two-l-children")
+    m = c["claims"][0]["walk"]["moves"]
+    assert m[0]["stage"] is None and m[1]["stage"]["side"] == "right" and m[1]["toward"] == 4
+    m[1]["g_before"] = [8, 10]
+    _fails(c, "claims[0].walk.moves[1].toward: a stage toward the right heads for the robot's "
+              "g_r = 10 (g_before), not 4")
