@@ -11,6 +11,8 @@ Profiles, chosen by ``HYPOTHESIS_PROFILE`` (``docs/testing.md``):
   ``max_examples`` 2500 instead of 100, and each test's stated count scaled by
   ``tests/profiles.py::n_examples``).
 * ``dev``: the ``ci`` counts, random, shrinks: for reproducing and shrinking a failure.
+* ``large``: the ``ci`` settings, and the claims on streets of 200-1,000 vertices
+  (``tests/claims/test_large_streets.py``, skipped otherwise; minutes).
 
 Every explicit ``max_examples`` in the tests goes through ``tests/profiles.py`` (``n_examples(n)``
 or ``budget(n)``), never a literal, so ``deep`` is deeper everywhere.
@@ -61,6 +63,9 @@ settings.register_profile(
 )
 settings.register_profile("dev", max_examples=BASE * SCALE["dev"], deadline=None,
                           print_blob=True, suppress_health_check=_QUIET)
+# the ci settings, plus the tests that walk streets of 200-1,000 vertices
+# (tests/claims/test_large_streets.py, skipped under every other profile)
+settings.register_profile("large", parent=settings.get_profile("ci"))
 settings.load_profile(PROFILE)
 
 #: The slow switch: tests marked ``slow`` run only with ``EXACTSTREET_SLOW=1``.

@@ -18,9 +18,9 @@ from hypothesis import settings
 
 #: The profile of this run (``tests/conftest.py`` loads the same one).
 PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
-#: Examples per example of the default run: ``ci`` and ``dev`` run the stated counts, ``deep``
-#: 25 times as many.
-SCALE = {"ci": 1, "dev": 1, "deep": 25}
+#: Examples per example of the default run: ``ci``, ``dev`` and ``large`` run the stated counts,
+#: ``deep`` 25 times as many.
+SCALE = {"ci": 1, "dev": 1, "deep": 25, "large": 1}
 #: ``max_examples`` of a test that states no count (``ci``; ``deep`` scales it like the rest).
 BASE = 100
 
