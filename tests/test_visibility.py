@@ -357,3 +357,74 @@ def test_triangulation_certificate_rejects_broken_triangulations():
         with pytest.raises(AssertionError):
             check_triangulation(P, tris)
         assert name
+
+
+# -- the integer-frame sweep against the generic sweep ----------------------------------------
+
+# a notch [3, 4] x [1, 4] cut from the top, its left wall through the straight vertex (3, 2)
+NOTCH_FLAT = [(0, 0), (6, 0), (6, 4), (4, 4), (4, 1), (3, 1), (3, 2), (3, 4), (0, 4)]
+
+
+def _same_records(P, q) -> None:
+    """:func:`_sweep_int` against the generic :func:`_sweep` on the same edge sets (the
+    expansion's, and every edge): the same records ray by ray (directions, vertices, limits,
+    exits), and the windows and needles it computes on its integers equal those assembled
+    from the records; then the public results of both paths."""
+    qq = (Q(q[0]), Q(q[1]))
+    if locate_reference(P.vertices, qq) != "interior":
+        return
+    frame = vis_module._Frame(P, qq)
+    found = vis_module._candidate_edges(P, qq, frame)
+    for edges in (found, list(range(P.n))):
+        want = vis_module._sweep(P, qq, None, edges=edges)
+        rays, wins, ndl = vis_module._sweep_int(P, qq, edges, frame, needles=True)
+        assert rays == want
+        assert wins == vis_module._windows(P, qq, want)
+        assert ndl == vis_module._needles(qq, want)
+        bare, wins2, _ = vis_module._sweep_int(P, qq, edges, frame, limits=False)
+        assert wins2 == wins
+        assert [(r.vertices, r.exit, r.exit_vertex) for r in bare] == [
+            (r.vertices, r.exit, r.exit_vertex) for r in want]
+    with _Forced():
+        got = visibility_polygon(P, qq, needles=True)
+        vis_module.INTEGER_SWEEP = False
+        try:
+            vis_module._LAST[0] = None
+            ref = visibility_polygon(P, qq, needles=True)
+        finally:
+            vis_module.INTEGER_SWEEP = True
+        assert (got.boundary, got.windows, got.needles) == (ref.boundary, ref.windows,
+                                                            ref.needles)
+
+
+@SLOW
+@given(st.one_of(instances(), spike_instances()))
+@example((Polygon.from_points(SPIKES), (1, 2)))  # on the line of two spike tips: needles
+@example((Polygon.from_points(SPIKES), (F(7, 2), 3)))
+@example((Polygon.from_points(L_SHAPE), (1, 1)))  # on the line through two vertices
+@example((Polygon.from_points(L_SHAPE), (3, 1)))  # on the diagonal through the reflex vertex
+@example((Polygon.from_points([(0, 0), (2, 0), (4, 0), (4, 4), (2, 2), (0, 4)]),
+          (F(1, 2), F(1, 2))))  # a straight vertex, collinear with q and the reflex vertex
+@example((Polygon.from_points(NOTCH_FLAT), (3, F(1, 2))))  # graze along edges, flat vertex
+@example((Polygon.from_points(NOTCH_FLAT), (F(7, 2), F(1, 2))))
+def test_alternatives_integer_sweep(inst):
+    """Stars, zig-zags, combs, spirals and spike corridors, sheared (rational vertices: a
+    frame denominator above 1), queried inside, collinear with two vertices, on inflection and
+    bitangent lines (query_points; boundary queries do not take this path)."""
+    _same_records(*inst)
+
+
+@pytest.mark.parametrize("family", ["star", "comb", "zigzag"])
+def test_alternatives_integer_sweep_on_bench_families(family):
+    """The benchmark families at 160 vertices, at their point, at diagonal midpoints and on
+    lines through a vertex and the benchmark point."""
+    pts, q0 = _bench_families(160)[family]
+    P = Polygon.from_points(pts)
+    V = P.vertices
+    queries = [(Q(q0[0]), Q(q0[1]))] + _diagonal_midpoints(P)[::29]
+    for k in range(0, P.n, 37):
+        a = V[k]
+        for lam in (Q(1, 3), Q(1, 2)):
+            queries.append((a[0] + lam * (q0[0] - a[0]), a[1] + lam * (q0[1] - a[1])))
+    for q in queries:
+        _same_records(P, q)

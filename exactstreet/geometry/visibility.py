@@ -35,11 +35,13 @@ Terms used throughout (``q`` the query point, directions are vectors from ``q``)
 
 from __future__ import annotations
 
+import math
 import weakref
 from bisect import bisect_left, insort
 from dataclasses import dataclass
 from enum import IntEnum
 from fractions import Fraction
+from functools import cmp_to_key
 from typing import Any
 
 from ..errors import InputError, UndecidedError
@@ -634,6 +636,275 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
     return rays
 
 
+# -- the same sweep in an integer frame (interior rational queries) ---------------------------
+
+#: Set to ``False`` to run the generic sweep on the expansion's edges instead of
+#: :func:`_sweep_int` (the reference of the integer frame; tests and benchmarks).
+INTEGER_SWEEP = True
+
+_FRAMES: weakref.WeakKeyDictionary[Polygon, tuple[int, list[int], list[int]]] = (
+    weakref.WeakKeyDictionary())
+
+
+class _Frame:
+    """The integer frame of a rational query ``q``: ``L > 0`` the least common denominator of
+    the vertices' and ``q``'s coordinates, and ``xy(k) = (L (x_k - q_x), L (y_k - q_y))``
+    (Python integers, computed on demand: an output-sensitive query touches few vertices).
+
+    Translating to ``q`` and scaling by ``L > 0`` changes no sign of a cross or dot product of
+    directions from ``q``, no order of ray parameters (``lam = num / den`` has both scaled by
+    ``L^2``) and no point (``q + lam d`` with ``d = xy / L``): the code on this frame decides
+    every branch on these integers, exactly, and builds each output point as the same
+    rational."""
+
+    __slots__ = ("L", "X", "Y", "_cx", "_cy", "_nx", "_ny", "_s")
+
+    def __init__(self, polygon: Polygon, q: Point) -> None:
+        fr = _FRAMES.get(polygon)
+        if fr is None:
+            lp = 1
+            for x, y in polygon.vertices:
+                lp = math.lcm(lp, int(x.denominator), int(y.denominator))
+            fr = (lp, [int(x * lp) for x, _ in polygon.vertices],
+                  [int(y * lp) for _, y in polygon.vertices])
+            _FRAMES[polygon] = fr
+        lp, self._nx, self._ny = fr
+        qx, qy = q
+        self.L = math.lcm(lp, int(qx.denominator), int(qy.denominator))
+        self._s = self.L // lp
+        self._cx, self._cy = int(qx * self.L), int(qy * self.L)
+        self.X: dict[int, int] = {}
+        self.Y: dict[int, int] = {}
+
+    def xy(self, k: int) -> tuple[int, int]:
+        x = self.X.get(k)
+        if x is None:
+            x = self.X[k] = self._nx[k] * self._s - self._cx
+            self.Y[k] = self._ny[k] * self._s - self._cy
+        return x, self.Y[k]
+
+    def fill(self, ks: Any) -> None:
+        for k in ks:
+            if k not in self.X:
+                self.xy(k)
+
+
+def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
+               limits: bool = True, needles: bool = False
+               ) -> tuple[list[CriticalRay], list[Window], list[tuple[Point, Point]] | None]:
+    """:func:`_sweep` of an interior query with rational coordinates on the edge set
+    ``edges`` (:func:`_candidate_edges`), the same records (``CriticalRay`` by ``CriticalRay``,
+    equal exact points), with every decision on the integers of :class:`_Frame`: the
+    angular order by an exact comparator (a float pre-order only makes it nearly sorted, so
+    the exact sort costs about one comparison per vertex), and the active list searched by
+    cross-multiplied ray parameters instead of rationals built per comparison.  Also returns
+    :func:`_windows` and (``needles=True``) :func:`_needles` of those records, computed on the
+    same integers (the parameters along each ray are at hand)."""
+    pts = polygon.vertices
+    n = len(pts)
+    qx, qy = q
+    edge_set = sorted(set(edges))
+    vert_set = sorted(set(edge_set) | {(e + 1) % n for e in edge_set})
+    frame.fill(vert_set)
+    frame.fill((v - 1) % n for v in vert_set)
+    frame.fill((v + 1) % n for v in vert_set)
+    L, X, Y = frame.L, frame.X, frame.Y
+    reflex = polygon.is_reflex
+    # q is interior: no vertex is q, every direction is nonzero
+    half = {i: (0 if (Y[i] > 0 or (Y[i] == 0 and X[i] > 0)) else 1) for i in vert_set}
+
+    def cmp(a: int, b: int) -> int:
+        ha, hb = half[a], half[b]
+        if ha != hb:
+            return ha - hb
+        c = X[a] * Y[b] - Y[a] * X[b]
+        if c:
+            return -1 if c > 0 else 1  # within a half the angles differ by less than pi
+        da, db = X[a] * X[a] + Y[a] * Y[a], X[b] * X[b] + Y[b] * Y[b]
+        if da != db:
+            return -1 if da < db else 1
+        return a - b
+
+    import numpy as np
+
+    # a float pre-order (a cost choice, never an answer): the exact sort below decides the
+    # order; on a nearly sorted list Python's sort makes about one comparison per element
+    va = np.array(vert_set, dtype=np.intp)
+    xf = np.array([float(X[i]) for i in vert_set])
+    yf = np.array([float(Y[i]) for i in vert_set])
+    ang = np.arctan2(yf, xf)
+    ang = np.where(ang < 0, ang + 2 * math.pi, ang)
+    pre = va[np.lexsort((va, xf * xf + yf * yf, ang))].tolist()
+    order_v = sorted(pre, key=cmp_to_key(cmp))
+    groups: list[list[int]] = []
+    gid = [-1] * n
+    prev = -1
+    for i in order_v:
+        if prev < 0 or half[prev] != half[i] or X[prev] * Y[i] != Y[prev] * X[i]:
+            groups.append([])
+        groups[-1].append(i)
+        gid[i] = len(groups) - 1
+        prev = i
+    m = len(groups)
+    dirs = [(X[g[0]], Y[g[0]]) for g in groups]
+
+    EX: dict[int, int] = {}
+    EY: dict[int, int] = {}
+    NUM: dict[int, int] = {}  # |num|: lam = num / cross(w, e), num = cross(a - q, e)
+    SG: dict[int, int] = {}  # the sign of num
+    starts: list[list[int]] = [[] for _ in range(m)]
+    ends: list[list[int]] = [[] for _ in range(m)]
+    for e in edge_set:
+        a, b = e, (e + 1) % n
+        ex, ey = X[b] - X[a], Y[b] - Y[a]
+        num = X[a] * ey - Y[a] * ex
+        if num == 0:
+            continue  # the edge's line passes through q: empty angular span
+        EX[e], EY[e] = ex, ey
+        NUM[e], SG[e] = (num, 1) if num > 0 else (-num, -1)
+        g_start, g_end = (gid[a], gid[b]) if num > 0 else (gid[b], gid[a])
+        starts[g_start].append(e)
+        ends[g_end].append(e)
+    mids = [_between(dirs[s], dirs[(s + 1) % m]) for s in range(m)]
+
+    def search(order: list[int], e: int, w: Point, right: bool) -> int:
+        # bisect (left or right) of e's parameter along the sector ray w among the active
+        # edges (each crossed by w at a positive parameter: num and den of one sign)
+        wx, wy = w
+        ne = NUM[e]
+        de = (wx * EY[e] - wy * EX[e]) * SG[e]
+        lo, hi = 0, len(order)
+        while lo < hi:
+            mid = (lo + hi) >> 1
+            f = order[mid]
+            df = (wx * EY[f] - wy * EX[f]) * SG[f]
+            lhs, rhs = NUM[f] * de, ne * df  # lam_f < lam_e  <=>  lhs < rhs
+            if lhs < rhs or (right and lhs == rhs):
+                lo = mid + 1
+            else:
+                hi = mid
+        return lo
+
+    def lam_dir(e: int, i: int) -> tuple[int, int]:
+        # (num, den), den > 0: the parameter of e's line along direction i
+        dx, dy = dirs[i]
+        den = dx * EY[e] - dy * EX[e]
+        num = NUM[e] * SG[e]
+        return (num, den) if den > 0 else (-num, -den)
+
+    cx, cy = qx * L, qy * L  # integers (as rationals)
+    cxi, cyi = int(cx), int(cy)
+    assert cxi == cx and cyi == cy
+
+    def at(t: tuple[int, int], i: int) -> Point:
+        # q + lam d with lam = num / den and d = dirs[i] / L, one rational per coordinate
+        dx, dy = dirs[i]
+        num, den = t
+        dl = den * L
+        return (Q(cxi * den + num * dx, dl), Q(cyi * den + num * dy, dl))
+
+    def limit(e: int, i: int) -> tuple[Point, tuple[int, int]]:
+        # the point of edge e along direction i (an endpoint on the ray is the vertex itself,
+        # its exact representation kept) and its parameter along dirs[i]
+        for v in (e, (e + 1) % n):
+            if gid[v] == i:
+                dx, dy = dirs[i]
+                return pts[v], (X[v] * dx + Y[v] * dy, dx * dx + dy * dy)
+        t = lam_dir(e, i)
+        return at(t, i), t
+
+    w0x, w0y = mids[m - 1]
+    init = []
+    for e in EX:
+        ex, ey = EX[e], EY[e]
+        den = w0x * ey - w0y * ex
+        if den == 0:
+            continue
+        num = NUM[e] * SG[e]
+        if (num > 0) != (den > 0):
+            continue  # lam <= 0 (num != 0)
+        # the hit h = lam w0 - (a - q) relative to a; 0 < h . e < e . e, times den
+        a = e
+        mu = num * (w0x * ex + w0y * ey) - (X[a] * ex + Y[a] * ey) * den
+        ee = (ex * ex + ey * ey) * den
+        if (den > 0 and 0 < mu < ee) or (den < 0 and ee < mu < 0):
+            init.append((Q(num, den), e))
+    init.sort()  # no two edges meet the vertex-free ray w0 at one point
+    order = [e for _, e in init]
+
+    rays: list[CriticalRay] = []
+    windows: list[Window] = []
+    needle_list: list[tuple[Point, Point]] | None = [] if needles else None
+
+    for i in range(m):
+        d = dirs[i]
+        before = after = None
+        if limits:
+            before, tb = limit(order[0], i)
+        w_prev = mids[i - 1]
+        for e in ends[i]:
+            pos = search(order, e, w_prev, False)
+            assert order[pos] == e, "sweep order broken"
+            del order[pos]
+        through = lam_dir(order[0], i) if order else None
+        w = mids[i]
+        for e in starts[i]:
+            order.insert(search(order, e, w, True), e)
+        if limits:
+            after, ta = limit(order[0], i)
+        t_exit = through
+        exit_vertex = None
+        dd = d[0] * d[0] + d[1] * d[1]
+        grp = groups[i]
+        for v in grp:
+            if not _cone_contains_int(X, Y, n, v, d):
+                tv = (X[v] * d[0] + Y[v] * d[1], dd)
+                if t_exit is None or tv[0] * t_exit[1] < t_exit[0] * tv[1]:
+                    t_exit, exit_vertex = tv, v
+                break
+        assert t_exit is not None, "a ray from inside a bounded polygon must leave it"
+        g0 = pts[grp[0]]
+        exit_pt = pts[exit_vertex] if exit_vertex is not None else at(t_exit, i)
+        rays.append(CriticalRay((g0[0] - qx, g0[1] - qy), tuple(grp), before, after,
+                                exit_pt, exit_vertex))
+        # _windows: the vertices before the exit, reflex, with the side of their edges
+        for v in grp:
+            if v == exit_vertex or (exit_vertex is None and (X[v] * d[0] + Y[v] * d[1])
+                                    * t_exit[1] > t_exit[0] * dd):
+                break
+            if not reflex(v):
+                continue
+            vp, vn = (v - 1) % n, (v + 1) % n
+            c1 = X[v] * Y[vp] - Y[v] * X[vp]
+            c2 = X[v] * Y[vn] - Y[v] * X[vn]
+            assert c1 * c2 >= 0 and (c1 or c2), "reflex vertex with edges on both sides"
+            windows.append(Window(v, pts[v], exit_pt, Side.LEFT if (c1 > 0 or c2 > 0)
+                                  else Side.RIGHT))
+        if needle_list is not None:
+            # _needles: the farther limit (the first on a tie), and the exit beyond it
+            far, tf = (after, ta) if ta[0] * tb[1] > tb[0] * ta[1] else (before, tb)
+            if t_exit[0] * tf[1] > tf[0] * t_exit[1]:
+                needle_list.append((far, exit_pt))
+    return rays, windows, needle_list
+
+
+def _cone_contains_int(X: list[int], Y: list[int], n: int, k: int, d: Point) -> bool:
+    """:meth:`Polygon.cone_contains` on the integer frame (the same signs: the edge vectors
+    are scaled by ``L > 0``)."""
+    k1, k0 = (k + 1) % n, (k - 1) % n
+    ux, uy = X[k1] - X[k], Y[k1] - Y[k]
+    vx, vy = X[k0] - X[k], Y[k0] - Y[k]
+    dx, dy = d
+    c_uv = ux * vy - uy * vx
+    if c_uv > 0:
+        return ux * dy - uy * dx >= 0 and dx * vy - dy * vx >= 0
+    if c_uv < 0:
+        return not (vx * dy - vy * dx > 0 and dx * uy - dy * ux > 0)
+    if ux * vx + uy * vy > 0:
+        return ux * dy - uy * dx == 0 and ux * dx + uy * dy > 0
+    return ux * dy - uy * dx >= 0
+
+
 # -- output-sensitive candidates: expansion over a triangulation ------------------------------
 
 #: From this many vertices on, an interior query with rational coordinates sweeps only the
@@ -677,7 +948,8 @@ def _locate_triangle(T: Any, q: Point) -> tuple[int, int | None]:
     raise AssertionError("an interior point lies in no triangle")  # pragma: no cover
 
 
-def _candidate_edges(polygon: Polygon, q: Point) -> list[int]:
+def _candidate_edges(polygon: Polygon, q: Point, frame: _Frame | None = None,
+                     budget: int | None = None) -> list[int] | None:
     """Every polygon edge that meets the closed visibility region of the interior point ``q``
     (and perhaps a few more), by triangular expansion with closed cones of directions.
 
@@ -688,7 +960,10 @@ def _candidate_edges(polygon: Polygon, q: Point) -> list[int]:
     it, and so does the arc of the polygon edge holding ``x``.  The dual of a triangulation is a
     tree, so each triangle is reached at most once: O(triangles reached) exact tests.  The arcs
     are closed and compared exactly, so a graze or a ray through a vertex (a zero-width cone)
-    keeps the triangles beyond it; extra edges cost time only.
+    keeps the triangles beyond it; extra edges cost time only.  With ``frame`` the
+    directions are those of the integer frame (:class:`_Frame`: positive multiples, the same
+    signs).  With ``budget`` it gives up (``None``) after that many triangles: a cost choice
+    of the caller, which then sweeps every edge.
     """
     from .triangulation import triangulation
 
@@ -703,6 +978,9 @@ def _candidate_edges(polygon: Polygon, q: Point) -> list[int]:
         if d is None:
             d = vec[k] = (V[k][0] - qx, V[k][1] - qy)
         return d
+
+    if frame is not None:
+        D = frame.xy  # noqa: F811
 
     def in_arc(d: Point, r: Point, lft: Point) -> bool:
         # d in the closed counter-clockwise arc from r to lft (shorter than pi, maybe zero):
@@ -730,8 +1008,12 @@ def _candidate_edges(polygon: Polygon, q: Point) -> list[int]:
         t1 = T.nbrs[t0][j0]
         stack.append((t1, T.nbrs[t1].index(t0), None))
     found: set[int] = set()
+    popped = 0
     while stack:
         t, entry, cone = stack.pop()
+        popped += 1
+        if budget is not None and popped > budget:
+            return None
         tri, nb = T.tris[t], T.nbrs[t]
         for j in range(3):
             if j == entry:
@@ -748,16 +1030,49 @@ def _candidate_edges(polygon: Polygon, q: Point) -> list[int]:
     return sorted(found)
 
 
-def _sweep_edges(polygon: Polygon, q: Point, feat: tuple[str, int] | None) -> list[int] | None:
+def _expansion_applies(polygon: Polygon, q: Point, feat: tuple[str, int] | None) -> bool:
+    return not (feat is not None or polygon.n < FAST_VISIBILITY_THRESHOLD or not FAST_EXPANSION
+                or any(is_real(c) for c in q))
+
+
+def _sweep_edges(polygon: Polygon, q: Point, feat: tuple[str, int] | None,
+                 frame: _Frame | None = None) -> list[int] | None:
     """The edges to sweep for ``q`` (``None``: all of them)."""
-    if (feat is not None or polygon.n < FAST_VISIBILITY_THRESHOLD or not FAST_EXPANSION
-            or any(is_real(c) for c in q)):
+    if not _expansion_applies(polygon, q, feat):
         return None
-    return _candidate_edges(polygon, q)
+    return _candidate_edges(polygon, q, frame)
 
 
 #: Set to ``False`` to sweep every edge (the reference path; benchmarks and tests).
 FAST_EXPANSION = True
+
+
+def _rays(polygon: Polygon, q: Point, feat: tuple[str, int] | None, limits: bool,
+          needles: bool = False
+          ) -> tuple[list[CriticalRay], list[Window] | None, list[tuple[Point, Point]] | None]:
+    """The sweep's records for ``q``, with its windows and needles when the integer sweep
+    computed them (``None``: assemble them from the records): on the expansion's edges in the
+    integer frame when the expansion applies (:func:`_sweep_int`), else the generic sweep."""
+    frame = None
+    if INTEGER_SWEEP and _expansion_applies(polygon, q, feat):
+        frame = _Frame(polygon, q)
+    if frame is not None:
+        # a query that sees a large part of the polygon (a star's centre, a comb's base) pays
+        # for the expansion and then sweeps nearly every edge anyway: past EXPANSION_BUDGET of
+        # the triangles, sweep every edge instead (a cost choice: both are the full sweep's
+        # answer, Lemma V2 of docs/scale.md)
+        edges = _candidate_edges(polygon, q, frame,
+                                 budget=max(16, int(EXPANSION_BUDGET * polygon.n)))
+        if edges is None:
+            edges = list(range(polygon.n))
+        return _sweep_int(polygon, q, edges, frame, limits=limits, needles=needles)
+    edges = _sweep_edges(polygon, q, feat)
+    return _sweep(polygon, q, feat, limits=limits, edges=edges), None, None
+
+
+#: The share of the triangles after which the expansion gives up for the sweep of every edge
+#: (:func:`_rays`; a cost choice).
+EXPANSION_BUDGET = 0.25
 
 
 # -- assembling the outputs -------------------------------------------------------------------
@@ -837,18 +1152,20 @@ def _cycle(q: Point, cyclic: bool, rays: list[CriticalRay]) -> tuple[Point, ...]
 _LAST: list[Any] = [None]
 
 
-def _remember(polygon: Polygon, qp: Point, location: Location, rays: list[CriticalRay]) -> None:
+def _remember(polygon: Polygon, qp: Point, location: Location, rays: list[CriticalRay],
+              windows: list[Window] | None = None) -> None:
     if not any(is_real(c) for c in qp):
-        _LAST[0] = (weakref.ref(polygon), qp, location, rays)
+        _LAST[0] = (weakref.ref(polygon), qp, location, rays, windows)
 
 
-def _recall(polygon: Polygon, qp: Point) -> tuple[Location, list[CriticalRay]] | None:
+def _recall(polygon: Polygon, qp: Point
+            ) -> tuple[Location, list[CriticalRay], list[Window] | None] | None:
     last = _LAST[0]
     if last is None or last[0]() is not polygon or any(is_real(c) for c in qp):
         return None
     if last[1][0] != qp[0] or last[1][1] != qp[1]:
         return None
-    return last[2], last[3]
+    return last[2], last[3], last[4]
 
 
 def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) -> VisibilityRegion:
@@ -888,15 +1205,19 @@ def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) ->
     """
     qp = exact_point(q, "q")
     location, feat = _locate(polygon, qp, "q")
-    rays = _sweep(polygon, qp, feat, edges=_sweep_edges(polygon, qp, feat))
-    _remember(polygon, qp, location, rays)
+    rays, wins, ndl = _rays(polygon, qp, feat, True, needles)
+    if wins is None:
+        wins = _windows(polygon, qp, rays)
+    _remember(polygon, qp, location, rays, wins)
+    if needles and ndl is None:
+        ndl = _needles(qp, rays)
     return VisibilityRegion(
         query=qp,
         location=location,
         boundary=_cycle(qp, feat is None, rays),
-        windows=tuple(_windows(polygon, qp, rays)),
+        windows=tuple(wins),
         rays=tuple(rays),
-        needles=tuple(_needles(qp, rays)) if needles else None,
+        needles=tuple(ndl) if needles else None,
     )
 
 
@@ -927,8 +1248,8 @@ def windows_at(polygon: Polygon, q: Point, /) -> tuple[Point, Location, tuple[Wi
     qp = canonical_point(q)
     hit = _recall(polygon, qp)
     if hit is not None:
-        location, rays = hit
-        return qp, location, tuple(_windows(polygon, qp, rays))
+        location, rays, wins = hit
+        return qp, location, tuple(_windows(polygon, qp, rays) if wins is None else wins)
     location, feat = _locate(polygon, qp, "q")
-    rays = _sweep(polygon, qp, feat, limits=False, edges=_sweep_edges(polygon, qp, feat))
-    return qp, location, tuple(_windows(polygon, qp, rays))
+    rays, wins, _ = _rays(polygon, qp, feat, False)
+    return qp, location, tuple(_windows(polygon, qp, rays) if wins is None else wins)
