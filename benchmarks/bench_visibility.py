@@ -124,7 +124,10 @@ def exponent(ns, ts) -> float:
 
 
 def cgal_binary() -> Path | None:
-    shared = Path(os.environ.get("EXACTSTREET_SHARED", ROOT.parent / "shared"))
+    # the checkout's sibling, or (a git worktree under <root>/wt/<branch>) two levels up
+    default = next((p / "shared" for p in (ROOT.parent, ROOT.parent.parent)
+                    if (p / "shared" / "peers").is_dir()), ROOT.parent / "shared")
+    shared = Path(os.environ.get("EXACTSTREET_SHARED", default))
     src = shared / "peers" / "cgal_visibility" / "cgal_vis.cpp"
     if not src.is_file():
         print(f"CGAL: source not found at {src}; skipping CGAL")

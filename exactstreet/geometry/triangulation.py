@@ -30,7 +30,7 @@ from .floats import ORIENT_FACTOR
 from .kernel import cross
 from .polygon import Polygon
 
-__all__ = ["Triangulation", "check_triangulation", "triangulation"]
+__all__ = ["Triangulation", "check_triangulation", "is_triangulated", "triangulation"]
 
 
 @dataclass(frozen=True)
@@ -247,3 +247,8 @@ def triangulation(polygon: Polygon, /) -> Triangulation:
                       np.array(tris, dtype=np.intp).reshape(-1, 3))
     _CACHE[polygon] = T
     return T
+
+
+def is_triangulated(polygon: Polygon, /) -> bool:
+    """Whether :func:`triangulation` has built (and cached) the polygon's triangulation."""
+    return polygon in _CACHE

@@ -51,6 +51,7 @@ from .filters import locate_ball, point_sides
 from .kernel import Point, cross, exact_div
 from .polygon import Location, Polygon
 from .simplicity import format_point
+from .triangulation import is_triangulated
 
 __all__ = [
     "CriticalRay",
@@ -748,37 +749,54 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
     m = len(groups)
     dirs = [(X[g[0]], Y[g[0]]) for g in groups]
 
-    EX: dict[int, int] = {}
-    EY: dict[int, int] = {}
-    NUM: dict[int, int] = {}  # |num|: lam = num / cross(w, e), num = cross(a - q, e)
-    SG: dict[int, int] = {}  # the sign of num
+    # per edge with num != 0: |num| and the edge vector times the sign of num, so that along
+    # a ray w the parameter is lam = NUM / (w x SE), its denominator positive where w crosses
+    # the edge at a positive parameter (the only comparisons made: active edges)
+    NUM = [0] * n  # |num|: lam = num / cross(w, e), num = cross(a - q, e)
+    SEX = [0] * n
+    SEY = [0] * n
+    NEG = [0] * n  # 1 where num < 0
+    live: list[int] = []
     starts: list[list[int]] = [[] for _ in range(m)]
     ends: list[list[int]] = [[] for _ in range(m)]
     for e in edge_set:
         a, b = e, (e + 1) % n
-        ex, ey = X[b] - X[a], Y[b] - Y[a]
-        num = X[a] * ey - Y[a] * ex
+        xa, ya = X[a], Y[a]
+        ex, ey = X[b] - xa, Y[b] - ya
+        num = xa * ey - ya * ex
         if num == 0:
             continue  # the edge's line passes through q: empty angular span
-        EX[e], EY[e] = ex, ey
-        NUM[e], SG[e] = (num, 1) if num > 0 else (-num, -1)
-        g_start, g_end = (gid[a], gid[b]) if num > 0 else (gid[b], gid[a])
-        starts[g_start].append(e)
-        ends[g_end].append(e)
+        live.append(e)
+        if num > 0:
+            NUM[e], SEX[e], SEY[e] = num, ex, ey
+            starts[gid[a]].append(e)
+            ends[gid[b]].append(e)
+        else:
+            NUM[e], SEX[e], SEY[e], NEG[e] = -num, -ex, -ey, 1
+            starts[gid[b]].append(e)
+            ends[gid[a]].append(e)
     mids = [_between(dirs[s], dirs[(s + 1) % m]) for s in range(m)]
 
     def search(order: list[int], e: int, w: Point, right: bool) -> int:
         # bisect (left or right) of e's parameter along the sector ray w among the active
-        # edges (each crossed by w at a positive parameter: num and den of one sign)
+        # edges (each crossed by w at a positive parameter: positive denominators);
+        # galloping from the front first (what changes is mostly near the front edge)
         wx, wy = w
         ne = NUM[e]
-        de = (wx * EY[e] - wy * EX[e]) * SG[e]
-        lo, hi = 0, len(order)
+        de = wx * SEY[e] - wy * SEX[e]
+        size = len(order)
+        lo, hi = 0, 1
+        while hi <= size:
+            f = order[hi - 1]
+            lhs, rhs = NUM[f] * de, ne * (wx * SEY[f] - wy * SEX[f])
+            if not (lhs < rhs or (right and lhs == rhs)):
+                break  # the answer is at most hi - 1
+            lo, hi = hi, hi << 1
+        hi = min(hi - 1, size)
         while lo < hi:
             mid = (lo + hi) >> 1
             f = order[mid]
-            df = (wx * EY[f] - wy * EX[f]) * SG[f]
-            lhs, rhs = NUM[f] * de, ne * df  # lam_f < lam_e  <=>  lhs < rhs
+            lhs, rhs = NUM[f] * de, ne * (wx * SEY[f] - wy * SEX[f])  # lam_f < lam_e: lhs < rhs
             if lhs < rhs or (right and lhs == rhs):
                 lo = mid + 1
             else:
@@ -788,9 +806,8 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
     def lam_dir(e: int, i: int) -> tuple[int, int]:
         # (num, den), den > 0: the parameter of e's line along direction i
         dx, dy = dirs[i]
-        den = dx * EY[e] - dy * EX[e]
-        num = NUM[e] * SG[e]
-        return (num, den) if den > 0 else (-num, -den)
+        den = dx * SEY[e] - dy * SEX[e]
+        return (NUM[e], den) if den > 0 else (-NUM[e], -den)
 
     cx, cy = qx * L, qy * L  # integers (as rationals)
     cxi, cyi = int(cx), int(cy)
@@ -815,19 +832,18 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
 
     w0x, w0y = mids[m - 1]
     init = []
-    for e in EX:
-        ex, ey = EX[e], EY[e]
+    for e in live:
+        # (num, den) of lam times the sign of num: num > 0
+        ex, ey = SEX[e], SEY[e]
         den = w0x * ey - w0y * ex
-        if den == 0:
-            continue
-        num = NUM[e] * SG[e]
-        if (num > 0) != (den > 0):
-            continue  # lam <= 0 (num != 0)
-        # the hit h = lam w0 - (a - q) relative to a; 0 < h . e < e . e, times den
-        a = e
-        mu = num * (w0x * ex + w0y * ey) - (X[a] * ex + Y[a] * ey) * den
+        if den <= 0:
+            continue  # parallel, or lam < 0
+        num = NUM[e]
+        # the hit h = lam w0 - (a - q) relative to a, inside the edge: 0 < h . e < e . e for
+        # the edge vector e = b - a; here mu = den h . (sign of num) e
+        mu = num * (w0x * ex + w0y * ey) - (X[e] * ex + Y[e] * ey) * den
         ee = (ex * ex + ey * ey) * den
-        if (den > 0 and 0 < mu < ee) or (den < 0 and ee < mu < 0):
+        if (0 < mu < ee) if NEG[e] == 0 else (-ee < mu < 0):
             init.append((Q(num, den), e))
     init.sort()  # no two edges meet the vertex-free ray w0 at one point
     order = [e for _, e in init]
@@ -1057,12 +1073,18 @@ def _rays(polygon: Polygon, q: Point, feat: tuple[str, int] | None, limits: bool
     if INTEGER_SWEEP and _expansion_applies(polygon, q, feat):
         frame = _Frame(polygon, q)
     if frame is not None:
+        # Cost choices (the answer is the full sweep's either way, Lemma V2 of docs/scale.md):
+        # the first such query on a polygon not yet triangulated sweeps every edge (one query,
+        # as `exactstreet see` asks, costs less than the triangulation; the second builds it);
         # a query that sees a large part of the polygon (a star's centre, a comb's base) pays
         # for the expansion and then sweeps nearly every edge anyway: past EXPANSION_BUDGET of
-        # the triangles, sweep every edge instead (a cost choice: both are the full sweep's
-        # answer, Lemma V2 of docs/scale.md)
-        edges = _candidate_edges(polygon, q, frame,
-                                 budget=max(16, int(EXPANSION_BUDGET * polygon.n)))
+        # the triangles it sweeps every edge instead
+        edges = None
+        if is_triangulated(polygon) or polygon in _QUERIED:
+            edges = _candidate_edges(polygon, q, frame,
+                                     budget=max(16, int(EXPANSION_BUDGET * polygon.n)))
+        else:
+            _QUERIED.add(polygon)
         if edges is None:
             edges = list(range(polygon.n))
         return _sweep_int(polygon, q, edges, frame, limits=limits, needles=needles)
@@ -1073,6 +1095,9 @@ def _rays(polygon: Polygon, q: Point, feat: tuple[str, int] | None, limits: bool
 #: The share of the triangles after which the expansion gives up for the sweep of every edge
 #: (:func:`_rays`; a cost choice).
 EXPANSION_BUDGET = 0.25
+
+#: Polygons that had an interior rational query before they were triangulated (:func:`_rays`).
+_QUERIED: weakref.WeakSet[Polygon] = weakref.WeakSet()
 
 
 # -- assembling the outputs -------------------------------------------------------------------
