@@ -710,7 +710,6 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
     frame.fill((v - 1) % n for v in vert_set)
     frame.fill((v + 1) % n for v in vert_set)
     L, X, Y = frame.L, frame.X, frame.Y
-    reflex = polygon.is_reflex
     # q is interior: no vertex is q, every direction is nonzero
     half = {i: (0 if (Y[i] > 0 or (Y[i] == 0 and X[i] > 0)) else 1) for i in vert_set}
 
@@ -779,20 +778,19 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
 
     def search(order: list[int], e: int, w: Point, right: bool) -> int:
         # bisect (left or right) of e's parameter along the sector ray w among the active
-        # edges (each crossed by w at a positive parameter: positive denominators);
-        # galloping from the front first (what changes is mostly near the front edge)
+        # edges (each crossed by w at a positive parameter: positive denominators); the
+        # front edge first (a visible vertex's edges enter or leave there), then a bisection
         wx, wy = w
         ne = NUM[e]
         de = wx * SEY[e] - wy * SEX[e]
         size = len(order)
-        lo, hi = 0, 1
-        while hi <= size:
-            f = order[hi - 1]
-            lhs, rhs = NUM[f] * de, ne * (wx * SEY[f] - wy * SEX[f])
-            if not (lhs < rhs or (right and lhs == rhs)):
-                break  # the answer is at most hi - 1
-            lo, hi = hi, hi << 1
-        hi = min(hi - 1, size)
+        if not size:
+            return 0
+        f = order[0]
+        lhs, rhs = NUM[f] * de, ne * (wx * SEY[f] - wy * SEX[f])
+        if not (lhs < rhs or (right and lhs == rhs)):
+            return 0
+        lo, hi = 1, size
         while lo < hi:
             mid = (lo + hi) >> 1
             f = order[mid]
@@ -852,43 +850,57 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
     windows: list[Window] = []
     needle_list: list[tuple[Point, Point]] | None = [] if needles else None
 
+    is_reflex = polygon.is_reflex
     for i in range(m):
         d = dirs[i]
+        dx, dy = d
+        dd = dx * dx + dy * dy
         before = after = None
         if limits:
             before, tb = limit(order[0], i)
-        w_prev = mids[i - 1]
-        for e in ends[i]:
-            pos = search(order, e, w_prev, False)
-            assert order[pos] == e, "sweep order broken"
-            del order[pos]
-        through = lam_dir(order[0], i) if order else None
-        w = mids[i]
-        for e in starts[i]:
-            order.insert(search(order, e, w, True), e)
+        if ends[i]:
+            w_prev = mids[i - 1]
+            for e in ends[i]:
+                pos = search(order, e, w_prev, False)
+                assert order[pos] == e, "sweep order broken"
+                del order[pos]
+        if order:
+            f = order[0]
+            den = dx * SEY[f] - dy * SEX[f]
+            # every edge still active spans d strictly: it crosses the ray d inside the edge
+            t_exit = (NUM[f], den) if den > 0 else (-NUM[f], -den)
+        else:
+            t_exit = None
+        if starts[i]:
+            w = mids[i]
+            for e in starts[i]:
+                order.insert(search(order, e, w, True), e)
         if limits:
             after, ta = limit(order[0], i)
-        t_exit = through
         exit_vertex = None
-        dd = d[0] * d[0] + d[1] * d[1]
         grp = groups[i]
         for v in grp:
             if not _cone_contains_int(X, Y, n, v, d):
-                tv = (X[v] * d[0] + Y[v] * d[1], dd)
-                if t_exit is None or tv[0] * t_exit[1] < t_exit[0] * tv[1]:
+                tv = (X[v] * dx + Y[v] * dy, dd)
+                if t_exit is None or tv[0] * t_exit[1] < t_exit[0] * dd:
                     t_exit, exit_vertex = tv, v
                 break
         assert t_exit is not None, "a ray from inside a bounded polygon must leave it"
         g0 = pts[grp[0]]
-        exit_pt = pts[exit_vertex] if exit_vertex is not None else at(t_exit, i)
+        if exit_vertex is not None:
+            exit_pt = pts[exit_vertex]
+        else:
+            te0, te1 = t_exit
+            dl = te1 * L
+            exit_pt = (Q(cxi * te1 + te0 * dx, dl), Q(cyi * te1 + te0 * dy, dl))
         rays.append(CriticalRay((g0[0] - qx, g0[1] - qy), tuple(grp), before, after,
                                 exit_pt, exit_vertex))
         # _windows: the vertices before the exit, reflex, with the side of their edges
         for v in grp:
-            if v == exit_vertex or (exit_vertex is None and (X[v] * d[0] + Y[v] * d[1])
+            if v == exit_vertex or (exit_vertex is None and (X[v] * dx + Y[v] * dy)
                                     * t_exit[1] > t_exit[0] * dd):
                 break
-            if not reflex(v):
+            if not is_reflex(v):
                 continue
             vp, vn = (v - 1) % n, (v + 1) % n
             c1 = X[v] * Y[vp] - Y[v] * X[vp]
