@@ -450,3 +450,113 @@ def test_svg_honours_the_umask(tmp_path, capsys):
     finally:
         os.umask(old)
     assert (tmp_path / "v.svg").stat().st_mode & 0o777 == 0o664
+
+
+# -- the window cuts read off the sweep against the shots of groundtruth.pocket_of --------------
+
+
+def _cuts_match(P, q):
+    from exactstreet.cli.see import window_cuts
+    from exactstreet.geometry import visibility as vis_module
+    from exactstreet.geometry.visibility import visibility_polygon
+    from exactstreet.robot.gaps import sense_gaps
+    from exactstreet.robot.groundtruth import _cut
+
+    vis = visibility_polygon(P, q)
+    reading = sense_gaps(P, q)
+    cuts = window_cuts(P, vis, reading.gaps)
+    for g, c in zip(reading.gaps, cuts, strict=True):
+        want = _cut(P, reading.point, g)
+        if c is not None:
+            assert c == want, (g, c, want)
+    vis_module._LAST[0] = None
+    return sum(c is not None for c in cuts)
+
+
+def test_alternatives_window_cuts():
+    """Every cut read off the sweep equals the shot's: stars, zig-zags, combs, spirals and spike
+    corridors (sheared: rational vertices), queried inside, on edges, at vertices, collinear
+    with two vertices, on inflection and bitangent lines; the expansion's records (forced on
+    small polygons), the full sweep's and the boundary sweep's (whose cone ends fall back to
+    the shot).  Hypothesis drives the instances of tests/reference/visibility_reference.py."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+    from profiles import n_examples
+    from reference.visibility_reference import any_polygon, query_points, spike_polygons
+
+    from exactstreet.geometry import visibility as vis_module
+
+    @st.composite
+    def inst(draw):
+        P = draw(st.one_of(any_polygon(), spike_polygons()))
+        return P, draw(query_points(P)), draw(st.booleans())
+
+    read = []
+
+    @settings(max_examples=n_examples(120), deadline=None,
+              suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+    @given(inst())
+    def check(x):
+        P, q, forced = x
+        old = vis_module.FAST_VISIBILITY_THRESHOLD
+        if forced:
+            vis_module.FAST_VISIBILITY_THRESHOLD = 3
+            vis_module._QUERIED.add(P)  # past the first query: the expansion's records
+        try:
+            read.append(_cuts_match(P, q))
+        finally:
+            vis_module.FAST_VISIBILITY_THRESHOLD = old
+
+    check()
+    assert sum(read) > 0  # the records did answer
+
+
+def test_window_cut_stops_at_the_crossing_before_a_vertex_on_the_ray():
+    """From (1, 1) the window of the tooth foot (4, 2) ends where its ray crosses the tooth's
+    right wall, at (5, 7/3); the ray goes on to the straight vertex (10, 4) of the next tooth,
+    which the record lists (the first query sweeps every edge) and the cut must not reach."""
+    from exactstreet.geometry.polygon import Polygon
+    from exactstreet.numbers.rational import Q
+
+    P = Polygon.from_points([(0, 0), (12, 0), (12, 2), (10, 2), (10, 4), (10, 6), (9, 6), (9, 2),
+                             (5, 2), (5, 6), (4, 6), (4, 2), (0, 2)])
+    assert _cuts_match(P, (Q(1), Q(1))) > 0
+    from exactstreet.cli.see import window_cuts
+    from exactstreet.geometry.visibility import visibility_polygon
+    from exactstreet.robot.gaps import sense_gaps
+
+    q = (Q(1), Q(1))
+    gaps = sense_gaps(P, q).gaps
+    cuts = window_cuts(P, visibility_polygon(P, q), gaps)
+    foot = next(c for g, c in zip(gaps, cuts, strict=True) if P.vertices[g.vertex] == (4, 2))
+    assert foot is not None and foot[0] == (5, Q(7, 3)) and foot[1] is None
+
+
+@pytest.mark.parametrize("n", [160, 400])
+def test_alternatives_window_cuts_on_bench_families(n):
+    """The benchmark families (collinear tooth corners of the comb, the zig-zag's aligned
+    reflex vertices) at their benchmark points and at points collinear with two vertices."""
+    import random
+    import sys
+    from pathlib import Path
+
+    from exactstreet.geometry.polygon import Polygon
+    from exactstreet.numbers.rational import Q
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from bench_visibility import comb, star, zigzag
+
+    for pts, q0 in (star(n, random.Random(3)), comb(n), zigzag(n)):
+        P = Polygon.from_points(pts)
+        V = P.vertices
+        qs = [(Q(q0[0]), Q(q0[1]))]
+        for k in range(0, P.n, max(1, P.n // 6)):
+            a = V[k]
+            qs.append((a[0] + Q(1, 2) * (q0[0] - a[0]), a[1] + Q(1, 2) * (q0[1] - a[1])))
+        from exactstreet.geometry.polygon import Location
+
+        for q in qs:
+            if P.locate(q) == Location.EXTERIOR:
+                continue
+            _cuts_match(P, q)  # the first query: every edge swept
+            _cuts_match(P, q)  # then through the triangulation

@@ -21,7 +21,7 @@ from ..errors import InputError
 from ..geometry.kernel import Point
 from ..geometry.polygon import Location, Polygon
 from ..geometry.simplicity import format_point
-from ..geometry.visibility import visibility_polygon
+from ..geometry.visibility import VisibilityRegion, visibility_polygon
 from ..numbers.rational import parse_rational
 from ..robot.gaps import GapLabel, GapReading, sense_gaps
 from ..robot.groundtruth import PocketedGap, ground_truth, pocket_of
@@ -39,7 +39,7 @@ from .common import (
 )
 
 __all__ = ["View", "check_svg", "draw_view", "observe", "parse_point", "pocket_vertices",
-           "register", "run", "view_json", "write_svg"]
+           "register", "run", "view_json", "window_cuts", "write_svg"]
 
 
 def register(sub: Any) -> None:
@@ -101,13 +101,16 @@ def observe(inp: StreetInput, p: Point) -> View:
         raise InputError(f"--at {format_point(p)} lies outside the polygon", field="--at")
     s = None if inp.s is None else P.internal_index(inp.s)
     t = None if inp.t is None else P.internal_index(inp.t)
-    region = visibility_polygon(P, p).boundary
+    vis = visibility_polygon(P, p)
+    region = vis.boundary
     if s is not None and t is not None:
         G = ground_truth(Street(P, s, t), p)
         return View(p, G.reading, G.pockets, region, s, t, G.target_visible, G.target_gap,
                     G.v_l, G.v_r, True)
     reading = sense_gaps(P, p, target=None if t is None else P.vertices[t])
-    pockets = tuple(pocket_of(P, reading.point, g) for g in reading.gaps)
+    cuts = window_cuts(P, vis, reading.gaps)
+    pockets = tuple(pocket_of(P, reading.point, g, cut=c) for g, c in zip(reading.gaps, cuts,
+                                                                          strict=True))
     target_gap = None
     if t is not None and not reading.target_visible:
         # as in ground_truth: the pockets of distinct gaps are disjoint and one holds t
@@ -117,6 +120,60 @@ def observe(inp: StreetInput, p: Point) -> View:
         target_gap = holders[0]
     return View(p, reading, pockets, region, s, t, reading.target_visible, target_gap,
                 None, None, False)
+
+
+def window_cuts(P: Polygon, vis: VisibilityRegion, gaps: Any) -> list[Any]:
+    """Where each gap's window ends, ``(point, vertex, edge)`` as
+    :func:`~exactstreet.robot.groundtruth.pocket_of` finds it by shooting the ray beyond the
+    gap vertex, read instead off the sweep's record of that ray (``None``: not read, shoot).
+
+    The shot walks the boundary points of the ray beyond the gap vertex ``g`` in order and stops
+    at the first crossing inside an edge, at a vertex whose cone does not hold the ray, or at a
+    grazed vertex with an edge strictly on the hidden side.  The record has them: the vertices
+    on the ray by distance (every one before the exit is seen, so it is among them also on the
+    expansion's path), and the exit, which is the first crossing inside an edge
+    (``exit_edge``) or the first vertex whose cone stops the ray.  The same decisions on the
+    same points, so the same cut (``tests/test_cli_see.py::test_alternatives_window_cuts``).
+    """
+    V, n = P.vertices, P.n
+    q = vis.query
+    ray_of: dict[int, Any] = {}
+    for r in vis.rays:
+        for v in r.vertices:
+            ray_of[v] = r
+    out: list[Any] = []
+    for gap in gaps:
+        g = gap.vertex
+        r = ray_of.get(g)
+        if r is None:
+            out.append(None)
+            continue
+        gv = V[g]
+        d = (gv[0] - q[0], gv[1] - q[1])
+        side = 1 if gap.label == GapLabel.L else -1
+        cut = None
+        t_exit = None
+        if r.exit_vertex is None:
+            ex = r.exit
+            t_exit = (ex[0] - gv[0]) * d[0] + (ex[1] - gv[1]) * d[1]
+        for w in r.vertices[r.vertices.index(g) + 1:]:
+            wv = V[w]
+            if t_exit is not None and (wv[0] - gv[0]) * d[0] + (wv[1] - gv[1]) * d[1] > t_exit:
+                break  # beyond the crossing
+            if not P.cone_contains(w, d):
+                cut = (wv, w, None)
+                break
+            for nb in (V[w - 1], V[(w + 1) % n]):
+                c = d[0] * (nb[1] - gv[1]) - d[1] * (nb[0] - gv[0])
+                if (c > 0 and side > 0) or (c < 0 and side < 0):
+                    cut = (wv, w, None)
+                    break
+            if cut is not None:
+                break
+        if cut is None and r.exit_edge is not None:
+            cut = (r.exit, None, r.exit_edge)
+        out.append(cut)
+    return out
 
 
 def pocket_vertices(P: Polygon, pk: PocketedGap) -> list[int]:

@@ -106,6 +106,9 @@ class CriticalRay:
     exit: Point
     #: The vertex at ``exit`` when the ray leaves the polygon at a vertex of ``vertices``.
     exit_vertex: int | None = None
+    #: The edge whose interior holds ``exit`` when the ray leaves inside an edge (``None`` at a
+    #: vertex, and at the two ends of a boundary query's cone, whose exit is shot apart).
+    exit_edge: int | None = None
 
 
 @dataclass(frozen=True)
@@ -608,6 +611,7 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
                 del order[pos]
             # every edge still active spans d strictly: it crosses the ray d inside the edge
             through = lam_dir(order[0], i) if order else None
+            through_edge = order[0] if order else None
             for e in starts[i]:
                 insort(order, e, key=lambda f: lam_sector(f, i))
         if limits and not (not cyclic and i == m - 1):
@@ -633,7 +637,9 @@ def _sweep(polygon: Polygon, q: Point, feat: tuple[str, int] | None, *,
         # at a vertex keep the vertex's own exact representation (no expression to compare)
         exit_pt = (pts[exit_vertex] if exit_vertex is not None
                    else (qx + t_exit * d[0], qy + t_exit * d[1]))
-        rays.append(CriticalRay(d, tuple(groups[i]), before, after, exit_pt, exit_vertex))
+        exit_edge = None if boundary_end or exit_vertex is not None else through_edge
+        rays.append(CriticalRay(d, tuple(groups[i]), before, after, exit_pt, exit_vertex,
+                                exit_edge))
     return rays
 
 
@@ -865,12 +871,12 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
                 assert order[pos] == e, "sweep order broken"
                 del order[pos]
         if order:
-            f = order[0]
+            f = through_edge = order[0]
             den = dx * SEY[f] - dy * SEX[f]
             # every edge still active spans d strictly: it crosses the ray d inside the edge
             t_exit = (NUM[f], den) if den > 0 else (-NUM[f], -den)
         else:
-            t_exit = None
+            t_exit = through_edge = None
         if starts[i]:
             w = mids[i]
             for e in starts[i]:
@@ -889,12 +895,13 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
         g0 = pts[grp[0]]
         if exit_vertex is not None:
             exit_pt = pts[exit_vertex]
+            through_edge = None
         else:
             te0, te1 = t_exit
             dl = te1 * L
             exit_pt = (Q(cxi * te1 + te0 * dx, dl), Q(cyi * te1 + te0 * dy, dl))
         rays.append(CriticalRay((g0[0] - qx, g0[1] - qy), tuple(grp), before, after,
-                                exit_pt, exit_vertex))
+                                exit_pt, exit_vertex, through_edge))
         # _windows: the vertices before the exit, reflex, with the side of their edges
         for v in grp:
             if v == exit_vertex or (exit_vertex is None and (X[v] * dx + Y[v] * dy)
