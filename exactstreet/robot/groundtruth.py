@@ -103,7 +103,7 @@ def _cut(polygon: Polygon, p: Any, gap: Gap) -> tuple[Any, int | None, int | Non
     raise AssertionError("a window always meets the boundary")  # pragma: no cover
 
 
-def pocket_of(polygon: Polygon, p: Any, gap: Gap, /,
+def pocket_of(polygon: Polygon, p: Any, gap: Gap,
               cut: tuple[Any, int | None, int | None] | None = None) -> PocketedGap:
     """The pocket behind ``gap`` as seen from ``p`` (see the module docstring).  O(n log n).
     ``cut``: the window's end ``(point, vertex, edge)`` as :func:`_cut` gives it, when the
