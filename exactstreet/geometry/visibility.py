@@ -125,9 +125,10 @@ class VisibilityRegion:
     region outward.  ``windows`` are in sweep order (angular, then by distance); ``rays`` are the
     sweep's records, in the same order.
     For an interior rational query on a polygon of at least
-    :data:`FAST_VISIBILITY_THRESHOLD` vertices, ``rays`` lists only the directions of the ends
-    of the edges the triangular expansion reached (hidden vertices elsewhere have none); the
-    boundary, windows and needles are those of the full sweep (``docs/scale.md``).
+    :data:`FAST_VISIBILITY_THRESHOLD` vertices, ``rays`` may list only the directions of the
+    ends of the edges the triangular expansion reached (hidden vertices elsewhere have none:
+    when the expansion ran to its end, see :func:`_rays`); the boundary, windows and needles
+    are those of the full sweep (``docs/scale.md``).
     """
 
     query: Point
@@ -1223,8 +1224,10 @@ def visibility_polygon(polygon: Polygon, q: Any, /, *, needles: bool = False) ->
     memory moves of O(n) machine words each, negligible below 10^5 vertices.  A boundary query
     costs two more O(n) ray exits.  An interior rational query on a polygon of at least
     :data:`FAST_VISIBILITY_THRESHOLD` vertices sweeps only the edges found by a triangular
-    expansion over the polygon's triangulation (built once per polygon): O(k log k) for the k
-    edges reached, plus the expansion and an O(n) numpy point location (``docs/scale.md``).
+    expansion over the polygon's triangulation (built once per polygon, at its second such
+    query): O(k log k) for the k edges reached, plus the expansion and an O(n) numpy point
+    location; that sweep runs on integers (:func:`_sweep_int`; ``docs/scale.md``).  Queries
+    with algebraic coordinates take the generic sweep.
 
     ``q`` is any exact point of the closed polygon (rational coordinates, or
     :class:`~exactstreet.numbers.algebraic.Real` ones): interior, on an edge, or at a vertex
