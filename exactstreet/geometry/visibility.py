@@ -863,8 +863,9 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
         dx, dy = d
         dd = dx * dx + dy * dy
         before = after = None
+        f_before = order[0] if order else -1
         if limits:
-            before, tb = limit(order[0], i)
+            before, tb = limit(f_before, i)
         if ends[i]:
             w_prev = mids[i - 1]
             for e in ends[i]:
@@ -873,9 +874,14 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
                 del order[pos]
         if order:
             f = through_edge = order[0]
-            den = dx * SEY[f] - dy * SEX[f]
-            # every edge still active spans d strictly: it crosses the ray d inside the edge
-            t_exit = (NUM[f], den) if den > 0 else (-NUM[f], -den)
+            if f == f_before and limits:
+                # the front edge survived: it spans d strictly (an edge with an end on the ray
+                # ends here), so `before` is its crossing and `tb` the parameter
+                t_exit = tb
+            else:
+                den = dx * SEY[f] - dy * SEX[f]
+                # every edge still active spans d strictly: it crosses the ray d inside it
+                t_exit = (NUM[f], den) if den > 0 else (-NUM[f], -den)
         else:
             t_exit = through_edge = None
         if starts[i]:
@@ -883,7 +889,10 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
             for e in starts[i]:
                 order.insert(search(order, e, w, True), e)
         if limits:
-            after, ta = limit(order[0], i)
+            if order[0] == f_before:
+                after, ta = before, tb  # the same edge along the same ray
+            else:
+                after, ta = limit(order[0], i)
         exit_vertex = None
         grp = groups[i]
         for v in grp:
