@@ -102,6 +102,10 @@ class _Trails:
         self.pos: list[int] = []
         self.nxt: list[int] = []
         self.hit: list[Hit] = []
+        #: The last node of each node's chain (its exit), set when the node is made: a node's
+        #: successor exists before it, so this is O(1) per node instead of a walk per query
+        #: (the comb's chains are Theta(n) long: the walks were Theta(n^2), 21 of 55 s at 20,000)
+        self.last: list[int] = []
         self._graze: dict[tuple[int, tuple[int, int]], int] = {}
         self._tables: dict[tuple[int, int], list[bool]] = {}
         #: Shots taken and collinear steps walked (for benchmarks).
@@ -109,10 +113,12 @@ class _Trails:
         self.runs = 0
 
     def _node(self, h: Hit, nxt: int) -> int:
+        k = len(self.pos)
         self.pos.append(_position(h))
         self.nxt.append(nxt)
         self.hit.append(h)
-        return len(self.pos) - 1
+        self.last.append(self.last[nxt] if nxt >= 0 else k)
+        return k
 
     def _next(self, k: int, d: Point) -> Hit:
         """The first boundary point after vertex ``k`` along direction ``d``."""
@@ -159,9 +165,7 @@ class _Trails:
         return tuple(out)
 
     def exit_node(self, node: int) -> int:
-        while self.nxt[node] >= 0:
-            node = self.nxt[node]
-        return node
+        return self.last[node]
 
     def all_in_open_arc(self, node: int, a: int, b: int, m: int) -> bool:
         """Whether every position from ``node`` on lies strictly between ``a`` and ``b``
