@@ -53,7 +53,9 @@ from exactstreet.numbers.rational import Q  # noqa: E402
 def star(n: int, rng: random.Random, side: int = 10_000) -> tuple[list, tuple]:
     """n vertices in distinct directions from the origin: points of a square's perimeter
     (integers), each scaled by an integer radius factor 45..100 (the direction is kept
-    exactly).  The origin sees every vertex."""
+    exactly).  The origin sees every vertex.  Above ``8 * side`` vertices the square grows (the
+    polygons of smaller sizes are unchanged)."""
+    side = max(side, -(-n // 8))
     per = 8 * side
     pos = sorted(rng.sample(range(per), n))
     pts = []
