@@ -428,3 +428,27 @@ def test_alternatives_integer_sweep_on_bench_families(family):
             queries.append((a[0] + lam * (q0[0] - a[0]), a[1] + lam * (q0[1] - a[1])))
     for q in queries:
         _same_records(P, q)
+
+
+def test_integer_frame_gives_way_to_many_denominators():
+    """A polygon whose vertices have many distinct prime denominators (their lcm above
+    FRAME_MAX_BITS) takes the generic sweep on the expansion's edges: the same answer."""
+    primes = [p for p in range(3, 400) if all(p % d for d in range(2, int(p ** 0.5) + 1))]
+    k = len(primes)  # a convex polygon with one vertex per prime denominator, and its centre
+    import math as _m
+
+    pts = []
+    for i, p in enumerate(primes):
+        ang = 2 * _m.pi * i / k
+        pts.append((F(round(1000 * _m.cos(ang) * p), p), F(round(1000 * _m.sin(ang) * p), p)))
+    P = Polygon.from_points(pts)
+    q = (Q(1, 3), Q(1, 5))
+    assert vis_module._Frame(P, q).L.bit_length() > vis_module.FRAME_MAX_BITS
+    got = visibility_polygon(P, q, needles=True)
+    vis_module.INTEGER_SWEEP = False
+    try:
+        ref = visibility_polygon(P, q, needles=True)
+    finally:
+        vis_module.INTEGER_SWEEP = True
+    assert (got.boundary, got.windows, got.needles) == (ref.boundary, ref.windows, ref.needles)
+    _same_records(P, q)  # and the integer sweep itself, called directly, agrees

@@ -736,12 +736,16 @@ def _sweep_int(polygon: Polygon, q: Point, edges: list[int], frame: _Frame, *,
 
     # a float pre-order (a cost choice, never an answer): the exact sort below decides the
     # order; on a nearly sorted list Python's sort makes about one comparison per element
-    va = np.array(vert_set, dtype=np.intp)
-    xf = np.array([float(X[i]) for i in vert_set])
-    yf = np.array([float(Y[i]) for i in vert_set])
-    ang = np.arctan2(yf, xf)
-    ang = np.where(ang < 0, ang + 2 * math.pi, ang)
-    pre = va[np.lexsort((va, xf * xf + yf * yf, ang))].tolist()
+    try:
+        xf = np.array([float(X[i]) for i in vert_set])
+        yf = np.array([float(Y[i]) for i in vert_set])
+    except OverflowError:  # beyond doubles (called past FRAME_MAX_BITS): no pre-order
+        pre = list(vert_set)
+    else:
+        va = np.array(vert_set, dtype=np.intp)
+        ang = np.arctan2(yf, xf)
+        ang = np.where(ang < 0, ang + 2 * math.pi, ang)
+        pre = va[np.lexsort((va, np.hypot(xf, yf), ang))].tolist()
     order_v = sorted(pre, key=cmp_to_key(cmp))
     groups: list[list[int]] = []
     gid = [-1] * n
@@ -1101,6 +1105,8 @@ def _rays(polygon: Polygon, q: Point, feat: tuple[str, int] | None, limits: bool
     frame = None
     if INTEGER_SWEEP and _expansion_applies(polygon, q, feat):
         frame = _Frame(polygon, q)
+        if frame.L.bit_length() > FRAME_MAX_BITS:
+            frame = None  # many distinct denominators: integers as long as the lcm (cost only)
     if frame is not None:
         # Cost choices (the answer is the full sweep's either way, Lemma V2 of docs/scale.md):
         # the first such query on a polygon not yet triangulated sweeps every edge (one query,
@@ -1124,6 +1130,11 @@ def _rays(polygon: Polygon, q: Point, feat: tuple[str, int] | None, limits: bool
 #: The share of the triangles after which the expansion gives up for the sweep of every edge
 #: (:func:`_rays`; a cost choice).
 EXPANSION_BUDGET = 0.25
+
+#: The integer frame is used while its common denominator has at most this many bits (input
+#: with many distinct denominators would make every integer as long as their lcm; a cost
+#: choice: above it the generic sweep runs on the same edges).
+FRAME_MAX_BITS = 256
 
 #: Polygons that had an interior rational query before they were triangulated (:func:`_rays`).
 _QUERIED: weakref.WeakSet[Polygon] = weakref.WeakSet()
