@@ -53,7 +53,9 @@ from exactstreet.numbers.rational import Q  # noqa: E402
 def star(n: int, rng: random.Random, side: int = 10_000) -> tuple[list, tuple]:
     """n vertices in distinct directions from the origin: points of a square's perimeter
     (integers), each scaled by an integer radius factor 45..100 (the direction is kept
-    exactly).  The origin sees every vertex."""
+    exactly).  The origin sees every vertex.  Above ``8 * side`` vertices the square grows (the
+    polygons of smaller sizes are unchanged)."""
+    side = max(side, -(-n // 8))
     per = 8 * side
     pos = sorted(rng.sample(range(per), n))
     pts = []
@@ -124,7 +126,10 @@ def exponent(ns, ts) -> float:
 
 
 def cgal_binary() -> Path | None:
-    shared = Path(os.environ.get("EXACTSTREET_SHARED", ROOT.parent / "shared"))
+    # the checkout's sibling, or (a git worktree under <root>/wt/<branch>) two levels up
+    default = next((p / "shared" for p in (ROOT.parent, ROOT.parent.parent)
+                    if (p / "shared" / "peers").is_dir()), ROOT.parent / "shared")
+    shared = Path(os.environ.get("EXACTSTREET_SHARED", default))
     src = shared / "peers" / "cgal_visibility" / "cgal_vis.cpp"
     if not src.is_file():
         print(f"CGAL: source not found at {src}; skipping CGAL")
