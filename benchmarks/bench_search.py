@@ -2,8 +2,16 @@
 
 Two measurements (``docs/search.md`` holds the figures):
 
-* ``--workers`` (default): ``det-ratio-9`` with 1 and 2 local workers on the same seed and
-  time, and the speed-up of 2 workers over 1 (the baseline measured in the same run);
+* ``--workers`` (default): ``det-ratio-9`` with 1 and 2 local workers on the same seed, time
+  and per-candidate budget, ``--repeats`` times in the same run, the order alternating (1, 2,
+  then 2, 1, ...) so that a shared machine's changing load hits both alike.  Per run:
+  candidates per second, the CPU seconds the workers got (read from ``/proc/<pid>/stat`` of each
+  worker before the pool is shut down) and the search process's own, and the load average.
+  Then medians over the repeats: the speed-up of 2 workers over 1 (candidates per second), the
+  CPUs the workers actually got (worker CPU seconds / wall seconds), the work per worker CPU
+  second, and the speed-up per available CPU: ``2 x (candidates per worker CPU second with 2
+  workers) / (the same with 1)``, what 2 workers give over 1 when each has a core of its own
+  (equal to the measured speed-up on an idle machine);
 * ``--guided``: guided search (hill-climbing ``--climb`` moves from each draw on the claim's
   margin) against random draws (``--climb 0``), same claim, seed, time and 1 worker, for each
   of ``det-ratio-9``, ``det-ratio-9-additive`` and ``det-ratio-9-min-scale``: candidates drawn,
@@ -12,28 +20,113 @@ Two measurements (``docs/search.md`` holds the figures):
   between the two modes (each run resumed), so a shared machine's changing load hits both
   alike.  The walks are today's strategy, whose arrival behaviour is restart-on-arrival.
 
-Run: ``python3 benchmarks/bench_search.py --time 60`` or ``... --guided --time 120``.
+Run: ``python3 benchmarks/bench_search.py --time 30 --repeats 3`` or ``... --guided --time 120``.
 """
 
 import argparse
+import os
+import statistics
 import tempfile
 
-from exactstreet.search import LocalExecutor, SearchConfig, run_search
+from exactstreet.search import DEFAULT_CANDIDATE_BUDGET, LocalExecutor, SearchConfig, run_search
 
 CLAIMS = ("det-ratio-9", "det-ratio-9-additive", "det-ratio-9-min-scale")
 
 
-def measure(claim: str, workers: int, seconds: float, seed: int,
-            climb: int = 24) -> tuple[float, float, float, int, int, int, str]:
-    """Per minute: candidates, refuted candidates, distinct counterexamples; then the counts
-    and the largest margin reached."""
+_TICK = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+
+def _proc_cpu(pid: int) -> float:
+    """CPU seconds (user + system) process ``pid`` has used so far (Linux ``/proc``; 0 else)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / _TICK  # utime, stime (fields 14, 15)
+
+
+def _load() -> str:
+    try:
+        with open("/proc/loadavg", encoding="ascii") as fh:
+            return " ".join(fh.read().split()[:3])
+    except OSError:
+        return "?"
+
+
+class MeteredExecutor(LocalExecutor):
+    """The local pool, noting each worker's CPU seconds just before the pool is shut down."""
+
+    def __init__(self, workers: int) -> None:
+        super().__init__(workers)
+        self.cpu: dict[int, float] = {}
+
+    def close(self, *, abandon: bool = False) -> None:
+        pool = self._pool
+        if pool is not None:
+            for pid in list(getattr(pool, "_processes", {})):
+                self.cpu[pid] = _proc_cpu(pid)
+        super().close(abandon=abandon)
+
+
+def throughput(claim: str, workers: int, seconds: float, seed: int,
+               candidate_budget: float | None) -> dict[str, float]:
+    """One timed run: candidates, wall seconds, the workers' and this process's CPU seconds,
+    the candidates abandoned for their budget."""
+    ex = MeteredExecutor(workers)
+    t0 = os.times()
     with tempfile.TemporaryDirectory() as out:
-        s = run_search(SearchConfig(claim, seed=seed, time_limit=seconds, climb_steps=climb),
-                       LocalExecutor(workers), out)
-    minutes = s.seconds / 60
-    best = "-" if s.best_margin is None else f"{s.best_margin[1]} (tier {s.best_margin[0]})"
-    return (s.evaluated / minutes, s.refuted / minutes, s.written / minutes, s.evaluated,
-            s.refuted, s.written, best)
+        s = run_search(SearchConfig(claim, seed=seed, time_limit=seconds,
+                                    candidate_budget=candidate_budget), ex, out)
+    t1 = os.times()
+    return {"candidates": s.evaluated, "wall": s.seconds, "budgeted": s.budgeted,
+            "worker_cpu": sum(ex.cpu.values()), "per_worker": sorted(ex.cpu.values()),
+            "main_cpu": (t1.user - t0.user) + (t1.system - t0.system)}
+
+
+def workers_benchmark(a: argparse.Namespace) -> None:
+    """1 against 2 workers, ``a.repeats`` times interleaved; medians (module docstring)."""
+    budget = None if a.candidate_budget <= 0 else a.candidate_budget
+    throughput(a.claim, 1, 2.0, a.seed + 1, budget)  # warm-up: start the fork server
+    print(f"claim {a.claim}, seed {a.seed}, --time {a.time:g} s, --candidate-budget "
+          f"{'none' if budget is None else f'{budget:g}'} s CPU, {a.repeats} repeats; "
+          f"{os.cpu_count()} CPUs; load average before: {_load()}", flush=True)
+    print(f"{'rep':>3} {'workers':>7} {'cands':>6} {'wall s':>7} {'cand/s':>7} "
+          f"{'worker CPU s':>13} {'CPUs got':>8} {'cand/CPU-s':>10} {'main CPU s':>10} "
+          f"{'budgeted':>8}  load", flush=True)
+    runs: dict[int, list[dict[str, float]]] = {1: [], 2: []}
+    for rep in range(a.repeats):
+        for k in ((1, 2) if rep % 2 == 0 else (2, 1)):
+            r = throughput(a.claim, k, a.time, a.seed, budget)
+            runs[k].append(r)
+            per = "+".join(f"{c:.1f}" for c in r["per_worker"])
+            print(f"{rep:>3} {k:>7} {r['candidates']:>6} {r['wall']:>7.1f} "
+                  f"{r['candidates'] / r['wall']:>7.2f} {per:>13} "
+                  f"{r['worker_cpu'] / r['wall']:>8.2f} "
+                  f"{r['candidates'] / max(r['worker_cpu'], 1e-9):>10.2f} "
+                  f"{r['main_cpu']:>10.1f} {r['budgeted']:>8}  {_load()}", flush=True)
+
+    def med(k: int, f) -> float:
+        return statistics.median(f(r) for r in runs[k])
+
+    rate = {k: med(k, lambda r: r["candidates"] / r["wall"]) for k in (1, 2)}
+    cpus = {k: med(k, lambda r: r["worker_cpu"] / r["wall"]) for k in (1, 2)}
+    eff = {k: med(k, lambda r: r["candidates"] / max(r["worker_cpu"], 1e-9)) for k in (1, 2)}
+    ups = [r2["candidates"] / r2["wall"] / (r1["candidates"] / r1["wall"])
+           for r1, r2 in zip(runs[1], runs[2], strict=True)]
+    per_cpu = [2 * (r2["candidates"] / max(r2["worker_cpu"], 1e-9))
+               / (r1["candidates"] / max(r1["worker_cpu"], 1e-9))
+               for r1, r2 in zip(runs[1], runs[2], strict=True)]
+    print(f"median candidates/s: 1 worker {rate[1]:.2f}, 2 workers {rate[2]:.2f}")
+    print(f"median CPUs the workers got: 1 worker {cpus[1]:.2f}, 2 workers {cpus[2]:.2f}")
+    print(f"median candidates per worker CPU second: 1 worker {eff[1]:.2f}, "
+          f"2 workers {eff[2]:.2f}")
+    print(f"speed-up 2 vs 1 workers (median of {a.repeats} paired runs): "
+          f"x{statistics.median(ups):.2f} (runs: {', '.join(f'{u:.2f}' for u in ups)})")
+    print(f"speed-up per available CPU (2 x work per CPU-s ratio; = the speed-up with a core "
+          f"per worker): x{statistics.median(per_cpu):.2f} "
+          f"(runs: {', '.join(f'{u:.2f}' for u in per_cpu)})")
+    print(f"load average after: {_load()}", flush=True)
 
 
 def compare(claim: str, seconds: float, seed: int, climb: int, slices: int
@@ -61,7 +154,11 @@ def compare(claim: str, seconds: float, seed: int, climb: int, slices: int
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--time", type=float, default=60.0)
+    ap.add_argument("--time", type=float, default=30.0)
+    ap.add_argument("--repeats", type=int, default=3, help="paired runs (--workers mode)")
+    ap.add_argument("--claim", default="det-ratio-9", help="the claim (--workers mode)")
+    ap.add_argument("--candidate-budget", type=float, default=DEFAULT_CANDIDATE_BUDGET,
+                    help="CPU seconds per candidate (0: none)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--guided", action="store_true",
                     help="guided against random draws, per claim (1 worker)")
@@ -81,13 +178,7 @@ def main() -> None:
                 print(f"{claim:<24} {mode:<8} {sec:>8.1f} {nc / m:>9.1f} {nr / m:>12.2f} "
                       f"{nx / m:>13.2f} {f'{nc}, {nr}, {nx}':>24}  {best}", flush=True)
         return
-    rows = {k: measure("det-ratio-9", k, a.time, a.seed) for k in (1, 2)}
-    print(f"{'workers':>8} {'candidates/min':>15} {'counterexamples/min':>20}")
-    for k, row in rows.items():
-        print(f"{k:>8} {row[0]:>15.1f} {row[2]:>20.1f}")
-    base = rows[1]
-    print(f"speed-up (2 vs 1 workers): candidates x{rows[2][0] / max(base[0], 1e-9):.2f}, "
-          f"counterexamples x{rows[2][2] / max(base[2], 1e-9):.2f}")
+    workers_benchmark(a)
 
 
 if __name__ == "__main__":

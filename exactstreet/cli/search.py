@@ -24,11 +24,19 @@ import sys
 from typing import Any
 
 from ..files import check_output_dir
-from ..search import EXECUTORS, SearchConfig, SearchSummary, make_executor, run_search
+from ..search import (
+    DEFAULT_CANDIDATE_BUDGET,
+    EXECUTORS,
+    SearchConfig,
+    SearchSummary,
+    make_executor,
+    run_search,
+)
 from ..search.objectives import SEARCH_CLAIMS, check_search_claim
 from .common import EXIT_NOT_STREET, EXIT_OK, EXIT_UNDECIDED, emit_json, integer, report_undecided
 
-__all__ = ["EXIT_INCOMPLETE", "format_summary", "register", "run", "seconds", "undecided_lines"]
+__all__ = ["EXIT_INCOMPLETE", "candidate_budget", "format_summary", "register", "run", "seconds",
+           "undecided_lines"]
 
 #: The run did not complete (failed batches, a write error); results so far are kept.
 EXIT_INCOMPLETE = 4
@@ -48,6 +56,14 @@ def seconds(text: str) -> float:
         raise argparse.ArgumentTypeError(
             f"expected a positive finite number of seconds in digits 0-9, got {text!r}")
     return value
+
+
+def candidate_budget(text: str) -> float | None:
+    """An ``argparse`` type for ``--candidate-budget``: seconds as for ``--time``, or ``none``
+    (no per-candidate limit: every result is then a function of the seed alone)."""
+    if text.strip().lower() == "none":
+        return None
+    return seconds(text)
 
 
 def register(sub: Any) -> None:
@@ -76,6 +92,14 @@ def register(sub: Any) -> None:
     p.add_argument("--climb", type=integer, default=24, metavar="N",
                    help="guided search: up to N hill-climbing moves from each drawn candidate "
                         "on the claim's margin (claims with one; 0: random draws only)")
+    p.add_argument("--candidate-budget", type=candidate_budget,
+                   default=DEFAULT_CANDIDATE_BUDGET, metavar="S",
+                   help="CPU seconds one candidate may take; past it the candidate is "
+                        "abandoned and recorded 'undecided: budget' (default "
+                        f"{DEFAULT_CANDIDATE_BUDGET:g}; 'none': no limit)")
+    p.add_argument("--retry-budgeted", action="store_true",
+                   help="with --resume: evaluate again the candidates recorded 'undecided: "
+                        "budget' under a smaller budget than this run's --candidate-budget")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run)
 
@@ -129,6 +153,10 @@ def format_summary(s: SearchSummary, out: str) -> list[str]:
         what = "" if tier == 1 else " (the claim's condition not met yet: funnel depth / u - 1)"
         lines.append(f"largest margin {text}{what} at candidate {index} (refuted above 0; "
                      f"docs/search.md, Objectives)")
+    if s.budgeted:
+        lines.append(f"{s.budgeted} candidate{'s' * (s.budgeted != 1)} undecided: budget "
+                     f"(abandoned past --candidate-budget; --resume --retry-budgeted with a "
+                     f"larger --candidate-budget evaluates them again)")
     lines.extend(s.notes)
     return lines
 
@@ -157,19 +185,28 @@ def run(args: argparse.Namespace) -> int:
         from ..errors import InputError
 
         raise InputError(f"--climb must be at least 0, got {args.climb}", field="--climb")
+    if args.retry_budgeted and not args.resume:
+        from ..errors import InputError
+
+        raise InputError("--retry-budgeted goes with --resume (it evaluates again the "
+                         "candidates a run recorded 'undecided: budget')",
+                         field="--retry-budgeted")
     # before any work (an executor may start a cluster): the run directory's parent must exist
     check_output_dir(args.out, "--out")
     cfg = SearchConfig(args.claim, seed=args.seed, budget=args.budget, time_limit=time_limit,
-                       batch=args.batch, climb_steps=args.climb)
+                       batch=args.batch, climb_steps=args.climb,
+                       candidate_budget=args.candidate_budget)
     executor = make_executor(args.executor, args.workers, args.scheduler)
     bar = _Progress(args.budget, time_limit)
     try:
-        s = run_search(cfg, executor, args.out, resume=args.resume, progress=bar)
+        s = run_search(cfg, executor, args.out, resume=args.resume,
+                       retry_budgeted=args.retry_budgeted, progress=bar)
     finally:
         bar.close()
     if args.json:
         emit_json({"claim": s.claim, "evaluated": s.evaluated, "holds": s.holds,
-                   "refuted": s.refuted, "undecided": s.undecided, "failed": s.failed,
+                   "refuted": s.refuted, "undecided": s.undecided, "budgeted": s.budgeted,
+                   "failed": s.failed,
                    "written": s.written, "seconds": f"{s.seconds:.3f}", "ending": s.ending,
                    "files": s.files, "notes": s.notes, "error": s.error, "out": args.out,
                    "undecided_reasons": s.undecided_reasons,

@@ -10,10 +10,10 @@ output.  :mod:`.reaper` ends a local ray instance's processes when the search pr
 """
 
 from .executors import EXECUTORS, DaskExecutor, LocalExecutor, RayExecutor, make_executor
-from .loop import SearchConfig, SearchSummary, run_search
+from .loop import DEFAULT_CANDIDATE_BUDGET, SearchConfig, SearchSummary, run_search
 from .store import CheckpointError, Disk, RunStore, StoreError
 from .worker import Task, evaluate_batch
 
-__all__ = ["EXECUTORS", "CheckpointError", "DaskExecutor", "Disk", "LocalExecutor",
-           "RayExecutor", "RunStore", "SearchConfig", "SearchSummary", "StoreError", "Task",
-           "evaluate_batch", "make_executor", "run_search"]
+__all__ = ["DEFAULT_CANDIDATE_BUDGET", "EXECUTORS", "CheckpointError", "DaskExecutor", "Disk",
+           "LocalExecutor", "RayExecutor", "RunStore", "SearchConfig", "SearchSummary",
+           "StoreError", "Task", "evaluate_batch", "make_executor", "run_search"]

@@ -8,7 +8,13 @@ Rules the loop keeps:
 
 * **determinism** — with ``budget`` the indices ``0 .. budget - 1`` are evaluated whatever the
   executor and worker count; results are ordered by index; a canonical form keeps the file of
-  its smallest index;
+  its smallest index; the one result that depends on the machine is a candidate's
+  ``undecided: budget`` when it needs about ``candidate_budget`` CPU seconds
+  (``docs/search.md``, "Determinism");
+* **scheduling** — at most ``workers + 1`` tasks are in flight (one queued behind the busy
+  workers), and a new one is submitted as soon as one finishes, so a worker that frees up gets
+  the next small batch at once and a worker pinned by a long candidate holds no queue; the
+  per-candidate budget bounds how long a worker can be pinned;
 * **nothing lost** — each result is on disk (files, then an fsynced journal line) before it is
   counted; an interrupted or failed run leaves a journal that ``resume`` continues;
 * **worker death** — the batches in flight when a worker died are retried one at a time; a
@@ -31,9 +37,14 @@ from typing import Any
 from ..errors import InputError
 from .objectives import check_search_claim
 from .store import RunStore, StoreError
-from .worker import Task
+from .worker import Task, is_budgeted
 
-__all__ = ["SearchConfig", "SearchSummary", "run_search"]
+__all__ = ["DEFAULT_CANDIDATE_BUDGET", "SearchConfig", "SearchSummary", "run_search"]
+
+#: ``--candidate-budget`` when not given: CPU seconds per candidate.  The median candidate of
+#: ``det-ratio-9`` takes about 0.7 s of CPU; some undecided zig-zags took 36 s and 169 s and
+#: pinned a worker for most of a run (issue 18).
+DEFAULT_CANDIDATE_BUDGET = 10.0
 
 
 @dataclass(frozen=True)
@@ -48,11 +59,14 @@ class SearchConfig:
     batch: int = 1
     climb_steps: int = 24
     minimise_budget: int = 150
+    #: CPU seconds a candidate may take before it is recorded ``undecided: budget`` (``None``:
+    #: no limit; the CLI's default is :data:`DEFAULT_CANDIDATE_BUDGET`)
+    candidate_budget: float | None = None
 
     def header(self) -> dict[str, Any]:
         return {"claim": self.claim, "seed": self.seed, "batch": self.batch,
                 "climb_steps": self.climb_steps, "minimise_budget": self.minimise_budget,
-                "budget": self.budget}
+                "budget": self.budget, "candidate_budget": self.candidate_budget}
 
 
 @dataclass
@@ -66,6 +80,8 @@ class SearchSummary:
     undecided: int = 0
     written: int = 0
     failed: int = 0
+    #: undecided candidates abandoned after the per-candidate budget (counted in ``undecided``)
+    budgeted: int = 0
     seconds: float = 0.0
     #: ``"complete"``, ``"time"`` (deadline reached), ``"interrupted"``, ``"incomplete"``
     #: (failed batches or a store error)
@@ -134,6 +150,7 @@ def _summarise(store: RunStore, s: SearchSummary) -> None:
             s.refuted += 1
         else:
             s.undecided += 1
+            s.budgeted += is_budgeted(r)
             why = str(r.get("detail") or f"status {st!r}, no reason recorded")
             s.undecided_reasons.setdefault(why, []).append(int(r["index"]))
         o = str(r.get("origin", "?"))
@@ -153,7 +170,7 @@ def _summarise(store: RunStore, s: SearchSummary) -> None:
 
 
 def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: bool = False,
-               store: RunStore | None = None,
+               retry_budgeted: bool = False, store: RunStore | None = None,
                progress: Callable[[SearchSummary, int, float], None] | None = None,
                poll: float = 0.2) -> SearchSummary:
     """Run the search ``cfg`` on ``executor``, checkpointing in ``out``.
@@ -162,6 +179,10 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
     claim, a bad budget, an existing run without ``resume``, a checkpoint that cannot be read
     or does not match ``cfg`` (claim, seed, batch, climb and minimise settings).
     ``progress(summary_so_far, in_flight, elapsed)`` is called after every result.
+
+    On ``resume`` the candidates recorded ``undecided: budget`` are kept (done); with
+    ``retry_budgeted`` those whose budget was smaller than ``cfg.candidate_budget`` (all of
+    them if it is ``None``) are withdrawn (a ``void`` journal line each) and evaluated again.
     """
     check_search_claim(cfg.claim)
     if cfg.budget is None and cfg.time_limit is None:
@@ -172,6 +193,13 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
         raise InputError(f"--time must be positive, got {cfg.time_limit}", field="--time")
     if cfg.batch < 1:
         raise InputError(f"--batch must be at least 1, got {cfg.batch}", field="--batch")
+    if cfg.candidate_budget is not None and not 0 < cfg.candidate_budget < float("inf"):
+        raise InputError(f"--candidate-budget must be a positive number of seconds, got "
+                         f"{cfg.candidate_budget}", field="--candidate-budget")
+    if retry_budgeted and not resume:
+        raise InputError("--retry-budgeted goes with --resume (it evaluates again the "
+                         "candidates a run recorded 'undecided: budget')",
+                         field="--retry-budgeted")
     st = store or RunStore(Path(out))
     st.out = Path(out)
     summary = SearchSummary(cfg.claim)
@@ -187,6 +215,8 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
                                      f"resume with the same settings", field=f"--{key}")
             # only now, with the settings known to match, is the journal written to
             summary.notes += st.repair()
+            if retry_budgeted:
+                summary.notes += _withdraw_budgeted(st, cfg.candidate_budget)
         else:
             st.create(cfg.header())
     except BaseException:
@@ -201,7 +231,8 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
     abandon = False
 
     def task(indices: list[int]) -> Task:
-        return Task(cfg.claim, cfg.seed, tuple(indices), cfg.climb_steps, cfg.minimise_budget)
+        return Task(cfg.claim, cfg.seed, tuple(indices), cfg.climb_steps, cfg.minimise_budget,
+                    cfg.candidate_budget)
 
     def report() -> None:
         if progress is not None:
@@ -217,13 +248,14 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
                     break
                 now = time.monotonic()
                 out_of_time = deadline is not None and now >= deadline
-                # fill the pipeline: suspects alone, one at a time; else up to 2 per worker
+                # fill the pipeline: suspects alone, one at a time; else one task per worker
+                # and one queued, so that whichever worker frees up first takes the next
                 if suspects:
                     if not in_flight:
                         idx, attempt = suspects.popleft()
                         in_flight[executor.submit(task(idx))] = (idx, attempt)
                 elif not out_of_time and not exhausted:
-                    while len(in_flight) < 2 * max(1, executor.workers):
+                    while len(in_flight) < max(1, executor.workers) + 1:
                         idx_next = next(pending, None)
                         if idx_next is None:
                             exhausted = True
@@ -267,6 +299,34 @@ def run_search(cfg: SearchConfig, executor: Any, out: str | Path, *, resume: boo
     if summary.ending == "complete" and st.failed:
         summary.ending = "incomplete"
     return summary
+
+
+def _withdraw_budgeted(st: RunStore, budget: float | None) -> list[str]:
+    """Withdraw the candidates recorded ``undecided: budget`` under a budget smaller than
+    ``budget`` (``None``: no limit), so that this run evaluates them again."""
+    redo, kept = [], []
+    for i, r in sorted(st.done.items()):
+        if is_budgeted(r):
+            (redo if budget is None or Fraction(str(r["budget"])) < Fraction(str(budget))
+             else kept).append(i)
+    notes = []
+    if redo:
+        st.withdraw(redo, f"--retry-budgeted: recorded 'undecided: budget', evaluated again "
+                          f"with --candidate-budget {'none' if budget is None else f'{budget:g}'}")
+        notes.append(f"--retry-budgeted: {len(redo)} candidate{'s' * (len(redo) != 1)} "
+                     f"recorded 'undecided: budget' evaluated again ({_span(redo)})")
+    if kept:
+        notes.append(f"--retry-budgeted: {len(kept)} budgeted candidate"
+                     f"{'s' * (len(kept) != 1)} kept: their budget was not smaller than "
+                     f"this run's; give a larger --candidate-budget ({_span(kept)})")
+    if not redo and not kept:
+        notes.append("--retry-budgeted: no candidate was recorded 'undecided: budget'")
+    return notes
+
+
+def _span(indices: list[int], shown: int = 5) -> str:
+    more = f" and {len(indices) - shown} more" if len(indices) > shown else ""
+    return "candidates " + ", ".join(map(str, indices[:shown])) + more
 
 
 def _grace(time_limit: float | None) -> float:

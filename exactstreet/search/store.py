@@ -354,6 +354,12 @@ class RunStore:
             self.failed.pop(int(e["index"]), None)
         return written
 
+    def withdraw(self, indices: list[int], reason: str) -> None:
+        """Withdraw done candidates (a ``void`` line), so that they are evaluated again."""
+        self._append({"type": "void", "indices": list(indices), "reason": reason})
+        for i in indices:
+            self._void(i)
+
     def record_failed(self, indices: list[int], reason: str) -> None:
         self._append({"type": "failed", "indices": indices, "reason": reason})
         for i in indices:

@@ -2,7 +2,22 @@
 
 A task and its result are plain JSON-able data (no geometry objects cross process or machine
 boundaries), and a result depends only on ``(claim, seed, index, options)``: that is what makes
-the local pool, dask and ray interchangeable (:mod:`.executors`).
+the local pool, dask and ray interchangeable (:mod:`.executors`).  The one exception is the
+per-candidate budget (``Task.candidate_budget``, ``--candidate-budget``): a candidate whose
+evaluation uses more CPU seconds than that is abandoned and recorded ``undecided: budget``
+(:func:`budget_result`); whether a candidate close to the budget makes it depends on the
+machine, so that is the one result not fixed by the seed (``docs/search.md``, "Determinism").
+
+The budget is enforced inside the worker, the same way for every executor: a watchdog thread
+reads the CPU clock of the thread evaluating the candidate (``pthread_getcpuclockid``; the wall
+clock where that is missing) and, past the budget, raises :class:`CandidateBudgetExceeded` in
+it (``PyThreadState_SetAsyncExc``).  That exception derives from ``BaseException``, so no
+``except Exception`` in the pipeline swallows it.  It is delivered between two bytecodes: a
+long call into C code (python-flint) finishes first.  The pipeline's caches only ever hold
+finished values (a memo is stored after it is computed), so an abandoned evaluation leaves the
+worker's state as it found it, and the worker goes on with the next candidate.  A refutation
+is never thrown away for time: once the candidate is refuted the watchdog is disarmed, and
+minimising and certifying run to the end (bounded by ``minimise_budget`` evaluations).
 
 Based on: ``docs/claims.md`` (a verdict is holds / refuted with a certificate / undecided with
 why); :func:`exactstreet.claims.decide`; :mod:`exactstreet.certificates.certificate` when present
@@ -11,6 +26,9 @@ why); :func:`exactstreet.claims.decide`; :mod:`exactstreet.certificates.certific
 
 from __future__ import annotations
 
+import ctypes
+import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -26,7 +44,11 @@ from .families import FAMILIES
 from .minimise import canonical_key, minimise
 from .objectives import decider, margin, promising
 
-__all__ = ["Task", "certificate_dict", "evaluate_batch", "evaluate_index"]
+__all__ = ["BUDGET_REASON", "CandidateBudgetExceeded", "Task", "budget_result",
+           "certificate_dict", "evaluate_batch", "evaluate_index", "is_budgeted"]
+
+#: how the ``detail`` of a candidate abandoned for its budget starts (``undecided: budget``)
+BUDGET_REASON = "undecided: budget"
 
 
 @dataclass(frozen=True)
@@ -38,6 +60,102 @@ class Task:
     indices: tuple[int, ...]
     climb_steps: int = 24
     minimise_budget: int = 150
+    #: CPU seconds one candidate may use before it is abandoned (``None``: no limit)
+    candidate_budget: float | None = None
+
+
+class CandidateBudgetExceeded(BaseException):  # noqa: N818 (not an error: a verdict's reason)
+    """Raised inside a worker's evaluating thread when its candidate ran past the budget."""
+
+
+def _async_raise(tid: int, exc: type[BaseException] | None) -> None:
+    """Raise ``exc`` in thread ``tid`` at its next bytecode (``None``: withdraw a pending one)."""
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(tid),
+                                               ctypes.py_object(exc) if exc else None)
+
+
+def _cpu_clock(tid: int) -> Callable[[], float]:
+    """A clock of the CPU time of thread ``tid`` (the wall clock where there is none)."""
+    try:
+        cid = time.pthread_getcpuclockid(tid)
+        time.clock_gettime(cid)
+    except (AttributeError, OSError):
+        return time.monotonic
+    return lambda: time.clock_gettime(cid)
+
+
+class _Watchdog:
+    """Arms a budget of ``seconds`` CPU seconds over the calling thread (module docstring).
+
+    ``disarm()`` makes the rest of the evaluation exempt.  The state changes under a lock, and
+    leaving the ``with`` withdraws an exception fired but not delivered yet, so the exception
+    can only surface inside the ``with`` block (or its exit), where the caller catches it."""
+
+    _active: _Watchdog | None = None
+
+    def __init__(self, seconds: float) -> None:
+        self.seconds = seconds
+        self.tid = threading.get_ident()
+        self.clock = _cpu_clock(self.tid)
+        self._lock = threading.Lock()
+        self._state = "armed"  # "armed" -> "fired" | "off"
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._watch, daemon=True,
+                                        name="exactstreet-candidate-budget")
+
+    def __enter__(self) -> _Watchdog:
+        self._t0 = self.clock()
+        _Watchdog._active = self
+        self._thread.start()
+        return self
+
+    def _watch(self) -> None:
+        step = min(0.05, self.seconds / 10)
+        while not self._stop.wait(step):
+            if self.clock() - self._t0 >= self.seconds:
+                with self._lock:
+                    if self._state == "armed":
+                        self._state = "fired"
+                        _async_raise(self.tid, CandidateBudgetExceeded)
+                return
+
+    def disarm(self) -> None:
+        with self._lock:
+            if self._state == "fired":
+                _async_raise(self.tid, None)  # not delivered yet: the refutation stands
+            self._state = "off"
+        self._stop.set()
+
+    def __exit__(self, *exc: Any) -> None:
+        _Watchdog._active = None
+        self._stop.set()
+        with self._lock:
+            if self._state == "fired":
+                _async_raise(self.tid, None)  # fired, not delivered: withdrawn (it ran over)
+            self._state = "off"
+        self._thread.join()
+
+
+def _disarm_budget() -> None:
+    dog = _Watchdog._active
+    if dog is not None and dog.tid == threading.get_ident():
+        dog.disarm()
+
+
+def budget_result(task: Task, index: int, origin: str | None) -> dict[str, Any]:
+    """The record of candidate ``index`` abandoned after ``task.candidate_budget`` CPU seconds:
+    ``undecided``, its detail starting with :data:`BUDGET_REASON`, the budget in ``budget``."""
+    b = f"{task.candidate_budget:g}"
+    return {"index": index, "status": "undecided", "origin": origin or "?", "evaluations": 0,
+            "budget": b,
+            "detail": f"{BUDGET_REASON}: candidate {index} of seed {task.seed} used more than "
+                      f"{b} s of CPU time (--candidate-budget {b}); --resume --retry-budgeted "
+                      f"with a larger --candidate-budget evaluates it again"}
+
+
+def is_budgeted(result: dict[str, Any]) -> bool:
+    """Whether a journaled result is a candidate abandoned for its budget."""
+    return "budget" in result and str(result.get("detail", "")).startswith(BUDGET_REASON)
 
 
 def _verdict_json(d: Decision) -> dict[str, Any]:
@@ -85,9 +203,13 @@ def _refutes(claim: str) -> Callable[[StreetInstance, WalkParams], bool]:
 
 
 def evaluate_index(task: Task, index: int, /) -> dict[str, Any]:
-    """The result of one candidate (a JSON-able dict; keys in ``docs/search.md``)."""
+    """The result of one candidate (a JSON-able dict; keys in ``docs/search.md``), without the
+    per-candidate budget (:func:`evaluate_batch` applies it)."""
+    return _evaluate_into(task, index, {"index": index, "evaluations": 0})
+
+
+def _evaluate_into(task: Task, index: int, out: dict[str, Any]) -> dict[str, Any]:
     cand = draw_candidate(task.claim, task.seed, index)
-    out: dict[str, Any] = {"index": index, "evaluations": 0}
     if cand is None:
         out.update(status="undecided", origin="none", detail="no street drawn")
         return out
@@ -119,6 +241,7 @@ def evaluate_index(task: Task, index: int, /) -> dict[str, Any]:
         out["margin"] = [m[0], to_decimal(m[1], 9)]
     if d.verdict.status != "refuted":
         return out
+    _disarm_budget()  # a refutation is kept, however long minimising it takes
     inst, params, n = minimise(cand.instance, cand.params, _refutes(task.claim),
                                budget=task.minimise_budget)
     out["evaluations"] += n
@@ -142,11 +265,21 @@ def evaluate_index(task: Task, index: int, /) -> dict[str, Any]:
 def evaluate_batch(task: Task, /) -> list[dict[str, Any]]:
     """Results of every index of ``task``, in index order.  An unexpected exception in one
     candidate is that candidate's ``undecided`` result (``"error"`` set): a search reports bugs
-    it runs into instead of dying on them."""
+    it runs into instead of dying on them.  With ``task.candidate_budget`` each candidate runs
+    under the budget (module docstring): one that runs past it is :func:`budget_result`."""
     out = []
     for i in task.indices:
+        partial: dict[str, Any] = {"index": i, "evaluations": 0}
         try:
-            out.append(evaluate_index(task, i))
+            if task.candidate_budget is None:
+                out.append(_evaluate_into(task, i, partial))
+            else:
+                try:
+                    with _Watchdog(task.candidate_budget):
+                        r = _evaluate_into(task, i, partial)
+                except CandidateBudgetExceeded:
+                    r = budget_result(task, i, partial.get("origin"))
+                out.append(r)
         except Exception as exc:  # a bug found by the search is a finding, kept and reported
             out.append({"index": i, "status": "undecided", "origin": "error",
                         "evaluations": 0,
