@@ -70,14 +70,14 @@ class MeteredExecutor(LocalExecutor):
 
 
 def throughput(claim: str, workers: int, seconds: float, seed: int,
-               candidate_budget: float | None) -> dict[str, float]:
-    """One timed run: candidates, wall seconds, the workers' and this process's CPU seconds,
-    the candidates abandoned for their budget."""
+               candidate_budget: float | None, count: int | None = None) -> dict[str, float]:
+    """One run of ``seconds`` (or of the candidates ``0..count-1``): candidates, wall seconds,
+    the workers' and this process's CPU seconds, the candidates abandoned for their budget."""
     ex = MeteredExecutor(workers)
     t0 = os.times()
     with tempfile.TemporaryDirectory() as out:
-        s = run_search(SearchConfig(claim, seed=seed, time_limit=seconds,
-                                    candidate_budget=candidate_budget), ex, out)
+        s = run_search(SearchConfig(claim, seed=seed, time_limit=None if count else seconds,
+                                    budget=count, candidate_budget=candidate_budget), ex, out)
     t1 = os.times()
     return {"candidates": s.evaluated, "wall": s.seconds, "budgeted": s.budgeted,
             "worker_cpu": sum(ex.cpu.values()), "per_worker": sorted(ex.cpu.values()),
@@ -87,8 +87,10 @@ def throughput(claim: str, workers: int, seconds: float, seed: int,
 def workers_benchmark(a: argparse.Namespace) -> None:
     """1 against 2 workers, ``a.repeats`` times interleaved; medians (module docstring)."""
     budget = None if a.candidate_budget <= 0 else a.candidate_budget
-    throughput(a.claim, 1, 2.0, a.seed + 1, budget)  # warm-up: start the fork server
-    print(f"claim {a.claim}, seed {a.seed}, --time {a.time:g} s, --candidate-budget "
+    throughput(a.claim, 1, 2.0, a.seed + 1000, budget)  # warm-up: start the fork server
+    what = f"--count {a.count}" if a.count else f"--time {a.time:g} s"
+    print(f"claim {a.claim}, seeds {a.seed}..{a.seed + a.repeats - 1}, {what}, "
+          f"--candidate-budget "
           f"{'none' if budget is None else f'{budget:g}'} s CPU, {a.repeats} repeats; "
           f"{os.cpu_count()} CPUs; load average before: {_load()}", flush=True)
     print(f"{'rep':>3} {'workers':>7} {'cands':>6} {'wall s':>7} {'cand/s':>7} "
@@ -97,7 +99,7 @@ def workers_benchmark(a: argparse.Namespace) -> None:
     runs: dict[int, list[dict[str, float]]] = {1: [], 2: []}
     for rep in range(a.repeats):
         for k in ((1, 2) if rep % 2 == 0 else (2, 1)):
-            r = throughput(a.claim, k, a.time, a.seed, budget)
+            r = throughput(a.claim, k, a.time, a.seed + rep, budget, a.count)
             runs[k].append(r)
             per = "+".join(f"{c:.1f}" for c in r["per_worker"])
             print(f"{rep:>3} {k:>7} {r['candidates']:>6} {r['wall']:>7.1f} "
@@ -155,8 +157,11 @@ def compare(claim: str, seconds: float, seed: int, climb: int, slices: int
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--time", type=float, default=30.0)
-    ap.add_argument("--repeats", type=int, default=3, help="paired runs (--workers mode)")
+    ap.add_argument("--repeats", type=int, default=5, help="paired runs (--workers mode)")
     ap.add_argument("--claim", default="det-ratio-9", help="the claim (--workers mode)")
+    ap.add_argument("--count", type=int, default=None,
+                    help="instead of --time: the same candidates 0..N-1 on both sides "
+                         "(--workers mode; no mix of candidates differs)")
     ap.add_argument("--candidate-budget", type=float, default=DEFAULT_CANDIDATE_BUDGET,
                     help="CPU seconds per candidate (0: none)")
     ap.add_argument("--seed", type=int, default=0)

@@ -144,6 +144,20 @@ def test_the_results_do_not_depend_on_the_number_of_workers(tmp_path):
     assert sorted(got[1][0]) == list(range(5))
 
 
+def test_dask_applies_the_budget_as_the_local_pool_does(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    from exactstreet.search import DaskExecutor
+
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        s = run_search(CFG, DaskExecutor(2, cluster.scheduler_address, fn=spin_on_index_1),
+                       tmp_path / "dask")
+    assert s.ending == "complete" and s.budgeted == 1
+    run_search(CFG, LocalExecutor(2, fn=spin_on_index_1), tmp_path / "local")
+    got = _results(tmp_path / "dask")
+    assert W.is_budgeted(got[1]) and got == _results(tmp_path / "local")
+
+
 def test_the_watchdog_never_leaks_its_exception(monkeypatch):
     # tiny budgets that fire at every moment of the evaluation and of leaving it: the
     # exception surfaces inside the guarded block or not at all
