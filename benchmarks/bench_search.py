@@ -9,9 +9,10 @@ Two measurements (``docs/search.md`` holds the figures):
   worker before the pool is shut down) and the search process's own, and the load average.
   Then medians over the repeats: the speed-up of 2 workers over 1 (candidates per second), the
   CPUs the workers actually got (worker CPU seconds / wall seconds), the work per worker CPU
-  second, and the speed-up per available CPU: ``2 x (candidates per worker CPU second with 2
-  workers) / (the same with 1)``, what 2 workers give over 1 when each has a core of its own
-  (equal to the measured speed-up on an idle machine);
+  second, and the speed-up per available CPU: candidates over the slowest worker's CPU
+  seconds, 2 workers against 1, what 2 workers give over 1 when each has a core of its own
+  (each worker's wall time is then its CPU time, the run's the slowest worker's, so an unequal
+  split counts against it; on an idle machine it is the measured speed-up);
 * ``--guided``: guided search (hill-climbing ``--climb`` moves from each draw on the claim's
   margin) against random draws (``--climb 0``), same claim, seed, time and 1 worker, for each
   of ``det-ratio-9``, ``det-ratio-9-additive`` and ``det-ratio-9-min-scale``: candidates drawn,
@@ -116,17 +117,20 @@ def workers_benchmark(a: argparse.Namespace) -> None:
     eff = {k: med(k, lambda r: r["candidates"] / max(r["worker_cpu"], 1e-9)) for k in (1, 2)}
     ups = [r2["candidates"] / r2["wall"] / (r1["candidates"] / r1["wall"])
            for r1, r2 in zip(runs[1], runs[2], strict=True)]
-    per_cpu = [2 * (r2["candidates"] / max(r2["worker_cpu"], 1e-9))
-               / (r1["candidates"] / max(r1["worker_cpu"], 1e-9))
-               for r1, r2 in zip(runs[1], runs[2], strict=True)]
+    # each worker on a core of its own: its wall time is its CPU time, the run's is the slowest
+    # worker's (so an unequal split, one worker pinned by a long candidate, counts against it)
+    def own_cores(r: dict[str, float]) -> float:
+        return r["candidates"] / max(max(r["per_worker"], default=0.0), 1e-9)
+
+    per_cpu = [own_cores(r2) / own_cores(r1) for r1, r2 in zip(runs[1], runs[2], strict=True)]
     print(f"median candidates/s: 1 worker {rate[1]:.2f}, 2 workers {rate[2]:.2f}")
     print(f"median CPUs the workers got: 1 worker {cpus[1]:.2f}, 2 workers {cpus[2]:.2f}")
     print(f"median candidates per worker CPU second: 1 worker {eff[1]:.2f}, "
           f"2 workers {eff[2]:.2f}")
     print(f"speed-up 2 vs 1 workers (median of {a.repeats} paired runs): "
           f"x{statistics.median(ups):.2f} (runs: {', '.join(f'{u:.2f}' for u in ups)})")
-    print(f"speed-up per available CPU (2 x work per CPU-s ratio; = the speed-up with a core "
-          f"per worker): x{statistics.median(per_cpu):.2f} "
+    print(f"speed-up per available CPU (each worker on a core of its own: candidates over the "
+          f"slowest worker's CPU seconds): x{statistics.median(per_cpu):.2f} "
           f"(runs: {', '.join(f'{u:.2f}' for u in per_cpu)})")
     print(f"load average after: {_load()}", flush=True)
 
