@@ -232,3 +232,23 @@ def test_cli_reports_budgeted_candidates(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["budgeted"] == 0
     assert _journal(tmp_path / "o")[0]["candidate_budget"] is None
     assert os.path.exists(out)
+
+
+def test_cli_counts_budgeted_candidates_and_retries_them(tmp_path, capsys, monkeypatch):
+    import exactstreet.cli.search as cli_search
+
+    monkeypatch.setattr(cli_search, "make_executor",
+                        lambda name, k, sched: LocalExecutor(k, fn=spin_on_index_1))
+    out = str(tmp_path / "o")
+    argv = ["search", "--claim", "street-check", "--seed", "1", "--budget", "2", "--out", out]
+    assert main([*argv, "--candidate-budget", "0.3"]) == 3  # undecided (exit table)
+    cap = capsys.readouterr()
+    assert "1 candidate undecided: budget" in cap.out
+    assert ("exactstreet: undecided: candidate 1: undecided: budget: candidate 1 of seed 1"
+            in cap.err)
+    monkeypatch.setattr(cli_search, "make_executor", lambda name, k, sched: LocalExecutor(k))
+    assert main([*argv, "--resume", "--retry-budgeted", "--candidate-budget", "none",
+                 "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert got["budgeted"] == 0 and got["evaluated"] == 2
+    assert any("evaluated again (candidates 1)" in n for n in got["notes"])

@@ -146,6 +146,8 @@ def budget_result(task: Task, index: int, origin: str | None) -> dict[str, Any]:
     """The record of candidate ``index`` abandoned after ``task.candidate_budget`` CPU seconds:
     ``undecided``, its detail starting with :data:`BUDGET_REASON`, the budget in ``budget``."""
     b = f"{task.candidate_budget:g}"
+    if float(b) != task.candidate_budget:  # the exact value (a retry compares with it)
+        b = repr(float(task.candidate_budget))
     return {"index": index, "status": "undecided", "origin": origin or "?", "evaluations": 0,
             "budget": b,
             "detail": f"{BUDGET_REASON}: candidate {index} of seed {task.seed} used more than "
