@@ -252,3 +252,20 @@ def test_cli_counts_budgeted_candidates_and_retries_them(tmp_path, capsys, monke
     got = json.loads(capsys.readouterr().out)
     assert got["budgeted"] == 0 and got["evaluated"] == 2
     assert any("evaluated again (candidates 1)" in n for n in got["notes"])
+
+
+@pytest.mark.slow  # starting ray costs ~20 s of two cores; dask covers the distributed path
+def test_ray_applies_the_budget_as_the_local_pool_does(tmp_path):
+    ray = pytest.importorskip("ray")
+    from exactstreet.search import RayExecutor
+
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
+             runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join(sys.path)}})
+    try:
+        s = run_search(CFG, RayExecutor(2, fn=spin_on_index_1), tmp_path / "ray")
+    finally:
+        ray.shutdown()
+    assert s.ending == "complete" and s.budgeted == 1
+    run_search(CFG, LocalExecutor(2, fn=spin_on_index_1), tmp_path / "local")
+    got = _results(tmp_path / "ray")
+    assert W.is_budgeted(got[1]) and got == _results(tmp_path / "local")
