@@ -54,7 +54,7 @@ from .floats import (
     in_range,
     to_float,
 )
-from .kernel import Point, cross, on_segment, ray_segment_hit
+from .kernel import Point, cross, exact_div, on_segment, ray_segment_hit
 from .polygon import Hit, Location, Polygon
 from .simplicity import (
     format_point,
@@ -64,6 +64,7 @@ __all__ = [
     "locate_fast",
     "ray_exits_fast",
     "ray_first_exit_fast",
+    "ray_first_hit_ball",
     "ray_first_hit_fast",
 ]
 
@@ -407,6 +408,8 @@ def ray_first_hit_fast(polygon: Polygon, o: Point, d: Point, /) -> Hit:
     """
     prep = _prepare(polygon, o, d)
     if prep is None:
+        if _has_real(o) or _has_real(d):
+            return ray_first_hit_ball(polygon, o, d)
         STATS.reference_fallbacks += 1
         return polygon.ray_first_hit(o, d)
     arr, of, df = prep
@@ -415,6 +418,115 @@ def ray_first_hit_fast(polygon: Polygon, o: Point, d: Point, /) -> Hit:
         raise ValueError(f"the ray from {format_point(o)} meets no boundary: is the origin "
                          "inside the polygon?")
     return hit
+
+
+def _has_real(p: Point) -> bool:
+    from ..numbers.algebraic.real import is_real
+
+    return is_real(p[0]) or is_real(p[1])
+
+
+def ray_first_hit_ball(polygon: Polygon, o: Point, d: Point, /) -> Hit:
+    """:meth:`Polygon.ray_first_hit` for an origin or a direction with
+    :class:`~exactstreet.numbers.algebraic.Real` coordinates (a window's cut seen from a point
+    after a metric step): the same exact :class:`Hit`, found through balls (Lemma 5 below)
+    instead of one exact side per vertex.
+
+    **Lemma 5.**  Let ``|o_i - fo_i| <= r_o`` and ``|d_i - fd_i| <= r_d`` (max norm; the balls
+    of :func:`point_ball`), ``D = max |fd_i|``, ``M = max(mv_k, max |fo_i|)`` for vertex ``k``.
+    Then the exact side ``S = d_x (v_y - o_y) - d_y (v_x - o_x)`` and the double evaluation
+    ``F`` of the same expression on ``fd``, ``fo`` and the double of ``v`` satisfy
+    ``|S - F| <= 32 u D M + 8 (r_d (M + r_o) + D r_o)``: replacing ``d`` by ``fd`` changes
+    ``S`` by at most ``r_d (|v_x - o_x| + |v_y - o_y|) <= 4.01 r_d (M + r_o)``, replacing ``o``
+    by ``fo`` by at most ``2 D r_o``, and the rest is the bound of the rational case (the
+    centres are doubles, so only ``v`` is converted); the factor 8 instead of 4.01 and 2
+    absorbs the rounding of the bound itself.  The projection ``d . (v - o)`` obeys the same
+    bound; the crossing intervals use ``64 u`` and twice the ball term.  So a vertex whose
+    ``|F|`` exceeds the bound has the sign of ``F``; the others get an exact side.  Edge
+    crossings are evaluated exactly by increasing certified lower bound of their parameter
+    and pruned against a float above the best exact hit so far (an enclosure of it).
+
+    Falls back to the reference when a ball is unavailable (a parameter-dependent value, input
+    outside range (R)).  Time: O(n) numpy work plus exact work on the uncertain vertices and on
+    the crossings that could come first.
+    """
+    from ..numbers.algebraic.real import enclosure
+    from ..numbers.algebraic.real import sign as rsign
+
+    arr = polygon_arrays(polygon)
+    ob = point_ball(o) if arr is not None else None
+    db = point_ball(d) if ob is not None else None
+    if db is None or max(abs(db[0]), abs(db[1])) <= db[2]:
+        STATS.reference_fallbacks += 1
+        return polygon.ray_first_hit(o, d)
+    assert arr is not None and ob is not None
+    n = polygon.n
+    verts = polygon.vertices
+    xs, ys = arr.xs, arr.ys
+    ox, oy, ro = ob
+    dxf, dyf, rd = db
+    mo = max(abs(ox), abs(oy))
+    dm = max(abs(dxf), abs(dyf))
+    mk = np.maximum(arr.mv, mo)
+    extra = 8.0 * (rd * (mk + ro) + dm * ro)
+    side = dxf * (ys - oy) - dyf * (xs - ox)
+    sgn = certified_sign(side, RAY_FACTOR * (dm * mk) + extra)
+    o0, o1, d0, d1 = o[0], o[1], d[0], d[1]
+    zero: list[int] = []
+    unsure = np.flatnonzero(sgn == 0).tolist()
+    STATS.exact_sides += len(unsure)
+    for k in unsure:
+        v = verts[k]
+        s = rsign(d0 * (v[1] - o1) - d1 * (v[0] - o0))
+        sgn[k] = s
+        if s == 0:
+            zero.append(k)
+    dd = d0 * d0 + d1 * d1
+    best: Hit | None = None
+    best_t: Any = None
+    limit = float("inf")
+
+    def above(t: Any) -> float:
+        return float_above(enclosure(t, 40)[1])
+
+    for k in zero:
+        v = verts[k]
+        t = (v[0] - o0) * d0 + (v[1] - o1) * d1
+        if rsign(t) > 0 and (best_t is None or rsign(t - best_t) < 0):
+            best, best_t = Hit(exact_div(t, dd), v, vertex=k), t
+    if best_t is not None:
+        limit = above(best_t)
+    cand = np.flatnonzero(sgn * np.roll(sgn, -1) < 0)
+    if not len(cand):
+        return _no_hit(o) if best is None else best
+    nx = (cand + 1) % n
+    ta = dxf * (xs[cand] - ox) + dyf * (ys[cand] - oy)
+    tb = dxf * (xs[nx] - ox) + dyf * (ys[nx] - oy)
+    ba = RAY_FACTOR_WIDE * (dm * mk[cand]) + 2.0 * extra[cand]
+    bb = RAY_FACTOR_WIDE * (dm * mk[nx]) + 2.0 * extra[nx]
+    lo = np.minimum(ta - ba, tb - bb)
+    hi = np.maximum(ta + ba, tb + bb)
+    keep = hi > 0.0  # hi <= 0: the crossing is not beyond the origin
+    cand, lo = cand[keep], lo[keep]
+    order = np.argsort(lo, kind="stable")
+    for e, low in zip(cand[order].tolist(), lo[order].tolist(), strict=True):
+        if low > limit:
+            break  # every later crossing is provably farther than the best exact hit
+        STATS.exact_hits += 1
+        a, b = polygon.edge(e)
+        lam = ray_segment_hit(o, d, a, b)
+        if lam is None:
+            continue
+        t = lam * dd
+        if best_t is None or rsign(t - best_t) < 0:
+            best, best_t = Hit(lam, (o0 + lam * d0, o1 + lam * d1), edge=e), t
+            limit = above(t)
+    return _no_hit(o) if best is None else best
+
+
+def _no_hit(o: Point) -> Hit:
+    raise ValueError(f"the ray from {format_point(o)} meets no boundary: is the origin "
+                     "inside the polygon?")
 
 
 def ray_first_exit_fast(polygon: Polygon, o: Point, d: Point, /) -> Hit:

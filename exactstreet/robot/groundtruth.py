@@ -166,10 +166,12 @@ def ground_truth(street: Street, p: Any, /) -> GroundTruth:
     return ground_truth_at(street, exact_point(p, "q"))
 
 
-def ground_truth_at(street: Street, q: Any, /) -> GroundTruth:
+def ground_truth_at(street: Street, q: Any, /, reading: GapReading | None = None) -> GroundTruth:
     """:func:`ground_truth` at a point the program computed (the robot's position or a stop:
     rational or ``Real`` coordinates): no input parsing.  What ``World.truth`` asks at every
-    stop of the walk loop.
+    stop of the walk loop.  ``reading``: the gap reading ``read_gaps(street.polygon, q,
+    target=t)`` when the caller has it already (the world read that very point), so it is not
+    swept twice.
 
     >>> from exactstreet.geometry.polygon import Polygon
     >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)])
@@ -178,7 +180,8 @@ def ground_truth_at(street: Street, q: Any, /) -> GroundTruth:
     """
     polygon, n = street.polygon, street.n
     t = polygon.vertices[street.t]
-    reading = read_gaps(polygon, q, target=t)
+    if reading is None:
+        reading = read_gaps(polygon, q, target=t)
     pockets = tuple(pocket_of(polygon, reading.point, g) for g in reading.gaps)
     seen = bool(reading.target_visible)
     target_gap = None

@@ -154,6 +154,12 @@ class World:
     #: Called after every classified change as ``observer(point, events, reading_after)``,
     #: with the tree already updated (``exactstreet move`` records the tree after each event).
     observer: Callable[[ScalarPoint, list[WorldEvent], GapReading], None] | None = None
+    #: ``(point, reading)`` of the last few :meth:`_read` calls (see :meth:`_reading_of`).
+    _recent: list[tuple[Any, GapReading]] = field(default_factory=list, repr=False,
+                                                  compare=False)
+    #: The ground truth of the last :meth:`truth`: ``(point, GroundTruth)`` (the start is
+    #: asked twice: by the simulator and by the oracle reading of the first observation).
+    _truth_memo: Any = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         P = self.street.polygon
@@ -201,10 +207,26 @@ class World:
 
     def _read(self, p: ScalarPoint) -> GapReading:
         P = self.street.polygon
-        return read_gaps(P, p, target=P.vertices[self.street.t])
+        r = read_gaps(P, p, target=P.vertices[self.street.t])
+        # the last few points read, by identity (the truth of a stop is taken at a point the
+        # move has just read: the sample of the piece crossed into, or the vertex reached)
+        self._recent = [(p, r), *self._recent[:3]]
+        return r
+
+    def _reading_of(self, p: ScalarPoint) -> GapReading | None:
+        """The reading :meth:`_read` made at this very point object, if it is recent."""
+        for q, r in self._recent:
+            if q is p:
+                return r
+        return None
 
     def truth(self, at: ScalarPoint | None = None) -> StopTruth:
-        G = ground_truth_at(self.street, self.position if at is None else at)
+        at = self.position if at is None else at
+        if self._truth_memo is not None and self._truth_memo[0] is at:
+            G = self._truth_memo[1]  # the geometry of the same point (the tree may differ)
+        else:
+            G = ground_truth_at(self.street, at, self._reading_of(at))
+            self._truth_memo = (at, G)
         def vertex(i: int | None) -> int | None:
             return None if i is None else G.pockets[i].gap.vertex
         g_l, g_r, known = self._most_advanced_non_primitive(G)
