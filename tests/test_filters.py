@@ -534,3 +534,107 @@ def test_ray_hits_iter_along_a_grazing_comb():
         v, w = V[k], V[(k + 1) % P.n]
         d = (v[0] - w[0], v[1] - w[1])
         assert list(rayshoot.ray_hits_iter(P, v, d)) == P.ray_hits(v, d)
+
+
+# -- rays from or along points with algebraic coordinates (filters.ray_first_hit_ball) ----------
+
+
+def _real_point(P: Polygon):
+    """A point with algebraic coordinates near vertex 0: the centroid of three vertices moved
+    by irrational fractions of the polygon's scale (inside or not: both answers are compared,
+    a missing hit raises alike)."""
+    from exactstreet.numbers.algebraic import sqrt
+
+    a, b, c = P.vertices[0], P.vertices[1], P.vertices[2]
+    s = max(abs(a[0] - b[0]), abs(a[1] - b[1]), abs(a[0] - c[0]), abs(a[1] - c[1]))
+    return ((a[0] + b[0] + c[0]) / 3 + s * sqrt(2) / 97,
+            (a[1] + b[1] + c[1]) / 3 + s * sqrt(3) / 89)
+
+
+def _real_rays_for(P: Polygon):
+    """Rays with algebraic coordinates: from the algebraic point ``p`` towards every vertex
+    (through it: an exact zero side, the degenerate case) and along the street rays'
+    directions; from every vertex away from ``p`` (a window's cut, as ground truth shoots
+    it)."""
+    p = _real_point(P)
+    rays = []
+    for w in P.vertices:
+        d = (w[0] - p[0], w[1] - p[1])
+        rays += [(p, d), (w, d)]
+    rays += [(p, d) for _, d in _rays_for(P)[::3]]
+    return rays
+
+
+def _agree_ball(P, o, d) -> None:
+    try:
+        want = P.ray_first_hit(o, d)
+    except ValueError as exc:
+        with pytest.raises(ValueError) as got:
+            filters.ray_first_hit_ball(P, o, d)
+        assert str(got.value) == str(exc)
+        return
+    got = filters.ray_first_hit_ball(P, o, d)
+    assert (got.vertex, got.edge) == (want.vertex, want.edge)
+    assert got.point[0] == want.point[0] and got.point[1] == want.point[1]
+    assert got.param == want.param
+
+
+@settings(max_examples=n_examples(10))
+@given(star_polygons(max_size=16))
+def test_alternatives_ball_rays_on_stars(pts):
+    P = Polygon.from_points(pts)
+    before = floats.STATS.reference_fallbacks
+    for o, d in _real_rays_for(P):
+        if d[0] == 0 and d[1] == 0:
+            continue
+        _agree_ball(P, o, d)
+    assert floats.STATS.reference_fallbacks == before  # the balls answered, not the reference
+
+
+@settings(max_examples=n_examples(10))
+@given(degenerate_polygons(max_size=14))
+def test_alternatives_ball_rays_on_degenerate_polygons(pts):
+    """Collinear runs, huge and tiny scales (outside range (R): the reference's answer)."""
+    P = Polygon.from_points(pts)
+    for o, d in _real_rays_for(P):
+        if d[0] == 0 and d[1] == 0:
+            continue
+        _agree_ball(P, o, d)
+
+
+@pytest.mark.parametrize("den", [1, 3])
+def test_alternatives_ball_rays_along_collinear_runs(den):
+    """A comb whose tooth corners lie on y = 1, shot from an algebraic point on that line's
+    neighbourhood and from each corner away from it (through runs of grazed corners)."""
+    from exactstreet.numbers.algebraic import sqrt
+
+    P = Polygon.from_points(_comb_teeth(12, den))
+    p = (Q(1, 2) / den + sqrt(2) / 1000, Q(1) / den)  # on the corners' line, algebraic x
+    for w in P.vertices:
+        d = (w[0] - p[0], w[1] - p[1])
+        _agree_ball(P, p, d)
+        _agree_ball(P, w, d)
+    for d in ((Q(1), Q(0)), (sqrt(2), Q(0)), (Q(1), sqrt(2) / 1000)):
+        _agree_ball(P, p, d)
+
+
+def test_ball_rays_are_what_the_tree_answers_for_algebraic_rays():
+    """ray_first_hit_tree (and so the window cuts of ground truth) hands an algebraic ray to
+    the ball path, not to the O(n) exact scan."""
+    from exactstreet.numbers.algebraic import sqrt
+
+    P = Polygon.from_points(_comb_teeth(30))
+    p = (Q(2) + sqrt(2) / 10, Q(5))
+    before = floats.STATS.reference_fallbacks
+    shots = 0
+    for w in P.vertices[::5]:
+        d = (w[0] - p[0], w[1] - p[1])
+        try:
+            want = P.ray_first_hit(w, d)
+        except ValueError:
+            with pytest.raises(ValueError):
+                rayshoot.ray_first_hit_tree(P, w, d)
+            continue
+        assert rayshoot.ray_first_hit_tree(P, w, d) == want
+        shots += 1
+    assert shots > 5 and floats.STATS.reference_fallbacks == before
