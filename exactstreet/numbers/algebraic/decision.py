@@ -4,6 +4,9 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from time import perf_counter
+
 from ...errors import UndecidedError
 from ..rational import Q
 from .norm import norm_sign
@@ -23,7 +26,62 @@ from .real import (
 from .routes import FORMAL_MIN_BITS, formal_zero, linear_zero, sympy_sign
 
 
+@dataclass
+class DecisionCost:
+    """What the sign decisions cost beyond the first ball: every decision that the ball at
+    :data:`START_PRECISION` bits did not settle (an exact zero test — linear, norm, formal,
+    bound, sympy — or a finer ball for a value close to 0), counted and timed by the route
+    that settled it (``"undecided"`` when none did).  Easy decisions (the first ball, a cached
+    sign) are not timed: they pay no clock.  For benchmarks: the share of a walk's time spent
+    in exact zero tests (``benchmarks/bench_walk.py``)."""
+
+    by_route: dict[str, list[float]] = field(default_factory=dict)
+
+    def reset(self) -> None:
+        self.by_route.clear()
+
+    def record(self, route: str, seconds: float) -> None:
+        got = self.by_route.setdefault(route, [0, 0.0])
+        got[0] += 1
+        got[1] += seconds
+
+    @property
+    def calls(self) -> int:
+        return int(sum(c for c, _ in self.by_route.values()))
+
+    @property
+    def seconds(self) -> float:
+        return sum(t for _, t in self.by_route.values())
+
+
+#: Module-wide; reset with ``DECISION_COST.reset()``.
+DECISION_COST = DecisionCost()
+
+
 def decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
+    if x._sign is not None:
+        return SignDecision(x._sign, "cached", 0)
+    if x._dep:
+        return decide_piece(x)
+    if routes == ROUTES:
+        # the common case: the first ball decides, untimed; else the rest is timed
+        ball = eval_ball(x, START_PRECISION)
+        if ball > 0 or ball < 0:
+            s = 1 if ball > 0 else -1
+            x._sign = s
+            return SignDecision(s, "ball", START_PRECISION)
+        t0 = perf_counter()
+        try:
+            got = _decide_routes(x, routes)
+        except UndecidedError:
+            DECISION_COST.record("undecided", perf_counter() - t0)
+            raise
+        DECISION_COST.record(got.route, perf_counter() - t0)
+        return got
+    return _decide_routes(x, routes)
+
+
+def _decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
     if x._sign is not None:
         return SignDecision(x._sign, "cached", 0)
     if x._dep:
