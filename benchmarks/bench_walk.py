@@ -4,22 +4,31 @@ against the visibility-graph + Dijkstra reference of ``tests/test_shortest_path.
 
 Streets (deterministic builders of :mod:`exactstreet.streets.builders`): ``spiral`` (``2k + 4``
 vertices; the walk turns at every corner, one gap at a time, so its stops are vertices and
-stay rational) and ``zigzag`` (``4k + 2`` vertices; funnels at every turn, so the stops are
-towers of square roots: a hard case for the exact arithmetic, which decides it only for small
-``k`` today).  For each size n = 10, 100, 1000 it prints, per family, the median time of a full
-walk (deterministic strategy, oracle reading), the moves, the walks per second and the moves
-per second.  When the predicted time of a full walk exceeds ``--budget`` seconds, only the first
-``--moves`` moves are timed (printed as ``partial``, with moves per second; the walk's outcome
-is then ``max-moves``).  The shortest path: the median time of ``shortest_path`` +
-``shortest_path_length``, and of the reference while its predicted time (it is O(n^3)) stays
-within the budget; the ratio reference / fast.  Timings are floats: measurements, not geometry.
+stay rational), ``comb`` (``8k + 4`` vertices; notches on both walls, rational stops, many
+critical lines through each corner) and ``zigzag`` (``4k + 2`` vertices; funnels at every
+turn, so the stops are towers of square roots: the hard case for the exact arithmetic).  For
+each size n (default 10, 100, 1000) it prints, per family, the median time of a full walk
+(deterministic strategy, oracle reading), the moves, the walks and moves per second, the
+share of the time spent in exact zero tests (every sign decision the first 64-bit ball did
+not settle: :data:`exactstreet.numbers.algebraic.decision.DECISION_COST`), and the growth
+exponent fitted (least squares on log t against log n) over the full walks so far.  With
+``--baseline`` each walk is also timed with the filtered fast paths off
+(``filters.FAST_PATHS = False``: the exact scans they replace), interleaved with the fast runs,
+and the ratio is printed.  When the predicted time of a full walk exceeds ``--budget``
+seconds, only the first ``--moves`` moves are timed (printed as ``partial``, with moves per
+second; the walk's outcome is then ``max-moves``).  The shortest path: the median time of
+``shortest_path`` + ``shortest_path_length``, and of the reference while its predicted time (it
+is O(n^3)) stays within the budget; the ratio reference / fast.  Timings are floats:
+measurements, not geometry.
 
 Usage: python benchmarks/bench_walk.py [--sizes 10,100,1000] [--repeat 3] [--budget 30]
+       [--families spiral,comb,zigzag] [--baseline] [--no-shortest]
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import sys
 import time
@@ -28,10 +37,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))  # the shortest-path reference lives with the tests
 
+from exactstreet.geometry import filters  # noqa: E402
 from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length  # noqa: E402
+from exactstreet.numbers.algebraic.decision import DECISION_COST  # noqa: E402
 from exactstreet.policies import FunnelStrategy  # noqa: E402
 from exactstreet.robot.simulate import simulate  # noqa: E402
-from exactstreet.streets.builders import spiral_street, zigzag_street  # noqa: E402
+from exactstreet.streets.builders import comb_street, spiral_street, zigzag_street  # noqa: E402
 
 
 def _spiral(n: int):  # 2k + 4 vertices
@@ -42,7 +53,22 @@ def _zigzag(n: int):  # 4k + 2 vertices
     return zigzag_street(max(1, (n - 2) // 4))
 
 
-FAMILIES = {"spiral": _spiral, "zigzag": _zigzag}
+def _comb(n: int):  # 8k + 4 vertices
+    return comb_street(max(1, (n - 4) // 8))
+
+
+FAMILIES = {"spiral": _spiral, "comb": _comb, "zigzag": _zigzag}
+
+
+def _exponent(points: list[tuple[int, float]]) -> float | None:
+    """The least-squares slope of log t against log n (``None`` below two sizes)."""
+    if len(points) < 2:
+        return None
+    xs = [math.log(n) for n, _ in points]
+    ys = [math.log(t) for _, t in points]
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sxx if sxx else None
 
 
 def _median(f, repeat: int) -> tuple[float, object]:
@@ -58,14 +84,32 @@ def _walk(street, max_moves: int):
     return simulate(street, FunnelStrategy("oracle"), oracle=True, max_moves=max_moves)
 
 
-def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int) -> None:
+def _timed_walk(street, max_moves: int, fast: bool) -> tuple[float, float, object]:
+    """One walk: wall time, seconds in zero tests, the walk."""
+    old = filters.FAST_PATHS
+    filters.FAST_PATHS = fast
+    DECISION_COST.reset()
+    try:
+        t0 = time.perf_counter()
+        w = _walk(street, max_moves)
+        t = time.perf_counter() - t0
+    finally:
+        filters.FAST_PATHS = old
+    return t, DECISION_COST.seconds, w
+
+
+def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
+                families: list[str], baseline: bool) -> None:
     print("walks (deterministic strategy, oracle reading)")
     print(f"{'family':8} {'n':>5} {'moves':>6} {'median s':>10} {'walks/s':>9} {'moves/s':>9}"
-          "  outcome")
-    for fam, build in FAMILIES.items():
+          f" {'zero %':>7} {'exp':>5}" + (f" {'base s':>9} {'ratio':>6}" if baseline else "")
+          + "  outcome")
+    for fam in families:
+        build = FAMILIES[fam]
         prev_t = None  # the full-walk time measured (or predicted) at the previous size
         prev_n = None
         undecided_at = None
+        full: list[tuple[int, float]] = []
         for n in sizes:
             inst = build(n)
             if undecided_at is not None:  # a larger street of the family only gets deeper
@@ -78,13 +122,28 @@ def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int) -> Non
             predicted = None if prev_t is None else prev_t * (inst.n / prev_n) ** 2
             partial = predicted is not None and predicted > budget
             limit = moves if partial else 5000
-            t, w = _median(lambda s=street, m=limit: _walk(s, m), 1 if partial else repeat)
+            runs, base_runs = [], []
+            for _ in range(1 if partial else repeat):  # interleaved: fast, then baseline
+                runs.append(_timed_walk(street, limit, True))
+                if baseline:
+                    base_runs.append(_timed_walk(street, limit, False)[0])
+            t = statistics.median(r[0] for r in runs)
+            zero = statistics.median(r[1] / r[0] for r in runs)
+            w = runs[-1][2]
             k = max(len(w.steps), 1)
             prev_t, prev_n = (predicted if partial else t), inst.n
+            if not partial:
+                full.append((inst.n, t))
+            ex = _exponent(full)
             tag = f"partial (full walk predicted {predicted:.0f} s) " if partial else ""
             wps = "-" if partial else f"{1 / t:9.3f}"
-            print(f"{fam:8} {inst.n:>5} {len(w.steps):>6} {t:>10.3f} {wps:>9} {k / t:>9.2f}  "
-                  f"{tag}{w.outcome[:60]}", flush=True)
+            exs = "-" if ex is None or partial else f"{ex:.2f}"
+            base = ""
+            if baseline:
+                b = statistics.median(base_runs)
+                base = f" {b:>9.3f} {b / t:>6.2f}"
+            print(f"{fam:8} {inst.n:>5} {len(w.steps):>6} {t:>10.3f} {wps:>9} {k / t:>9.2f}"
+                  f" {100 * zero:>6.1f}% {exs:>5}{base}  {tag}{w.outcome[:60]}", flush=True)
             if w.outcome.startswith("undecided"):
                 undecided_at = inst.n
 
@@ -95,6 +154,8 @@ def bench_shortest(sizes: list[int], repeat: int, budget: float) -> None:
     print("\nshortest path: funnel algorithm vs visibility graph + Dijkstra (reference)")
     print(f"{'family':8} {'n':>5} {'fast s':>10} {'reference s':>12} {'ratio':>8}")
     for fam, build in FAMILIES.items():
+        if fam == "comb":
+            continue  # the comb's shortest path is a straight run: nothing to compare
         ref_time, ref_n = None, None
         for n in sizes:
             inst = build(n)
@@ -122,10 +183,19 @@ def main() -> None:
                     help="seconds a single measurement may be predicted to take")
     ap.add_argument("--moves", type=int, default=10,
                     help="moves timed when a full walk is over budget")
+    ap.add_argument("--families", default=",".join(FAMILIES))
+    ap.add_argument("--baseline", action="store_true",
+                    help="also time each walk with the filtered fast paths off, interleaved")
+    ap.add_argument("--no-shortest", action="store_true", help="skip the shortest-path table")
     args = ap.parse_args()
     sizes = [int(x) for x in args.sizes.split(",")]
-    bench_walks(sizes, args.repeat, args.budget, args.moves)
-    bench_shortest(sizes, args.repeat, args.budget)
+    families = [f for f in args.families.split(",") if f]
+    unknown = [f for f in families if f not in FAMILIES]
+    if unknown:
+        ap.error(f"unknown families {unknown}; choose from {sorted(FAMILIES)}")
+    bench_walks(sizes, args.repeat, args.budget, args.moves, families, args.baseline)
+    if not args.no_shortest:
+        bench_shortest(sizes, args.repeat, args.budget)
 
 
 if __name__ == "__main__":

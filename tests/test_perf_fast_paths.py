@@ -76,3 +76,21 @@ def test_alternatives_fast_paths_at_degenerate_points():
             for v in P.vertices:
                 a, b = _both(lambda p=p, v=v: is_visible(P, p, v))
                 assert a == b, (p, v)
+
+
+@pytest.mark.parametrize("inst", [zigzag_street(3), comb_street(2)], ids=["zigzag", "comb"])
+def test_alternatives_segments_through_a_rational_point(inst):
+    """World._segs_through_rational (float boxes, then exact) against the exact scan of every
+    segment, at every vertex, at the ends and midpoints of every segment (points where many
+    critical lines meet: the degenerate case) and at points just off them."""
+    world = World(inst.street(), record_truth=False)
+    pts = list(world.street.polygon.vertices)
+    for _, _, a, b in world.segs[::2]:
+        mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+        pts += [a, b, mid, (mid[0] + Q(1, 10**9), mid[1])]
+    hits = 0
+    for q in pts:
+        want = world._segs_through_reference(q)
+        assert world._segs_through_rational(q) == want
+        hits += len(want)
+    assert hits > len(pts)  # the points do lie on segments, most on several

@@ -69,7 +69,8 @@ __all__ = [
 ]
 
 #: The filtered fast paths for moves and Real query points (:func:`segments_maybe_meeting`,
-#: :func:`point_sides`, :func:`locate_ball`).  Set to ``False`` only to measure or test the
+#: :func:`point_sides`, :func:`locate_ball`, :func:`ray_first_hit_ball`, the world's segments
+#: through a stop).  Set to ``False`` only to measure or test the
 #: exact path they replace (``benchmarks/bench_events.py --baseline``, tests/test_perf_*.py):
 #: the results are the same either way.
 FAST_PATHS = True
@@ -408,7 +409,7 @@ def ray_first_hit_fast(polygon: Polygon, o: Point, d: Point, /) -> Hit:
     """
     prep = _prepare(polygon, o, d)
     if prep is None:
-        if _has_real(o) or _has_real(d):
+        if FAST_PATHS and (_has_real(o) or _has_real(d)):
             return ray_first_hit_ball(polygon, o, d)
         STATS.reference_fallbacks += 1
         return polygon.ray_first_hit(o, d)

@@ -36,9 +36,17 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from ..errors import InputError
+from ..geometry import filters as _filters
 from ..geometry.critical import CriticalLine, critical_lines
-from ..geometry.filters import segment_arrays, segments_maybe_meeting
+from ..geometry.filters import (
+    point_floats,
+    ray_first_exit_fast,
+    segment_arrays,
+    segments_maybe_meeting,
+)
 from ..geometry.kernel import Point
 from ..geometry.simplicity import format_point
 from ..geometry.visibility import exact_point, is_visible
@@ -174,7 +182,8 @@ class World:
                 continue
             d = (V[w][0] - t[0], V[w][1] - t[1])
             if P.cone_contains(w, d):
-                self.target_lines.append((V[w], P.ray_exit(V[w], d).point))
+                # the same exact Hit as P.ray_exit (filters' test_alternatives_rays_*)
+                self.target_lines.append((V[w], ray_first_exit_fast(P, V[w], d).point))
         self.segs = [("line", c, c.origin, c.exit.point) for c in self.lines]
         self.segs += [("target", tl, tl[0], tl[1]) for tl in self.target_lines]
         self.segs += [("vertex", w, V[w], V[w]) for w in range(P.n)]
@@ -201,6 +210,28 @@ class World:
         return p
 
     def _segs_through_rational(self, q: Point) -> frozenset[int]:
+        """The indices of :attr:`segs` whose closed segment holds the rational point ``q``.
+
+        Only the segments whose float bounding box holds the double of ``q`` are tested
+        exactly: conversion rounds to nearest, which is monotone, so a segment holding ``q``
+        has ``q``'s double inside the box of its ends' doubles (docs/filters.md, range (R);
+        a segment or a point outside the range is always tested).  Same answer as
+        :meth:`_segs_through_reference`, O(#segs) numpy work and exact work on the few
+        boxes that hold ``q``."""
+        if self._seg_arrays is None:
+            self._seg_arrays = segment_arrays([(a, b) for _, _, a, b in self.segs])
+        arrs, qf = self._seg_arrays, point_floats(q)
+        if qf is None or not _filters.FAST_PATHS:
+            return self._segs_through_reference(q)
+        x, y = qf
+        box = ((np.minimum(arrs.ax, arrs.bx) <= x) & (x <= np.maximum(arrs.ax, arrs.bx))
+               & (np.minimum(arrs.ay, arrs.by) <= y) & (y <= np.maximum(arrs.ay, arrs.by)))
+        keep = np.flatnonzero(box | ~arrs.ok).tolist()
+        segs = self.segs
+        return frozenset(i for i in keep if on_segment(q, segs[i][2], segs[i][3]))
+
+    def _segs_through_reference(self, q: Point) -> frozenset[int]:
+        """:meth:`_segs_through_rational` by testing every segment exactly (the reference)."""
         return frozenset(i for i, (_, _, a, b) in enumerate(self.segs) if on_segment(q, a, b))
 
     # -- sensing --------------------------------------------------------------------------------

@@ -493,55 +493,68 @@ def eval_ball(x: Real, prec: int) -> Any:
     computed before at a higher precision is reused)."""
     if x._prec >= prec:
         return x._ball
-    with flint.ctx.workprec(prec):
-        stack = [x]
-        while stack:
-            n = stack[-1]
-            if n._prec >= prec:
-                stack.pop()
-                continue
-            op = n._op
-            if op == LEAF:
-                b = to_arb(n._q)
-                n._ball, n._prec = b, (_EXACT if b.rad() == 0 else prec)
-                stack.pop()
-                continue
-            if op == PARAM:
-                b = param_ball(n._q)
-                n._ball, n._prec = b, (_EXACT if _param_exact(n._q) else prec)
-                stack.pop()
-                continue
-            pending = [c for c in n._args if c._prec < prec]
-            if pending:
-                stack.extend(pending)
-                continue
-            a = n._args[0]._ball
-            if op == ADD:
-                b = a + n._args[1]._ball
-            elif op == SUB:
-                b = a - n._args[1]._ball
-            elif op == MUL:
-                b = a * n._args[1]._ball
-            elif op == DIV:
-                b = a / n._args[1]._ball
-            elif op == NEG:
-                b = -a
-            else:
-                # the radicand is known positive: its negative part is an artefact of the radius
-                a = a.nonnegative_part()
-                if n._k == 2:
-                    b = a.sqrt()
-                elif a > 0:
-                    # arb's root takes a C unsigned long; beyond it exp(log(a)/k) encloses too
-                    b = a.root(n._k) if n._k < 1 << 63 else (a.log() / n._k).exp()
-                elif a.is_finite():
-                    up = a.upper()
-                    b = flint.arb(0).union(up.root(n._k) if up > 0 else flint.arb(0))
-                else:
-                    b = flint.arb.nan()
-            n._ball, n._prec = b, prec
-            stack.pop()
+    # the working precision is set by hand, and only when it differs: ``ctx.workprec`` costs
+    # 3 us a call, 60 times the multiplication it wraps (the same setting, the same balls)
+    ctx = flint.ctx
+    old = ctx.prec
+    if old != prec:
+        ctx.prec = prec
+    try:
+        _eval_stack(x, prec)
+    finally:
+        if old != prec:
+            ctx.prec = old
     return x._ball
+
+
+def _eval_stack(x: Real, prec: int) -> None:
+    stack = [x]
+    while stack:
+        n = stack[-1]
+        if n._prec >= prec:
+            stack.pop()
+            continue
+        op = n._op
+        if op == LEAF:
+            b = to_arb(n._q)
+            n._ball, n._prec = b, (_EXACT if b.rad() == 0 else prec)
+            stack.pop()
+            continue
+        if op == PARAM:
+            b = param_ball(n._q)
+            n._ball, n._prec = b, (_EXACT if _param_exact(n._q) else prec)
+            stack.pop()
+            continue
+        pending = [c for c in n._args if c._prec < prec]
+        if pending:
+            stack.extend(pending)
+            continue
+        a = n._args[0]._ball
+        if op == ADD:
+            b = a + n._args[1]._ball
+        elif op == SUB:
+            b = a - n._args[1]._ball
+        elif op == MUL:
+            b = a * n._args[1]._ball
+        elif op == DIV:
+            b = a / n._args[1]._ball
+        elif op == NEG:
+            b = -a
+        else:
+            # the radicand is known positive: its negative part is an artefact of the radius
+            a = a.nonnegative_part()
+            if n._k == 2:
+                b = a.sqrt()
+            elif a > 0:
+                # arb's root takes a C unsigned long; beyond it exp(log(a)/k) encloses too
+                b = a.root(n._k) if n._k < 1 << 63 else (a.log() / n._k).exp()
+            elif a.is_finite():
+                up = a.upper()
+                b = flint.arb(0).union(up.root(n._k) if up > 0 else flint.arb(0))
+            else:
+                b = flint.arb.nan()
+        n._ball, n._prec = b, prec
+        stack.pop()
 
 
 def _dyadic(arf_like: Any) -> Any:
