@@ -9,6 +9,8 @@ The sign decision itself (:mod:`.sign`) sits above the routes it tries (:mod:`.r
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from fractions import Fraction
 from typing import Any, NamedTuple
 
@@ -277,14 +279,14 @@ class Real:
         >>> (sqrt(8) - 2 * sqrt(2)).sign(), (sqrt(3) - sqrt(2)).sign()
         (0, 1)
         """
-        return decide_real(self).sign
+        return _sign_of(self)
 
     def _compare(self, other: Any) -> Any:
         o = coerce(other)
         if o is NotImplemented:
             return NotImplemented
         d = self - o
-        return d.sign() if type(d) is Real else (d > 0) - (d < 0)
+        return _sign_of(d) if type(d) is Real else (d > 0) - (d < 0)
 
     def __eq__(self, other: object) -> Any:
         c = self._compare(other)
@@ -378,6 +380,8 @@ def _node(op: int, args: tuple[Real, ...], k: int = 0) -> Real:
     n._ball, n._prec, n._bits = None, 0, None
     # the parameters (bit mask of their ids) the value depends on; 0 for a constant
     n._dep = args[0]._dep | args[1]._dep if len(args) == 2 else args[0]._dep
+    if _EAGER[0] and not n._dep and op != ROOT:
+        _eager_ball(n)
     # signs implied by the operands' known signs: free decisions (a length sum is positive)
     s = None
     if op == ROOT:
@@ -486,6 +490,68 @@ def is_real(value: object) -> bool:
 
 def to_arb(q: Any) -> Any:
     return flint.arb(flint.fmpq(int(q.numerator), int(q.denominator)))
+
+
+#: Inside :func:`eager_balls`: ``[True]``.
+_EAGER = [False]
+
+
+@contextmanager
+def eager_balls() -> Iterator[None]:
+    """Within this block every new arithmetic node of constants gets its ball at
+    :data:`START_PRECISION` bits when it is built, from its operands' balls (the working
+    precision is set to it for the block).  The balls are those :func:`eval_ball` would compute
+    at that precision, the same operations at the same precision, so every decision is the
+    same; what is saved is the walk down the expression and the precision switch of each
+    later first sign decision (a sweep at an algebraic point asks thousands).  A node whose
+    operands have no ball yet stays lazy.  For loops that decide the sign of most nodes they
+    build (``World`` moves and readings)."""
+    ctx = flint.ctx
+    old, was = ctx.prec, _EAGER[0]
+    ctx.prec = START_PRECISION
+    _EAGER[0] = True
+    try:
+        yield
+    finally:
+        ctx.prec = old
+        _EAGER[0] = was
+
+
+#: Balls of rational leaves at :data:`START_PRECISION` bits, by value (a sweep builds a leaf
+#: for every vertex coordinate of every product it forms: the same few hundred rationals).
+_LEAF_BALLS: dict[Any, tuple[Any, int]] = {}
+
+
+def _eager_ball(n: Real) -> None:
+    if flint.ctx.prec != START_PRECISION:  # inside a finer evaluation: stay lazy
+        return
+    args = n._args
+    for c in args:
+        if c._prec < START_PRECISION:
+            if c._op != LEAF:
+                return
+            got = _LEAF_BALLS.get(c._q)
+            if got is None:
+                if len(_LEAF_BALLS) >= 1 << 16:
+                    _LEAF_BALLS.clear()
+                b = to_arb(c._q)
+                got = _LEAF_BALLS[c._q] = (b, _EXACT if b.rad() == 0 else START_PRECISION)
+            c._ball, c._prec = got
+    op = n._op
+    a = args[0]._ball
+    if op == ADD:
+        b = a + args[1]._ball
+    elif op == SUB:
+        b = a - args[1]._ball
+    elif op == MUL:
+        b = a * args[1]._ball
+    elif op == DIV:
+        b = a / args[1]._ball
+    elif op == NEG:
+        b = -a
+    else:  # pragma: no cover - the ops above are all _node builds eagerly
+        return
+    n._ball, n._prec = b, START_PRECISION
 
 
 def eval_ball(x: Real, prec: int) -> Any:
@@ -727,6 +793,24 @@ def decide_sign(x: Any, /, *, routes: tuple[str, ...] = ROUTES) -> SignDecision:
     return decide_real(v, routes)
 
 
+def _sign_of(x: Real) -> int:
+    """``decide_real(x).sign``, with the first step of :func:`decide_routes` inlined: a sign
+    known, or a constant's ball at :data:`START_PRECISION` bits or finer (built eagerly, see
+    :func:`eager_balls`) that excludes 0 — the same ball the decision would look at first."""
+    s = x._sign
+    if s is not None:
+        return s
+    if not x._dep and x._prec >= START_PRECISION:
+        b = x._ball
+        if b > 0:
+            x._sign = 1
+            return 1
+        if b < 0:
+            x._sign = -1
+            return -1
+    return decide_real(x).sign
+
+
 def sign(x: Any, /) -> int:
     """The exact sign (-1, 0, 1) of a rational or a :class:`Real`.
 
@@ -736,7 +820,7 @@ def sign(x: Any, /) -> int:
     v = as_number(x, "sign")
     if type(v) is not Real:
         return (v > 0) - (v < 0)
-    return decide_real(v).sign
+    return _sign_of(v)
 
 
 # -- enclosures and decimals -------------------------------------------------------------------
