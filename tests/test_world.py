@@ -540,3 +540,107 @@ def test_a_gap_shown_edge_on_along_its_own_edge_appears():
     assert [(e.kind, e.vertices) for e in w.trace[-1].events] == [("appearance", (2,))]
     assert w.gnt.nodes[2].primitive
     assert check_flags(w, sensed_point(w), {}) == []
+
+
+# -- the reading of the piece a move stopped in, reused by the next move (World.REUSE_PIECES) --
+
+
+def _walk_trace(street, reuse: bool, max_moves: int = 60):
+    from exactstreet.numbers.algebraic import to_decimal
+    from exactstreet.policies import FunnelStrategy
+    from exactstreet.robot import world as world_mod
+    from exactstreet.robot.simulate import simulate
+
+    reads = [0]
+    orig = world_mod.World._read
+
+    def counted(self, p):
+        reads[0] += 1
+        return orig(self, p)
+
+    old = world_mod.World.REUSE_PIECES
+    world_mod.World.REUSE_PIECES = reuse
+    world_mod.World._read = counted
+    try:
+        w = simulate(street, FunnelStrategy("oracle"), oracle=True, max_moves=max_moves)
+    finally:
+        world_mod.World.REUSE_PIECES = old
+        world_mod.World._read = orig
+    out = [(s.record.reason, s.record.toward, tuple(to_decimal(c, 40) for c in s.record.stop),
+            tuple((e.kind, e.vertices) for e in s.record.events), s.record.truth,
+            s.policy_before, s.policy_after) for s in w.steps]
+    return (w.outcome, out, w.start_truth), reads[0]
+
+
+def _reuse_cases():
+    from exactstreet.streets import examples, formats
+    from exactstreet.testing import comb_street, zigzag_street
+
+    cases = [zigzag_street(3).street(), zigzag_street(6).street(), comb_street(2).street()]
+    for name in ("degenerate-collinear", "funnel-split", "lopsided-funnel"):
+        cases.append(formats.parse_json(examples.load(name)).street())
+    return cases
+
+
+def test_alternatives_piece_reuse_on_walks():
+    """A move that goes on toward the same vertex from the critical line it stopped on starts
+    in the piece it stopped in; reusing that piece's reading gives the same walk (stops, events,
+    truths, the policy's extremes) as reading it again, on zig-zags (algebraic stops), a comb
+    and degenerate examples (collinear vertices, a funnel split), and saves sweeps."""
+    saved = 0
+    for street in _reuse_cases():
+        (fast, n_fast), (slow, n_slow) = _walk_trace(street, True), _walk_trace(street, False)
+        assert fast == slow
+        assert n_fast <= n_slow
+        saved += n_slow - n_fast
+    assert saved > 5
+
+
+def _zigzag_moves(inst, reuse: bool, moves: int = 12):
+    """Alternate short metric steps toward the two farthest visible reflex vertices, and back
+    toward ``s`` after a stop at an event (turning on the critical line it stopped on, back
+    into the piece before it), and record what the robot holds after each."""
+    from exactstreet.geometry.visibility import is_visible
+    from exactstreet.numbers.algebraic import to_decimal
+    from exactstreet.robot import world as world_mod
+
+    old = world_mod.World.REUSE_PIECES
+    world_mod.World.REUSE_PIECES = reuse
+    try:
+        S = inst.street()
+        P = S.polygon
+        w = World(S, record_truth=False)
+        out = []
+        for i in range(moves):
+            ks = [k for k in P.reflex_vertices() + [S.t] if P.vertices[k] != w.position
+                  and is_visible(P, w.position, P.vertices[k])]
+            if not ks:
+                break
+            ks.sort(key=lambda k: (k - S.s) % P.n if k != S.t else P.n)
+            k = ks[-1 - (i // 3) % min(2, len(ks))]  # three moves one way, then the other
+            if w.trace and w.trace[-1].reason == "event" and P.vertices[S.s] != w.position and (
+                    is_visible(P, w.position, P.vertices[S.s])):
+                k = S.s  # back toward s: across the line just crossed, into the piece before
+            # one motion primitive (walk_toward would go on past the event stops): the next
+            # command may head for another vertex from the line the robot stopped on
+            w._move(None, k, Q(1, 2) if i % 3 else Q(5, 4))
+            r = w.trace[-1]
+            out.append((r.toward, r.reason, tuple(to_decimal(c, 30) for c in r.stop),
+                        tuple((e.kind, e.vertices) for e in r.events)))
+            out.append((tuple((g.vertex, g.label.value) for g in w.reading.gaps),
+                        bool(w.reading.target_visible)))
+            if w.at_target():
+                break
+        return out
+    finally:
+        world_mod.World.REUSE_PIECES = old
+
+
+def test_alternatives_piece_reuse_on_turning_motions():
+    """Short steps that stop inside pieces, stops at events followed by moves toward another
+    vertex (a turn on the line: the piece reused must be the one walked on, never the old
+    one), on zig-zags and a comb: the same stops, events and readings either way."""
+    from exactstreet.testing import comb_street, zigzag_street
+
+    for inst in (zigzag_street(3), zigzag_street(5), comb_street(2)):
+        assert _zigzag_moves(inst, True) == _zigzag_moves(inst, False)

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -51,7 +51,7 @@ from ..geometry.kernel import Point
 from ..geometry.simplicity import format_point
 from ..geometry.visibility import exact_point, is_visible
 from ..numbers.algebraic.constructions import distance, exact_sum, point_toward
-from ..numbers.algebraic.real import is_real, pow2, sign
+from ..numbers.algebraic.real import eager_balls, is_real, pow2, sign
 from ..numbers.rational import Q
 from ..numbers.scalar import Scalar, ScalarPoint
 from ..streets.street import Street
@@ -165,6 +165,14 @@ class World:
     #: ``(point, reading)`` of the last few :meth:`_read` calls (see :meth:`_reading_of`).
     _recent: list[tuple[Any, GapReading]] = field(default_factory=list, repr=False,
                                                   compare=False)
+    #: ``(anchor, vertex, lo, segments at hi)`` of the open piece ``(lo, hi)`` of the motion
+    #: toward ``vertex`` the last move stopped in (at ``lo``, on a critical line), whose
+    #: reading the robot holds; ``None`` otherwise.  A move that goes on from there toward the
+    #: same vertex starts with that piece and reuses the reading.
+    _piece_key: Any = field(default=None, repr=False, compare=False)
+    #: Reuse the reading of that piece (``False``: read it again; the reference, for tests
+    #: and benchmarks: ``World.REUSE_PIECES = False``).
+    REUSE_PIECES: ClassVar[bool] = True
     #: The ground truth of the last :meth:`truth`: ``(point, GroundTruth)`` (the start is
     #: asked twice: by the simulator and by the oracle reading of the first observation).
     _truth_memo: Any = field(default=None, repr=False, compare=False)
@@ -238,7 +246,8 @@ class World:
 
     def _read(self, p: ScalarPoint) -> GapReading:
         P = self.street.polygon
-        r = read_gaps(P, p, target=P.vertices[self.street.t])
+        with eager_balls():  # a sweep decides the sign of nearly every node it builds
+            r = read_gaps(P, p, target=P.vertices[self.street.t])
         # the last few points read, by identity (the truth of a stop is taken at a point the
         # move has just read: the sample of the piece crossed into, or the vertex reached)
         self._recent = [(p, r), *self._recent[:3]]
@@ -256,7 +265,8 @@ class World:
         if self._truth_memo is not None and self._truth_memo[0] is at:
             G = self._truth_memo[1]  # the geometry of the same point (the tree may differ)
         else:
-            G = ground_truth_at(self.street, at, self._reading_of(at))
+            with eager_balls():
+                G = ground_truth_at(self.street, at, self._reading_of(at))
             self._truth_memo = (at, G)
         def vertex(i: int | None) -> int | None:
             return None if i is None else G.pockets[i].gap.vertex
@@ -490,6 +500,11 @@ class World:
     def _move(self, cmd: Command | None, vertex: int, length_limit: Scalar | None) -> Observation:
         """The motion primitive: from the position toward ``vertex`` for ``length_limit``
         (``None``: until reached), stopping at the first event point."""
+        with eager_balls():  # the same decisions; the balls built as the nodes are
+            return self._move_eager(cmd, vertex, length_limit)
+
+    def _move_eager(self, cmd: Command | None, vertex: int,
+                    length_limit: Scalar | None) -> Observation:
         P = self.street.polygon
         V = P.vertices
         p = self.position
@@ -518,10 +533,20 @@ class World:
         reason = ""
         truth_at: Any = None
         before_at = self.state_point  # where the reading before the next change holds
+        key, self._piece_key = self._piece_key, None
         for i in range(len(bounds) - 1):
-            (lo, lo_on), (hi, _) = bounds[i], bounds[i + 1]
-            mid = _point_at(o, target, (lo + hi) / 2)
-            piece = self._read(mid)
+            (lo, lo_on), (hi, hi_on) = bounds[i], bounds[i + 1]
+            if i == 0 and self.REUSE_PIECES and key is not None and cands and (
+                    key[0] is o and key[1] == vertex and key[2] is lo and key[3] == hi_on
+                    and hi_on and bounds[1] is cands[0] and not self._stretches):
+                # the open piece the last move stopped in, walked on in the same direction
+                # from the same anchor: its reading is the one the robot holds, taken at its
+                # sample point (the same lo, the same next crossing — the same segments met
+                # along the same line — so the same midpoint value): no second sweep
+                mid, piece = self.state_point, self.reading
+            else:
+                mid = _point_at(o, target, (lo + hi) / 2)
+                piece = self._read(mid)
             if _signature(piece) != _signature(current):
                 events += self._classify(current, piece, self._exact_point(o, target, lo, lo_on),
                                          lo_on, before_at, mid)
@@ -529,6 +554,8 @@ class World:
                 if i > 0:  # a change at the start is the turn itself: report it with the stop
                     stop, reason, truth_at = (lo, lo_on), "event", mid
                     self.sensed, before_at = (o, target, lo, hi), mid
+                    if not self._stretches:
+                        self._piece_key = (o, vertex, lo, hi_on)
                     break
             # the same gaps: keep the newest reading all the same (its order and collinear
             # groups are what the robot sees now; the signature leaves them out)
@@ -598,6 +625,7 @@ class World:
         """The robot already stands on the commanded vertex (it passed through it and the gap
         showed in the piece beyond): a move of length 0 that reaches it."""
         assert self.reading is not None
+        self._piece_key = None
         here = self.street.polygon.vertices[vertex]
         final = self._read(here)
         touched = self._touched(final, here, self.on)
