@@ -591,3 +591,67 @@ def test_formal_zero_is_sound_on_random_differences(a, b):
     e = x * y - y * x + x - y
     if is_real(e) and routes.formal_zero(e):
         assert sympy_sign(sx - sy) == 0
+
+
+# -- eager balls and the cost of decisions ----------------------------------------------------
+
+
+def _ball_text(x):
+    from exactstreet.numbers.algebraic.real import eval_ball
+
+    b = eval_ball(x, 64)
+    return (b.mid().str(30, radius=False), b.rad().str(5, radius=False))
+
+
+@settings(max_examples=n_examples(40))
+@given(st.lists(st.integers(0, 10**6), min_size=6, max_size=6), st.integers(0, 4))
+def test_alternatives_eager_balls(ks, shape):
+    """Expressions built inside eager_balls() carry the balls eval_ball computes for the same
+    expression built outside (so every sign decision, route and precision is the same), on
+    generic values and on exact zeros (where the decision goes on past the ball)."""
+    from exactstreet.numbers.algebraic.real import eager_balls
+
+    a, b, c, d, e, f = (Q(k + 1, 7 + k % 5) for k in ks)
+
+    def build():
+        r, s = sqrt(a) + b, sqrt(c) - d
+        x = [r * s - e, (r - s) / (r * r + f), r * (s - r) + s * r - r * s,
+             (sqrt(a) + sqrt(b)) ** 2 - a - b - 2 * sqrt(a * b), r / s - e][shape]
+        return x
+
+    lazy = build()
+    with eager_balls():
+        eager = build()
+    if not is_real(lazy):
+        assert lazy == eager
+        return
+    assert eager._prec >= 64 and lazy._prec == 0  # built with its ball / still lazy
+    assert _ball_text(eager) == _ball_text(lazy)
+    assert decide_sign(eager) == decide_sign(lazy)
+
+
+def test_eager_balls_restore_the_working_precision():
+    import flint
+
+    from exactstreet.numbers.algebraic.real import _EAGER, eager_balls
+
+    before = flint.ctx.prec
+    with eager_balls():
+        assert _EAGER[0] and flint.ctx.prec == 64
+        with eager_balls():
+            pass
+        assert _EAGER[0]
+    assert not _EAGER[0] and flint.ctx.prec == before
+
+
+def test_decision_cost_times_only_what_the_first_ball_leaves():
+    from exactstreet.numbers.algebraic.decision import DECISION_COST
+
+    DECISION_COST.reset()
+    assert sign(sqrt(2) + sqrt(3) - sqrt(10)) == -1  # the first ball decides: untimed
+    assert DECISION_COST.calls == 0
+    assert sign(sqrt(8) - 2 * sqrt(2)) == 0  # an exact zero test
+    assert DECISION_COST.calls == 1 and DECISION_COST.seconds > 0
+    assert list(DECISION_COST.by_route) in (["linear"], ["bound"], ["formal"], ["norm"])
+    DECISION_COST.reset()
+    assert DECISION_COST.calls == 0 and DECISION_COST.seconds == 0

@@ -380,7 +380,7 @@ def _node(op: int, args: tuple[Real, ...], k: int = 0) -> Real:
     n._ball, n._prec, n._bits = None, 0, None
     # the parameters (bit mask of their ids) the value depends on; 0 for a constant
     n._dep = args[0]._dep | args[1]._dep if len(args) == 2 else args[0]._dep
-    if _EAGER[0] and not n._dep and op != ROOT:
+    if _EAGER[0] and not n._dep and (op != ROOT or k == 2):
         _eager_ball(n)
     # signs implied by the operands' known signs: free decisions (a length sum is positive)
     s = None
@@ -549,6 +549,9 @@ def _eager_ball(n: Real) -> None:
         b = a / args[1]._ball
     elif op == NEG:
         b = -a
+    elif op == ROOT and n._k == 2:
+        # as in _eval_stack: the radicand is known positive, its negative part is radius
+        b = a.nonnegative_part().sqrt()
     else:  # pragma: no cover - the ops above are all _node builds eagerly
         return
     n._ball, n._prec = b, START_PRECISION
