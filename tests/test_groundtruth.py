@@ -143,3 +143,75 @@ def test_alternatives_unseen_point(inst, moves):
 
 
 CHECKED: dict = {"stops": 0, "undecided": 0}
+
+
+def _facts_agree(street, p):
+    from exactstreet.robot.groundtruth import stop_facts_at
+
+    lean = stop_facts_at(street, p)
+    full = stop_facts_at(street, p, lean.reading, all_pockets=True)
+    assert lean[1:] == full[1:]
+    return lean
+
+
+@settings(max_examples=n_examples(20), deadline=None)
+@given(st.one_of(streets(), degenerate_streets()))
+def test_alternatives_stop_facts(inst):
+    """stop_facts_at (the holder of t found among the fewest pockets, v_l and v_r first) agrees
+    with every pocket computed and the holder checked unique, at sample points of generated
+    and degenerate streets (vertices, points on critical lines, interior points) and at
+    algebraic points (metric steps from s)."""
+    from exactstreet.numbers.algebraic import distance, point_toward, sign
+
+    street = inst.street()
+    P = street.polygon
+    hidden = 0
+    for p in sample_points(P):
+        hidden += not _facts_agree(street, p).target_visible
+    s = P.vertices[street.s]
+    step = Q(1, 1000)
+    for w in P.reflex_vertices()[:4]:
+        v = P.vertices[w]
+        if v != s and is_visible(P, s, v) and sign(distance(s, v) - step) > 0:
+            _facts_agree(street, point_toward(s, v, step))
+    assert hidden >= 0
+
+
+def test_stop_facts_find_t_behind_a_non_extreme_gap_too(monkeypatch):
+    """Theorem 1 is not assumed: with the extremes ranked wrongly (a planted error in the
+    ranking), the search still finds the pocket that holds t."""
+    from exactstreet.robot import groundtruth as gt
+    from exactstreet.testing import zigzag_street
+
+    street = zigzag_street(3).street()
+    P = street.polygon
+    want = [gt.stop_facts_at(street, v, all_pockets=True) for v in P.vertices[:6]]
+    monkeypatch.setattr(gt, "_extremes", lambda street, gaps: (None, None))
+    got = [gt.stop_facts_at(street, v) for v in P.vertices[:6]]
+    assert [g.target_gap for g in got] == [w.target_gap for w in want]
+    assert any(w.target_gap is not None for w in want)
+
+
+def test_alternatives_stop_truths_on_walks():
+    """The truths a walk records (World.truth through stop_facts_at) are those of every pocket
+    computed and checked (World.CHECK_POCKETS), stop by stop, on a zig-zag (algebraic stops)
+    and a comb."""
+    from exactstreet.policies import FunnelStrategy
+    from exactstreet.robot.simulate import simulate
+    from exactstreet.robot.world import World
+    from exactstreet.testing import comb_street, zigzag_street
+
+    hidden = 0
+    for inst in (zigzag_street(4), comb_street(2)):
+        street = inst.street()
+        runs = []
+        for check in (False, True):
+            World.CHECK_POCKETS = check
+            try:
+                w = simulate(street, FunnelStrategy("oracle"), oracle=True, max_moves=200)
+            finally:
+                World.CHECK_POCKETS = False
+            runs.append((w.outcome, w.start_truth, [s.record.truth for s in w.steps]))
+        assert runs[0] == runs[1] and runs[0][0] == "reached"
+        hidden += sum(t.target_vertex is not None for t in runs[0][2])
+    assert hidden > 5  # the zig-zag hides t at most stops: the search for its holder ran

@@ -48,11 +48,13 @@ __all__ = [
     "GroundTruth",
     "PocketedGap",
     "SeenPiece",
+    "StopFacts",
     "ground_truth",
     "ground_truth_at",
     "is_seen",
     "pocket_of",
     "pocket_region",
+    "stop_facts_at",
     "swept_pieces",
     "unseen_point",
     "unseen_point_cached",
@@ -203,6 +205,66 @@ def ground_truth_at(street: Street, q: Any, /, reading: GapReading | None = None
                     right_rank[g.vertex] > best_r):
                 best_r, v_r = right_rank[g.vertex], i
     return GroundTruth(reading.point, reading, pockets, seen, target_gap, v_l, v_r)
+
+
+class StopFacts(NamedTuple):
+    """What the walk records of the ground truth at a point (:func:`stop_facts_at`): the
+    reading, whether ``t`` is seen, and indices into ``reading.gaps`` of the gap hiding ``t``
+    and of Klein's ``v_l``, ``v_r`` (``None`` when absent)."""
+
+    reading: GapReading
+    target_visible: bool
+    target_gap: int | None
+    v_l: int | None
+    v_r: int | None
+
+
+def stop_facts_at(street: Street, q: Any, /, reading: GapReading | None = None, *,
+                  all_pockets: bool = False) -> StopFacts:
+    """The parts of :func:`ground_truth_at` a walk records at every stop, computing only the
+    pockets it needs: ``v_l`` and ``v_r`` come from the labels and the chains alone (no
+    pocket), and the gap hiding ``t`` is found by testing the pockets of ``v_l`` and ``v_r``
+    first (Theorem 1 says one of them holds ``t``), then the others in order, until one holds
+    ``t``.  The pockets of distinct gaps are disjoint (module docstring), so the first holder
+    is the holder: the same answer as :func:`ground_truth_at`, usually for one or two pockets
+    instead of one per gap.  Theorem 1 is not assumed: when neither extreme holds ``t`` the
+    search goes on and finds the gap that does.
+
+    ``all_pockets=True`` computes every pocket and checks that exactly one holds ``t`` (the
+    invariant :func:`ground_truth_at` asserts), for tests (``World.CHECK_POCKETS``).
+    """
+    if all_pockets:
+        G = ground_truth_at(street, q, reading)
+        return StopFacts(G.reading, G.target_visible, G.target_gap, G.v_l, G.v_r)
+    polygon, n = street.polygon, street.n
+    if reading is None:
+        reading = read_gaps(polygon, q, target=polygon.vertices[street.t])
+    gaps = reading.gaps
+    seen = bool(reading.target_visible)
+    if seen:
+        return StopFacts(reading, True, None, None, None)
+    v_l, v_r = _extremes(street, gaps)
+    order = [i for i in (v_l, v_r) if i is not None]
+    order += [i for i in range(len(gaps)) if i not in order]
+    for i in order:
+        if pocket_of(polygon, reading.point, gaps[i]).hides_vertex(street.t, n):
+            return StopFacts(reading, False, i, v_l, v_r)
+    raise AssertionError("t is invisible but 0 pockets hold it")
+
+
+def _extremes(street: Street, gaps: Sequence[Gap]) -> tuple[int | None, int | None]:
+    """Klein's ``v_l``, ``v_r`` among ``gaps`` (indices), as :func:`ground_truth_at` ranks
+    them: the ``L`` gap on chain ``L`` closest to ``t`` along it, the same for ``R``."""
+    left_rank = {k: i for i, k in enumerate(street.left_chain())}
+    right_rank = {k: i for i, k in enumerate(street.right_chain())}
+    v_l = v_r = None
+    best_l = best_r = -1
+    for i, g in enumerate(gaps):
+        if g.label == GapLabel.L and g.vertex in left_rank and left_rank[g.vertex] > best_l:
+            best_l, v_l = left_rank[g.vertex], i
+        if g.label == GapLabel.R and g.vertex in right_rank and right_rank[g.vertex] > best_r:
+            best_r, v_r = right_rank[g.vertex], i
+    return v_l, v_r
 
 
 # -- the region seen along a path (the geometric meaning of the primitive flag) ---------------

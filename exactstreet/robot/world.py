@@ -58,7 +58,7 @@ from ..streets.street import Street
 from .classify import EventClassifier, WorldEvent, lines_through, on_segment, vertex_at
 from .gaps import GapLabel, GapReading, read_gaps
 from .gnt import GapNavigationTree
-from .groundtruth import ground_truth_at
+from .groundtruth import stop_facts_at
 from .nextevent import ends_at_vertex, group_candidates
 from .sensor import (
     Command,
@@ -173,7 +173,12 @@ class World:
     #: Reuse the reading of that piece (``False``: read it again; the reference, for tests
     #: and benchmarks: ``World.REUSE_PIECES = False``).
     REUSE_PIECES: ClassVar[bool] = True
-    #: The ground truth of the last :meth:`truth`: ``(point, GroundTruth)`` (the start is
+    #: Compute every pocket at every stop and check that exactly one holds ``t`` (the
+    #: invariant of :func:`~exactstreet.robot.groundtruth.ground_truth_at`); the walk itself
+    #: needs only the holder (:func:`~exactstreet.robot.groundtruth.stop_facts_at`).  Tests
+    #: switch it on.
+    CHECK_POCKETS: ClassVar[bool] = False
+    #: The ground truth of the last :meth:`truth`: ``(point, StopFacts)`` (the start is
     #: asked twice: by the simulator and by the oracle reading of the first observation).
     _truth_memo: Any = field(default=None, repr=False, compare=False)
 
@@ -263,29 +268,34 @@ class World:
     def truth(self, at: ScalarPoint | None = None) -> StopTruth:
         at = self.position if at is None else at
         if self._truth_memo is not None and self._truth_memo[0] is at:
-            G = self._truth_memo[1]  # the geometry of the same point (the tree may differ)
+            F = self._truth_memo[1]  # the geometry of the same point (the tree may differ)
         else:
             with eager_balls():
-                G = ground_truth_at(self.street, at, self._reading_of(at))
-            self._truth_memo = (at, G)
+                # only the pockets needed to find the gap hiding t (stop_facts_at);
+                # CHECK_POCKETS computes them all and checks exactly one holds t
+                F = stop_facts_at(self.street, at, self._reading_of(at),
+                                  all_pockets=self.CHECK_POCKETS)
+            self._truth_memo = (at, F)
+        gaps = F.reading.gaps
+
         def vertex(i: int | None) -> int | None:
-            return None if i is None else G.pockets[i].gap.vertex
-        g_l, g_r, known = self._most_advanced_non_primitive(G)
-        return StopTruth(G.target_visible, vertex(G.target_gap), vertex(G.v_l), vertex(G.v_r),
+            return None if i is None else gaps[i].vertex
+        g_l, g_r, known = self._most_advanced_non_primitive(F.target_visible, gaps)
+        return StopTruth(F.target_visible, vertex(F.target_gap), vertex(F.v_l), vertex(F.v_r),
                          g_l, g_r, known)
 
-    def _most_advanced_non_primitive(self, G: Any) -> tuple[int | None, int | None, bool]:
-        """The paper's ``g_l``/``g_r`` at the reading of ``G``: among the non-primitive ``L``
+    def _most_advanced_non_primitive(self, target_visible: bool, gaps: Any
+                                     ) -> tuple[int | None, int | None, bool]:
+        """The paper's ``g_l``/``g_r`` at a reading with ``gaps``: among the non-primitive ``L``
         gaps on ``L`` (``R`` on ``R``), the one closest to ``t`` along its chain — Klein's
         ranking (:mod:`exactstreet.robot.groundtruth`) over the gaps the tree holds
         non-primitive."""
-        if G.target_visible:
+        if target_visible:
             return None, None, True
         left = {k: i for i, k in enumerate(self.street.left_chain())}
         right = {k: i for i, k in enumerate(self.street.right_chain())}
         best: dict[str, tuple[int, int | None]] = {"L": (-1, None), "R": (-1, None)}
-        for pk in G.pockets:
-            g = pk.gap
+        for g in gaps:
             node = None if self.gnt is None else self.gnt.nodes.get(g.vertex)
             label = "L" if g.label == GapLabel.L else "R"
             rank = (left if label == "L" else right).get(g.vertex)
