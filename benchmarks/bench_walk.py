@@ -8,7 +8,8 @@ stay rational), ``comb`` (``8k + 4`` vertices; notches on both walls, rational s
 critical lines through each corner) and ``zigzag`` (``4k + 2`` vertices; funnels at every
 turn, so the stops are towers of square roots: the hard case for the exact arithmetic).  For
 each size n (default 10, 100, 1000) it prints, per family, the median time of a full walk
-(deterministic strategy, oracle reading), the moves, the walks and moves per second, the
+(deterministic strategy, oracle reading) and its CPU time, the moves, the walks and moves
+per second, the
 share of the time spent in exact zero tests (every sign decision the first 64-bit ball did
 not settle: :data:`exactstreet.numbers.algebraic.decision.DECISION_COST`), and the growth
 exponent fitted (least squares on log t against log n) over the full walks so far.  With
@@ -84,26 +85,27 @@ def _walk(street, max_moves: int):
     return simulate(street, FunnelStrategy("oracle"), oracle=True, max_moves=max_moves)
 
 
-def _timed_walk(street, max_moves: int, fast: bool) -> tuple[float, float, object]:
-    """One walk: wall time, seconds in zero tests, the walk."""
+def _timed_walk(street, max_moves: int, fast: bool) -> tuple[float, float, object, float]:
+    """One walk: wall time, seconds in zero tests, the walk, CPU seconds of the process (on a
+    shared machine the wall time is the CPU time times the load)."""
     old = filters.FAST_PATHS
     filters.FAST_PATHS = fast
     DECISION_COST.reset()
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         w = _walk(street, max_moves)
-        t = time.perf_counter() - t0
+        t, c = time.perf_counter() - t0, time.process_time() - c0
     finally:
         filters.FAST_PATHS = old
-    return t, DECISION_COST.seconds, w
+    return t, DECISION_COST.seconds, w, c
 
 
 def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
                 families: list[str], baseline: bool) -> None:
     print("walks (deterministic strategy, oracle reading)")
-    print(f"{'family':8} {'n':>5} {'moves':>6} {'median s':>10} {'walks/s':>9} {'moves/s':>9}"
-          f" {'zero %':>7} {'exp':>5}" + (f" {'base s':>9} {'ratio':>6}" if baseline else "")
-          + "  outcome")
+    print(f"{'family':8} {'n':>5} {'moves':>6} {'median s':>10} {'cpu s':>8} {'walks/s':>9}"
+          f" {'moves/s':>9} {'zero %':>7} {'exp':>5}"
+          + (f" {'base s':>9} {'ratio':>6}" if baseline else "") + "  outcome")
     for fam in families:
         build = FAMILIES[fam]
         prev_t = None  # the full-walk time measured (or predicted) at the previous size
@@ -128,6 +130,7 @@ def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
                 if baseline:
                     base_runs.append(_timed_walk(street, limit, False)[0])
             t = statistics.median(r[0] for r in runs)
+            cpu = statistics.median(r[3] for r in runs)
             zero = statistics.median(r[1] / r[0] for r in runs)
             w = runs[-1][2]
             k = max(len(w.steps), 1)
@@ -142,7 +145,8 @@ def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
             if baseline:
                 b = statistics.median(base_runs)
                 base = f" {b:>9.3f} {b / t:>6.2f}"
-            print(f"{fam:8} {inst.n:>5} {len(w.steps):>6} {t:>10.3f} {wps:>9} {k / t:>9.2f}"
+            print(f"{fam:8} {inst.n:>5} {len(w.steps):>6} {t:>10.3f} {cpu:>8.3f} {wps:>9}"
+                  f" {k / t:>9.2f}"
                   f" {100 * zero:>6.1f}% {exs:>5}{base}  {tag}{w.outcome[:60]}", flush=True)
             if w.outcome.startswith("undecided"):
                 undecided_at = inst.n
