@@ -34,23 +34,31 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
+
+import numpy as np
 
 from ..errors import InputError
+from ..geometry import filters as _filters
 from ..geometry.critical import CriticalLine, critical_lines
-from ..geometry.filters import segment_arrays, segments_maybe_meeting
+from ..geometry.filters import (
+    point_floats,
+    ray_first_exit_fast,
+    segment_arrays,
+    segments_maybe_meeting,
+)
 from ..geometry.kernel import Point
 from ..geometry.simplicity import format_point
 from ..geometry.visibility import exact_point, is_visible
 from ..numbers.algebraic.constructions import distance, exact_sum, point_toward
-from ..numbers.algebraic.real import is_real, pow2, sign
+from ..numbers.algebraic.real import eager_balls, is_real, pow2, sign
 from ..numbers.rational import Q
 from ..numbers.scalar import Scalar, ScalarPoint
 from ..streets.street import Street
 from .classify import EventClassifier, WorldEvent, lines_through, on_segment, vertex_at
 from .gaps import GapLabel, GapReading, read_gaps
 from .gnt import GapNavigationTree
-from .groundtruth import ground_truth_at
+from .groundtruth import stop_facts_at
 from .nextevent import ends_at_vertex, group_candidates
 from .sensor import (
     Command,
@@ -154,6 +162,25 @@ class World:
     #: Called after every classified change as ``observer(point, events, reading_after)``,
     #: with the tree already updated (``exactstreet move`` records the tree after each event).
     observer: Callable[[ScalarPoint, list[WorldEvent], GapReading], None] | None = None
+    #: ``(point, reading)`` of the last few :meth:`_read` calls (see :meth:`_reading_of`).
+    _recent: list[tuple[Any, GapReading]] = field(default_factory=list, repr=False,
+                                                  compare=False)
+    #: ``(anchor, vertex, lo, segments at hi)`` of the open piece ``(lo, hi)`` of the motion
+    #: toward ``vertex`` the last move stopped in (at ``lo``, on a critical line), whose
+    #: reading the robot holds; ``None`` otherwise.  A move that goes on from there toward the
+    #: same vertex starts with that piece and reuses the reading.
+    _piece_key: Any = field(default=None, repr=False, compare=False)
+    #: Reuse the reading of that piece (``False``: read it again; the reference, for tests
+    #: and benchmarks: ``World.REUSE_PIECES = False``).
+    REUSE_PIECES: ClassVar[bool] = True
+    #: Compute every pocket at every stop and check that exactly one holds ``t`` (the
+    #: invariant of :func:`~exactstreet.robot.groundtruth.ground_truth_at`); the walk itself
+    #: needs only the holder (:func:`~exactstreet.robot.groundtruth.stop_facts_at`).  Tests
+    #: switch it on.
+    CHECK_POCKETS: ClassVar[bool] = False
+    #: The ground truth of the last :meth:`truth`: ``(point, StopFacts)`` (the start is
+    #: asked twice: by the simulator and by the oracle reading of the first observation).
+    _truth_memo: Any = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         P = self.street.polygon
@@ -168,7 +195,8 @@ class World:
                 continue
             d = (V[w][0] - t[0], V[w][1] - t[1])
             if P.cone_contains(w, d):
-                self.target_lines.append((V[w], P.ray_exit(V[w], d).point))
+                # the same exact Hit as P.ray_exit (filters' test_alternatives_rays_*)
+                self.target_lines.append((V[w], ray_first_exit_fast(P, V[w], d).point))
         self.segs = [("line", c, c.origin, c.exit.point) for c in self.lines]
         self.segs += [("target", tl, tl[0], tl[1]) for tl in self.target_lines]
         self.segs += [("vertex", w, V[w], V[w]) for w in range(P.n)]
@@ -195,34 +223,79 @@ class World:
         return p
 
     def _segs_through_rational(self, q: Point) -> frozenset[int]:
+        """The indices of :attr:`segs` whose closed segment holds the rational point ``q``.
+
+        Only the segments whose float bounding box holds the double of ``q`` are tested
+        exactly: conversion rounds to nearest, which is monotone, so a segment holding ``q``
+        has ``q``'s double inside the box of its ends' doubles (docs/filters.md, range (R);
+        a segment or a point outside the range is always tested).  Same answer as
+        :meth:`_segs_through_reference`, O(#segs) numpy work and exact work on the few
+        boxes that hold ``q``."""
+        if self._seg_arrays is None:
+            self._seg_arrays = segment_arrays([(a, b) for _, _, a, b in self.segs])
+        arrs, qf = self._seg_arrays, point_floats(q)
+        if qf is None or not _filters.FAST_PATHS:
+            return self._segs_through_reference(q)
+        x, y = qf
+        box = ((np.minimum(arrs.ax, arrs.bx) <= x) & (x <= np.maximum(arrs.ax, arrs.bx))
+               & (np.minimum(arrs.ay, arrs.by) <= y) & (y <= np.maximum(arrs.ay, arrs.by)))
+        keep = np.flatnonzero(box | ~arrs.ok).tolist()
+        segs = self.segs
+        return frozenset(i for i in keep if on_segment(q, segs[i][2], segs[i][3]))
+
+    def _segs_through_reference(self, q: Point) -> frozenset[int]:
+        """:meth:`_segs_through_rational` by testing every segment exactly (the reference)."""
         return frozenset(i for i, (_, _, a, b) in enumerate(self.segs) if on_segment(q, a, b))
 
     # -- sensing --------------------------------------------------------------------------------
 
     def _read(self, p: ScalarPoint) -> GapReading:
         P = self.street.polygon
-        return read_gaps(P, p, target=P.vertices[self.street.t])
+        with eager_balls():  # a sweep decides the sign of nearly every node it builds
+            r = read_gaps(P, p, target=P.vertices[self.street.t])
+        # the last few points read, by identity (the truth of a stop is taken at a point the
+        # move has just read: the sample of the piece crossed into, or the vertex reached)
+        self._recent = [(p, r), *self._recent[:3]]
+        return r
+
+    def _reading_of(self, p: ScalarPoint) -> GapReading | None:
+        """The reading :meth:`_read` made at this very point object, if it is recent."""
+        for q, r in self._recent:
+            if q is p:
+                return r
+        return None
 
     def truth(self, at: ScalarPoint | None = None) -> StopTruth:
-        G = ground_truth_at(self.street, self.position if at is None else at)
+        at = self.position if at is None else at
+        if self._truth_memo is not None and self._truth_memo[0] is at:
+            F = self._truth_memo[1]  # the geometry of the same point (the tree may differ)
+        else:
+            with eager_balls():
+                # only the pockets needed to find the gap hiding t (stop_facts_at);
+                # CHECK_POCKETS computes them all and checks exactly one holds t
+                F = stop_facts_at(self.street, at, self._reading_of(at),
+                                  all_pockets=self.CHECK_POCKETS)
+            self._truth_memo = (at, F)
+        gaps = F.reading.gaps
+
         def vertex(i: int | None) -> int | None:
-            return None if i is None else G.pockets[i].gap.vertex
-        g_l, g_r, known = self._most_advanced_non_primitive(G)
-        return StopTruth(G.target_visible, vertex(G.target_gap), vertex(G.v_l), vertex(G.v_r),
+            return None if i is None else gaps[i].vertex
+        g_l, g_r, known = self._most_advanced_non_primitive(F.target_visible, gaps)
+        return StopTruth(F.target_visible, vertex(F.target_gap), vertex(F.v_l), vertex(F.v_r),
                          g_l, g_r, known)
 
-    def _most_advanced_non_primitive(self, G: Any) -> tuple[int | None, int | None, bool]:
-        """The paper's ``g_l``/``g_r`` at the reading of ``G``: among the non-primitive ``L``
+    def _most_advanced_non_primitive(self, target_visible: bool, gaps: Any
+                                     ) -> tuple[int | None, int | None, bool]:
+        """The paper's ``g_l``/``g_r`` at a reading with ``gaps``: among the non-primitive ``L``
         gaps on ``L`` (``R`` on ``R``), the one closest to ``t`` along its chain — Klein's
         ranking (:mod:`exactstreet.robot.groundtruth`) over the gaps the tree holds
         non-primitive."""
-        if G.target_visible:
+        if target_visible:
             return None, None, True
         left = {k: i for i, k in enumerate(self.street.left_chain())}
         right = {k: i for i, k in enumerate(self.street.right_chain())}
         best: dict[str, tuple[int, int | None]] = {"L": (-1, None), "R": (-1, None)}
-        for pk in G.pockets:
-            g = pk.gap
+        for g in gaps:
             node = None if self.gnt is None else self.gnt.nodes.get(g.vertex)
             label = "L" if g.label == GapLabel.L else "R"
             rank = (left if label == "L" else right).get(g.vertex)
@@ -437,6 +510,11 @@ class World:
     def _move(self, cmd: Command | None, vertex: int, length_limit: Scalar | None) -> Observation:
         """The motion primitive: from the position toward ``vertex`` for ``length_limit``
         (``None``: until reached), stopping at the first event point."""
+        with eager_balls():  # the same decisions; the balls built as the nodes are
+            return self._move_eager(cmd, vertex, length_limit)
+
+    def _move_eager(self, cmd: Command | None, vertex: int,
+                    length_limit: Scalar | None) -> Observation:
         P = self.street.polygon
         V = P.vertices
         p = self.position
@@ -465,10 +543,20 @@ class World:
         reason = ""
         truth_at: Any = None
         before_at = self.state_point  # where the reading before the next change holds
+        key, self._piece_key = self._piece_key, None
         for i in range(len(bounds) - 1):
-            (lo, lo_on), (hi, _) = bounds[i], bounds[i + 1]
-            mid = _point_at(o, target, (lo + hi) / 2)
-            piece = self._read(mid)
+            (lo, lo_on), (hi, hi_on) = bounds[i], bounds[i + 1]
+            if i == 0 and self.REUSE_PIECES and key is not None and cands and (
+                    key[0] is o and key[1] == vertex and key[2] is lo and key[3] == hi_on
+                    and hi_on and bounds[1] is cands[0] and not self._stretches):
+                # the open piece the last move stopped in, walked on in the same direction
+                # from the same anchor: its reading is the one the robot holds, taken at its
+                # sample point (the same lo, the same next crossing — the same segments met
+                # along the same line — so the same midpoint value): no second sweep
+                mid, piece = self.state_point, self.reading
+            else:
+                mid = _point_at(o, target, (lo + hi) / 2)
+                piece = self._read(mid)
             if _signature(piece) != _signature(current):
                 events += self._classify(current, piece, self._exact_point(o, target, lo, lo_on),
                                          lo_on, before_at, mid)
@@ -476,6 +564,8 @@ class World:
                 if i > 0:  # a change at the start is the turn itself: report it with the stop
                     stop, reason, truth_at = (lo, lo_on), "event", mid
                     self.sensed, before_at = (o, target, lo, hi), mid
+                    if not self._stretches:
+                        self._piece_key = (o, vertex, lo, hi_on)
                     break
             # the same gaps: keep the newest reading all the same (its order and collinear
             # groups are what the robot sees now; the signature leaves them out)
@@ -545,6 +635,7 @@ class World:
         """The robot already stands on the commanded vertex (it passed through it and the gap
         showed in the piece beyond): a move of length 0 that reaches it."""
         assert self.reading is not None
+        self._piece_key = None
         here = self.street.polygon.vertices[vertex]
         final = self._read(here)
         touched = self._touched(final, here, self.on)
