@@ -107,6 +107,10 @@ class Box:
     lo: tuple[Any, ...] = ()
     hi: tuple[Any, ...] = ()
     cut: Cut | None = None
+    #: Funnels drawn before the box's own, each fixed to one exact draw ``(coin, m)``: the
+    #: box is a box of the conditional law given them (the renewal's sub-expectation,
+    #: docs/expect.md section 10); they carry no probability and no parameter.
+    pinned: tuple[tuple[int, Any], ...] = ()
 
     @property
     def depth(self) -> int:
@@ -140,7 +144,8 @@ class Box:
                 replace(self, lo=self.lo[:k] + (mid,) + self.lo[k + 1:]))
 
     def extend(self, coin: int, lo: Any, hi: Any) -> Box:
-        return Box(self.coins + (coin,), self.lo + (Q(lo),), self.hi + (Q(hi),), self.cut)
+        return Box(self.coins + (coin,), self.lo + (Q(lo),), self.hi + (Q(hi),), self.cut,
+                   self.pinned)
 
     def width(self) -> Any:
         return max((self.hi[k] - self.lo[k] for k in range(self.depth)), default=Q(0))
@@ -150,6 +155,8 @@ class Box:
                "m": [[q_text(a), q_text(b)] for a, b in zip(self.lo, self.hi, strict=True)]}
         if self.cut is not None:
             out["cut"] = self.cut.to_json()
+        if self.pinned:
+            out["pinned"] = [[c, q_text(m)] for c, m in self.pinned]
         return out
 
     @classmethod
@@ -175,7 +182,16 @@ class Box:
             cut = Cut.from_json(obj["cut"], where=f"{where}.cut")
             if cut.k >= len(coins) or not (lo[cut.k] <= cut.alpha and cut.beta <= hi[cut.k]):
                 raise InputError(f"{where}: the cut is not inside the box", field="cut")
-        return cls(tuple(int(c) for c in coins), tuple(lo), tuple(hi), cut)
+        pinned = []
+        for pair in obj.get("pinned", []) if isinstance(obj.get("pinned", []), list) else [None]:
+            if not (isinstance(pair, list) and len(pair) == 2 and pair[0] in (0, 1)
+                    and not isinstance(pair[0], bool)):
+                raise InputError(f"{where}: each pinned draw must be [coin, m]", field="pinned")
+            m = q_field(pair[1], "pinned", where)
+            if not (1 <= m <= 2):
+                raise InputError(f"{where}: pinned m {m} is not inside [1, 2]", field="pinned")
+            pinned.append((int(pair[0]), m))
+        return cls(tuple(int(c) for c in coins), tuple(lo), tuple(hi), cut, tuple(pinned))
 
 
 @dataclass
@@ -188,7 +204,10 @@ class Piece:
     #: ``"transition"`` (one side of a transition box, integrated on its rational part plus
     #: its sliver, docs/expect.md section 5), ``"forked"`` (bounded over its fork branches) or
     #: ``"undecided"``.
-    kind: Literal["exact", "taylor", "transition", "forked", "undecided"]
+    #: ``"renewal"``: a box whose walk enters the next funnel in a state free of its
+    #: parameters: the integral of the ratio walked so far plus the box's probability times
+    #: the state's expected rest (docs/expect.md section 10).
+    kind: Literal["exact", "taylor", "transition", "forked", "undecided", "renewal"]
     lo: Any
     hi: Any | None
     #: Ratio range over the box (rational ends, ``None`` when unknown).
@@ -217,7 +236,7 @@ class Piece:
             return None if v is None else q_field(v, key, where)
 
         kind = json_field(obj, "kind", where, str)
-        if kind not in ("exact", "taylor", "transition", "forked", "undecided"):
+        if kind not in ("exact", "taylor", "transition", "forked", "undecided", "renewal"):
             raise InputError(f"{where}: unknown kind {kind!r}", field="kind")
         box = Box.from_json(json_field(obj, "box", where), where=f"{where}.box")
         lo = q_field(json_field(obj, "lo", where), "lo", where)

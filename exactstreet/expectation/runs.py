@@ -385,7 +385,8 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
                    initial: int = INITIAL_LEVEL, fork_width: Any = None,
                    max_fork_runs: int = 128, max_moves: int = 200,
                    stop: Any = None, checkpoint: Any = None, deadline_seconds: Any = None,
-                   jobs: int = 1, progress: Any = None, arrival: str = "rules") -> Expectation:
+                   jobs: int = 1, progress: Any = None, arrival: str = "rules",
+                   renewal: bool = True) -> Expectation:
     """The proved enclosure of ``E[R]``, ``R = path length / shortest path``, for the randomized
     strategy with ``reading`` on ``street`` (step unit ``unit``; ``arrival``: the strategy's rule
     at a reached gap vertex, docs/policies.md "Arrival").
@@ -449,7 +450,11 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
     sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
     cfg = {"reading": reading, "unit": unit, "sp": sp, "max_moves": max_moves,
            "max_funnels": max_funnels, "initial": initial, "fork_width": Q(fork_width),
-           "max_fork_runs": max_fork_runs, "arrival": arrival}
+           "max_fork_runs": max_fork_runs, "arrival": arrival, "renewal": bool(renewal),
+           # the renewal's sub-expectations (docs/expect.md section 10): their rests sum to at
+           # most tol/4 whatever the weights (probabilities summing to 1); memo per process
+           "renewal_tol": tol / 4, "renewal_max_pieces": max_pieces, "memo": {},
+           "deadline": deadline}
     stats = _new_stats()
     identity = {"street": _street_hash(street), "reading": str(reading), "unit": q_text(unit),
                 "initial": int(initial), "fork_width": q_text(fork_width),

@@ -39,9 +39,22 @@ def evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str,
         if _side_forkable(box, cfg):
             return _forked(street, box, cfg, stats)
         return unbounded_piece(box, f"one-sided walk: {exc}")
-    except NeedFunnel:
-        if box.depth >= cfg["max_funnels"]:
+    except NeedFunnel as exc:
+        if box.depth + len(box.pinned) >= cfg["max_funnels"]:
             return [unbounded_piece(box, f"more than {cfg['max_funnels']} funnels")]
+        if cfg.get("renewal") and box.depth > 0 and exc.entry is not None:
+            # the renewal (docs/expect.md section 10): the next funnel's entry state is free of
+            # the box's parameters, so the rest of the walk is integrated once for that state
+            entry = exc.entry
+            if entry.key is None or entry.odd:
+                stats["renewal_declined"] = stats.get("renewal_declined", 0) + 1
+            else:
+                from .renewal import renewal_piece
+
+                got = renewal_piece(street, box, entry, cfg, stats, _integrated,
+                                    unbounded_piece)
+                if got is not None:
+                    return got
         n = 1 << cfg["initial"]
         return [box.extend(coin, 1 + Q(i, n), 1 + Q(i + 1, n))
                 for coin in (0, 1) for i in range(n)]
@@ -88,15 +101,26 @@ def evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str,
         ball = exact_ball(r)
         return Piece(box, "exact", ball_lower(ball), ball_upper(ball), ball_lower(ball),
                      ball_upper(ball), exact=r)
+    got = _integrated(run, box)
+    if got is not None:
+        return got
+    if box.cut is not None:
+        return unbounded_piece(box, "a one-sided box's integral is not finite")
+    return _forked(street, box, cfg, stats) if box.width() <= cfg["fork_width"] else list(
+        box.halves(box.widest()))
+
+
+def _integrated(run: Run, box: Box) -> Piece | None:
+    """The piece of a decided box of depth >= 1 whose walk gave ``run.ratio``: its Taylor
+    integral (a side of a transition in the innermost factor: :func:`_integrate_side`);
+    ``None`` when the integral's ball is not finite (not for a side, whose failure is an
+    unbounded piece)."""
     if box.cut is not None and box.cut.k == box.depth - 1:
         return _integrate_side(run, box)
     ball, curve = integrate(run.ratio, box, run.params)
     rng = ratio_range(run.ratio, run.params)
-    if not ball.is_finite() and box.cut is not None:
-        return unbounded_piece(box, "a one-sided box's integral is not finite")
     if not ball.is_finite():
-        return _forked(street, box, cfg, stats) if box.width() <= cfg["fork_width"] else list(
-            box.halves(box.widest()))
+        return None
     return Piece(box, "taylor", ball_lower(ball), ball_upper(ball),
                  ball_lower(rng) if rng.is_finite() else None,
                  ball_upper(rng) if rng.is_finite() else None, curve=curve)
@@ -297,7 +321,7 @@ def _forked(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
             stack.extend((choices + (o,), extra) for o in exc.outcomes)
             continue
         except NeedFunnel:
-            if box.depth + len(extra) >= cfg["max_funnels"]:
+            if box.depth + len(box.pinned) + len(extra) >= cfg["max_funnels"]:
                 return unbounded_piece(box, f"more than {cfg['max_funnels']} funnels")
             # a later funnel inside a fork: its factor ranges over all of [1, 2), either coin
             stack.extend((choices, extra + ((coin, param(f"m{box.depth + len(extra) + 1}",

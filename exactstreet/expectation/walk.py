@@ -15,7 +15,7 @@ from ..numbers.algebraic.pieces import (
     sign_if_constant,
     substitute,
 )
-from ..numbers.algebraic.real import depends_on_parameters, param, parameters
+from ..numbers.algebraic.real import depends_on_parameters, is_real, param, parameters
 from ..policies import FunnelStrategy
 from ..policies.strategy import LostTarget
 from ..robot.sensor import MoveToward
@@ -68,7 +68,7 @@ class ParamWorld(World):
         # the centre of the part of the box the walk describes (a side's rational part)
         zones = getattr(self, "zones", {})
         centre = [(m, sum(zones.get(m._q.ident, (m._q.lo, m._q.hi))) / 2)
-                  for m in self.factors.values()]
+                  for m in self.factors.values() if depends_on_parameters(m)]
         self.centred += 1
         return (substitute(p[0], centre), substitute(p[1], centre))
 
@@ -112,7 +112,34 @@ def _side_sign(x: Any, side: Side, pivot: Any) -> int:
 
 
 class NeedFunnel(Exception):  # noqa: N818 - a request to the subdivision loop
-    pass
+    """The walk asks for a funnel beyond the box's; ``entry``: the walk's state at that moment
+    (:class:`FunnelEntry`, for the renewal of docs/expect.md section 10), or ``None``."""
+
+    def __init__(self, entry: FunnelEntry | None = None) -> None:
+        super().__init__()
+        self.entry = entry
+
+
+@dataclass(frozen=True)
+class FunnelEntry:
+    """The walk's state where it asks for the next funnel (docs/expect.md section 10).
+
+    ``key``: an exact canonical text of everything the rest of the walk reads — the world's
+    position, the segments it stands on, its sensor state and where it holds, the Gap
+    Navigation Tree, the anchor of a straight run, the remaining stage length, the last
+    recorded truth (the oracle reads it), the policy's whole memory
+    (:meth:`~exactstreet.policies.FunnelStrategy.state`) but the count of funnels started,
+    and the observation being decided on — or ``None`` when some part of it depends on a parameter
+    (``why`` names the first such part).  ``prefix``: the ratio walked so far
+    (path length / shortest path, a function of the box's parameters).  ``odd``: the
+    prefix has a change no critical line explains."""
+
+    key: str | None
+    why: str
+    prefix: Any
+    #: The box's parameters (those of ``prefix``).
+    params: tuple[Any, ...] = ()
+    odd: str = ""
 
 
 class Inconsistent(Exception):  # noqa: N818 - a fork branch no draw follows (premise P)
@@ -131,9 +158,12 @@ def walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mov
              extra: tuple[tuple[int, Any], ...] = (), *, arrival: str = "rules") -> Run:
     """One walk over the whole box (``extra``: further funnels as full-range parameters, used
     by fork branches).  Raises SplitNeeded / ForkNeeded / NeedFunnel."""
-    ms: list[Any] = [param(f"m{k + 1}", a, b)
-                     for k, (a, b) in enumerate(zip(box.lo, box.hi, strict=True))]
-    coins = list(box.coins)
+    free: list[Any] = [param(f"m{k + 1}", a, b)
+                       for k, (a, b) in enumerate(zip(box.lo, box.hi, strict=True))]
+    # pinned funnels first (exact draws, docs/expect.md section 10), then the box's own
+    ms: list[Any] = [m for _, m in box.pinned] + free
+    coins = [c for c, _ in box.pinned] + list(box.coins)
+    first = len(box.pinned)
     for coin, m in extra:
         coins.append(coin)
         ms.append(m)
@@ -145,12 +175,12 @@ def walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mov
         ctx = PieceContext._active
         if ctx is None:
             raise RuntimeError("a one-sided walk needs an active PieceContext")
-        ctx.side = Side(ms[c.k], c.s, c.alpha, c.beta, c.mu)
+        ctx.side = Side(free[c.k], c.s, c.alpha, c.beta, c.mu)
         # a forked one-sided walk (_forked on a side) appends its branch's choices
         if c.pivot_sign not in (-1, 1):
             raise RuntimeError("a cut without the pivot's sign on its side")
         ctx.fork, ctx.choices = True, (c.pivot_sign,) + (ctx.choices if ctx.side_fork else ())
-        zones[ms[c.k]._q.ident] = c.zone(box.lo[c.k], box.hi[c.k])
+        zones[free[c.k]._q.ident] = c.zone(box.lo[c.k], box.hi[c.k])
     schedule = [(Fraction(k + 1, PLACEHOLDER), coins[k]) for k in range(len(coins))]
     policy = FunnelStrategy(reading, randomized=True, schedule=schedule,
                             arrival=arrival)  # type: ignore[arg-type]
@@ -170,7 +200,8 @@ def walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mov
             return Run("undecided", detail=f"t not reached within {max_moves} moves")
     except InputError as exc:
         if exc.field == "schedule":
-            raise NeedFunnel() from None
+            raise NeedFunnel(_entry(world, policy, obs, sp, tuple(ms[first:]))) \
+                from None
         raise
     except LostTarget as exc:
         return Run("undecided", detail=f"the robot is lost: {exc}")
@@ -182,4 +213,96 @@ def walk_box(street: Street, box: Box, reading: str, unit: Any, sp: Any, max_mov
         if ctx is not None and ctx.forked and (ctx.side is None or ctx.used > 1):
             raise Inconsistent(f"a change no critical line explains ({odd[0].kind})")
         return Run("undecided", detail=f"a change no critical line explains ({odd[0].kind})")
-    return Run("reached", world.path_length() / sp, tuple(ms))
+    return Run("reached", world.path_length() / sp, tuple(ms[first:]))
+
+
+# -- the state at a funnel's entry (docs/expect.md section 10) ---------------------------------
+
+
+def _entry(world: ParamWorld, policy: FunnelStrategy, obs: Any, sp: Any,
+           params: tuple[Any, ...]) -> FunnelEntry:
+    """The :class:`FunnelEntry` of a walk that has just asked for the next funnel (inside
+    ``policy.start`` or ``policy.step`` on ``obs``)."""
+    odd = world.unexplained()
+    # the remaining length of the last stage is read only by a resumed stage; the next command
+    # is the new funnel's first stage, a fresh length that sets it first (World.execute,
+    # World._move) — unless the robot stands on that stage's gap vertex (World.
+    # _arrive_in_place does not set it): then it is part of the state
+    state = policy.state()
+    assert world.gnt is not None
+    heads = {n.vertex for h in (state.g_l, state.g_r) if h is not None
+             for n in [world.gnt.by_handle(h)] if n is not None}
+    standing = world._vertex_at(world.on)
+    remaining = world.remaining if standing is not None and standing in heads else "unread"
+    parts = {
+        # the world (exactstreet.robot.world.World): what _move, execute and observe read
+        "position": world.position, "on": sorted(world.on), "reading": world.reading,
+        "state_point": world.state_point, "sensed": world.sensed, "gnt": world.gnt,
+        "anchor": world.anchor, "anchor_vertex": world.anchor_vertex,
+        "anchor_param": world.anchor_param, "remaining": remaining, "unit": world.unit,
+        "truth": world.trace[-1].truth if world.trace else None,
+        # the policy's whole memory (claim memoryless) and the observation it decides on
+        # (the funnels started and the moves made are not state: the later funnels' draws
+        # are independent of which index they have, and max_moves / max_funnels are budgets
+        # of this computation, not of the walk, whose rest is the same random variable)
+        "policy": (state.g_l, state.g_r, state.funnel, state.rng), "observation": obs,
+    }
+    out: list[str] = []
+    why = ""
+    for name, value in parts.items():
+        try:
+            out.append(f"{name}={_canonical(value)}")
+        except _DependsOnParameters as exc:
+            why = f"{name}{exc.args[0]}"
+            break
+    key = None if why else ";".join(out)
+    return FunnelEntry(key, why, world.path_length() / sp, params,
+                       f"a change no critical line explains ({odd[0].kind})" if odd else "")
+
+
+class _DependsOnParameters(Exception):  # noqa: N818 - internal signal of _canonical
+    pass
+
+
+def _canonical(x: Any, seen: dict[int, int] | None = None, where: str = "") -> str:
+    """An exact canonical text of ``x`` (rationals, parameter-free :class:`Real`\\ s as their
+    expression DAG, ints, strings, enums, None, tuples, lists, sets, dicts, dataclasses and
+    plain objects by their attributes; a shared object once, then by reference); equal texts
+    mean equal values.  Raises :class:`_DependsOnParameters` (with the path) at a parameter."""
+    import dataclasses
+    import enum
+    import json
+    import numbers
+
+    from ..numbers.algebraic.pieces import to_dag
+
+    seen = {} if seen is None else seen
+    if x is None or isinstance(x, (bool, int, str)):
+        return json.dumps(x)
+    if isinstance(x, enum.Enum):
+        return f"{type(x).__name__}.{x.name}"
+    if isinstance(x, numbers.Rational):  # Fraction, gmpy2's mpq
+        return f"q{x}"
+    if is_real(x):
+        if depends_on_parameters(x):
+            raise _DependsOnParameters(where)
+        return "r" + json.dumps(to_dag(x), separators=(",", ":"))
+    if isinstance(x, (tuple, list)):
+        return "[" + ",".join(_canonical(v, seen, f"{where}[{i}]") for i, v in enumerate(x)) + "]"
+    if isinstance(x, (set, frozenset)):
+        return "{" + ",".join(sorted(_canonical(v, seen, where) for v in x)) + "}"
+    if isinstance(x, dict):
+        items = sorted((_canonical(k, seen, where), v) for k, v in x.items())
+        return "{" + ",".join(f"{k}:{_canonical(v, seen, f'{where}[{k}]')}"
+                              for k, v in items) + "}"
+    if id(x) in seen:
+        return f"@{seen[id(x)]}"
+    seen[id(x)] = len(seen)
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        fields = [(f.name, getattr(x, f.name)) for f in dataclasses.fields(x)]
+    elif hasattr(x, "__dict__"):
+        fields = sorted(vars(x).items())
+    else:
+        raise TypeError(f"no canonical form for {type(x).__name__} at {where}")
+    return type(x).__name__ + "(" + ",".join(
+        f"{k}={_canonical(v, seen, f'{where}.{k}')}" for k, v in fields) + ")"

@@ -1,0 +1,103 @@
+"""The renewal of the expectation at a funnel's entry (docs/expect.md section 10) against the
+old subdivision (``renewal=False``, the reference), on a box of ``t_tower(2)`` whose walk
+enters the second T-junction at its vertex, on whole streets, and against exact walks.
+"""
+
+from __future__ import annotations
+
+import flint
+import pytest
+from line_streets import t_tower
+
+from exactstreet.expectation.boxes import Box
+from exactstreet.expectation.enclosures import to_arb
+from exactstreet.expectation.integration import exact_ball
+from exactstreet.expectation.renewal import _subdivide
+from exactstreet.expectation.walk import NeedFunnel, walk_box
+from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length
+from exactstreet.numbers.algebraic.pieces import PieceContext
+from exactstreet.numbers.rational import Q
+
+#: A box of t_tower(2) (coin 0, m_1 near 29/16) whose walk asks for the second funnel standing
+#: on the second junction's vertex (-7, 10): a state free of m_1.
+_BOX = Box((0,), (Q(29, 16),), (Q(29, 16) + Q(1, 64),))
+#: The rest's tolerance (a conditional expectation) and the box's (its contribution, about
+#: 0.007: P(box) ~ 0.0062 times E[R | box] ~ 1.1).
+_TOL = Q(1, 50)
+_BOX_TOL = Q(1, 2000)
+
+
+def _cfg(street, renewal):
+    P = street.polygon
+    sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
+    cfg = {"reading": "oracle", "unit": 1, "sp": sp, "max_moves": 200, "max_funnels": 3,
+           "initial": 3, "fork_width": Q(1, 1 << 30), "max_fork_runs": 128,
+           "arrival": "rules", "renewal": renewal, "renewal_tol": _TOL,
+           "renewal_max_pieces": 400, "memo": {}, "deadline": None}
+    stats = {k: 0 for k in ("walks", "splits", "zero_proofs", "refinements", "inconsistent",
+                            "monotone", "side_rule", "transitions")}
+    return cfg, stats
+
+
+@pytest.fixture(scope="module")
+def tower_box():
+    street = t_tower(2)
+    out = {}
+    for renewal in (True, False):
+        cfg, stats = _cfg(street, renewal)
+        lo, hi, _, n = _subdivide(street, _BOX, cfg, stats, _BOX_TOL)
+        out[renewal] = (lo, hi, n, stats)
+    return street, out
+
+
+def test_the_box_enters_the_next_funnel_in_a_parameter_free_state():
+    street = t_tower(2)
+    cfg, _ = _cfg(street, True)
+    with pytest.raises(NeedFunnel) as got, PieceContext(fork=False):
+        walk_box(street, _BOX, "oracle", 1, cfg["sp"], 200)
+    entry = got.value.entry
+    assert entry.key is not None and not entry.odd
+    assert entry.key.startswith("position=[q-7,q10]")
+    # an exact draw of the box (its representative) enters in the same state
+    with pytest.raises(NeedFunnel) as rep, PieceContext(fork=False):
+        walk_box(street, Box(pinned=((0, Q(29, 16) + Q(1, 128)),)), "oracle", 1, cfg["sp"],
+                 200)
+    assert rep.value.entry.key == entry.key
+
+
+def test_renewal_and_reference_enclosures_of_a_box_overlap(tower_box):
+    _, out = tower_box
+    (lo_n, hi_n, _, st_new), (lo_o, hi_o, _, st_old) = out[True], out[False]
+    assert hi_n is not None and hi_o is not None
+    assert lo_n <= hi_o and lo_o <= hi_n
+    # the renewal integrated the rest once: one sub-expectation, pieces reused
+    assert st_new["sub_expectations"] == 1 and st_new.get("renewals", 0) >= 1
+    assert "renewals" not in st_old
+
+
+def test_renewal_box_contains_exact_walks(tower_box):
+    """E[R | box] lies between the smallest and largest exact ratio of walks of draws of the
+    box, later funnels drawn on a grid: a renewal that forgot to subtract the prefix (counting
+    it twice) is far above every walk."""
+    street, out = tower_box
+    lo_n, hi_n, _, _ = out[True]
+    cfg, _ = _cfg(street, False)
+    ratios = []
+    for m1 in (Q(29, 16) + Q(1, 256), Q(29, 16) + Q(3, 256)):
+        for c2 in (0, 1):
+            for m2 in (Q(9, 8), Q(3, 2), Q(15, 8)):
+                box = Box(pinned=((0, m1), (c2, m2)))
+                with PieceContext(fork=False):
+                    try:
+                        run = walk_box(street, box, "oracle", 1, cfg["sp"], 200)
+                    except NeedFunnel:
+                        continue
+                ratios.append(run.ratio)
+    assert ratios
+    with flint.ctx.workprec(128):
+        p = _BOX.probability()
+        r_lo = min(exact_ball(r).lower() for r in ratios)
+        r_hi = max(exact_ball(r).upper() for r in ratios)
+        # the contribution is P(box) * E[R | box]; a coarse band around the walks' range
+        assert to_arb(lo_n) <= p * r_hi * to_arb(Q(11, 10))
+        assert to_arb(hi_n) >= p * r_lo * to_arb(Q(9, 10))
