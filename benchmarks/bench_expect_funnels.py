@@ -2,7 +2,7 @@
 funnels (issue 8, item 5; docs/expect-line.md section 5).
 
 Run: ``python benchmarks/bench_expect_funnels.py [--tol 1e-6] [--k 1 2 3] [--runs 3]
-[--max-pieces 4000] [--time-limit S] [--family tower|chain]``.
+[--max-pieces 4000] [--time-limit S] [--family tower|chain] [--reference]``.
 
 For ``k`` funnels in sequence the script runs :func:`exactstreet.expectation.expected_ratio`
 to ``--tol`` ``--runs`` times and prints the median time, the pieces (by kind), the deepest
@@ -54,6 +54,8 @@ def main() -> None:
     ap.add_argument("--time-limit", type=float, default=None,
                     help="seconds per run; boxes left are reported unbounded")
     ap.add_argument("--family", choices=["tower", "chain"], default="tower")
+    ap.add_argument("--reference", action="store_true",
+                    help="renewal=False: the old subdivision (docs/expect.md section 10)")
     args = ap.parse_args()
     tol = Fraction(args.tol)
     prev = None
@@ -64,7 +66,8 @@ def main() -> None:
         for _ in range(args.runs):
             t = time.perf_counter()
             e = expected_ratio(street, tol=tol, max_pieces=args.max_pieces,
-                               deadline_seconds=args.time_limit)
+                               deadline_seconds=args.time_limit,
+                               renewal=not args.reference)
             times.append(time.perf_counter() - t)
         dt = statistics.median(times)
         kinds: dict[str, int] = {}
@@ -79,6 +82,10 @@ def main() -> None:
               f"{base:.4f} s)  pieces {len(e.pieces)} {kinds}  funnel levels {e.funnels}"
               f"  [{decimal_down(e.lo, 9)}, {hi}]  walks {e.walks}  evaluated {done:.3f}"
               f" ({density:.0f} pieces per unit probability)"
+              + f"  renewal: {e.stats.get('renewals', 0)} pieces, "
+              f"{e.stats.get('sub_expectations', 0)} sub-expectations of "
+              f"{e.stats.get('renewal_pieces', 0)} pieces, "
+              f"{e.stats.get('renewal_declined', 0)} declined"
               + (f"  undecided: {e.undecided[:80]}" if e.undecided else "") + grow, flush=True)
         prev = (density, dt)
 

@@ -310,7 +310,7 @@ def _expectation_for(street: Any, params: WalkParams, decision: Decision) -> Any
     from .. import expectation
 
     e = getattr(decision, "expectation", None)
-    if e is not None:
+    if e is not None and not any(p.kind == "renewal" for p in e.pieces):
         return e
 
     def decided(lo: Any, hi: Any) -> bool:
@@ -318,7 +318,9 @@ def _expectation_for(street: Any, params: WalkParams, decision: Decision) -> Any
 
     return expectation.expected_ratio(street, reading=params.reading, unit=params.unit,
                                       tol=Q(1, 10**9), max_moves=params.max_moves,
-                                      stop=decided, arrival=params.arrival)
+                                      stop=decided, arrival=params.arrival,
+                                      # the checker re-derives no renewal piece
+                                      renewal=False)
 
 
 def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,

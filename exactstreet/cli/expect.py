@@ -83,6 +83,9 @@ def register(sub: Any) -> None:
                    help="stop evaluating boxes after SECONDS (the rest reported unbounded)")
     p.add_argument("--jobs", type=integer, default=1, metavar="N",
                    help="evaluate boxes in N worker processes (default 1)")
+    p.add_argument("--no-renewal", dest="renewal", action="store_false",
+                   help="re-subdivide every later funnel in every box (the reference; "
+                        "default: the renewal at a funnel's entry, docs/expect.md section 10)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -160,7 +163,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         e = expected_ratio(street, reading=args.reading, unit=unit, tol=tol,
                            max_pieces=args.max_pieces, checkpoint=args.checkpoint,
-                           deadline_seconds=seconds, jobs=args.jobs, arrival=args.arrival)
+                           deadline_seconds=seconds, jobs=args.jobs, arrival=args.arrival,
+                           renewal=args.renewal)
     except KeyboardInterrupt as exc:
         how = ("" if args.checkpoint is None else
                f"; resume with the same command (it reads --checkpoint {args.checkpoint})")
