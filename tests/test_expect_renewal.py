@@ -12,7 +12,8 @@ from line_streets import t_tower
 from exactstreet.expectation.boxes import Box
 from exactstreet.expectation.enclosures import to_arb
 from exactstreet.expectation.integration import exact_ball
-from exactstreet.expectation.renewal import _subdivide
+from exactstreet.expectation.renewal import subdivide
+from exactstreet.expectation.subdivision import evaluate_box, unbounded_piece
 from exactstreet.expectation.walk import NeedFunnel, walk_box
 from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length
 from exactstreet.numbers.algebraic.pieces import PieceContext
@@ -45,7 +46,8 @@ def tower_box():
     out = {}
     for renewal in (True, False):
         cfg, stats = _cfg(street, renewal)
-        lo, hi, _, n = _subdivide(street, _BOX, cfg, stats, _BOX_TOL)
+        lo, hi, _, n = subdivide(street, _BOX, cfg, stats, _BOX_TOL, evaluate_box,
+                                  unbounded_piece)
         out[renewal] = (lo, hi, n, stats)
     return street, out
 

@@ -35,6 +35,7 @@ __all__ = [
     "Cut",
     "Expectation",
     "Piece",
+    "refinable",
 ]
 
 # -- boxes -------------------------------------------------------------------------------------
@@ -341,6 +342,14 @@ class Expectation:
                         "hi": None if p.hi is None else q_text(p.hi),
                         **({"detail": p.detail} if p.detail else {})} for p in self.pieces],
         }
+
+
+def refinable(p: Piece) -> bool:
+    """Whether halving ``p``'s box can narrow it: a box of some funnel, wider than ``2^-60``,
+    not a one-sided box whose widest factor is its cut factor (never halved)."""
+    b = p.box
+    return not (b.depth == 0 or b.width() <= Q(1, 1 << 60) or (
+        b.cut is not None and b.widest() == b.cut.k))
 
 
 INITIAL_LEVEL = 3

@@ -16,16 +16,17 @@ from ..errors import UndecidedError
 from ..numbers.algebraic.pieces import PieceContext
 from ..numbers.algebraic.real import is_real
 from ..numbers.rational import Q
-from .boxes import Box, Piece
+from .boxes import Box, Piece, refinable
 from .enclosures import PREC, ball_lower, ball_upper, to_arb
 from .integration import exact_ball
 from .walk import FunnelEntry, NeedFunnel, Run, walk_box
 
-__all__ = ["renewal_piece"]
+__all__ = ["renewal_piece", "rest_expectation", "subdivide"]
 
 
 def renewal_piece(street: Any, box: Box, entry: FunnelEntry, cfg: dict[str, Any],
-                  stats: dict[str, int], integrated: Any, unbounded: Any) -> Piece | None:
+                  stats: dict[str, int], evaluate: Any, integrated: Any, unbounded: Any
+                  ) -> Piece | None:
     """The piece of ``box`` by the renewal, or ``None`` (the caller makes the box's children,
     as without the renewal).
 
@@ -42,10 +43,13 @@ def renewal_piece(street: Any, box: Box, entry: FunnelEntry, cfg: dict[str, Any]
     the box (the centre of each factor's interval, of the side's rational part for a cut
     factor: inside the box, where the walk's signs are proved), whose walk is re-run from
     ``s`` and must reach the funnel in a state of the same key, minus ``rho``'s exact prefix
-    ratio.  ``integrated(run, box)``: the subdivision's integral of a decided box's ratio
-    (a piece, or ``None`` when its ball is not finite)."""
+    ratio.  The subdivision's functions, passed in (it imports this module): ``evaluate(box,
+    cfg, stats)`` (:func:`~exactstreet.expectation.subdivision.evaluate_box`),
+    ``integrated(run, box)`` (the integral of a decided box's ratio: a piece, or ``None``
+    when its ball is not finite) and ``unbounded(box, why)``."""
     rep = box.pinned + tuple((c, _inside(box, k)) for k, c in enumerate(box.coins))
-    rest = rest_expectation(street, rep, entry.key, cfg, stats, cfg["renewal_tol"])
+    rest = rest_expectation(street, rep, entry.key, cfg, stats, cfg["renewal_tol"],
+                            (evaluate, unbounded))
     if rest is None:
         return None
     r_lo, r_hi, why = rest
@@ -77,7 +81,7 @@ def _inside(box: Box, k: int) -> Any:
 
 
 def rest_expectation(street: Any, rep: tuple[tuple[int, Any], ...], key: str | None,
-                     cfg: dict[str, Any], stats: dict[str, int], tol: Any
+                     cfg: dict[str, Any], stats: dict[str, int], tol: Any, fns: Any
                      ) -> tuple[Any, Any, str] | None:
     """``E[R_rest | state]`` enclosed as ``(lo, hi, why)`` (``hi = None``: unbounded, ``why``
     says why), the state that of ``key``; ``None`` when the representative ``rep`` does not
@@ -105,7 +109,7 @@ def rest_expectation(street: Any, rep: tuple[tuple[int, Any], ...], key: str | N
         return None
     stats["sub_expectations"] = stats.get("sub_expectations", 0) + 1
     sub_cfg = {**cfg, "renewal_tol": tol / 4}
-    lo, hi, why, n = _subdivide(street, root, sub_cfg, stats, tol)
+    lo, hi, why, n = subdivide(street, root, sub_cfg, stats, tol, *fns)
     stats["renewal_pieces"] = stats.get("renewal_pieces", 0) + n
     pb = exact_ball(prefix) if is_real(prefix) else to_arb(prefix)
     out = (lo - ball_upper(pb), None if hi is None else hi - ball_lower(pb), why)
@@ -113,15 +117,12 @@ def rest_expectation(street: Any, rep: tuple[tuple[int, Any], ...], key: str | N
     return out
 
 
-def _subdivide(street: Any, root: Box, cfg: dict[str, Any], stats: dict[str, int], tol: Any
-               ) -> tuple[Any, Any, str, int]:
+def subdivide(street: Any, root: Box, cfg: dict[str, Any], stats: dict[str, int], tol: Any,
+              evaluate_box: Any, unbounded_piece: Any) -> tuple[Any, Any, str, int]:
     """The enclosure ``(lo, hi, why, pieces)`` of ``E[R]`` given the root box's pinned draws:
     the sweep and the refinement of :func:`~exactstreet.expectation.runs.expected_ratio`
     (widest contribution first, until the bounded width is at most ``tol``, ``cfg
     ["renewal_max_pieces"]`` pieces or ``cfg["deadline"]``), in this process, no journal."""
-    from .runs import _refinable
-    from .subdivision import evaluate_box, unbounded_piece
-
     deadline = cfg.get("deadline")
     pieces: list[Piece] = []
     heap: list[tuple[Any, int]] = []
@@ -131,7 +132,7 @@ def _subdivide(street: Any, root: Box, cfg: dict[str, Any], stats: dict[str, int
             item = todo.pop()
             if isinstance(item, Piece):
                 pieces.append(item)
-                if item.hi is not None and item.width > 0 and _refinable(item):
+                if item.hi is not None and item.width > 0 and refinable(item):
                     heapq.heappush(heap, (-item.width, len(pieces) - 1))
                 continue
             if deadline is not None and time.perf_counter() >= deadline:

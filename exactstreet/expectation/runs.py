@@ -17,7 +17,7 @@ from ..geometry.shortest_path import shortest_path, shortest_path_length
 from ..numbers.algebraic.piece_sign import clear_zero_cache
 from ..numbers.rational import Q
 from ..streets.street import Street, decide_street
-from .boxes import INITIAL_LEVEL, Box, Expectation, Piece
+from .boxes import INITIAL_LEVEL, Box, Expectation, Piece, refinable
 from .enclosures import (
     DEFAULT_TOL,
     FORK_WIDTH,
@@ -278,7 +278,7 @@ class _Subdivision:
         self.pieces.append(p)
         i = len(self.pieces) - 1
         self.alive.add(i)
-        if p.hi is not None and p.width > 0 and _refinable(p):
+        if p.hi is not None and p.width > 0 and refinable(p):
             heapq.heappush(self.heap, (-p.width, i))
 
     def spare(self, limit: int) -> list[Box]:
@@ -336,14 +336,6 @@ class _Subdivision:
         if children is not None:
             sub.first_child = len(sub.pieces) - children
         return sub
-
-
-def _refinable(p: Piece) -> bool:
-    """Whether halving ``p``'s box can narrow it: a box of some funnel, wider than ``2^-60``,
-    not a one-sided box whose widest factor is its cut factor (never halved)."""
-    b = p.box
-    return not (b.depth == 0 or b.width() <= Q(1, 1 << 60) or (
-        b.cut is not None and b.widest() == b.cut.k))
 
 
 def _read_journal(path: Any, identity: dict[str, Any]) -> tuple[_Subdivision, dict[str, int]]:

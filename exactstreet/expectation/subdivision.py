@@ -51,7 +51,7 @@ def evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str,
             else:
                 from .renewal import renewal_piece
 
-                got = renewal_piece(street, box, entry, cfg, stats, _integrated,
+                got = renewal_piece(street, box, entry, cfg, stats, evaluate_box, _integrated,
                                     unbounded_piece)
                 if got is not None:
                     return got
