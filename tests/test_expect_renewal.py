@@ -32,7 +32,7 @@ def _cfg(street, renewal):
     P = street.polygon
     sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
     cfg = {"reading": "oracle", "unit": 1, "sp": sp, "max_moves": 200, "max_funnels": 3,
-           "initial": 3, "fork_width": Q(1, 1 << 30), "max_fork_runs": 128,
+           "initial": 1, "fork_width": Q(1, 1 << 30), "max_fork_runs": 128,
            "arrival": "rules", "renewal": renewal, "renewal_tol": _TOL,
            "renewal_max_pieces": 400, "memo": {}, "deadline": None}
     stats = {k: 0 for k in ("walks", "splits", "zero_proofs", "refinements", "inconsistent",
