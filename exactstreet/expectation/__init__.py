@@ -18,7 +18,10 @@ every bound proved, is in ``docs/expect.md``; in short:
   paper's, unchanged: it gets a schedule of placeholder ``eps`` values that the world of this
   module (:class:`~exactstreet.expectation.walk.ParamWorld`) recognises and turns into the step
   factor ``m_k``.  A walk that needs a funnel beyond the box's ``j`` makes ``2 x 2^initial`` child
-  boxes.
+  boxes — unless it enters that funnel in a state free of the box's parameters (the
+  *renewal*, docs/expect.md section 10, :mod:`~exactstreet.expectation.renewal`): then the box
+  is the integral of the ratio walked so far plus its probability times the expected rest
+  from that state, computed once per state (``renewal=False``: the old subdivision).
 * **Integration.**  On a decided box the ratio ``R(m)`` is one algebraic function; its
   integral against the density is enclosed by a Taylor expansion at the box's centre (arb
   series) with a Lagrange remainder bounded over the whole box.
