@@ -9,6 +9,7 @@ import flint
 import pytest
 from line_streets import t_tower
 
+from exactstreet.expectation import expected_ratio, monte_carlo
 from exactstreet.expectation.boxes import Box
 from exactstreet.expectation.enclosures import to_arb
 from exactstreet.expectation.integration import exact_ball
@@ -18,6 +19,8 @@ from exactstreet.expectation.walk import NeedFunnel, walk_box
 from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length
 from exactstreet.numbers.algebraic.pieces import PieceContext
 from exactstreet.numbers.rational import Q
+from exactstreet.streets import examples
+from exactstreet.streets.formats import parse_json
 
 #: A box of t_tower(2) (coin 0, m_1 near 29/16) whose walk asks for the second funnel standing
 #: on the second junction's vertex (-7, 10): a state free of m_1.
@@ -67,6 +70,7 @@ def test_the_box_enters_the_next_funnel_in_a_parameter_free_state():
     assert rep.value.entry.key == entry.key
 
 
+@pytest.mark.slow  # minutes: the reference subdivides the later funnel in 4 child boxes
 def test_renewal_and_reference_enclosures_of_a_box_overlap(tower_box):
     _, out = tower_box
     (lo_n, hi_n, _, st_new), (lo_o, hi_o, _, st_old) = out[True], out[False]
@@ -77,6 +81,7 @@ def test_renewal_and_reference_enclosures_of_a_box_overlap(tower_box):
     assert "renewals" not in st_old
 
 
+@pytest.mark.slow  # shares the fixture above
 def test_renewal_box_contains_exact_walks(tower_box):
     """E[R | box] lies between the smallest and largest exact ratio of walks of draws of the
     box, later funnels drawn on a grid: a renewal that forgot to subtract the prefix (counting
@@ -103,3 +108,40 @@ def test_renewal_box_contains_exact_walks(tower_box):
         # the contribution is P(box) * E[R | box]; a coarse band around the walks' range
         assert to_arb(lo_n) <= p * r_hi * to_arb(Q(11, 10))
         assert to_arb(hi_n) >= p * r_lo * to_arb(Q(9, 10))
+
+
+def _enclosure(street, renewal, **kw):
+    e = expected_ratio(street, tol=Q(1, 10), renewal=renewal, **kw)
+    return e
+
+
+def test_renewal_changes_nothing_where_no_funnel_is_entered_in_a_fixed_state():
+    """t-funnel (one funnel, no later one): the renewal never applies, the enclosure is the
+    reference's exactly."""
+    street = parse_json(examples.load("t-funnel")).street()
+    new, old = _enclosure(street, True), _enclosure(street, False)
+    assert (new.lo, new.hi) == (old.lo, old.hi)
+    assert "renewals" not in new.stats
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["funnel", "lopsided-funnel", "narrow-funnel"])
+def test_bundled_funnels_reference_and_renewal_agree(name):
+    street = parse_json(examples.load(name)).street()
+    new, old = _enclosure(street, True), _enclosure(street, False)
+    assert (new.lo, new.hi) == (old.lo, old.hi)
+
+
+@pytest.mark.slow
+def test_t_tower_2_renewal_overlaps_the_reference_and_contains_monte_carlo():
+    """Both stopped at a time limit (the reference is far from done): their enclosures (proved
+    either way) meet, and the renewal's contains the Monte Carlo interval's reach; its lower
+    end is the reference's or above (it evaluates more of the probability)."""
+    street = t_tower(2)
+    new = _enclosure(street, True, deadline_seconds=240)
+    old = _enclosure(street, False, deadline_seconds=240)
+    assert new.stats.get("renewals", 0) > 0
+    assert (old.hi is None or new.lo <= old.hi) and (new.hi is None or old.lo <= new.hi)
+    mc = monte_carlo(street, samples=48)
+    assert new.lo <= mc.hi and (new.hi is None or mc.lo <= new.hi)
+    assert old.lo <= mc.hi
