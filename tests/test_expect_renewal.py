@@ -145,3 +145,21 @@ def test_t_tower_2_renewal_overlaps_the_reference_and_contains_monte_carlo():
     mc = monte_carlo(street, samples=48)
     assert new.lo <= mc.hi and (new.hi is None or mc.lo <= new.hi)
     assert old.lo <= mc.hi
+
+
+def test_a_renewal_piece_and_a_pinned_box_survive_the_journal():
+    """A checkpoint keeps renewal pieces (their exact ends) and pinned boxes; the memo of rests
+    is not journalled (a resumed run computes a rest again)."""
+    from exactstreet.errors import InputError
+    from exactstreet.expectation.boxes import Piece
+    from exactstreet.expectation.runs import _box_to_journal, _piece_to_journal
+
+    box = Box((1,), (Q(3, 2),), (Q(13, 8),), pinned=((0, Q(29, 16)),))
+    assert Box.from_json(_box_to_journal(box)) == box
+    p = Piece(box, "renewal", Q(1, 3), Q(1, 2), Q(1), Q(2), detail="prefix taylor + P * rest")
+    back = Piece.from_json(_piece_to_journal(p))
+    assert (back.kind, back.lo, back.hi, back.box) == ("renewal", p.lo, p.hi, box)
+    bad = _box_to_journal(box)
+    bad["pinned"] = [[0, "3"]]
+    with pytest.raises(InputError, match="pinned"):
+        Box.from_json(bad)
