@@ -17,7 +17,7 @@ from ..geometry.shortest_path import shortest_path, shortest_path_length
 from ..numbers.algebraic.piece_sign import clear_zero_cache
 from ..numbers.rational import Q
 from ..streets.street import Street, decide_street
-from .boxes import INITIAL_LEVEL, Box, Expectation, Piece
+from .boxes import INITIAL_LEVEL, Box, Expectation, Piece, refinable
 from .enclosures import (
     DEFAULT_TOL,
     FORK_WIDTH,
@@ -278,7 +278,7 @@ class _Subdivision:
         self.pieces.append(p)
         i = len(self.pieces) - 1
         self.alive.add(i)
-        if p.hi is not None and p.width > 0 and _refinable(p):
+        if p.hi is not None and p.width > 0 and refinable(p):
             heapq.heappush(self.heap, (-p.width, i))
 
     def spare(self, limit: int) -> list[Box]:
@@ -338,14 +338,6 @@ class _Subdivision:
         return sub
 
 
-def _refinable(p: Piece) -> bool:
-    """Whether halving ``p``'s box can narrow it: a box of some funnel, wider than ``2^-60``,
-    not a one-sided box whose widest factor is its cut factor (never halved)."""
-    b = p.box
-    return not (b.depth == 0 or b.width() <= Q(1, 1 << 60) or (
-        b.cut is not None and b.widest() == b.cut.k))
-
-
 def _read_journal(path: Any, identity: dict[str, Any]) -> tuple[_Subdivision, dict[str, int]]:
     """The state and counters of the checkpoint at ``path`` (InputError naming the key for a
     corrupt file, naming the option for one of another street or other options)."""
@@ -385,7 +377,8 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
                    initial: int = INITIAL_LEVEL, fork_width: Any = None,
                    max_fork_runs: int = 128, max_moves: int = 200,
                    stop: Any = None, checkpoint: Any = None, deadline_seconds: Any = None,
-                   jobs: int = 1, progress: Any = None, arrival: str = "rules") -> Expectation:
+                   jobs: int = 1, progress: Any = None, arrival: str = "rules",
+                   renewal: bool = True) -> Expectation:
     """The proved enclosure of ``E[R]``, ``R = path length / shortest path``, for the randomized
     strategy with ``reading`` on ``street`` (step unit ``unit``; ``arrival``: the strategy's rule
     at a reached gap vertex, docs/policies.md "Arrival").
@@ -449,7 +442,11 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
     sp = shortest_path_length(P, shortest_path(P, street.s, street.t))
     cfg = {"reading": reading, "unit": unit, "sp": sp, "max_moves": max_moves,
            "max_funnels": max_funnels, "initial": initial, "fork_width": Q(fork_width),
-           "max_fork_runs": max_fork_runs, "arrival": arrival}
+           "max_fork_runs": max_fork_runs, "arrival": arrival, "renewal": bool(renewal),
+           # the renewal's sub-expectations (docs/expect.md section 10): their rests sum to at
+           # most tol/4 whatever the weights (probabilities summing to 1); memo per process
+           "renewal_tol": tol / 4, "renewal_max_pieces": max_pieces, "memo": {},
+           "deadline": deadline}
     stats = _new_stats()
     identity = {"street": _street_hash(street), "reading": str(reading), "unit": q_text(unit),
                 "initial": int(initial), "fork_width": q_text(fork_width),
