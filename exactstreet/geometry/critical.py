@@ -25,11 +25,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from .filters import ray_first_exit_fast, ray_first_hit_fast
-from .kernel import Point, cross
-from .polygon import Hit, Polygon
+from collections.abc import Callable, Iterator
 
-__all__ = ["CriticalLine", "bitangent_lines", "critical_lines", "inflection_rays"]
+from .filters import ray_first_exit_fast, ray_first_hit_fast
+from .kernel import Point, cross, exact_div
+from .polygon import Hit, Polygon
+from .rayshoot import ray_first_hit_tree
+from .simplicity import format_point
+
+__all__ = ["CRITICAL_TREE_THRESHOLD", "CriticalLine", "bitangent_lines", "critical_lines",
+           "inflection_rays"]
+
+#: From this many vertices on, the critical rays are shot through the polygon's ray tree
+#: (:mod:`exactstreet.geometry.rayshoot`, O(log n) typical per shot) instead of the O(n)
+#: vectorised scan (a cost choice only: both give the same exact hits).
+CRITICAL_TREE_THRESHOLD = 64
 
 
 @dataclass(frozen=True)
@@ -57,7 +67,93 @@ def _ray(polygon: Polygon, o: Point, d: Point) -> tuple[Hit, Hit]:
     return ray_first_hit_fast(polygon, o, d), ray_first_exit_fast(polygon, o, d)
 
 
-def inflection_rays(polygon: Polygon) -> list[CriticalLine]:
+class _TreeShots:
+    """The critical rays' shots through the polygon's ray tree, memoised along lines.
+
+    A ray from vertex ``a`` in direction ``d`` only depends on ``a`` and the direction up to a
+    positive factor, so hits are cached by ``(a, d / max(|d_x|, |d_y|))`` (exact rationals)
+    and their parameters recomputed exactly for the caller's ``d``.  ``next`` is one tree shot
+    (the first hit of ``ray_hits``); the exit of a ray that grazes vertex ``v`` (``v``'s closed
+    cone contains the direction) is the exit of the ray from ``v``, so each (vertex, direction)
+    is shot once however many bitangents share its line (a zig-zag's reflex vertices lie on one
+    line per wall: Θ(r) grazes per ray, Θ(r^2) rays).
+    """
+
+    def __init__(self, polygon: Polygon) -> None:
+        self.polygon = polygon
+        self._next: dict[tuple[int, Point], Hit] = {}
+        self._exit: dict[tuple[int, Point], Hit] = {}
+
+    @staticmethod
+    def key(a: int, d: Point) -> tuple[int, Point]:
+        m = max(abs(d[0]), abs(d[1]))
+        return a, (exact_div(d[0], m), exact_div(d[1], m))
+
+    def next(self, k: tuple[int, Point]) -> Hit:
+        h = self._next.get(k)
+        if h is None:
+            h = self._next[k] = ray_first_hit_tree(self.polygon, self.polygon.vertices[k[0]],
+                                                   k[1], adaptive=False)
+        return h
+
+    def exit(self, k: tuple[int, Point]) -> Hit:
+        """The exit of the ray of key ``k`` (precondition: it starts into the polygon)."""
+        P = self.polygon
+        nd = k[1]
+        chain = [k]
+        h = self._exit.get(k)
+        while h is None:
+            h = self.next(chain[-1])
+            if h.edge is not None or not P.cone_contains(h.vertex, nd):  # type: ignore[arg-type]
+                break
+            kk = (h.vertex, nd)
+            h = self._exit.get(kk)  # type: ignore[arg-type]
+            chain.append(kk)  # type: ignore[arg-type]
+        for kk in chain:
+            self._exit[kk] = h
+        return h
+
+    def rescale(self, a: int, d: Point, h: Hit) -> Hit:
+        o = self.polygon.vertices[a]
+        x, y = h.point
+        return Hit(exact_div((x - o[0]) * d[0] + (y - o[1]) * d[1], d[0] * d[0] + d[1] * d[1]),
+                   h.point, vertex=h.vertex, edge=h.edge)
+
+    def ray(self, polygon: Polygon, a: int, d: Point) -> tuple[Hit, Hit]:
+        """:func:`_ray` from vertex ``a``: the same exact hits and ``ValueError``."""
+        if not polygon.cone_contains(a, d):
+            raise ValueError(f"the ray from {format_point(polygon.vertices[a])} starts out of "
+                             "the polygon")
+        k = self.key(a, d)
+        return self.rescale(a, d, self.next(k)), self.rescale(a, d, self.exit(k))
+
+    def sees(self, polygon: Polygon, u: int, w: int) -> bool:
+        """:func:`_sees`: the exit of the ray from ``u`` toward ``w`` is at or beyond ``w``."""
+        V = polygon.vertices
+        d = (V[w][0] - V[u][0], V[w][1] - V[u][1])
+        if not polygon.cone_contains(u, d):
+            return False
+        x, y = self.exit(self.key(u, d)).point
+        o = V[u]
+        return (x - o[0]) * d[0] + (y - o[1]) * d[1] >= d[0] * d[0] + d[1] * d[1]
+
+
+def _ray_scan(polygon: Polygon, a: int, d: Point) -> tuple[Hit, Hit]:
+    return _ray(polygon, polygon.vertices[a], d)
+
+
+def _shots(polygon: Polygon, tree: bool | None
+           ) -> tuple[Callable[[Polygon, int, Point], tuple[Hit, Hit]],
+                      Callable[[Polygon, int, int], bool]]:
+    if tree is None:
+        tree = polygon.n >= CRITICAL_TREE_THRESHOLD
+    if tree:
+        shots = _TreeShots(polygon)
+        return shots.ray, shots.sees
+    return _ray_scan, _sees
+
+
+def inflection_rays(polygon: Polygon, *, tree: bool | None = None) -> list[CriticalLine]:
     """The two inflection rays of every reflex vertex, in vertex order.
 
     Time: O(r n log n) for ``r`` reflex vertices.  Degenerate cases: a ray through another
@@ -68,12 +164,13 @@ def inflection_rays(polygon: Polygon) -> list[CriticalLine]:
     >>> [(c.vertices, c.end.point) for c in inflection_rays(P)][:2]
     [((1, 2), (mpq(3,1), mpq(3,1))), ((1, 0), (mpq(5,1), mpq(0,1)))]
     """
+    ray, _ = _shots(polygon, tree)
     out = []
     V, n = polygon.vertices, polygon.n
     for r in polygon.reflex_vertices():
         for q in ((r + 1) % n, (r - 1) % n):
             d = (V[r][0] - V[q][0], V[r][1] - V[q][1])
-            end, exit_ = _ray(polygon, V[r], d)
+            end, exit_ = ray(polygon, r, d)
             out.append(CriticalLine("inflection", (r, q), V[r], d, end, exit_))
     return out
 
@@ -115,7 +212,7 @@ def _sees(polygon: Polygon, u: int, w: int) -> bool:
     return ray_first_exit_fast(polygon, V[u], d).param >= 1
 
 
-def bitangent_lines(polygon: Polygon) -> list[CriticalLine]:
+def bitangent_lines(polygon: Polygon, *, tree: bool | None = None) -> list[CriticalLine]:
     """Both complements of every bitangent, pairs ``u < w`` in lexicographic order.
 
     Time: O(r^2) tangency tests plus, per tangent pair, a filtered visibility ray shot and
@@ -123,6 +220,7 @@ def bitangent_lines(polygon: Polygon) -> list[CriticalLine]:
     float bound cannot certify).  The output itself can be Θ(r^2) (a zigzag's reflex vertices
     see each other in pairs), so no enumeration can be much better in the worst case.
     """
+    ray, sees = _shots(polygon, tree)
     out = []
     V = polygon.vertices
     reflex = polygon.reflex_vertices()
@@ -141,7 +239,7 @@ def bitangent_lines(polygon: Polygon) -> list[CriticalLine]:
             tw = _tangent_side(polygon, w, u)
             if tw is None:
                 continue
-            if not _sees(polygon, u, w):
+            if not sees(polygon, u, w):
                 continue
             # the side at w was measured on the line w -> u: flip it to the line u -> w
             kind: Literal["same-side", "separating"] = (
@@ -149,12 +247,13 @@ def bitangent_lines(polygon: Polygon) -> list[CriticalLine]:
             degenerate = tu[1] or tw[1]
             for a, b in ((u, w), (w, u)):
                 d = (V[a][0] - V[b][0], V[a][1] - V[b][1])
-                end, exit_ = _ray(polygon, V[a], d)
+                end, exit_ = ray(polygon, a, d)
                 out.append(CriticalLine("bitangent", (a, b), V[a], d, end, exit_, kind,
                                         degenerate))
     return out
 
 
-def critical_lines(polygon: Polygon) -> list[CriticalLine]:
-    """Every inflection ray, then every bitangent complement."""
-    return inflection_rays(polygon) + bitangent_lines(polygon)
+def critical_lines(polygon: Polygon, *, tree: bool | None = None) -> list[CriticalLine]:
+    """Every inflection ray, then every bitangent complement (``tree``: shoot through the ray
+    tree, or scan; ``None`` chooses by size, the same lines either way)."""
+    return inflection_rays(polygon, tree=tree) + bitangent_lines(polygon, tree=tree)

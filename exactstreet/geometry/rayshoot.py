@@ -259,9 +259,11 @@ def ray_tree(polygon: Polygon, /) -> RayTree | None:
     return tree
 
 
-def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /) -> Hit:
+def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /, *, adaptive: bool = True) -> Hit:
     """Same result as :meth:`Polygon.ray_first_hit` (the same exact :class:`Hit`, the same
-    ``ValueError``s), through :func:`ray_tree`.
+    ``ValueError``s), through :func:`ray_tree`.  ``adaptive=False`` skips the switch to the scan
+    after crowded shots (:data:`MEAN_LEAVES`; one shot still gives up after
+    :data:`LEAF_BUDGET` leaves): for callers whose shots are mostly cheap.
 
     >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 4), (0, 4)])
     >>> ray_first_hit_tree(P, (1, 1), (1, 0))
@@ -276,7 +278,7 @@ def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /) -> Hit:
 
         return ray_first_hit_fast(polygon, o, d)
     shots = tree.answered + tree.gave_up
-    if shots >= 32 and tree.leaves > MEAN_LEAVES * shots:
+    if adaptive and shots >= 32 and tree.leaves > MEAN_LEAVES * shots:
         # this polygon's boxes are crowded along its rays (a cost choice, never an answer)
         from .filters import ray_first_hit_fast
 
