@@ -65,6 +65,20 @@ def _assert_agrees(P):
     assert len(lines) == len(as_tuples(lines)), "a critical ray is listed twice"
     assert as_tuples(lines) == critical_lines_reference(P)
     check_hits(P, lines)
+    assert_tree_agrees(P)
+
+
+def assert_tree_agrees(P):
+    """The tree path (ray tree, shots memoised per vertex and direction) gives the same lines,
+    in the same order, with the same exact Hits and fields, as the O(n) scan path; and the
+    tree's visibility of vertex pairs is the exact closed-segment test."""
+    scan = critical_lines(P, tree=False)
+    tree = critical_lines(P, tree=True)
+    assert len(tree) == len(scan)
+    for a, b in zip(tree, scan, strict=True):
+        assert a == b, (a, b)
+        assert type(a.end.param) is type(b.end.param)
+        assert type(a.exit.param) is type(b.exit.param)
 
 
 # -- hand-checked ----------------------------------------------------------------------------
@@ -253,3 +267,54 @@ def test_alternatives_filtered_visibility_of_vertex_pairs(pts):
         d = (V[r][0] - V[r - 1][0], V[r][1] - V[r - 1][1])
         first, exit_ = _ray(P, V[r], d)
         assert first == P.ray_hits(V[r], d)[0] and exit_ == P.ray_exit(V[r], d)
+
+
+def _degenerate_shapes():
+    """Collinear runs, grazing rays along edges, straight-angle vertices, many collinear
+    reflex vertices (a zig-zag's walls), and both sizes around CRITICAL_TREE_THRESHOLD."""
+    from exactstreet.streets.builders import comb_street, zigzag_street
+
+    out = {name: Polygon.from_points(pts) for name, pts in
+           [("l-turn", L_TURN), ("merge", MERGE), ("spikes", SPIKES), ("saw", SAW),
+            ("along", ALONG), ("flat-step", FLAT_STEP), ("u-turn", U_TURN),
+            ("u-turn-flat", U_TURN[:6] + [(6, 4)] + U_TURN[6:]),
+            # the saw with a straight-angle vertex on its collinear line between reflex ones
+            ("saw-flat", SAW[:6] + [(Q(11, 2), 2)] + SAW[6:]),
+            ("saw-reversed", SAW[::-1])]}
+    for k in (3, 6, 17):
+        out[f"zigzag-{k}"] = zigzag_street(k).street().polygon
+        out[f"comb-{k}"] = comb_street(k).street().polygon
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(_degenerate_shapes()))
+def test_alternatives_critical_lines_tree_vs_scan_shapes(name):
+    P = _degenerate_shapes()[name]
+    assert_tree_agrees(P)
+    from exactstreet.geometry.critical import _sees, _TreeShots
+
+    shots = _TreeShots(P)
+    for u in P.reflex_vertices():
+        for w in range(P.n):
+            if u != w:
+                assert shots.sees(P, u, w) == _sees(P, u, w), (name, u, w)
+
+
+@SETTINGS
+@given(simple_polygons(max_vertices=12))
+def test_alternatives_critical_lines_tree_vs_scan_any_polygon(pts):
+    P = Polygon.from_points(pts)
+    assert_tree_agrees(P)
+    from exactstreet.geometry.critical import _TreeShots
+
+    shots = _TreeShots(P)  # one cache for all pairs, as bitangent_lines shares it
+    for u in range(P.n):
+        for w in range(P.n):
+            if u != w:
+                assert shots.sees(P, u, w) == P.contains_segment(P.vertices[u], P.vertices[w])
+
+
+@SETTINGS
+@given(degenerate_streets())
+def test_alternatives_critical_lines_tree_vs_scan_degenerate(inst):
+    assert_tree_agrees(_poly(inst))

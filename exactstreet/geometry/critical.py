@@ -22,10 +22,9 @@ visible along the ray, which the event layer needs to know.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
-
-from collections.abc import Callable, Iterator
 
 from .filters import ray_first_exit_fast, ray_first_hit_fast
 from .kernel import Point, cross, exact_div
@@ -133,9 +132,24 @@ class _TreeShots:
         d = (V[w][0] - V[u][0], V[w][1] - V[u][1])
         if not polygon.cone_contains(u, d):
             return False
-        x, y = self.exit(self.key(u, d)).point
-        o = V[u]
-        return (x - o[0]) * d[0] + (y - o[1]) * d[1] >= d[0] * d[0] + d[1] * d[1]
+        k = self.key(u, d)
+        h = self._exit.get(k)
+        if h is not None:
+            x, y = h.point
+            o = V[u]
+            return (x - o[0]) * d[0] + (y - o[1]) * d[1] >= d[0] * d[0] + d[1] * d[1]
+        # walk from u to w with w as the known bound of each shot (a segment query: the tree
+        # prunes everything beyond w); the shots are the rays' first hits, cached as such
+        while True:
+            h = self._next.get(k)
+            if h is None:
+                h = self._next[k] = ray_first_hit_tree(polygon, V[k[0]], k[1], adaptive=False,
+                                                       on_ray=w)
+            if h.vertex == w:
+                return True
+            if h.edge is not None or not polygon.cone_contains(h.vertex, k[1]):  # type: ignore[arg-type]
+                return False
+            k = (h.vertex, k[1])  # type: ignore[assignment]
 
 
 def _ray_scan(polygon: Polygon, a: int, d: Point) -> tuple[Hit, Hit]:

@@ -137,10 +137,11 @@ class RayTree:
             work.append((kb, b))
 
     def first_hit(self, o: Point, d: Point, of: tuple[float, float],
-                  df: tuple[float, float]) -> Hit | None | str:
+                  df: tuple[float, float], on_ray: int | None = None) -> Hit | None | str:
         """The first hit of ``polygon.ray_hits(o, d)``, ``None`` when there is none, or
         :data:`_GIVE_UP` after :data:`LEAF_BUDGET` leaves (the answer is then left to the
-        vectorised scan, which is exact too)."""
+        vectorised scan, which is exact too).  ``on_ray``: a vertex the caller knows to lie
+        on the open ray, taken as the best hit so far (checked exactly; only prunes)."""
         P = self.polygon
         n = P.n
         V = P.vertices
@@ -157,6 +158,13 @@ class RayTree:
         best_t: Any = None
         limit = math.inf
         signs: dict[int, int] = {}
+        if on_ray is not None:
+            v = V[on_ray]
+            t = (v[0] - o0) * d0 + (v[1] - o1) * d1
+            if d0 * (v[1] - o1) - d1 * (v[0] - o0) != 0 or not t > 0:
+                raise ValueError(f"vertex {on_ray} is not on the open ray")
+            best, best_t = Hit(Q(t) / dd, v, vertex=on_ray), t
+            limit = math.nextafter(to_float(Q(t)), math.inf)
 
         def side(k: int) -> int:
             s = signs.get(k)
@@ -259,11 +267,13 @@ def ray_tree(polygon: Polygon, /) -> RayTree | None:
     return tree
 
 
-def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /, *, adaptive: bool = True) -> Hit:
+def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /, *, adaptive: bool = True,
+                       on_ray: int | None = None) -> Hit:
     """Same result as :meth:`Polygon.ray_first_hit` (the same exact :class:`Hit`, the same
     ``ValueError``s), through :func:`ray_tree`.  ``adaptive=False`` skips the switch to the scan
     after crowded shots (:data:`MEAN_LEAVES`; one shot still gives up after
-    :data:`LEAF_BUDGET` leaves): for callers whose shots are mostly cheap.
+    :data:`LEAF_BUDGET` leaves): for callers whose shots are mostly cheap.  ``on_ray``: a
+    vertex known to lie on the open ray (so the answer is at or before it: pruning only).
 
     >>> P = Polygon.from_points([(0, 0), (4, 0), (4, 4), (0, 4)])
     >>> ray_first_hit_tree(P, (1, 1), (1, 0))
@@ -284,7 +294,7 @@ def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /, *, adaptive: boo
 
         return ray_first_hit_fast(polygon, o, d)
     STATS.rays += 1
-    hit = tree.first_hit(o, d, of, df)
+    hit = tree.first_hit(o, d, of, df, on_ray)
     if hit is _GIVE_UP:
         STATS.rays -= 1  # counted again by the scan
         TREE_STATS.gave_up += 1
