@@ -170,8 +170,9 @@ def _shots(polygon: Polygon, tree: bool | None
 def inflection_rays(polygon: Polygon, *, tree: bool | None = None) -> list[CriticalLine]:
     """The two inflection rays of every reflex vertex, in vertex order.
 
-    Time: O(r n log n) for ``r`` reflex vertices.  Degenerate cases: a ray through another
-    vertex is reported up to that vertex as ``end`` and on to ``exit``.
+    Time: two shots per reflex vertex (see :func:`bitangent_lines` for the two paths).
+    Degenerate cases: a ray through another vertex is reported up to that vertex as ``end``
+    and on to ``exit``.
 
     >>> P = Polygon.from_points([(0, 0), (3, 0), (3, -2), (5, -2), (5, 0), (10, 0), (10, 3),
     ...                          (0, 3)])
@@ -229,10 +230,17 @@ def _sees(polygon: Polygon, u: int, w: int) -> bool:
 def bitangent_lines(polygon: Polygon, *, tree: bool | None = None) -> list[CriticalLine]:
     """Both complements of every bitangent, pairs ``u < w`` in lexicographic order.
 
-    Time: O(r^2) tangency tests plus, per tangent pair, a filtered visibility ray shot and
-    two filtered ray shots per complement (O(n) numpy work each, exact only where the proven
-    float bound cannot certify).  The output itself can be Θ(r^2) (a zigzag's reflex vertices
-    see each other in pairs), so no enumeration can be much better in the worst case.
+    Time: O(r^2) tangency tests plus, per tangent pair, a visibility shot and the shots of
+    both complements.  From :data:`CRITICAL_TREE_THRESHOLD` vertices on (or ``tree=True``)
+    the shots go through the polygon's ray tree (O(log n) node visits typical, O(n) when
+    the ray passes near many boxes, then the scan), memoised per vertex and direction up to
+    scale, so rays sharing a line (collinear reflex vertices) are shot once per vertex; the
+    visibility shot is bounded by ``w``.  Below it (or ``tree=False``, the reference path)
+    each shot is an O(n) filtered numpy scan.  Both paths decide everything exactly (the
+    floats are proven filters) and give the same lines, in the same order
+    (``tests/test_critical.py::test_alternatives_critical_lines_tree_vs_scan_*``).  The output
+    itself can be Θ(r^2) (a zigzag's reflex vertices see each other in pairs), so no
+    enumeration can be much better in the worst case.
     """
     ray, sees = _shots(polygon, tree)
     out = []
