@@ -6,7 +6,9 @@ same run, and checked line by line to be the same.
 
 Streets: ``zigzag_street(k)`` and ``comb_street(k)`` at about 100, 300 and 1000 vertices.  The
 scan path at 1000 vertices takes minutes: it is timed only up to ``--scan-max`` vertices and
-predicted beyond from the fitted exponent of its measured sizes (marked ``predicted``).
+predicted beyond from the fitted exponent of its measured sizes (marked ``predicted``; a low
+estimate: the scan is Θ(r^2 n) while its fixed numpy overhead per shot flattens the fit at
+small sizes; ``--scan-max 1000`` measures it, about 5 minutes on the zig-zag).
 
 Prints per street: vertices, lines, median seconds of each path, the ratio, and the growth
 exponent of each path fitted (least squares on logs) over the measured sizes.  Timings are
@@ -27,7 +29,7 @@ from exactstreet.geometry.critical import critical_lines
 from exactstreet.streets.builders import comb_street, zigzag_street
 
 FAMILIES = {"zigzag": (zigzag_street, lambda n: (n - 2) // 4),
-            "comb": (comb_street, lambda n: n // 8)}
+            "comb": (comb_street, lambda n: (n - 4) // 8)}
 
 
 def exponent(ns: list[int], ts: list[float]) -> float:

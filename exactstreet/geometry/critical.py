@@ -39,6 +39,9 @@ __all__ = ["CRITICAL_TREE_THRESHOLD", "CriticalLine", "bitangent_lines", "critic
 #: (:mod:`exactstreet.geometry.rayshoot`, O(log n) typical per shot) instead of the O(n)
 #: vectorised scan (a cost choice only: both give the same exact hits).
 CRITICAL_TREE_THRESHOLD = 64
+#: Whether the tree shots may switch to the scan when the polygon's shots prove crowded
+#: (:data:`exactstreet.geometry.rayshoot.MEAN_LEAVES`; a cost choice, never an answer).
+ADAPTIVE = True
 
 
 @dataclass(frozen=True)
@@ -92,7 +95,7 @@ class _TreeShots:
         h = self._next.get(k)
         if h is None:
             h = self._next[k] = ray_first_hit_tree(self.polygon, self.polygon.vertices[k[0]],
-                                                   k[1], adaptive=False)
+                                                   k[1], adaptive=ADAPTIVE)
         return h
 
     def exit(self, k: tuple[int, Point]) -> Hit:
@@ -143,7 +146,7 @@ class _TreeShots:
         while True:
             h = self._next.get(k)
             if h is None:
-                h = self._next[k] = ray_first_hit_tree(polygon, V[k[0]], k[1], adaptive=False,
+                h = self._next[k] = ray_first_hit_tree(polygon, V[k[0]], k[1], adaptive=ADAPTIVE,
                                                        on_ray=w)
             if h.vertex == w:
                 return True
