@@ -318,3 +318,25 @@ def test_alternatives_critical_lines_tree_vs_scan_any_polygon(pts):
 @given(degenerate_streets())
 def test_alternatives_critical_lines_tree_vs_scan_degenerate(inst):
     assert_tree_agrees(_poly(inst))
+
+
+def test_on_ray_bound_only_prunes():
+    # the visibility shot seeds the tree with w (on the open ray): the same first hit as the
+    # unseeded shot, for every reflex pair of a zig-zag (collinear reflex vertices: grazes);
+    # a vertex off the ray, or behind the origin, is refused
+    from exactstreet.geometry.rayshoot import ray_first_hit_tree
+    from exactstreet.streets.builders import zigzag_street
+
+    P = zigzag_street(6).street().polygon
+    V = P.vertices
+    seeded = 0
+    for u in P.reflex_vertices():
+        for w in P.reflex_vertices():
+            d = (V[w][0] - V[u][0], V[w][1] - V[u][1])
+            if u == w or not P.cone_contains(u, d):
+                continue
+            seeded += 1
+            assert ray_first_hit_tree(P, V[u], d, on_ray=w) == ray_first_hit_tree(P, V[u], d)
+            with pytest.raises(ValueError, match="not on the open ray"):
+                ray_first_hit_tree(P, V[w], d, on_ray=u)
+    assert seeded > 10

@@ -141,7 +141,8 @@ class RayTree:
         """The first hit of ``polygon.ray_hits(o, d)``, ``None`` when there is none, or
         :data:`_GIVE_UP` after :data:`LEAF_BUDGET` leaves (the answer is then left to the
         vectorised scan, which is exact too).  ``on_ray``: a vertex the caller knows to lie
-        on the open ray, taken as the best hit so far (checked exactly; only prunes)."""
+        on the open ray (checked by :func:`ray_first_hit_tree`), taken as the best hit so far
+        (only prunes)."""
         P = self.polygon
         n = P.n
         V = P.vertices
@@ -161,8 +162,6 @@ class RayTree:
         if on_ray is not None:
             v = V[on_ray]
             t = (v[0] - o0) * d0 + (v[1] - o1) * d1
-            if d0 * (v[1] - o1) - d1 * (v[0] - o0) != 0 or not t > 0:
-                raise ValueError(f"vertex {on_ray} is not on the open ray")
             best, best_t = Hit(Q(t) / dd, v, vertex=on_ray), t
             limit = math.nextafter(to_float(Q(t)), math.inf)
 
@@ -281,6 +280,11 @@ def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /, *, adaptive: boo
     """
     if d[0] == 0 and d[1] == 0:
         raise ValueError("ray direction is the zero vector")
+    if on_ray is not None:
+        v = polygon.vertices[on_ray]
+        if d[0] * (v[1] - o[1]) - d[1] * (v[0] - o[0]) != 0 or not (
+                (v[0] - o[0]) * d[0] + (v[1] - o[1]) * d[1] > 0):
+            raise ValueError(f"vertex {on_ray} is not on the open ray")
     tree = ray_tree(polygon)
     of, df = point_floats(o), point_floats(d)
     if tree is None or of is None or df is None:
