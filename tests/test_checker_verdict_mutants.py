@@ -1,0 +1,92 @@
+"""Tests that kill the checker mutants of mutmut's fourth run (docs/certificates.md, "Mutation
+testing"): the verdict paths (``check``, ``walk_verdict``, ``build_path``, ...), then the
+numbers and the geometry the verdicts rest on.
+
+Like tests/test_checker_mutants.py, each test names the mutants it kills and asserts the exact
+verdict, failing step or value.  Where no committed certificate reaches a boundary (a ratio of
+exactly 9, a ratio the checker cannot compare with ``1 + 3/ln 2``), the lengths the walk
+rebuilds are replaced, in the checker's walk module only, by chosen exact values: the
+comparison that turns them into a verdict is then tested alone, on a real certificate.
+"""
+
+import copy
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from exactstreet import checker
+from exactstreet.checker import walk as cwalk
+
+CERTS = Path(__file__).parents[1] / "proofs" / "certificates"
+
+
+def _load(name):
+    return checker.loads((CERTS / f"{name}.cert.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def tfunnel():
+    """det-ratio-9 on t-funnel-small (refuted: ratio 20.79)."""
+    c = _load("det-ratio-9-t-funnel-small")
+    assert checker.check(c).valid
+    return c
+
+
+def _with_lengths(monkeypatch, L, S):
+    """The walk's rebuilt length ``L`` and its shortest length ``S`` replaced by ``L`` and
+    ``S``; the certificate's stated lengths, ratio and figures (which describe the real walk)
+    are then not compared (``check_within``, ``decimal_close``).  Only walk_verdict's own sum
+    (``L``) is replaced: the stage derivation sums parts of the path with the same function
+    (under mutmut the caller is ``x_walk_verdict__mutmut_<n>``, hence the substring)."""
+    real_sum = cwalk.exact_sum
+
+    def exact_sum(xs):
+        return L if "walk_verdict" in sys._getframe(1).f_code.co_name else real_sum(xs)
+
+    monkeypatch.setattr(cwalk, "exact_sum", exact_sum)
+    monkeypatch.setattr(cwalk, "check_shortest", lambda *a: S)
+    monkeypatch.setattr(cwalk, "check_within", lambda *a: None)
+    monkeypatch.setattr(cwalk, "decimal_close", lambda *a: None)
+
+
+# -- walk_verdict: the comparisons with 9 and with 1 + 3/ln 2 ----------------------------------
+
+
+def test_a_ratio_of_exactly_9_holds(tfunnel, monkeypatch):
+    # det-ratio-9 says L <= 9 S: equality holds (walk_verdict 275: `< 0` refutes it)
+    _with_lengths(monkeypatch, Fraction(9), Fraction(1))
+    c = copy.deepcopy(tfunnel)
+    c["claims"][0]["verdict"]["status"] = "holds"
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("det-ratio-9", "holds")]
+    # just above 9 is refuted (the comparison is with 9, not with something larger)
+    _with_lengths(monkeypatch, Fraction(9) + Fraction(1, 1 << 80), Fraction(1))
+    r = checker.check(c)
+    assert r.failing_step == "claims[0].verdict.status: stated holds, re-derived refuted"
+
+
+def test_an_undecidable_ratio_minus_9_is_named(tfunnel, monkeypatch):
+    # L = sqrt(162) = 9 sqrt(2), S = sqrt(2): L - 9 S is 0, but as two different expressions no
+    # interval excludes 0, and the sign is undecided; its message names the quantity
+    # (walk_verdict 270, 272: the name dropped or replaced)
+    _with_lengths(monkeypatch, checker.sqrt(Fraction(162)), checker.sqrt(Fraction(2)))
+    r = checker.check(tfunnel)
+    assert not r.valid
+    assert r.failing_step == "claims[0]: could not decide ratio - 9 within 4096 bits"
+
+
+def test_an_incomparable_ratio_is_named(tfunnel, monkeypatch):
+    # a draw whose ratio is the lower end of the checker's 4096-bit enclosure of 1 + 3/ln 2:
+    # compare_randomized_bound cannot decide it, and says which quantity (walk_verdict 280)
+    l0, l1 = checker.ln2_enclosure(4096)
+    _with_lengths(monkeypatch, 1 + 3 / l1, Fraction(1))
+    c = copy.deepcopy(tfunnel)
+    e = c["claims"][0]
+    e["claim"] = e["verdict"]["claim"] = "rand-ratio-5.33-draw"
+    e["params"].update(strategy="randomized", eps="0")
+    del e["verdict"]["figures"]["bound"]
+    r = checker.check(c)
+    assert r.failing_step == "claims[0]: could not compare the ratio with 1 + 3/ln 2"
