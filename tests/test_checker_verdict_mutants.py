@@ -90,3 +90,84 @@ def test_an_incomparable_ratio_is_named(tfunnel, monkeypatch):
     del e["verdict"]["figures"]["bound"]
     r = checker.check(c)
     assert r.failing_step == "claims[0]: could not compare the ratio with 1 + 3/ln 2"
+
+
+# -- _behaviour_verdict: the stop facts, each malformation named at its exact step ---------------
+
+@pytest.fixture(scope="module")
+def behind():
+    """target-behind on a staircase (reading scan, refuted after move 1): a truth at s and at
+    every move, at_stop at s and at the last move."""
+    c = _load("target-behind-staircase")
+    assert checker.check(c).verdicts == [("target-behind", "refuted")]
+    return c
+
+
+def _node(c, at):
+    w = c["claims"][0]["walk"]
+    return w["start"] if at == "start" else w["moves"][at]
+
+
+_W = "claims[0].walk"
+
+
+@pytest.mark.parametrize("at, name", [("start", "start"), (1, "moves[1]")])
+@pytest.mark.parametrize("change, step", [
+    (lambda m: m.pop("g"), "{w}: missing field 'g'"),
+    (lambda m: m.update(g="x"), "{w}.g: expected [g_l, g_r]"),
+    (lambda m: m.update(g=[None, 99]), "{w}.g[1]: expected a vertex index in 0..11"),
+    (lambda m: m.pop("truth"), "{w}: missing field 'truth'"),
+    (lambda m: m["truth"].pop("target_visible"), "{w}.truth: missing field 'target_visible'"),
+    (lambda m: m["truth"].update(target_visible=1), "{w}.truth.target_visible: expected bool"),
+    (lambda m: m["truth"].update(hiding=99),
+     "{w}.truth.hiding: expected a vertex index in 0..11"),
+    (lambda m: m["truth"].pop("extremes"), "{w}.truth: missing field 'extremes'"),
+    (lambda m: m["truth"].update(extremes=[99, None]),
+     "{w}.truth.extremes[0]: expected a vertex index in 0..11"),
+    (lambda m: m["truth"].update(non_primitive=[99, None]),
+     "{w}.truth.non_primitive[0]: expected a vertex index in 0..11"),
+    (lambda m: m["truth"].update(extremes=[0, None]),
+     "{w}.truth: vertex 0 is not reflex: it cannot be a gap"),
+    (lambda m: m["truth"].update(non_primitive=[None, 0]),
+     "{w}.truth: vertex 0 is not reflex: it cannot be a gap"),
+])
+def test_stop_facts_are_named_at_their_step(behind, at, name, change, step):
+    # the step of each fact, at s and at a later move (the index of moves[i - 1]: mutants of
+    # `w`, of each field's step and of the kind checked)
+    c = copy.deepcopy(behind)
+    change(_node(c, at))
+    r = checker.check(c)
+    assert r.failing_step == step.format(w=f"{_W}.{name}")
+
+
+@pytest.mark.parametrize("at, change, step", [
+    ("start", {"hiding": 0}, f"{_W}.start.truth: vertex 0 is not reflex: it cannot be a gap"),
+    (0, {"target_visible": True},
+     f"{_W}.moves[0].truth: t is visible but a gap is said to hide it"),
+    (2, {"target_visible": False},
+     f"{_W}.moves[2].truth: t is hidden but no gap is said to hide it"),
+    # at a stop the checker recomputes t's visibility (s: hidden; the last stop: t itself)
+    ("start", {"target_visible": True, "hiding": None},
+     f"{_W}.start.truth.target_visible: stated True, recomputed False from the stop point"),
+    (4, {"target_visible": False, "hiding": 4},
+     f"{_W}.moves[4].truth.target_visible: stated False, recomputed True from the stop point"),
+])
+def test_stop_facts_contradicting_themselves_or_the_geometry(behind, at, change, step):
+    c = copy.deepcopy(behind)
+    _node(c, at)["truth"].update(change)
+    assert checker.check(c).failing_step == step
+
+
+def test_a_null_truth_asserts_nothing(behind):
+    # a stop without its truth is skipped, not refused (the later facts still decide)
+    for at in ("start", 1):
+        c = copy.deepcopy(behind)
+        _node(c, at)["truth"] = None
+        r = checker.check(c)
+        assert r.valid, r.failing_step
+        assert r.verdicts == [("target-behind", "refuted")]
+    # the refuting stop's facts dropped: nothing refutes, the walk reaches t
+    c = copy.deepcopy(behind)
+    _node(c, 0)["truth"] = None
+    assert checker.check(c).failing_step == ("claims[0].verdict.status: stated refuted, "
+                                             "re-derived holds")
