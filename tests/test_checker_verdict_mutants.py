@@ -10,6 +10,7 @@ comparison that turns them into a verdict is then tested alone, on a real certif
 """
 
 import copy
+import json
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -171,3 +172,26 @@ def test_a_null_truth_asserts_nothing(behind):
     _node(c, 0)["truth"] = None
     assert checker.check(c).failing_step == ("claims[0].verdict.status: stated refuted, "
                                              "re-derived holds")
+
+
+# -- check_file: the file is UTF-8 whatever the locale -------------------------------------------
+
+def test_check_file_reads_utf8_under_an_ascii_locale(behind, tmp_path):
+    # a certificate with non-ASCII text, checked in an interpreter whose locale encoding is
+    # ASCII (C locale, no UTF-8 mode): open() without encoding="utf-8" cannot read it
+    # (check_file 2, 4)
+    import os
+    import subprocess
+    import sys
+
+    c = copy.deepcopy(behind)
+    c["claims"][0]["verdict"]["detail"] += " (g_r \u2192 8)"
+    f = tmp_path / "c.json"
+    f.write_text(json.dumps(c, ensure_ascii=False), encoding="utf-8")
+    env = dict(os.environ, LC_ALL="C", PYTHONUTF8="0", PYTHONCOERCECLOCALE="0")
+    code = ("import sys; from exactstreet.checker import check_file; "
+            "r = check_file(sys.argv[1]); print(r.valid, r.verdicts)")
+    out = subprocess.run([sys.executable, "-c", code, str(f)], env=env, capture_output=True,
+                         text=True, encoding="utf-8", timeout=60)
+    assert out.returncode == 0, out.stderr[-300:]
+    assert out.stdout.strip() == "True [('target-behind', 'refuted')]"
