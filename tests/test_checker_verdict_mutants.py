@@ -159,6 +159,21 @@ def test_stop_facts_contradicting_themselves_or_the_geometry(behind, at, change,
     assert checker.check(c).failing_step == step
 
 
+@pytest.mark.parametrize("value, step", [
+    (None, f"{_W}: missing field 'start'"),
+    ([], f"{_W}.start: expected dict"),
+])
+def test_the_start_facts_are_needed(behind, value, step):
+    # the reading scan needs no start for the path, but the behaviour claims read it
+    # (_behaviour_verdict 14, 15, 18, 19: its step or kind)
+    c = copy.deepcopy(behind)
+    if value is None:
+        del c["claims"][0]["walk"]["start"]
+    else:
+        c["claims"][0]["walk"]["start"] = value
+    assert checker.check(c).failing_step == step
+
+
 def test_a_null_truth_asserts_nothing(behind):
     # a stop without its truth is skipped, not refused (the later facts still decide)
     for at in ("start", 1):
