@@ -52,45 +52,123 @@ def _with_lengths(monkeypatch, L, S):
     monkeypatch.setattr(cwalk, "decimal_close", lambda *a: None)
 
 
-# -- walk_verdict: the comparisons with 9 and with 1 + 3/ln 2 ----------------------------------
+# -- check: every step of the certificate's frame, named exactly -----------------------------------
+
+def _claim(c):
+    return c["claims"][0]
 
 
-def test_a_ratio_of_exactly_9_holds(tfunnel, monkeypatch):
-    # det-ratio-9 says L <= 9 S: equality holds (walk_verdict 275: `< 0` refutes it)
-    _with_lengths(monkeypatch, Fraction(9), Fraction(1))
+def _rename(c, claim, status=None):
+    _claim(c)["claim"] = _claim(c)["verdict"]["claim"] = claim
+    if status is not None:
+        _claim(c)["verdict"]["status"] = status
+
+
+@pytest.mark.parametrize("change, step", [
+    (lambda c: c.update(format="x"), "format: expected 'exactstreet-certificate'"),
+    (lambda c: c.pop("format"), "format: expected 'exactstreet-certificate'"),
+    (lambda c: c.update(version=2), "version: this checker reads version 1, got 2"),
+    (lambda c: c.pop("instance"), "$: missing field 'instance'"),
+    (lambda c: c.update(instance=[]), "$.instance: expected dict"),
+    (lambda c: c["instance"].pop("vertices"), "instance: missing field 'vertices'"),
+    (lambda c: c["instance"].update(vertices={}), "instance.vertices: expected list"),
+    (lambda c: c["instance"]["vertices"].__setitem__(1, ["1"]),
+     "instance.vertices[1]: expected a point [x, y]"),
+    (lambda c: c["instance"]["vertices"].__setitem__(1, c["instance"]["vertices"][0]),
+     "instance.vertices[1]: repeats vertex 0"),
+    (lambda c: c["instance"].pop("s"), "instance: missing field 's'"),
+    (lambda c: c["instance"].update(s=99), "instance.s: expected a vertex index in 0..8"),
+    (lambda c: c["instance"].pop("t"), "instance: missing field 't'"),
+    (lambda c: c["instance"].update(t=99), "instance.t: expected a vertex index in 0..8"),
+    (lambda c: c["instance"].update(t=c["instance"]["s"]), "instance.t: s and t must be distinct"),
+    (lambda c: c.pop("claims"), "$: missing field 'claims'"),
+    (lambda c: c.update(claims={}), "$.claims: expected list"),
+    (lambda c: c.update(claims=[]), "claims: no claim entries"),
+    (lambda c: _claim(c).pop("claim"), "claims[0]: missing field 'claim'"),
+    (lambda c: _claim(c).update(claim=3), "claims[0].claim: expected str"),
+    (lambda c: _claim(c).pop("verdict"), "claims[0]: missing field 'verdict'"),
+    (lambda c: _claim(c).update(verdict=[]), "claims[0].verdict: expected dict"),
+    (lambda c: _claim(c)["verdict"].pop("status"), "claims[0].verdict: missing field 'status'"),
+    (lambda c: _claim(c)["verdict"].update(status=1), "claims[0].verdict.status: expected str"),
+    (lambda c: _claim(c)["verdict"].update(status="maybe"),
+     "claims[0].verdict.status: unknown status 'maybe'"),
+    (lambda c: _claim(c)["verdict"].pop("claim"), "claims[0].verdict: missing field 'claim'"),
+    (lambda c: _claim(c)["verdict"].update(claim="terminates"),
+     "claims[0].verdict.claim: differs from the entry's claim"),
+    (lambda c: _rename(c, "foo"), "claims[0].claim: unknown claim 'foo'"),
+    (lambda c: _rename(c, "lemma-angle"),
+     "claims[0].claim: claim 'lemma-angle' cannot be re-derived by this checker (only an "
+     "undecided verdict may name it)"),
+    (lambda c: _rename(c, "lemma-angle", "undecided"),
+     "claims[0].claim: claim 'lemma-angle' cannot be re-derived by this checker (only an "
+     "undecided verdict may name it)"),
+    (lambda c: _rename(c, "rand-ratio-5.33"),
+     "claims[0].walk: rand-ratio-5.33 is certified by its expectation, not by one walk"),
+    (lambda c: _claim(c).pop("params"), "claims[0]: missing field 'params'"),
+    (lambda c: _claim(c).pop("walk"), "claims[0].walk: a refuted verdict needs its walk"),
+    (lambda c: (_claim(c).pop("walk"), _claim(c)["verdict"].update(status="holds")),
+     "claims[0].walk: a holds verdict needs its walk"),
+    (lambda c: _claim(c)["verdict"].update(status="holds"),
+     "claims[0].verdict.status: stated holds, re-derived refuted"),
+    (lambda c: _claim(c)["verdict"].update(status="undecided"),
+     "claims[0].verdict.status: stated undecided, but the certificate decides it: refuted"),
+    (lambda c: _claim(c)["walk"]["path"].__setitem__(1, 5),
+     "claims[0].walk.path[1]: missing field 'at'"),
+])
+def test_every_frame_step_is_named(tfunnel, change, step):
     c = copy.deepcopy(tfunnel)
-    c["claims"][0]["verdict"]["status"] = "holds"
+    change(c)
     r = checker.check(c)
-    assert r.valid, r.failing_step
-    assert r.verdicts == [("det-ratio-9", "holds")]
-    # just above 9 is refuted (the comparison is with 9, not with something larger)
-    _with_lengths(monkeypatch, Fraction(9) + Fraction(1, 1 << 80), Fraction(1))
-    r = checker.check(c)
-    assert r.failing_step == "claims[0].verdict.status: stated holds, re-derived refuted"
-
-
-def test_an_undecidable_ratio_minus_9_is_named(tfunnel, monkeypatch):
-    # L = sqrt(162) = 9 sqrt(2), S = sqrt(2): L - 9 S is 0, but as two different expressions no
-    # interval excludes 0, and the sign is undecided; its message names the quantity
-    # (walk_verdict 270, 272: the name dropped or replaced)
-    _with_lengths(monkeypatch, checker.sqrt(Fraction(162)), checker.sqrt(Fraction(2)))
-    r = checker.check(tfunnel)
     assert not r.valid
-    assert r.failing_step == "claims[0]: could not decide ratio - 9 within 4096 bits"
+    assert r.failing_step == step
+    assert r.verdicts == [] and r.params == []
 
 
-def test_an_incomparable_ratio_is_named(tfunnel, monkeypatch):
-    # a draw whose ratio is the lower end of the checker's 4096-bit enclosure of 1 + 3/ln 2:
-    # compare_randomized_bound cannot decide it, and says which quantity (walk_verdict 280)
-    l0, l1 = checker.ln2_enclosure(4096)
-    _with_lengths(monkeypatch, 1 + 3 / l1, Fraction(1))
+@pytest.mark.parametrize("cert", [[], "x", None, 3])
+def test_a_certificate_is_an_object(cert):
+    r = checker.check(cert)
+    assert (r.valid, r.failing_step, r.verdicts) == (False, "$: a certificate is a JSON object",
+                                                     [])
+
+
+def test_the_entries_before_a_failing_one_are_kept(tfunnel):
+    # the verdicts and reports re-derived before the failing entry come with the failure
     c = copy.deepcopy(tfunnel)
-    e = c["claims"][0]
-    e["claim"] = e["verdict"]["claim"] = "rand-ratio-5.33-draw"
-    e["params"].update(strategy="randomized", eps="0")
-    del e["verdict"]["figures"]["bound"]
+    c["claims"].append(copy.deepcopy(_claim(c)))
     r = checker.check(c)
-    assert r.failing_step == "claims[0]: could not compare the ratio with 1 + 3/ln 2"
+    assert r.valid and r.verdicts == [("det-ratio-9", "refuted")] * 2
+    assert len(r.params) == 2 and r.params[0] == r.params[1]
+    c["claims"][1]["verdict"]["status"] = "holds"
+    r = checker.check(c)
+    assert r.failing_step == "claims[1].verdict.status: stated holds, re-derived refuted"
+    assert r.verdicts == [("det-ratio-9", "refuted")]
+    assert len(r.params) == 1 and r.params[0]["verdict"].startswith("re-derived")
+
+
+def test_undecided_without_data_asserts_nothing(tfunnel):
+    for claim in ("det-ratio-9", "lemma-angle"):
+        c = copy.deepcopy(tfunnel)
+        del _claim(c)["walk"]
+        _rename(c, claim, "undecided")
+        r = checker.check(c)
+        assert r.valid, r.failing_step
+        assert r.verdicts == [(claim, "undecided")]
+        assert r.params == [{"verdict": "not re-derived: an undecided verdict without data "
+                                        "asserts nothing"}]
+        assert r.expectations == {}
+
+
+def test_malformed_data_no_step_caught_is_refused(tfunnel, monkeypatch):
+    # an exception of a malformed value that no named step catches is a failing step, never
+    # a crash (each exception type of the list: a mutant dropping one lets it escape)
+    for exc in (TypeError, AttributeError, KeyError, IndexError, ValueError,
+                ZeroDivisionError):
+        def boom(*a, exc=exc):
+            raise exc("x")
+        monkeypatch.setattr(cwalk, "check_events", boom)
+        r = checker.check(copy.deepcopy(tfunnel))
+        assert r.failing_step == f"$: malformed certificate ({exc.__name__}: {exc('x')})"
+        assert r.verdicts == []
 
 
 # -- _behaviour_verdict: the stop facts, each malformation named at its exact step ---------------
@@ -212,120 +290,42 @@ def test_check_file_reads_utf8_under_an_ascii_locale(behind, tmp_path):
     assert out.stdout.strip() == "True [('target-behind', 'refuted')]"
 
 
-# -- check: every step of the certificate's frame, named exactly -----------------------------------
-
-def _claim(c):
-    return c["claims"][0]
+# -- walk_verdict: the comparisons with 9 and with 1 + 3/ln 2 ----------------------------------
 
 
-def _rename(c, claim, status=None):
-    _claim(c)["claim"] = _claim(c)["verdict"]["claim"] = claim
-    if status is not None:
-        _claim(c)["verdict"]["status"] = status
-
-
-@pytest.mark.parametrize("change, step", [
-    (lambda c: c.update(format="x"), "format: expected 'exactstreet-certificate'"),
-    (lambda c: c.pop("format"), "format: expected 'exactstreet-certificate'"),
-    (lambda c: c.update(version=2), "version: this checker reads version 1, got 2"),
-    (lambda c: c.pop("instance"), "$: missing field 'instance'"),
-    (lambda c: c.update(instance=[]), "$.instance: expected dict"),
-    (lambda c: c["instance"].pop("vertices"), "instance: missing field 'vertices'"),
-    (lambda c: c["instance"].update(vertices={}), "instance.vertices: expected list"),
-    (lambda c: c["instance"]["vertices"].__setitem__(1, ["1"]),
-     "instance.vertices[1]: expected a point [x, y]"),
-    (lambda c: c["instance"]["vertices"].__setitem__(1, c["instance"]["vertices"][0]),
-     "instance.vertices[1]: repeats vertex 0"),
-    (lambda c: c["instance"].pop("s"), "instance: missing field 's'"),
-    (lambda c: c["instance"].update(s=99), "instance.s: expected a vertex index in 0..8"),
-    (lambda c: c["instance"].pop("t"), "instance: missing field 't'"),
-    (lambda c: c["instance"].update(t=99), "instance.t: expected a vertex index in 0..8"),
-    (lambda c: c["instance"].update(t=c["instance"]["s"]), "instance.t: s and t must be distinct"),
-    (lambda c: c.pop("claims"), "$: missing field 'claims'"),
-    (lambda c: c.update(claims={}), "$.claims: expected list"),
-    (lambda c: c.update(claims=[]), "claims: no claim entries"),
-    (lambda c: _claim(c).pop("claim"), "claims[0]: missing field 'claim'"),
-    (lambda c: _claim(c).update(claim=3), "claims[0].claim: expected str"),
-    (lambda c: _claim(c).pop("verdict"), "claims[0]: missing field 'verdict'"),
-    (lambda c: _claim(c).update(verdict=[]), "claims[0].verdict: expected dict"),
-    (lambda c: _claim(c)["verdict"].pop("status"), "claims[0].verdict: missing field 'status'"),
-    (lambda c: _claim(c)["verdict"].update(status=1), "claims[0].verdict.status: expected str"),
-    (lambda c: _claim(c)["verdict"].update(status="maybe"),
-     "claims[0].verdict.status: unknown status 'maybe'"),
-    (lambda c: _claim(c)["verdict"].pop("claim"), "claims[0].verdict: missing field 'claim'"),
-    (lambda c: _claim(c)["verdict"].update(claim="terminates"),
-     "claims[0].verdict.claim: differs from the entry's claim"),
-    (lambda c: _rename(c, "foo"), "claims[0].claim: unknown claim 'foo'"),
-    (lambda c: _rename(c, "lemma-angle"),
-     "claims[0].claim: claim 'lemma-angle' cannot be re-derived by this checker (only an "
-     "undecided verdict may name it)"),
-    (lambda c: _rename(c, "lemma-angle", "undecided"),
-     "claims[0].claim: claim 'lemma-angle' cannot be re-derived by this checker (only an "
-     "undecided verdict may name it)"),
-    (lambda c: _rename(c, "rand-ratio-5.33"),
-     "claims[0].walk: rand-ratio-5.33 is certified by its expectation, not by one walk"),
-    (lambda c: _claim(c).pop("params"), "claims[0]: missing field 'params'"),
-    (lambda c: _claim(c).pop("walk"), "claims[0].walk: a refuted verdict needs its walk"),
-    (lambda c: (_claim(c).pop("walk"), _claim(c)["verdict"].update(status="holds")),
-     "claims[0].walk: a holds verdict needs its walk"),
-    (lambda c: _claim(c)["verdict"].update(status="holds"),
-     "claims[0].verdict.status: stated holds, re-derived refuted"),
-    (lambda c: _claim(c)["verdict"].update(status="undecided"),
-     "claims[0].verdict.status: stated undecided, but the certificate decides it: refuted"),
-    (lambda c: _claim(c)["walk"]["path"].__setitem__(1, 5),
-     "claims[0].walk.path[1]: missing field 'at'"),
-])
-def test_every_frame_step_is_named(tfunnel, change, step):
+def test_a_ratio_of_exactly_9_holds(tfunnel, monkeypatch):
+    # det-ratio-9 says L <= 9 S: equality holds (walk_verdict 275: `< 0` refutes it)
+    _with_lengths(monkeypatch, Fraction(9), Fraction(1))
     c = copy.deepcopy(tfunnel)
-    change(c)
+    c["claims"][0]["verdict"]["status"] = "holds"
     r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("det-ratio-9", "holds")]
+    # just above 9 is refuted (the comparison is with 9, not with something larger)
+    _with_lengths(monkeypatch, Fraction(9) + Fraction(1, 1 << 80), Fraction(1))
+    r = checker.check(c)
+    assert r.failing_step == "claims[0].verdict.status: stated holds, re-derived refuted"
+
+
+def test_an_undecidable_ratio_minus_9_is_named(tfunnel, monkeypatch):
+    # L = sqrt(162) = 9 sqrt(2), S = sqrt(2): L - 9 S is 0, but as two different expressions no
+    # interval excludes 0, and the sign is undecided; its message names the quantity
+    # (walk_verdict 270, 272: the name dropped or replaced)
+    _with_lengths(monkeypatch, checker.sqrt(Fraction(162)), checker.sqrt(Fraction(2)))
+    r = checker.check(tfunnel)
     assert not r.valid
-    assert r.failing_step == step
-    assert r.verdicts == [] and r.params == []
+    assert r.failing_step == "claims[0]: could not decide ratio - 9 within 4096 bits"
 
 
-@pytest.mark.parametrize("cert", [[], "x", None, 3])
-def test_a_certificate_is_an_object(cert):
-    r = checker.check(cert)
-    assert (r.valid, r.failing_step, r.verdicts) == (False, "$: a certificate is a JSON object",
-                                                     [])
-
-
-def test_the_entries_before_a_failing_one_are_kept(tfunnel):
-    # the verdicts and reports re-derived before the failing entry come with the failure
+def test_an_incomparable_ratio_is_named(tfunnel, monkeypatch):
+    # a draw whose ratio is the lower end of the checker's 4096-bit enclosure of 1 + 3/ln 2:
+    # compare_randomized_bound cannot decide it, and says which quantity (walk_verdict 280)
+    l0, l1 = checker.ln2_enclosure(4096)
+    _with_lengths(monkeypatch, 1 + 3 / l1, Fraction(1))
     c = copy.deepcopy(tfunnel)
-    c["claims"].append(copy.deepcopy(_claim(c)))
+    e = c["claims"][0]
+    e["claim"] = e["verdict"]["claim"] = "rand-ratio-5.33-draw"
+    e["params"].update(strategy="randomized", eps="0")
+    del e["verdict"]["figures"]["bound"]
     r = checker.check(c)
-    assert r.valid and r.verdicts == [("det-ratio-9", "refuted")] * 2
-    assert len(r.params) == 2 and r.params[0] == r.params[1]
-    c["claims"][1]["verdict"]["status"] = "holds"
-    r = checker.check(c)
-    assert r.failing_step == "claims[1].verdict.status: stated holds, re-derived refuted"
-    assert r.verdicts == [("det-ratio-9", "refuted")]
-    assert len(r.params) == 1 and r.params[0]["verdict"].startswith("re-derived")
-
-
-def test_undecided_without_data_asserts_nothing(tfunnel):
-    for claim in ("det-ratio-9", "lemma-angle"):
-        c = copy.deepcopy(tfunnel)
-        del _claim(c)["walk"]
-        _rename(c, claim, "undecided")
-        r = checker.check(c)
-        assert r.valid, r.failing_step
-        assert r.verdicts == [(claim, "undecided")]
-        assert r.params == [{"verdict": "not re-derived: an undecided verdict without data "
-                                        "asserts nothing"}]
-        assert r.expectations == {}
-
-
-def test_malformed_data_no_step_caught_is_refused(tfunnel, monkeypatch):
-    # an exception of a malformed value that no named step catches is a failing step, never
-    # a crash (each exception type of the list: a mutant dropping one lets it escape)
-    for exc in (TypeError, AttributeError, KeyError, IndexError, ValueError,
-                ZeroDivisionError):
-        def boom(*a, exc=exc):
-            raise exc("x")
-        monkeypatch.setattr(cwalk, "check_events", boom)
-        r = checker.check(copy.deepcopy(tfunnel))
-        assert r.failing_step == f"$: malformed certificate ({exc.__name__}: {exc('x')})"
-        assert r.verdicts == []
+    assert r.failing_step == "claims[0]: could not compare the ratio with 1 + 3/ln 2"
