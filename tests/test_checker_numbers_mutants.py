@@ -1,0 +1,289 @@
+"""The checker's exact arithmetic (exactstreet/checker/numbers.py) pinned value for value, for
+mutmut's fourth run (docs/certificates.md, "Mutation testing").
+
+The verdicts rest on these functions, and most of their mutants give an interval that is
+wrong, or right but wider: a wider interval is still sound but decides later, so the tests pin
+the exact intervals at a given precision (computed here independently with ``math.isqrt``),
+the precision at which a sign is decided, and each shortcut's exact result and type.
+"""
+
+import math
+from fractions import Fraction as F
+
+import pytest
+
+from exactstreet.checker import numbers as N
+
+
+def _grid(p):
+    return F(1, 1 << p)
+
+
+# -- parse_rational --------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("text, value", [
+    ("3", F(3)), ("-7/2", F(-7, 2)), ("0.125", F(1, 8)), (" 5/10 ", F(1, 2)), ("+4", F(4)),
+    ("9" * 4000, F(int("9" * 4000))),
+])
+def test_parse_rational_reads_the_format(text, value):
+    assert N.parse_rational(text, "w") == value
+    assert type(N.parse_rational(text, "w")) is F
+
+
+@pytest.mark.parametrize("text, why", [
+    (3, "expected an exact rational string"), ("", "expected an exact rational string"),
+    (None, "expected an exact rational string"), ("9" * 4001, "expected an exact rational string"),
+    ("1e3", "not an exact rational: '1e3'"), ("1/2/3", "not an exact rational: '1/2/3'"),
+    ("1/0", "not an exact rational: '1/0'"), ("--1", "not an exact rational: '--1'"),
+    ("1 /2", "not an exact rational: '1 /2'"), ("½", "not an exact rational: '½'"),
+])
+def test_parse_rational_names_what_is_wrong(text, why):
+    with pytest.raises(N.Fail) as e:
+        N.parse_rational(text, "here")
+    assert str(e.value) == f"here: {why}"
+
+
+# -- the shortcuts of add, sub, mul, div and the lifting of ints -----------------------------------
+
+def test_rational_operations_stay_exact_fractions():
+    for got, want in ((N.add(1, 2), F(3)), (N.sub(1, F(1, 2)), F(1, 2)),
+                      (N.mul(2, F(3, 4)), F(3, 2)), (N.div(3, 4), F(3, 4)),
+                      (N.div(F(1), F(-2)), F(-1, 2))):
+        assert got == want and type(got) is F
+    assert type(N._lift(3)) is F and N._lift(F(1, 3)) == F(1, 3)
+    r = N.sqrt(F(2))
+    assert N._lift(r) is r
+
+
+def test_the_shortcuts_return_the_operand_itself():
+    r = N.sqrt(F(2))
+    assert N.add(r, 0) is r and N.add(0, r) is r and N.add(F(0), r) is r
+    assert N.sub(r, 0) is r
+    assert N.sub(r, r) == 0 and type(N.sub(r, r)) is F
+    assert N.mul(r, 1) is r and N.mul(1, r) is r
+    assert N.mul(r, 0) == 0 and N.mul(0, r) == 0 and type(N.mul(0, r)) is F
+    # no shortcut: a node of the operation, with both operands
+    for node, op in ((N.add(r, 1), "+"), (N.sub(r, 1), "-"), (N.sub(1, r), "-"),
+                     (N.mul(r, 2), "*"), (N.div(1, r), "/"), (-r, "neg")):
+        assert isinstance(node, N.Num) and node.op == op
+    assert N.add(r, 1).args == (r, F(1)) and N.sub(1, r).args == (F(1), r)
+    assert N.div(1, r).args == (F(1), r)
+    # a division by a rational is a multiplication by its inverse
+    h = N.div(r, 2)
+    assert h.op == "*" and h.args == (F(1, 2), r)
+
+
+def test_division_by_zero_is_refused():
+    with pytest.raises(ZeroDivisionError):
+        N.div(1, 0)
+    with pytest.raises(ZeroDivisionError):
+        N.div(N.sqrt(F(2)), F(0))
+
+
+def test_num_operators_evaluate_to_their_values():
+    r = N.sqrt(F(2))
+    cases = [(r + 1, 1, 1), (1 + r, 1, 1), (r - 1, 1, -1), (3 - r, -1, 3), (r * 3, 3, 0),
+             (3 * r, 3, 0), (r / 4, F(1, 4), 0), (-r, -1, 0)]
+    for x, a, b in cases:  # x = a sqrt(2) + b
+        lo, hi = N.enclosure(x, 60)
+        assert hi - lo <= _grid(60)
+        s_lo, s_hi = sorted(((lo - b) / a, (hi - b) / a))
+        assert s_lo ** 2 <= 2 <= s_hi ** 2, (x.op, lo, hi)
+    lo, hi = N.enclosure(2 / r, 60)  # = sqrt(2)
+    assert lo ** 2 <= 2 <= hi ** 2 and hi - lo <= _grid(60)
+
+
+# -- roots -----------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("n", [0, 1, 2, 3, 7, 8, 9, 15, 16, 17, 26, 27, 28, 80, 81, 255, 256,
+                               10**20, 10**20 + 1, 3**40 - 1, 3**40, 2**64 - 1, 2**64])
+@pytest.mark.parametrize("k", [2, 3, 4, 5, 7, 64])
+def test_iroot_is_the_integer_floor_of_the_root(n, k):
+    r = N._iroot(n, k)
+    assert r ** k <= n < (r + 1) ** k
+
+
+def test_exact_roots_are_rationals():
+    assert N.root(F(27, 8), 3) == F(3, 2) and type(N.root(F(27, 8), 3)) is F
+    assert N.root(F(16, 81), 4) == F(2, 3)
+    assert N.root(F(0), 5) == 0 and type(N.root(F(0), 5)) is F
+    assert N.sqrt(F(9, 4)) == F(3, 2)
+    for a, k in ((F(2), 2), (F(9, 2), 2), (F(2, 9), 2), (F(16, 3), 4)):
+        x = N.root(a, k)
+        assert isinstance(x, N.Num) and x.op == "root" and x.k == k and x.args == (a,)
+
+
+def test_roots_of_negatives_are_refused():
+    with pytest.raises(ValueError, match="^root of a negative number$"):
+        N.root(F(-1), 3)
+    with pytest.raises(ValueError, match="^root of a negative number$"):
+        N.root(N.sub(N.sqrt(F(2)), 2), 2)
+    x = N.root(N.sub(2, N.sqrt(F(2))), 2)  # a positive node: a root node
+    assert isinstance(x, N.Num) and x.op == "root"
+
+
+def test_root_intervals_at_a_precision():
+    # floor and floor + 1 of the scaled root: the narrowest grid interval
+    for a, k, p in ((F(2), 2, 64), (F(3), 3, 40), (F(5, 7), 5, 30), (F(10**6 + 1), 3, 20)):
+        scale = 1 << (p * k)
+        lo_i = N._iroot(math.floor(a * scale), k)
+        assert N._root_iv(a, a, k, p) == (F(lo_i, 1 << p), F(lo_i + 1, 1 << p))
+    assert N._interval(N.sqrt(F(2)), 64) == (F(math.isqrt(2 << 128), 1 << 64),
+                                              F(math.isqrt(2 << 128) + 1, 1 << 64))
+    # an interval radicand: floor of its lower end's root, floor + 1 of its upper end's
+    assert N._root_iv(F(2), F(3), 2, 10) == (F(math.isqrt(2 << 20), 1024),
+                                              F(math.isqrt(3 << 20) + 1, 1024))
+
+
+def test_root_intervals_of_powers_of_two_and_odd_negative_parts():
+    lo, hi = N._root_iv(F(16), F(16), 4, 20)
+    assert lo <= 2 <= hi and hi - lo <= F(2, 1 << 20) and lo > 2 - F(1, 1 << 19)
+    lo, hi = N._root_iv(F(2), F(2), 8, 30)
+    assert lo ** 8 <= 2 <= hi ** 8 and hi - lo <= F(2, 1 << 30)
+    # even root of an interval reaching below 0: the radicand is known >= 0
+    assert N._root_iv(F(-1, 100), F(4), 2, 10) == (F(0), F(2049, 1024))
+    with pytest.raises(ValueError, match="^root of a negative interval$"):
+        N._root_iv(F(-2), F(-1), 2, 10)
+    # a negative interval has no root, odd or not (radicands are decided >= 0 when built)
+    with pytest.raises(ValueError, match="^root of a negative interval$"):
+        N._root_iv(F(-27), F(-8), 3, 10)
+    # odd root of an interval around 0
+    lo, hi = N._root_iv(F(-8), F(27), 3, 10)
+    assert (lo, hi) == (F(-2049, 1024), F(3073, 1024))
+    assert N._root_iv(F(-1, 2), F(0), 3, 10) == (F(-N._iroot(1 << 29, 3) - 1, 1024), F(1, 1024))
+    with pytest.raises(N.CheckUndecided) as e:
+        N._root_iv(F(2), F(2), N.MAX_ROOT_INDEX + 1, 10)
+    assert str(e.value) == f"root index {N.MAX_ROOT_INDEX + 1} is too large for this checker"
+    lo, hi = N._root_iv(F(2), F(2), N.MAX_ROOT_INDEX - 1, 10)  # the largest allowed: computed
+    assert lo <= 1 + F(1, 4000) and hi >= 1
+
+
+def test_rounding_to_the_grid():
+    assert N.round_down(F(1, 3), 4) == F(5, 16) and N.round_up(F(1, 3), 4) == F(6, 16)
+    assert N.round_down(F(-1, 3), 4) == F(-6, 16) and N.round_up(F(-1, 3), 4) == F(-5, 16)
+    assert N.round_down(F(3, 8), 3) == N.round_up(F(3, 8), 3) == F(3, 8)
+
+
+# -- intervals of nodes ----------------------------------------------------------------------------
+
+def test_op_intervals_are_exact_on_the_operands():
+    r = N.sqrt(F(2))
+    iv = [(F(1), F(2)), (F(-3), F(5))]
+    assert N._op_interval(N.Num("+", (r, r)), iv, 10) == (F(-2), F(7))
+    assert N._op_interval(N.Num("-", (r, r)), iv, 10) == (F(-4), F(5))
+    assert N._op_interval(N.Num("neg", (r,)), iv, 10) == (F(-2), F(-1))
+    assert N._op_interval(N.Num("*", (r, r)), iv, 10) == (F(-6), F(10))
+    assert N._op_interval(N.Num("/", (r, r)), [(F(1), F(2)), (F(4), F(8))], 10) == \
+        (F(1, 8), F(1, 2))
+    assert N._op_interval(N.Num("/", (r, r)), [(F(-1), F(2)), (F(-8), F(-4))], 10) == \
+        (F(-1, 2), F(1, 4))
+    for den in ((F(-1), F(1)), (F(0), F(1)), (F(-1), F(0))):
+        with pytest.raises(N.NeedMore):
+            N._op_interval(N.Num("/", (r, r)), [(F(1), F(2)), den], 10)
+    assert N._op_interval(N.Num("root", (F(2),), 2), [(F(2), F(2))], 10) == \
+        N._root_iv(F(2), F(2), 2, 10)
+
+
+def test_node_intervals_are_cached_per_precision():
+    r = N.sqrt(F(2))
+    x = N.add(N.mul(r, 3), 1)
+    lo, hi = N._interval(x, 40)
+    assert (x.prec, r.prec) == (40, 40) and (x.lo, x.hi) == (lo, hi)
+    assert ((lo - 1) / 3) ** 2 <= 2 <= ((hi - 1) / 3) ** 2
+    assert hi - lo <= F(8, 1 << 40)
+    # a lower precision asked later: the cached (narrower) one is returned as it is
+    assert N._interval(x, 20) == (lo, hi) and x.prec == 40
+    lo2, hi2 = N._interval(x, 80)
+    assert x.prec == 80 and lo <= lo2 <= hi2 <= hi and hi2 - lo2 <= F(8, 1 << 80)
+    assert N._interval(F(5, 3), 10) == (F(5, 3), F(5, 3))
+
+
+def test_signs_are_decided_at_the_first_sufficient_precision():
+    r = N.sqrt(F(2))
+    assert N.sign(F(-3)) == -1 and N.sign(F(0)) == 0 and N.sign(F(1, 9)) == 1
+    x = N.sub(r, F(141421, 100000))
+    assert N.sign(x) == 1 and x.prec == N.START_PRECISION == 64
+    y = N.sub(r, F(141422, 100000))
+    assert N.sign(y) == -1 and y.prec == 64
+    # 2^-100 from sqrt(2): undecided at 64 bits, decided at 128
+    lo, _ = N._interval(N.sqrt(F(2)), 200)
+    z = N.sub(N.sqrt(F(2)), lo - F(1, 1 << 100))
+    assert N.sign(z) == 1 and z.prec == 128
+    w = N.sub(N.sqrt(F(2)), lo + F(1, 1 << 100) + F(1, 1 << 150))
+    assert N.sign(w) == -1 and w.prec == 128
+    with pytest.raises(N.CheckUndecided) as e:
+        N.sign(N.sub(N.mul(r, r), 2), "the square")
+    assert str(e.value) == "could not decide the square within 4096 bits"
+    with pytest.raises(N.CheckUndecided) as e:
+        N.sign(N.sub(N.mul(r, r), 2))
+    assert str(e.value) == "could not decide a sign within 4096 bits"
+
+
+def test_a_divisor_holding_zero_needs_more_bits():
+    # 1 / (sqrt(2) - 1.41421356237) : the divisor's 64-bit interval is far from 0, but at a
+    # coarse grid it is not; sign() raises the precision instead of failing
+    r = N.sqrt(F(2))
+    d = N.sub(r, F(141421356237, 10**11))
+    q = N.div(1, d)
+    assert N.sign(q) == 1
+    lo, hi = N.enclosure(q, 10)
+    assert hi - lo <= F(1, 1024) and lo > 0
+
+
+def test_enclosures_have_the_asked_width():
+    r = N.sqrt(F(2))
+    for bits in (1, 10, 64, 300):
+        lo, hi = N.enclosure(r, bits)
+        assert lo ** 2 <= 2 <= hi ** 2 and 0 < hi - lo <= _grid(bits)
+    assert N.enclosure(F(1, 3), 50) == (F(1, 3), F(1, 3))
+    # the first grid tried is bits + 16 (at least 64)
+    x = N.add(r, 1)
+    N.enclosure(x, 100)
+    assert x.prec == 116
+    y = N.add(N.sqrt(F(3)), 1)
+    N.enclosure(y, 10)
+    assert y.prec == 64
+
+
+def test_ln2_enclosures_are_tight():
+    ref = F(693147180559945309417232121458176568075500134360255254120680, 10**60)
+    eps = F(1, 10**59)
+    for bits in (1, 8, 64, 100, 180):
+        lo, hi = N.ln2_enclosure(bits)
+        assert lo <= ref + eps and hi >= ref - eps
+        assert 0 < hi - lo <= _grid(bits)
+    lo, hi = N.ln2_enclosure(64)
+    assert lo >= ref - _grid(64) and hi <= ref + _grid(64)
+
+
+# -- step factors over a box -----------------------------------------------------------------------
+
+def test_a_variable_stands_for_its_box():
+    assert N.var(0, F(3, 2), F(3, 2)) == F(3, 2) and type(N.var(0, F(3, 2), F(3, 2))) is F
+    m = N.var(2, F(1), F(2))
+    assert (m.op, m.k, m.lo, m.hi, m.dep) == ("var", 2, F(1), F(2), True)
+    x = N.mul(m, m)
+    assert x.dep and not N.sqrt(F(2)).dep and N.add(N.sqrt(F(2)), m).dep
+    assert N.interval_over(x, {2: (F(1), F(3, 2))}, 20) == (F(1), F(9, 4))
+    assert N.interval_over(x, {}, 20) == (F(1), F(4))  # the variable's own box
+    assert N.interval_over(F(7), {}, 20) == (F(7), F(7))
+    # a node that does not depend on the box uses (and keeps) its cached interval
+    r = N.sqrt(F(2))
+    N._interval(r, 30)
+    y = N.add(m, r)
+    lo, hi = N.interval_over(y, {2: (F(1), F(1))}, 30)
+    assert (lo - 1, hi - 1) == (r.lo, r.hi) and r.prec == 30
+    with pytest.raises(N.NeedMore):
+        N.interval_over(N.Num("/", (F(1), N.sub(m, 1))), {2: (F(1), F(2))}, 20)
+
+
+def test_power_of_multiplies_exactly():
+    assert N.power_of(F(3, 2), 5) == F(243, 32) and N.power_of(F(7), 0) == 1
+    assert N.power_of(F(2), 1) == 2 and N.power_of(F(-1, 2), 3) == F(-1, 8)
+    assert N.power_of(F(5), 12) == 5 ** 12
+    lo, hi = N.enclosure(N.power_of(N.sqrt(F(2)), 7), 40)  # 8 sqrt(2)
+    assert (lo / 8) ** 2 <= 2 <= (hi / 8) ** 2
+
+
+def test_fail_says_where_and_why():
+    assert str(N.Fail("a.b", "why")) == "a.b: why"
