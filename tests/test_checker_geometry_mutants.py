@@ -1,0 +1,254 @@
+"""The checker's geometry (exactstreet/checker/geometry.py) against independent references, for
+mutmut's fourth run (docs/certificates.md, "Mutation testing").
+
+The references here are brute force on small integer grids, written differently from the
+checker: segment intersection by solving the two parametric equations exactly, point location
+by the winding number of exact quadrant counting, simplicity by pairwise intersection of the
+edges' closed segments.  Messages are pinned exactly.
+"""
+
+import itertools
+from fractions import Fraction as F
+
+import pytest
+
+from exactstreet.checker import geometry as G
+from exactstreet.checker import numbers as N
+
+
+def _pts(vs):
+    return [(F(x), F(y)) for x, y in vs]
+
+
+# -- segment intersection --------------------------------------------------------------------------
+
+def _meet_ref(a, b, c, d):
+    """Closed segments ab and cd meet: a + s (b - a) = c + u (d - c), 0 <= s, u <= 1, solved
+    exactly; degenerate (parallel) cases by sampling the parameter of one on the other."""
+    r = (b[0] - a[0], b[1] - a[1])
+    q = (d[0] - c[0], d[1] - c[1])
+    den = r[0] * q[1] - r[1] * q[0]
+    ca = (c[0] - a[0], c[1] - a[1])
+    if den != 0:
+        s = F(ca[0] * q[1] - ca[1] * q[0], den)
+        u = F(ca[0] * r[1] - ca[1] * r[0], den)
+        return 0 <= s <= 1 and 0 <= u <= 1
+    if ca[0] * r[1] - ca[1] * r[0] != 0:
+        return False  # parallel, not on one line
+
+    def on(p, x, y):  # p on closed segment xy, all collinear
+        return min(x[0], y[0]) <= p[0] <= max(x[0], y[0]) and \
+            min(x[1], y[1]) <= p[1] <= max(x[1], y[1])
+    return on(a, c, d) or on(b, c, d) or on(c, a, b) or on(d, a, b)
+
+
+def test_segments_meet_exactly_as_the_reference_says():
+    grid = [(F(x), F(y)) for x in range(3) for y in range(3)]
+    segs = [(p, q) for p, q in itertools.combinations(grid, 2)]
+    n = 0
+    for (a, b), (c, d) in itertools.combinations(segs, 2):
+        assert G._seg_rel_q(a, b, c, d) == _meet_ref(a, b, c, d), (a, b, c, d)
+        n += 1
+    assert n == 630
+
+
+# -- simplicity ------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("verts, why", [
+    ([(0, 0), (1, 0)], "v: a polygon needs at least 3 vertices, got 2"),
+    ([(0, 0), (2, 0), (2, 2), (0, 0)], "v[3]: repeats vertex 0"),
+    ([(0, 0), (2, 0), (2, 2), (2, 0)], "v[3]: repeats vertex 1"),
+    ([(0, 0), (1, 1), (2, 2), (3, 3)], "v: zero area: all vertices are collinear"),
+    ([(0, 0), (4, 0), (2, 0), (2, 2)], "v[1]: a spike: its two edges overlap"),
+    ([(0, 0), (2, 0), (2, 2), (0, 2), (0, 4), (0, 3)], "v[4]: a spike: its two edges overlap"),
+    ([(0, 0), (2, 2), (2, 0), (0, 2)], "v: edges 0 and 2 meet: the polygon is not simple"),
+    ([(0, 0), (4, 0), (4, 2), (2, 0), (0, 2)],
+     "v: edges 0 and 2 meet: the polygon is not simple"),
+    ([(0, 0), (4, 0), (4, 4), (0, 4), (2, 4), (2, 2), (0, 2)],
+     "v[3]: a spike: its two edges overlap"),
+    ([(0, 0), (4, 0), (4, 4), (1, 4), (1, -1)],
+     "v: edges 0 and 3 meet: the polygon is not simple"),
+    ([(0, 0), (4, 0), (4, 4), (2, 0), (0, 4)],
+     "v: edges 0 and 2 meet: the polygon is not simple"),
+])
+def test_non_simple_polygons_are_named(verts, why):
+    with pytest.raises(N.Fail) as e:
+        G.check_simple(_pts(verts), "v")
+    assert str(e.value) == why
+
+
+def _simple_ref(vs):
+    n = len(vs)
+    if n < 3 or len(set(vs)) < n:
+        return False
+    if all(G.cross_q(vs[0], vs[1], p) == 0 for p in vs[2:]):
+        return False
+    for i, j in itertools.combinations(range(n), 2):
+        a, b, c, d = vs[i], vs[(i + 1) % n], vs[j], vs[(j + 1) % n]
+        if j == i + 1 or (i == 0 and j == n - 1):
+            # adjacent: they share one vertex and must meet there only (no overlap)
+            shared = b if j == i + 1 else a
+            other1 = a if j == i + 1 else b
+            other2 = d if j == i + 1 else c
+            u = (other1[0] - shared[0], other1[1] - shared[1])
+            w = (other2[0] - shared[0], other2[1] - shared[1])
+            if u[0] * w[1] - u[1] * w[0] == 0 and u[0] * w[0] + u[1] * w[1] > 0:
+                return False
+            continue
+        if _meet_ref(a, b, c, d):
+            return False
+    return True
+
+
+def test_simplicity_agrees_with_the_reference_on_all_small_quadrilaterals():
+    grid = [(F(x), F(y)) for x in range(3) for y in range(3)]
+    seen = 0
+    for quad in itertools.permutations(grid, 4):
+        if quad[0] != min(quad):
+            continue
+        vs = list(quad)
+        try:
+            G.check_simple(vs, "v")
+            ok = True
+        except N.Fail:
+            ok = False
+        assert ok == _simple_ref(vs), vs
+        seen += 1
+    assert seen > 500
+
+
+# -- the polygon's orientation and reflex vertices -------------------------------------------------
+
+@pytest.mark.parametrize("verts", [
+    [(0, 0), (4, 0), (4, 4), (2, 1), (0, 4)],          # counter-clockwise, vertex 3 reflex
+    [(0, 4), (2, 1), (4, 4), (4, 0), (0, 0)],          # the same, clockwise (vertex 1 reflex)
+])
+def test_succ_pred_and_reflex_in_both_orientations(verts):
+    P = G.Poly(_pts(verts))
+    ccw = verts[0] == (0, 0)
+    assert P.ccw is ccw and P.n == 5
+    r = 3 if ccw else 1
+    assert [P.reflex(i) for i in range(5)] == [i == r for i in range(5)]
+    for i in range(5):
+        assert P.pred(P.succ(i)) == i
+        assert P.succ(i) == ((i + 1) % 5 if ccw else (i - 1) % 5)
+        assert P.pred(i) == ((i - 1) % 5 if ccw else (i + 1) % 5)
+    # every edge has the interior on its left
+    for a, b in P.edges():
+        assert b == P.succ(a)
+        inside = (F(2), F(1, 2))
+        assert G.cross_q(P.v[a], P.v[b], inside) > 0
+    assert [P.pts[i].q() for i in range(5)] == P.v
+
+
+# -- small exact functions -------------------------------------------------------------------------
+
+def test_cross_dot_dist_and_lines():
+    a, b, c = (F(1), F(2)), (F(4), F(6)), (F(-1), F(5))
+    assert G.cross_q(a, b, c) == 3 * 3 - 4 * (-2)
+    A, B, C = G.Pt(*a), G.Pt(*b), G.Pt(*c)
+    assert G.dot_pt(A, B, C) == 3 * (-2) + 4 * 3
+    assert G.dist(A, B) == 5
+    lo, hi = N.enclosure(G.dist(A, C), 40)  # sqrt(13)
+    assert lo ** 2 <= 13 <= hi ** 2
+    assert G._on_line_q((a, b), (F(7), F(10))) and not G._on_line_q((a, b), (F(7), F(11)))
+    assert G.known_on(G.Pt(F(7), F(10)), (a, b))
+    r2 = N.sqrt(F(2))
+    p = G.Pt(r2, r2, [((F(0), F(0)), (F(1), F(1)))])
+    assert G.known_on(p, ((F(-2), F(-2)), (F(5), F(5))))
+    assert not G.known_on(p, ((F(0), F(0)), (F(1), F(2))))
+    assert not G.known_on(G.Pt(r2, r2), ((F(0), F(0)), (F(1), F(1))))  # not by construction
+    assert G.Pt(F(1), F(2)).rational and not p.rational and not G.Pt(F(1), r2).rational
+    assert G._same(p, p) and G._same(G.Pt(*a), G.Pt(*a)) and not G._same(p, G.Pt(r2, r2))
+    assert not G._same(G.Pt(*a), G.Pt(*b))
+
+
+def test_orientation_of_constructed_points():
+    r2 = N.sqrt(F(2))
+    o, e1 = G.Pt(F(0), F(0)), G.Pt(F(1), F(1))
+    on_diag = G.Pt(r2, r2, [((F(0), F(0)), (F(1), F(1)))])
+    assert G.orient(o, e1, on_diag, "w") == 0  # zero by construction, no interval
+    assert G.orient(o, e1, G.Pt(r2, F(2)), "w") == 1
+    assert G.orient(o, e1, G.Pt(F(2), r2), "w") == -1
+    assert G.orient(o, G.Pt(F(1), F(0)), G.Pt(F(3), F(2)), "w") == 1  # rational: exact
+    assert G.orient(G.Pt(F(3), F(3)), G.Pt(F(1), F(1)), o, "w") == 0
+    # built as start + f (vertex - start): on the line of those two points
+    s, v = G.Pt(F(0), F(1)), G.Pt(F(3), F(2))
+    m = G.Pt(r2, 1 + r2 / 3, [], (s, v))
+    assert G.orient(s, v, m, "w") == 0 and G.orient(v, m, s, "w") == 0
+    assert G.orient(m, m, v, "w") == 0
+    # the same node twice cancels exactly; a true zero of two different nodes is undecided
+    assert G.orient(o, e1, G.Pt(r2, r2), "w") == 0
+    with pytest.raises(N.CheckUndecided) as e:
+        G.orient(o, e1, G.Pt(r2, N.sqrt(F(2))), "the side of x")
+    assert str(e.value) == "could not decide the side of x within 4096 bits"
+
+
+# -- point location and rays -----------------------------------------------------------------------
+
+def _winding_ref(vs, m):
+    """1 inside or on the boundary, 0 outside: on-boundary by exact collinearity and box,
+    else the winding number of exact quadrant steps."""
+    n = len(vs)
+    for i in range(n):
+        a, b = vs[i], vs[(i + 1) % n]
+        if G.cross_q(a, b, m) == 0 and min(a[0], b[0]) <= m[0] <= max(a[0], b[0]) and \
+                min(a[1], b[1]) <= m[1] <= max(a[1], b[1]):
+            return 1
+    wn = 0
+    for i in range(n):
+        a, b = vs[i], vs[(i + 1) % n]
+        if a[1] <= m[1] < b[1] and G.cross_q(a, b, m) > 0:
+            wn += 1
+        elif b[1] <= m[1] < a[1] and G.cross_q(a, b, m) < 0:
+            wn -= 1
+    return int(wn != 0)
+
+
+@pytest.mark.parametrize("verts", [
+    [(0, 0), (4, 0), (4, 4), (2, 1), (0, 4)],
+    [(0, 4), (2, 1), (4, 4), (4, 0), (0, 0)],
+    [(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)],
+])
+def test_point_location_agrees_with_the_winding_number(verts):
+    P = G.Poly(_pts(verts))
+    for x in range(-1, 10):
+        for y in range(-1, 10):
+            m = (F(x, 2), F(y, 2))
+            assert G._locate_q(P, m) == _winding_ref(P.v, m), m
+
+
+def test_rays_leave_where_the_boundary_is():
+    # a U (notch between x = 1 and 2 from y = 1 up): from vertex 0 (0, 0)
+    P = G.Poly(_pts([(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)]))
+    assert G.ray_exit(P, P.v[0], (F(1), F(0))) == (F(3), F(0))     # along the bottom edge
+    assert G.ray_exit(P, P.v[0], (F(0), F(1))) == (F(0), F(3))     # along the left edge
+    assert G.ray_exit(P, P.v[0], (F(1), F(1))) == (F(1), F(1))     # into the notch's corner
+    assert G.ray_exit(P, P.v[0], (F(3), F(1))) == (F(3), F(1))
+    assert G.ray_exit(P, P.v[0], (F(-1), F(0))) == (F(0), F(0))    # starts outside
+    assert G.ray_exit(P, P.v[5], (F(1), F(0))) == (F(3), F(1))     # grazes vertex 4
+    assert G.ray_exit(P, P.v[4], (F(-1), F(2))) == (F(2), F(1))  # into the notch: outside
+
+
+# -- segments inside the polygon -------------------------------------------------------------------
+
+def test_segments_inside_and_the_step_that_leaves():
+    P = G.Poly(_pts([(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)]))
+    pt = G.Pt
+
+    def fails(a, b):
+        with pytest.raises(N.Fail) as e:
+            G.segment_inside(P, pt(*map(F, a)), pt(*map(F, b)), "s")
+        return str(e.value)
+
+    assert fails((0, 2), (3, 2)) == "s: the segment crosses edge (3, 4): it leaves the polygon"
+    assert fails((1, 1), (2, 3)) == "s: the segment leaves the polygon at vertex 5"
+    assert fails((1, 3), (2, 3)) == "s: the segment leaves the polygon at vertex 6"
+    assert fails((0, 3), (3, 3)) == "s: the segment leaves the polygon at vertex 6"
+    assert fails((F(1, 2), 3), (F(3, 2), 3)) == "s: the segment leaves the polygon at vertex 6"
+    assert fails((F(1, 2), 3), (F(1, 2), 4)) == \
+        "s: the segment leaves the polygon across edge (6, 7)"
+    for a, b in (((0, 0), (3, 0)), ((0, 3), (1, 1)), ((1, 1), (2, 1)), ((0, 1), (3, 1)),
+                 ((1, 3), (1, 1)), ((0, 0), (3, 1)), ((F(1, 2), 0), (F(1, 2), 3)),
+                 ((0, 0), (0, 0))):
+        G.segment_inside(P, pt(*map(F, a)), pt(*map(F, b)), "s")
