@@ -158,6 +158,46 @@ def test_undecided_without_data_asserts_nothing(tfunnel):
         assert r.expectations == {}
 
 
+@pytest.fixture(scope="module")
+def expect_cert():
+    """rand-ratio-5.33 on t-funnel-small: a certified expectation (40 boxes), refuted."""
+    return _load("rand-ratio-5.33-t-funnel-small")
+
+
+def test_the_expectation_entry_is_rederived(expect_cert):
+    # the expectation branch of check(): its data, its verdict and the enclosure it reports
+    # (check 187, 189, 203-220: the data, arguments or the reported enclosure changed)
+    r = checker.check(copy.deepcopy(expect_cert))
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("rand-ratio-5.33", "refuted")]
+    lo, hi, boxes = r.expectations[0]
+    assert set(r.expectations) == {0} and boxes == 40
+    assert Fraction(5328, 1000) < lo < hi < Fraction(16)  # the bound 1 + 3/ln 2 = 5.328...: refuted
+    assert r.params[0]["verdict"] == ("re-derived: E[R] enclosed over the checked boxes of "
+                                      "every draw")
+    c = copy.deepcopy(expect_cert)
+    _claim(c)["verdict"]["status"] = "holds"
+    assert checker.check(c).failing_step == ("claims[0].verdict.status: stated holds, "
+                                             "re-derived refuted")
+    del _claim(c)["expectation"]
+    assert checker.check(c).failing_step == ("claims[0].expectation: a holds verdict needs "
+                                             "its expectation")
+
+
+def test_an_entry_after_an_undecided_one_without_data_is_checked(tfunnel):
+    # check 202 (`break` for `continue`): the later entries are still re-derived
+    c = copy.deepcopy(tfunnel)
+    first = copy.deepcopy(_claim(c))
+    del first["walk"]
+    first["verdict"]["status"] = "undecided"
+    c["claims"].insert(0, first)
+    r = checker.check(c)
+    assert r.valid and r.verdicts == [("det-ratio-9", "undecided"), ("det-ratio-9", "refuted")]
+    c["claims"][1]["verdict"]["status"] = "holds"
+    assert checker.check(c).failing_step == ("claims[1].verdict.status: stated holds, "
+                                             "re-derived refuted")
+
+
 def test_malformed_data_no_step_caught_is_refused(tfunnel, monkeypatch):
     # an exception of a malformed value that no named step catches is a failing step, never
     # a crash (each exception type of the list: a mutant dropping one lets it escape)
