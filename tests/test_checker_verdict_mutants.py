@@ -184,6 +184,31 @@ def test_the_expectation_entry_is_rederived(expect_cert):
                                              "its expectation")
 
 
+def test_a_later_failure_keeps_the_expectation_found(expect_cert, tfunnel):
+    # check 270: the failure's result carries the enclosures of the entries before it
+    c = copy.deepcopy(expect_cert)
+    bad = copy.deepcopy(_claim(tfunnel))
+    bad["verdict"]["status"] = "holds"
+    c["claims"].append(bad)
+    r = checker.check(c)
+    assert r.failing_step == "claims[1].verdict.status: stated holds, re-derived refuted"
+    assert r.verdicts == [("rand-ratio-5.33", "refuted")] and set(r.expectations) == {0}
+    assert r.expectations[0][2] == 40 and len(r.params) == 1
+
+
+def test_a_too_deeply_nested_value_is_a_failing_step(tfunnel):
+    # a value whose text (repr) in a message nests deeper than Python's recursion limit: the
+    # failure is named, not a crash (check 279-285, the RecursionError branch)
+    deep = []
+    for _ in range(100_000):
+        deep = [deep]
+    c = copy.deepcopy(tfunnel)
+    c["version"] = deep
+    r = checker.check(c)
+    assert (r.valid, r.failing_step, r.verdicts) == (
+        False, "$: the certificate is too deeply nested", [])
+
+
 def test_an_entry_after_an_undecided_one_without_data_is_checked(tfunnel):
     # check 202 (`break` for `continue`): the later entries are still re-derived
     c = copy.deepcopy(tfunnel)
