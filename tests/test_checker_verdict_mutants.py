@@ -225,15 +225,25 @@ def test_an_entry_after_an_undecided_one_without_data_is_checked(tfunnel):
 
 def test_malformed_data_no_step_caught_is_refused(tfunnel, monkeypatch):
     # an exception of a malformed value that no named step catches is a failing step, never
-    # a crash (each exception type of the list: a mutant dropping one lets it escape)
+    # a crash (each exception type of the list: a mutant dropping one lets it escape); the
+    # verdicts before it are kept (check 286-293)
+    real = cwalk.check_events
+    c = copy.deepcopy(tfunnel)
+    c["claims"].append(copy.deepcopy(_claim(c)))
     for exc in (TypeError, AttributeError, KeyError, IndexError, ValueError,
                 ZeroDivisionError):
-        def boom(*a, exc=exc):
-            raise exc("x")
+        calls = []
+
+        def boom(*a, exc=exc, calls=calls):
+            calls.append(1)
+            if len(calls) == 2:
+                raise exc("x")
+            return real(*a)
         monkeypatch.setattr(cwalk, "check_events", boom)
-        r = checker.check(copy.deepcopy(tfunnel))
+        r = checker.check(copy.deepcopy(c))
+        assert r.valid is False
         assert r.failing_step == f"$: malformed certificate ({exc.__name__}: {exc('x')})"
-        assert r.verdicts == []
+        assert r.verdicts == [("det-ratio-9", "refuted")]
 
 
 # -- _behaviour_verdict: the stop facts, each malformation named at its exact step ---------------
