@@ -327,6 +327,38 @@ def test_the_start_facts_are_needed(behind, value, step):
     assert checker.check(c).failing_step == step
 
 
+def test_optional_stop_facts_may_be_left_out(behind):
+    # non_primitive null (not known) and at_stop absent (not a stop) are allowed; target-behind
+    # does not read non_primitive, and with no stop no visibility is recomputed: the verdict
+    # stands (_behaviour_verdict 89: a null non_primitive read as a pair; 125: a missing
+    # at_stop read as a stop, where the stated visibility is not the recomputed one)
+    c = copy.deepcopy(behind)
+    w = c["claims"][0]["walk"]
+    for m in (w["start"], *w["moves"]):
+        m["truth"]["non_primitive"] = None
+        del m["truth"]["at_stop"]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("target-behind", "refuted")]
+
+
+def test_a_truth_without_at_stop_is_not_recomputed_at_the_stop_point(behind):
+    # without at_stop the truth was taken in the open piece after an event stop (where t may
+    # have just disappeared), so the stop point's own visibility is not compared with it: a
+    # hidden t stated after move 2's stop stands (_behaviour_verdict 125: a missing at_stop
+    # read as true refuses it, t being visible from the stop point)
+    c = copy.deepcopy(behind)
+    tr = c["claims"][0]["walk"]["moves"][2]["truth"]
+    del tr["at_stop"]
+    tr.update(target_visible=False, hiding=4)
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("target-behind", "refuted")]
+    tr["at_stop"] = True
+    assert checker.check(c).failing_step == (
+        f"{_W}.moves[2].truth.target_visible: stated False, recomputed True from the stop point")
+
+
 def test_a_null_truth_asserts_nothing(behind):
     # a stop without its truth is skipped, not refused (the later facts still decide)
     for at in ("start", 1):
