@@ -359,6 +359,42 @@ def test_a_truth_without_at_stop_is_not_recomputed_at_the_stop_point(behind):
         f"{_W}.moves[2].truth.target_visible: stated False, recomputed True from the stop point")
 
 
+def test_the_hiding_gap_must_be_seen_from_the_stop():
+    # at s of target-behind-arrival-two-l-children vertex 4 is reflex but not visible: named
+    # as the gap hiding t there it is refused, at the sight line's step
+    # (_behaviour_verdict 149-151: the check skipped; 155: its step dropped)
+    c = _load("target-behind-arrival-two-l-children")
+    c["claims"][0]["walk"]["start"]["truth"]["hiding"] = 4
+    assert checker.check(c).failing_step == (
+        "claims[0].walk.start.truth (sight line to the hiding gap): the segment crosses edge "
+        "(2, 3): it leaves the polygon")
+
+
+def test_target_behind_reads_every_stop(behind):
+    # a stop where t is visible is passed over, not the end of the reading: the refuting
+    # stop after it still refutes (_behaviour_verdict 168: `break` for `continue`)
+    c = copy.deepcopy(behind)
+    w = c["claims"][0]["walk"]
+    w["moves"][1]["truth"] = copy.deepcopy(w["moves"][0]["truth"])  # t hidden behind 4
+    w["moves"][0]["truth"].update(target_visible=True, hiding=None)
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("target-behind", "refuted")]
+
+
+def test_target_behind_with_nothing_checked_is_undecided(behind):
+    # not reached, and no stop with t hidden: nothing was checked (_behaviour_verdict 163)
+    c = copy.deepcopy(behind)
+    w = c["claims"][0]["walk"]
+    w["reached"] = False
+    for m in (w["start"], *w["moves"]):
+        m["truth"] = None
+    c["claims"][0]["verdict"]["status"] = "undecided"
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("target-behind", "undecided")]
+
+
 def test_a_null_truth_asserts_nothing(behind):
     # a stop without its truth is skipped, not refused (the later facts still decide)
     for at in ("start", 1):
