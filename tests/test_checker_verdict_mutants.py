@@ -472,3 +472,94 @@ def test_an_incomparable_ratio_is_named(tfunnel, monkeypatch):
     del e["verdict"]["figures"]["bound"]
     r = checker.check(c)
     assert r.failing_step == "claims[0]: could not compare the ratio with 1 + 3/ln 2"
+
+
+# -- _behaviour_verdict: update-rules and identify-<reading>, each branch --------------------------
+
+@pytest.fixture(scope="module")
+def update():
+    """update-rules (oracle): refuted at move 2, whose g [0, None] is not the non-primitive
+    extremes [0, 5]; the start's g is Klein's extremes [0, 5]."""
+    c = _load("update-rules-replaced-g_r")
+    assert checker.check(c).verdicts == [("update-rules", "refuted")]
+    return c
+
+
+def _truths(c):
+    w = c["claims"][0]["walk"]
+    return [w["start"]["truth"]] + [m["truth"] for m in w["moves"]]
+
+
+def _verdict(c, status):
+    c["claims"][0]["verdict"]["status"] = status
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    return r.verdicts[0][1]
+
+
+def test_update_rules_holds_when_every_hidden_stop_agrees(update):
+    # move 2's non-primitive extremes stated as its g: nothing refutes (196, 197: the
+    # comparison; 198, 199: the final answer)
+    c = copy.deepcopy(update)
+    _truths(c)[3]["non_primitive"] = [0, None]
+    assert _verdict(c, "holds") == "holds"
+
+
+def test_update_rules_refutes_at_the_first_hidden_stop(update):
+    # move 0 disagrees (its non-primitive extremes [0, 3], its g [0, 5]), move 2 fixed: the
+    # reading starts at move 0 (186: facts[2:])
+    c = copy.deepcopy(update)
+    _truths(c)[1]["non_primitive"] = [0, 3]
+    _truths(c)[3]["non_primitive"] = [0, None]
+    assert _verdict(c, "refuted") == "refuted"
+
+
+@pytest.mark.parametrize("at, change", [
+    (1, {"target_visible": True, "hiding": None}),  # a visible stop is passed over (187-190)
+    (1, None),                                       # so is a stop without its truth
+    (1, {"non_primitive": None}),                   # an unknown one too (191-195)
+])
+def test_update_rules_reads_past_a_skipped_stop(update, at, change):
+    c = copy.deepcopy(update)
+    w = c["claims"][0]["walk"]
+    node = w["moves"][at - 1]
+    if change is None:
+        node["truth"] = None
+    else:
+        node["truth"].update(change)
+    assert _verdict(c, "refuted") == "refuted"
+
+
+def test_update_rules_is_undecided_without_a_sound_start_or_known_extremes(update):
+    # the start's g is not Klein's extremes (180-183): with t hidden at s the oracle reading
+    # is refused before (walk_verdict), so the truth says t visible, taken off the stop point
+    c = copy.deepcopy(update)
+    _truths(c)[0].update(target_visible=True, hiding=None, extremes=[0, 3], at_stop=False)
+    assert _verdict(c, "undecided") == "undecided"
+    c = copy.deepcopy(update)
+    _truths(c)[0]["non_primitive"] = [0, 3]      # the start compares with Klein's, not these
+    assert _verdict(c, "refuted") == "refuted"
+    c = copy.deepcopy(update)
+    c["claims"][0]["walk"]["start"]["truth"] = None  # no truth at s (178-181)
+    assert _verdict(c, "undecided") == "undecided"
+    c = copy.deepcopy(update)                    # an unknown stop, nothing refuting (184-185)
+    _truths(c)[3]["non_primitive"] = None
+    assert _verdict(c, "undecided") == "undecided"
+    _truths(c)[3]["non_primitive"] = [0, None]
+    assert _verdict(c, "holds") == "holds"
+
+
+@pytest.mark.parametrize("name", ["identify-scan-staircase", "identify-adjacent-staircase"])
+def test_identify_compares_the_start_with_kleins_extremes(name):
+    # at s the reading names (2, 8), Klein's extremes are (4, 8): refuted; stated (2, 8):
+    # holds (207-211); no truth at s: the failing step (200-206)
+    c = _load(name)
+    claim = c["claims"][0]["claim"]
+    assert _verdict(copy.deepcopy(c), "refuted") == "refuted"
+    d = copy.deepcopy(c)
+    d["claims"][0]["walk"]["start"]["truth"].update(extremes=[2, 8], non_primitive=[2, 8])
+    assert _verdict(d, "holds") == "holds"
+    d = copy.deepcopy(c)
+    d["claims"][0]["walk"]["start"]["truth"] = None
+    assert checker.check(d).failing_step == f"{_W}.start.truth: the truth at s is needed"
+    assert claim.startswith("identify-")
