@@ -207,6 +207,14 @@ def test_a_too_deeply_nested_value_is_a_failing_step(tfunnel):
     r = checker.check(c)
     assert (r.valid, r.failing_step, r.verdicts) == (
         False, "$: the certificate is too deeply nested", [])
+    # in a later entry (its stated bound, named in its message): the verdicts before it are
+    # kept (check 284)
+    c = copy.deepcopy(tfunnel)
+    c["claims"].append(copy.deepcopy(_claim(c)))
+    c["claims"][1]["verdict"]["figures"]["bound"] = deep
+    r = checker.check(c)
+    assert (r.valid, r.failing_step, r.verdicts) == (
+        False, "$: the certificate is too deeply nested", [("det-ratio-9", "refuted")])
 
 
 def test_an_entry_after_an_undecided_one_without_data_is_checked(tfunnel):
