@@ -390,6 +390,17 @@ def test_target_behind_reads_every_stop(behind):
     assert r.verdicts == [("target-behind", "refuted")]
 
 
+def test_target_behind_holds_when_the_robot_holds_the_hiding_gap(behind):
+    # move 0's hiding gap stated as 8, which the robot holds after it (g = [None, 8]): the
+    # claim holds; compared is the hiding gap, not Klein's extremes (_behaviour_verdict 172)
+    c = copy.deepcopy(behind)
+    c["claims"][0]["walk"]["moves"][0]["truth"]["hiding"] = 8
+    c["claims"][0]["verdict"]["status"] = "holds"
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("target-behind", "holds")]
+
+
 def test_target_behind_with_nothing_checked_is_undecided(behind):
     # not reached, and no stop with t hidden: nothing was checked (_behaviour_verdict 163)
     c = copy.deepcopy(behind)
