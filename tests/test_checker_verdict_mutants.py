@@ -522,6 +522,10 @@ def test_update_rules_holds_when_every_hidden_stop_agrees(update):
     c = copy.deepcopy(update)
     _truths(c)[3]["non_primitive"] = [0, None]
     assert _verdict(c, "holds") == "holds"
+    # a stop where t is visible is not compared, whatever its stated extremes (189: the
+    # hiding gap read in place of the visibility)
+    _truths(c)[4]["non_primitive"] = [0, 5]
+    assert _verdict(c, "holds") == "holds"
 
 
 def test_update_rules_refutes_at_the_first_hidden_stop(update):
