@@ -580,7 +580,7 @@ def test_identify_compares_the_start_with_kleins_extremes(name):
     claim = c["claims"][0]["claim"]
     assert _verdict(copy.deepcopy(c), "refuted") == "refuted"
     d = copy.deepcopy(c)
-    d["claims"][0]["walk"]["start"]["truth"].update(extremes=[2, 8], non_primitive=[2, 8])
+    d["claims"][0]["walk"]["start"]["truth"].update(extremes=[2, 8])  # not the non-primitive
     assert _verdict(d, "holds") == "holds"
     d = copy.deepcopy(c)
     d["claims"][0]["walk"]["start"]["truth"] = None
