@@ -426,14 +426,21 @@ def test_tampered_walk_facts_are_named_exactly(tfunnel, change, step):
     _fails(c, step)
 
 
-def test_a_draw_above_the_randomized_bound_is_refuted(tfunnel):
-    # the t-funnel walk drawn with eps = 0 (m_k = 2^0 = 1) is the deterministic one, ratio 20.79
-    # > 1 + 3/ln 2: rand-ratio-5.33-draw is refuted (walk_verdict 278: `or True`, always holds)
-    c = copy.deepcopy(tfunnel)
+def eps0_draw(cert):
+    """A copy of a det-ratio-9 certificate's first claim restated as the randomized draw with
+    eps = 0 (m_k = 2^0 = 1: the same walk), its verdict's bound figure dropped."""
+    c = copy.deepcopy(cert)
     e = c["claims"][0]
     e["claim"] = e["verdict"]["claim"] = "rand-ratio-5.33-draw"
     e["params"].update(strategy="randomized", eps="0")
     del e["verdict"]["figures"]["bound"]
+    return c, e
+
+
+def test_a_draw_above_the_randomized_bound_is_refuted(tfunnel):
+    # the t-funnel walk drawn with eps = 0 (m_k = 2^0 = 1) is the deterministic one, ratio 20.79
+    # > 1 + 3/ln 2: rand-ratio-5.33-draw is refuted (walk_verdict 278: `or True`, always holds)
+    c, e = eps0_draw(tfunnel)
     r = checker.check(c)
     assert r.valid, r.failing_step
     assert r.verdicts == [("rand-ratio-5.33-draw", "refuted")]

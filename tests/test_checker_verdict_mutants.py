@@ -16,6 +16,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
+from test_checker_mutants import eps0_draw
 
 from exactstreet import checker
 from exactstreet.checker import walk as cwalk
@@ -484,11 +485,7 @@ def test_an_incomparable_ratio_is_named(tfunnel, monkeypatch):
     # compare_randomized_bound cannot decide it, and says which quantity (walk_verdict 280)
     l0, l1 = checker.ln2_enclosure(4096)
     _with_lengths(monkeypatch, 1 + 3 / l1, Fraction(1))
-    c = copy.deepcopy(tfunnel)
-    e = c["claims"][0]
-    e["claim"] = e["verdict"]["claim"] = "rand-ratio-5.33-draw"
-    e["params"].update(strategy="randomized", eps="0")
-    del e["verdict"]["figures"]["bound"]
+    c, _ = eps0_draw(tfunnel)
     r = checker.check(c)
     assert r.failing_step == "claims[0]: could not compare the ratio with 1 + 3/ln 2"
 
