@@ -5,7 +5,9 @@ Each example is one street of a family, at a size drawn from 200-1,000 vertices:
 zig-zag, spiral and comb (``exactstreet.streets.builders``: rational stops on the spiral and
 the comb, towers of square roots at the zig-zag's funnels) and the random spirals and
 corridors of ``exactstreet.testing`` (general edge directions, rational presentation).  On
-each: the street check holds, the deterministic walk terminates, and the corrected claim
+each: the street decision says street (the fast one of ``streets.street``; the claim
+``street-check`` also runs the direct-visibility method, quadratic and more, which the small
+streets of the default run cross-check), the deterministic walk terminates, and the corrected claim
 ``det-ratio-9-additive`` is not refuted; the paper's ``det-ratio-9`` is recorded in the table
 (it is refuted elsewhere).  A walk of 1,000 vertices takes seconds (benchmarks/bench_walk.py),
 so the profile's budget is small; ``LARGE_EXAMPLES`` sets the count.
@@ -19,6 +21,7 @@ from profiles import PROFILE, budget
 from exactstreet.claims import det_ratio_additive
 from exactstreet.registry import decide
 from exactstreet.streets.builders import comb_street, spiral_street, zigzag_street
+from exactstreet.streets.street import decide_street
 from exactstreet.testing import corridors, spirals
 
 pytestmark = [
@@ -54,7 +57,7 @@ def large_streets() -> st.SearchStrategy:
 def test_claims_on_large_streets(verdicts, inst):
     assert MIN_N <= inst.n < MAX_N + 8, inst.n
     S = inst.street()
-    assert verdicts.record(decide(S, "street-check")).status == "holds"
+    assert decide_street(S).street, decide_street(S).reason
     v = verdicts.record(decide(S, "terminates"))
     assert v.status == "holds", v.detail
     verdicts.record(decide(S, "det-ratio-9"))
