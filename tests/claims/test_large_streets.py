@@ -9,8 +9,10 @@ each: the street decision says street (the fast one of ``streets.street``; the c
 ``street-check`` also runs the direct-visibility method, quadratic and more, which the small
 streets of the default run cross-check), the deterministic walk terminates, and the corrected claim
 ``det-ratio-9-additive`` is not refuted; the paper's ``det-ratio-9`` is recorded in the table
-(it is refuted elsewhere).  A walk of 1,000 vertices takes seconds (benchmarks/bench_walk.py),
-so the profile's budget is small; ``LARGE_EXAMPLES`` sets the count.
+(it is refuted elsewhere).  A walk of 1,000 vertices takes from seconds to minutes
+(benchmarks/bench_walk.py, docs/scale.md section 7), so the profile's budget is small: the six
+examples took 12 minutes on the 2-core machine (2026-12-25, with a mutation run beside them;
+all held).  ``LARGE_EXAMPLES`` sets the count.
 """
 
 import pytest
@@ -18,7 +20,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from profiles import PROFILE, budget
 
-from exactstreet.claims import det_ratio_additive
+from exactstreet.claims import WalkParams, det_ratio_additive
 from exactstreet.registry import decide
 from exactstreet.streets.builders import comb_street, spiral_street, zigzag_street
 from exactstreet.streets.street import decide_street
@@ -33,6 +35,8 @@ pytestmark = [
 
 #: Vertex counts of the profile.
 MIN_N, MAX_N = 200, 1000
+#: The move bound of a walk, per vertex of its street.
+MOVES_PER_VERTEX = 4
 
 
 def _built(family: str, n: int):
@@ -58,9 +62,12 @@ def test_claims_on_large_streets(verdicts, inst):
     assert MIN_N <= inst.n < MAX_N + 8, inst.n
     S = inst.street()
     assert decide_street(S).street, decide_street(S).reason
-    v = verdicts.record(decide(S, "terminates"))
+    # the default move bound (200) is for small streets; a corridor of n vertices turns about
+    # n / 2 times, each turn a move or two
+    p = WalkParams(max_moves=MOVES_PER_VERTEX * inst.n)
+    v = verdicts.record(decide(S, "terminates", p))
     assert v.status == "holds", v.detail
-    verdicts.record(decide(S, "det-ratio-9"))
-    v = verdicts.record(det_ratio_additive(S))
+    verdicts.record(decide(S, "det-ratio-9", p))
+    v = verdicts.record(det_ratio_additive(S, p))
     assert v.status != "refuted", v.detail
 
