@@ -230,6 +230,20 @@ def crash_on_index_1(task):
     return evaluate_batch(task)
 
 
+def test_a_task_submitted_to_a_broken_pool_is_reported_died():
+    # the race the scheduling loop can meet: a worker dies, then the next task is submitted
+    # before the loop has seen the death; submit must not raise (CI saw BrokenProcessPool)
+    ex = LocalExecutor(1, fn=crash_on_index_1)
+    try:
+        first = ex.submit(Task("street-check", 1, (1,)))
+        ex.wait([first], 60)
+        assert ex.outcome(first)[0] == "died"
+        later = ex.submit(Task("street-check", 1, (2,)))
+        assert ex.outcome(later)[0] == "died"
+    finally:
+        ex.close(abandon=True)
+
+
 def test_worker_death_is_retried_alone_then_reported(tmp_path):
     cfg = SearchConfig("street-check", seed=1, budget=4)
     s = run_search(cfg, LocalExecutor(2, fn=crash_on_index_1), tmp_path)

@@ -117,7 +117,15 @@ class LocalExecutor:
         return self._pool
 
     def submit(self, task: Any) -> Future[Any]:
-        return self._get().submit(self.fn, task)
+        try:
+            return self._get().submit(self.fn, task)
+        except BrokenProcessPool as exc:
+            # a worker died after the loop's last wait and before this submit (the loop hands
+            # out work as workers free up): the task is reported died, like those in flight,
+            # and the loop retries it alone on a new pool
+            died: Future[Any] = Future()
+            died.set_exception(exc)
+            return died
 
     def wait(self, handles: list[Any], timeout: float) -> list[Any]:
         done, _ = futures_wait(handles, timeout=timeout, return_when=FIRST_COMPLETED)
