@@ -61,7 +61,8 @@ def large_streets() -> st.SearchStrategy:
 def test_claims_on_large_streets(verdicts, inst):
     assert MIN_N <= inst.n < MAX_N + 8, inst.n
     S = inst.street()
-    assert decide_street(S).street, decide_street(S).reason
+    street = decide_street(S)
+    assert street.street, street.reason
     # the default move bound (200) is for small streets; a corridor of n vertices turns about
     # n / 2 times, each turn a move or two
     p = WalkParams(max_moves=MOVES_PER_VERTEX * inst.n)
