@@ -39,7 +39,7 @@ MODULES = ("certificate", "walk", "numbers", "geometry", "fields", "expectation"
 
 def main() -> None:
     out, limit, patterns = sys.argv[1], float(sys.argv[2]), sys.argv[3:]
-    args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:randomly",
+    args = ["-x", "-q", "-n", "0", "-p", "no:cacheprovider", "-p", "no:randomly",
             *os.environ.get("MUT_ARGS", "").split(), *os.environ["MUT_TESTS"].split()]
     names = []
     for mod in MODULES:

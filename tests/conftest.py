@@ -32,6 +32,10 @@ its scope (a ``Decision`` with its walk, or ``street=``/``walk=`` keywords): one
 ``scope_of`` can only call ``unscoped`` fails the test that records it
 (:class:`UnscopedRefutation`), so the table never has an unscoped refutation.  Undecided verdicts
 are counted and printed, never dropped.  ``pytest -m claims`` runs the suite alone.
+
+The run is parallel (pytest-xdist, ``-n auto`` in pyproject's ``addopts``): each worker keeps
+its own log and hands it to the controller when it finishes (``pytest_sessionfinish``,
+``pytest_testnodedown``), which prints the merged table; ``-n 0`` runs in one process.
 """
 
 import os
@@ -149,6 +153,43 @@ def verdict_table() -> list[str]:
            for row in rows]
     out.insert(1, "  ".join("-" * w for w in widths))
     return out
+
+
+def verdict_state() -> dict:
+    """The verdict log as plain data (a pytest-xdist worker sends it to the controller)."""
+    return {"verdicts": {c: dict(n) for c, n in VERDICTS.items()},
+            "undecided_why": dict(UNDECIDED_WHY),
+            "refuted_scopes": {c: dict(n) for c, n in REFUTED_SCOPES.items()},
+            "scope_why": [[c, k, w] for (c, k), w in SCOPE_WHY.items()]}
+
+
+def merge_verdict_state(state: dict) -> None:
+    """Add a worker's :func:`verdict_state` to this process's log: counts add up, and the
+    first reason met per claim (per claim and scope) is kept, in the order workers finish."""
+    for claim, counts in state["verdicts"].items():
+        VERDICTS[claim].update(counts)
+    for claim, why in state["undecided_why"].items():
+        UNDECIDED_WHY.setdefault(claim, why)
+    for claim, counts in state["refuted_scopes"].items():
+        REFUTED_SCOPES[claim].update(counts)
+    for claim, kind, why in state["scope_why"]:
+        SCOPE_WHY.setdefault((claim, kind), why)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    # a pytest-xdist worker: the table is printed by the controller, which has no verdicts of
+    # its own; hand this worker's to it (workeroutput goes back through execnet as plain data)
+    output = getattr(session.config, "workeroutput", None)
+    if output is not None:
+        output["exactstreet_verdicts"] = verdict_state()
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    # pytest-xdist's controller, once per worker that finished: merge what it recorded
+    state = getattr(node, "workeroutput", {}).get("exactstreet_verdicts")
+    if state is not None:
+        merge_verdict_state(state)
 
 
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
