@@ -45,7 +45,7 @@ from functools import cmp_to_key
 from typing import Any
 
 from ..errors import InputError, UndecidedError
-from ..numbers.algebraic.real import enclosure, is_real
+from ..numbers.algebraic.real import enclosure, is_real, sign
 from ..numbers.rational import Q, parse_rational
 from .filters import locate_ball, point_sides
 from .kernel import Point, cross, exact_div
@@ -974,7 +974,20 @@ def _locate_triangle(T: Any, q: Point) -> tuple[int, int | None]:
     P = T.polygon
     V = P.vertices
     arr, qf = polygon_arrays(P), point_floats(q)
-    if arr is not None and qf is not None:
+    box = None if qf is not None or arr is None else _point_box(q)
+    if box is not None:
+        # an algebraic q: only the triangles whose vertices' box meets q's certified box
+        # (each vertex's double within one ulp, widened outward: the exact triangle lies in
+        # the widened box, so a triangle skipped cannot hold q)
+        (xlo, xhi), (ylo, yhi) = box
+        tri = T.arrays
+        txs, tys = arr.xs[tri], arr.ys[tri]
+        keep = ((np.nextafter(txs.min(axis=1), -np.inf) <= xhi)
+                & (np.nextafter(txs.max(axis=1), np.inf) >= xlo)
+                & (np.nextafter(tys.min(axis=1), -np.inf) <= yhi)
+                & (np.nextafter(tys.max(axis=1), np.inf) >= ylo))
+        cands = np.flatnonzero(keep).tolist()
+    elif arr is not None and qf is not None:
         tri = T.arrays
         qx, qy = qf
         mq = max(abs(qx), abs(qy))
@@ -995,6 +1008,15 @@ def _locate_triangle(T: Any, q: Point) -> tuple[int, int | None]:
             zero = [j for j in range(3) if sides[j] == 0]
             return t, (zero[0] if zero else None)
     raise AssertionError("an interior point lies in no triangle")  # pragma: no cover
+
+
+def _point_box(q: Point) -> tuple[tuple[float, float], tuple[float, float]] | None:
+    """Certified double intervals of ``q``'s coordinates (:func:`~exactstreet.geometry.filters.
+    real_interval`), or ``None``."""
+    from .filters import real_interval
+
+    bx, by = real_interval(q[0]), real_interval(q[1])
+    return None if bx is None or by is None else (bx, by)
 
 
 def _candidate_edges(polygon: Polygon, q: Point, frame: _Frame | None = None,
@@ -1031,28 +1053,61 @@ def _candidate_edges(polygon: Polygon, q: Point, frame: _Frame | None = None,
     if frame is not None:
         D = frame.xy  # noqa: F811
 
-    def in_arc(d: Point, r: Point, lft: Point) -> bool:
-        # d in the closed counter-clockwise arc from r to lft (shorter than pi, maybe zero):
-        # the two half-plane tests, and a dot product that rejects the opposite direction
-        return (r[0] * d[1] - r[1] * d[0] >= 0 and d[0] * lft[1] - d[1] * lft[0] >= 0
-                and (d[0] * r[0] + d[1] * r[1] > 0 or d[0] * lft[0] + d[1] * lft[1] > 0))
+    # A cone's sides are directions to vertices, so every test is a sign of a cross or dot
+    # product of two vertex directions, kept by index: the same pair is decided once, and a
+    # direction against itself (a cone side shared by the next triangle's side) is known
+    # without arithmetic (cross 0, dot > 0: q is interior, so no direction is zero).  For an
+    # algebraic q this matters: such a cross product is an expression that is zero by
+    # construction, and only an exact zero test would see it.
+    crosses: dict[tuple[int, int], int] = {}
 
-    def clip(cone: tuple[Point, Point] | None, a: int, b: int) -> tuple[Point, Point] | None:
-        A, B = D(a), D(b)
-        if A[0] * B[1] - A[1] * B[0] < 0:
-            A, B = B, A  # (zero: q on the side's line, not on the side: one direction)
+    def side(i: int, k: int) -> int:  # the sign of cross(D(i), D(k)), each pair decided once
+        if i == k:
+            return 0
+        c = crosses.get((i, k))
+        if c is None:
+            a, b = D(i), D(k)
+            c = sign(a[0] * b[1] - a[1] * b[0])
+            crosses[(i, k)], crosses[(k, i)] = c, -c
+        return c
+
+    def ahead(i: int, k: int) -> bool:  # dot(D(i), D(k)) > 0
+        if i == k:
+            return True
+        a, b = D(i), D(k)
+        return sign(a[0] * b[0] + a[1] * b[1]) > 0
+
+    if not (is_real(qx) or is_real(qy)):  # rational q: the products are exact at once
+        def side(i: int, k: int) -> int:  # noqa: F811
+            a, b = D(i), D(k)
+            c = a[0] * b[1] - a[1] * b[0]
+            return (c > 0) - (c < 0)
+
+        def ahead(i: int, k: int) -> bool:  # noqa: F811
+            a, b = D(i), D(k)
+            return a[0] * b[0] + a[1] * b[1] > 0
+
+    def in_arc(k: int, r: int, lft: int) -> bool:
+        # direction k in the closed counter-clockwise arc from r to lft (shorter than pi,
+        # maybe zero): the two half-plane tests, and a dot product that rejects the opposite
+        # direction
+        return side(r, k) >= 0 and side(k, lft) >= 0 and (ahead(k, r) or ahead(k, lft))
+
+    def clip(cone: tuple[int, int] | None, a: int, b: int) -> tuple[int, int] | None:
+        if side(a, b) < 0:
+            a, b = b, a  # (zero: q on the side's line, not on the side: one direction)
         if cone is None:
-            return A, B
+            return a, b
         r, lft = cone
-        start = A if in_arc(A, r, lft) else (r if in_arc(r, A, B) else None)
+        start = a if in_arc(a, r, lft) else (r if in_arc(r, a, b) else None)
         if start is None:
             return None
-        end = B if in_arc(B, r, lft) else (lft if in_arc(lft, A, B) else None)
+        end = b if in_arc(b, r, lft) else (lft if in_arc(lft, a, b) else None)
         return None if end is None else (start, end)
 
     t0, j0 = _locate_triangle(T, q)
-    stack: list[tuple[int, int, tuple[Point, Point] | None]] = [(t0, -1 if j0 is None else j0,
-                                                                 None)]
+    stack: list[tuple[int, int, tuple[int, int] | None]] = [(t0, -1 if j0 is None else j0,
+                                                             None)]
     if j0 is not None:  # q on a diagonal: both triangles, each with every direction
         t1 = T.nbrs[t0][j0]
         stack.append((t1, T.nbrs[t1].index(t0), None))
@@ -1084,16 +1139,40 @@ def _expansion_applies(polygon: Polygon, q: Point, feat: tuple[str, int] | None)
                 or any(is_real(c) for c in q))
 
 
+def _algebraic_expansion_applies(polygon: Polygon, q: Point,
+                                 feat: tuple[str, int] | None) -> bool:
+    return (ALGEBRAIC_EXPANSION and FAST_EXPANSION and feat is None
+            and polygon.n >= FAST_VISIBILITY_THRESHOLD and any(is_real(c) for c in q))
+
+
 def _sweep_edges(polygon: Polygon, q: Point, feat: tuple[str, int] | None,
                  frame: _Frame | None = None) -> list[int] | None:
-    """The edges to sweep for ``q`` (``None``: all of them)."""
-    if not _expansion_applies(polygon, q, feat):
+    """The edges to sweep for ``q`` (``None``: all of them).
+
+    An interior point with algebraic coordinates (the walk's positions between events) gets
+    the expansion too: Lemma V1 of ``docs/scale.md`` holds for any interior point, and every
+    arc test is an exact sign of an algebraic expression (its ball first, the exact decision
+    where the ball holds 0); the generic sweep then runs on the edges found (Lemma V2).  Cost
+    choices as for rational queries (:func:`_rays`): the first such query on a polygon not
+    yet triangulated sweeps every edge, and past ``EXPANSION_BUDGET`` of the triangles the
+    expansion gives up for the sweep of every edge."""
+    if _expansion_applies(polygon, q, feat):
+        return _candidate_edges(polygon, q, frame)
+    if not _algebraic_expansion_applies(polygon, q, feat):
         return None
-    return _candidate_edges(polygon, q, frame)
+    if is_triangulated(polygon) or polygon in _QUERIED:
+        return _candidate_edges(polygon, q, None,
+                                budget=max(16, int(EXPANSION_BUDGET * polygon.n)))
+    _QUERIED.add(polygon)
+    return None
 
 
 #: Set to ``False`` to sweep every edge (the reference path; benchmarks and tests).
 FAST_EXPANSION = True
+
+#: Set to ``False`` to sweep every edge at algebraic points only (the path before the
+#: expansion took them; tests compare both on the walks' own points).
+ALGEBRAIC_EXPANSION = True
 
 
 def _rays(polygon: Polygon, q: Point, feat: tuple[str, int] | None, limits: bool,
