@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import flint
+
 from ...errors import UndecidedError
 from ..rational import Q
 from .real import (
@@ -177,46 +179,39 @@ FORMAL_MAX_POLY_TERMS = 1 << 12
 #: this: smaller bounds are decided cheaply by a ball at about that precision.
 FORMAL_MIN_BITS = 1 << 12
 
-_Mono = tuple  # sorted atom indices, with repetition (the exponents)
-_ONE: dict[Any, Any] = {(): 1}
-
-
 class _FormalBudget(Exception):  # noqa: N818 - internal control flow, never escapes
     """The expansion exceeded :data:`FORMAL_MAX_WORK` or :data:`FORMAL_MAX_POLY_TERMS`."""
-
-
-def _add_term(f: dict, m: Any, c: Any) -> None:
-    """``f += c * m`` in place, a zero coefficient removed (polynomials stay canonical)."""
-    v = f.get(m, 0) + c
-    if v:
-        f[m] = v
-    else:
-        f.pop(m, None)
-
-
-def _mono_mul(m1: Any, m2: Any) -> Any:
-    """The product of two monomials (sorted atom multisets)."""
-    return tuple(sorted(m1 + m2)) if m1 and m2 else m1 or m2
-
-
-def _capped(f: dict) -> dict:
-    if len(f) > FORMAL_MAX_POLY_TERMS:
-        raise _FormalBudget
-    return f
 
 
 class _FormalRing:
     """Quotients of polynomials over Z in interned radical atoms, reduced by ``r**k = N_a/D_a``.
 
-    A polynomial is a dict monomial -> non-zero int; a quotient a pair ``(N, D)`` without
-    common integer content and with ``D``'s first coefficient (monomials sorted) positive, so
-    that equal quotients of one shape compare equal."""
+    A polynomial is a python-flint ``fmpz_mpoly`` in ``nvars`` variables, atom ``t`` the
+    variable ``t`` (atoms are numbered in the order they are met, so ``nvars``, the number of
+    radical and parameter nodes, is enough).  A quotient is a pair ``(N, D)`` without common
+    integer content and with ``D``'s *first* coefficient positive (first: the smallest monomial
+    when a monomial is read as the sorted tuple of its atoms, :meth:`_first_sign`), so that
+    equal quotients of one shape compare equal.
 
-    def __init__(self) -> None:
-        self.intern: dict[Any, int] = {}
+    The ring computes exactly the quotients of the pure-Python dict ring it replaced
+    (``tests/reference/formal_ring_reference.py``, compared by
+    ``tests/test_formal_ring.py``), with the same budget: every step spends what that ring
+    spends (``len(p) * len(q)`` per product, ``len(q)`` per sum, one per term split when a
+    power is lowered, ``len(factor)`` per term multiplied by a factor) and caps the same
+    polynomials at :data:`FORMAL_MAX_POLY_TERMS`.  The unit ``self.one`` is recognised by
+    identity, as that ring's ``_ONE``: a product with it is free, a product with another
+    polynomial equal to 1 is not (that ring's budget, kept as it was)."""
+
+    def __init__(self, nvars: int) -> None:
+        self.ctx = flint.fmpz_mpoly_ctx.get(("a", max(nvars, 1)), "lex")
+        self.gens = self.ctx.gens()
+        self.one = self.ctx.constant(1)
+        self.intern: dict[Any, int] = {}  # rational radicand (k, m) -> atom
+        self.by_shape: dict[Any, list[tuple[Any, Any, int]]] = {}  # other radicands
         self.index: list[int] = []  # atom -> its root index k
-        self.radicand: list[tuple[dict, dict]] = []  # atom -> (N_a, D_a), reduced
+        self.radicand: list[tuple[Any, Any]] = []  # atom -> (N_a, D_a), reduced
         self.rational: list[bool] = []  # atom -> whether its radicand is rational
+        self.powers: dict[tuple[int, int], list[Any]] = {}  # (atom, 0 | 1) -> [p, p**2, ...]
         self.work = 0
 
     def _spend(self, n: int) -> None:
@@ -224,163 +219,196 @@ class _FormalRing:
         if self.work > FORMAL_MAX_WORK:
             raise _FormalBudget
 
-    def add(self, p: dict, q: dict, sgn: int = 1) -> dict:
-        self._spend(len(q))
-        f = dict(p)
-        for m, c in q.items():
-            _add_term(f, m, c if sgn > 0 else -c)
-        return _capped(f)
+    def const(self, c: int) -> Any:
+        return self.ctx.constant(c)
 
-    def mul(self, p: dict, q: dict) -> dict:
-        if p is _ONE:
+    def add(self, p: Any, q: Any, sgn: int = 1) -> Any:
+        self._spend(len(q))
+        return _capped(p + q if sgn > 0 else p - q)
+
+    def mul(self, p: Any, q: Any) -> Any:
+        if p is self.one:
             return q
-        if q is _ONE:
+        if q is self.one:
             return p
         self._spend(len(p) * len(q))
-        f: dict = {}
-        for m1, c1 in p.items():
-            for m2, c2 in q.items():
-                _add_term(f, _mono_mul(m1, m2), c1 * c2)
-        return _capped(f)
+        return _capped(p * q)
 
-    def power(self, p: dict, e: int) -> dict:
-        out = _ONE
+    def power(self, p: Any, e: int) -> Any:
+        out = self.one
         for _ in range(e):
             out = self.mul(out, p)
         return out
 
-    def _lower(self, p: dict, t: int) -> tuple[dict, int]:
+    def _radicand_power(self, t: int, which: int, e: int) -> Any:
+        """``power(N_t, e)`` (``which`` 0) or ``power(D_t, e)`` (1), spending what
+        :meth:`power` spends; the powers are computed once per atom and reused."""
+        base = self.radicand[t][which]
+        if e == 0 or base is self.one:
+            return self.one
+        pw = self.powers.setdefault((t, which), [base])
+        nb = len(base)
+        for j in range(1, e):
+            if j == len(pw):  # computed (and capped) the first time only
+                self._spend(len(pw[-1]) * nb)
+                pw.append(_capped(pw[-1] * base))
+            else:
+                self._spend(len(pw[j - 1]) * nb)
+        return pw[e - 1]
+
+    def _lower(self, p: Any, t: int) -> tuple[Any, int]:
         """``(P', q)`` with ``p = P' / D_t**q`` and ``t``'s exponents in ``P'`` below its index
-        (``p = sum c m' (N_t/D_t)**q_m``; ``N_t, D_t`` involve older atoms only)."""
+        (``p = sum_j P_j t**(j k)`` with ``t``'s degree in ``P_j`` below ``k``, then
+        ``P' = sum_j P_j N_t**j D_t**(q - j)``; ``N_t, D_t`` involve older atoms only)."""
         if not p:
             return p, 0
         k = self.index[t]
-        na, da = self.radicand[t]
-        split = []
-        for m, c in p.items():
-            e = m.count(t)
-            if e >= k:
-                rest = list(m)
-                for _ in range(e // k * k):
-                    rest.remove(t)
-                split.append((e // k, tuple(rest), c))
-            else:
-                split.append((0, m, c))
-        qmax = max(q for q, _, _ in split)
-        self._spend(len(split))
-        factors: dict[int, dict] = {}
-        out: dict = {}
-        for q, m, c in split:
-            factor = factors.get(q)
-            if factor is None:
-                factor = factors[q] = self.mul(self.power(na, q), self.power(da, qmax - q))
-            self._spend(len(factor))
-            for m2, c2 in factor.items():  # out += c m factor, in place
-                _add_term(out, _mono_mul(m, m2), c * c2)
+        qmax = p.degrees()[t] // k
+        self._spend(len(p))
+        tk = self.gens[t] ** k
+        parts = []
+        rest = p
+        for _ in range(qmax):
+            rest, low = divmod(rest, tk)  # by a monomial: the terms t**k does not divide
+            parts.append(low)
+        parts.append(rest)
+        out = self.ctx.constant(0)
+        for j, part in enumerate(parts):
+            if not part:
+                continue
+            factor = self.mul(self._radicand_power(t, 0, j),
+                              self._radicand_power(t, 1, qmax - j))
+            self._spend(len(part) * len(factor))
+            out += part * factor
         return _capped(out), qmax
 
-    def reduce(self, n: dict, d: dict) -> tuple[dict, dict]:
+    def _first_sign(self, d: Any) -> int:
+        """The sign of ``d``'s coefficient at its smallest monomial, a monomial read as the
+        sorted tuple of its atoms (with repetition) and tuples compared as Python compares
+        them: the constant term if any; else, with ``v`` the smallest atom of ``d``, the
+        smallest among the monomials that hold ``v`` (the others begin with a larger atom),
+        which is ``v`` times the smallest monomial of their quotient by ``v``."""
+        while True:
+            last = len(d) - 1  # the constant term, if any, is the last one (any order)
+            if not any(d.monomial(last)):
+                return 1 if d.coefficient(last) > 0 else -1
+            degs = d.degrees()
+            v = next(i for i, e in enumerate(degs) if e > 0)
+            d = divmod(d, self.gens[v])[0]
+
+    def reduce(self, n: Any, d: Any) -> tuple[Any, Any]:
         """The quotient ``n / d`` with every atom's exponent below its index, and integer
         coefficients without common content, ``d``'s first one positive.
 
         Atoms are lowered from the newest down: lowering ``t`` multiplies by polynomials in
         older atoms only, so ``t`` never comes back in excess and the loop ends."""
+        index = self.index
         while n:
             top = -1
-            for p in (n, d):
-                for m in p:
-                    for t in m:
-                        if t > top and m.count(t) >= self.index[t]:
-                            top = t
+            dn, dd = n.degrees(), d.degrees()
+            for t in range(len(index) - 1, -1, -1):
+                if dn[t] >= index[t] or dd[t] >= index[t]:
+                    top = t
+                    break
             if top < 0:
                 break
             n, qn = self._lower(n, top)
             d, qd = self._lower(d, top)
-            da = self.radicand[top][1]
             # (n / D**qn) / (d / D**qd) = n D**qd / (d D**qn): cancel the common power
             if qn > qd:
-                d = self.mul(d, self.power(da, qn - qd))
+                d = self.mul(d, self._radicand_power(top, 1, qn - qd))
             elif qd > qn:
-                n = self.mul(n, self.power(da, qd - qn))
+                n = self.mul(n, self._radicand_power(top, 1, qd - qn))
         if not n:
-            return {}, _ONE
+            return self.ctx.constant(0), self.one
         if not d:  # pragma: no cover - impossible: d's value is not 0 (defensive: give up)
             raise _FormalBudget
         if len(d) == 1:
-            (m,) = d
-            if m and all(self.rational[t] for t in m):
+            m = d.monomial(0)
+            if any(m) and all(self.rational[t] for t, e in enumerate(m) if e):
                 # rationalise a monomial denominator of roots of rationals: times
                 # prod t**(k - e) it becomes a rational (cheaper sums later)
-                extra = tuple(sorted(t for t in set(m)
-                                     for _ in range(-m.count(t) % self.index[t])))
-                return self.reduce(self.mul(n, {extra: 1}), self.mul(d, {extra: 1}))
+                extra = self.ctx.term(exp_vec=tuple(-e % index[t] if e else 0
+                                                    for t, e in enumerate(m)))
+                return self.reduce(self.mul(n, extra), self.mul(d, extra))
         # integer coefficients without common content, d's first one positive
-        g = 0
-        for p in (n, d):
-            for v in p.values():
-                g = math.gcd(g, v)
-                if g == 1:
-                    break
-        if d[min(d)] < 0:
+        g = n.content().gcd(d.content())
+        if self._first_sign(d) < 0:
             g = -g
         if g != 1:
-            n = {m: v // g for m, v in n.items()}
-            d = {m: v // g for m, v in d.items()}
+            n, d = n / g, d / g  # exact
         if n == d:
-            return _ONE, _ONE
-        if d == _ONE:
-            d = _ONE
+            return self.one, self.one
+        if d.is_one():
+            d = self.one
         return n, d
 
-    def free(self, key: Any) -> tuple[dict, dict]:
+    def free(self, key: Any) -> tuple[Any, Any]:
         """A free atom (a parameter): no relation, never lowered."""
         t = self.intern.get(key)
         if t is None:
             t = self.intern[key] = len(self.index)
             self.index.append(1 << 62)
-            self.radicand.append((_ONE, _ONE))
+            self.radicand.append((self.one, self.one))
             self.rational.append(False)
-        return {(t,): 1}, _ONE
+        return self.gens[t], self.one
 
-    def atom(self, k: int, n: dict, d: dict) -> tuple[dict, dict]:
+    def _new_atom(self, k: int, n: Any, d: Any, rational: bool) -> int:
+        t = len(self.index)
+        self.index.append(k)
+        self.radicand.append((n, d))
+        self.rational.append(rational)
+        return t
+
+    def atom(self, k: int, n: Any, d: Any) -> tuple[Any, Any]:
         """The quotient of the real ``k``-th root of ``n / d`` (a positive value)."""
-        if all(not m for m in n) and all(not m for m in d):
+        if n.is_constant() and d.is_constant():
             # a rational radicand a/b: root_k(a/b) = root_k(a b**(k-1)) / b, small squares out
-            a = Q(n[()], d[()])
+            a = Q(int(n.coefficient(0)), int(d.coefficient(0)))
             num, den = int(a.numerator), int(a.denominator)
             m, s = num * den ** (k - 1), 1
             if k == 2:
                 s, core, rest = _square_free_small(m)
                 m = core * rest
             if m == 1:
-                return self.reduce({(): s}, {(): den})
-            key: Any = (k, m)
-            n, d = {(): m}, _ONE
-        else:
-            # equal radicand quotients (same shape) have equal values, hence equal roots
-            key, s, den = (k, frozenset(n.items()), frozenset(d.items())), 1, 1
-        t = self.intern.get(key)
+                return self.reduce(self.const(s), self.const(den))
+            key = (k, m)
+            t = self.intern.get(key)
+            if t is None:
+                t = self.intern[key] = self._new_atom(k, self.const(m), self.one, True)
+            return self.reduce(self.gens[t] * s, self.const(den))
+        # equal radicand quotients (same shape) have equal values, hence equal roots
+        bucket = self.by_shape.setdefault((k, len(n), len(d), n.degrees(), d.degrees()), [])
+        t = next((t2 for n2, d2, t2 in bucket if n2 == n and d2 == d), None)
         if t is None:
-            t = self.intern[key] = len(self.index)
-            self.index.append(k)
-            self.radicand.append((n, d))
-            self.rational.append(type(key[1]) is int)
-        return self.reduce({(t,): s}, {(): den})
+            t = self._new_atom(k, n, d, False)
+            bucket.append((n, d, t))
+        return self.reduce(self.gens[t], self.const(1))
 
 
-def _formal_fraction(x: Real, params: bool = False) -> tuple[dict, dict] | None:
-    """``(N, D)`` with ``x = N / D`` over the radical atoms (section comment), or None beyond
-    :data:`FORMAL_MAX_WORK` / :data:`FORMAL_MAX_POLY_TERMS`, or when ``x`` depends on a
-    parameter and ``params`` is false (with ``params``, a parameter is a free atom: see
-    :func:`formal_zero`).  Time: O(``FORMAL_MAX_WORK``)."""
-    ring = _FormalRing()
-    forms: dict[int, tuple[dict, dict]] = {}
+def _capped(f: Any) -> Any:
+    if len(f) > FORMAL_MAX_POLY_TERMS:
+        raise _FormalBudget
+    return f
+
+
+def _formal_fraction(x: Real, params: bool = False, stats: dict | None = None
+                     ) -> tuple[Any, Any] | None:
+    """``(N, D)`` (``fmpz_mpoly``) with ``x = N / D`` over the radical atoms (section comment),
+    or None beyond :data:`FORMAL_MAX_WORK` / :data:`FORMAL_MAX_POLY_TERMS`, or when ``x``
+    depends on a parameter and ``params`` is false (with ``params``, a parameter is a free
+    atom: see :func:`formal_zero`).  ``stats``, when given, receives the work spent
+    (``"work"``) and the atoms' count (``"atoms"``).  Time: O(``FORMAL_MAX_WORK``) polynomial
+    term operations."""
+    order = postorder(x)
+    ring = _FormalRing(sum(1 for n in order if n._op == ROOT or n._op == PARAM))
+    forms: dict[int, tuple[Any, Any]] = {}
     try:
-        for n in postorder(x):
+        for n in order:
             op = n._op
             if op == LEAF:
                 num, den = int(n._q.numerator), int(n._q.denominator)
-                f = ({(): num} if num else {}), ({(): den} if den != 1 else _ONE)
+                f = ring.const(num), (ring.const(den) if den != 1 else ring.one)
             elif op == PARAM:
                 if not params:
                     return None  # parameter-dependent signs are decided by pieces
@@ -389,7 +417,7 @@ def _formal_fraction(x: Real, params: bool = False) -> tuple[dict, dict] | None:
                 f = ring.atom(n._k, *forms[id(n._args[0])])
             elif op == NEG:
                 na, da = forms[id(n._args[0])]
-                f = {m: -c for m, c in na.items()}, da
+                f = -na, da
             else:
                 (na, da), (nb, db) = forms[id(n._args[0])], forms[id(n._args[1])]
                 if op in (ADD, SUB):
@@ -408,6 +436,9 @@ def _formal_fraction(x: Real, params: bool = False) -> tuple[dict, dict] | None:
             forms[id(n)] = f
     except _FormalBudget:
         return None
+    finally:
+        if stats is not None:
+            stats["work"], stats["atoms"] = ring.work, len(ring.index)
     return forms[id(x)]
 
 
