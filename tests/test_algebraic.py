@@ -36,6 +36,7 @@ from exactstreet.numbers.algebraic import (
     sign,
     sqrt,
     to_decimal,
+    tower,
 )
 from exactstreet.numbers.algebraic import decision as decision_module
 from exactstreet.numbers.rational import Q, rational_to_decimal
@@ -422,6 +423,8 @@ def test_undecided_is_reported_not_guessed(monkeypatch):
     monkeypatch.setattr(decision_module, "MAX_PRECISION", 4096)  # the balls' budget
     monkeypatch.setattr(routes, "MAX_PRECISION", 4096)  # the sympy route's cross-check
     monkeypatch.setattr(routes, "SYMPY_MAX_DEGREE", 1)
+    monkeypatch.setattr(tower, "TOWER_MAX_WORK", 0)  # the formal route's tower ...
+    algebraic.clear_zero_cache()  # ... and no proof kept from before
     with pytest.raises(UndecidedError, match=r"nodes, \d+ distinct radicals"):
         sign(zero)
     monkeypatch.undo()
@@ -560,7 +563,14 @@ def test_formal_route_gives_up_beyond_its_budget(monkeypatch):
     algebraic.clear_zero_cache()
     l1, l2 = _two_crossings(p, v)
     assert routes._formal_fraction(l1 - l2) is None
-    # ... and the decision falls through to the bound (10,095 bits, within the budget)
+    # the formal route's tower is within its own budget and proves the zero ...
+    assert decide_sign(l1 - l2) == (0, "formal", 64)
+    # ... and beyond both budgets the decision falls through to the bound (10,095 bits,
+    # within the budget)
+    monkeypatch.setattr(tower, "TOWER_MAX_WORK", 50)
+    algebraic.clear_zero_cache()
+    l1, l2 = _two_crossings(p, v)
+    assert not routes.formal_zero(l1 - l2)
     assert decide_sign(l1 - l2) == (0, "bound", 16384)
     algebraic.clear_zero_cache()
 

@@ -13,18 +13,27 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 from reference.formal_ring_reference import formal_fraction_reference
-from test_algebraic import _chained_position, _orientation_det, _two_crossings, exprs
+from test_algebraic import (
+    _chained_position,
+    _orientation_det,
+    _two_crossings,
+    exprs,
+    sympy_sign,
+)
 
 from exactstreet.numbers import algebraic
 from exactstreet.numbers.algebraic import (
     crossing_parameter,
+    distance,
     param,
     point_toward,
     root,
     routes,
     sqrt,
+    tower,
 )
 from exactstreet.numbers.algebraic.real import is_real
+from exactstreet.numbers.algebraic.tower import tower_zero
 from exactstreet.numbers.rational import Q
 
 #: The production expansion (captured here: the walk test below wraps routes' name).
@@ -54,6 +63,7 @@ def _same(x, params=False):
 
 
 def _identities(a, b):
+    """Two identities of the ring, and ``x - y`` written the long way (zero or not)."""
     (x, _), (y, _) = a, b
     yield x * y - y * x + x - y
     yield (x + y) * (x - y) - (x * x - y * y) + sqrt(x * x + 1) ** 2 - x * x - 1
@@ -79,6 +89,16 @@ def _orientation_zero(steps):
     return _orientation_det(p, v, point_toward(p, v, Q(7, 3)))
 
 
+def _step_length_zero():
+    # |p - q| - 2 for q two units from p toward v (tests/test_algebraic.py
+    # ::test_undecided_is_reported_not_guessed): the radicand of the distance reduces to the
+    # constant 4 in the tower; in the quotient ring it stays an atom
+    p = (Q(0), Q(0))
+    for v in [(5, 1), (3, 7)]:
+        p = point_toward(p, v, Q(1))
+    return distance(p, point_toward(p, (7, 3), Q(2))) - 2
+
+
 def _degenerate_cases():
     r = sqrt(5 + sqrt(3))
     s2, s3 = sqrt(2), sqrt(3)
@@ -96,6 +116,7 @@ def _degenerate_cases():
         "one radicand two ways": sqrt(2 + s3) - sqrt(s3 + 2),
         "equal denominators": s2 / (1 + s3) + s3 / (1 + s3) - (s2 + s3) / (1 + s3),
         "not formally zero: near miss": _orientation_zero(2) + Q(1, 2**200),
+        "tower only: the length of a step": _step_length_zero(),
     }
     for steps in (1, 2, 3, 4):
         cases[f"orientation of a constructed point, {steps} steps"] = _orientation_zero(steps)
@@ -116,7 +137,7 @@ def test_alternatives_formal_ring_degenerate(name):
     algebraic.clear_zero_cache()
     ref, stats = _same(DEGENERATE[name])
     assert ref is not None
-    if name.startswith("not formally zero"):
+    if name.startswith(("not formally zero", "tower only")):
         assert ref[0]  # proves nothing
     else:
         assert not ref[0], name  # each is an identity of the reduction
@@ -204,9 +225,95 @@ def test_alternatives_formal_ring_on_a_walk(monkeypatch):
         return _PRODUCTION(x, params, stats)
 
     algebraic.clear_zero_cache()
+    monkeypatch.setattr(routes, "FORMAL_TOWER", False)  # the quotient ring decides them
     monkeypatch.setattr(routes, "_formal_fraction", both)
     street = instance_from_json(json.loads(DRAW.read_text())).street()
     with pytest.raises(_Enough):
         walk_for(street, WalkParams(strategy="randomized", eps=Q(0), first="left"))
     assert seen == [True] * 4  # each proved zero by both
+    algebraic.clear_zero_cache()
+
+
+# -- the tower (exactstreet/numbers/algebraic/tower.py): sound, and the ring's zeros ----------
+
+
+@settings(max_examples=n_examples(60), deadline=None)
+@given(exprs, exprs, st.sampled_from([0, 1, -1]))
+def test_tower_proves_identities_and_nothing_else(a, b, shift):
+    # identities of the ring are zero in the tower (unless a divisor is a zero divisor there:
+    # then the tower gives up and the ring, compared above, still proves them); 2^-100 off
+    # they are not
+    for e in list(_identities(a, b))[1:]:
+        e = e + shift * Q(1, 2**100)
+        if not is_real(e):
+            continue
+        if shift:
+            assert not tower_zero(e)
+        else:
+            f = _PRODUCTION(e)
+            assert tower_zero(e) or (f is not None and not f[0])
+
+
+@settings(max_examples=n_examples(60), deadline=None)
+@given(exprs, exprs)
+def test_tower_zero_is_sound_on_random_differences(a, b):
+    (x, sx), (y, sy) = a, b
+    for e, se in ((x - y, sx - sy), (x * y - x * x, sx * sy - sx * sx),
+                  (x / (y * y + 1) - y, sx / (sy * sy + 1) - sy)):
+        if is_real(e) and tower_zero(e):
+            assert sympy_sign(se) == 0
+
+
+@pytest.mark.parametrize("name", sorted(DEGENERATE))
+def test_tower_on_the_degenerate_cases(name):
+    # every zero the ring proves here, the tower proves; and one more: a step's length, whose
+    # radicand is the constant 4 once reduced (the ring keeps it an atom).  Neither denests:
+    # sqrt((s2 - 3)**2) = sqrt(11 - 6 s2) stays an atom in both
+    x = DEGENERATE[name]
+    f = _PRODUCTION(x)
+    ring = f is not None and not f[0]
+    if name.startswith("tower only"):
+        assert not ring and tower_zero(x)
+    elif name.startswith("not formally zero"):
+        assert not ring and not tower_zero(x)
+    else:
+        assert ring and tower_zero(x)
+
+
+def test_tower_budget_gives_up(monkeypatch):
+    x = DEGENERATE["orientation of a constructed point, 4 steps"]
+    assert tower_zero(x)
+    monkeypatch.setattr(tower, "TOWER_MAX_WORK", 10)
+    assert not tower_zero(x)
+    monkeypatch.setattr(tower, "TOWER_MAX_WORK", 1 << 18)
+    monkeypatch.setattr(tower, "TOWER_MAX_TERMS", 1)
+    assert not tower_zero(x)
+
+
+def test_tower_proofs_on_a_walk_are_the_rings(monkeypatch):
+    # the draw's first tower proofs, each checked by the quotient ring: none is a zero the
+    # ring alone would not have proved (routes.FORMAL_CHECK_RING), so the draw's decisions
+    # are the ring's
+    from exactstreet.claims import WalkParams, walk_for
+    from exactstreet.testing import instance_from_json
+
+    proofs = []
+    tower_zero_ = routes.tower_zero
+
+    def counted(x):
+        got = tower_zero_(x)
+        proofs.append(got)
+        if len(proofs) == 6:
+            raise _Enough
+        return got
+
+    algebraic.clear_zero_cache()
+    monkeypatch.setattr(routes, "FORMAL_CHECK_RING", True)
+    monkeypatch.setattr(routes, "FORMAL_TOWER_ONLY", [])
+    monkeypatch.setattr(routes, "tower_zero", counted)
+    street = instance_from_json(json.loads(DRAW.read_text())).street()
+    with pytest.raises(_Enough):
+        walk_for(street, WalkParams(strategy="randomized", eps=Q(0), first="left"))
+    assert proofs == [True] * 6
+    assert routes.FORMAL_TOWER_ONLY == []
     algebraic.clear_zero_cache()

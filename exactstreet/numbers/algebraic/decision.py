@@ -23,7 +23,7 @@ from .real import (
     collapse_to_zero,
     eval_ball,
 )
-from .routes import FORMAL_MIN_BITS, formal_zero, linear_zero, sympy_sign
+from .routes import FORMAL_MIN_BITS, formal_tower_zero, formal_zero, linear_zero, sympy_sign
 
 
 @dataclass
@@ -94,6 +94,7 @@ def _decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
     linear_tried = "linear" not in routes
     formal_tried = "formal" not in routes
     norm_tried = "norm" not in routes
+    tower_tried = formal_tried
     prec = START_PRECISION
     if routes != ("sympy",):
         while prec <= MAX_PRECISION:
@@ -116,6 +117,16 @@ def _decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
                 bits = bound_info(x).bits
                 if bits >= MAX_PRECISION:
                     bits = -1
+            # the formal route's first, cheap step (the tower: values reduced in the ring of
+            # the radicals, rational coefficients) before the norm: it proves the zeros of deep
+            # towers in milliseconds; its quotient ring, the expensive step, comes after
+            formal_wanted = not formal_tried and not nonzero and bits is not None and (
+                bits < 0 or bits > FORMAL_MIN_BITS or "bound" not in routes)
+            if formal_wanted and not tower_tried:
+                tower_tried = True
+                if formal_tower_zero(x):
+                    collapse_to_zero(x)
+                    return SignDecision(0, "formal", prec)
             # where the bound is expensive: the roots of a polynomial multiple, isolated
             if not norm_tried and not nonzero and (bits is not None and (
                     bits < 0 or bits > FORMAL_MIN_BITS) or "bound" not in routes):

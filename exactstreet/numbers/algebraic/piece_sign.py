@@ -38,7 +38,7 @@ from .real import (
     sign,
     structure_key,
 )
-from .routes import FORMAL_CACHE, formal_zero
+from .routes import FORMAL_CACHE, TOWER_CACHE, formal_zero
 from .sides import exact_sign_at, monotone_sign, side_sign_cleared, side_sign_rational, slope_over
 
 __all__ = [
@@ -206,6 +206,7 @@ def clear_zero_cache() -> None:
     ZERO_CACHE.clear()
     STRUCTURE.clear()
     FORMAL_CACHE.clear()
+    TOWER_CACHE.clear()
     # keyed by structure keys, which are re-used once STRUCTURE is cleared: a stale entry
     # would give one pivot another's root
     ROOTS.clear()

@@ -32,6 +32,7 @@ from .real import (
     postorder,
     structure_key,
 )
+from .tower import tower_zero
 
 __all__ = [
     "FORMAL_MAX_POLY_TERMS",
@@ -442,6 +443,19 @@ def _formal_fraction(x: Real, params: bool = False, stats: dict | None = None
     return forms[id(x)]
 
 
+#: Whether the formal route begins with the tower (:func:`formal_tower_zero`).  Off, every sign
+#: decision is the one of the quotient ring alone (the formal route as it was, decision for
+#: decision); on, a zero can also be proved where the quotient ring was over its budget or its
+#: atoms' relations were not enough (``sqrt((a - b)**2)`` with ``a - b`` of known sign), which
+#: before was left to the bound route or undecided (docs/scale.md, section 8).
+FORMAL_TOWER = True
+
+#: When true, :func:`formal_tower_zero` also expands the quotient ring where the tower proved a
+#: zero and appends to :data:`FORMAL_TOWER_ONLY` (the summary of) every zero the ring alone
+#: would not have proved: the only decisions the tower can change (tests and benchmarks).
+FORMAL_CHECK_RING = False
+FORMAL_TOWER_ONLY: list[str] = []
+
 #: Outcomes of :func:`formal_zero` by structure key (:func:`structure_key`): a walk asks the
 #: same zero test, rebuilt, at every step.  Equal structure means equal value, so a proof is
 #: reused; a failure only skips a route.  Cleared by :func:`clear_zero_cache`.
@@ -449,8 +463,9 @@ FORMAL_CACHE: dict[int, bool] = {}
 
 
 def formal_zero(x: Real, params: bool = False) -> bool:
-    """Whether the numerator of :func:`_formal_fraction` is the zero polynomial: a proof that
-    ``x == 0``; ``False`` proves nothing.
+    """Whether :func:`formal_tower_zero` proves ``x == 0``, or else the numerator of
+    :func:`_formal_fraction` is the zero polynomial: a proof that ``x == 0``; ``False`` proves
+    nothing.
 
     ``params``: parameters are free atoms (no relation).  Every step of the expansion is then
     an identity of functions on the whole box — each radicand was decided positive and each
@@ -463,11 +478,38 @@ def formal_zero(x: Real, params: bool = False) -> bool:
     key = structure_key(x) * 2 + params
     known = FORMAL_CACHE.get(key)
     if known is None:
-        f = _formal_fraction(x, params)
-        known = f is not None and not f[0]
+        known = formal_tower_zero(x)
+        if not known:
+            f = _formal_fraction(x, params)
+            known = f is not None and not f[0]
         if len(FORMAL_CACHE) >= 1 << 12:
             FORMAL_CACHE.clear()
         FORMAL_CACHE[key] = known
+    return known
+
+
+#: Outcomes of :func:`formal_tower_zero` by structure key; cleared with :data:`FORMAL_CACHE`.
+TOWER_CACHE: dict[int, bool] = {}
+
+
+def formal_tower_zero(x: Real) -> bool:
+    """:func:`~.tower.tower_zero` (``x`` reduced in the ring of its radicals is 0: a proof
+    that ``x == 0``), cached by structure key.  The sign decision asks it before the norm
+    route (it is cheap: its values stay as small as the radicals' own), and the quotient ring
+    of :func:`formal_zero` after the norm route, where the formal route always was."""
+    if not FORMAL_TOWER:
+        return False
+    key = structure_key(x)
+    known = TOWER_CACHE.get(key)
+    if known is None:
+        known = tower_zero(x)
+        if known and FORMAL_CHECK_RING:
+            f = _formal_fraction(x)
+            if f is None or f[0]:
+                FORMAL_TOWER_ONLY.append(x.summary())
+        if len(TOWER_CACHE) >= 1 << 12:
+            TOWER_CACHE.clear()
+        TOWER_CACHE[key] = known
     return known
 
 
