@@ -50,6 +50,7 @@ from exactstreet.numbers.algebraic import (  # noqa: E402
     routes,
 )
 from exactstreet.numbers.algebraic.decision import DECISION_COST  # noqa: E402
+from exactstreet.numbers.algebraic.real import Real, postorder  # noqa: E402
 from exactstreet.numbers.algebraic.tower import tower_zero  # noqa: E402
 from exactstreet.numbers.rational import Q  # noqa: E402
 from exactstreet.testing import instance_from_json  # noqa: E402
@@ -90,21 +91,34 @@ def _draw():
     return walk_for(_street(), WalkParams(strategy="randomized", eps=Q(0), first="left"))
 
 
+def _clone(x):
+    """A copy of ``x``'s DAG as it is now (the decision collapses a zero in place)."""
+    new = {}
+    for n in postorder(x):
+        c = object.__new__(Real)
+        c._op, c._k, c._q, c._args = n._op, n._k, n._q, tuple(new[id(a)] for a in n._args)
+        c._sign, c._ball, c._prec, c._bits, c._dep = n._sign, n._ball, n._prec, None, n._dep
+        new[id(n)] = c
+    return new[id(x)]
+
+
 def walk_inputs(limit):
-    """The distinct expansions the draw asks for, in order (the first ``limit``)."""
+    """The distinct expansions the draw asks for, in order (the first ``limit``), copied."""
     got = []
 
     def record(x, params=False, stats=None):
         if len(got) < limit:
-            got.append(x)
+            got.append(_clone(x))
         return FLINT(x, params, stats)
 
     algebraic.clear_zero_cache()
     routes._formal_fraction = record
+    routes.FORMAL_TOWER = False  # the ring sees every expansion the formal route asks for
     try:
         _draw()
     finally:
         routes._formal_fraction = FLINT
+        routes.FORMAL_TOWER = True
         algebraic.clear_zero_cache()
     return got
 

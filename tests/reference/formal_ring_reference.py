@@ -24,7 +24,7 @@ from exactstreet.numbers.algebraic.real import (
     Real,
     postorder,
 )
-from exactstreet.numbers.algebraic.routes import _square_free_small
+from exactstreet.numbers.algebraic.tower import square_free_small
 from exactstreet.numbers.rational import Q
 
 _Mono = tuple  # sorted atom indices, with repetition (the exponents)
@@ -200,7 +200,7 @@ class _FormalRing:
             num, den = int(a.numerator), int(a.denominator)
             m, s = num * den ** (k - 1), 1
             if k == 2:
-                s, core, rest = _square_free_small(m)
+                s, core, rest = square_free_small(m)
                 m = core * rest
             if m == 1:
                 return self.reduce({(): s}, {(): den})

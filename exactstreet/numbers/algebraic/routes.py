@@ -32,7 +32,7 @@ from .real import (
     postorder,
     structure_key,
 )
-from .tower import tower_zero
+from .tower import square_free_small, tower_zero
 
 __all__ = [
     "FORMAL_MAX_POLY_TERMS",
@@ -50,7 +50,6 @@ SYMPY_MAX_DEGREE = 16
 SYMPY_MAX_NODES = 40
 # -- the linear route: Q-linear combinations of square roots of rationals ----------------------
 
-_SMALL_PRIMES = [p for p in range(2, 1000) if all(p % d for d in range(2, int(p**0.5) + 1))]
 #: Largest number of terms, and of pairwise square tests, the linear route accepts.
 LINEAR_MAX_TERMS = 1 << 14
 LINEAR_MAX_TESTS = 1 << 20
@@ -104,23 +103,6 @@ def _linear_form(x: Real) -> dict[int, Any] | None:
     return forms[id(x)]
 
 
-def _square_free_small(m: int) -> tuple[int, int, int]:
-    """``m = s**2 * core * rest`` with ``core`` a square-free product of primes below 1000 and
-    ``rest`` free of such primes; returns ``(s, core, rest)``."""
-    s, core = 1, 1
-    for p in _SMALL_PRIMES:
-        if m < p:
-            break
-        e = 0
-        while m % p == 0:
-            m //= p
-            e += 1
-        s *= p ** (e // 2)
-        if e % 2:
-            core *= p
-    return s, core, m
-
-
 def linear_zero(x: Real) -> bool | None:
     """Whether ``x`` is zero, when it is a linear combination of square roots of rationals.
 
@@ -134,7 +116,7 @@ def linear_zero(x: Real) -> bool | None:
         return None
     groups: dict[tuple[int, int], list[tuple[int, Any]]] = {}  # (core, rest) -> [(s, c)]
     for m, c in form.items():
-        s, core, rest = _square_free_small(m)
+        s, core, rest = square_free_small(m)
         groups.setdefault((core, rest), []).append((s, c))
     # sqrt(m) = s*sqrt(core)*sqrt(rest); classes may still merge through rest (large primes)
     by_core: dict[int, list[tuple[int, Any]]] = {}
@@ -369,7 +351,7 @@ class _FormalRing:
             num, den = int(a.numerator), int(a.denominator)
             m, s = num * den ** (k - 1), 1
             if k == 2:
-                s, core, rest = _square_free_small(m)
+                s, core, rest = square_free_small(m)
                 m = core * rest
             if m == 1:
                 return self.reduce(self.const(s), self.const(den))

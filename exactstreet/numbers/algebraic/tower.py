@@ -13,7 +13,7 @@ import flint
 from ..rational import Q
 from .real import ADD, DIV, LEAF, MUL, NEG, PARAM, ROOT, SUB, Real, postorder
 
-__all__ = ["TOWER_MAX_TERMS", "TOWER_MAX_WORK", "tower_zero"]
+__all__ = ["TOWER_MAX_TERMS", "TOWER_MAX_WORK", "square_free_small", "tower_zero"]
 
 # Every node ``E`` is written as one element ``e`` of ``A = Q[t_0, ..., t_{n-1}] / I``: the
 # atoms ``t_i`` are the distinct radicals (interned by their radicand's element, so equal
@@ -41,6 +41,26 @@ __all__ = ["TOWER_MAX_TERMS", "TOWER_MAX_WORK", "tower_zero"]
 #: elements; beyond either the tower gives up (the formal route's quotient ring still runs).
 TOWER_MAX_WORK = 1 << 18
 TOWER_MAX_TERMS = 1 << 12
+
+
+_SMALL_PRIMES = [p for p in range(2, 1000) if all(p % d for d in range(2, int(p**0.5) + 1))]
+
+
+def square_free_small(m: int) -> tuple[int, int, int]:
+    """``m = s**2 * core * rest`` with ``core`` a square-free product of primes below 1000 and
+    ``rest`` free of such primes; returns ``(s, core, rest)``."""
+    s, core = 1, 1
+    for p in _SMALL_PRIMES:
+        if m < p:
+            break
+        e = 0
+        while m % p == 0:
+            m //= p
+            e += 1
+        s *= p ** (e // 2)
+        if e % 2:
+            core *= p
+    return s, core, m
 
 
 class _GiveUp(Exception):  # noqa: N818 - internal control flow, never escapes
@@ -112,13 +132,11 @@ class _Tower:
             raise _GiveUp  # pragma: no cover - a radicand was decided non-zero
         if rho.is_constant():
             # root_k(a/b) = root_k(a b**(k-1)) / b, small squares out (as the quotient ring)
-            from .routes import _square_free_small
-
             a = rho.coefficient(0)
             num, den = int(a.p), int(a.q)
             m, s = num * den ** (k - 1), 1
             if k == 2:
-                s, core, rest = _square_free_small(m)
+                s, core, rest = square_free_small(m)
                 m = core * rest
             if m == 1:
                 return self.const(Q(s, den))
