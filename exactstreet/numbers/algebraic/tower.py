@@ -104,6 +104,8 @@ class _Tower:
 
     def mul(self, p: Any, q: Any) -> Any:
         self._spend(len(p) * len(q))
+        if p.is_constant() or q.is_constant():
+            return p * q  # exponents unchanged: reduced already
         return self.reduce(p * q)
 
     def inverse(self, b: Any) -> Any:
