@@ -282,12 +282,35 @@ def test_tower_on_the_degenerate_cases(name):
 
 def test_tower_budget_gives_up(monkeypatch):
     x = DEGENERATE["orientation of a constructed point, 4 steps"]
+    tower.clear_tower()
     assert tower_zero(x)
+    assert tower_zero(x)  # again, from the shared elements
     monkeypatch.setattr(tower, "TOWER_MAX_WORK", 10)
+    assert tower_zero(x)  # known: nothing new to spend on
+    tower.clear_tower()
     assert not tower_zero(x)
+    assert not tower_zero(x)  # the node that gave up is remembered
     monkeypatch.setattr(tower, "TOWER_MAX_WORK", 1 << 18)
+    tower.clear_tower()
     monkeypatch.setattr(tower, "TOWER_MAX_TERMS", 1)
     assert not tower_zero(x)
+    tower.clear_tower()
+
+
+def test_tower_shared_across_expansions_and_replaced_when_full(monkeypatch):
+    # one tower for many expansions: the same answers as a fresh tower for each, also when
+    # the shared one runs out of variables and starts again
+    xs = [DEGENERATE[n] for n in sorted(DEGENERATE)]
+    fresh = []
+    for x in xs:
+        tower.clear_tower()
+        fresh.append(tower_zero(x))
+    for nvars in (64, 3):
+        monkeypatch.setattr(tower, "TOWER_VARS", nvars)
+        tower.clear_tower()
+        assert [tower_zero(x) for x in xs] == fresh
+        assert [tower_zero(x) for x in reversed(xs)] == fresh[::-1]
+    tower.clear_tower()
 
 
 def test_tower_proofs_on_a_walk_are_the_rings(monkeypatch):

@@ -40,6 +40,7 @@ from .real import (
 )
 from .routes import FORMAL_CACHE, TOWER_CACHE, formal_zero
 from .sides import exact_sign_at, monotone_sign, side_sign_cleared, side_sign_rational, slope_over
+from .tower import clear_tower
 
 __all__ = [
     "clear_zero_cache",
@@ -207,6 +208,7 @@ def clear_zero_cache() -> None:
     STRUCTURE.clear()
     FORMAL_CACHE.clear()
     TOWER_CACHE.clear()
+    clear_tower()
     # keyed by structure keys, which are re-used once STRUCTURE is cleared: a stale entry
     # would give one pivot another's root
     ROOTS.clear()

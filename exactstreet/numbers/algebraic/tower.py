@@ -11,9 +11,10 @@ from typing import Any
 import flint
 
 from ..rational import Q
-from .real import ADD, DIV, LEAF, MUL, NEG, PARAM, ROOT, SUB, Real, postorder
+from .real import ADD, DIV, LEAF, MUL, NEG, PARAM, ROOT, STRUCTURE, SUB, Real, postorder
 
-__all__ = ["TOWER_MAX_TERMS", "TOWER_MAX_WORK", "square_free_small", "tower_zero"]
+__all__ = ["TOWER_MAX_ELEMENTS", "TOWER_MAX_TERMS", "TOWER_MAX_WORK", "TOWER_VARS",
+           "clear_tower", "square_free_small", "tower_zero"]
 
 # Every node ``E`` is written as one element ``e`` of ``A = Q[t_0, ..., t_{n-1}] / I``: the
 # atoms ``t_i`` are the distinct radicals (interned by their radicand's element, so equal
@@ -69,7 +70,8 @@ class _GiveUp(Exception):  # noqa: N818 - internal control flow, never escapes
 
 class _Tower:
     def __init__(self, nvars: int) -> None:
-        self.ctx = flint.fmpq_mpoly_ctx.get(("t", max(nvars, 1)), "lex")
+        self.nvars = max(nvars, 1)
+        self.ctx = flint.fmpq_mpoly_ctx.get(("t", self.nvars), "lex")
         self.gens = self.ctx.gens()
         self.index: list[int] = []
         self.radicand: list[Any] = []
@@ -154,39 +156,100 @@ class _Tower:
         return self.gens[t]
 
 
+#: The tower shared by the expansions since :func:`clear_tower` (one ring, atoms only ever
+#: added, so an element computed once stays a reduced element of it), and every node's element
+#: in it by structure key (equal structure, equal value; a walk asks zero tests of the same
+#: positions over and over: 17,777 nodes, 482 distinct structures on the slow draw of
+#: docs/scale.md section 8).  ``None``: the node gave up (a parameter, a zero divisor, an index
+#: above 2 to invert, the budget), and every node above it gives up without trying.
+_SHARED: list[Any] = [None]
+_ELEMENTS: dict[int, Any] = {}
+#: Variables of the shared tower's context; a tower that would need more is replaced by one
+#: with room for the expansion at hand (and the elements are forgotten).
+TOWER_VARS = 64
+#: The shared elements kept at most; beyond, the tower starts again (memory only).
+TOWER_MAX_ELEMENTS = 1 << 15
+
+
+def clear_tower() -> None:
+    """Forget the shared tower and its elements (with the structure keys: they are re-used
+    once ``real.STRUCTURE`` is cleared, so a stale element would give one node another's)."""
+    _SHARED[0] = None
+    _ELEMENTS.clear()
+
+
+def _node_keys(order: list[Real]) -> list[int]:
+    """The structure key of every node of ``order`` (``real.structure_key``'s, node by node)."""
+    keys: dict[int, int] = {}
+    out = []
+    for n in order:
+        op = n._op
+        if op == LEAF:
+            t: Any = (op, n._q)
+        elif op == PARAM:
+            t = (op, n._q.name)
+        elif op in (ROOT, NEG):
+            t = (op, n._k, keys[id(n._args[0])])
+        else:
+            t = (op, keys[id(n._args[0])], keys[id(n._args[1])])
+        k = keys[id(n)] = STRUCTURE.setdefault(t, len(STRUCTURE))
+        out.append(k)
+    return out
+
+
 def tower_zero(x: Real) -> bool:
     """Whether ``x``'s reduced element in the ring of its radicals is 0 (section comment): a
     proof that ``x == 0``.  ``False`` proves nothing (a non-zero element, a parameter, a zero
     divisor, a root of index above 2 to invert, or beyond :data:`TOWER_MAX_WORK` /
-    :data:`TOWER_MAX_TERMS`)."""
+    :data:`TOWER_MAX_TERMS` for the nodes new to the shared tower)."""
     order = postorder(x)
-    tower = _Tower(sum(1 for n in order if n._op == ROOT))
+    keys = _node_keys(order)
+    elements = _ELEMENTS
+    new_roots = sum(1 for n, k in zip(order, keys, strict=True)
+                    if n._op == ROOT and k not in elements)
+    tower = _SHARED[0]
+    if tower is None or len(tower.index) + new_roots > tower.nvars or \
+            len(elements) + len(order) > TOWER_MAX_ELEMENTS:
+        clear_tower()
+        tower = _SHARED[0] = _Tower(max(TOWER_VARS, new_roots if tower is None else
+                                        sum(1 for n in order if n._op == ROOT)))
+    tower.work = 0  # the budget is per expansion: only the nodes new to the tower spend
     forms: dict[int, Any] = {}
-    try:
-        for n in order:
-            op = n._op
-            if op == LEAF:
-                f = tower.const(n._q)
-            elif op == PARAM:
-                return False
-            elif op == ROOT:
-                f = tower.root(n._k, forms[id(n._args[0])])
-            elif op == NEG:
-                f = -forms[id(n._args[0])]
-            else:
-                a, b = forms[id(n._args[0])], forms[id(n._args[1])]
-                if op == ADD:
-                    f = a + b
-                elif op == SUB:
-                    f = a - b
-                elif op == MUL:
-                    f = tower.mul(a, b)
-                elif op == DIV:
-                    f = tower.mul(a, tower.inverse(b))
-                else:  # pragma: no cover - every operation is listed above
-                    return False
-                tower._spend(len(a) + len(b))
-            forms[id(n)] = f
-    except _GiveUp:
-        return False
+    for n, key in zip(order, keys, strict=True):
+        if key in elements:
+            f = elements[key]
+        else:
+            f = None
+            try:
+                f = _element(tower, n, forms)
+            except _GiveUp:
+                f = None
+            elements[key] = f
+        if f is None:
+            return False
+        forms[id(n)] = f
     return forms[id(x)].is_zero()
+
+
+def _element(tower: _Tower, n: Real, forms: dict[int, Any]) -> Any:
+    """The reduced element of node ``n``, its operands' in ``forms`` (None: give up)."""
+    op = n._op
+    if op == LEAF:
+        return tower.const(n._q)
+    if op == PARAM:
+        return None
+    if op == ROOT:
+        return tower.root(n._k, forms[id(n._args[0])])
+    if op == NEG:
+        return -forms[id(n._args[0])]
+    a, b = forms[id(n._args[0])], forms[id(n._args[1])]
+    tower._spend(len(a) + len(b))
+    if op == ADD:
+        return a + b
+    if op == SUB:
+        return a - b
+    if op == MUL:
+        return tower.mul(a, b)
+    if op == DIV:
+        return tower.mul(a, tower.inverse(b))
+    return None  # pragma: no cover - every operation is listed above
