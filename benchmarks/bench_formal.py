@@ -4,8 +4,9 @@ interleaved: the quotient of polynomials in the radicals (``routes._formal_fract
 the pure-Python dict ring it had (``tests/reference/formal_ring_reference.py``) and with
 python-flint's ``fmpz_mpoly`` ring that replaced it (the same polynomials), and the tower
 (``tower.tower_zero``: values reduced in the ring of the radicals with rational coefficients,
-the formal route's first step); with ``--draw``, the whole randomized draw those inputs come
-from, with each, and the share of the draw spent in exact zero tests.
+the formal route's first step; timed per expansion from an empty tower, and shared by all of
+them in the draw's order, as a walk uses it); with ``--draw``, the whole randomized draw those
+inputs come from, with each, and the share of the draw spent in exact zero tests.
 
 Inputs: (1) constructed zeros: the orientation of a point built on the line ``p -> v`` from a
 position after 1-4 metric steps, and a crossing parameter built from two pairs of one line's
@@ -51,7 +52,7 @@ from exactstreet.numbers.algebraic import (  # noqa: E402
 )
 from exactstreet.numbers.algebraic.decision import DECISION_COST  # noqa: E402
 from exactstreet.numbers.algebraic.real import Real, postorder  # noqa: E402
-from exactstreet.numbers.algebraic.tower import tower_zero  # noqa: E402
+from exactstreet.numbers.algebraic.tower import clear_tower, tower_zero  # noqa: E402
 from exactstreet.numbers.rational import Q  # noqa: E402
 from exactstreet.testing import instance_from_json  # noqa: E402
 
@@ -142,6 +143,8 @@ def time_all(x, repeat):
         t1 = time.perf_counter()
         new = FLINT(x)
         t2 = time.perf_counter()
+        clear_tower()  # a cold tower: the expansion alone, as the rings do it
+        t2 = time.perf_counter()
         tow = tower_zero(x)
         t3 = time.perf_counter()
         tr.append(t1 - t0)
@@ -215,6 +218,15 @@ def main() -> None:
               f"{min(ratios):.1f}, largest {max(ratios):.1f}")
     print(f"  slowest expansion: dict ring {max(r[0] for r in rows):.3f} s, flint "
           f"{max(r[1] for r in rows):.3f} s, tower {max(r[2] for r in rows):.4f} s")
+    shared = []
+    for _ in range(args.repeat):
+        clear_tower()
+        t0 = time.perf_counter()
+        assert all(tower_zero(x) for x in xs) == all(r[4] for r in rows)
+        shared.append(time.perf_counter() - t0)
+    print(f"  the tower shared by the {len(xs)} expansions in the draw's order (from empty): "
+          f"{statistics.median(shared):.4f} s, x{sums[0] / statistics.median(shared):.0f} "
+          "against the dict ring")
 
     if args.draw:
         ways = ("dict", "flint", "tower")

@@ -340,3 +340,12 @@ def test_tower_proofs_on_a_walk_are_the_rings(monkeypatch):
     assert proofs == [True] * 6
     assert routes.FORMAL_TOWER_ONLY == []
     algebraic.clear_zero_cache()
+
+
+def test_tower_node_keys_are_the_structure_keys():
+    # the shared tower files every node under real.structure_key's key, computed node by node
+    from exactstreet.numbers.algebraic.real import postorder, structure_key
+
+    for x in DEGENERATE.values():
+        order = postorder(x)
+        assert tower._node_keys(order) == [structure_key(n) for n in order]
