@@ -157,6 +157,9 @@ def test_cross_dot_dist_and_lines():
     p = G.Pt(r2, r2, [((F(0), F(0)), (F(1), F(1)))])
     assert G.known_on(p, ((F(-2), F(-2)), (F(5), F(5))))
     assert not G.known_on(p, ((F(0), F(0)), (F(1), F(2))))
+    # both points of a construction line must be on the line asked about, not one of them
+    assert not G.known_on(p, ((F(1), F(1)), (F(2), F(1))))
+    assert not G.known_on(p, ((F(0), F(0)), (F(1), F(0))))
     assert not G.known_on(G.Pt(r2, r2), ((F(0), F(0)), (F(1), F(1))))  # not by construction
     assert G.Pt(F(1), F(2)).rational and not p.rational and not G.Pt(F(1), r2).rational
     assert G._same(p, p) and G._same(G.Pt(*a), G.Pt(*a)) and not G._same(p, G.Pt(r2, r2))
@@ -252,3 +255,230 @@ def test_segments_inside_and_the_step_that_leaves():
                  ((1, 3), (1, 1)), ((0, 0), (3, 1)), ((F(1, 2), 0), (F(1, 2), 3)),
                  ((0, 0), (0, 0))):
         G.segment_inside(P, pt(*map(F, a)), pt(*map(F, b)), "s")
+
+
+# -- critical segments (_critical_ok) and events (check_events): every answer, exactly ---------
+
+# the U of the tests above: vertices 4 (2, 1) and 5 (1, 1) are its only reflex ones
+_U = [(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)]
+
+
+def _q(x, y):
+    return (F(x), F(y))
+
+
+@pytest.mark.parametrize("kind, verts, a, b, t, why", [
+    # inflection rays: both edges of the reflex vertex, extended to the exit
+    ("appearance", [5], (1, 1), (0, 1), 2, None),         # away from vertex 4
+    ("disappearance", [5], (1, 1), (1, 0), 2, None),      # away from vertex 6
+    ("appearance", [4], (2, 1), (2, 0), 2, None),         # away from vertex 3
+    ("disappearance", [4], (2, 1), (3, 1), 2, None),      # away from vertex 5
+    ("appearance", [5], (1, 1), (0, 2), 2, "not an inflection ray of vertex 5"),
+    ("appearance", [5], (1, 1), (F(1, 2), 1), 2, "not an inflection ray of vertex 5"),
+    ("appearance", [5], (2, 1), (3, 1), 2, "not an inflection ray of vertex 5"),
+    ("appearance", [0], (0, 0), (3, 0), 2, "not an inflection ray of vertex 0"),
+    ("appearance", [5, 4], (1, 1), (0, 1), 2, "expected one vertex"),
+    ("disappearance", [], (1, 1), (0, 1), 2, "expected one vertex"),
+    # merge/split along an edge between two reflex vertices
+    ("merge", [5, 4], (1, 1), (0, 1), 2, None),
+    ("split", [4, 5], (2, 1), (3, 1), 2, None),
+    ("merge", [5, 6], (1, 1), (1, 0), 2, "vertex 6 is not reflex"),        # adjacent, convex
+    ("split", [5, 2], (1, 1), (0, 0), 2, "vertex 2 is not reflex"),        # not adjacent
+    ("merge", [3, 4], (2, 3), (2, 4), 2, "vertex 3 is not reflex"),
+    ("merge", [5, 0], (1, 1), (2, 2), 2, "the ray starts outside the polygon"),
+    ("merge", [5, 4], (2, 1), (3, 1), 2, "the line does not start at vertex 5"),
+    ("merge", [5, 4], (1, 1), (F(1, 2), 1), 2,
+     "the line does not end where its ray leaves the polygon"),
+    ("merge", [5], (1, 1), (0, 1), 2, "expected two vertices"),
+    ("split", [5, 4, 3], (1, 1), (0, 1), 2, "expected two vertices"),
+    # target seen/lost: beyond a reflex r != t, away from t
+    ("target-seen", [], (1, 1), (F(3, 2), 0), 7, None),   # 5 away from (0, 3)
+    ("target-lost", [], (2, 1), (3, 0), 7, None),         # 4 away from (0, 3): to vertex 1
+    ("target-seen", [], (1, 1), (0, 0), 2, None),         # 5 away from (3, 3)
+    ("target-seen", [], (1, 1), (0, 1), 2,
+     "the line does not end where its ray leaves the polygon"),
+    ("target-lost", [], (2, 2), (3, 1), 2, "the line does not start at a vertex"),
+    ("target-seen", [], (1, 1), (0, 0), 5, "the line does not start at a vertex"),  # r = t
+    ("target-seen", [], (0, 3), (3, 1), 2, "vertex 7 is not reflex"),
+    ("reached", [], (0, 0), (1, 1), 2, "an event of kind 'reached' has no critical line"),
+])
+def test_critical_segments_of_the_u(kind, verts, a, b, t, why):
+    P = G.Poly(_pts(_U))
+    assert G._critical_ok(P, t, kind, verts, _q(*a), _q(*b)) == why
+
+
+def _staircase():
+    """det-ratio-9-staircase-restart's polygon: reflex vertices 2, 4, 6, 8, 13."""
+    vs = [(0, 0), (3, 0), (3, F(1, 2)), (6, F(1, 2)), (6, F(11, 20)), (9, F(11, 20)),
+          (9, F(111, 200)), (12, F(111, 200)), (12, F(1111, 2000)), (15, F(1111, 2000)),
+          (15, 5), (F(-1, 2), 5), (F(-1, 2), 1), (F(1, 2), 1)]
+    return G.Poly(_pts(vs))
+
+
+@pytest.mark.parametrize("u, w, b, why", [
+    (4, 2, (15, F(7, 10)), None),                      # the certificate's own merge
+    (2, 4, (F(27, 119), F(54, 119)), None),            # and split
+    (4, 6, (F(324, 1199), F(648, 1199)), None),
+    (2, 6, (F(567, 2389), F(1134, 2389)), "vertices 2 and 6 do not see each other"),
+    (8, 4, (15, F(2233, 4000)), "vertices 8 and 4 do not see each other"),
+    (13, 2, (F(-1, 2), F(6, 5)), "the line of 13 and 2 is not tangent at both"),
+    (2, 13, (3, F(1, 2)), "the ray starts outside the polygon"),
+    (4, 2, (15, F(7, 11)), "the line does not end where its ray leaves the polygon"),
+    (4, 3, (6, 5), "vertex 3 is not reflex"),             # adjacent, convex
+])
+def test_bitangents_of_the_staircase(u, w, b, why):
+    P = _staircase()
+    for kind in ("merge", "split"):
+        assert G._critical_ok(P, 0, kind, [u, w], P.v[u], _q(*b)) == why
+
+
+def test_tangency_at_a_vertex():
+    P = _staircase()
+    # the line of 13 and 2 crosses vertex 2's edges (through (3, 0) and (6, 1/2)), not 13's;
+    # the bitangent of 2 and 4 crosses neither's
+    assert not G._tangent_at(P, 2, P.v[13], P.v[2])
+    assert G._tangent_at(P, 13, P.v[13], P.v[2])
+    assert G._tangent_at(P, 2, P.v[2], P.v[4]) and G._tangent_at(P, 4, P.v[2], P.v[4])
+    # an edge on the line is not a crossing
+    assert G._tangent_at(P, 3, P.v[2], P.v[3])
+
+
+class _Walk:
+    def __init__(self, *pts):
+        self.pts = [G.Pt(*_q(*p)) for p in pts]
+
+
+def _ev(kind="appearance", at="stop", vertices=(5,), line=(("1", "1"), ("0", "1"))):
+    ev = {"kind": kind, "at": at, "vertices": list(vertices)}
+    if line is not None:
+        ev["line"] = [list(p) for p in line] if isinstance(line, tuple) else line
+    return ev
+
+
+def _events_fail(moves, pts=((0, 0), (F(1, 2), 1))):
+    with pytest.raises(N.Fail) as e:
+        G.check_events(G.Poly(_pts(_U)), 2, _Walk(*pts), moves, "w")
+    return str(e.value)
+
+
+def test_events_on_their_critical_segments_pass():
+    P = G.Poly(_pts(_U))
+    W = _Walk((0, 0), (F(1, 2), 1), (F(1, 2), 1), (2, 0))
+    moves = [{"reason": "event", "events": [_ev(), _ev("reached", line=None)]},
+             {"reason": "length", "events": [_ev(at="start"), _ev("split", vertices=[4, 5],
+                                                               line=None)]},
+             {"reason": "event", "events": [
+                 _ev("disappearance", vertices=[4], line=(("2", "1"), ("2", "0")))]}]
+    G.check_events(P, 2, W, moves, "w")
+    G.check_events(P, 2, W, [], "w")
+
+
+@pytest.mark.parametrize("moves, step", [
+    ([{"reason": "event", "events": []}],
+     "w.moves[0].events: the move stopped at an event, but no event is listed at its stop"),
+    ([{"reason": "event", "events": [_ev(at="start")]}],
+     "w.moves[0].events: the move stopped at an event, but no event is listed at its stop"),
+    ([{"reason": "event", "events": ["stop"]}],
+     "w.moves[0].events: the move stopped at an event, but no event is listed at its stop"),
+    ([{"reason": "event"}], "w.moves[0]: missing field 'events'"),
+    ([{"reason": "event", "events": {"at": "stop"}}], "w.moves[0].events: expected list"),
+    ([{"reason": "length", "events": [{"at": "stop", "vertices": []}]}],
+     "w.moves[0].events[0]: missing field 'kind'"),
+    ([{"reason": "length", "events": [{"kind": 1, "at": "stop", "vertices": []}]}],
+     "w.moves[0].events[0].kind: expected str"),
+    ([{"reason": "length", "events": [{"kind": "split", "vertices": []}]}],
+     "w.moves[0].events[0]: missing field 'at'"),
+    ([{"reason": "length", "events": [{"kind": "split", "at": 0, "vertices": []}]}],
+     "w.moves[0].events[0].at: expected str"),
+    ([{"reason": "length", "events": [_ev(at="middle")]}],
+     "w.moves[0].events[0].at: expected 'start' or 'stop'"),
+    ([{"reason": "length", "events": [{"kind": "split", "at": "stop"}]}],
+     "w.moves[0].events[0]: missing field 'vertices'"),
+    ([{"reason": "length", "events": [_ev(vertices=[5, 8])]}],
+     "w.moves[0].events[0].vertices[1]: expected a vertex index in 0..7"),
+    ([{"reason": "length", "events": [_ev(line="x")]}],
+     "w.moves[0].events[0].line: expected two points"),
+    ([{"reason": "length", "events": [_ev(line=[["1", "1"]])]}],
+     "w.moves[0].events[0].line: expected two points"),
+    ([{"reason": "length", "events": [_ev(line=[["1", "1"], ["0", "1"], ["0", "0"]])]}],
+     "w.moves[0].events[0].line: expected two points"),
+    ([{"reason": "length", "events": [_ev(line=[["1", "1"], "x"])]}],
+     "w.moves[0].events[0].line[1]: expected a point [x, y]"),
+    ([{"reason": "length", "events": [_ev(line=["x", ["1", "1"]])]}],
+     "w.moves[0].events[0].line[0]: expected a point [x, y]"),
+    ([{"reason": "length", "events": [_ev(line=(("1", "1"), ("1", "1")))]}],
+     "w.moves[0].events[0].line: a single point is not a line"),
+    ([{"reason": "length", "events": [_ev(at="start")]}],
+     "w.moves[0].events[0]: the event's point (path[0]) is not on its line"),
+    ([{"reason": "length", "events": [_ev(line=(("1", "1"), ("1", "0")))]}],
+     "w.moves[0].events[0]: the event's point (path[1]) is not on its line"),
+    ([{"reason": "length", "events": [_ev(line=(("2", "1"), ("0", "1")))]}],
+     "w.moves[0].events[0].line: not a critical segment of a appearance: "
+     "not an inflection ray of vertex 5"),
+    ([{"reason": "length", "events": [_ev("split", vertices=[5, 4], line=(("1", "1"),
+                                                                          ("1/4", "1")))]}],
+     "w.moves[0].events[0].line: not a critical segment of a split: "
+     "the line does not end where its ray leaves the polygon"),
+    # a later event, and a later move, are checked too (after an event without a line)
+    ([{"reason": "length", "events": [_ev(line=None), _ev(at="middle")]}],
+     "w.moves[0].events[1].at: expected 'start' or 'stop'"),
+    ([{"reason": "length", "events": [_ev()]}, {"reason": "length", "events": [_ev()]}],
+     "w.moves[1].events[0]: the event's point (path[2]) is not on its line"),
+    ([{"reason": "length", "events": [_ev()]}, {"reason": "event", "events": []}],
+     "w.moves[1].events: the move stopped at an event, but no event is listed at its stop"),
+])
+def test_events_failing_are_named_exactly(moves, step):
+    assert _events_fail(moves, pts=((0, 0), (F(1, 2), 1), (0, 0))) == step
+
+
+# -- orientation against exact arithmetic in Q(sqrt 2) ---------------------------------------------
+
+def _sign_q2(a, b):
+    """The exact sign of a + b sqrt(2), a and b rational."""
+    if a >= 0 and b >= 0 or a <= 0 and b <= 0:
+        return (a + b > 0) - (a + b < 0)
+    s = a * a - 2 * b * b  # a and b of opposite signs: the larger square decides
+    return (s > 0) - (s < 0) if a > 0 else (s < 0) - (s > 0)
+
+
+def _mul_q2(x, y):
+    return (x[0] * y[0] + 2 * x[1] * y[1], x[0] * y[1] + x[1] * y[0])
+
+
+def _cross_q2(a, b, c):
+    d = [(u[0] - v[0], u[1] - v[1]) for u, v in ((b[0], a[0]), (c[1], a[1]), (b[1], a[1]),
+                                                  (c[0], a[0]))]
+    p, m = _mul_q2(d[0], d[1]), _mul_q2(d[2], d[3])
+    return _sign_q2(p[0] - m[0], p[1] - m[1])
+
+
+def test_orientation_agrees_with_exact_arithmetic_in_q_sqrt2():
+    r2 = N.sqrt(F(2))
+
+    def num(v):
+        return F(v[0]) if v[1] == 0 else F(v[0]) + F(v[1]) * r2
+
+    def pt(x, y, lines=(), on2=None):
+        p = G.Pt(num(x), num(y), list(lines), on2)
+        p.ref = (tuple(map(F, x)), tuple(map(F, y)))
+        return p
+
+    A, B, C, D = pt((1, 0), (1, 0)), pt((3, 0), (3, 0)), pt((0, 0), (1, 0)), pt((3, 0), (2, 0))
+    diag = ((F(0), F(0)), (F(1), F(1)))
+    pts = [A, B, C, D, pt((2, 0), (0, 0)),
+           pt((0, 1), (0, 1), [diag]),                       # (r2, r2), on y = x by construction
+           pt((1, 1), (1, 1), [((F(1), F(1)), (F(3), F(3)))]),  # (1 + r2, 1 + r2), likewise
+           pt((0, 1), (1, F(1, 3)), [], (C, D)),             # C + (r2 / 3)(D - C)
+           pt((0, 1), (2, 0)), pt((2, 0), (0, 1)), pt((-1, 1), (4, -1))]
+    zeros = 0
+    for tri in itertools.combinations(pts, 3):
+        for a, b, c in itertools.permutations(tri):
+            want = _cross_q2(a.ref, b.ref, c.ref)
+            if want:
+                assert G.orient(a, b, c, "w") == want, (a.ref, b.ref, c.ref)
+            else:  # every true zero here is known by construction or rational
+                assert G.orient(a, b, c, "w") == 0, (a.ref, b.ref, c.ref)
+                zeros += 1
+    # the true zeros: A, B and the two diagonal points (four triples), C, D and their point
+    # (on2), and the three points of abscissa sqrt(2) (the same node: the differences cancel)
+    assert zeros == 6 * 6
