@@ -482,3 +482,111 @@ def test_orientation_agrees_with_exact_arithmetic_in_q_sqrt2():
     # the true zeros: A, B and the two diagonal points (four triples), C, D and their point
     # (on2), and the three points of abscissa sqrt(2) (the same node: the differences cancel)
     assert zeros == 6 * 6
+
+
+# -- segments inside: against boundary contacts and point location ---------------------------------
+
+def _inside_ref(vs, p, q):
+    """The closed segment pq lies in the closed polygon: p and q do, and so does the midpoint of
+    every piece between consecutive parameters where pq meets the boundary (solved exactly per
+    edge: a crossing point, or the ends of an overlap)."""
+    if not (_winding_ref(vs, p) and _winding_ref(vs, q)):
+        return False
+    r = (q[0] - p[0], q[1] - p[1])
+    rr = r[0] * r[0] + r[1] * r[1]
+    ts = {F(0), F(1)}
+    n = len(vs)
+    for i in range(n):
+        a, b = vs[i], vs[(i + 1) % n]
+        e = (b[0] - a[0], b[1] - a[1])
+        den = r[0] * e[1] - r[1] * e[0]
+        pa = (a[0] - p[0], a[1] - p[1])
+        if den != 0:
+            t = F(pa[0] * e[1] - pa[1] * e[0], den)
+            u = F(pa[0] * r[1] - pa[1] * r[0], den)
+            if 0 <= t <= 1 and 0 <= u <= 1:
+                ts.add(t)
+        elif pa[0] * r[1] - pa[1] * r[0] == 0:  # on one line: the edge's ends, clipped
+            for x in (a, b):
+                t = F((x[0] - p[0]) * r[0] + (x[1] - p[1]) * r[1], rr)
+                ts.add(min(max(t, F(0)), F(1)))
+    ts = sorted(ts)
+    for t0, t1 in zip(ts, ts[1:], strict=False):
+        m = (t0 + t1) / 2
+        if not _winding_ref(vs, (p[0] + m * r[0], p[1] + m * r[1])):
+            return False
+    return True
+
+
+@pytest.mark.parametrize("verts", [
+    [(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)],   # the U
+    [(0, 3), (1, 3), (1, 1), (2, 1), (2, 3), (3, 3), (3, 0), (0, 0)],   # the U, clockwise
+    [(0, 0), (2, 0), (2, 1), (3, 1), (3, 3), (1, 3), (1, 2), (0, 2)],   # an S: two reflex
+])
+def test_segments_inside_agree_with_the_reference(verts):
+    vs = _pts(verts)
+    P = G.Poly(vs)
+    # the integer points and the centres of the unit squares, a little beyond the polygon
+    grid = [(F(x, 2), F(y, 2)) for x in range(-1, 8) for y in range(-1, 8) if x % 2 == y % 2]
+    starts = [g for g in grid if _winding_ref(vs, g)]
+    n_in = n_out = 0
+    for p in starts:
+        for q in grid:
+            want = p == q or _inside_ref(vs, p, q)
+            try:
+                G.segment_inside(P, G.Pt(*p), G.Pt(*q), "s")
+                got = True
+            except N.Fail:
+                got = False
+            assert got == want, (p, q)
+            n_in += want
+            n_out += not want
+    assert n_in > 150 and n_out > 150, (n_in, n_out)
+
+
+def _contacts_ref(vs, o, d):
+    """The parameters lam > 0 where the ray o + lam d meets the polygon's boundary."""
+    lams = set()
+    n = len(vs)
+    for i in range(n):
+        a, b = vs[i], vs[(i + 1) % n]
+        e = (b[0] - a[0], b[1] - a[1])
+        den = d[0] * e[1] - d[1] * e[0]
+        oa = (a[0] - o[0], a[1] - o[1])
+        if den != 0:
+            lam = F(oa[0] * e[1] - oa[1] * e[0], den)
+            u = F(oa[0] * d[1] - oa[1] * d[0], den)
+            if lam > 0 and 0 <= u <= 1:
+                lams.add(lam)
+        elif oa[0] * d[1] - oa[1] * d[0] == 0:
+            for x in (a, b):
+                lam = F((x[0] - o[0]) * d[0] + (x[1] - o[1]) * d[1], d[0] ** 2 + d[1] ** 2)
+                if lam > 0:
+                    lams.add(lam)
+    return sorted(lams)
+
+
+@pytest.mark.parametrize("verts", [
+    [(0, 0), (3, 0), (3, 3), (2, 3), (2, 1), (1, 1), (1, 3), (0, 3)],   # the U
+    [(0, 3), (1, 3), (1, 1), (2, 1), (2, 3), (3, 3), (3, 0), (0, 0)],   # the U, clockwise
+    [(0, 0), (4, 0), (4, 4), (2, 1), (0, 4)],                           # one reflex vertex
+])
+def test_rays_exit_where_the_longest_inside_segment_ends(verts):
+    # the exit of the ray from a vertex is the farthest boundary contact up to which the whole
+    # segment lies in the closed polygon (the vertex itself if none)
+    vs = _pts(verts)
+    P = G.Poly(vs)
+    dirs = [(F(x), F(y)) for x in range(-2, 3) for y in range(-2, 3) if (x, y) != (0, 0)]
+    n_out = 0
+    for o in vs:
+        for d in dirs:
+            best = F(0)
+            for lam in _contacts_ref(vs, o, d):
+                if _inside_ref(vs, o, (o[0] + lam * d[0], o[1] + lam * d[1])):
+                    best = lam
+                else:
+                    break
+            want = (o[0] + best * d[0], o[1] + best * d[1])
+            assert G.ray_exit(P, o, d) == want, (o, d)
+            n_out += best == 0
+    assert n_out > 30
