@@ -9,11 +9,15 @@ edges' closed segments.  Messages are pinned exactly.
 
 import itertools
 from fractions import Fraction as F
+from pathlib import Path
 
 import pytest
 
+from exactstreet import checker
 from exactstreet.checker import geometry as G
 from exactstreet.checker import numbers as N
+
+CERTS = Path(__file__).parents[1] / "proofs" / "certificates"
 
 
 def _pts(vs):
@@ -590,3 +594,18 @@ def test_rays_exit_where_the_longest_inside_segment_ends(verts):
             assert G.ray_exit(P, o, d) == want, (o, d)
             n_out += best == 0
     assert n_out > 30
+
+
+def test_a_merge_of_a_vertex_with_itself_is_named():
+    # the ray beyond u away from u has no direction: before the fix this reached a division by
+    # zero, reported only as a malformed certificate, without the step
+    c = checker.loads((CERTS / "det-ratio-9-staircase-restart.cert.json").read_text())
+    ev = c["claims"][0]["walk"]["moves"][2]["events"][1]
+    assert ev["kind"] == "merge" and ev["vertices"] == [4, 2]
+    ev["vertices"] = [4, 4]
+    r = checker.check(c)
+    assert not r.valid
+    assert r.failing_step == ("claims[0].walk.moves[2].events[1].line: not a critical segment "
+                              "of a merge: vertex 4 twice")
+    P = _staircase()
+    assert G._critical_ok(P, 0, "split", [2, 2], P.v[2], (F(3), F(1))) == "vertex 2 twice"

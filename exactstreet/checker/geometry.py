@@ -337,6 +337,8 @@ def _critical_ok(P: Poly, t: int, kind: str, verts: list[int], a: Any, b: Any) -
         if len(verts) != 2:
             return "expected two vertices"
         u, w = verts
+        if u == w:  # else the ray "away from w" has no direction
+            return f"vertex {u} twice"
         why = ray_from(u, P.v[w])
         if why:
             return why
