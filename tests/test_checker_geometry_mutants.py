@@ -609,3 +609,20 @@ def test_a_merge_of_a_vertex_with_itself_is_named():
                               "of a merge: vertex 4 twice")
     P = _staircase()
     assert G._critical_ok(P, 0, "split", [2, 2], P.v[2], (F(3), F(1))) == "vertex 2 twice"
+
+
+def test_orientation_of_every_simple_quadrilateral():
+    # counter-clockwise iff the turn at the lowest-leftmost vertex (a hull vertex) is a left turn
+    grid = [(F(x), F(y)) for x in range(3) for y in range(3)]
+    seen = [0, 0]
+    for poly in itertools.permutations(grid, 4):
+        if poly[0] != min(poly) or not _simple_ref(list(poly)):
+            continue
+        # poly[0] is the lowest-leftmost vertex
+        want = G.cross_q(poly[-1], poly[0], poly[1]) > 0
+        assert G.Poly(list(poly)).ccw is want, poly
+        seen[want] += 1
+    assert seen == [142, 142], seen
+    # small areas: twice the area 1 and 1/2, either way round
+    for tri in ([(0, 0), (1, 0), (0, 1)], [(0, 0), (F(1, 2), 0), (0, 1)]):
+        assert G.Poly(_pts(tri)).ccw and not G.Poly(_pts(tri[::-1])).ccw
