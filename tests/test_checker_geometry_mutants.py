@@ -626,3 +626,14 @@ def test_orientation_of_every_simple_quadrilateral():
     # small areas: twice the area 1 and 1/2, either way round
     for tri in ([(0, 0), (1, 0), (0, 1)], [(0, 0), (F(1, 2), 0), (0, 1)]):
         assert G.Poly(_pts(tri)).ccw and not G.Poly(_pts(tri[::-1])).ccw
+
+
+def test_straight_and_slightly_convex_vertices_are_not_reflex():
+    # vertices 1 and 5 are straight angles, the others turn left by cross products 1/8 (0, 2)
+    # and 1/4 (3, 4): none is reflex, in either orientation; only a right turn is
+    vs = [(0, 0), (F(1, 4), 0), (F(1, 2), 0), (F(1, 2), F(1, 2)), (0, 1), (0, F(1, 2))]
+    for verts in (vs, vs[::-1]):
+        P = G.Poly(_pts(verts))
+        assert not any(P.reflex(i) for i in range(6))
+    P = G.Poly(_pts([(0, 0), (1, 0), (F(1, 2), F(1, 4)), (0, 1)]))  # vertex 2: cross -1/4
+    assert [P.reflex(i) for i in range(4)] == [False, False, True, False]
