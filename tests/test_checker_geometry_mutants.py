@@ -637,3 +637,32 @@ def test_straight_and_slightly_convex_vertices_are_not_reflex():
         assert not any(P.reflex(i) for i in range(6))
     P = G.Poly(_pts([(0, 0), (1, 0), (F(1, 2), F(1, 4)), (0, 1)]))  # vertex 2: cross -1/4
     assert [P.reflex(i) for i in range(4)] == [False, False, True, False]
+
+
+def test_a_triangle_is_simple():
+    G.check_simple(_pts([(0, 0), (1, 0), (0, 1)]), "v")
+    G.check_simple(_pts([(0, 0), (0, 1), (1, 0)]), "v")
+
+
+@pytest.mark.parametrize("verts, why", [
+    # a spike whose edges' dot product is 1/2 (below 1): still a spike, named as one
+    ([(0, 0), (1, 0), (F(1, 2), 0), (F(1, 2), F(1, 2))], "v[1]: a spike: its two edges overlap"),
+    ([(0, 0), (F(1, 4), 0), (F(1, 8), 0), (F(1, 8), F(1, 8))],
+     "v[1]: a spike: its two edges overlap"),
+])
+def test_small_spikes_are_named(verts, why):
+    with pytest.raises(N.Fail) as e:
+        G.check_simple(_pts(verts), "v")
+    assert str(e.value) == why
+
+
+def test_an_undecided_side_in_the_cone_is_named():
+    # from vertex 0 of the triangle (0, 0), (3, 3), (0, 3) toward a point of two different
+    # sqrt(2) nodes: on the edge to vertex 1 (cross(e_out, d) a true zero), then on the edge to
+    # vertex 2 (cross(e_in, d))
+    P = G.Poly(_pts([(0, 0), (3, 3), (0, 3)]))
+    r2 = N.sqrt(F(2))
+    for q in (G.Pt(r2, N.sqrt(F(2))), G.Pt(r2 - N.sqrt(F(2)), F(3))):
+        with pytest.raises(N.CheckUndecided) as e:
+            G._in_cone(P, 0, P.pts[0], q, "the cone")
+        assert str(e.value) == "could not decide the cone within 4096 bits"
