@@ -666,3 +666,25 @@ def test_an_undecided_side_in_the_cone_is_named():
         with pytest.raises(N.CheckUndecided) as e:
             G._in_cone(P, 0, P.pts[0], q, "the cone")
         assert str(e.value) == "could not decide the cone within 4096 bits"
+
+
+@pytest.mark.parametrize("verts", [
+    [(0, 0), (1, 0), (0, 1)],                              # every turn is 1
+    [(0, 0), (F(1, 2), 0), (F(1, 2), F(1, 2)), (0, F(1, 2))],  # every turn is 1/4
+])
+def test_segments_from_the_vertices_of_small_polygons(verts):
+    vs = _pts(verts)
+    P = G.Poly(vs)
+    grid = [(F(x, 4), F(y, 4)) for x in range(-2, 7) for y in range(-2, 7)]
+    n_out = 0
+    for p in vs:
+        for q in grid:
+            want = p == q or _inside_ref(vs, p, q)
+            try:
+                G.segment_inside(P, G.Pt(*p), G.Pt(*q), "s")
+                got = True
+            except N.Fail:
+                got = False
+            assert got == want, (p, q)
+            n_out += not want
+    assert n_out > 100
