@@ -671,6 +671,8 @@ def test_an_undecided_side_in_the_cone_is_named():
 @pytest.mark.parametrize("verts", [
     [(0, 0), (1, 0), (0, 1)],                              # every turn is 1
     [(0, 0), (F(1, 2), 0), (F(1, 2), F(1, 2)), (0, F(1, 2))],  # every turn is 1/4
+    [(0, 0), (F(1, 2), 0), (1, 0), (1, 1), (0, 1), (0, F(1, 2))],  # straight angles at 1, 5
+    [(0, 0), (0, F(1, 2)), (0, 1), (1, 1), (1, 0), (F(1, 2), 0)],  # the same, clockwise
 ])
 def test_segments_from_the_vertices_of_small_polygons(verts):
     vs = _pts(verts)
