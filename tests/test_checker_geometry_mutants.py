@@ -690,3 +690,14 @@ def test_segments_from_the_vertices_of_small_polygons(verts):
             assert got == want, (p, q)
             n_out += not want
     assert n_out > 100
+
+
+def test_a_segment_from_a_point_to_itself_needs_no_sign():
+    # p on the edge (0, 0)-(3, 3) of two different sqrt(2) nodes: the side of that edge is a true
+    # zero no interval decides, but the segment from p to p is inside (p is, by the precondition)
+    P = G.Poly(_pts([(0, 0), (3, 3), (0, 3)]))
+    p = G.Pt(N.sqrt(F(2)), N.sqrt(F(2)))
+    with pytest.raises(N.CheckUndecided):
+        G.orient(P.pts[0], P.pts[1], p, "x")
+    G.segment_inside(P, p, p, "s")
+    G.segment_inside(P, P.pts[1], G.Pt(F(3), F(3)), "s")
