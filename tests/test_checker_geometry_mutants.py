@@ -701,3 +701,11 @@ def test_a_segment_from_a_point_to_itself_needs_no_sign():
         G.orient(P.pts[0], P.pts[1], p, "x")
     G.segment_inside(P, p, p, "s")
     G.segment_inside(P, P.pts[1], G.Pt(F(3), F(3)), "s")
+
+
+def test_an_undecided_sign_on_a_segment_names_the_segment():
+    # from (0, 0) along the edge to (3, 3), toward a point of two different sqrt(2) nodes
+    P = G.Poly(_pts([(0, 0), (3, 3), (0, 3)]))
+    with pytest.raises(N.CheckUndecided) as e:
+        G.segment_inside(P, P.pts[0], G.Pt(N.sqrt(F(2)), N.sqrt(F(2))), "path[0] -> path[1]")
+    assert str(e.value) == "could not decide a sign on path[0] -> path[1] within 4096 bits"
