@@ -709,3 +709,33 @@ def test_an_undecided_sign_on_a_segment_names_the_segment():
     with pytest.raises(N.CheckUndecided) as e:
         G.segment_inside(P, P.pts[0], G.Pt(N.sqrt(F(2)), N.sqrt(F(2))), "path[0] -> path[1]")
     assert str(e.value) == "could not decide a sign on path[0] -> path[1] within 4096 bits"
+
+
+def test_the_first_vertex_left_along_the_segment_is_named():
+    # contacts are taken in their order along the segment, not by index: along the U's top the
+    # segment leaves at vertex 6, then at 2; along the W's top at 10, 6, then 2
+    U = G.Poly(_pts(_U))
+    W = G.Poly(_pts([(0, 0), (6, 0), (6, 3), (5, 3), (5, 1), (4, 1), (4, 3), (3, 3), (3, 1),
+                     (2, 1), (2, 3), (1, 3), (1, 1), (0, 1)]))
+    for P, p, q, w in ((U, (0, 3), (F(7, 2), 3), 6), (U, (F(1, 2), 3), (5, 3), 6),
+                       (W, (1, 3), (F(13, 2), 3), 10), (W, (3, 3), (F(13, 2), 3), 6)):
+        with pytest.raises(N.Fail) as e:
+            G.segment_inside(P, G.Pt(*_q(*p)), G.Pt(*_q(*q)), "s")
+        assert str(e.value) == f"s: the segment leaves the polygon at vertex {w}"
+
+
+@pytest.mark.parametrize("p, q", [
+    ("v0", "r"),   # the side of vertex 1 (the first edge's far end) of the line p q
+    ("v1", "r"),   # the side of vertex 0 (the first edge's near end)
+    ("r", "v2"),   # the first edge is crossed: the side of p = (r2, r2') of that edge
+    ("v2", "r"),   # the same for q
+])
+def test_each_undecided_side_names_the_segment(p, q):
+    # the triangle (0, 0), (3, 3), (0, 3); r = (sqrt 2, sqrt 2) of two different nodes lies on
+    # the edge from vertex 0 to 1, but no interval can say so
+    P = G.Poly(_pts([(0, 0), (3, 3), (0, 3)]))
+    pts = {"v0": P.pts[0], "v1": P.pts[1], "v2": P.pts[2],
+           "r": G.Pt(N.sqrt(F(2)), N.sqrt(F(2)))}
+    with pytest.raises(N.CheckUndecided) as e:
+        G.segment_inside(P, pts[p], pts[q], "seg")
+    assert str(e.value) == "could not decide a sign on seg within 4096 bits"
