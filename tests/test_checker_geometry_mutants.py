@@ -1,10 +1,12 @@
 """The checker's geometry (exactstreet/checker/geometry.py) against independent references, for
-mutmut's fourth run (docs/certificates.md, "Mutation testing").
+mutmut's fourth run (docs/certificates.md, "Mutation testing") and the geometry run that used
+them (docs/mutation/geometry.md: the tests below the first part kill its survivors).
 
 The references here are brute force on small integer grids, written differently from the
 checker: segment intersection by solving the two parametric equations exactly, point location
 by the winding number of exact quadrant counting, simplicity by pairwise intersection of the
-edges' closed segments.  Messages are pinned exactly.
+edges' closed segments, orientation by exact arithmetic in Q(sqrt 2), a segment inside by its
+boundary contacts and the location of the pieces between them.  Messages are pinned exactly.
 """
 
 import itertools
@@ -739,3 +741,16 @@ def test_each_undecided_side_names_the_segment(p, q):
     with pytest.raises(N.CheckUndecided) as e:
         G.segment_inside(P, pts[p], pts[q], "seg")
     assert str(e.value) == "could not decide a sign on seg within 4096 bits"
+
+
+@pytest.mark.parametrize("verts", [
+    [(2, -2), (4, -2), (4, 0), (2, 0)],        # its top edge runs from (4, 0) to (2, 0)
+    [(-3, 1), (0, 1), (0, 4), (-1, 4), (-1, 2), (-2, 2), (-2, 4), (-3, 4)],   # the U, moved
+    [(1, 4), (1, 2), (3, 2), (3, 0), (5, 0), (5, 4)],   # an L whose coordinates mix the axes
+])
+def test_point_location_away_from_the_origin(verts):
+    P = G.Poly(_pts(verts))
+    for x in range(-8, 12):
+        for y in range(-6, 10):
+            m = (F(x, 2), F(y, 2))
+            assert G._locate_q(P, m) == _winding_ref(P.v, m), m
