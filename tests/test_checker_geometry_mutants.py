@@ -754,3 +754,14 @@ def test_point_location_away_from_the_origin(verts):
         for y in range(-6, 10):
             m = (F(x, 2), F(y, 2))
             assert G._locate_q(P, m) == _winding_ref(P.v, m), m
+
+
+def test_an_undecided_event_point_names_the_event():
+    # path[1] = (sqrt 2, sqrt 2) of two different nodes on the line (0, 0)-(1, 1): a true zero
+    W = _Walk((0, 0), (0, 0))
+    W.pts[1] = G.Pt(N.sqrt(F(2)), N.sqrt(F(2)))
+    ev = _ev("target-seen", vertices=[], line=(("0", "0"), ("1", "1")))
+    with pytest.raises(N.CheckUndecided) as e:
+        G.check_events(G.Poly(_pts(_U)), 2, W, [{"reason": "length", "events": [ev]}], "w")
+    assert str(e.value) == "could not decide the event point at w.moves[0].events[0] within " \
+                           "4096 bits"
