@@ -765,3 +765,14 @@ def test_an_undecided_event_point_names_the_event():
         G.check_events(G.Poly(_pts(_U)), 2, W, [{"reason": "length", "events": [ev]}], "w")
     assert str(e.value) == "could not decide the event point at w.moves[0].events[0] within " \
                            "4096 bits"
+
+
+def test_an_undecided_side_of_an_edge_at_the_start_names_the_segment():
+    # p = (1/2, 1 + (sqrt 2 - sqrt 2')) is (1/2, 1), on the line of the U's edge (4, 5) beyond
+    # the edge, but no interval says so; the segment goes up to (1/2, 2): every other sign is
+    # decided, and the side of that edge, asked when looking for an edge that p lies on, is not
+    P = G.Poly(_pts(_U))
+    p = G.Pt(F(1, 2), 1 + (N.sqrt(F(2)) - N.sqrt(F(2))))
+    with pytest.raises(N.CheckUndecided) as e:
+        G.segment_inside(P, p, G.Pt(F(1, 2), F(2)), "seg")
+    assert str(e.value) == "could not decide a sign on seg within 4096 bits"
