@@ -345,8 +345,9 @@ def test_tangency_at_a_vertex():
     assert not G._tangent_at(P, 2, P.v[13], P.v[2])
     assert G._tangent_at(P, 13, P.v[13], P.v[2])
     assert G._tangent_at(P, 2, P.v[2], P.v[4]) and G._tangent_at(P, 4, P.v[2], P.v[4])
-    # an edge on the line is not a crossing
+    # an edge on the line is not a crossing (the edge to the previous vertex, or to the next)
     assert G._tangent_at(P, 3, P.v[2], P.v[3])
+    assert G._tangent_at(P, 2, P.v[2], P.v[3])
 
 
 class _Walk:
