@@ -777,3 +777,20 @@ def test_an_undecided_side_of_an_edge_at_the_start_names_the_segment():
     with pytest.raises(N.CheckUndecided) as e:
         G.segment_inside(P, p, G.Pt(F(1, 2), F(2)), "seg")
     assert str(e.value) == "could not decide a sign on seg within 4096 bits"
+
+
+def test_points_at_a_vertex_by_value_only():
+    # e = sqrt 2 - sqrt 2' is 0, but no interval says so; points on the U's left edge x = 0 by
+    # construction, one of them at vertex 0 by value only
+    P = G.Poly(_pts(_U))
+    e = N.sqrt(F(2)) - N.sqrt(F(2))
+    left = [((F(0), F(3)), (F(0), F(0)))]
+    # from (e, 0) or to it: whether vertex 0 is strictly between the ends is undecided
+    for p, q in ((G.Pt(e, F(0), left), G.Pt(F(0), F(2))),
+                 (G.Pt(F(0), F(2)), G.Pt(e, F(0), left))):
+        with pytest.raises(N.CheckUndecided) as ex:
+            G.segment_inside(P, p, q, "seg")
+        assert str(ex.value) == "could not decide a sign on seg within 4096 bits"
+    # from (e, 2) down to (e, 0): (q - p).(W - q) is exactly 0 at vertex 0 (e - e cancels), so
+    # vertex 0 is the segment's end, not a contact, and the segment lies on the edge
+    G.segment_inside(P, G.Pt(e, F(2), left), G.Pt(e, F(0), left), "seg")
