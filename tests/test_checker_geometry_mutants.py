@@ -401,6 +401,8 @@ def test_events_on_their_critical_segments_pass():
      "w.moves[0].events[0].at: expected 'start' or 'stop'"),
     ([{"reason": "length", "events": [{"kind": "split", "at": "stop"}]}],
      "w.moves[0].events[0]: missing field 'vertices'"),
+    ([{"reason": "length", "events": [dict(_ev(), vertices={})]}],
+     "w.moves[0].events[0].vertices: expected list"),
     ([{"reason": "length", "events": [_ev(vertices=[5, 8])]}],
      "w.moves[0].events[0].vertices[1]: expected a vertex index in 0..7"),
     ([{"reason": "length", "events": [_ev(line="x")]}],
