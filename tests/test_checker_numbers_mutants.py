@@ -287,3 +287,129 @@ def test_power_of_multiplies_exactly():
 
 def test_fail_says_where_and_why():
     assert str(N.Fail("a.b", "why")) == "a.b: why"
+
+
+# -- sixth run (docs/mutation/numbers-fields-walk.md): the fifth run's open survivors ------------
+
+def test_division_by_one_and_the_zero_divisor_message():
+    # b == 1 is an ordinary divisor (only b == 0 is refused), and the refusal says why
+    r = N.sqrt(F(2))
+    assert N.div(F(5, 3), 1) == F(5, 3) and type(N.div(F(5, 3), F(1))) is F
+    assert N.div(r, F(1)) is r
+    for a in (F(1), r):
+        with pytest.raises(ZeroDivisionError) as e:
+            N.div(a, F(0))
+        assert str(e.value) == "division by zero"
+
+
+def test_an_interval_at_the_coarsest_grid_is_computed():
+    # a fresh node has no interval yet at any precision p >= 1
+    assert N._interval(N.sqrt(F(2)), 1) == (F(1), F(3, 2))
+    assert N._interval(N.add(N.sqrt(F(2)), 1), 1) == (F(2), F(5, 2))
+
+
+def test_even_root_intervals_whose_radicand_interval_reaches_below_zero():
+    # an upper end of 0 or below 1 is no negative interval: the lower end is raised to 0
+    assert N._root_iv(F(-1), F(0), 2, 10) == (F(0), F(1, 1024))
+    assert N._root_iv(F(-1), F(1, 2), 2, 10) == (F(0), F(math.isqrt(1 << 19) + 1, 1024))
+    # by two square roots at 14 bits: [0, 2^-14], then [0, 129/2^14], rounded out to 2^-10
+    assert N._root_iv(F(-1), F(0), 4, 10) == (F(0), F(9, 1024))
+
+
+def test_power_of_two_roots_use_four_guard_bits():
+    # the fourth root of 5 (1.4953...) at grid 1/4, by two square roots at grid 2^-6 each,
+    # rounded out: [5/4, 7/4] (with five guard bits it would be [5/4, 6/4])
+    assert N._root_iv(F(5), F(5), 4, 2) == (F(5, 4), F(7, 4))
+    assert N._root_iv(F(57), F(57), 4, 2) == (F(10, 4), F(12, 4))
+
+
+def test_an_unknown_operation_is_named():
+    with pytest.raises(ValueError) as e:
+        N._op_interval(N.Num("?", ()), [], 10)
+    assert str(e.value) == "?"
+
+
+def _near_sqrt2(delta_bits, above=False):
+    """A fresh ``sqrt(2) - c`` with ``c`` within about ``2^-delta_bits`` below (or above)
+    ``sqrt(2)``: its sign is decided at the first precision past ``delta_bits``."""
+    lo, _ = N._interval(N.sqrt(F(2)), 2 * delta_bits + 64)
+    c = lo + F(1, 1 << delta_bits) if above else lo - F(1, 1 << delta_bits)
+    return N.sub(N.sqrt(F(2)), c)
+
+
+def test_a_sign_first_decided_at_the_last_precision():
+    z = _near_sqrt2(4000)
+    assert N.sign(z) == 1 and z.prec == N.MAX_PRECISION == 4096
+
+
+def test_a_divisor_interval_holding_zero_raises_the_precision():
+    # a quotient node built without div()'s check: at 64 bits its divisor's interval holds 0
+    for above, want in ((False, 1), (True, -1)):
+        q = N.Num("/", (F(1), _near_sqrt2(100, above)))
+        assert N.sign(q, "the quotient") == want and q.prec == 128
+
+
+def test_an_exact_zero_interval_is_no_sign():
+    z = N.Num("*", (F(0), N.sqrt(F(2))))  # the interval [0, 0] at every precision
+    with pytest.raises(N.CheckUndecided) as e:
+        N.sign(z, "zero")
+    assert str(e.value) == "could not decide zero within 4096 bits"
+    assert N._interval(z, 64) == (F(0), F(0))
+
+
+def _in_box_mode(f):
+    saved = N.box_cap[0]
+    N.box_cap[0] = N.BOX_PRECISION
+    try:
+        return f()
+    finally:
+        N.box_cap[0] = saved
+
+
+def test_box_signs_stop_at_the_box_precision():
+    m = N.var(0, F(1), F(2))
+    x = N.sub(m, F(3, 2))  # changes sign in the box
+    with pytest.raises(N.SplitBox) as e:
+        _in_box_mode(lambda: N.sign(x, "the box sign"))
+    assert str(e.value) == "the box sign" and x.prec == N.BOX_PRECISION == 256
+    # a box-dependent sign first decided at 256 bits is decided, one past 256 splits
+    tiny = N.var(1, F(0), F(1, 1 << 400))
+    y = N.add(_near_sqrt2(200), tiny)
+    assert _in_box_mode(lambda: N.sign(y)) == 1 and y.prec == 256
+    y2 = N.add(_near_sqrt2(300), tiny)
+    with pytest.raises(N.SplitBox):
+        _in_box_mode(lambda: N.sign(y2))
+    # in box mode a sign that does not depend on the box still rises to 4096 bits
+    z = _near_sqrt2(1000)
+    assert _in_box_mode(lambda: N.sign(z)) == 1 and z.prec == 1024
+    # out of box mode a box-dependent sign rises like any other
+    w = N.add(_near_sqrt2(300), tiny)
+    assert N.sign(w) == 1 and w.prec == 512
+
+
+def test_interval_over_a_sub_box_ignores_the_whole_box_cache():
+    m = N.var(2, F(1), F(2))
+    x = N.mul(m, m)
+    assert N._interval(x, 20) == (F(1), F(4))  # cached, over the whole box
+    assert N.interval_over(x, {2: (F(1), F(3, 2))}, 20) == (F(1), F(9, 4))
+    assert (x.lo, x.hi, x.prec) == (F(1), F(4), 20)
+
+
+def test_interval_over_uses_a_cache_at_exactly_its_precision():
+    r = N.sqrt(F(2))
+    n = N.mul(r, r)
+    N._interval(n, 30)
+    cached = (n.lo, n.hi)
+    N._interval(r, 200)  # the operand gets narrower later; n's own cache is still at 30 bits
+    m = N.var(3, F(0), F(1))
+    assert N.interval_over(N.add(n, m), {3: (F(0), F(0))}, 30) == cached
+    # and a fresh evaluation of n at 30 bits would be narrower: the cache is what was used
+    assert N.interval_over(N.Num("*", (r, r)), {}, 30) != cached
+
+
+def test_interval_over_a_fresh_root():
+    x = N.sqrt(F(3))
+    assert N.interval_over(x, {}, 20) == N._root_iv(F(3), F(3), 2, 20)
+    assert x.prec == 0  # left alone
+    m = N.var(4, F(1), F(4))
+    assert N.interval_over(N.sqrt(m), {4: (F(4), F(4))}, 10) == N._root_iv(F(4), F(4), 2, 10)
