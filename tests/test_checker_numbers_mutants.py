@@ -413,3 +413,35 @@ def test_interval_over_a_fresh_root():
     assert x.prec == 0  # left alone
     m = N.var(4, F(1), F(4))
     assert N.interval_over(N.sqrt(m), {4: (F(4), F(4))}, 10) == N._root_iv(F(4), F(4), 2, 10)
+
+
+def test_an_enclosure_of_exactly_the_asked_width_is_taken():
+    # 2^16 sqrt(2) at 64 bits: width exactly 2^-48 (the first grid tried for 48 bits)
+    x = N.mul(F(1 << 16), N.sqrt(F(2)))
+    lo, hi = N.enclosure(x, 48)
+    assert hi - lo == F(1, 1 << 48) and x.prec == 64
+    # 2^17 sqrt(2): width 2^-47 at 64 bits, too wide: the next grid
+    y = N.mul(F(1 << 17), N.sqrt(F(2)))
+    lo, hi = N.enclosure(y, 48)
+    assert hi - lo <= F(1, 1 << 48) and y.prec == 128
+
+
+def test_an_enclosure_whose_divisor_holds_zero_raises_the_precision():
+    d = _near_sqrt2(100)
+    with pytest.raises(N.NeedMore):
+        N._interval(N.Num("/", (F(1), _near_sqrt2(100))), 64)
+    q = N.Num("/", (F(1), d))  # about 2^100: its interval at 128 bits is still wide
+    lo, hi = N.enclosure(q, 10)
+    assert 0 < hi - lo <= F(1, 1 << 10) and q.prec == 256 and lo > 2 ** 99
+
+
+def test_enclosures_go_up_to_four_times_the_sign_precision():
+    # 2^20 sqrt(2) to 8176 bits: 8192 is not enough, 16384 = 4 MAX_PRECISION is
+    x = N.mul(F(1 << 20), N.sqrt(F(2)))
+    lo, hi = N.enclosure(x, 8176)
+    assert hi - lo <= F(1, 1 << 8176) and x.prec == 4 * N.MAX_PRECISION
+    # 2^6000 sqrt(2) to 4984 bits: 5000 and 10000 are not enough, 20000 is past the limit
+    y = N.mul(F(1 << 6000), N.sqrt(F(2)))
+    with pytest.raises(N.CheckUndecided) as e:
+        N.enclosure(y, 4984)
+    assert str(e.value) == "no enclosure of width 2^-4984" and y.prec == 10000

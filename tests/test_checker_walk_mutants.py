@@ -1,0 +1,349 @@
+"""The checker's walk rebuilding (exactstreet/checker/walk.py: ``build_path``, ``_event_line``,
+``stage_records``, ``exact_sum``, ``_pair``, ``walk_verdict``, ``_additive_verdict``) pinned
+step for step, for mutmut's sixth run (docs/mutation/numbers-fields-walk.md).
+
+Each test tampers one committed certificate in one place and asserts the exact failing step
+(or the exact verdict) the checker re-derives; the functions that have no certificate-level
+boundary (``exact_sum``, ``_pair``, ``stage_records``) are also called directly.
+"""
+
+import copy
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from exactstreet import checker
+from exactstreet.checker import numbers as N
+from exactstreet.checker import walk as cwalk
+
+CERTS = Path(__file__).parents[1] / "proofs" / "certificates"
+
+
+def _load(name):
+    return checker.loads((CERTS / f"{name}.cert.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def certs():
+    out = {"ST": _load("det-ratio-9-staircase-rules"), "TB": _load("target-behind-staircase")}
+    for c in out.values():
+        assert checker.check(c).valid
+    return out
+
+
+def _w(c):
+    return c["claims"][0]["walk"]
+
+
+def _p(c, i):
+    return _w(c)["path"][i]
+
+
+def _m(c, i):
+    return _w(c)["moves"][i]
+
+
+def _line(c, mi, ei, line):
+    _m(c, mi)["events"][ei]["line"] = line
+
+
+def _params(c, **kw):
+    c["claims"][0]["params"].update(kw)
+
+
+W = "claims[0].walk"
+
+# -- build_path and _event_line: every failing step of the rebuilt path ---------------------------
+
+# ST: det-ratio-9 on the staircase (rules): path[1] vertex 2, path[2] a metric step toward 4,
+# path[3..8] crossings toward 13 (path[3] names event 0 of move 2).  TB: target-behind on the
+# other staircase: s = (-1, -1), path[1] crosses y = 0 (event 0 of move 0) toward (-1, 2).
+CASES = [
+    ("ST", lambda c: _p(c, 0).update(vertex=1), f"{W}.path[0]: the path does not start at s"),
+    ("ST", lambda c: _p(c, 0).update(at="step"), f"{W}.path[0]: the path does not start at s"),
+    ("ST", lambda c: _p(c, 0).update(vertex=99),
+     f"{W}.path[0].vertex: expected a vertex index in 0..13"),
+    ("ST", lambda c: _p(c, 0).pop("vertex"), f"{W}.path[0]: missing field 'vertex'"),
+    ("ST", lambda c: _p(c, 0).update(at=1), f"{W}.path[0].at: expected str"),
+    ("ST", lambda c: _p(c, 1).update(vertex=99),
+     f"{W}.path[1].vertex: expected a vertex index in 0..13"),
+    ("ST", lambda c: _p(c, 1).pop("vertex"), f"{W}.path[1]: missing field 'vertex'"),
+    ("ST", lambda c: _p(c, 2).update(toward=99),
+     f"{W}.path[2].toward: expected a vertex index in 0..13"),
+    ("ST", lambda c: _p(c, 2).pop("toward"), f"{W}.path[2]: missing field 'toward'"),
+    ("ST", lambda c: _p(c, 2).update(toward=2),
+     f"{W}.path[2]: a move toward the vertex the robot stands on"),
+    ("ST", lambda c: _p(c, 3).pop("event"), f"{W}.path[3]: missing field 'event'"),
+    ("ST", lambda c: _p(c, 3).update(event=5),
+     f"{W}.path[3].event: the crossing names event 5, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event=1),
+     f"{W}.path[3].event: the crossing names event 1, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event=-1),
+     f"{W}.path[3].event: the crossing names event -1, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event=True),
+     f"{W}.path[3].event: the crossing names event True, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event="0"),
+     f"{W}.path[3].event: the crossing names event '0', which move 2 does not list"),
+    ("ST", lambda c: _m(c, 2).pop("events"), f"{W}.path[3]: its move: missing field 'events'"),
+    ("ST", lambda c: _m(c, 2).update(events={}), f"{W}.path[3]: its move.events: expected list"),
+    ("ST", lambda c: _m(c, 2)["events"].__setitem__(0, 3),
+     f"{W}.path[3].event: the named event is not an object"),
+    ("ST", lambda c: _m(c, 2)["events"][0].update(at="start"),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].pop("at"),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].pop("line"),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].update(line=None),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].update(line={"a": 1, "b": 2}),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].append(["0", "0"]),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].pop(),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _line(c, 2, 0, [["6", "11/20"], ["6", "11/20"]]),
+     f"{W}.path[3].event: the event's line is a single point"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(0, ["6"]),
+     f"{W}.path[3]: event line[0]: expected a point [x, y]"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(1, ["x", "1"]),
+     f"{W}.path[3]: event line[1][0]: not an exact rational: 'x'"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(1, ["1", "y"]),
+     f"{W}.path[3]: event line[1][1]: not an exact rational: 'y'"),
+    ("ST", lambda c: _p(c, 3).update(at="crossing"),
+     f"{W}.path[3].at: unknown construction 'crossing'"),
+    ("ST", lambda c: _p(c, 1).update(approx="3"), f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=["3"]), f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=["3", "0.5", "0"]),
+     f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=("3", "0.5")), f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=["4", "0.5"]),
+     f"{W}.path[1].approx[0]: the stated coordinate 4 disagrees with the recomputed value"),
+    ("ST", lambda c: _p(c, 1).update(approx=["3", "0.6"]),
+     f"{W}.path[1].approx[1]: the stated coordinate 0.6 disagrees with the recomputed value"),
+    ("ST", lambda c: _p(c, 2)["approx"].__setitem__(0, "3.95848562"),
+     f"{W}.path[2].approx[0]: the stated coordinate 3.95848562 disagrees with the recomputed "
+     "value"),
+    ("ST", lambda c: _p(c, 3)["approx"].__setitem__(1, "0.54624"),
+     f"{W}.path[3].approx[1]: the stated coordinate 0.54624 disagrees with the recomputed value"),
+    ("ST", lambda c: (_w(c).update(path=[]), _w(c).update(moves=[])),
+     f"{W}.moves: 0 moves for -1 path segments"),
+    ("ST", lambda c: _w(c)["moves"].pop(), f"{W}.moves: 9 moves for 10 path segments"),
+    ("ST", lambda c: _w(c)["path"].pop(), f"{W}.moves: 10 moves for 9 path segments"),
+    ("ST", lambda c: _w(c).update(path={}), f"{W}.path: expected list"),
+    ("ST", lambda c: _w(c).pop("path"), f"{W}: missing field 'path'"),
+    ("ST", lambda c: _params(c, unit=3), f"{W}.path[2]: the step length left is not positive"),
+    ("ST", lambda c: _params(c, unit=8),
+     f"{W}.path[2]: the step reaches or passes the vertex (a stop at the vertex is written as "
+     "the vertex)"),
+    ("ST", lambda c: (_p(c, 1).update(vertex=3), _p(c, 1).pop("approx")),
+     f"{W}.path[1] (segment from path[0]): the segment crosses edge (1, 2): it leaves the "
+     "polygon"),
+    ("ST", lambda c: _w(c).pop("reached"), f"{W}: missing field 'reached'"),
+    ("ST", lambda c: (_p(c, 10).update(vertex=11), _p(c, 10).pop("approx")),
+     f"{W}.reached: stated true, but the path does not end at t"),
+    ("ST", lambda c: _w(c).update(reached=False),
+     "claims[0].verdict.status: stated holds, re-derived undecided"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-2", "1"]]),
+     f"{W}.path[1]: the motion is parallel to the stated line"),
+    ("TB", lambda c: _line(c, 0, 0, [["-1", "5"], ["-1", "7"]]),
+     f"{W}.path[1]: the motion is parallel to the stated line"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "3"], ["0", "3"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "-1"], ["0", "-1"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "2"], ["0", "2"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "-2"], ["0", "-2"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["0", "0"], ["1", "0"]]),
+     f"{W}.path[1]: the crossing is not on the stated critical segment"),
+    ("TB", lambda c: _line(c, 0, 0, [["-3", "0"], ["-2", "0"]]),
+     f"{W}.path[1]: the crossing is not on the stated critical segment"),
+    # a crossing at either end of the segment is on it (the events then refuse the line)
+    ("TB", lambda c: _line(c, 0, 0, [["-1", "0"], ["0", "0"]]),
+     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
+     "inflection ray of vertex 2"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-1", "0"]]),
+     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
+     "inflection ray of vertex 2"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "-1"], ["0", "1"]]),
+     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
+     "inflection ray of vertex 2"),
+    ("TB", lambda c: _p(c, 1).update(approx=["-1", "0.001"]),
+     f"{W}.path[1].approx[1]: the stated coordinate 0.001 disagrees with the recomputed value"),
+]
+
+
+@pytest.mark.parametrize("base, change, step", CASES)
+def test_every_path_step_is_named(certs, base, change, step):
+    c = copy.deepcopy(certs[base])
+    change(c)
+    r = checker.check(c)
+    assert (r.valid, r.failing_step, r.verdicts) == (False, step, [])
+
+
+def test_a_path_without_approx_coordinates_is_rebuilt_alone(certs):
+    c = copy.deepcopy(certs["TB"])
+    for node in _w(c)["path"]:
+        node.pop("approx", None)
+    r = checker.check(c)
+    assert r.valid and r.verdicts == [("target-behind", "refuted")]
+
+
+# -- stage_records: the strategy's stage rules, called directly ------------------------------------
+
+def _st(k, i, side, resume=False):
+    return {"stage": {"funnel": k, "index": i, "side": side, "resume": resume}}
+
+
+def _right_first(k, w):
+    return "right", "first = right"
+
+
+def test_stage_records_number_the_stages_and_funnels():
+    assert cwalk.stage_records([], _right_first, "w") == ([], 0)
+    assert cwalk.stage_records([{"stage": None}, 3, {}], _right_first, "w") == \
+        ([None, None, None], 0)
+    moves = [_st(0, 1, "right"), _st(0, 1, "right", True), _st(0, 2, "left"), {"stage": None},
+             _st(1, 1, "right"), _st(1, 2, "left"), _st(1, 2, "left", True), _st(1, 3, "right")]
+    out, funnels = cwalk.stage_records(moves, _right_first, "w")
+    assert out == [(0, 1, 0), (0, 1, 0), (0, 2, 2), None, (1, 1, 4), (1, 2, 5), (1, 2, 5),
+                   (1, 3, 7)]
+    assert funnels == 2
+
+
+def test_stage_records_ask_each_funnel_for_its_side():
+    asked = []
+
+    def first(k, w):
+        asked.append((k, w))
+        return ("left" if k == 1 else "right"), f"draw {k}"
+
+    moves = [_st(0, 1, "right"), _st(1, 1, "left"), _st(1, 2, "right"), _st(1, 3, "left")]
+    out, funnels = cwalk.stage_records(moves, first, "x.walk")
+    assert out == [(0, 1, 0), (1, 1, 1), (1, 2, 2), (1, 3, 3)] and funnels == 2
+    assert asked == [(0, "x.walk.moves[0]"), (1, "x.walk.moves[1]"), (1, "x.walk.moves[2]"),
+                     (1, "x.walk.moves[3]")]
+
+
+STAGE_FAILS = [
+    ([{"stage": {"index": 1, "side": "right", "resume": False}}],
+     "w.moves[0].stage: missing field 'funnel'"),
+    ([{"stage": {"funnel": "0", "index": 1, "side": "right", "resume": False}}],
+     "w.moves[0].stage.funnel: expected int"),
+    ([{"stage": {"funnel": False, "index": 1, "side": "right", "resume": False}}],
+     "w.moves[0].stage.funnel: expected int"),
+    ([{"stage": {"funnel": 0, "side": "right", "resume": False}}],
+     "w.moves[0].stage: missing field 'index'"),
+    ([{"stage": {"funnel": 0, "index": 1.0, "side": "right", "resume": False}}],
+     "w.moves[0].stage.index: expected int"),
+    ([{"stage": {"funnel": 0, "index": 1, "resume": False}}],
+     "w.moves[0].stage: missing field 'side'"),
+    ([{"stage": {"funnel": 0, "index": 1, "side": 1, "resume": False}}],
+     "w.moves[0].stage.side: expected str"),
+    ([{"stage": {"funnel": 0, "index": 1, "side": "right"}}],
+     "w.moves[0].stage: missing field 'resume'"),
+    ([{"stage": {"funnel": 0, "index": 1, "side": "right", "resume": 0}}],
+     "w.moves[0].stage.resume: expected bool"),
+    ([{"stage": []}], "w.moves[0].stage: missing field 'funnel'"),
+    ([_st(-1, 1, "right")], "w.moves[0].stage.funnel: funnels are numbered from 0, got -1"),
+    ([_st(0, 0, "right")], "w.moves[0].stage.index: stages are 1..512, got 0"),
+    ([_st(0, 513, "right")], "w.moves[0].stage.index: stages are 1..512, got 513"),
+    ([_st(0, 512, "left")],
+     "w.moves[0].stage.index: stage 512 of funnel 0 must directly follow its stage 511"),
+    ([_st(0, 1, "right", True)],
+     "w.moves[0].stage: a resumed stage must continue the previous move's stage"),
+    ([_st(0, 1, "right"), {"stage": None}, _st(0, 1, "right", True)],
+     "w.moves[2].stage: a resumed stage must continue the previous move's stage"),
+    ([_st(0, 1, "right"), _st(0, 2, "left", True)],
+     "w.moves[1].stage: a resumed stage must continue the previous move's stage"),
+    ([_st(0, 1, "right"), _st(1, 1, "right", True)],
+     "w.moves[1].stage: a resumed stage must continue the previous move's stage"),
+    ([_st(1, 1, "right")],
+     "w.moves[0].stage.funnel: funnel 1 starts after 0 funnel(s): funnels start in order"),
+    ([_st(0, 1, "right"), _st(0, 1, "right")],
+     "w.moves[1].stage.funnel: funnel 0 starts after 1 funnel(s): funnels start in order"),
+    ([_st(0, 1, "right"), _st(0, 3, "right")],
+     "w.moves[1].stage.index: stage 3 of funnel 0 must directly follow its stage 2"),
+    ([_st(0, 1, "right"), _st(1, 2, "left")],
+     "w.moves[1].stage.index: stage 2 of funnel 1 must directly follow its stage 1"),
+    ([_st(0, 1, "right"), {"stage": None}, _st(0, 2, "left")],
+     "w.moves[2].stage.index: stage 2 of funnel 0 must directly follow its stage 1"),
+    ([_st(0, 2, "left")],
+     "w.moves[0].stage.index: stage 2 of funnel 0 must directly follow its stage 1"),
+    ([_st(0, 1, "left")],
+     "w.moves[0].stage.side: stage 1 of funnel 0 heads 'left', but first = right puts its odd "
+     "stages on the right (this stage: right)"),
+    ([_st(0, 1, "right"), _st(0, 2, "right")],
+     "w.moves[1].stage.side: stage 2 of funnel 0 heads 'right', but first = right puts its "
+     "odd stages on the right (this stage: left)"),
+    ([_st(0, 1, "right"), _st(0, 2, "left"), _st(0, 3, "left")],
+     "w.moves[2].stage.side: stage 3 of funnel 0 heads 'left', but first = right puts its odd "
+     "stages on the right (this stage: right)"),
+]
+
+
+@pytest.mark.parametrize("moves, step", STAGE_FAILS)
+def test_stage_records_name_every_broken_rule(moves, step):
+    with pytest.raises(N.Fail) as e:
+        cwalk.stage_records(moves, _right_first, "w")
+    assert str(e.value) == step
+
+
+def test_stage_records_with_left_odd_stages():
+    def first(k, w):
+        return "left", "the seed"
+
+    out, funnels = cwalk.stage_records([_st(0, 1, "left"), _st(0, 2, "right")], first, "w")
+    assert out == [(0, 1, 0), (0, 2, 1)] and funnels == 1
+    with pytest.raises(N.Fail) as e:
+        cwalk.stage_records([_st(0, 1, "left"), _st(0, 2, "left")], first, "w")
+    assert str(e.value) == ("w.moves[1].stage.side: stage 2 of funnel 0 heads 'left', but the "
+                            "seed puts its odd stages on the left (this stage: right)")
+
+
+def test_the_last_stage_is_allowed():
+    moves = [_st(0, i, "right" if i % 2 else "left") for i in range(1, cwalk.MAX_STAGE + 1)]
+    out, funnels = cwalk.stage_records(moves, _right_first, "w")
+    assert out[-1] == (0, 512, 511) and funnels == 1
+
+
+# -- exact_sum and _pair ------------------------------------------------------------------------
+
+def test_exact_sum_is_exact_and_balanced():
+    assert cwalk.exact_sum([]) == 0 and type(cwalk.exact_sum([])) is Fraction
+    assert cwalk.exact_sum(iter([])) == 0
+    assert cwalk.exact_sum([Fraction(1, 2), Fraction(1, 3), Fraction(1, 6), Fraction(1)]) == 2
+    assert cwalk.exact_sum((Fraction(1, 2), Fraction(1, 4), Fraction(1, 8))) == Fraction(7, 8)
+    xs = [N.sqrt(Fraction(k)) for k in (2, 3, 5, 6, 7)]
+    assert cwalk.exact_sum(xs[:1]) is xs[0]
+    s = cwalk.exact_sum(xs)  # ((x0 + x1) + (x2 + x3)) + x4
+    assert s.op == "+" and s.args[1] is xs[4]
+    left = s.args[0]
+    assert left.args[0].args == (xs[0], xs[1]) and left.args[1].args == (xs[2], xs[3])
+    s3 = cwalk.exact_sum(xs[:3])  # (x0 + x1) + x2
+    assert s3.args[0].args == (xs[0], xs[1]) and s3.args[1] is xs[2]
+    lo, hi = N.enclosure(s, 40)
+    assert Fraction(10) < lo and hi < Fraction(11)  # 10.477...
+
+
+def test_pair_reads_a_gap_pair():
+    assert cwalk._pair([1, None], 5, "w") == (1, None)
+    assert cwalk._pair([None, 4], 5, "w") == (None, 4)
+    assert cwalk._pair([0, 4], 5, "w") == (0, 4) and type(cwalk._pair([0, 4], 5, "w")) is tuple
+
+
+@pytest.mark.parametrize("raw, step", [
+    ((1, 2), "w: expected [g_l, g_r]"), ([1], "w: expected [g_l, g_r]"),
+    ([1, 2, 3], "w: expected [g_l, g_r]"), (None, "w: expected [g_l, g_r]"),
+    ("12", "w: expected [g_l, g_r]"),
+    ([1, 5], "w[1]: expected a vertex index in 0..4"),
+    ([5, 1], "w[0]: expected a vertex index in 0..4"),
+    ([True, 1], "w[0]: expected a vertex index in 0..4"),
+])
+def test_pair_names_what_is_wrong(raw, step):
+    with pytest.raises(N.Fail) as e:
+        cwalk._pair(raw, 5, "w")
+    assert str(e.value) == step
