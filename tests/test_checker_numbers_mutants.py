@@ -445,3 +445,12 @@ def test_enclosures_go_up_to_four_times_the_sign_precision():
     with pytest.raises(N.CheckUndecided) as e:
         N.enclosure(y, 4984)
     assert str(e.value) == "no enclosure of width 2^-4984" and y.prec == 10000
+
+
+def test_ln2_enclosures_are_the_documented_partial_sums():
+    # [S_N, S_N + 1/((N+1) 2^N)], S_N = sum_{k=1}^{N} 1/(k 2^k)
+    assert N.ln2_enclosure(1) == (F(1, 2), F(1, 2) + F(1, 4))
+    assert N.ln2_enclosure(2) == (F(5, 8), F(5, 8) + F(1, 12))
+    assert N.ln2_enclosure(3) == (F(2, 3), F(2, 3) + F(1, 32))
+    s = sum(F(1, k << k) for k in range(1, 65))
+    assert N.ln2_enclosure(64) == (s, s + F(1, 65 << 64))

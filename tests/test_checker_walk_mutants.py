@@ -347,3 +347,89 @@ def test_pair_names_what_is_wrong(raw, step):
     with pytest.raises(N.Fail) as e:
         cwalk._pair(raw, 5, "w")
     assert str(e.value) == step
+
+
+# -- _additive_verdict: L <= 9 S + 2 u F -----------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def additive():
+    out = {"rules": _load("det-ratio-9-additive-staircase-rules")}
+    for c in out.values():
+        assert checker.check(c).valid
+    return out
+
+
+def _fig(c):
+    return c["claims"][0]["verdict"]["figures"]
+
+
+@pytest.mark.parametrize("arrival, change, step", [
+    ("rules", lambda c: _fig(c).update(funnels=1),
+     "claims[0].walk.verdict.figures.funnels: the stage records number 1 funnels, the verdict "
+     "says 1"),
+    ("rules", lambda c: _fig(c).update(funnels="2"),
+     "claims[0].walk.verdict.figures.funnels: the stage records number 1 funnels, the verdict says "
+     "'2'"),
+    ("rules", lambda c: _fig(c).update(bound="47.3455630648"),
+     "claims[0].walk.verdict.figures.bound: the stated bound 47.3455630648 disagrees with the "
+     "recomputed value"),
+    ("rules", lambda c: _fig(c).update(shortest_length="5.0383958960"),
+     "claims[0].walk.verdict.figures.shortest_length: the stated shortest_length 5.0383958960 "
+     "disagrees with the recomputed value"),
+    ("rules", lambda c: _w(c).pop("shortest"), f"{W}: missing field 'shortest'"),
+    ("rules", lambda c: _w(c)["shortest"].pop("length"), f"{W}.shortest: missing field 'length'"),
+    ("rules", lambda c: _w(c)["shortest"].update(length=["5", "5.01"]),
+     f"{W}.shortest.length: the recomputed shortest path length is not in the stated "
+     "enclosure"),
+    ("rules", lambda c: _w(c)["shortest"].update(vertices=[99]),
+     f"{W}.shortest.vertices[0]: expected a vertex index in 0..17"),
+])
+def test_the_additive_verdict_names_every_step(additive, arrival, change, step):
+    c = copy.deepcopy(additive[arrival])
+    change(c)
+    r = checker.check(c)
+    assert (r.valid, r.failing_step) == (False, step)
+
+
+def test_the_additive_figures_are_optional(additive, arrival="rules"):
+    c = copy.deepcopy(additive[arrival])
+    status = c["claims"][0]["verdict"]["status"]
+    c["claims"][0]["verdict"]["figures"] = {}
+    r = checker.check(c)
+    assert r.valid and r.verdicts == [("det-ratio-9-additive", status)]
+
+
+def _additive(monkeypatch, L, S=Fraction(2), unit=Fraction(2), figures=None, reached=True):
+    """``_additive_verdict`` on chosen lengths: S = 2, u = 2 and F = 2 funnels (stage records
+    of funnels 0 and 1, one stage-less move), so 9 S + 2 u F = 26."""
+    from types import SimpleNamespace
+    monkeypatch.setattr(cwalk, "check_shortest", lambda *a: S)
+    monkeypatch.setattr(cwalk, "check_within", lambda *a: None)
+    stages = [(0, 1, 0), (0, 2, 1), None, (1, 1, 3), (1, 1, 3)]
+    return cwalk._additive_verdict(None, 0, 1, {"shortest": {"length": None}},
+                                   SimpleNamespace(reached=reached), L, stages,
+                                   SimpleNamespace(unit=unit), figures or {}, "w")
+
+
+def test_the_additive_bound_is_9s_plus_2uf(monkeypatch):
+    assert _additive(monkeypatch, Fraction(26)) == "holds"
+    assert _additive(monkeypatch, Fraction(25)) == "holds"
+    assert _additive(monkeypatch, Fraction(26) + Fraction(1, 1 << 80)) == "refuted"
+    assert _additive(monkeypatch, Fraction(40)) == "refuted"
+    assert _additive(monkeypatch, Fraction(40), reached=False) == "undecided"
+    assert _additive(monkeypatch, Fraction(20), figures={"bound": "26", "funnels": "2",
+                                                         "path_length": "20",
+                                                         "shortest_length": "2"}) == "holds"
+    with pytest.raises(N.Fail) as e:
+        _additive(monkeypatch, Fraction(20), figures={"bound": "25"})
+    assert str(e.value) == ("w.verdict.figures.bound: the stated bound 25 disagrees with the "
+                            "recomputed value")
+    with pytest.raises(N.Fail) as e:
+        _additive(monkeypatch, Fraction(20), figures={"path_length": "21"})
+    assert str(e.value) == ("w.verdict.figures.path_length: the stated path_length 21 "
+                            "disagrees with the recomputed value")
+    # an irrational path length exactly at the bound: no interval decides it
+    r = N.sqrt(Fraction(2))
+    with pytest.raises(N.CheckUndecided) as e:
+        _additive(monkeypatch, N.add(N.mul(r, r), 24))
+    assert str(e.value) == "could not decide path - (9 SP + 2uF) within 4096 bits"
