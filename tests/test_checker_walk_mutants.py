@@ -433,3 +433,89 @@ def test_the_additive_bound_is_9s_plus_2uf(monkeypatch):
     with pytest.raises(N.CheckUndecided) as e:
         _additive(monkeypatch, N.add(N.mul(r, r), 24))
     assert str(e.value) == "could not decide path - (9 SP + 2uF) within 4096 bits"
+
+
+# -- walk_verdict: the stage ends, the oracle's start, the reached flag, length and figures -------
+
+def _v(c):
+    return c["claims"][0]["verdict"]
+
+
+def _rename(c, claim, status):
+    c["claims"][0]["claim"] = _v(c)["claim"] = claim
+    _v(c)["status"] = status
+    _v(c).pop("figures", None)
+
+
+@pytest.fixture(scope="module")
+def tfunnel():
+    """det-ratio-9 on t-funnel-small, read by the oracle (Klein's extremes [7, 2] at s)."""
+    c = _load("det-ratio-9-t-funnel-small")
+    assert checker.check(c).valid
+    return c
+
+
+VERDICT_CASES = [
+    # TB's first move stops on its crossing at length 1 = a_1 u: a shorter unit is passed
+    ("TB", lambda c: _params(c, unit="999/1000"),
+     f"{W}.path[1]: the move walks past the end of its funnel stage"),
+    ("TF", lambda c: _w(c).pop("start"), f"{W}: missing field 'start'"),
+    ("TF", lambda c: _w(c).update(start=[]), f"{W}.start: expected dict"),
+    ("TF", lambda c: _w(c)["start"].update(g=[2, 7]),
+     f"{W}.start.g: the oracle reading names Klein's extremes [7, 2] at s, the certificate "
+     "[2, 7]"),
+    ("TF", lambda c: _w(c)["start"].update(g=[None, 2]),
+     f"{W}.start.g: the oracle reading names Klein's extremes [7, 2] at s, the certificate "
+     "[None, 2]"),
+    ("TF", lambda c: _w(c)["start"]["truth"].update(extremes=[2, 7]),
+     f"{W}.start.g: the oracle reading names Klein's extremes [2, 7] at s, the certificate "
+     "[7, 2]"),
+    ("TF", lambda c: _w(c)["start"].pop("g"), f"{W}.start: missing field 'g'"),
+    ("TF", lambda c: _w(c)["start"].update(g=[7]), f"{W}.start.g: expected [g_l, g_r]"),
+    ("TF", lambda c: _w(c)["start"].update(g=[7, 99]),
+     f"{W}.start.g[1]: expected a vertex index in 0..8"),
+    ("TF", lambda c: _w(c)["start"]["truth"].pop("extremes"),
+     f"{W}.start.truth: missing field 'extremes'"),
+    ("TF", lambda c: _w(c)["start"]["truth"].update(extremes=[7, 99]),
+     f"{W}.start.truth.extremes[1]: expected a vertex index in 0..8"),
+    ("ST", lambda c: _v(c).update(figures=[]), f"{W}.verdict.figures: expected an object"),
+    ("ST", lambda c: _v(c)["figures"].update(bound="8"),
+     f"{W}.verdict.figures.bound: the bound of det-ratio-9 is '9', not '8'"),
+    ("ST", lambda c: _v(c)["figures"].update(bound=9),
+     f"{W}.verdict.figures.bound: the bound of det-ratio-9 is '9', not 9"),
+    ("ST", lambda c: (_rename(c, "terminates", "holds"), _v(c).update(figures={"bound": "9"})),
+     f"{W}.verdict.figures.bound: the bound of terminates is None, not '9'"),
+    ("ST", lambda c: _w(c).pop("length"), f"{W}: missing field 'length'"),
+    ("ST", lambda c: _w(c).update(length=["8", "8.4"]),
+     f"{W}.length: the recomputed path length is not in the stated enclosure"),
+    ("ST", lambda c: _w(c).update(reached=1), f"{W}.reached: expected bool"),
+]
+
+
+@pytest.mark.parametrize("base, change, step", VERDICT_CASES)
+def test_every_verdict_step_is_named(certs, tfunnel, base, change, step):
+    c = copy.deepcopy(tfunnel if base == "TF" else certs[base])
+    change(c)
+    r = checker.check(c)
+    assert (r.valid, r.failing_step, r.verdicts) == (False, step, [])
+
+
+@pytest.mark.parametrize("base, change, verdict", [
+    # the oracle's start is compared only when the target is not visible from s
+    ("TF", lambda c: (_w(c)["start"]["truth"].update(target_visible=True),
+                      _w(c)["start"].update(g=[2, 7])), ("det-ratio-9", "refuted")),
+    ("TF", lambda c: (_w(c)["start"].pop("truth"), _w(c)["start"].update(g=[2, 7])),
+     ("det-ratio-9", "refuted")),
+    ("ST", lambda c: _v(c).pop("figures"), ("det-ratio-9", "holds")),
+    ("ST", lambda c: _v(c)["figures"].pop("bound"), ("det-ratio-9", "holds")),
+    ("ST", lambda c: _rename(c, "terminates", "holds"), ("terminates", "holds")),
+    ("ST", lambda c: (_rename(c, "terminates", "undecided"), _w(c).update(reached=False)),
+     ("terminates", "undecided")),
+    ("ST", lambda c: (_v(c).update(status="undecided"), _w(c).update(reached=False)),
+     ("det-ratio-9", "undecided")),
+])
+def test_verdicts_re_derived_after_a_change(certs, tfunnel, base, change, verdict):
+    c = copy.deepcopy(tfunnel if base == "TF" else certs[base])
+    change(c)
+    r = checker.check(c)
+    assert r.valid and r.verdicts == [verdict], r.failing_step
