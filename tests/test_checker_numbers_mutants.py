@@ -454,3 +454,10 @@ def test_ln2_enclosures_are_the_documented_partial_sums():
     assert N.ln2_enclosure(3) == (F(2, 3), F(2, 3) + F(1, 32))
     s = sum(F(1, k << k) for k in range(1, 65))
     assert N.ln2_enclosure(64) == (s, s + F(1, 65 << 64))
+
+
+def test_odd_root_of_an_interval_inside_minus_one_to_one():
+    # both ends below 1 in size: the negative part is not re-entered as an interval of its own
+    scale = 1 << 30
+    assert N._root_iv(F(-1, 2), F(1, 2), 3, 10) == (
+        F(-N._iroot(scale // 2, 3) - 1, 1024), F(N._iroot(scale // 2, 3) + 1, 1024))
