@@ -54,144 +54,6 @@ def _params(c, **kw):
 
 W = "claims[0].walk"
 
-# -- build_path and _event_line: every failing step of the rebuilt path ---------------------------
-
-# ST: det-ratio-9 on the staircase (rules): path[1] vertex 2, path[2] a metric step toward 4,
-# path[3..8] crossings toward 13 (path[3] names event 0 of move 2).  TB: target-behind on the
-# other staircase: s = (-1, -1), path[1] crosses y = 0 (event 0 of move 0) toward (-1, 2).
-CASES = [
-    ("ST", lambda c: _p(c, 0).update(vertex=1), f"{W}.path[0]: the path does not start at s"),
-    ("ST", lambda c: _p(c, 0).update(at="step"), f"{W}.path[0]: the path does not start at s"),
-    ("ST", lambda c: _p(c, 0).update(vertex=99),
-     f"{W}.path[0].vertex: expected a vertex index in 0..13"),
-    ("ST", lambda c: _p(c, 0).pop("vertex"), f"{W}.path[0]: missing field 'vertex'"),
-    ("ST", lambda c: _p(c, 0).update(at=1), f"{W}.path[0].at: expected str"),
-    ("ST", lambda c: _p(c, 1).update(vertex=99),
-     f"{W}.path[1].vertex: expected a vertex index in 0..13"),
-    ("ST", lambda c: _p(c, 1).pop("vertex"), f"{W}.path[1]: missing field 'vertex'"),
-    ("ST", lambda c: _p(c, 2).update(toward=99),
-     f"{W}.path[2].toward: expected a vertex index in 0..13"),
-    ("ST", lambda c: _p(c, 2).pop("toward"), f"{W}.path[2]: missing field 'toward'"),
-    ("ST", lambda c: _p(c, 2).update(toward=2),
-     f"{W}.path[2]: a move toward the vertex the robot stands on"),
-    ("ST", lambda c: _p(c, 3).pop("event"), f"{W}.path[3]: missing field 'event'"),
-    ("ST", lambda c: _p(c, 3).update(event=5),
-     f"{W}.path[3].event: the crossing names event 5, which move 2 does not list"),
-    ("ST", lambda c: _p(c, 3).update(event=1),
-     f"{W}.path[3].event: the crossing names event 1, which move 2 does not list"),
-    ("ST", lambda c: _p(c, 3).update(event=-1),
-     f"{W}.path[3].event: the crossing names event -1, which move 2 does not list"),
-    ("ST", lambda c: _p(c, 3).update(event=True),
-     f"{W}.path[3].event: the crossing names event True, which move 2 does not list"),
-    ("ST", lambda c: _p(c, 3).update(event="0"),
-     f"{W}.path[3].event: the crossing names event '0', which move 2 does not list"),
-    ("ST", lambda c: _m(c, 2).pop("events"), f"{W}.path[3]: its move: missing field 'events'"),
-    ("ST", lambda c: _m(c, 2).update(events={}), f"{W}.path[3]: its move.events: expected list"),
-    ("ST", lambda c: _m(c, 2)["events"].__setitem__(0, 3),
-     f"{W}.path[3].event: the named event is not an object"),
-    ("ST", lambda c: _m(c, 2)["events"][0].update(at="start"),
-     f"{W}.path[3].event: the named event has no critical line at the stop"),
-    ("ST", lambda c: _m(c, 2)["events"][0].pop("at"),
-     f"{W}.path[3].event: the named event has no critical line at the stop"),
-    ("ST", lambda c: _m(c, 2)["events"][0].pop("line"),
-     f"{W}.path[3].event: the named event has no critical line at the stop"),
-    ("ST", lambda c: _m(c, 2)["events"][0].update(line=None),
-     f"{W}.path[3].event: the named event has no critical line at the stop"),
-    ("ST", lambda c: _m(c, 2)["events"][0].update(line={"a": 1, "b": 2}),
-     f"{W}.path[3].event: the named event has no critical line at the stop"),
-    ("ST", lambda c: _m(c, 2)["events"][0]["line"].append(["0", "0"]),
-     f"{W}.path[3].event: the named event has no critical line at the stop"),
-    ("ST", lambda c: _m(c, 2)["events"][0]["line"].pop(),
-     f"{W}.path[3].event: the named event has no critical line at the stop"),
-    ("ST", lambda c: _line(c, 2, 0, [["6", "11/20"], ["6", "11/20"]]),
-     f"{W}.path[3].event: the event's line is a single point"),
-    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(0, ["6"]),
-     f"{W}.path[3]: event line[0]: expected a point [x, y]"),
-    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(1, ["x", "1"]),
-     f"{W}.path[3]: event line[1][0]: not an exact rational: 'x'"),
-    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(1, ["1", "y"]),
-     f"{W}.path[3]: event line[1][1]: not an exact rational: 'y'"),
-    ("ST", lambda c: _p(c, 3).update(at="crossing"),
-     f"{W}.path[3].at: unknown construction 'crossing'"),
-    ("ST", lambda c: _p(c, 1).update(approx="3"), f"{W}.path[1].approx: expected [x, y]"),
-    ("ST", lambda c: _p(c, 1).update(approx=["3"]), f"{W}.path[1].approx: expected [x, y]"),
-    ("ST", lambda c: _p(c, 1).update(approx=["3", "0.5", "0"]),
-     f"{W}.path[1].approx: expected [x, y]"),
-    ("ST", lambda c: _p(c, 1).update(approx=("3", "0.5")), f"{W}.path[1].approx: expected [x, y]"),
-    ("ST", lambda c: _p(c, 1).update(approx=["4", "0.5"]),
-     f"{W}.path[1].approx[0]: the stated coordinate 4 disagrees with the recomputed value"),
-    ("ST", lambda c: _p(c, 1).update(approx=["3", "0.6"]),
-     f"{W}.path[1].approx[1]: the stated coordinate 0.6 disagrees with the recomputed value"),
-    ("ST", lambda c: _p(c, 2)["approx"].__setitem__(0, "3.95848562"),
-     f"{W}.path[2].approx[0]: the stated coordinate 3.95848562 disagrees with the recomputed "
-     "value"),
-    ("ST", lambda c: _p(c, 3)["approx"].__setitem__(1, "0.54624"),
-     f"{W}.path[3].approx[1]: the stated coordinate 0.54624 disagrees with the recomputed value"),
-    ("ST", lambda c: (_w(c).update(path=[]), _w(c).update(moves=[])),
-     f"{W}.moves: 0 moves for -1 path segments"),
-    ("ST", lambda c: _w(c)["moves"].pop(), f"{W}.moves: 9 moves for 10 path segments"),
-    ("ST", lambda c: _w(c)["path"].pop(), f"{W}.moves: 10 moves for 9 path segments"),
-    ("ST", lambda c: _w(c).update(path={}), f"{W}.path: expected list"),
-    ("ST", lambda c: _w(c).pop("path"), f"{W}: missing field 'path'"),
-    ("ST", lambda c: _params(c, unit=3), f"{W}.path[2]: the step length left is not positive"),
-    ("ST", lambda c: _params(c, unit=8),
-     f"{W}.path[2]: the step reaches or passes the vertex (a stop at the vertex is written as "
-     "the vertex)"),
-    ("ST", lambda c: (_p(c, 1).update(vertex=3), _p(c, 1).pop("approx")),
-     f"{W}.path[1] (segment from path[0]): the segment crosses edge (1, 2): it leaves the "
-     "polygon"),
-    ("ST", lambda c: _w(c).pop("reached"), f"{W}: missing field 'reached'"),
-    ("ST", lambda c: (_p(c, 10).update(vertex=11), _p(c, 10).pop("approx")),
-     f"{W}.reached: stated true, but the path does not end at t"),
-    ("ST", lambda c: _w(c).update(reached=False),
-     "claims[0].verdict.status: stated holds, re-derived undecided"),
-    ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-2", "1"]]),
-     f"{W}.path[1]: the motion is parallel to the stated line"),
-    ("TB", lambda c: _line(c, 0, 0, [["-1", "5"], ["-1", "7"]]),
-     f"{W}.path[1]: the motion is parallel to the stated line"),
-    ("TB", lambda c: _line(c, 0, 0, [["-2", "3"], ["0", "3"]]),
-     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
-    ("TB", lambda c: _line(c, 0, 0, [["-2", "-1"], ["0", "-1"]]),
-     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
-    ("TB", lambda c: _line(c, 0, 0, [["-2", "2"], ["0", "2"]]),
-     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
-    ("TB", lambda c: _line(c, 0, 0, [["-2", "-2"], ["0", "-2"]]),
-     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
-    ("TB", lambda c: _line(c, 0, 0, [["0", "0"], ["1", "0"]]),
-     f"{W}.path[1]: the crossing is not on the stated critical segment"),
-    ("TB", lambda c: _line(c, 0, 0, [["-3", "0"], ["-2", "0"]]),
-     f"{W}.path[1]: the crossing is not on the stated critical segment"),
-    # a crossing at either end of the segment is on it (the events then refuse the line)
-    ("TB", lambda c: _line(c, 0, 0, [["-1", "0"], ["0", "0"]]),
-     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
-     "inflection ray of vertex 2"),
-    ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-1", "0"]]),
-     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
-     "inflection ray of vertex 2"),
-    ("TB", lambda c: _line(c, 0, 0, [["-2", "-1"], ["0", "1"]]),
-     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
-     "inflection ray of vertex 2"),
-    ("TB", lambda c: _p(c, 1).update(approx=["-1", "0.001"]),
-     f"{W}.path[1].approx[1]: the stated coordinate 0.001 disagrees with the recomputed value"),
-]
-
-
-@pytest.mark.parametrize("base, change, step", CASES)
-def test_every_path_step_is_named(certs, base, change, step):
-    c = copy.deepcopy(certs[base])
-    change(c)
-    r = checker.check(c)
-    assert (r.valid, r.failing_step, r.verdicts) == (False, step, [])
-
-
-def test_a_path_without_approx_coordinates_is_rebuilt_alone(certs):
-    c = copy.deepcopy(certs["TB"])
-    for node in _w(c)["path"]:
-        node.pop("approx", None)
-    r = checker.check(c)
-    assert r.valid and r.verdicts == [("target-behind", "refuted")]
-
-
 # -- stage_records: the strategy's stage rules, called directly ------------------------------------
 
 def _st(k, i, side, resume=False):
@@ -347,6 +209,144 @@ def test_pair_names_what_is_wrong(raw, step):
     with pytest.raises(N.Fail) as e:
         cwalk._pair(raw, 5, "w")
     assert str(e.value) == step
+
+
+# -- build_path and _event_line: every failing step of the rebuilt path ---------------------------
+
+# ST: det-ratio-9 on the staircase (rules): path[1] vertex 2, path[2] a metric step toward 4,
+# path[3..8] crossings toward 13 (path[3] names event 0 of move 2).  TB: target-behind on the
+# other staircase: s = (-1, -1), path[1] crosses y = 0 (event 0 of move 0) toward (-1, 2).
+CASES = [
+    ("ST", lambda c: _p(c, 0).update(vertex=1), f"{W}.path[0]: the path does not start at s"),
+    ("ST", lambda c: _p(c, 0).update(at="step"), f"{W}.path[0]: the path does not start at s"),
+    ("ST", lambda c: _p(c, 0).update(vertex=99),
+     f"{W}.path[0].vertex: expected a vertex index in 0..13"),
+    ("ST", lambda c: _p(c, 0).pop("vertex"), f"{W}.path[0]: missing field 'vertex'"),
+    ("ST", lambda c: _p(c, 0).update(at=1), f"{W}.path[0].at: expected str"),
+    ("ST", lambda c: _p(c, 1).update(vertex=99),
+     f"{W}.path[1].vertex: expected a vertex index in 0..13"),
+    ("ST", lambda c: _p(c, 1).pop("vertex"), f"{W}.path[1]: missing field 'vertex'"),
+    ("ST", lambda c: _p(c, 2).update(toward=99),
+     f"{W}.path[2].toward: expected a vertex index in 0..13"),
+    ("ST", lambda c: _p(c, 2).pop("toward"), f"{W}.path[2]: missing field 'toward'"),
+    ("ST", lambda c: _p(c, 2).update(toward=2),
+     f"{W}.path[2]: a move toward the vertex the robot stands on"),
+    ("ST", lambda c: _p(c, 3).pop("event"), f"{W}.path[3]: missing field 'event'"),
+    ("ST", lambda c: _p(c, 3).update(event=5),
+     f"{W}.path[3].event: the crossing names event 5, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event=1),
+     f"{W}.path[3].event: the crossing names event 1, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event=-1),
+     f"{W}.path[3].event: the crossing names event -1, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event=True),
+     f"{W}.path[3].event: the crossing names event True, which move 2 does not list"),
+    ("ST", lambda c: _p(c, 3).update(event="0"),
+     f"{W}.path[3].event: the crossing names event '0', which move 2 does not list"),
+    ("ST", lambda c: _m(c, 2).pop("events"), f"{W}.path[3]: its move: missing field 'events'"),
+    ("ST", lambda c: _m(c, 2).update(events={}), f"{W}.path[3]: its move.events: expected list"),
+    ("ST", lambda c: _m(c, 2)["events"].__setitem__(0, 3),
+     f"{W}.path[3].event: the named event is not an object"),
+    ("ST", lambda c: _m(c, 2)["events"][0].update(at="start"),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].pop("at"),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].pop("line"),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].update(line=None),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0].update(line={"a": 1, "b": 2}),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].append(["0", "0"]),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].pop(),
+     f"{W}.path[3].event: the named event has no critical line at the stop"),
+    ("ST", lambda c: _line(c, 2, 0, [["6", "11/20"], ["6", "11/20"]]),
+     f"{W}.path[3].event: the event's line is a single point"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(0, ["6"]),
+     f"{W}.path[3]: event line[0]: expected a point [x, y]"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(1, ["x", "1"]),
+     f"{W}.path[3]: event line[1][0]: not an exact rational: 'x'"),
+    ("ST", lambda c: _m(c, 2)["events"][0]["line"].__setitem__(1, ["1", "y"]),
+     f"{W}.path[3]: event line[1][1]: not an exact rational: 'y'"),
+    ("ST", lambda c: _p(c, 3).update(at="crossing"),
+     f"{W}.path[3].at: unknown construction 'crossing'"),
+    ("ST", lambda c: _p(c, 1).update(approx="3"), f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=["3"]), f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=["3", "0.5", "0"]),
+     f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=("3", "0.5")), f"{W}.path[1].approx: expected [x, y]"),
+    ("ST", lambda c: _p(c, 1).update(approx=["4", "0.5"]),
+     f"{W}.path[1].approx[0]: the stated coordinate 4 disagrees with the recomputed value"),
+    ("ST", lambda c: _p(c, 1).update(approx=["3", "0.6"]),
+     f"{W}.path[1].approx[1]: the stated coordinate 0.6 disagrees with the recomputed value"),
+    ("ST", lambda c: _p(c, 2)["approx"].__setitem__(0, "3.95848562"),
+     f"{W}.path[2].approx[0]: the stated coordinate 3.95848562 disagrees with the recomputed "
+     "value"),
+    ("ST", lambda c: _p(c, 3)["approx"].__setitem__(1, "0.54624"),
+     f"{W}.path[3].approx[1]: the stated coordinate 0.54624 disagrees with the recomputed value"),
+    ("ST", lambda c: (_w(c).update(path=[]), _w(c).update(moves=[])),
+     f"{W}.moves: 0 moves for -1 path segments"),
+    ("ST", lambda c: _w(c)["moves"].pop(), f"{W}.moves: 9 moves for 10 path segments"),
+    ("ST", lambda c: _w(c)["path"].pop(), f"{W}.moves: 10 moves for 9 path segments"),
+    ("ST", lambda c: _w(c).update(path={}), f"{W}.path: expected list"),
+    ("ST", lambda c: _w(c).pop("path"), f"{W}: missing field 'path'"),
+    ("ST", lambda c: _params(c, unit=3), f"{W}.path[2]: the step length left is not positive"),
+    ("ST", lambda c: _params(c, unit=8),
+     f"{W}.path[2]: the step reaches or passes the vertex (a stop at the vertex is written as "
+     "the vertex)"),
+    ("ST", lambda c: (_p(c, 1).update(vertex=3), _p(c, 1).pop("approx")),
+     f"{W}.path[1] (segment from path[0]): the segment crosses edge (1, 2): it leaves the "
+     "polygon"),
+    ("ST", lambda c: _w(c).pop("reached"), f"{W}: missing field 'reached'"),
+    ("ST", lambda c: (_p(c, 10).update(vertex=11), _p(c, 10).pop("approx")),
+     f"{W}.reached: stated true, but the path does not end at t"),
+    ("ST", lambda c: _w(c).update(reached=False),
+     "claims[0].verdict.status: stated holds, re-derived undecided"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-2", "1"]]),
+     f"{W}.path[1]: the motion is parallel to the stated line"),
+    ("TB", lambda c: _line(c, 0, 0, [["-1", "5"], ["-1", "7"]]),
+     f"{W}.path[1]: the motion is parallel to the stated line"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "3"], ["0", "3"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "-1"], ["0", "-1"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "2"], ["0", "2"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "-2"], ["0", "-2"]]),
+     f"{W}.path[1]: the crossing is not strictly between the start and the vertex"),
+    ("TB", lambda c: _line(c, 0, 0, [["0", "0"], ["1", "0"]]),
+     f"{W}.path[1]: the crossing is not on the stated critical segment"),
+    ("TB", lambda c: _line(c, 0, 0, [["-3", "0"], ["-2", "0"]]),
+     f"{W}.path[1]: the crossing is not on the stated critical segment"),
+    # a crossing at either end of the segment is on it (the events then refuse the line)
+    ("TB", lambda c: _line(c, 0, 0, [["-1", "0"], ["0", "0"]]),
+     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
+     "inflection ray of vertex 2"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-1", "0"]]),
+     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
+     "inflection ray of vertex 2"),
+    ("TB", lambda c: _line(c, 0, 0, [["-2", "-1"], ["0", "1"]]),
+     f"{W}.moves[0].events[0].line: not a critical segment of a disappearance: not an "
+     "inflection ray of vertex 2"),
+    ("TB", lambda c: _p(c, 1).update(approx=["-1", "0.001"]),
+     f"{W}.path[1].approx[1]: the stated coordinate 0.001 disagrees with the recomputed value"),
+]
+
+
+@pytest.mark.parametrize("base, change, step", CASES)
+def test_every_path_step_is_named(certs, base, change, step):
+    c = copy.deepcopy(certs[base])
+    change(c)
+    r = checker.check(c)
+    assert (r.valid, r.failing_step, r.verdicts) == (False, step, [])
+
+
+def test_a_path_without_approx_coordinates_is_rebuilt_alone(certs):
+    c = copy.deepcopy(certs["TB"])
+    for node in _w(c)["path"]:
+        node.pop("approx", None)
+    r = checker.check(c)
+    assert r.valid and r.verdicts == [("target-behind", "refuted")]
 
 
 # -- _additive_verdict: L <= 9 S + 2 u F -----------------------------------------------------------
