@@ -211,6 +211,38 @@ def test_pair_names_what_is_wrong(raw, step):
     assert str(e.value) == step
 
 
+# -- build_path from an expectation piece (its first reader of the walk's path) -------------------
+
+@pytest.fixture(scope="module")
+def rand_ratio():
+    """rand-ratio-5.33 on t-funnel-small (its 16 pieces; checked valid in
+    tests/test_checker_expect.py): build_path is the first to read a piece walk's path."""
+    return _load("rand-ratio-5.33-t-funnel-small")
+
+
+def _piece_walk(c):
+    return c["claims"][0]["expectation"]["pieces"][0]["walk"]
+
+
+PW = "claims[0].expectation.pieces[0].walk"
+
+
+@pytest.mark.parametrize("change, step", [
+    (lambda c: _piece_walk(c).pop("path"), f"{PW}: missing field 'path'"),
+    (lambda c: _piece_walk(c).update(path={"a": 1}), f"{PW}.path: expected list"),
+    (lambda c: _piece_walk(c).update(path="ab"), f"{PW}.path: expected list"),
+    (lambda c: _piece_walk(c).pop("moves"), f"{PW}: missing field 'moves'"),
+    (lambda c: _piece_walk(c)["path"].pop(), f"{PW}.moves: 2 moves for 1 path segments"),
+    (lambda c: _piece_walk(c)["path"][0].update(vertex=1),
+     f"{PW}.path[0]: the path does not start at s"),
+])
+def test_a_piece_walk_path_is_read_by_build_path(rand_ratio, change, step):
+    c = copy.deepcopy(rand_ratio)
+    change(c)
+    r = checker.check(c)
+    assert (r.valid, r.failing_step) == (False, step)
+
+
 # -- build_path and _event_line: every failing step of the rebuilt path ---------------------------
 
 # ST: det-ratio-9 on the staircase (rules): path[1] vertex 2, path[2] a metric step toward 4,
