@@ -235,6 +235,7 @@ PW = "claims[0].expectation.pieces[0].walk"
     (lambda c: _piece_walk(c)["path"].pop(), f"{PW}.moves: 2 moves for 1 path segments"),
     (lambda c: _piece_walk(c)["path"][0].update(vertex=1),
      f"{PW}.path[0]: the path does not start at s"),
+    (lambda c: _piece_walk(c)["path"][1].pop("at"), f"{PW}.path[1]: missing field 'at'"),
 ])
 def test_a_piece_walk_path_is_read_by_build_path(rand_ratio, change, step):
     c = copy.deepcopy(rand_ratio)
@@ -255,6 +256,9 @@ CASES = [
      f"{W}.path[0].vertex: expected a vertex index in 0..13"),
     ("ST", lambda c: _p(c, 0).pop("vertex"), f"{W}.path[0]: missing field 'vertex'"),
     ("ST", lambda c: _p(c, 0).update(at=1), f"{W}.path[0].at: expected str"),
+    ("ST", lambda c: _p(c, 2).update(at=None), f"{W}.path[2].at: expected str"),
+    ("ST", lambda c: _p(c, 2).pop("at"), f"{W}.path[2]: missing field 'at'"),
+    ("ST", lambda c: _w(c)["path"].__setitem__(3, 5), f"{W}.path[3]: missing field 'at'"),
     ("ST", lambda c: _p(c, 1).update(vertex=99),
      f"{W}.path[1].vertex: expected a vertex index in 0..13"),
     ("ST", lambda c: _p(c, 1).pop("vertex"), f"{W}.path[1]: missing field 'vertex'"),
