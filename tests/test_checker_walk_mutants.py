@@ -244,6 +244,44 @@ def test_a_piece_walk_path_is_read_by_build_path(rand_ratio, change, step):
     assert (r.valid, r.failing_step) == (False, step)
 
 
+# -- build_path called directly: the step length it is given ------------------------------------
+
+def _st_build(certs, step_length):
+    """build_path on ST's walk with a chosen step length for its one metric step (path[2],
+    from vertex 2 = (3, 1/2) toward vertex 4 = (6, 11/20): full length sqrt(9 + 1/400))."""
+    from exactstreet.checker.geometry import Poly
+    from exactstreet.checker.numbers import parse_rational
+    c = certs["ST"]
+    verts = [(parse_rational(x, "x"), parse_rational(y, "y")) for x, y in
+             c["instance"]["vertices"]]
+    return cwalk.build_path(Poly(verts), 0, 12, copy.deepcopy(_w(c)), "w", step_length,
+                            approx=False)
+
+
+def test_build_path_passes_the_step_its_index_and_segments(certs):
+    seen = []
+
+    def step_length(i, node, seg_len, w):
+        seen.append((i, node["at"], len(seg_len), w))
+        return N.sqrt(Fraction(9 + Fraction(1, 400))) / 2  # half way
+
+    try:  # the rest of the walk may no longer fit: only the call is looked at
+        _st_build(certs, step_length)
+    except N.Fail:
+        pass
+    assert seen == [(2, "step", 1, "w.path[2]")]
+
+
+@pytest.mark.parametrize("d", [
+    N.sub(N.mul(N.sqrt(Fraction(2)), N.sqrt(Fraction(2))), 2),  # 0, as no interval decides
+    N.sqrt(Fraction(9 + Fraction(1, 400))),  # the full length, as another expression
+])
+def test_an_undecidable_step_length_names_its_step(certs, d):
+    with pytest.raises(N.CheckUndecided) as e:
+        _st_build(certs, lambda i, node, seg_len, w: d)
+    assert str(e.value) == "could not decide the step length at w.path[2] within 4096 bits"
+
+
 # -- build_path and _event_line: every failing step of the rebuilt path ---------------------------
 
 # ST: det-ratio-9 on the staircase (rules): path[1] vertex 2, path[2] a metric step toward 4,
