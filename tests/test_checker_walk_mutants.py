@@ -282,6 +282,30 @@ def test_an_undecidable_step_length_names_its_step(certs, d):
     assert str(e.value) == "could not decide the step length at w.path[2] within 4096 bits"
 
 
+def _square_step(d):
+    """build_path on a square of side 4: from vertex 0 a metric step of length ``d`` toward
+    vertex 1 (distance exactly 4)."""
+    from exactstreet.checker.geometry import Poly
+    P = Poly([(Fraction(0), Fraction(0)), (Fraction(4), Fraction(0)), (Fraction(4), Fraction(4)),
+              (Fraction(0), Fraction(4))])
+    walk = {"path": [{"at": "vertex", "vertex": 0}, {"at": "step", "toward": 1}], "moves": [{}]}
+    return cwalk.build_path(P, 0, 2, walk, "w", lambda i, node, seg_len, w: d)
+
+
+def test_a_step_is_strictly_between_its_start_and_its_vertex():
+    W = _square_step(Fraction(3))
+    assert W.pts[1].q() == (3, 0) and W.seg_len == [3] and W.reached is False
+    for d, why in ((Fraction(0), "the step length left is not positive"),
+                   (Fraction(-1), "the step length left is not positive"),
+                   (Fraction(4), "the step reaches or passes the vertex (a stop at the vertex "
+                                 "is written as the vertex)"),
+                   (Fraction(5), "the step reaches or passes the vertex (a stop at the vertex "
+                                 "is written as the vertex)")):
+        with pytest.raises(N.Fail) as e:
+            _square_step(d)
+        assert str(e.value) == f"w.path[1]: {why}"
+
+
 # -- build_path and _event_line: every failing step of the rebuilt path ---------------------------
 
 # ST: det-ratio-9 on the staircase (rules): path[1] vertex 2, path[2] a metric step toward 4,
