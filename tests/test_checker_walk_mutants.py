@@ -53,6 +53,13 @@ def _params(c, **kw):
 
 
 W = "claims[0].walk"
+UNDECIDED = "claims[0]: could not decide the crossing at claims[0].walk.path[3] within 4096 bits"
+
+
+def _undecided_crossing(c, toward, line):
+    _p(c, 3).update(toward=toward)
+    _p(c, 3).pop("approx")
+    _line(c, 2, 0, line)
 
 # -- stage_records: the strategy's stage rules, called directly ------------------------------------
 
@@ -400,6 +407,13 @@ CASES = [
      f"{W}.reached: stated true, but the path does not end at t"),
     ("ST", lambda c: _w(c).update(reached=False),
      "claims[0].verdict.status: stated holds, re-derived undecided"),
+    # from the irrational step point of path[2] (on the edge from vertex 2 toward vertex 4):
+    # a line along that edge and a motion along it (parallel, no interval decides it); the
+    # line through the start or through vertex 13 (the crossing at an end of the motion)
+    ("ST", lambda c: _undecided_crossing(c, 4, [["3", "1/2"], ["6", "11/20"]]), UNDECIDED),
+    ("ST", lambda c: _undecided_crossing(c, 13, [["3", "1/2"], ["6", "11/20"]]), UNDECIDED),
+    ("ST", lambda c: _undecided_crossing(c, 13, [["1/2", "1"], ["1/2", "5"]]), UNDECIDED),
+    ("ST", lambda c: _undecided_crossing(c, 13, [["0", "1"], ["1", "1"]]), UNDECIDED),
     ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-2", "1"]]),
      f"{W}.path[1]: the motion is parallel to the stated line"),
     ("TB", lambda c: _line(c, 0, 0, [["-1", "5"], ["-1", "7"]]),
