@@ -299,6 +299,20 @@ def _square_step(d):
     return cwalk.build_path(P, 0, 2, walk, "w", lambda i, node, seg_len, w: d)
 
 
+def test_approx_coordinates_are_compared_only_when_asked():
+    from exactstreet.checker.geometry import Poly
+    P = Poly([(Fraction(0), Fraction(0)), (Fraction(4), Fraction(0)), (Fraction(4), Fraction(4)),
+              (Fraction(0), Fraction(4))])
+    walk = {"path": [{"at": "vertex", "vertex": 0},
+                     {"at": "step", "toward": 1, "approx": ["9", "9"]}], "moves": [{}]}
+    W = cwalk.build_path(P, 0, 2, walk, "w", lambda *a: Fraction(3), approx=False)
+    assert W.pts[1].q() == (3, 0)
+    with pytest.raises(N.Fail) as e:
+        cwalk.build_path(P, 0, 2, walk, "w", lambda *a: Fraction(3))
+    assert str(e.value) == ("w.path[1].approx[0]: the stated coordinate 9 disagrees with the "
+                            "recomputed value")
+
+
 def test_a_step_is_strictly_between_its_start_and_its_vertex():
     W = _square_step(Fraction(3))
     assert W.pts[1].q() == (3, 0) and W.seg_len == [3] and W.reached is False
@@ -414,6 +428,13 @@ CASES = [
     ("ST", lambda c: _undecided_crossing(c, 13, [["3", "1/2"], ["6", "11/20"]]), UNDECIDED),
     ("ST", lambda c: _undecided_crossing(c, 13, [["1/2", "1"], ["1/2", "5"]]), UNDECIDED),
     ("ST", lambda c: _undecided_crossing(c, 13, [["0", "1"], ["1", "1"]]), UNDECIDED),
+    # a crossing exactly at an end of the stated segment: the rational point (9/2, 21/40) of
+    # the edge from vertex 2 to vertex 4, reached from the irrational step point along it
+    ("ST", lambda c: _undecided_crossing(c, 4, [["9/2", "21/40"], ["9/2", "1"]]), UNDECIDED),
+    ("ST", lambda c: _undecided_crossing(c, 4, [["9/2", "0"], ["9/2", "21/40"]]), UNDECIDED),
+    ("ST", lambda c: _undecided_crossing(c, 4, [["9/2", "0"], ["9/2", "1"]]),
+     f"{W}.path[4].approx[0]: the stated coordinate 3.715366476800613 disagrees with the "
+     "recomputed value"),
     ("TB", lambda c: _line(c, 0, 0, [["-2", "0"], ["-2", "1"]]),
      f"{W}.path[1]: the motion is parallel to the stated line"),
     ("TB", lambda c: _line(c, 0, 0, [["-1", "5"], ["-1", "7"]]),
