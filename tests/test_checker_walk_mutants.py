@@ -589,6 +589,10 @@ def tfunnel():
 
 
 VERDICT_CASES = [
+    # ST's move 7 has no stage: a metric step there has no length to derive
+    ("ST", lambda c: (_w(c)["path"].__setitem__(8, {"at": "step", "toward": 13}),
+                      _m(c, 7).update(reason="length")),
+     f"{W}.path[8]: a metric step outside a funnel stage (its move has no stage)"),
     # TB's first move stops on its crossing at length 1 = a_1 u: a shorter unit is passed
     ("TB", lambda c: _params(c, unit="999/1000"),
      f"{W}.path[1]: the move walks past the end of its funnel stage"),
