@@ -474,6 +474,16 @@ def test_every_path_step_is_named(certs, base, change, step):
     assert (r.valid, r.failing_step, r.verdicts) == (False, step, [])
 
 
+def test_a_crossing_on_the_last_moves_names_its_own_move():
+    # update-rules-replaced-g_r: path[5] (of 7) crosses the line of move 4's event 1
+    c = _load("update-rules-replaced-g_r")
+    r = checker.check(c)
+    assert r.valid and r.verdicts == [("update-rules", "refuted")]
+    _p(c, 5)["event"] = 9
+    assert checker.check(c).failing_step == (
+        f"{W}.path[5].event: the crossing names event 9, which move 4 does not list")
+
+
 def test_a_path_without_approx_coordinates_is_rebuilt_alone(certs):
     c = copy.deepcopy(certs["TB"])
     for node in _w(c)["path"]:
