@@ -251,6 +251,12 @@ def test_a_piece_walk_path_is_read_by_build_path(rand_ratio, change, step):
     assert (r.valid, r.failing_step) == (False, step)
 
 
+def test_walk_verdict_without_parameters_is_refused():
+    with pytest.raises(N.Fail) as e:
+        cwalk.walk_verdict("det-ratio-9", None, 0, 1, {}, "claims[2].walk", {}, None)
+    assert str(e.value) == "claims[2].walk: no walk parameters"
+
+
 # -- build_path called directly: the step length it is given ------------------------------------
 
 def _st_build(certs, step_length):
