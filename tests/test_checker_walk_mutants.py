@@ -672,3 +672,21 @@ def test_verdicts_re_derived_after_a_change(certs, tfunnel, base, change, verdic
     change(c)
     r = checker.check(c)
     assert r.valid and r.verdicts == [verdict], r.failing_step
+
+
+def test_the_stage_end_comparisons_are_named(certs, monkeypatch):
+    """The name an undecided sign would print (no committed walk stops exactly at a stage's
+    end with an irrational length): each stop of a stage move that is no metric step is
+    compared with the stage left, under its own path index."""
+    names = []
+    real = cwalk.sign
+
+    def sign(x, what="a sign"):
+        names.append(what)
+        return real(x, what)
+
+    monkeypatch.setattr(cwalk, "sign", sign)
+    r = checker.check(copy.deepcopy(certs["ST"]))
+    assert r.valid
+    assert sorted(n for n in names if n is None or "stage left" in n or n == "a sign") == \
+        [f"the stage left at claims[0].walk.path[{k}]" for k in (1, 3, 4, 5, 6, 7)]
