@@ -639,6 +639,13 @@ VERDICT_CASES = [
     ("ST", lambda c: (_rename(c, "terminates", "holds"), _v(c).update(figures={"bound": "9"})),
      f"{W}.verdict.figures.bound: the bound of terminates is None, not '9'"),
     ("ST", lambda c: _w(c).pop("length"), f"{W}: missing field 'length'"),
+    ("ST", lambda c: _w(c).pop("shortest"), f"{W}: missing field 'shortest'"),
+    ("ST", lambda c: _w(c)["shortest"].pop("length"), f"{W}.shortest: missing field 'length'"),
+    ("ST", lambda c: _w(c)["shortest"].update(length=["2", "2.1"]),
+     f"{W}.shortest.length: the recomputed shortest path length is not in the stated "
+     "enclosure"),
+    ("ST", lambda c: _w(c)["shortest"].update(vertices=[99]),
+     f"{W}.shortest.vertices[0]: expected a vertex index in 0..13"),
     ("ST", lambda c: _w(c).update(length=["8", "8.4"]),
      f"{W}.length: the recomputed path length is not in the stated enclosure"),
     ("ST", lambda c: _w(c).update(reached=1), f"{W}.reached: expected bool"),
