@@ -417,7 +417,7 @@ def _set(key, value, k=None):
     (_set("ratio", ["1", "2"]), "claims[0].walk.ratio: the recomputed ratio is not in the stated "
                                 "enclosure"),
     (lambda e: e["verdict"]["figures"].update(ratio="99.0"),
-     "claims[0].walk.verdict.figures.ratio: the stated ratio 99.0 disagrees with the recomputed "
+     "claims[0].verdict.figures.ratio: the stated ratio 99.0 disagrees with the recomputed "
      "value"),
 ])
 def test_tampered_walk_facts_are_named_exactly(tfunnel, change, step):

@@ -514,16 +514,16 @@ def _fig(c):
 
 @pytest.mark.parametrize("arrival, change, step", [
     ("rules", lambda c: _fig(c).update(funnels=1),
-     "claims[0].walk.verdict.figures.funnels: the stage records number 1 funnels, the verdict "
+     "claims[0].verdict.figures.funnels: the stage records number 1 funnels, the verdict "
      "says 1"),
     ("rules", lambda c: _fig(c).update(funnels="2"),
-     "claims[0].walk.verdict.figures.funnels: the stage records number 1 funnels, the verdict says "
+     "claims[0].verdict.figures.funnels: the stage records number 1 funnels, the verdict says "
      "'2'"),
     ("rules", lambda c: _fig(c).update(bound="47.3455630648"),
-     "claims[0].walk.verdict.figures.bound: the stated bound 47.3455630648 disagrees with the "
+     "claims[0].verdict.figures.bound: the stated bound 47.3455630648 disagrees with the "
      "recomputed value"),
     ("rules", lambda c: _fig(c).update(shortest_length="5.0383958960"),
-     "claims[0].walk.verdict.figures.shortest_length: the stated shortest_length 5.0383958960 "
+     "claims[0].verdict.figures.shortest_length: the stated shortest_length 5.0383958960 "
      "disagrees with the recomputed value"),
     ("rules", lambda c: _w(c).pop("shortest"), f"{W}: missing field 'shortest'"),
     ("rules", lambda c: _w(c)["shortest"].pop("length"), f"{W}.shortest: missing field 'length'"),
@@ -631,13 +631,13 @@ VERDICT_CASES = [
      f"{W}.start.truth: missing field 'extremes'"),
     ("TF", lambda c: _w(c)["start"]["truth"].update(extremes=[7, 99]),
      f"{W}.start.truth.extremes[1]: expected a vertex index in 0..8"),
-    ("ST", lambda c: _v(c).update(figures=[]), f"{W}.verdict.figures: expected an object"),
+    ("ST", lambda c: _v(c).update(figures=[]), f"{W.removesuffix('.walk')}.verdict.figures: expected an object"),
     ("ST", lambda c: _v(c)["figures"].update(bound="8"),
-     f"{W}.verdict.figures.bound: the bound of det-ratio-9 is '9', not '8'"),
+     f"{W.removesuffix('.walk')}.verdict.figures.bound: the bound of det-ratio-9 is '9', not '8'"),
     ("ST", lambda c: _v(c)["figures"].update(bound=9),
-     f"{W}.verdict.figures.bound: the bound of det-ratio-9 is '9', not 9"),
+     f"{W.removesuffix('.walk')}.verdict.figures.bound: the bound of det-ratio-9 is '9', not 9"),
     ("ST", lambda c: (_rename(c, "terminates", "holds"), _v(c).update(figures={"bound": "9"})),
-     f"{W}.verdict.figures.bound: the bound of terminates is None, not '9'"),
+     f"{W.removesuffix('.walk')}.verdict.figures.bound: the bound of terminates is None, not '9'"),
     ("ST", lambda c: _w(c).pop("length"), f"{W}: missing field 'length'"),
     ("ST", lambda c: _w(c).pop("shortest"), f"{W}: missing field 'shortest'"),
     ("ST", lambda c: _w(c)["shortest"].pop("length"), f"{W}.shortest: missing field 'length'"),

@@ -518,14 +518,16 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
     L = exact_sum(W.seg_len)
     check_within(L, get_field(walk, "length", where), f"{where}.length", "path length")
     figures = verdict.get("figures", {}) if isinstance(verdict, dict) else {}
+    # the verdict is the claim's (claims[i].verdict), beside its walk (claims[i].walk)
+    at = f"{where.removesuffix('.walk')}.verdict.figures"
     if not isinstance(figures, dict):
-        raise Fail(f"{where}.verdict.figures", "expected an object")
+        raise Fail(at, "expected an object")
     bound = {"det-ratio-9": str(DETERMINISTIC_BOUND),
              "rand-ratio-5.33-draw": RANDOMIZED_BOUND_TEXT}.get(claim)
     if claim == "det-ratio-9-additive":
         return _additive_verdict(P, s, t, walk, W, L, stages, p, figures, where)
     if "bound" in figures and figures["bound"] != bound:
-        raise Fail(f"{where}.verdict.figures.bound",
+        raise Fail(f"{at}.bound",
                    f"the bound of {claim} is {bound!r}, not {figures['bound']!r}")
     if claim in ("terminates",):
         return "holds" if W.reached else "undecided"
@@ -539,7 +541,7 @@ def walk_verdict(claim: str, P: Poly, s: int, t: int, walk: Any, where: str,
         check_within(ratio, get_field(walk, "ratio", where), f"{where}.ratio", "ratio")
         for key, val in (("ratio", ratio), ("path_length", L), ("shortest_length", S)):
             if key in figures:
-                decimal_close(val, figures[key], f"{where}.verdict.figures.{key}", key)
+                decimal_close(val, figures[key], f"{at}.{key}", key)
         if claim == "det-ratio-9":
             return "holds" if sign(L - DETERMINISTIC_BOUND * S, "ratio - 9") <= 0 else "refuted"
         return "holds" if compare_randomized_bound(ratio, "the ratio") < 0 else "refuted"
@@ -556,17 +558,18 @@ def _additive_verdict(P: Poly, s: int, t: int, walk: Any, W: RebuiltWalk, L: Any
     its events); ``L``, ``S`` and the comparison are the checker's own."""
     if not W.reached:
         return "undecided"
+    at = f"{where.removesuffix('.walk')}.verdict.figures"  # the claim's verdict, beside its walk
     S = check_shortest(P, s, t, get_field(walk, "shortest", where), f"{where}.shortest")
     check_within(S, get_field(walk["shortest"], "length", f"{where}.shortest"),
                  f"{where}.shortest.length", "shortest path length")
     F = len({st[0] for st in stages if st is not None})  # (funnel, stage, first move)
     if "funnels" in figures and figures["funnels"] != str(F):
-        raise Fail(f"{where}.verdict.figures.funnels",
+        raise Fail(f"{at}.funnels",
                    f"the stage records number {F} funnels, the verdict says {figures['funnels']!r}")
     bound = DETERMINISTIC_BOUND * S + 2 * p.unit * F
     for key, val in (("path_length", L), ("shortest_length", S), ("bound", bound)):
         if key in figures:
-            decimal_close(val, figures[key], f"{where}.verdict.figures.{key}", key)
+            decimal_close(val, figures[key], f"{at}.{key}", key)
     return "holds" if sign(L - bound, "path - (9 SP + 2uF)") <= 0 else "refuted"
 
 
