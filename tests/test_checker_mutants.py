@@ -354,6 +354,17 @@ def test_param_report_of_the_certified_expectation():
     }
 
 
+def test_param_report_of_an_expectation_claim_that_fixes_no_strategy():
+    # check() passes expect only for rand-ratio-5.33, whose fixed strategy line replaces the
+    # expectation's own; param_report is public (exactstreet.checker), and called directly for
+    # an expectation claim that fixes nothing, that own line is the report (mutant param_report
+    # 8, the line dropped: docs/mutation/numbers-fields-walk.md, branch mutwalk2)
+    got = _report("terminates", expect=True, data={}, strategy="randomized")
+    assert got["strategy"] == "re-derived: the claim is about the randomized strategy"
+    assert _report("rand-ratio-5.33", expect=True, data={}, strategy="randomized")[
+        "strategy"] == "re-derived: rand-ratio-5.33 is about the randomized strategy"
+
+
 # -- the arrival rule at a reached vertex (arrival_checks) -----------------------------------------
 
 @pytest.mark.parametrize("name, stated, step", [
