@@ -365,6 +365,17 @@ def test_param_report_of_an_expectation_claim_that_fixes_no_strategy():
         "strategy"] == "re-derived: rand-ratio-5.33 is about the randomized strategy"
 
 
+def test_param_report_of_the_additive_claim_names_what_f_rests_on():
+    # the funnels line exists for det-ratio-9-additive only, word for word
+    got = _report("det-ratio-9-additive")
+    assert got["funnels"] == (
+        "consistency only: F, the funnels of 9 SP + 2uF, is counted from the stage records "
+        "(when a funnel starts is the strategy's decision, as above); the path, the shortest "
+        "path, u and the comparison are re-derived")
+    assert got["strategy"] == "re-derived: det-ratio-9-additive is about the deterministic strategy"
+    assert "funnels" not in _report("det-ratio-9")
+
+
 # -- the arrival rule at a reached vertex (arrival_checks) -----------------------------------------
 
 @pytest.mark.parametrize("name, stated, step", [
