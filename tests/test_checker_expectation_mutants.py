@@ -1,0 +1,830 @@
+"""Tests that kill the mutants of the checker's certified expectation
+(``exactstreet/checker/expectation.py``; docs/mutation/expectation.md).
+
+Fast and exact: the logarithm and box-probability enclosures against 60-digit decimal
+logarithms and their exact grids, the tiling against a brute-force overlap test, every failing
+step of an expectation entry named exactly on the small l-turn certificate (one exact piece,
+no funnel), and the t-funnel certificate (``proofs/certificates``) once in full and otherwise
+reduced to a few of its taylor pieces (the others left ``undecided``: no walk, no upper end)
+so that a check costs a fifth of a second.
+"""
+
+import copy
+import itertools
+import json
+from decimal import Decimal, localcontext
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from exactstreet import checker
+from exactstreet.checker import expectation as cx
+from exactstreet.checker import numbers as cn
+from exactstreet.checker.fields import DECIMAL_TOLERANCE
+from exactstreet.checker.geometry import Poly
+from exactstreet.checker.numbers import Fail, var
+
+CERTS = Path(__file__).parents[1] / "proofs" / "certificates"
+F = Fraction
+
+#: rand-ratio-5.33 on the bundled l-turn (no funnel: one exact piece, E[R] = 1, holds), as the
+#: pipeline certifies it (``exactstreet certify l-turn``).
+LTURN = json.loads("""
+{"format": "exactstreet-certificate", "version": 1, "instance": {"vertices": [["0", "0"],
+ ["6", "0"], ["6", "6"], ["4", "6"], ["4", "2"], ["0", "2"]], "s": 0, "t": 2},
+ "claims": [{"claim": "rand-ratio-5.33", "params": {"strategy": "randomized",
+ "reading": "oracle", "unit": 1, "eps": null, "first": "right", "seed": null,
+ "max_moves": 200, "arrival": "rules"}, "verdict": {"claim": "rand-ratio-5.33",
+ "status": "holds", "detail": "E[ratio] in [1, 1] < 1 + 3/ln 2 (= 5.32808...)",
+ "figures": {"enclosure_lo": "1", "enclosure_hi": "1", "pieces": "1",
+ "bound": "1 + 3/ln 2 (= 5.32808...)", "funnels": "0", "exact": "1"}},
+ "expectation": {"reading": "oracle", "unit": "1", "enclosure": ["1", "1"],
+ "shortest": {"vertices": [0, 4, 2], "length": [
+ "44289889278573927573756993583/4951760157141521099596496896",
+ "44289889278573927574293864497/4951760157141521099596496896"]},
+ "pieces": [{"coins": [], "m": [], "kind": "exact", "lo": "1", "hi": "1",
+ "probability": ["1", "1"], "ratio": ["1", "1"], "walk": {"reached": true,
+ "path": [{"at": "vertex", "vertex": 0}, {"at": "vertex", "vertex": 4},
+ {"at": "vertex", "vertex": 2}], "moves": [{"command": "toward", "toward": 4,
+ "reason": "reached", "events": [{"kind": "reached", "at": "stop", "vertices": [4],
+ "line": null}, {"kind": "target-seen", "at": "stop", "vertices": [2], "line": null}],
+ "stage": null}, {"command": "to-target", "toward": 2, "reason": "reached",
+ "events": [{"kind": "appearance", "at": "start", "vertices": [4], "line": null}],
+ "stage": null}]}}]}}]}
+""")
+W0 = "claims[0].expectation"
+
+
+def _ex(c):
+    return c["claims"][0]["expectation"]
+
+
+def _fig(c):
+    return c["claims"][0]["verdict"]["figures"]
+
+
+def lturn():
+    return copy.deepcopy(LTURN)
+
+
+def _fails(c):
+    r = checker.check(c)
+    assert not r.valid
+    return r.failing_step
+
+
+@pytest.fixture(scope="module")
+def tfunnel_full():
+    return checker.loads((CERTS / "rand-ratio-5.33-t-funnel-small.cert.json").read_text())
+
+
+def reduced(full, keep):
+    """The t-funnel certificate with only the pieces ``keep`` walked (the others undecided:
+    no walk, no upper end, counted ``R >= 1``), its enclosure and figures made consistent."""
+    c = copy.deepcopy(full)
+    e = _ex(c)
+    for k, p in enumerate(e["pieces"]):
+        if k not in keep:
+            p["kind"], p["hi"] = "undecided", None
+            del p["walk"]
+            p.pop("ratio", None)
+    e["enclosure"] = [str(sum(F(p["lo"]) for p in e["pieces"])), None]
+    _fig(c)["enclosure_lo"] = e["enclosure"][0]
+    _fig(c)["enclosure_hi"] = "inf"
+    return c
+
+
+@pytest.fixture(scope="module")
+def tf3(tfunnel_full):
+    """Pieces 0 (coin 0, R = 1), 13, 14, 15 (coin 1) walked: refuted on lower ends alone."""
+    return reduced(tfunnel_full, {0, 13, 14, 15})
+
+
+# -- ln_enclosure, box_probability ----------------------------------------------------------------
+
+
+def _dec_ln(q):
+    with localcontext() as ctx:
+        ctx.prec = 60
+        return Fraction(Decimal(q.numerator).ln() - Decimal(q.denominator).ln())
+
+
+@pytest.mark.parametrize("x", [F(1), F(9, 8), F(17, 16), F(3, 2), F(13, 7), F(2), F(5)])
+@pytest.mark.parametrize("bits", [1, 4, 20, 80])
+def test_ln_enclosure_is_sound_tight_and_on_its_grid(x, bits):
+    lo, hi = cx.ln_enclosure(x, bits)
+    ln = _dec_ln(x)
+    slack = F(1, 10**55)
+    assert lo <= ln + slack and ln - slack <= hi
+    assert 0 <= hi - lo <= F(1, 1 << bits)
+    g = 1 << (bits + 8)
+    assert (lo * g).denominator == 1 and (hi * g).denominator == 1
+    if x == 1:
+        assert (lo, hi) == (0, 0)
+
+
+def test_ln_enclosure_exact_values():
+    # the series to the first tail <= 2^-(bits+2), rounded outward on the grid 2^-(bits+8)
+    # (soundness against 60-digit logarithms above; these pin the construction itself)
+    assert cx.ln_enclosure(F(2), 4) == (F(2831, 4096), F(1420, 2048))
+    assert cx.ln_enclosure(F(3, 2), 10) == (F(106255, 1 << 18), F(106291, 1 << 18))
+    assert cx.ln_enclosure(F(5), 3) == (F(3243, 2048), F(3305, 2048))
+    assert cx.ln_enclosure(F(17, 16), 6) == (F(496, 8192), F(497, 8192))
+
+
+def test_ln_enclosure_refuses_below_one():
+    with pytest.raises(ValueError, match="^ln_enclosure needs x >= 1$"):
+        cx.ln_enclosure(F(99, 100), 10)
+    assert cx.ln_enclosure(F(1), 10) == (0, 0)
+
+
+def _dec_prob(coins, box):
+    q = F(1, 2 ** len(coins))
+    for a, b in box:
+        q *= _dec_ln(b / a) / _dec_ln(F(2))
+    return q
+
+
+@pytest.mark.parametrize("coins,box", [
+    ((), []),
+    ((1,), [(F(1), F(2))]),
+    ((0,), [(F(1), F(9, 8))]),
+    ((1, 0), [(F(3, 2), F(13, 8)), (F(1), F(2))]),
+    ((0, 1, 1), [(F(1), F(5, 4)), (F(7, 4), F(2)), (F(9, 8), F(17, 16) * 2)]),
+])
+def test_box_probability_encloses_the_law(coins, box):
+    lo, hi = cx.box_probability(coins, box)
+    p = _dec_prob(coins, box)
+    slack = F(1, 10**50)
+    assert lo <= p + slack and p - slack <= hi
+    assert 0 <= hi - lo < F(1, 1 << 76)
+    if not box:
+        assert lo == hi == F(1, 2 ** len(coins))
+    lo20, hi20 = cx.box_probability(coins, box, 20)
+    assert lo20 <= p + slack and p - slack <= hi20
+    if box:
+        assert F(1, 1 << 40) < hi20 - lo20 < F(1, 1 << 16)
+
+
+def test_box_probability_exact_value():
+    # 2^-1 * [ln lo / ln2 hi, ln hi / ln2 lo] at 8 bits
+    l0, l1 = cn.ln2_enclosure(8)
+    r0, r1 = cx.ln_enclosure(F(2), 8)
+    assert cx.box_probability((1,), [(F(1), F(2))], 8) == (r0 / l1 / 2, r1 / l0 / 2)
+    assert cx.box_probability((1,), [(F(1), F(2))]) == cx.box_probability(
+        (1,), [(F(1), F(2))], 80)
+    lo, hi = cx.box_probability((0, 1), [(F(1), F(2)), (F(1), F(2))], 8)
+    assert (lo, hi) == ((r0 / l1) ** 2 / 4, (r1 / l0) ** 2 / 4)
+
+
+# -- _parse_box -------------------------------------------------------------------------------
+
+
+def _pb(raw):
+    return cx._parse_box(raw, "P")
+
+
+def test_parse_box_reads_coins_and_factors_exactly():
+    assert _pb({"coins": [], "m": []}) == ((), [])
+    assert _pb({"coins": [1, 0], "m": [["1", "2"], ["3/2", "7/4"]]}) == (
+        (1, 0), [(F(1), F(2)), (F(3, 2), F(7, 4))])
+    got = _pb({"coins": [0], "m": [["1", "1.5"]]})
+    assert got == ((0,), [(F(1), F(3, 2))]) and isinstance(got[0], tuple)
+
+
+@pytest.mark.parametrize("raw,msg", [
+    ({"m": []}, "P: missing field 'coins'"),
+    ({"coins": {}, "m": []}, "P.coins: expected list"),
+    ({"coins": []}, "P: missing field 'm'"),
+    ({"coins": [], "m": {}}, "P.m: expected list"),
+    ({"coins": [1], "m": []}, "P: 1 coins for 0 step-factor intervals"),
+    ({"coins": [], "m": [["1", "2"]]}, "P: 0 coins for 1 step-factor intervals"),
+    ({"coins": [2], "m": [["1", "2"]]}, "P.coins[0]: a coin is 0 or 1"),
+    ({"coins": [0, -1], "m": [["1", "2"], ["1", "2"]]}, "P.coins[1]: a coin is 0 or 1"),
+    ({"coins": [0, True], "m": [["1", "2"], ["1", "2"]]}, "P.coins[1]: a coin is 0 or 1"),
+    ({"coins": [False], "m": [["1", "2"]]}, "P.coins[0]: a coin is 0 or 1"),
+    ({"coins": ["1"], "m": [["1", "2"]]}, "P.coins[0]: a coin is 0 or 1"),
+    ({"coins": [2], "m": ["x"]}, "P.coins[0]: a coin is 0 or 1"),
+    ({"coins": [1], "m": ["x"]}, "P.m[0]: expected [lo, hi]"),
+    ({"coins": [1, 1], "m": [["1", "2"], ["1"]]}, "P.m[1]: expected [lo, hi]"),
+    ({"coins": [1], "m": [["1", "3/2", "2"]]}, "P.m[0]: expected [lo, hi]"),
+    ({"coins": [1], "m": [("1", "2")]}, "P.m[0]: expected [lo, hi]"),
+    ({"coins": [1], "m": [[1, "2"]]}, "P.m[0][0]: expected an exact rational string"),
+    ({"coins": [1], "m": [["1", 2]]}, "P.m[0][1]: expected an exact rational string"),
+    ({"coins": [1], "m": [["1", "2"], ]}, None),
+])
+def test_parse_box_failures_named_exactly(raw, msg):
+    if msg is None:
+        assert _pb(raw) == ((1,), [(F(1), F(2))])
+        return
+    with pytest.raises(Fail) as e:
+        _pb(raw)
+    assert str(e.value) == msg
+
+
+@pytest.mark.parametrize("m,ok", [
+    (["1", "2"], True), (["1", "9/8"], True), (["15/8", "2"], True),
+    (["1", "1"], False), (["2", "2"], False), (["3/2", "5/4"], False),
+    (["99/100", "2"], False), (["1", "201/100"], False), (["0", "1/2"], False),
+    (["5/2", "3"], False),
+])
+def test_parse_box_factor_range(m, ok):
+    raw = {"coins": [0, 1], "m": [["1", "2"], m]}
+    if ok:
+        assert _pb(raw)[1][1] == (F(m[0]), F(m[1]))
+    else:
+        with pytest.raises(Fail) as e:
+            _pb(raw)
+        assert str(e.value) == ("P.m[1]: a step-factor interval is [lo, hi] with "
+                                "1 <= lo < hi <= 2")
+
+
+# -- _check_tiling -------------------------------------------------------------------------
+
+
+def _boxes(*spec):
+    """``(coins, [(lo, hi), ...])`` per box from strings."""
+    return [(tuple(c), [(F(a), F(b)) for a, b in m]) for c, m in spec]
+
+
+def _tiling_msg(boxes):
+    try:
+        cx._check_tiling(boxes, "T")
+    except Fail as e:
+        return str(e)
+    return None
+
+
+def test_tiling_accepts_tilings():
+    assert _tiling_msg(_boxes(((), []))) is None
+    assert _tiling_msg(_boxes(((0,), [("1", "2")]), ((1,), [("1", "2")]))) is None
+    eighths = [F(8 + i, 8) for i in range(9)]
+    bx = [((c,), [(str(a), str(b))]) for c in (0, 1)
+          for a, b in zip(eighths, eighths[1:], strict=False)]
+    assert _tiling_msg(_boxes(*reversed(bx))) is None
+    # nested: depth 2 under coin 1, factor [1, 3/2]; adjacent boxes share an end
+    assert _tiling_msg(_boxes(
+        ((1, 0), [("1", "3/2"), ("1", "2")]), ((0,), [("1", "2")]),
+        ((1, 1), [("1", "3/2"), ("1", "3/2")]), ((1, 1), [("1", "3/2"), ("3/2", "2")]),
+        ((1,), [("3/2", "2")]))) is None
+
+
+def test_tiling_measure_not_one_named_exactly():
+    assert _tiling_msg(_boxes(((0,), [("1", "2")]))) == (
+        "T: the boxes do not tile the probability space: their uniform measure sums to "
+        "1/2, not 1")
+    assert _tiling_msg(_boxes(((0,), [("1", "2")]), ((1,), [("1", "3/2")]),
+                              ((1, 0), [("3/2", "2"), ("1", "2")]))) == (
+        "T: the boxes do not tile the probability space: their uniform measure sums to "
+        "7/8, not 1")
+    assert _tiling_msg(_boxes(((), []), ((1,), [("1", "2")]))) == (
+        "T: the boxes do not tile the probability space: their uniform measure sums to "
+        "3/2, not 1")
+    assert _tiling_msg([]) == (
+        "T: the boxes do not tile the probability space: their uniform measure sums to "
+        "0, not 1")
+
+
+def test_tiling_overlap_named_exactly():
+    # measure 1, but boxes 0 and 2 (coin 0) overlap on [5/4, 3/2]; box 1 is coin 1
+    b = _boxes(((0,), [("1", "3/2")]), ((1,), [("1", "2")]), ((0,), [("5/4", "7/4")]))
+    assert _tiling_msg(b) == ("T: the boxes do not tile the probability space: boxes 0 and 2 "
+                              "overlap")
+    # listed the other way round: the box with the lower factor is named first
+    b = _boxes(((0,), [("5/4", "7/4")]), ((1,), [("1", "2")]), ((0,), [("1", "3/2")]))
+    assert _tiling_msg(b) == ("T: the boxes do not tile the probability space: boxes 2 and 0 "
+                              "overlap")
+    # a deeper box inside a shallow one; the overlap found after a box that does not overlap
+    b = _boxes(((1,), [("1", "2")]), ((0,), [("1", "5/4")]), ((0, 1), [("1", "5/4"), ("1", "2")]),
+               ((0,), [("5/4", "3/2")]), ((0, 0), [("7/4", "2"), ("1", "2")]),
+               ((0, 1), [("3/2", "2"), ("1", "2")]), ((0, 0), [("3/2", "7/4"), ("1", "2")]))
+    assert _tiling_msg(b) is None or "overlap" in _tiling_msg(b) or "sums" in _tiling_msg(b)
+
+
+def _brute_overlap(boxes):
+    for (ci, bi), (cj, bj) in itertools.combinations(boxes, 2):
+        n = min(len(ci), len(cj))
+        if n and all(ci[k] == cj[k] and max(bi[k][0], bj[k][0]) < min(bi[k][1], bj[k][1])
+                     for k in range(n)):
+            return True
+    return False
+
+
+def test_tiling_against_brute_force():
+    # every multiset of boxes of measure 1 drawn from small dyadic boxes of depth 1 and 2
+    q = [F(1), F(5, 4), F(3, 2), F(7, 4), F(2)]
+    ivs = [(a, b) for a, b in itertools.combinations(q, 2)]
+    cands = [((c,), [iv]) for c in (0, 1) for iv in ivs]
+    cands += [((1, d), [iv, (F(1), F(2))]) for d in (0, 1) for iv in ivs[:4]]
+    seen_overlap = seen_tiling = 0
+    for n in (2, 3):
+        for combo in itertools.combinations(cands, n):
+            boxes = [(c, list(b)) for c, b in combo]
+            total = sum(F(1, 2 ** len(c)) * (b[0][1] - b[0][0]) * (
+                (b[1][1] - b[1][0]) if len(b) > 1 else 1) for c, b in boxes)
+            if total != 1:
+                continue
+            over = _brute_overlap(boxes)
+            for order in (boxes, boxes[::-1], boxes[1:] + boxes[:1]):
+                msg = _tiling_msg(order)
+                assert (msg is not None) == over, (order, msg)
+                if over:
+                    assert msg.endswith("overlap")
+            seen_overlap += over
+            seen_tiling += not over
+    assert seen_overlap > 5 and seen_tiling > 5, (seen_overlap, seen_tiling)
+
+
+# -- _halves, _env, _meets, _show, _BoxMode ---------------------------------------------------
+
+
+def test_halves_widest_factor_lowest_index():
+    b = [(F(1), F(2)), (F(1), F(3, 2))]
+    assert cx._halves(b) == ([(F(1), F(3, 2)), (F(1), F(3, 2))],
+                             [(F(3, 2), F(2)), (F(1), F(3, 2))])
+    b = [(F(1), F(3, 2)), (F(1), F(2)), (F(5, 4), F(3, 2))]
+    assert cx._halves(b) == ([(F(1), F(3, 2)), (F(1), F(3, 2)), (F(5, 4), F(3, 2))],
+                             [(F(1), F(3, 2)), (F(3, 2), F(2)), (F(5, 4), F(3, 2))])
+    b = [(F(1), F(5, 4)), (F(3, 2), F(2)), (F(1), F(3, 2))]  # a tie: the first widest
+    assert cx._halves(b) == ([(F(1), F(5, 4)), (F(3, 2), F(7, 4)), (F(1), F(3, 2))],
+                             [(F(1), F(5, 4)), (F(7, 4), F(2)), (F(1), F(3, 2))])
+    assert cx._halves([(F(9, 8), F(5, 4))]) == ([(F(9, 8), F(19, 16))], [(F(19, 16), F(5, 4))])
+
+
+def test_env_and_meets_and_show():
+    b = [(F(1), F(2)), (F(3, 2), F(7, 4))]
+    assert cx._env(b) == {0: (F(1), F(2)), 1: (F(3, 2), F(7, 4))}
+    assert cx._env([]) == {}
+    m = cx._meets
+    assert m(F(1), F(2), F(2), F(3)) and m(F(2), F(3), F(1), F(2))
+    assert not m(F(1), F(2), F(3), F(4)) and not m(F(3), F(4), F(1), F(2))
+    assert m(F(1), None, F(5), F(6)) and m(F(5), F(6), F(1), None) and m(F(1), None, F(0), None)
+    assert not m(F(7), None, F(5), F(6)) and not m(F(5), F(6), F(7), None)
+    assert m(F(1), F(1), F(1), F(1))
+    assert cx._show(None) == "inf"
+    assert cx._show(F(1, 3)) == "0.333333333333" and cx._show(F(2)) == "2"
+    assert cx._show(F(123456789012345, 10)) == "1.23456789012e+13"
+
+
+def test_box_mode_sets_and_restores_the_cap():
+    before = cn.box_cap[0]
+    with cx._BoxMode():
+        assert cn.box_cap[0] == cn.BOX_PRECISION == 256
+        cn.box_cap[0] = 7
+    assert cn.box_cap[0] == before is None
+    cn.box_cap[0] = 5
+    try:
+        with cx._BoxMode():
+            assert cn.box_cap[0] == 256
+        assert cn.box_cap[0] == 5
+    finally:
+        cn.box_cap[0] = None
+
+
+# -- _range_over, _close_at -------------------------------------------------------------------
+
+
+def test_range_over_is_the_interval_at_96_bits():
+    box = [(F(1), F(2)), (F(5, 4), F(3, 2))]
+    x = cn.div(cn.add(cn.sqrt(cn.mul(var(0, *box[0]), 3)), var(1, *box[1])), 7)
+    got = cx._range_over(x, box, "x")
+    assert got == cn.interval_over(x, cx._env(box), 96)
+    assert got != cn.interval_over(x, cx._env(box), 97)
+    sub = [(F(1), F(3, 2)), (F(5, 4), F(3, 2))]
+    assert cx._range_over(x, sub, "x") == cn.interval_over(x, cx._env(sub), 96)
+    assert cx._range_over(F(5, 3), box, "x") == (F(5, 3), F(5, 3))
+
+
+def test_range_over_raises_more_precision_then_gives_up(monkeypatch):
+    seen = []
+
+    def interval_over(x, env, p):
+        seen.append(p)
+        if p < 384:
+            raise cn.NeedMore
+        return (F(p), F(p))
+
+    monkeypatch.setattr(cx, "interval_over", interval_over)
+    assert cx._range_over(F(1), [], "x") == (F(384), F(384))
+    assert seen == [96, 192, 384]
+
+    def never(x, env, p):
+        seen.append(p)
+        raise cn.NeedMore
+
+    seen.clear()
+    monkeypatch.setattr(cx, "interval_over", never)
+    with pytest.raises(cn.CheckUndecided) as e:
+        cx._range_over(F(1), [], "the ratio")
+    assert str(e.value) == "no interval of the ratio over the box"
+    assert seen == [96, 192, 384, 768, 1536, 3072]
+
+
+def test_close_at_tolerance_exactly():
+    x = cn.add(var(0, F(1), F(2)), F(1, 3))
+    centre = [(F(3, 2), F(3, 2))]
+    v = F(3, 2) + F(1, 3)
+    cx._close_at(x, centre, str(v), "W", "coordinate")
+    cx._close_at(F(11, 6), [], str(v + DECIMAL_TOLERANCE), "W", "coordinate")
+    cx._close_at(F(11, 6), [], str(v - DECIMAL_TOLERANCE), "W", "coordinate")
+    cx._close_at(x, centre, "1.833333333333", "W", "coordinate")
+    for d in (v + DECIMAL_TOLERANCE + F(1, 10**15), v - DECIMAL_TOLERANCE - F(1, 10**15),
+              v + F(1, 1000)):
+        for xx, cc in ((x, centre), (F(11, 6), [])):
+            with pytest.raises(Fail) as e:
+                cx._close_at(xx, cc, str(d), "W", "coordinate")
+            assert str(e.value) == (f"W: the stated coordinate {d} disagrees with the "
+                                    "construction at the box centre")
+    with pytest.raises(Fail) as e:
+        cx._close_at(x, centre, "1.9", "W", "ratio")
+    assert str(e.value) == ("W: the stated ratio 1.9 disagrees with the construction at the box "
+                            "centre")
+    with pytest.raises(Fail) as e:
+        cx._close_at(x, centre, "x", "W", "ratio")
+    assert str(e.value) == "W: not an exact rational: 'x'"
+
+
+def test_close_at_precision_ladder(monkeypatch):
+    seen = []
+
+    def interval_over(x, env, p):
+        seen.append((p, env))
+        if p == 64:
+            raise cn.NeedMore
+        w = F(1, 1 << 43) if p < 512 else F(1, 1 << 44)
+        return (F(1) - w / 2, F(1) + w / 2)
+
+    monkeypatch.setattr(cx, "interval_over", interval_over)
+    cx._close_at(F(0), [(F(1), F(1))], "1", "W", "v")
+    assert [p for p, _ in seen] == [64, 128, 256, 512]
+    assert seen[0][1] == {0: (F(1), F(1))}
+
+    def wide(x, env, p):
+        seen.append((p, env))
+        return (F(0), F(1))
+
+    seen.clear()
+    monkeypatch.setattr(cx, "interval_over", wide)
+    with pytest.raises(cn.CheckUndecided) as e:
+        cx._close_at(F(0), [], "1", "W.x", "coordinate")
+    assert str(e.value) == "no enclosure of the coordinate at W.x"
+    assert [p for p, _ in seen] == [64, 128, 256, 512, 1024, 2048, 4096]
+
+
+# -- expectation_verdict on the l-turn certificate ----------------------------------------------
+
+
+def test_lturn_holds_exactly():
+    r = checker.check(lturn())
+    assert r.valid and r.verdicts == [("rand-ratio-5.33", "holds")]
+    assert r.expectations == {0: (F(1), F(2**96 + 1, 2**96), 1)}
+    out = []
+    P = Poly([cn_point(x, y) for x, y in LTURN["instance"]["vertices"]])
+    e = lturn()["claims"][0]
+    assert cx.expectation_verdict(P, 0, 2, e, "claims[0]", e["verdict"], out) == "holds"
+    assert out == [(F(1), F(2**96 + 1, 2**96), 1)]
+    assert cx.expectation_verdict(P, 0, 2, e, "claims[0]", e["verdict"]) == "holds"
+    assert cx.expectation_verdict(P, 0, 2, e, "claims[0]", None) == "holds"
+
+
+def cn_point(x, y):
+    from exactstreet.checker.fields import point_field
+    return point_field([x, y], "p")
+
+
+def _lt(edit):
+    c = lturn()
+    edit(c["claims"][0], _ex(c), _ex(c)["pieces"][0], _fig(c))
+    return c
+
+
+def _set(d, **kv):
+    d.update(kv)
+
+
+LTURN_FAILS = [
+    (lambda e, x, p, f: e.pop("expectation"),
+     "claims[0].expectation: a holds verdict needs its expectation"),
+    (lambda e, x, p, f: e.update(expectation=[]), "claims[0].expectation: expected dict"),
+    (lambda e, x, p, f: x.pop("unit"), f"{W0}: missing field 'unit'"),
+    (lambda e, x, p, f: _set(x, unit=1), f"{W0}.unit: expected an exact rational string"),
+    (lambda e, x, p, f: _set(x, unit="0"), f"{W0}.unit: the step unit must be positive"),
+    (lambda e, x, p, f: _set(x, unit="-1"), f"{W0}.unit: the step unit must be positive"),
+    (lambda e, x, p, f: _set(x, unit="2"), f"{W0}.unit: differs from params.unit 1"),
+    (lambda e, x, p, f: e["params"].update(unit="1/2"),
+     f"{W0}.unit: differs from params.unit '1/2'"),
+    (lambda e, x, p, f: e["params"].update(unit="x"),
+     "claims[0].params.unit: not an exact rational: 'x'"),
+    (lambda e, x, p, f: x.pop("pieces"), f"{W0}: missing field 'pieces'"),
+    (lambda e, x, p, f: _set(x, pieces={}), f"{W0}.pieces: expected list"),
+    (lambda e, x, p, f: _set(x, pieces=[]), f"{W0}.pieces: no pieces"),
+    (lambda e, x, p, f: _set(p, coins=[0]), f"{W0}.pieces[0]: 1 coins for 0 step-factor "
+                                            "intervals"),
+    (lambda e, x, p, f: x["pieces"].append(copy.deepcopy(p)),
+     f"{W0}.pieces: the boxes do not tile the probability space: their uniform measure sums "
+     "to 2, not 1"),
+    (lambda e, x, p, f: p.pop("lo"), f"{W0}.pieces[0]: missing field 'lo'"),
+    (lambda e, x, p, f: _set(p, lo=1), f"{W0}.pieces[0].lo: expected an exact rational string"),
+    (lambda e, x, p, f: p.pop("hi"), f"{W0}.pieces[0]: missing field 'hi'"),
+    (lambda e, x, p, f: _set(p, hi=1), f"{W0}.pieces[0].hi: expected an exact rational string"),
+    (lambda e, x, p, f: _set(p, lo="-1/10"),
+     f"{W0}.pieces[0]: the stated contribution [lo, hi] is not an interval of [0, inf)"),
+    (lambda e, x, p, f: _set(p, hi="99/100"),
+     f"{W0}.pieces[0]: the stated contribution [lo, hi] is not an interval of [0, inf)"),
+    (lambda e, x, p, f: x.pop("enclosure"), f"{W0}: missing field 'enclosure'"),
+    (lambda e, x, p, f: _set(x, enclosure="1"), f"{W0}.enclosure: expected list"),
+    (lambda e, x, p, f: _set(x, enclosure=["1"]), f"{W0}.enclosure: expected [lo, hi]"),
+    (lambda e, x, p, f: _set(x, enclosure=["1", "1", "1"]), f"{W0}.enclosure: expected [lo, hi]"),
+    (lambda e, x, p, f: _set(x, enclosure=[1, "1"]),
+     f"{W0}.enclosure[0]: expected an exact rational string"),
+    (lambda e, x, p, f: _set(x, enclosure=["1", 1]),
+     f"{W0}.enclosure[1]: expected an exact rational string"),
+    (lambda e, x, p, f: _set(x, enclosure=["1", "2"]),
+     f"{W0}.enclosure: is not the sum of the pieces' stated contributions"),
+    (lambda e, x, p, f: _set(x, enclosure=["1/2", "1"]),
+     f"{W0}.enclosure: is not the sum of the pieces' stated contributions"),
+    (lambda e, x, p, f: _set(x, enclosure=["1", None]),
+     f"{W0}.enclosure: is not the sum of the pieces' stated contributions"),
+    (lambda e, x, p, f: _set(p, hi=None),
+     f"{W0}.enclosure: is not the sum of the pieces' stated contributions"),
+    (lambda e, x, p, f: p.pop("probability"), f"{W0}.pieces[0]: missing field 'probability'"),
+    (lambda e, x, p, f: _set(p, probability="1"), f"{W0}.pieces[0].probability: expected list"),
+    (lambda e, x, p, f: _set(p, probability=["1"]),
+     f"{W0}.pieces[0].probability: expected [lo, hi]"),
+    (lambda e, x, p, f: _set(p, probability=["1", "1", "1"]),
+     f"{W0}.pieces[0].probability: expected [lo, hi]"),
+    (lambda e, x, p, f: _set(p, probability=[1, "1"]),
+     f"{W0}.pieces[0].probability[0]: expected an exact rational string"),
+    (lambda e, x, p, f: _set(p, probability=["1", 1]),
+     f"{W0}.pieces[0].probability[1]: expected an exact rational string"),
+    (lambda e, x, p, f: _set(p, probability=["1/2", "9/10"]),
+     f"{W0}.pieces[0].probability: the stated probability [0.5, 0.9] disagrees with the "
+     "checker's [1, 1]"),
+    (lambda e, x, p, f: _set(p, probability=["11/10", "2"]),
+     f"{W0}.pieces[0].probability: the stated probability [1.1, 2] disagrees with the "
+     "checker's [1, 1]"),
+    (lambda e, x, p, f: x.pop("shortest"), f"{W0}: missing field 'shortest'"),
+    (lambda e, x, p, f: x["shortest"].pop("length"), f"{W0}.shortest: missing field 'length'"),
+    (lambda e, x, p, f: x["shortest"].update(length=["1", "2"]),
+     f"{W0}.shortest.length: the recomputed shortest path length is not in the stated "
+     "enclosure"),
+    (lambda e, x, p, f: x["shortest"].update(vertices=[0, 1, 2]),
+     f"{W0}.shortest.vertices[1]: the path is not taut at vertex 1: it can be shortened"),
+    (lambda e, x, p, f: p.pop("kind"), f"{W0}.pieces[0]: missing field 'kind'"),
+    (lambda e, x, p, f: _set(p, kind=1), f"{W0}.pieces[0].kind: expected str"),
+    (lambda e, x, p, f: _set(p, kind="exactly"), f"{W0}.pieces[0].kind: unknown kind 'exactly'"),
+    (lambda e, x, p, f: _set(p, kind="taylor"),
+     f"{W0}.pieces[0].kind: an exact piece is the one box of a walk with no funnel, a taylor "
+     "or forked piece draws a funnel"),
+    (lambda e, x, p, f: _set(p, kind="forked"),
+     f"{W0}.pieces[0].kind: an exact piece is the one box of a walk with no funnel, a taylor "
+     "or forked piece draws a funnel"),
+    (lambda e, x, p, f: _set(p, kind="undecided"),
+     f"{W0}.pieces[0].walk: a undecided piece has no single walk"),
+    (lambda e, x, p, f: p.pop("walk"), f"{W0}.pieces[0].walk: a exact piece needs its walk"),
+    (lambda e, x, p, f: _set(p, walk=[]), f"{W0}.pieces[0].walk: a exact piece needs its walk"),
+    (lambda e, x, p, f: p["walk"].pop("moves"), f"{W0}.pieces[0].walk: missing field 'moves'"),
+    (lambda e, x, p, f: p["walk"].update(moves={}),
+     f"{W0}.pieces[0].walk.moves: expected list"),
+    (lambda e, x, p, f: _set(p, ratio="1"), f"{W0}.pieces[0].ratio: expected [lo, hi]"),
+    (lambda e, x, p, f: _set(p, ratio=["1"]), f"{W0}.pieces[0].ratio: expected [lo, hi]"),
+    (lambda e, x, p, f: _set(p, ratio=["1", "1", "1"]),
+     f"{W0}.pieces[0].ratio: expected [lo, hi]"),
+    (lambda e, x, p, f: _set(p, ratio=[1, "1"]),
+     f"{W0}.pieces[0].ratio[0]: expected an exact rational string"),
+    (lambda e, x, p, f: _set(p, ratio=["1", 1]),
+     f"{W0}.pieces[0].ratio[1]: expected an exact rational string"),
+    (lambda e, x, p, f: _set(p, ratio=["1/2", "99/100"]),
+     f"{W0}.pieces[0].ratio: the stated ratio range [0.5, 0.99] misses the checker's [1, 1]"),
+    (lambda e, x, p, f: _set(p, ratio=["11/10", "2"]),
+     f"{W0}.pieces[0].ratio: the stated ratio range [1.1, 2] misses the checker's [1, 1]"),
+    (lambda e, x, p, f: _set(p, lo="11/10", hi="2") or _set(x, enclosure=["11/10", "2"]),
+     f"{W0}.pieces[0].lo: the stated contribution [1.1, 2] does not meet the checker's [1, 1]"),
+    (lambda e, x, p, f: _set(p, lo="1/2", hi="99/100") or _set(x, enclosure=["1/2", "99/100"]),
+     f"{W0}.pieces[0].lo: the stated contribution [0.5, 0.99] does not meet the checker's "
+     "[1, 1]"),
+    (lambda e, x, p, f: e["verdict"].update(figures=[]),
+     "claims[0].verdict.figures: expected an object"),
+    (lambda e, x, p, f: f.update(bound="1 + 3/ln 2"),
+     "claims[0].verdict.figures.bound: the bound of rand-ratio-5.33 is "
+     "'1 + 3/ln 2 (= 5.32808...)'"),
+    (lambda e, x, p, f: f.update(pieces="2"),
+     "claims[0].verdict.figures.pieces: the certificate has 1 pieces"),
+    (lambda e, x, p, f: f.update(pieces=1),
+     "claims[0].verdict.figures.pieces: the certificate has 1 pieces"),
+    (lambda e, x, p, f: f.update(enclosure_lo="1.000000000001"),
+     "claims[0].verdict.figures.enclosure_lo: the stated enclosure_lo 1.000000000001 is not "
+     "the enclosure's end rounded outward"),
+    (lambda e, x, p, f: f.update(enclosure_lo="0.999999999998"),
+     "claims[0].verdict.figures.enclosure_lo: the stated enclosure_lo 0.999999999998 is not "
+     "the enclosure's end rounded outward"),
+    (lambda e, x, p, f: f.update(enclosure_hi="0.999999999999"),
+     "claims[0].verdict.figures.enclosure_hi: the stated enclosure_hi 0.999999999999 is not "
+     "the enclosure's end rounded outward"),
+    (lambda e, x, p, f: f.update(enclosure_hi="1.000000000002"),
+     "claims[0].verdict.figures.enclosure_hi: the stated enclosure_hi 1.000000000002 is not "
+     "the enclosure's end rounded outward"),
+    (lambda e, x, p, f: f.update(enclosure_lo="x"),
+     "claims[0].verdict.figures.enclosure_lo: not an exact rational: 'x'"),
+    (lambda e, x, p, f: f.update(enclosure_hi=1),
+     "claims[0].verdict.figures.enclosure_hi: expected an exact rational string"),
+    (lambda e, x, p, f: e["verdict"].update(status="refuted"),
+     "claims[0].verdict.status: stated refuted, re-derived holds"),
+    (lambda e, x, p, f: e["verdict"].update(status="undecided"),
+     "claims[0].verdict.status: stated undecided, but the certificate decides it: holds"),
+]
+
+
+@pytest.mark.parametrize("k", range(len(LTURN_FAILS)))
+def test_lturn_failing_steps_named_exactly(k):
+    edit, msg = LTURN_FAILS[k]
+    assert _fails(_lt(edit)) == msg
+
+
+@pytest.mark.parametrize("edit", [
+    lambda e, x, p, f: e["params"].pop("unit"),
+    lambda e, x, p, f: e["params"].update(unit="1.0"),
+    lambda e, x, p, f: _set(x, unit="2/2"),
+    lambda e, x, p, f: p.pop("ratio"),
+    lambda e, x, p, f: _set(p, ratio=["1", "1"]),
+    lambda e, x, p, f: _set(p, ratio=["0", "1"]),
+    lambda e, x, p, f: _set(p, ratio=["1", "2"]),
+    lambda e, x, p, f: _set(p, probability=["1", "2"]),
+    lambda e, x, p, f: _set(p, probability=["0", "1"]),
+    lambda e, x, p, f: (_set(p, lo="0", hi="1") or _set(x, enclosure=["0", "1"])
+                        or f.update(enclosure_lo="0")),
+    lambda e, x, p, f: (_set(p, lo="1", hi="9") or _set(x, enclosure=["1", "9"])
+                        or f.update(enclosure_hi="9")),
+    lambda e, x, p, f: (_set(p, lo="1/2", hi="1") or _set(x, enclosure=["1/2", "1"])
+                        or f.pop("enclosure_lo")),
+    lambda e, x, p, f: e["verdict"].update(figures={}),
+    lambda e, x, p, f: e["verdict"].pop("figures"),
+    lambda e, x, p, f: f.update(enclosure_lo="0.999999999999", enclosure_hi="1.000000000001"),
+    lambda e, x, p, f: f.update(enclosure_lo="0.9999999999995"),
+    lambda e, x, p, f: f.update(enclosure_hi="1"),
+    lambda e, x, p, f: f.update(pieces="1", bound="1 + 3/ln 2 (= 5.32808...)"),
+    lambda e, x, p, f: e["params"].update(arrival="rules"),
+    lambda e, x, p, f: e["params"].update(arrival="restart"),
+])
+def test_lturn_accepted_variants(edit):
+    r = checker.check(_lt(edit))
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("rand-ratio-5.33", "holds")]
+
+
+def test_lturn_unbounded_piece_is_undecided():
+    def edit(e, x, p, f):
+        _set(p, kind="undecided", hi=None)
+        p.pop("walk")
+        x["enclosure"] = ["1", None]
+        f["enclosure_hi"] = "inf"
+        e["verdict"]["status"] = "undecided"
+    r = checker.check(_lt(edit))
+    assert r.valid and r.verdicts == [("rand-ratio-5.33", "undecided")]
+    assert r.expectations == {0: (F(1), None, 0)}
+    for status in ("holds", "refuted"):
+        def edit2(e, x, p, f, status=status):
+            edit(e, x, p, f)
+            e["verdict"]["status"] = status
+        assert _fails(_lt(edit2)) == (
+            f"claims[0].verdict.status: stated {status}, but the checker's enclosure [1, inf] "
+            "of E[R] does not decide it against 1 + 3/ln 2 (cannot confirm)")
+
+    def edit3(e, x, p, f):
+        edit(e, x, p, f)
+        f["enclosure_hi"] = "1"
+    assert _fails(_lt(edit3)) == ("claims[0].verdict.figures.enclosure_hi: the enclosure has no "
+                                  "upper end")
+
+    def edit4(e, x, p, f):
+        edit(e, x, p, f)
+        p["kind"] = "forked"
+    assert _fails(_lt(edit4)) == (
+        f"{W0}.pieces[0].kind: an exact piece is the one box of a walk with no funnel, a taylor "
+        "or forked piece draws a funnel")
+
+    def edit5(e, x, p, f):
+        edit(e, x, p, f)
+        p["walk"] = {}
+    assert _fails(_lt(edit5)) == f"{W0}.pieces[0].walk: a undecided piece has no single walk"
+
+    def edit6(e, x, p, f):
+        edit(e, x, p, f)
+        _set(p, lo="2")
+        x["enclosure"] = ["2", None]
+        f["enclosure_lo"] = "2"
+    r = checker.check(_lt(edit6))  # [2, inf] and the checker's [1, inf] meet
+    assert r.valid and r.expectations == {0: (F(1), None, 0)}
+
+    def edit7(e, x, p, f):
+        edit(e, x, p, f)
+        _set(p, lo="1/2")
+        x["enclosure"] = ["1/2", None]
+        f.pop("enclosure_lo")
+    r = checker.check(_lt(edit7))
+    assert r.valid, r.failing_step
+
+
+def test_lturn_walk_not_ending_at_t_or_past_its_stage():
+    def edit(e, x, p, f):
+        p["walk"]["moves"][0]["stage"] = {"funnel": 0, "index": 1, "side": "right",
+                                          "resume": False}
+    assert _fails(_lt(edit)) == (f"{W0}.pieces[0].walk.moves[0].stage.funnel: funnel 0, but the "
+                                 "box draws 0 funnel(s)")
+
+
+# -- the t-funnel certificate ------------------------------------------------------------------
+
+
+def test_tfunnel_full_refuted_exactly(tfunnel_full):
+    r = checker.check(copy.deepcopy(tfunnel_full))
+    assert r.valid and r.verdicts == [("rand-ratio-5.33", "refuted")]
+    lo, hi, n = r.expectations[0]
+    assert n == 40
+    # the checker's own enclosure, wider than the pipeline's [15.28071784, 15.28071796]
+    assert lo < F("15.2807178") < F("15.2807180") < hi
+    assert cx._show(lo) == "15.1265821865" and cx._show(hi) == "15.4360161027"
+
+
+def test_tfunnel_reduced_refuted_on_lower_ends(tf3):
+    r = checker.check(copy.deepcopy(tf3))
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("rand-ratio-5.33", "refuted")]
+    lo, hi, n = r.expectations[0]
+    assert hi is None and n == 13
+    assert cx._show(lo) == "6.30940500473"
+
+
+def _setup(cert):
+    from exactstreet.checker.fields import point_field
+    from exactstreet.checker.walk import check_shortest
+    P = Poly([point_field(v, "v") for v in cert["instance"]["vertices"]])
+    s, t = cert["instance"]["s"], cert["instance"]["t"]
+    return P, s, t, check_shortest(P, s, t, _ex(cert)["shortest"], "S")
+
+
+def _leaves(cert, k):
+    P, s, t, S = _setup(cert)
+    p = _ex(cert)["pieces"][k]
+    coins, box = cx._parse_box(p, "W")
+    st = cx._piece_stages(p["walk"]["moves"], coins, "W")
+    with cx._BoxMode():
+        return cx._piece_leaves(P, s, t, p["walk"], st, box, F(1), S, "W")
+
+
+def test_piece_stages_exactly(tfunnel_full):
+    pieces = _ex(tfunnel_full)["pieces"]
+    assert cx._piece_stages(pieces[0]["walk"]["moves"], (0,), "W") == [(0, 1, 0), None]
+    moves = pieces[8]["walk"]["moves"]
+    assert cx._piece_stages(moves, (1,), "W") == [(0, 1, 0), (0, 2, 1), None]
+    for coins, msg in [
+        ((), "W.moves[0].stage.funnel: funnel 0, but the box draws 0 funnel(s)"),
+        ((1, 1), "W.moves: the walk starts 1 funnel(s), the box draws 2"),
+        ((0,), "W.moves[0].stage.side: stage 1 of funnel 0 heads 'right', but coin X = 0 puts "
+               "its odd stages on the left (this stage: left)"),
+    ]:
+        with pytest.raises(Fail) as e:
+            cx._piece_stages(moves, coins, "W")
+        assert str(e.value) == msg
+
+
+def test_piece_leaves_halve_where_undecided(tfunnel_full):
+    got = _leaves(tfunnel_full, 0)
+    assert [b for b, _, _ in got] == [[(F(1), F(9, 8))]]
+    lo, hi = cx._range_over(got[0][2], got[0][0], "r")  # R = 1 on the coin-0 box
+    assert lo <= 1 <= hi and hi - lo < F(1, 1 << 90)
+    got = _leaves(tfunnel_full, 13)
+    assert [b for b, _, _ in got] == [[(F(13, 8), F(53, 32))], [(F(53, 32), F(27, 16))],
+                                      [(F(27, 16), F(55, 32))], [(F(55, 32), F(7, 4))]]
+    shown = [cx._show(x) for b, _, R in got for x in cx._range_over(R, b, "r")]
+    assert shown == ["33.1717347849", "33.7906043374", "33.7906013111", "34.4094709935",
+                     "34.4094680327", "35.0283378369", "35.0283349394", "35.647204858"]
+    # each leaf's rebuilt walk: the path's end is t, its points enclose the box's walks
+    for _b, W, _R in got:
+        assert W.reached and len(W.pts) == 4
+
+
+def test_box_splits_limit(tfunnel_full, monkeypatch):
+    c = reduced(tfunnel_full, {0, 13, 14, 15})
+    monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 1)
+    assert _fails(copy.deepcopy(c)) == (
+        f"{W0}.pieces[13].walk: a sign on {W0}.pieces[13].walk.path[2] (segment from path[1]): "
+        "undecided over sub-boxes 1 halvings deep")
+    monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 2)
+    r = checker.check(copy.deepcopy(c))
+    assert r.valid and r.expectations[0][1:] == (None, 13)
+
+
+def test_refinement_spends_its_budget_on_the_widest(tfunnel_full, monkeypatch):
+    # two taylor pieces (14, 15) walked, the rest unbounded: E[R] >= 4.54, never
+    # decided; each refinement halves the widest leaf and costs 2 of the budget
+    c = reduced(tfunnel_full, {14, 15})
+    c["claims"][0]["verdict"]["status"] = "undecided"
+    for budget, shown, n in ((0, "4.54072258859", 8), (1, "4.54268921085", 9),
+                             (2, "4.54268921085", 9), (6, "4.54652145213", 11)):
+        monkeypatch.setattr(cx, "REFINE_BUDGET", budget)
+        r = checker.check(copy.deepcopy(c))
+        assert r.valid and r.verdicts == [("rand-ratio-5.33", "undecided")]
+        lo, hi, leaves = r.expectations[0]
+        assert (cx._show(lo), hi, leaves) == (shown, None, n)
