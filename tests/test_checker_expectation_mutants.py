@@ -828,3 +828,170 @@ def test_refinement_spends_its_budget_on_the_widest(tfunnel_full, monkeypatch):
         assert r.valid and r.verdicts == [("rand-ratio-5.33", "undecided")]
         lo, hi, leaves = r.expectations[0]
         assert (cx._show(lo), hi, leaves) == (shown, None, n)
+
+
+# -- survivors of the subset (docs/mutation/expectation.md) ------------------------------------
+
+
+def test_tiling_overlap_behind_a_box_that_ends_later():
+    # _check_tiling 35 (boxes sorted by their first factor's upper end): box 0 = coin 0 on
+    # [1, 5/4] overlaps box 2 = coins (0, 1) on [1, 2] x [1, 2]; box 1 = coins (0, 0) on
+    # [3/2, 7/4] ends between them and starts after box 0 ends
+    b = _boxes(((0,), [("1", "5/4")]), ((0, 0), [("3/2", "7/4"), ("1", "2")]),
+               ((0, 1), [("1", "2"), ("1", "2")]), ((0, 0), [("7/4", "2"), ("1", "2")]),
+               ((1,), [("1", "2")]))
+    total = sum(F(1, 2 ** len(c)) * (m[0][1] - m[0][0]) for c, m in b)
+    assert total == 1 and _brute_overlap(b)
+    assert _tiling_msg(b) == ("T: the boxes do not tile the probability space: boxes 0 and 2 "
+                              "overlap")
+
+
+def test_lturn_metric_step_outside_a_stage():
+    # _piece_over 44-47: the step's own failing step and message
+    def edit(e, x, p, f):
+        p["walk"]["path"][1] = {"at": "step", "toward": 4}
+    assert _fails(_lt(edit)) == (f"{W0}.pieces[0].walk.path[1]: a metric step outside a funnel "
+                                 "stage (its move has no stage)")
+
+
+def test_lturn_target_seen_line_is_checked_against_t():
+    # _piece_over 71 (check_events without t): a target-seen line is the ray beyond a reflex
+    # vertex away from t; from vertex 4 = (4, 2) away from t = (6, 6) it leaves at (3, 0)
+    def edit(e, x, p, f, b):
+        p["walk"]["moves"][0]["events"][1]["line"] = [["4", "2"], b]
+    assert _fails(_lt(lambda *a: edit(*a, ["4", "0"]))) == (
+        f"{W0}.pieces[0].walk.moves[0].events[1].line: not a critical segment of a "
+        "target-seen: the line does not end where its ray leaves the polygon")
+    r = checker.check(_lt(lambda *a: edit(*a, ["3", "0"])))
+    assert r.valid, r.failing_step
+
+
+def _scaled(cert, k):
+    """The certificate with the plane scaled by ``k`` and the step unit multiplied by ``k``:
+    the same walks, scaled, and the same ratios, probabilities and verdict."""
+    c = copy.deepcopy(cert)
+
+    def sc(v):
+        return str(F(v) * k)
+
+    c["instance"]["vertices"] = [[sc(x), sc(y)] for x, y in c["instance"]["vertices"]]
+    e = _ex(c)
+    e["unit"] = sc(e["unit"])
+    c["claims"][0]["params"]["unit"] = e["unit"]
+    e["shortest"]["length"] = [sc(v) for v in e["shortest"]["length"]]
+    for p in e["pieces"]:
+        for node in p.get("walk", {}).get("path", []):
+            if "approx" in node:
+                node["approx"] = [sc(v) for v in node["approx"]]
+        for m in p.get("walk", {}).get("moves", []):
+            for ev in m["events"]:
+                if ev["line"] is not None:
+                    ev["line"] = [[sc(x), sc(y)] for x, y in ev["line"]]
+    return c
+
+
+def test_the_step_unit_scales_the_stages(tf3):
+    # _piece_over 34 (a_i / u for a_i u): with u = 2 on the plane scaled by 2 the walks are
+    # the same, scaled; a_i / u builds other walks
+    r = checker.check(_scaled(tf3, 2))
+    assert r.valid, r.failing_step
+    assert r.verdicts == [("rand-ratio-5.33", "refuted")]
+    assert cx._show(r.expectations[0][0]) == "6.30940500473" and r.expectations[0][1:] == (
+        None, 13)
+    c = _scaled(tf3, 2)
+    _ex(c)["unit"] = c["claims"][0]["params"]["unit"] = "1"
+    assert _fails(c).startswith(f"{W0}.pieces[13].walk.path[")
+
+
+def test_a_stage_that_ends_inside_the_box(tf3, monkeypatch):
+    # _piece_over 89, 91 (the name of the sign "stage left"): the plane scaled by 21, the unit
+    # kept at 1: s -> vertex 7 is 21/20 long, inside coin 0's box [1, 9/8] of stage-1
+    # lengths m, so whether stage 1 reaches vertex 7 is undecided over the box
+    c = _scaled(tf3, 21)
+    _ex(c)["unit"] = c["claims"][0]["params"]["unit"] = "1"
+    assert _fails(copy.deepcopy(c)) == (f"{W0}.pieces[0].walk.path[1]: the move walks past the "
+                                        "end of its funnel stage")
+    monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 0)
+    assert _fails(c) == (f"{W0}.pieces[0].walk: the stage left at {W0}.pieces[0].walk.path[1]: "
+                         "undecided over sub-boxes 0 halvings deep")
+
+
+def test_lturn_walk_that_stops_short_of_t():
+    # _piece_over 108-111: the walk's failing step and message
+    def edit(e, x, p, f):
+        del p["walk"]["path"][2:], p["walk"]["moves"][1:]
+    assert _fails(_lt(edit)) == f"{W0}.pieces[0].walk.path: the piece's walk does not end at t"
+
+
+def test_piece_leaves_depth_and_order(monkeypatch):
+    # _piece_leaves 47-49 (the low half's recursion without its `where`, without `depth + 1`,
+    # or with `depth - 1`): a stand-in for _piece_over undecided on every box that starts at 1
+    # and is wider than 1/8 (only the low side needs halving)
+    seen = []
+
+    def piece_over(P, s, t, walk, stages, box, unit, S, where):
+        seen.append((box[0], where))
+        (a, b), = box
+        if a == 1 and b - a > F(1, 8):
+            raise cn.SplitBox("a sign on X")
+        return "W", ("R", a, b)
+
+    monkeypatch.setattr(cx, "_piece_over", piece_over)
+    monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 3)
+    got = cx._piece_leaves(None, 0, 1, None, [], [(F(1), F(2))], F(1), None, "W")
+    assert [b for b, _, _ in got] == [[(F(1), F(9, 8))], [(F(9, 8), F(5, 4))],
+                                      [(F(5, 4), F(3, 2))], [(F(3, 2), F(2))]]
+    assert [r for _, _, r in got] == [("R", F(1), F(9, 8)), ("R", F(9, 8), F(5, 4)),
+                                      ("R", F(5, 4), F(3, 2)), ("R", F(3, 2), F(2))]
+    assert {w for _, w in seen} == {"W"} and len(seen) == 7
+    monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 2)
+    with pytest.raises(Fail) as e:
+        cx._piece_leaves(None, 0, 1, None, [], [(F(1), F(2))], F(1), None, "W")
+    assert str(e.value) == "W: a sign on X: undecided over sub-boxes 2 halvings deep"
+
+
+def test_piece_leaves_depth_on_the_high_side(monkeypatch):
+    # _piece_leaves 69-71 (the high half's recursion without `where`, without `depth + 1`, or
+    # with `depth - 1`): undecided on every box that ends at 2 and is wider than 1/8
+    seen = []
+
+    def piece_over(P, s, t, walk, stages, box, unit, S, where):
+        seen.append(where)
+        (a, b), = box
+        if b == 2 and b - a > F(1, 8):
+            raise cn.SplitBox("a sign on Y")
+        return "W", ("R", a, b)
+
+    monkeypatch.setattr(cx, "_piece_over", piece_over)
+    monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 3)
+    got = cx._piece_leaves(None, 0, 1, None, [], [(F(1), F(2))], F(1), None, "W")
+    assert [b for b, _, _ in got] == [[(F(1), F(3, 2))], [(F(3, 2), F(7, 4))],
+                                      [(F(7, 4), F(15, 8))], [(F(15, 8), F(2))]]
+    assert set(seen) == {"W"} and len(seen) == 7
+    monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 2)
+    with pytest.raises(Fail) as e:
+        cx._piece_leaves(None, 0, 1, None, [], [(F(1), F(2))], F(1), None, "W")
+    assert str(e.value) == "W: a sign on Y: undecided over sub-boxes 2 halvings deep"
+
+
+def test_halves_by_width_not_position():
+    # _halves 8 (the factor with the largest lo + hi halved)
+    b = [(F(3, 2), F(7, 4)), (F(1), F(3, 2))]
+    assert cx._halves(b) == ([(F(3, 2), F(7, 4)), (F(1), F(5, 4))],
+                             [(F(3, 2), F(7, 4)), (F(5, 4), F(3, 2))])
+
+
+def test_the_arrival_rule_reaches_the_pieces(tfunnel_full):
+    # expectation_verdict 11-14 (the arrival rule read as None or always "rules"): piece 8's
+    # stage 2 reaches vertex 7 (no split there: the funnel ends), and its last move made to
+    # resume stage 2 is refused by each rule in its own words
+    c = reduced(tfunnel_full, {8})
+    _ex(c)["pieces"][8]["walk"]["moves"][2]["stage"] = {"funnel": 0, "index": 2,
+                                                        "side": "left", "resume": True}
+    w = f"{W0}.pieces[8].walk.moves[2]"
+    for arrival, msg in (("restart", "arrival=restart starts a new funnel at the reached vertex "
+                                     "7, but this move resumes the stage"),
+                         ("rules", "arrival=rules: at the reached vertex 7 the funnel ends "
+                                   "(rule 3), but this move resumes the stage")):
+        c["claims"][0]["params"]["arrival"] = arrival
+        assert _fails(copy.deepcopy(c)) == f"{w}: {msg}"
