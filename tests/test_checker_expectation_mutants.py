@@ -995,3 +995,38 @@ def test_the_arrival_rule_reaches_the_pieces(tfunnel_full):
                                    "(rule 3), but this move resumes the stage")):
         c["claims"][0]["params"]["arrival"] = arrival
         assert _fails(copy.deepcopy(c)) == f"{w}: {msg}"
+
+
+def test_the_probability_message_names_both_ends(tf3, monkeypatch):
+    # expectation_verdict 235 (the checker's upper end shown twice): at PROB_BITS the two ends
+    # print alike; the checker's own enclosure at 8 bits is used instead, so they differ
+    real = cx.box_probability
+    monkeypatch.setattr(cx, "box_probability", lambda coins, box, bits=8: real(coins, box, 8))
+    lo, hi = real((1,), [(F(13, 8), F(7, 4))], 8)
+    assert cx._show(lo) != cx._show(hi)
+    c = copy.deepcopy(tf3)
+    _ex(c)["pieces"][13]["probability"] = ["1/2", "1"]
+    assert _fails(c) == (f"{W0}.pieces[13].probability: the stated probability [0.5, 1] "
+                         f"disagrees with the checker's [{cx._show(lo)}, {cx._show(hi)}]")
+
+
+def test_lturn_moves_of_the_wrong_kind():
+    # expectation_verdict 320, 324 (the kind of the piece's `moves` not checked)
+    for bad in (5, None, True):
+        assert _fails(_lt(lambda e, x, p, f, bad=bad: p["walk"].update(moves=bad))) == (
+            f"{W0}.pieces[0].walk.moves: expected list")
+
+
+def test_open_boxes_count_their_lower_probability(tfunnel_full):
+    # expectation_verdict 308 (an open box counted at its upper probability): with every box
+    # open, E[R] >= sum of the lower ends of the box probabilities, which is below 1 (the
+    # probabilities sum to exactly 1, each enclosed by a nondegenerate interval)
+    c = reduced(tfunnel_full, set())
+    c["claims"][0]["verdict"]["status"] = "undecided"
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    lo, hi, n = r.expectations[0]
+    pieces = [cx._parse_box(p, "P") for p in _ex(c)["pieces"]]
+    assert lo == sum(cx.box_probability(cs, b)[0] for cs, b in pieces) and lo < 1
+    assert 1 < sum(cx.box_probability(cs, b)[1] for cs, b in pieces)
+    assert (hi, n) == (None, 0)
