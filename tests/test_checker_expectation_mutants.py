@@ -1030,3 +1030,111 @@ def test_open_boxes_count_their_lower_probability(tfunnel_full):
     assert lo == sum(cx.box_probability(cs, b)[0] for cs, b in pieces) and lo < 1
     assert 1 < sum(cx.box_probability(cs, b)[1] for cs, b in pieces)
     assert (hi, n) == (None, 0)
+
+
+def test_lturn_approx_coordinates():
+    # expectation_verdict 406-413 and the approx loop: a stated approx of a path node is
+    # [x, y], each within the tolerance of the construction at the box centre (l-turn's
+    # path[1] is vertex 4 = (4, 2))
+    def with_approx(ap):
+        return _lt(lambda e, x, p, f: p["walk"]["path"][1].update(approx=ap))
+
+    w = f"{W0}.pieces[0].walk.path[1].approx"
+    assert checker.check(with_approx(["4", "2"])).valid
+    assert checker.check(with_approx(["4.0000000000001", "1.9999999999999"])).valid
+    for bad in ("ab", ["4"], ["4", "2", "0"], {"x": "4", "y": "2"}, None):
+        assert _fails(with_approx(bad)) == f"{w}: expected [x, y]"
+    assert _fails(with_approx(["4.1", "2"])) == (
+        f"{w}[0]: the stated coordinate 4.1 disagrees with the construction at the box centre")
+    assert _fails(with_approx(["4", "2.1"])) == (
+        f"{w}[1]: the stated coordinate 2.1 disagrees with the construction at the box centre")
+    assert _fails(with_approx(["4", 2])) == f"{w}[1]: expected an exact rational string"
+
+    def edit(e, x, p, f):
+        p["walk"]["path"][2]["approx"] = ["6", "5"]
+    assert _fails(_lt(edit)) == (f"{W0}.pieces[0].walk.path[2].approx[1]: the stated coordinate "
+                                 "5 disagrees with the construction at the box centre")
+
+
+def test_a_piece_of_two_leaves_counts_each_half(tf3):
+    # expectation_verdict 431 (`len(got) == 2` for `== 1`: both halves of a piece split once
+    # would count the whole box's probability): piece 13's box cut into [13/8, 27/16] and
+    # [27/16, 7/4], each walked over two leaves of width 1/32
+    c = copy.deepcopy(tf3)
+    e = _ex(c)
+    p13 = e["pieces"][13]
+    halves = [copy.deepcopy(p13), copy.deepcopy(p13)]
+    for h, m in zip(halves, (["13/8", "27/16"], ["27/16", "7/4"]), strict=True):
+        h["m"] = [m]
+        lo, hi = cx.box_probability((1,), [(F(m[0]), F(m[1]))])
+        h["probability"] = [str(lo), str(hi)]
+        h["lo"], h["hi"] = "0", None
+        h.pop("ratio", None)
+        for node in h["walk"]["path"]:
+            node.pop("approx", None)  # stated at the whole box's centre
+    e["pieces"][13:14] = halves
+    e["enclosure"] = [str(sum(F(p["lo"]) for p in e["pieces"])), None]
+    _fig(c)["enclosure_lo"] = e["enclosure"][0]
+    _fig(c)["pieces"] = "17"
+    assert [len(_leaves(c, k)) for k in (13, 14)] == [2, 2]
+    r = checker.check(c)
+    assert r.valid, r.failing_step
+    lo, hi, n = r.expectations[0]
+    assert (hi, n) == (None, 13)
+    # the same four leaves as piece 13 walked whole: the same lower end, exactly
+    assert lo == checker.check(copy.deepcopy(tf3)).expectations[0][0]
+
+
+def test_no_interval_of_the_ratio_is_named(monkeypatch):
+    # expectation_verdict 439 (the ratio's name in _range_over's message): an interval
+    # evaluation that always needs more precision (a stand-in: the real S > 0 is decided)
+    def need_more(x, env, p):
+        raise cn.NeedMore
+
+    monkeypatch.setattr(cx, "interval_over", need_more)
+    assert _fails(lturn()) == "claims[0]: no interval of the ratio over the box"
+
+
+def test_lturn_ratio_range_meets_at_an_end():
+    # expectation_verdict 480, 481 (`a < r_hi`, `r_lo < b`): the checker's ratio range on
+    # l-turn is [1 - 2^-96, 1 + 2^-96]; a stated range meets it at either end
+    top, bottom = F(2**96 + 1, 2**96), F(2**96 - 1, 2**96)
+    for ratio in ([str(top), "2"], ["0", str(bottom)], [str(top), str(top)]):
+        r = checker.check(_lt(lambda e, x, p, f, ratio=ratio: _set(p, ratio=ratio)))
+        assert r.valid, r.failing_step
+    assert _fails(_lt(lambda e, x, p, f: _set(p, ratio=[str(top + F(1, 2**200)), "2"]))) == (
+        f"{W0}.pieces[0].ratio: the stated ratio range [1, 2] misses the checker's [1, 1]")
+    assert _fails(_lt(lambda e, x, p, f: _set(p, ratio=["0", str(bottom - F(1, 2**200))]))) == (
+        f"{W0}.pieces[0].ratio: the stated ratio range [0, 1] misses the checker's [1, 1]")
+
+
+def _lturn_ratio(monkeypatch, r0, r1, status):
+    """l-turn with its one piece's ratio range replaced by ``[r0, r1]`` (a stand-in for
+    _range_over), the stated contribution and enclosure made to match."""
+    monkeypatch.setattr(cx, "_range_over", lambda x, box, what: (r0, r1))
+
+    def edit(e, x, p, f):
+        _set(p, lo=str(r0), hi=str(r1), ratio=[str(r0), str(r1)])
+        x["enclosure"] = [str(r0), str(r1)]
+        e["verdict"].update(figures={}, status=status)
+    return checker.check(_lt(edit))
+
+
+def test_the_verdict_against_the_bound(monkeypatch):
+    # expectation_verdict 494-496 and the comparisons with c_lo, c_hi (the checker's 80-bit
+    # enclosure of 1 + 3/ln 2 = 5.328...): E[R] in [4, 4] holds, [5, 6] is undecided, [6, 6]
+    # is refuted; an end equal to an end of the enclosure decides nothing
+    l0, l1 = cn.ln2_enclosure(80)
+    c_lo, c_hi = 1 + 3 / l1, 1 + 3 / l0
+    bound = 1 + 3 / _dec_ln(F(2))
+    assert c_lo < bound < c_hi and c_hi - c_lo < F(1, 2**70)
+    for r0, r1, got in ((F(4), F(4), "holds"), (F(5), F(6), "undecided"),
+                        (F(6), F(6), "refuted"), (F(3), c_lo, "undecided"),
+                        (c_hi, F(9), "undecided"), (c_lo - F(1, 2**90), c_lo - F(1, 2**90),
+                                                    "holds"),
+                        (c_hi + F(1, 2**90), F(7), "refuted"), (F(31, 10), F(31, 10), "holds"),
+                        (F(5), F(13, 2), "undecided"), (F(5), F(27, 4), "undecided")):
+        r = _lturn_ratio(monkeypatch, r0, r1, got)
+        assert r.valid, (r0, r1, r.failing_step)
+        assert r.verdicts == [("rand-ratio-5.33", got)]
+        assert r.expectations[0] == (r0, r1, 1)
