@@ -1138,3 +1138,45 @@ def test_the_verdict_against_the_bound(monkeypatch):
         assert r.valid, (r0, r1, r.failing_step)
         assert r.verdicts == [("rand-ratio-5.33", got)]
         assert r.expectations[0] == (r0, r1, 1)
+
+
+def test_the_contribution_message_names_both_ends(monkeypatch):
+    # expectation_verdict 632 (the checker's upper end shown twice): ratio range [5, 6]
+    monkeypatch.setattr(cx, "_range_over", lambda x, box, what: (F(5), F(6)))
+
+    def edit(e, x, p, f):
+        _set(p, lo="7", hi="8", ratio=["5", "6"])
+        x["enclosure"] = ["7", "8"]
+        e["verdict"].update(figures={}, status="undecided")
+    assert _fails(_lt(edit)) == (f"{W0}.pieces[0].lo: the stated contribution [7, 8] does not "
+                                 "meet the checker's [5, 6]")
+
+
+def test_lturn_enclosure_hi_checked_without_enclosure_lo():
+    # expectation_verdict 682 (`break` for `continue` when enclosure_lo is not stated)
+    def edit(e, x, p, f):
+        f.pop("enclosure_lo")
+        f["enclosure_hi"] = "2"
+    assert _fails(_lt(edit)) == ("claims[0].verdict.figures.enclosure_hi: the stated "
+                                 "enclosure_hi 2 is not the enclosure's end rounded outward")
+
+
+def test_undecided_without_a_verdict_object():
+    # expectation_verdict 715 (the status read from a verdict that is not an object): called
+    # directly with no verdict, an undecided entry is undecided
+    e = lturn()["claims"][0]
+    p = e["expectation"]["pieces"][0]
+    _set(p, kind="undecided", hi=None)
+    p.pop("walk")
+    e["expectation"]["enclosure"] = ["1", None]
+    P = Poly([cn_point(x, y) for x, y in LTURN["instance"]["vertices"]])
+    assert cx.expectation_verdict(P, 0, 2, e, "claims[0]", None) == "undecided"
+    assert cx.expectation_verdict(P, 0, 2, e, "claims[0]", "x") == "undecided"
+
+
+def test_cannot_confirm_names_a_finite_enclosure(monkeypatch):
+    # expectation_verdict 723 (the upper end of the enclosure shown as inf)
+    r = _lturn_ratio(monkeypatch, F(5), F(6), "holds")
+    assert r.failing_step == ("claims[0].verdict.status: stated holds, but the checker's "
+                              "enclosure [5, 6] of E[R] does not decide it against 1 + 3/ln 2 "
+                              "(cannot confirm)")
