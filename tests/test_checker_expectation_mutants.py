@@ -981,10 +981,14 @@ def test_halves_by_width_not_position():
                              [(F(3, 2), F(7, 4)), (F(5, 4), F(3, 2))])
 
 
-def test_the_arrival_rule_reaches_the_pieces(tfunnel_full):
+def test_the_arrival_rule_reaches_the_pieces(tfunnel_full, monkeypatch):
     # expectation_verdict 11-14 (the arrival rule read as None or always "rules"): piece 8's
     # stage 2 reaches vertex 7 (no split there: the funnel ends), and its last move made to
-    # resume stage 2 is refused by each rule in its own words
+    # resume stage 2 is refused by each rule in its own words.  No refinement budget: the
+    # failure comes before the refinement, and a mutant that lets the move pass (357, 359:
+    # `resumed` all None or all False) then fails at once instead of after the 4,000 halvings
+    # an undecided enclosure would spend
+    monkeypatch.setattr(cx, "REFINE_BUDGET", 0)
     c = reduced(tfunnel_full, {8})
     _ex(c)["pieces"][8]["walk"]["moves"][2]["stage"] = {"funnel": 0, "index": 2,
                                                         "side": "left", "resume": True}
@@ -1180,3 +1184,209 @@ def test_cannot_confirm_names_a_finite_enclosure(monkeypatch):
     assert r.failing_step == ("claims[0].verdict.status: stated holds, but the checker's "
                               "enclosure [5, 6] of E[R] does not decide it against 1 + 3/ln 2 "
                               "(cannot confirm)")
+
+
+# -- the open survivors of the first record, resolved in its re-verification -------------------
+
+
+def test_a_metric_step_ending_the_second_to_last_move(tfunnel_full):
+    # _piece_over 38 (`i + 1 >= len(stages)`: a metric step that ends the second-to-last move
+    # refused as outside a stage): piece 0's stage 1 (length m in [1, 9/8]) and piece 8's
+    # stage 2 (length 2m) both reach vertex 7; written as a step toward it, the checker derives
+    # the step's length from the stage and finds it reaches the vertex
+    for k, i in ((0, 1), (8, 2)):
+        c = reduced(tfunnel_full, {k})
+        _ex(c)["pieces"][k]["walk"]["path"][i] = {"at": "step", "toward": 7}
+        assert len(_ex(c)["pieces"][k]["walk"]["moves"]) == i + 1
+        assert _fails(c) == (f"{W0}.pieces[{k}].walk.path[{i}]: the step reaches or passes the "
+                             "vertex (a stop at the vertex is written as the vertex)")
+
+
+def test_a_division_by_zero_in_a_piece_is_named(monkeypatch):
+    # expectation_verdict 351-354 (the failure's step and message): a stand-in _piece_leaves
+    # that divides by zero (no certificate was found that does: build_path names its own
+    # divisions, and `div` raises only for an exact zero divisor)
+    def piece_leaves(*args, **kw):
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setattr(cx, "_piece_leaves", piece_leaves)
+    assert _fails(lturn()) == f"{W0}.pieces[0].walk: division by zero"
+
+
+def test_no_interval_of_the_ratio_in_the_refinement_is_named(tfunnel_full, monkeypatch):
+    # expectation_verdict 578 (the ratio's name in the refinement's _range_over): piece 0 walked
+    # (one leaf, its box [1, 9/8]), the rest unbounded: the refinement halves the leaf, and a
+    # stand-in interval evaluation needs more precision on every box but the piece's own and
+    # the box centres of its approx checks
+    real = cx.interval_over
+
+    def interval_over(x, env, p):
+        if env != {0: (F(1), F(9, 8))} and any(a < b for a, b in env.values()):
+            raise cn.NeedMore
+        return real(x, env, p)
+
+    monkeypatch.setattr(cx, "interval_over", interval_over)
+    c = reduced(tfunnel_full, {0})
+    assert _fails(c) == "claims[0]: no interval of the ratio over the box"
+
+
+@pytest.fixture(scope="module")
+def merged(tfunnel_full):
+    """t-funnel with two pieces, every walk: coin 0 on [1, 2] (piece 0's walk, one leaf) and
+    coin 1 on [1, 2] (piece 8's walk, 32 leaves of width 1/32); stated contributions [0, inf),
+    status holds. Returns the certificate and its pieces' leaves, computed once."""
+    c = copy.deepcopy(tfunnel_full)
+    e = _ex(c)
+    ps = []
+    for k in (0, 8):
+        p = copy.deepcopy(e["pieces"][k])
+        p["m"] = [["1", "2"]]
+        lo, hi = cx.box_probability(tuple(p["coins"]), [(F(1), F(2))])
+        p["probability"] = [str(lo), str(hi)]
+        p["lo"], p["hi"] = "0", None
+        p.pop("ratio", None)
+        for node in p["walk"]["path"]:
+            node.pop("approx", None)
+        ps.append(p)
+    e["pieces"] = ps
+    e["enclosure"] = ["0", None]
+    _fig(c).update(enclosure_lo="0", enclosure_hi="inf", pieces="2")
+    c["claims"][0]["verdict"]["status"] = "holds"
+    got = {f"{W0}.pieces[{k}].walk": _leaves(c, k) for k in (0, 1)}
+    assert [len(v) for v in got.values()] == [1, 32]
+    return c, got
+
+
+def _refine(merged, monkeypatch, ranges, budget=cx.REFINE_BUDGET, status="holds"):
+    """Check ``merged`` with its leaves as computed once and a stand-in ratio range per
+    sub-box: ``ranges(coin, box)`` or ``(1, 1)`` (the coin told by the leaf's ``R``, which
+    the refinement passes on to the halves)."""
+    c, got = merged
+    r_coin0 = got[f"{W0}.pieces[0].walk"][0][2]
+    monkeypatch.setattr(cx, "_piece_leaves", lambda P, s, t, walk, stages, box, unit, S, where:
+                        got[where])
+    monkeypatch.setattr(cx, "_range_over", lambda x, box, what:
+                        ranges(0 if x is r_coin0 else 1, tuple(box)) or (F(1), F(1)))
+    monkeypatch.setattr(cx, "REFINE_BUDGET", budget)
+    c = copy.deepcopy(c)
+    c["claims"][0]["verdict"]["status"] = status
+    return checker.check(c)
+
+
+def _leaf_probs(merged):
+    """Every leaf's box probability as the verdict counts it: a one-leaf piece at its box."""
+    _, got = merged
+    return [(tuple(b), cx.box_probability((k,), b)) for k, w in enumerate(got)
+            for b, _, _ in got[w]]
+
+
+C_LO = 1 + 3 / cn.ln2_enclosure(80)[1]
+C_HI = 1 + 3 / cn.ln2_enclosure(80)[0]
+A = ((F(1), F(2)),)  # the coin-0 leaf
+H0, H1 = ((F(1), F(3, 2)),), ((F(3, 2), F(2)),)
+
+
+def _inside(box, outer):
+    return box != outer and all(a <= x and y <= b for (x, y), (a, b) in
+                                zip(box, outer, strict=True))
+
+
+def _cannot_confirm(r, status):
+    assert not r.valid and r.failing_step.startswith(
+        f"claims[0].verdict.status: stated {status}, but the checker's enclosure [")
+    assert r.failing_step.endswith("(cannot confirm)")
+
+
+def test_an_upper_end_equal_to_the_bound_is_refined(merged, monkeypatch):
+    # expectation_verdict 545 (`hi_ <= c_lo` stops the refinement): the coin-0 leaf's ratio
+    # range [1, r1] puts the upper end exactly at c_lo; its halves at [1, 1] decide holds
+    probs = dict(_leaf_probs(merged))
+    rest = sum(p[1] for b, p in probs.items() if b != A)
+    r1 = (C_LO - rest) / probs[A][1]
+
+    def ranges(coin, box):
+        if coin == 0 and box == A:
+            return F(1), r1
+        return None
+
+    _cannot_confirm(_refine(merged, monkeypatch, ranges, budget=0), "holds")
+    r = _refine(merged, monkeypatch, ranges, budget=0, status="undecided")
+    assert r.valid and r.expectations[0][1:] == (C_LO, 33)
+    r = _refine(merged, monkeypatch, ranges)
+    assert r.valid and r.verdicts == [("rand-ratio-5.33", "holds")], r.failing_step
+    assert r.expectations[0][1] < C_LO and r.expectations[0][2] == 34
+
+
+def test_a_lower_end_equal_to_the_bound_is_refined(merged, monkeypatch):
+    # expectation_verdict 542 (`lo_ >= c_hi` stops the refinement): the coin-0 leaf's ratio
+    # range [r0, r0 + 1] puts the lower end exactly at c_hi; its halves at 2 r0 decide refuted
+    probs = dict(_leaf_probs(merged))
+    rest = sum(p[0] for b, p in probs.items() if b != A)
+    r0 = (C_HI - rest) / probs[A][0]
+
+    def ranges(coin, box):
+        if coin == 0 and box == A:
+            return r0, r0 + 1
+        if coin == 0 and _inside(box, A):
+            return 2 * r0, 2 * r0
+        return None
+
+    r = _refine(merged, monkeypatch, ranges, budget=0, status="undecided")
+    assert r.valid and r.expectations[0][0] == C_HI and r.expectations[0][2] == 33
+    r = _refine(merged, monkeypatch, ranges, status="refuted")
+    assert r.valid and r.verdicts == [("rand-ratio-5.33", "refuted")], r.failing_step
+    assert r.expectations[0][0] > C_HI and r.expectations[0][2] == 34
+
+
+def test_the_refinement_halves_the_widest_not_the_largest(merged, monkeypatch):
+    # expectation_verdict 563 (the leaf chosen by hi + lo): leaf A (coin 0) is the widest,
+    # [1, XA], its halves [1, 1]; leaf B (coin 1's first) is narrow with the larger sum, its
+    # halves as narrow; one refinement (budget 2): halving A decides holds, halving B nothing
+    probs = dict(_leaf_probs(merged))
+    B = ((F(1), F(33, 32)),)
+    rest = sum(p[1] for b, p in probs.items() if b not in (A, B))
+    d = F(1, 1000)
+    yb = 3 / probs[B][1] - d
+    xa = (C_LO - rest - 3 + F(1, 100)) / probs[A][1]
+
+    def ranges(coin, box):
+        if coin == 0 and box == A:
+            return F(1), xa
+        if coin == 1 and (box == B or _inside(box, B)):
+            return yb, yb + d
+        return None
+
+    pa = (probs[A][0], probs[A][1] * xa)
+    pb = (probs[B][0] * yb, probs[B][1] * (yb + d))
+    assert pa[1] - pa[0] > pb[1] - pb[0] and pb[1] + pb[0] > pa[1] + pa[0]
+    _cannot_confirm(_refine(merged, monkeypatch, ranges, budget=0), "holds")
+    r = _refine(merged, monkeypatch, ranges, budget=2)
+    assert r.valid and r.verdicts == [("rand-ratio-5.33", "holds")], r.failing_step
+    assert r.expectations[0][2] == 34
+
+
+def test_a_leaf_refined_twice_keeps_its_low_half(merged, monkeypatch):
+    # expectation_verdict 586 (`leaves[i] = new[1]`: the halved leaf's place holds the high
+    # half, its parts the low half's): the coin-0 leaf A is halved, its low half H0 stays the
+    # widest and is halved again (budget 4): H0's halves at [1, 1] decide holds; H1's halves
+    # (which the mutant would halve) are wide
+    probs = dict(_leaf_probs(merged))
+    rest = sum(p[1] for b, p in probs.items() if b != A)
+    p_h0, p_h1 = cx.box_probability((0,), list(H0)), cx.box_probability((0,), list(H1))
+    xa = (C_LO - rest + F(1, 100)) / probs[A][1]
+    x0 = (C_LO - rest - p_h1[1] + F(1, 100)) / p_h0[1]
+
+    def ranges(coin, box):
+        if coin == 0 and box == A:
+            return F(1), xa
+        if coin == 0 and box == H0:
+            return F(1), x0
+        if coin == 0 and _inside(box, H1):
+            return F(1), F(100)
+        return None
+
+    for budget in (0, 2):
+        _cannot_confirm(_refine(merged, monkeypatch, ranges, budget=budget), "holds")
+    r = _refine(merged, monkeypatch, ranges, budget=4)
+    assert r.valid and r.verdicts == [("rand-ratio-5.33", "holds")], r.failing_step
+    assert r.expectations[0][2] == 35
