@@ -796,3 +796,73 @@ def test_points_at_a_vertex_by_value_only():
     # from (e, 2) down to (e, 0): (q - p).(W - q) is exactly 0 at vertex 0 (e - e cancels), so
     # vertex 0 is the segment's end, not a contact, and the segment lies on the edge
     G.segment_inside(P, G.Pt(e, F(2), left), G.Pt(e, F(0), left), "seg")
+
+
+# -- the last open survivors of the geometry run (docs/mutation/geometry.md, the branch mutgeo2) --
+
+#: An offset no interval of the checker's precision can tell from 0 (tied to the precision, so
+#: a higher MAX_PRECISION keeps these signs undecided and the tests meaningful).
+_TINY = F(1, 2 ** (N.MAX_PRECISION + 100))
+
+
+def _undecided(x):
+    with pytest.raises(N.CheckUndecided):
+        N.sign(x)
+
+
+def test_a_segment_shorter_than_the_precision_from_a_point_at_a_vertex_by_value():
+    # a straight angle at vertex 1 = (1, 0) between two edges on y = 0; p = (1, e) with
+    # e = sqrt 2 - sqrt 2' (0, but no interval says so) is vertex 1 by value, known on y = 0;
+    # q = (1 + delta + e', e), e' another such zero, also known on y = 0, delta = 2^-2098 (for
+    # 4096 bits): the segment runs along the bottom edge for delta.  Every sign the checker
+    # needs is exact or about delta, so decided, and the segment is inside; but delta^2 is below
+    # the precision, so asking whether vertex 1 is before q (t - |pq|^2 at t = 0) is undecided
+    P = G.Poly(_pts([(0, 0), (1, 0), (3, 0), (3, 3), (0, 3)]))
+    e = N.sqrt(F(2)) - N.sqrt(F(2))
+    bottom = [((F(0), F(0)), (F(3), F(0)))]
+    p = G.Pt(F(1), e, bottom)
+    delta = F(1, 2 ** (N.MAX_PRECISION // 2 + 50))
+    q = G.Pt(1 + delta + (N.sqrt(F(3)) - N.sqrt(F(3))), e, bottom)
+    d2 = G.dot_pt(p, q, q)
+    assert N.sign(G.dot_pt(p, q, P.pts[1])) == 0   # vertex 1 is p: t is the exact 0
+    _undecided(0 - d2)
+    G.segment_inside(P, p, q, "seg")
+
+
+def test_two_contacts_closer_than_the_precision_name_the_segment():
+    # from (0, 0) to (sqrt 8, 0) along the bottom of a notch whose two lower vertices (1, 0) and
+    # (1 + TINY, 0) are both strictly on the segment: every sign is decided but the one that
+    # sorts the two contacts along the segment
+    P = G.Poly(_pts([(-2, -2), (5, -2), (5, 2), (1 + _TINY, 2), (1 + _TINY, 0), (1, 0),
+                     (1, 2), (-2, 2)]))
+    q = G.Pt(N.sqrt(F(8)), F(0))
+    with pytest.raises(N.CheckUndecided) as e:
+        G.segment_inside(P, G.Pt(F(0), F(0)), q, "seg")
+    assert str(e.value) == f"could not decide a sign on seg within {N.MAX_PRECISION} bits"
+
+
+@pytest.mark.parametrize("verts, px", [
+    # p within TINY of vertex 0, the start of edge (0, 1): where p is along it (ta)
+    (_U, N.mul(_TINY, N.sqrt(F(2)))),
+    # p within TINY of vertex 1, the end of edge (0, 1): whether p is past it (ta - |AB|^2)
+    (_U, 3 - N.mul(_TINY, N.sqrt(F(2)))),
+])
+def test_where_a_point_near_a_vertex_lies_along_its_edge_names_the_segment(verts, px):
+    # p on the U's bottom edge (known on its line), q the same coordinates not known on it: the
+    # segment from p to q needs no sign but where p lies along the edge, which no interval
+    # decides
+    P = G.Poly(_pts(verts))
+    p = G.Pt(px, F(0), [((F(0), F(0)), (F(3), F(0)))])
+    with pytest.raises(N.CheckUndecided) as e:
+        G.segment_inside(P, p, G.Pt(p.x, p.y), "seg")
+    assert str(e.value) == f"could not decide a sign on seg within {N.MAX_PRECISION} bits"
+
+
+def test_the_side_of_the_edge_at_the_start_names_the_segment():
+    # p = (1, e) on the U's bottom edge (known on its line; e = sqrt 2 - sqrt 2'), q the same
+    # coordinates not known on it: the side of the edge that q is on is a true zero
+    P = G.Poly(_pts(_U))
+    p = G.Pt(F(1), N.sqrt(F(2)) - N.sqrt(F(2)), [((F(0), F(0)), (F(3), F(0)))])
+    with pytest.raises(N.CheckUndecided) as e:
+        G.segment_inside(P, p, G.Pt(p.x, p.y), "seg")
+    assert str(e.value) == f"could not decide a sign on seg within {N.MAX_PRECISION} bits"
