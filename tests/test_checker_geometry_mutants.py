@@ -817,7 +817,9 @@ def test_a_segment_shorter_than_the_precision_from_a_point_at_a_vertex_by_value(
     # 4096 bits): the segment runs along the bottom edge for delta.  Every sign the checker
     # needs is exact or about delta, so decided, and the segment is inside; but delta^2 is below
     # the precision, so asking whether vertex 1 is before q (t - |pq|^2 at t = 0) is undecided
-    P = G.Poly(_pts([(0, 0), (1, 0), (3, 0), (3, 3), (0, 3)]))
+    vs = _pts([(0, 0), (1, 0), (3, 0), (3, 3), (0, 3)])
+    G.check_simple(vs, "v")
+    P = G.Poly(vs)
     e = N.sqrt(F(2)) - N.sqrt(F(2))
     bottom = [((F(0), F(0)), (F(3), F(0)))]
     p = G.Pt(F(1), e, bottom)
@@ -833,8 +835,10 @@ def test_two_contacts_closer_than_the_precision_name_the_segment():
     # from (0, 0) to (sqrt 8, 0) along the bottom of a notch whose two lower vertices (1, 0) and
     # (1 + TINY, 0) are both strictly on the segment: every sign is decided but the one that
     # sorts the two contacts along the segment
-    P = G.Poly(_pts([(-2, -2), (5, -2), (5, 2), (1 + _TINY, 2), (1 + _TINY, 0), (1, 0),
-                     (1, 2), (-2, 2)]))
+    vs = _pts([(-2, -2), (5, -2), (5, 2), (1 + _TINY, 2), (1 + _TINY, 0), (1, 0), (1, 2),
+               (-2, 2)])
+    G.check_simple(vs, "v")
+    P = G.Poly(vs)
     q = G.Pt(N.sqrt(F(8)), F(0))
     with pytest.raises(N.CheckUndecided) as e:
         G.segment_inside(P, G.Pt(F(0), F(0)), q, "seg")
