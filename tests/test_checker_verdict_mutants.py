@@ -583,3 +583,26 @@ def test_identify_compares_the_start_with_kleins_extremes(name):
     d["claims"][0]["walk"]["start"]["truth"] = None
     assert checker.check(d).failing_step == f"{_W}.start.truth: the truth at s is needed"
     assert claim.startswith("identify-")
+
+
+
+def test_an_undecided_sight_line_to_t_names_its_stop(behind, monkeypatch):
+    # The sight line from a stop to t is checked by segment_inside, which names an undecided
+    # sign by the step it is given.  No committed stop has a sight line that no interval
+    # decides (that needs a stop within 2^-4096 of a line through t and a vertex), so a
+    # stand-in makes exactly the stop-truth calls undecided, in numbers.sign's words; the
+    # path's segments (whose steps never name a truth) go to the real code.  The fourth run's
+    # open _behaviour_verdict 135 (the step dropped: `segment_inside(P, pt, T, None)`).
+    real = cwalk.segment_inside
+
+    def undecided_stop_truths(P, p, q, where):
+        if where is None or ".truth" in where:
+            raise checker.numbers.CheckUndecided(
+                f"could not decide a sign on {where} within {checker.numbers.MAX_PRECISION} bits")
+        return real(P, p, q, where)
+
+    monkeypatch.setattr(cwalk, "segment_inside", undecided_stop_truths)
+    r = checker.check(copy.deepcopy(behind))
+    assert r.failing_step == (
+        "claims[0]: could not decide a sign on claims[0].walk.start.truth (sight line to t) "
+        f"within {checker.numbers.MAX_PRECISION} bits")
