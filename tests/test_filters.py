@@ -10,7 +10,7 @@ from functools import cmp_to_key
 
 import numpy as np
 import pytest
-from hypothesis import example, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from profiles import n_examples
 
@@ -445,9 +445,28 @@ def _agree_tree(P, o, d) -> None:
     assert ray_first_hit_tree(P, o, d) == want
 
 
-@settings(max_examples=n_examples(40))
-@given(star_polygons(max_size=40))
-def test_alternatives_tree_rays_on_stars(pts):
+#: Both trees of rayshoot: the oriented boxes (the default) and the baseline axis-box tree;
+#: the parameter is the value of ``rayshoot.ORIENTED_TREE`` for the test (set by the fixture).
+TREES = pytest.mark.parametrize("oriented", [True, False], ids=["oriented", "axis-boxes"],
+                                indirect=True)
+
+
+_FIXED = [HealthCheck.function_scoped_fixture]  # the fixture below is the same for every example
+
+
+@pytest.fixture
+def oriented(request):
+    # set once around the whole test, the same for all of a hypothesis test's examples
+    old = rayshoot.ORIENTED_TREE
+    rayshoot.ORIENTED_TREE = request.param
+    yield request.param
+    rayshoot.ORIENTED_TREE = old
+
+
+@TREES
+@settings(max_examples=n_examples(40), suppress_health_check=_FIXED)
+@given(pts=star_polygons(max_size=40))
+def test_alternatives_tree_rays_on_stars(oriented, pts):
     P = Polygon.from_points(pts)
     for o, d in _rays_for(P):
         _agree_tree(P, o, d)
@@ -456,9 +475,10 @@ def test_alternatives_tree_rays_on_stars(pts):
         _agree_tree(P, (Q(0), Q(0)), (w[0] + 1, w[1]))
 
 
-@settings(max_examples=n_examples(40))
-@given(degenerate_polygons(max_size=30), st.integers(-3, 3), st.integers(-3, 3))
-def test_alternatives_tree_rays_on_degenerate_polygons(pts, i, j):
+@TREES
+@settings(max_examples=n_examples(40), suppress_health_check=_FIXED)
+@given(pts=degenerate_polygons(max_size=30), i=st.integers(-3, 3), j=st.integers(-3, 3))
+def test_alternatives_tree_rays_on_degenerate_polygons(oriented, pts, i, j):
     """Collinear runs, huge and tiny scales (outside range (R): the scan's fallback)."""
     P = Polygon.from_points(pts)
     for o, d in _rays_for(P):
@@ -466,6 +486,98 @@ def test_alternatives_tree_rays_on_degenerate_polygons(pts, i, j):
     c = pts[0]
     _agree_tree(P, c, (Q(i), Q(j)) if (i, j) != (0, 0) else (Q(1), Q(0)))
     _agree_tree(P, (c[0] * 1000 + 7, c[1] * 1000 + 7), (Q(1), Q(1)))
+
+
+def _spiky_star(n, seed, side=60, den=1):
+    """The star of benchmarks/bench_visibility.py, small: ``n`` points of a square's perimeter
+    (distinct directions), each scaled by a radius 45..100 (``/ den``): long oblique spikes
+    side by side, the family whose axis boxes every ray crosses."""
+    import random
+
+    rng = random.Random(seed)
+    pos = sorted(rng.sample(range(8 * side), n))
+    pts = []
+    for p in pos:
+        s, k = divmod(p, 2 * side)
+        t = k - side
+        x, y = [(side, t), (-t, side), (-side, -t), (t, -side)][s]
+        r = rng.randint(45, 100)
+        pts.append((Q(r * x, den), Q(r * y, den)))
+    return pts
+
+
+@TREES
+@settings(max_examples=n_examples(12), deadline=None, suppress_health_check=_FIXED)
+@given(n=st.integers(70, 240), seed=st.integers(0, 2**16), den=st.sampled_from([1, 3]))
+def test_alternatives_tree_rays_on_star_spikes(oriented, n, seed, den):
+    """Star spikes (the issue-18 family), integer and non-dyadic: the street rays of every
+    reflex vertex, rays along every edge, from the centre through every vertex (an exact zero
+    side at each) and just beside it, all exactly the scan's answer."""
+    P = Polygon.from_points(_spiky_star(n, seed, den=den))
+    for o, d in _rays_for(P):
+        _agree_tree(P, o, d)
+    for w in P.vertices:
+        _agree_tree(P, (Q(0), Q(0)), w)
+        _agree_tree(P, (Q(0), Q(0)), (w[0] * 1000 + 1, w[1] * 1000))
+    if oriented:  # the oriented boxes were certified and answered the shots themselves
+        tree = rayshoot.ray_tree(P)
+        assert isinstance(tree, rayshoot.OrientedTree)
+        assert tree.oriented == len(tree.kids)
+        assert tree.answered > tree.gave_up
+
+
+def _exact_orient(a, b, c):
+    ax, ay, bx, by, cx, cy = (Fraction(v) for v in (*a, *b, *c))
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+@settings(max_examples=n_examples(30), deadline=None)
+@given(pts=st.one_of(degenerate_polygons(max_size=30), star_polygons(max_size=40)))
+def test_oriented_boxes_contain_their_vertices(pts):
+    """Lemma T2's premise, checked in exact arithmetic: every node's quadrilateral is convex
+    and counter-clockwise (or its axis box) and holds the doubles of all its edges' endpoints
+    (strictly inside when certified, inside the closed box otherwise); its magnitude ``bm``
+    bounds its corners and vertices; every edge is in exactly one leaf."""
+    _check_oriented_boxes(Polygon.from_points(pts))
+
+
+@pytest.mark.parametrize("den", [1, 3])
+def test_oriented_boxes_contain_their_vertices_on_spikes_and_combs(den):
+    _check_oriented_boxes(Polygon.from_points(_spiky_star(150, 7, den=den)))
+    _check_oriented_boxes(Polygon.from_points(_comb_teeth(30, den)))
+
+
+def _check_oriented_boxes(P):
+    arr = filters.polygon_arrays(P)
+    if arr is None:
+        return
+    tree = rayshoot.OrientedTree(P, arr)
+    n = P.n
+    leaves = sorted(e for lf in tree.leaf if lf is not None for e in lf)
+    assert leaves == list(range(n))
+
+    def edges(i):
+        if tree.kids[i] is None:
+            return tree.leaf[i]
+        a, b = tree.kids[i]
+        return edges(a) + edges(b)
+
+    for i in range(len(tree.kids)):
+        qs = [(tree.cx[c][i], tree.cy[c][i]) for c in range(4)]
+        es = edges(i)
+        vs = {v for e in es for v in (e, (e + 1) % n)}
+        m = max(max(abs(x), abs(y)) for x, y in qs)
+        assert tree.bm[i] >= max(m, max(arr.mv[v] for v in vs))
+        turns = [_exact_orient(qs[c], qs[(c + 1) % 4], qs[(c + 2) % 4]) for c in range(4)]
+        axis = qs[0][1] == qs[1][1] and qs[1][0] == qs[2][0] and qs[2][1] == qs[3][1] and (
+            qs[3][0] == qs[0][0])
+        for v in vs:
+            p = (arr.xs[v], arr.ys[v])
+            sides = [_exact_orient(qs[c], qs[(c + 1) % 4], p) for c in range(4)]
+            if all(t > 0 for t in turns) and not axis:
+                assert all(t > 0 for t in sides), (i, v)
+            else:  # the axis box of the doubles
+                assert axis and qs[0][0] <= p[0] <= qs[1][0] and qs[0][1] <= p[1] <= qs[2][1]
 
 
 def _comb_teeth(teeth, den=1):
@@ -476,8 +588,9 @@ def _comb_teeth(teeth, den=1):
     return [(x / den, y / den) for x, y in pts]
 
 
+@TREES
 @pytest.mark.parametrize("den", [1, 3])
-def test_tree_rays_along_collinear_runs_and_through_vertices(den):
+def test_tree_rays_along_collinear_runs_and_through_vertices(oriented, den):
     """A comb whose tooth corners all lie on the line y = 1 (every street ray of a corner runs
     through all later corners), integer and non-dyadic (exact sides), with enough vertices
     that the tree has many levels."""
@@ -485,14 +598,16 @@ def test_tree_rays_along_collinear_runs_and_through_vertices(den):
     from exactstreet.geometry.rayshoot import TREE_STATS, ray_tree
 
     tree = ray_tree(P)
-    assert tree is not None and len(tree.bx0) > 15
+    assert tree is not None and len(tree.kids) > 15
+    assert isinstance(tree, rayshoot.OrientedTree) == oriented
     TREE_STATS.reset()
     for o, d in _rays_for(P):
         _agree_tree(P, o, d)
     assert TREE_STATS.answered > 0
 
 
-def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
+@TREES
+def test_tree_gives_up_to_the_scan_with_the_same_answer(oriented, monkeypatch):
     """With no leaf budget every shot is handed to the scan; once the shots have cost more
     leaves than MEAN_LEAVES on average (here: any), after 32 shots the polygon skips the
     tree; the answers stay those of the exact scan throughout."""
@@ -510,9 +625,10 @@ def test_tree_gives_up_to_the_scan_with_the_same_answer(monkeypatch):
     assert rayshoot.ray_tree(P).gave_up == 32  # then it stopped trying
 
 
-@settings(max_examples=n_examples(30))
-@given(degenerate_polygons(max_size=30))
-def test_alternatives_ray_hits_iter(pts):
+@TREES
+@settings(max_examples=n_examples(30), suppress_health_check=_FIXED)
+@given(pts=degenerate_polygons(max_size=30))
+def test_alternatives_ray_hits_iter(oriented, pts):
     """rayshoot.ray_hits_iter through the tree (threshold forced down) lists exactly the hits
     of the reference Polygon.ray_hits: collinear runs, rays through vertices, crossings."""
     P = Polygon.from_points(pts)
@@ -527,7 +643,8 @@ def test_alternatives_ray_hits_iter(pts):
         rayshoot.RAY_TREE_THRESHOLD = old
 
 
-def test_ray_hits_iter_along_a_grazing_comb():
+@TREES
+def test_ray_hits_iter_along_a_grazing_comb(oriented):
     P = Polygon.from_points(_comb_teeth(40, 3))
     V = P.vertices
     for k in range(0, P.n, 3):

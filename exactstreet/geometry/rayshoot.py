@@ -48,7 +48,8 @@ from .kernel import Point, exact_div, ray_segment_hit
 from .polygon import Hit, Polygon
 from .simplicity import format_point
 
-__all__ = ["LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "RAY_TREE_THRESHOLD", "TREE_STATS", "RayTree",
+__all__ = ["LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "ORIENTED_TREE", "RAY_TREE_THRESHOLD",
+           "SCAN_N", "TREE_STATS", "OrientedTree", "RayTree",
            "ray_first_hit_tree", "ray_hits_iter", "ray_tree"]
 
 #: From this many vertices on, :func:`ray_hits_iter` walks through the ray tree.
@@ -78,6 +79,8 @@ LEAF_BUDGET = 12
 #: When the shots of a polygon have examined more leaves than this on average (after 32 shots),
 #: its later shots go straight to the scan: about the cost of one vectorised scan.
 MEAN_LEAVES = 5
+#: From this many vertices on, the oriented tree's leaf budget grows like n (:func:`_scan_leaves`).
+SCAN_N = 10_000
 #: ``256 u``: the node bound is ``_NODE_FACTOR * D * M`` (docs/scale.md, Lemma T1).
 _NODE_FACTOR = 2.0**-45
 
@@ -136,6 +139,38 @@ class RayTree:
             work.append((ka, a))
             work.append((kb, b))
 
+    def budget(self) -> int:
+        """Leaves a shot may examine before it hands over to the scan."""
+        return LEAF_BUDGET
+
+    def mean_leaves(self) -> int:
+        """Mean leaves per shot above which the polygon's shots go to the scan directly."""
+        return MEAN_LEAVES
+
+    def _bounder(self, ox: float, oy: float, dx: float, dy: float, D: float,
+                 mo: float):  # type: ignore[no-untyped-def]
+        """The node bound of Lemma T1 (``docs/scale.md`` §1b) for one ray, as a function of
+        the node: the float box's four corners."""
+        bx0, bx1, by0, by1, bm = self.bx0, self.bx1, self.by0, self.by1, self.bm
+
+        def bound(i: int) -> float | None:
+            """A float below the exact projection of every vertex of node ``i`` whose edges
+            the ray's line may meet, or ``None`` when the node is provably irrelevant."""
+            E = _NODE_FACTOR * (D * max(bm[i], mo))
+            x0, x1, y0, y1 = bx0[i] - ox, bx1[i] - ox, by0[i] - oy, by1[i] - oy
+            s00, s01 = dx * y0 - dy * x0, dx * y1 - dy * x0
+            s10, s11 = dx * y0 - dy * x1, dx * y1 - dy * x1
+            if (s00 > E and s01 > E and s10 > E and s11 > E) or (
+                    s00 < -E and s01 < -E and s10 < -E and s11 < -E):
+                return None
+            p00, p01 = dx * x0 + dy * y0, dx * x0 + dy * y1
+            p10, p11 = dx * x1 + dy * y0, dx * x1 + dy * y1
+            if max(p00, p01, p10, p11) < -E:
+                return None
+            return min(p00, p01, p10, p11) - E
+
+        return bound
+
     def first_hit(self, o: Point, d: Point, of: tuple[float, float],
                   df: tuple[float, float], on_ray: int | None = None) -> Hit | None | str:
         """The first hit of ``polygon.ray_hits(o, d)``, ``None`` when there is none, or
@@ -147,7 +182,6 @@ class RayTree:
         n = P.n
         V = P.vertices
         xs, ys, mv = self.xs, self.ys, self.mv
-        bx0, bx1, by0, by1, bm = self.bx0, self.bx1, self.by0, self.by1, self.bm
         kids, leaf = self.kids, self.leaf
         ox, oy = of
         dx, dy = df
@@ -183,27 +217,13 @@ class RayTree:
             signs[k] = s
             return s
 
-        def bound(i: int) -> float | None:
-            """A float below the exact projection of every vertex of node ``i`` whose edges
-            the ray's line may meet, or ``None`` when the node is provably irrelevant."""
-            E = _NODE_FACTOR * (D * max(bm[i], mo))
-            x0, x1, y0, y1 = bx0[i] - ox, bx1[i] - ox, by0[i] - oy, by1[i] - oy
-            s00, s01 = dx * y0 - dy * x0, dx * y1 - dy * x0
-            s10, s11 = dx * y0 - dy * x1, dx * y1 - dy * x1
-            if (s00 > E and s01 > E and s10 > E and s11 > E) or (
-                    s00 < -E and s01 < -E and s10 < -E and s11 < -E):
-                return None
-            p00, p01 = dx * x0 + dy * y0, dx * x0 + dy * y1
-            p10, p11 = dx * x1 + dy * y0, dx * x1 + dy * y1
-            if max(p00, p01, p10, p11) < -E:
-                return None
-            return min(p00, p01, p10, p11) - E
+        bound = self._bounder(ox, oy, dx, dy, D, mo)
 
         # best first by the lower bound: a node whose bound exceeds the best exact hit found
         # (rounded up, and widened by the rounding of the bound itself) cannot hold a nearer one
         b0 = bound(0)
         heap = [] if b0 is None else [(b0, 0)]
-        budget = LEAF_BUDGET
+        budget = self.budget()
         while heap:
             low, i = heappop(heap)
             if low > limit:
@@ -248,21 +268,246 @@ class RayTree:
         return best
 
 
+#: The tree :func:`ray_tree` builds: ``True`` the boundary-order tree with oriented boxes
+#: (:class:`OrientedTree`), ``False`` the median-split tree of axis boxes (:class:`RayTree`, the
+#: baseline kept for comparison; ``benchmarks/bench_street.py --trees``).  The answers are the
+#: same either way (``tests/test_filters.py::test_alternatives_tree_*``).
+ORIENTED_TREE = True
+
+#: Oriented boxes are enlarged by ``_GROW * M`` (``M`` the node's largest coordinate magnitude)
+#: before their containment is certified: it keeps the certificate's orientation determinants
+#: above the bound of Lemma 1 of ``docs/filters.md`` even for a node whose vertices are
+#: collinear (a box of width ``2 * _GROW * M``).  A heuristic size: only the certificate counts.
+_GROW = 2.0**-20
+
+
+class OrientedTree(RayTree):
+    """The tree of edges with oriented boxes: each node bounded by a float quadrilateral
+    certified to contain the doubles of its edges' endpoints (``docs/scale.md`` §1b, Lemma T2).
+
+    * The splits.  A node's edges are halved either in boundary order (a run of a star's
+      spikes, side by side) or at the median of their centres along the node's principal axis
+      (the two walls of a corridor together), whichever gives the two children the smaller
+      total box area (a heuristic: only the certificate below counts for the answers); leaves
+      have at most :data:`LEAF` edges.  Where an axis box of a run of oblique spikes is a
+      square that every nearby ray crosses, the oriented box of the same run is a thin
+      rectangle.
+    * The box.  The node's endpoint doubles in the frame of their principal axis (floats; any
+      frame would do), the extremes moved out by :data:`_GROW` ``* M``, the four corners
+      mapped back to doubles.  Kept only when the orientation filter (Lemma 1 of
+      ``docs/filters.md``) certifies the quadrilateral convex and counter-clockwise and every
+      endpoint double of the node strictly inside it; otherwise the node's axis box (the min
+      and max of the doubles, which contains them by construction).  Built level by level with
+      numpy, O(n log n).
+    * Queries: :meth:`RayTree.first_hit` with the node bound of Lemma T2 (the quadrilateral's
+      corners instead of the axis box's), so the answer is still exactly
+      :meth:`Polygon.ray_first_hit`'s.  The leaf budget and the polygon's mean-leaves switch
+      grow with ``n`` (:func:`_scan_leaves`): a scan costs O(n), a leaf does not.
+    """
+
+    def __init__(self, polygon: Polygon, arr: Any) -> None:
+        n = polygon.n
+        self.answered = self.gave_up = self.leaves = 0
+        self.polygon = polygon
+        xs, ys, mv = arr.xs, arr.ys, arr.mv
+        self.xs = xs.tolist()
+        self.ys = ys.tolist()
+        self.mv = mv.tolist()
+        cxs, cys = (xs + np.roll(xs, -1)) * 0.5, (ys + np.roll(ys, -1)) * 0.5  # heuristics
+        perm = np.arange(n)  # node i holds the edges perm[lo[i]:hi[i]]
+        lo, hi = [0], [n]
+        kids: list[tuple[int, int] | None] = [None]
+        level = [0]
+        self.chain_splits = self.axis_splits = 0
+        while level:
+            split = [i for i in level if hi[i] - lo[i] > LEAF]
+            if not split:
+                break
+            E = np.concatenate([perm[lo[i]:hi[i]] for i in split])
+            size = np.array([hi[i] - lo[i] for i in split])
+            start = np.concatenate(([0], np.cumsum(size)[:-1]))
+            owner = np.repeat(np.arange(len(split)), size)
+            a, b = _frames(xs, ys, mv, E, start, n)[:2]
+            by_chain = E[np.lexsort((E, owner))]
+            key = a[owner] * cxs[E] + b[owner] * cys[E]
+            by_axis = E[np.lexsort((key, owner))]
+            half = size // 2
+            kid_start = np.stack([start, start + half], axis=1).ravel()
+            area = []
+            for order in (by_chain, by_axis):
+                fr = _frames(xs, ys, mv, order, kid_start, n)
+                ar = (fr[3] - fr[2]) * (fr[5] - fr[4])
+                area.append(ar[0::2] + ar[1::2])
+            chain = area[0] <= area[1]
+            self.chain_splits += int(chain.sum())
+            self.axis_splits += int((~chain).sum())
+            nxt = []
+            for j, i in enumerate(split):
+                st = int(start[j])
+                perm[lo[i]:hi[i]] = (by_chain if chain[j] else by_axis)[st:st + int(size[j])]
+                m = lo[i] + int(half[j])
+                kids[i] = (len(lo), len(lo) + 1)
+                nxt += [len(lo), len(lo) + 1]
+                lo += [lo[i], m]
+                hi += [m, hi[i]]
+                kids += [None, None]
+            level = nxt
+        nn = len(lo)
+        self.kids = kids
+        self.leaf = [sorted(perm[lo[i]:hi[i]].tolist()) if kids[i] is None else None
+                     for i in range(nn)]
+        E = np.concatenate([perm[lo[i]:hi[i]] for i in range(nn)])
+        size = np.array([hi[i] - lo[i] for i in range(nn)])
+        start = np.concatenate(([0], np.cumsum(size)[:-1]))
+        qx, qy, qm, ok = _certified_boxes(xs, ys, mv, E, start, n)
+        #: nodes whose certified oriented box was kept (the others use their axis box)
+        self.oriented = int(ok.sum())
+        self.cx: list[list[float]] = qx.tolist()
+        self.cy: list[list[float]] = qy.tolist()
+        self.bm = qm.tolist()
+
+    def budget(self) -> int:
+        return LEAF_BUDGET * _scan_leaves(self.polygon.n)
+
+    def mean_leaves(self) -> int:
+        return MEAN_LEAVES * _scan_leaves(self.polygon.n)
+
+    def _bounder(self, ox: float, oy: float, dx: float, dy: float, D: float,
+                 mo: float):  # type: ignore[no-untyped-def]
+        """The node bound of Lemma T2 (``docs/scale.md`` §1b): as Lemma T1's, at the four
+        corners of the node's certified quadrilateral."""
+        (ax, bx, cx, ex), (ay, by, cy, ey) = self.cx, self.cy
+        bm = self.bm
+        F = _NODE_FACTOR * D  # E = fl(2^-45 fl(D M)) = fl(fl(2^-45 D) M): powers of two are exact
+
+        def bound(i: int) -> float | None:
+            m = bm[i]
+            E = F * (m if m > mo else mo)
+            x0, y0 = ax[i] - ox, ay[i] - oy
+            x1, y1 = bx[i] - ox, by[i] - oy
+            x2, y2 = cx[i] - ox, cy[i] - oy
+            x3, y3 = ex[i] - ox, ey[i] - oy
+            s0 = dx * y0 - dy * x0
+            if s0 > E:
+                if dx * y1 - dy * x1 > E and dx * y2 - dy * x2 > E and dx * y3 - dy * x3 > E:
+                    return None
+            elif s0 < -E:
+                if dx * y1 - dy * x1 < -E and dx * y2 - dy * x2 < -E and (
+                        dx * y3 - dy * x3 < -E):
+                    return None
+            p0, p1 = dx * x0 + dy * y0, dx * x1 + dy * y1
+            p2, p3 = dx * x2 + dy * y2, dx * x3 + dy * y3
+            lo = p0 if p0 < p1 else p1
+            hi = p1 if p0 < p1 else p0
+            if p2 < p3:
+                lo = p2 if p2 < lo else lo
+                hi = p3 if p3 > hi else hi
+            else:
+                lo = p3 if p3 < lo else lo
+                hi = p2 if p2 > hi else hi
+            if hi < -E:
+                return None
+            return lo - E
+
+        return bound
+
+
+def _scan_leaves(n: int) -> int:
+    """How many times :data:`LEAF_BUDGET` (and :data:`MEAN_LEAVES`) a shot of the oriented
+    tree may spend before the O(n) scan is the cheaper exact search: 1 up to
+    :data:`SCAN_N` vertices, then growing like n (a scan's cost does; a leaf's does not)."""
+    return max(1, n // SCAN_N)
+
+
+def _frames(xs: np.ndarray, ys: np.ndarray, mv: np.ndarray, E: np.ndarray, start: np.ndarray,
+            n: int) -> tuple[np.ndarray, ...]:
+    """For groups of edges (group ``j`` is ``E[start[j]:start[j + 1]]``): the principal axis
+    ``(a, b)`` of the group's endpoint doubles (a unit vector up to rounding; heuristic), the
+    float extremes ``s0, s1, t0, t1`` of ``s = a x + b y`` and ``t = a y - b x`` over them,
+    the exact axis box ``x0, x1, y0, y1``, their largest magnitude, and the endpoints
+    (``px, py``, the group ``owner`` of each, the group starts ``vs``)."""
+    k = len(start)
+    size = np.diff(np.append(start, len(E)))
+    vert = np.empty(2 * len(E), dtype=np.intp)
+    vert[0::2] = E
+    vert[1::2] = (E + 1) % n
+    vs = 2 * start
+    owner = np.repeat(np.arange(k), 2 * size)
+    px, py = xs[vert], ys[vert]
+    cnt = 2.0 * size
+    mx = np.add.reduceat(px, vs) / cnt
+    my = np.add.reduceat(py, vs) / cnt
+    ux, uy = px - mx[owner], py - my[owner]
+    sxx = np.add.reduceat(ux * ux, vs)
+    syy = np.add.reduceat(uy * uy, vs)
+    sxy = np.add.reduceat(ux * uy, vs)
+    th = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+    a, b = np.cos(th), np.sin(th)
+    s = a[owner] * px + b[owner] * py
+    t = a[owner] * py - b[owner] * px
+    return (a, b, np.minimum.reduceat(s, vs), np.maximum.reduceat(s, vs),
+            np.minimum.reduceat(t, vs), np.maximum.reduceat(t, vs),
+            np.minimum.reduceat(px, vs), np.maximum.reduceat(px, vs),
+            np.minimum.reduceat(py, vs), np.maximum.reduceat(py, vs),
+            np.maximum.reduceat(mv[vert], vs), px, py, owner, vs)
+
+
+def _certified_boxes(xs: np.ndarray, ys: np.ndarray, mv: np.ndarray, E: np.ndarray,
+                     start: np.ndarray, n: int
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Each group's four corners (rows of ``qx``, ``qy``, counter-clockwise), the largest
+    magnitude ``qm`` of its corners and endpoint doubles, and whether its oriented box was
+    certified (``ok``; else the corners are its axis box's).  The certificate (Lemma T2 of
+    ``docs/scale.md``): the orientation filter (Lemma 1 of ``docs/filters.md``, which answers
+    a sign only when it is the exact sign of the determinant of these doubles, else 0) finds
+    each turn of the quadrilateral positive and every endpoint double strictly left of each
+    of its four sides."""
+    from .floats import _HIGH, _LOW, orientation_filter
+
+    (a, b, s0, s1, t0, t1, x0, x1, y0, y1, mvert, px, py, owner,
+     vs) = _frames(xs, ys, mv, E, start, n)
+    g = _GROW * mvert
+    S = np.stack([s0 - g, s1 + g, s1 + g, s0 - g])
+    T = np.stack([t0 - g, t0 - g, t1 + g, t1 + g])
+    # (s, t) -> s (a, b) + t (-b, a): counter-clockwise (s0,t0) (s1,t0) (s1,t1) (s0,t1)
+    qx = S * a - T * b
+    qy = S * b + T * a
+    with np.errstate(all="ignore"):
+        aq = np.concatenate([np.abs(qx), np.abs(qy)])
+        # finite and within range (R), as every double the query bound uses
+        ok = np.all((aq == 0.0) | ((aq >= _LOW) & (aq <= _HIGH)), axis=0)
+        for c in range(4):
+            ok &= orientation_filter(qx[c], qy[c], qx[(c + 1) % 4], qy[(c + 1) % 4],
+                                     qx[(c + 2) % 4], qy[(c + 2) % 4]) == 1
+        inside = np.ones(len(px), dtype=bool)
+        for c in range(4):
+            e = (c + 1) % 4
+            inside &= orientation_filter(qx[c][owner], qy[c][owner], qx[e][owner],
+                                         qy[e][owner], px, py) == 1
+    ok &= np.logical_and.reduceat(inside, vs)
+    qx = np.where(ok, qx, np.stack([x0, x1, x1, x0]))
+    qy = np.where(ok, qy, np.stack([y0, y0, y1, y1]))
+    qm = np.maximum(mvert, np.maximum(np.abs(qx).max(axis=0), np.abs(qy).max(axis=0)))
+    return qx, qy, qm, ok
+
 _GIVE_UP = "give up"
 
 _TREES: weakref.WeakKeyDictionary[Polygon, RayTree | None] = weakref.WeakKeyDictionary()
+_ORIENTED_TREES: weakref.WeakKeyDictionary[Polygon, RayTree | None] = weakref.WeakKeyDictionary()
 
 
 def ray_tree(polygon: Polygon, /) -> RayTree | None:
-    """The polygon's tree (built on first use, cached by identity), or ``None`` outside range
-    (R) of ``docs/filters.md``."""
+    """The polygon's tree (built on first use, cached by identity): a :class:`OrientedTree` when
+    :data:`ORIENTED_TREE` is set (the default), else the baseline :class:`RayTree`; ``None``
+    outside range (R) of ``docs/filters.md``."""
+    cache = _ORIENTED_TREES if ORIENTED_TREE else _TREES
     try:
-        return _TREES[polygon]
+        return cache[polygon]
     except KeyError:
         pass
     arr = polygon_arrays(polygon)
-    tree = RayTree(polygon, arr) if arr is not None else None
-    _TREES[polygon] = tree
+    tree = (OrientedTree if ORIENTED_TREE else RayTree)(polygon, arr) if arr is not None else None
+    cache[polygon] = tree
     return tree
 
 
@@ -292,7 +537,7 @@ def ray_first_hit_tree(polygon: Polygon, o: Point, d: Point, /, *, adaptive: boo
 
         return ray_first_hit_fast(polygon, o, d)
     shots = tree.answered + tree.gave_up
-    if adaptive and shots >= 32 and tree.leaves > MEAN_LEAVES * shots:
+    if adaptive and shots >= 32 and tree.leaves > tree.mean_leaves() * shots:
         # this polygon's boxes are crowded along its rays (a cost choice, never an answer)
         from .filters import ray_first_hit_fast
 
