@@ -1,7 +1,11 @@
 """Benchmark: the street check (read + validate + decide) on generated zig-zag streets.
 
 Run: ``python benchmarks/bench_street.py [--sizes 10 100 1000 10000] [--quick]``,
-or ``python benchmarks/bench_street.py --compare --sizes 100 1000 10000 [--cgal]`` for the
+or ``python benchmarks/bench_street.py --trees --sizes 100 1000 10000 100000`` for the ray
+tree's two structures (the oriented boxes, the default, against the axis-box baseline of
+``rayshoot.ORIENTED_TREE = False``, ``docs/scale.md`` §1b) on the same polygons, interleaved,
+with medians, same-run ratios and fitted exponents; or
+``python benchmarks/bench_street.py --compare --sizes 100 1000 10000 [--cgal]`` for the
 old path (one O(n) scan per ray and per graze, ``tests/reference/components_reference.py``)
 against the new one (ray tree and shared trails, ``docs/scale.md``) on the comb, zig-zag and
 star families, with ratios, fitted exponents and CGAL's ``is_simple`` in the same run.
@@ -163,6 +167,64 @@ def compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def trees(args: argparse.Namespace) -> int:
+    """The street decision through the oriented-box tree against the axis-box baseline
+    (``rayshoot.ORIENTED_TREE``), same polygons, each run on a freshly built Polygon (the tree
+    is built inside the timing), interleaved, medians; wall and CPU time; the verdicts must
+    agree.  Also: the shots the tree answered and those it handed to the O(n) scan."""
+    import os
+    import time
+
+    from exactstreet.geometry import rayshoot
+    from exactstreet.geometry.polygon import Polygon
+    from exactstreet.streets.street import Street
+
+    print(f"load average at start: {os.getloadavg()}")
+    print("decide_street on a fresh Polygon per run; new = oriented boxes, old = axis boxes; "
+          "shots: answered by the tree / handed to the scan")
+    print(f"{'family':>7} {'n':>7} {'rep':>3} {'new s':>8} {'old s':>8} {'old/new':>7} "
+          f"{'new cpu':>8} {'old cpu':>8} {'cpu o/n':>7}  {'new shots':>13} {'old shots':>13}")
+    for fam in args.families.split(","):
+        rows: dict[bool, list[tuple[int, float]]] = {True: [], False: []}
+        for n in args.sizes:
+            pts, s, t = FAMILIES[fam](n)
+            rep = args.repeat if n <= args.repeat_up_to else 1
+            wall: dict[bool, list[float]] = {True: [], False: []}
+            cpu: dict[bool, list[float]] = {True: [], False: []}
+            shots: dict[bool, tuple[int, int]] = {}
+            verdicts = set()
+            for _ in range(rep):
+                for flag in (True, False):  # interleaved: new then old
+                    rayshoot.ORIENTED_TREE = flag
+                    P = Polygon.from_points(pts)
+                    rayshoot.TREE_STATS.reset()
+                    c0, w0 = time.process_time(), time.perf_counter()
+                    d = decide_street(Street(P, s, t))
+                    wall[flag].append(time.perf_counter() - w0)
+                    cpu[flag].append(time.process_time() - c0)
+                    verdicts.add((d.street, d.reason))
+                    shots[flag] = (rayshoot.TREE_STATS.answered, rayshoot.TREE_STATS.gave_up)
+            rayshoot.ORIENTED_TREE = True
+            if len(verdicts) != 1:
+                print(f"DISAGREEMENT: {fam} n = {len(pts)}: {verdicts}")
+                return 1
+            mw = {f: statistics.median(wall[f]) for f in wall}
+            mc = {f: statistics.median(cpu[f]) for f in cpu}
+            for f in rows:
+                rows[f].append((len(pts), mc[f]))
+            sh = {f: f"{shots[f][0]}/{shots[f][1]}" for f in shots}
+            print(f"{fam:>7} {len(pts):>7} {rep:>3} {mw[True]:>8.3f} {mw[False]:>8.3f} "
+                  f"{mw[False] / mw[True]:>7.2f} {mc[True]:>8.3f} {mc[False]:>8.3f} "
+                  f"{mc[False] / mc[True]:>7.2f}  {sh[True]:>13} {sh[False]:>13}", flush=True)
+        if len(rows[True]) > 1:
+            line = (f"  {fam}: fitted exponent (CPU) new {_fit(rows[True]):.2f}, "
+                    f"old {_fit(rows[False]):.2f}")
+            if len(rows[True]) > 2:
+                line += (f"; last step new {_fit(rows[True][-2:]):.2f}, "
+                         f"old {_fit(rows[False][-2:]):.2f}")
+            print(line, flush=True)
+    print(f"load average at end: {os.getloadavg()}")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -172,6 +234,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="one repeat per size")
     ap.add_argument("--compare", action="store_true",
                     help="old path against new on --families (see compare())")
+    ap.add_argument("--trees", action="store_true",
+                    help="oriented-box ray tree against the axis-box baseline (see trees())")
+    ap.add_argument("--repeat-up-to", type=int, default=10**9,
+                    help="with --trees: sizes above this run once")
     ap.add_argument("--families", default="comb,zigzag,star")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--old-budget", type=float, default=120.0,
@@ -182,6 +248,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.compare:
         return compare(args)
+    if args.trees:
+        return trees(args)
 
     try:
         import exactstreet.geometry.filters  # noqa: F401

@@ -24,6 +24,12 @@ short:
   compared exactly with the best so far.  Vertex ``k`` is examined with edge ``k`` only: if that
   edge's node is skipped, the skip itself proves vertex ``k`` is not a better hit.
 
+The default tree is :class:`OrientedTree` (:data:`ORIENTED_TREE`): the same search, each node
+bounded by an oriented box certified to contain its vertices (Lemma T2, ``docs/scale.md`` §1c),
+split in boundary order or spatially, whichever gives smaller boxes; on a star's spikes its
+boxes are thin where the axis boxes above are squares that every nearby ray crosses.  The
+axis-box :class:`RayTree` stays as the baseline (``ORIENTED_TREE = False``).
+
 Cost: O(log n) node visits for a ray whose neighbourhood is not crowded with boxes it passes
 near, O(n) in the worst case (a ray grazing the boxes of every edge); the exact work is the
 same as the O(n) filtered scan's or less.  Input outside range (R) of ``docs/filters.md`` goes
