@@ -87,6 +87,11 @@ LEAF_BUDGET = 12
 MEAN_LEAVES = 5
 #: From this many vertices on, the oriented tree's leaf budget grows like n (:func:`_scan_leaves`).
 SCAN_N = 10_000
+#: Lemma T3 (``docs/scale.md`` §1c): the separating-axis margin ``2^-44 M`` (``512 u M``), the
+#: slack of the ray's reach ``1 + 2^-40`` and the error term ``2^-48 D`` (``32 u D``) of ``w . d``.
+_SAT_FACTOR = 2.0**-44
+_UP = 1.0 + 2.0**-40
+_WD_FACTOR = 2.0**-48
 #: ``256 u``: the node bound is ``_NODE_FACTOR * D * M`` (docs/scale.md, Lemma T1).
 _NODE_FACTOR = 2.0**-45
 
@@ -159,7 +164,7 @@ class RayTree:
         the node: the float box's four corners."""
         bx0, bx1, by0, by1, bm = self.bx0, self.bx1, self.by0, self.by1, self.bm
 
-        def bound(i: int) -> float | None:
+        def bound(i: int, limit: float = math.inf) -> float | None:
             """A float below the exact projection of every vertex of node ``i`` whose edges
             the ray's line may meet, or ``None`` when the node is provably irrelevant."""
             E = _NODE_FACTOR * (D * max(bm[i], mo))
@@ -227,7 +232,7 @@ class RayTree:
 
         # best first by the lower bound: a node whose bound exceeds the best exact hit found
         # (rounded up, and widened by the rounding of the bound itself) cannot hold a nearer one
-        b0 = bound(0)
+        b0 = bound(0, limit)
         heap = [] if b0 is None else [(b0, 0)]
         budget = self.budget()
         while heap:
@@ -237,7 +242,7 @@ class RayTree:
             ch = kids[i]
             if ch is not None:
                 for c in ch:
-                    bc = bound(c)
+                    bc = bound(c, limit)
                     if bc is not None and bc <= limit:
                         heappush(heap, (bc, c))
                 continue
@@ -365,9 +370,19 @@ class OrientedTree(RayTree):
         E = np.concatenate([perm[lo[i]:hi[i]] for i in range(nn)])
         size = np.array([hi[i] - lo[i] for i in range(nn)])
         start = np.concatenate(([0], np.cumsum(size)[:-1]))
-        qx, qy, qm, ok = _certified_boxes(xs, ys, mv, E, start, n)
+        qx, qy, qm, ok, fa, fb = _certified_boxes(xs, ys, mv, E, start, n)
         #: nodes whose certified oriented box was kept (the others use their axis box)
         self.oriented = int(ok.sum())
+        # the frame of each node ((1, 0) for an axis box) and the float extremes of
+        # s = a x + b y and t = a y - b x over its corners (Lemma T3)
+        cs = fa * qx + fb * qy
+        ct = fa * qy - fb * qx
+        self.fa: list[float] = fa.tolist()
+        self.fb: list[float] = fb.tolist()
+        self.s0: list[float] = cs.min(axis=0).tolist()
+        self.s1: list[float] = cs.max(axis=0).tolist()
+        self.t0: list[float] = ct.min(axis=0).tolist()
+        self.t1: list[float] = ct.max(axis=0).tolist()
         self.cx: list[list[float]] = qx.tolist()
         self.cy: list[list[float]] = qy.tolist()
         self.bm = qm.tolist()
@@ -383,12 +398,17 @@ class OrientedTree(RayTree):
         """The node bound of Lemma T2 (``docs/scale.md`` §1b): as Lemma T1's, at the four
         corners of the node's certified quadrilateral."""
         (ax, bx, cx, ex), (ay, by, cy, ey) = self.cx, self.cy
-        bm = self.bm
+        bm, fa, fb = self.bm, self.fa, self.fb
+        s0s, s1s, t0s, t1s = self.s0, self.s1, self.t0, self.t1
         F = _NODE_FACTOR * D  # E = fl(2^-45 fl(D M)) = fl(fl(2^-45 D) M): powers of two are exact
+        G = _SAT_FACTOR  # the separating-axis margin is G * M (Lemma T3)
+        dd = dx * dx + dy * dy
+        wide = _WD_FACTOR * D
 
-        def bound(i: int) -> float | None:
+        def bound(i: int, limit: float = math.inf) -> float | None:
             m = bm[i]
-            E = F * (m if m > mo else mo)
+            M = m if m > mo else mo
+            E = F * M
             x0, y0 = ax[i] - ox, ay[i] - oy
             x1, y1 = bx[i] - ox, by[i] - oy
             x2, y2 = cx[i] - ox, cy[i] - oy
@@ -413,6 +433,21 @@ class OrientedTree(RayTree):
                 hi = p2 if p2 > hi else hi
             if hi < -E:
                 return None
+            if limit < math.inf:
+                # Lemma T3: the ray's piece up to the best hit against the box's own axes
+                a, b = fa[i], fb[i]
+                reach = limit / dd * _UP
+                g = G * M
+                w = a * ox + b * oy
+                r = reach * ((a * dx + b * dy if a * dx + b * dy > 0 else -(a * dx + b * dy))
+                             + wide)
+                if w + r + g < s0s[i] or w - r - g > s1s[i]:
+                    return None
+                w = a * oy - b * ox
+                r = reach * ((a * dy - b * dx if a * dy - b * dx > 0 else -(a * dy - b * dx))
+                             + wide)
+                if w + r + g < t0s[i] or w - r - g > t1s[i]:
+                    return None
             return lo - E
 
         return bound
@@ -460,10 +495,11 @@ def _frames(xs: np.ndarray, ys: np.ndarray, mv: np.ndarray, E: np.ndarray, start
 
 def _certified_boxes(xs: np.ndarray, ys: np.ndarray, mv: np.ndarray, E: np.ndarray,
                      start: np.ndarray, n: int
-                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                     ) -> tuple[np.ndarray, ...]:
     """Each group's four corners (rows of ``qx``, ``qy``, counter-clockwise), the largest
-    magnitude ``qm`` of its corners and endpoint doubles, and whether its oriented box was
-    certified (``ok``; else the corners are its axis box's).  The certificate (Lemma T2 of
+    magnitude ``qm`` of its corners and endpoint doubles, whether its oriented box was
+    certified (``ok``; else the corners are its axis box's), and its frame ``(a, b)`` (``(1, 0)``
+    for an axis box).  The certificate (Lemma T2 of
     ``docs/scale.md``): the orientation filter (Lemma 1 of ``docs/filters.md``, which answers
     a sign only when it is the exact sign of the determinant of these doubles, else 0) finds
     each turn of the quadrilateral positive and every endpoint double strictly left of each
@@ -494,7 +530,7 @@ def _certified_boxes(xs: np.ndarray, ys: np.ndarray, mv: np.ndarray, E: np.ndarr
     qx = np.where(ok, qx, np.stack([x0, x1, x1, x0]))
     qy = np.where(ok, qy, np.stack([y0, y0, y1, y1]))
     qm = np.maximum(mvert, np.maximum(np.abs(qx).max(axis=0), np.abs(qy).max(axis=0)))
-    return qx, qy, qm, ok
+    return qx, qy, qm, ok, np.where(ok, a, 1.0), np.where(ok, b, 0.0)
 
 _GIVE_UP = "give up"
 
