@@ -311,9 +311,11 @@ class OrientedTree(RayTree):
       and max of the doubles, which contains them by construction).  Built level by level with
       numpy, O(n log n).
     * Queries: :meth:`RayTree.first_hit` with the node bound of Lemma T2 (the quadrilateral's
-      corners instead of the axis box's), so the answer is still exactly
-      :meth:`Polygon.ray_first_hit`'s.  The leaf budget and the polygon's mean-leaves switch
-      grow with ``n`` (:func:`_scan_leaves`): a scan costs O(n), a leaf does not.
+      corners instead of the axis box's) and, once a hit is known, the separating axes of the
+      node's frame (Lemma T3: the ray up to that hit against the box's extents along its own
+      two axes), so the answer is still exactly :meth:`Polygon.ray_first_hit`'s.  The leaf
+      budget and the polygon's mean-leaves switch grow with ``n`` (:func:`_scan_leaves`): a
+      scan costs O(n), a leaf does not.
     """
 
     def __init__(self, polygon: Polygon, arr: Any) -> None:
