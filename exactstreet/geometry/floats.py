@@ -82,6 +82,13 @@ def in_range(f: float) -> bool:
     return a == 0.0 or _LOW <= a <= _HIGH
 
 
+def in_range_array(values: np.ndarray) -> np.ndarray:
+    """Elementwise :func:`in_range` (``False`` for infinities and NaN), over a float array."""
+    with np.errstate(invalid="ignore"):
+        a = np.abs(values)
+        return (a == 0.0) | ((a >= _LOW) & (a <= _HIGH))
+
+
 def float_array(values: Sequence[Any]) -> np.ndarray | None:
     """Correctly rounded doubles of ``values``, or ``None`` when one is outside range (R)."""
     try:

@@ -506,7 +506,7 @@ def _certified_boxes(xs: np.ndarray, ys: np.ndarray, mv: np.ndarray, E: np.ndarr
     a sign only when it is the exact sign of the determinant of these doubles, else 0) finds
     each turn of the quadrilateral positive and every endpoint double strictly left of each
     of its four sides."""
-    from .floats import _HIGH, _LOW, orientation_filter
+    from .floats import in_range_array, orientation_filter
 
     (a, b, s0, s1, t0, t1, x0, x1, y0, y1, mvert, px, py, owner,
      vs) = _frames(xs, ys, mv, E, start, n)
@@ -517,9 +517,8 @@ def _certified_boxes(xs: np.ndarray, ys: np.ndarray, mv: np.ndarray, E: np.ndarr
     qx = S * a - T * b
     qy = S * b + T * a
     with np.errstate(all="ignore"):
-        aq = np.concatenate([np.abs(qx), np.abs(qy)])
         # finite and within range (R), as every double the query bound uses
-        ok = np.all((aq == 0.0) | ((aq >= _LOW) & (aq <= _HIGH)), axis=0)
+        ok = np.all(in_range_array(np.concatenate([qx, qy])), axis=0)
         for c in range(4):
             ok &= orientation_filter(qx[c], qy[c], qx[(c + 1) % 4], qy[(c + 1) % 4],
                                      qx[(c + 2) % 4], qy[(c + 2) % 4]) == 1
