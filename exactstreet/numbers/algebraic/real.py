@@ -1114,14 +1114,21 @@ def structure_key(x: Real) -> int:
     parameters' names.  Time: O(nodes)."""
     keys: dict[int, int] = {}
     for n in postorder(x):
-        op = n._op
-        if op == LEAF:
-            t: Any = (op, n._q)
-        elif op == PARAM:
-            t = (op, n._q.name)
-        elif op in (ROOT, NEG):
-            t = (op, n._k, keys[id(n._args[0])])
-        else:
-            t = (op, keys[id(n._args[0])], keys[id(n._args[1])])
-        keys[id(n)] = STRUCTURE.setdefault(t, len(STRUCTURE))
+        node_key(n, keys)
     return keys[id(x)]
+
+
+def node_key(n: Real, keys: dict[int, int]) -> int:
+    """The structure key of node ``n``, given those of its operands in ``keys`` (by ``id``);
+    it is recorded there too."""
+    op = n._op
+    if op == LEAF:
+        t: Any = (op, n._q)
+    elif op == PARAM:
+        t = (op, n._q.name)
+    elif op in (ROOT, NEG):
+        t = (op, n._k, keys[id(n._args[0])])
+    else:
+        t = (op, keys[id(n._args[0])], keys[id(n._args[1])])
+    k = keys[id(n)] = STRUCTURE.setdefault(t, len(STRUCTURE))
+    return k

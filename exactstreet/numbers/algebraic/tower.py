@@ -11,7 +11,7 @@ from typing import Any
 import flint
 
 from ..rational import Q
-from .real import ADD, DIV, LEAF, MUL, NEG, PARAM, ROOT, STRUCTURE, SUB, Real, postorder
+from .real import ADD, DIV, LEAF, MUL, NEG, PARAM, ROOT, SUB, Real, node_key, postorder
 
 __all__ = ["TOWER_MAX_ELEMENTS", "TOWER_MAX_TERMS", "TOWER_MAX_WORK", "TOWER_VARS",
            "clear_tower", "square_free_small", "tower_zero"]
@@ -181,20 +181,7 @@ def clear_tower() -> None:
 def _node_keys(order: list[Real]) -> list[int]:
     """The structure key of every node of ``order`` (``real.structure_key``'s, node by node)."""
     keys: dict[int, int] = {}
-    out = []
-    for n in order:
-        op = n._op
-        if op == LEAF:
-            t: Any = (op, n._q)
-        elif op == PARAM:
-            t = (op, n._q.name)
-        elif op in (ROOT, NEG):
-            t = (op, n._k, keys[id(n._args[0])])
-        else:
-            t = (op, keys[id(n._args[0])], keys[id(n._args[1])])
-        k = keys[id(n)] = STRUCTURE.setdefault(t, len(STRUCTURE))
-        out.append(k)
-    return out
+    return [node_key(n, keys) for n in order]
 
 
 def tower_zero(x: Real) -> bool:
