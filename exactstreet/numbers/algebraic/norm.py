@@ -19,10 +19,10 @@ from .real import (
     NEG,
     PARAM,
     ROOT,
-    STRUCTURE,
     SUB,
     Real,
     ball_interval,
+    node_key,
     parameters,
     postorder,
     structure_key,
@@ -150,17 +150,9 @@ def _eliminate(x: Real, p: Real | None, shift: bool, cap: int = _NORM_MAX_DEGREE
     atoms: set[int] = set()
     for n in order:
         op = n._op
-        if op == LEAF:
-            t: Any = (op, n._q)
-        elif op == PARAM:
-            if p is None or n._q.ident != p._q.ident:
-                return None
-            t = (op, n._q.name)
-        elif op in (ROOT, NEG):
-            t = (op, n._k, keys[id(n._args[0])])
-        else:
-            t = (op, keys[id(n._args[0])], keys[id(n._args[1])])
-        k = keys[id(n)] = STRUCTURE.setdefault(t, len(STRUCTURE))
+        if op == PARAM and (p is None or n._q.ident != p._q.ident):
+            return None
+        k = node_key(n, keys)
         if op in (ROOT, DIV):
             atoms.add(k)
     ctx = flint.fmpq_mpoly_ctx.get(("z", 2 + len(atoms)), "lex")
