@@ -20,13 +20,15 @@ from __future__ import annotations
 
 import argparse
 import math
-import statistics
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from timing import median_time  # benchmarks/timing.py (the script directory is on sys.path)
+from timing import (  # benchmarks/timing.py (the script directory is on sys.path)
+    fitted_exponent,
+    median_time,
+)
 
 from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length  # noqa: E402
 from exactstreet.numbers.algebraic import to_decimal  # noqa: E402
@@ -37,17 +39,6 @@ FAMILIES = {
     "zigzag": lambda n: zigzag_street(max(1, (n - 2) // 4)),
     "comb": lambda n: comb_street(max(1, (n - 4) // 8)),
 }
-
-
-def _exponent(points: list[tuple[int, float]]) -> float | None:
-    """The least-squares slope of log t against log n (``None`` below two sizes)."""
-    if len(points) < 2:
-        return None
-    xs = [math.log(n) for n, _ in points]
-    ys = [math.log(t) for _, t in points]
-    mx, my = statistics.fmean(xs), statistics.fmean(ys)
-    sxx = sum((x - mx) ** 2 for x in xs)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sxx if sxx else None
 
 
 def _inside(pts: list[tuple[float, float]], k: int, eps: float) -> tuple[float, float]:
@@ -112,7 +103,7 @@ def main() -> None:
                 diff = abs(got - exact) / exact if got is not None else float("nan")
                 row += f" {tp:>10.4f} {tp / te:>11.2f} {diff:>10.1e}"
             print(row, flush=True)
-        eo, ep = _exponent(ours), _exponent(theirs)
+        eo, ep = fitted_exponent(ours), fitted_exponent(theirs)
         print(f"{fam:8} growth exponent: exact {eo if eo is None else round(eo, 2)}"
               + (f", peer {round(ep, 2) if ep is not None else None}" if have_peer else ""))
 

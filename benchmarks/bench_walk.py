@@ -29,7 +29,6 @@ Usage: python benchmarks/bench_walk.py [--sizes 10,100,1000] [--repeat 3] [--bud
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import sys
 import time
@@ -37,6 +36,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))  # the shortest-path reference lives with the tests
+
+from timing import fitted_exponent  # noqa: E402  (benchmarks/timing.py; the script directory is on sys.path)
 
 from exactstreet.geometry import filters  # noqa: E402
 from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length  # noqa: E402
@@ -59,17 +60,6 @@ def _comb(n: int):  # 8k + 4 vertices
 
 
 FAMILIES = {"spiral": _spiral, "comb": _comb, "zigzag": _zigzag}
-
-
-def _exponent(points: list[tuple[int, float]]) -> float | None:
-    """The least-squares slope of log t against log n (``None`` below two sizes)."""
-    if len(points) < 2:
-        return None
-    xs = [math.log(n) for n, _ in points]
-    ys = [math.log(t) for _, t in points]
-    mx, my = statistics.fmean(xs), statistics.fmean(ys)
-    sxx = sum((x - mx) ** 2 for x in xs)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sxx if sxx else None
 
 
 def _median(f, repeat: int) -> tuple[float, object]:
@@ -137,7 +127,7 @@ def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
             prev_t, prev_n = (predicted if partial else t), inst.n
             if not partial:
                 full.append((inst.n, t))
-            ex = _exponent(full)
+            ex = fitted_exponent(full)
             tag = f"partial (full walk predicted {predicted:.0f} s) " if partial else ""
             wps = "-" if partial else f"{1 / t:9.3f}"
             exs = "-" if ex is None or partial else f"{ex:.2f}"
