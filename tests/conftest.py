@@ -18,9 +18,10 @@ Every explicit ``max_examples`` in the tests goes through ``tests/profiles.py`` 
 or ``budget(n)``), never a literal, so ``deep`` is deeper everywhere.
 
 Slow checks (marker ``slow``: seconds to minutes each) run only with ``EXACTSTREET_SLOW=1``;
-otherwise they are skipped, with that reason (one switch; ``SLOW`` below).
-``python3 -m pytest`` is the default run, within five minutes on two cores;
-``EXACTSTREET_SLOW=1 python3 -m pytest`` is the full one.
+otherwise they are skipped, with that reason.  The same switch gives the checks that the
+default run samples their full size (``tests/profiles.py``: ``SLOW``, ``full_or``,
+``n_examples(n, full=m)``).  ``python3 -m pytest`` is the default run, within five minutes on
+two cores; ``EXACTSTREET_SLOW=1 python3 -m pytest`` is the full one (docs/testing.md).
 
 Verdict table: a test of the claims suite (marker ``claims``) records every verdict it checks
 through the ``verdicts`` fixture (``verdicts.record(verdict)``, one call per instance and claim);
@@ -38,12 +39,11 @@ its own log and hands it to the controller when it finishes (``pytest_sessionfin
 ``pytest_testnodedown``), which prints the merged table; ``-n 0`` runs in one process.
 """
 
-import os
 from collections import Counter, defaultdict
 
 import pytest
 from hypothesis import HealthCheck, Phase, settings
-from profiles import BASE, PROFILE, SCALE
+from profiles import BASE, PROFILE, SCALE, SLOW
 
 _QUIET = [HealthCheck.too_slow, HealthCheck.data_too_large]
 
@@ -71,10 +71,6 @@ settings.register_profile("dev", max_examples=BASE * SCALE["dev"], deadline=None
 # (tests/claims/test_large_streets.py, skipped under every other profile)
 settings.register_profile("large", parent=settings.get_profile("ci"))
 settings.load_profile(PROFILE)
-
-#: The slow switch: tests marked ``slow`` run only with ``EXACTSTREET_SLOW=1``.
-SLOW = os.environ.get("EXACTSTREET_SLOW") == "1"
-
 
 def pytest_collection_modifyitems(config, items):
     if SLOW:

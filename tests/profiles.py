@@ -23,17 +23,33 @@ PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
 SCALE = {"ci": 1, "dev": 1, "deep": 25, "large": 1}
 #: ``max_examples`` of a test that states no count (``ci``; ``deep`` scales it like the rest).
 BASE = 100
+#: The slow switch (``docs/testing.md``): with ``EXACTSTREET_SLOW=1`` the tests marked ``slow``
+#: run (``tests/conftest.py`` skips them otherwise) and every test sized by :func:`full_or`, or
+#: by ``n_examples(n, full=m)``, takes its full size.  One switch for both, so "the full run"
+#: means one thing.
+SLOW = os.environ.get("EXACTSTREET_SLOW") == "1"
 
 
-def n_examples(n: int, /, env: str | None = None) -> int:
-    """``n`` examples scaled by the profile; ``env`` names a variable that, when set, gives the
-    count directly (a knob for one family, e.g. ``WORLD_EXAMPLES=400``)."""
+def full_or(default, full):
+    """``full`` in the full run (``EXACTSTREET_SLOW=1``), ``default`` otherwise: the size of a
+    deterministic check (pairs of a street, teeth of a comb) that the default run samples
+    because the whole of it costs more than its share of the five-minute budget."""
+    return full if SLOW else default
+
+
+def n_examples(n: int, /, env: str | None = None, *, full: int | None = None) -> int:
+    """``n`` examples scaled by the profile; ``full``, when given, is the count of the full run
+    (``EXACTSTREET_SLOW=1``), ``n`` being the default run's sample of it; ``env`` names a
+    variable that, when set, gives the count directly (a knob for one family, e.g.
+    ``WORLD_EXAMPLES=400``)."""
     if env is not None and os.environ.get(env):
         return int(os.environ[env])
+    if full is not None:
+        n = full_or(n, full)
     return n * SCALE.get(PROFILE, 1)
 
 
-def budget(n: int, /, env: str | None = None) -> settings:
-    """A ``settings`` decorator with :func:`n_examples` ``(n, env)`` examples (the profile gives
-    everything else)."""
-    return settings(max_examples=n_examples(n, env))
+def budget(n: int, /, env: str | None = None, *, full: int | None = None) -> settings:
+    """A ``settings`` decorator with :func:`n_examples` ``(n, env, full=full)`` examples (the
+    profile gives everything else)."""
+    return settings(max_examples=n_examples(n, env, full=full))

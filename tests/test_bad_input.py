@@ -4,10 +4,10 @@ Run through ``main([...])`` (most cases) and through the installed console scrip
 
 import json
 import os
-import shutil
 import subprocess
 
 import pytest
+from console_script import console_script
 
 from exactstreet.cli import main
 
@@ -262,7 +262,7 @@ def test_examples_unknown_name(capsys):
 
 # -- through the installed console script ------------------------------------------------------
 
-SCRIPT = shutil.which("exactstreet")
+SCRIPT = console_script()
 needs_script = pytest.mark.skipif(SCRIPT is None, reason="console script not installed "
                                   "(pip install -e .)")
 

@@ -23,3 +23,33 @@ def test_every_max_examples_goes_through_the_profile():
 def test_a_literal_budget_is_found(tmp_path):
     (tmp_path / "test_x.py").write_text("@settings(max_examples=12)\ndef f(): pass\n")
     assert literal_budgets(tmp_path) == ["test_x.py:1"]
+
+
+def test_the_slow_switch_gives_the_full_sizes(monkeypatch):
+    # one switch: EXACTSTREET_SLOW=1 gives every sampled check its full size (docs/testing.md)
+    import profiles
+
+    monkeypatch.setattr(profiles, "SLOW", False)
+    assert profiles.full_or((1, 3), (1, 2, 3)) == (1, 3)
+    assert profiles.n_examples(5, full=12) == 5 * profiles.SCALE[profiles.PROFILE]
+    monkeypatch.setattr(profiles, "SLOW", True)
+    assert profiles.full_or((1, 3), (1, 2, 3)) == (1, 2, 3)
+    assert profiles.n_examples(5, full=12) == 12 * profiles.SCALE[profiles.PROFILE]
+    assert profiles.n_examples(5) == 5 * profiles.SCALE[profiles.PROFILE]  # no full size stated
+
+
+def test_the_switch_is_exactly_one(tmp_path):
+    # "1" turns it on; unset, empty or "0" leave the default run (a truthy "0" once ran the
+    # minutes-long funnel enclosures in a run that asked for none)
+    import os
+    import subprocess
+    import sys
+
+    code = "import profiles; print(profiles.SLOW)"
+    for value, want in ((None, "False"), ("", "False"), ("0", "False"), ("1", "True")):
+        env = {k: v for k, v in os.environ.items() if k != "EXACTSTREET_SLOW"}
+        if value is not None:
+            env["EXACTSTREET_SLOW"] = value
+        out = subprocess.run([sys.executable, "-c", code], cwd=TESTS, env=env,
+                             capture_output=True, text=True, check=True).stdout.strip()
+        assert out == want, (value, out)

@@ -1,10 +1,10 @@
 """``exactstreet check``: verdicts, exit codes, JSON keys, input indices, --all-pairs."""
 
 import json
-import shutil
 import subprocess
 
 import pytest
+from console_script import console_script
 from reference.all_pairs_reference import all_pairs_reference
 
 from exactstreet.cli import main
@@ -178,7 +178,7 @@ def test_json_output_is_exact(tmp_path, capsys):
     assert "." not in "".join(coords)
 
 
-SCRIPT = shutil.which("exactstreet")
+SCRIPT = console_script()
 
 
 @pytest.mark.skipif(SCRIPT is None, reason="console script not installed (pip install -e .)")

@@ -7,11 +7,11 @@ of its hidden vertices in the order met walking along the boundary from the gap 
 pocket; exact numbers are strings."""
 
 import json
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 
 import pytest
+from console_script import console_script
 
 from exactstreet.cli import main
 from exactstreet.streets import examples
@@ -423,7 +423,7 @@ def test_unwritable_svg_exit_2(tmp_path, capsys):
     assert "is not a directory" in capsys.readouterr().err
 
 
-SCRIPT = shutil.which("exactstreet")
+SCRIPT = console_script()
 
 
 @pytest.mark.skipif(SCRIPT is None, reason="console script not installed (pip install -e .)")

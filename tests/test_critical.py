@@ -5,7 +5,7 @@
 
 import pytest
 from hypothesis import HealthCheck, example, given, settings
-from profiles import n_examples
+from profiles import full_or, n_examples
 from reference.critical_lines_reference import critical_lines_reference
 
 from exactstreet.geometry.critical import critical_lines
@@ -17,9 +17,10 @@ from exactstreet.testing import StreetInstance, degenerate_streets, simple_polyg
 # the profile (tests/conftest.py) chooses the number of examples: ci 100, deep 2500
 SETTINGS = settings(deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-# the reference senses gaps for every ordered pair of reflex vertices (~0.2 s a street): 40 in
-# ci keeps the default run within five minutes, deep runs 1000 (tests/profiles.py)
-REF = settings(SETTINGS, max_examples=n_examples(40))
+# the reference senses gaps for every ordered pair of reflex vertices (~0.2 s a street): the
+# default run draws 10 (within its five minutes), EXACTSTREET_SLOW=1 40, deep 25 times as many
+# (tests/profiles.py)
+REF = settings(SETTINGS, max_examples=n_examples(10, full=40))
 
 L_TURN = [(0, 0), (6, 0), (6, 6), (4, 6), (4, 2), (0, 2)]
 MERGE = [(30, 2), (30, 6), (0, 6), (0, 0), (10, -4), (18, -4), (18, -2), (20, -2), (20, 0),
@@ -281,7 +282,9 @@ def _degenerate_shapes():
             # the saw with a straight-angle vertex on its collinear line between reflex ones
             ("saw-flat", SAW[:6] + [(Q(11, 2), 2)] + SAW[6:]),
             ("saw-reversed", SAW[::-1])]}
-    for k in (3, 6, 17):
+    # 12 and 17 teeth (every reflex-vertex pair of a 50- and a 70-vertex comb, ~5 and ~10 s) in
+    # the full run only
+    for k in full_or((3, 6), (3, 6, 12, 17)):
         out[f"zigzag-{k}"] = zigzag_street(k).street().polygon
         out[f"comb-{k}"] = comb_street(k).street().polygon
     return out

@@ -295,7 +295,7 @@ def _check_motion(S, p, j, length):
 
 
 #: 60 examples per family in the default run; EVENTS_EXAMPLES=1500 for a deep one
-PROPS = settings(max_examples=n_examples(60, env="EVENTS_EXAMPLES"),
+PROPS = settings(max_examples=n_examples(30, env="EVENTS_EXAMPLES", full=60),
                  suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 

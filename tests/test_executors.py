@@ -89,7 +89,10 @@ def _marked(mark):
 
 
 @pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="finds the children through /proc")
-@pytest.mark.parametrize("executor", ["local", "dask", "ray"])
+@pytest.mark.parametrize("executor", [
+    "local", "dask",
+    # starting ray costs ~18 s of two cores; the same clean-up path is checked with dask
+    pytest.param("ray", marks=pytest.mark.slow)])
 def test_kill_9_of_the_search_leaves_no_process(tmp_path, executor):
     if executor != "local":
         pytest.importorskip({"dask": "distributed", "ray": "ray"}[executor])

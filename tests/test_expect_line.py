@@ -13,7 +13,6 @@ docs/expect-line.md).
 
 from __future__ import annotations
 
-import os
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -33,9 +32,6 @@ from line_streets import (  # noqa: E402
     slot_distances,
     slot_funnel,
 )
-
-SLOW = os.environ.get("EXACTSTREET_SLOW") == "1"
-
 
 # -- 1. the derivation -------------------------------------------------------------------------
 
@@ -69,7 +65,6 @@ def test_path_formula_against_exact_line_walk():
                 assert exact == x + 2 * (2 ** (ks[0] - 1) - 1) * m, (x, m, first)
 
 
-@pytest.mark.skipif(not SLOW, reason="general r: about a minute of sympy; EXACTSTREET_SLOW=1")
 @pytest.mark.slow
 def test_expectation_general_r():
     e = L.expectation()
@@ -123,7 +118,6 @@ def test_bound_sequence_approaches_krt():
 # -- 3. the certified enclosure ----------------------------------------------------------------
 
 
-@pytest.mark.skipif(not SLOW, reason="minutes per member; EXACTSTREET_SLOW=1")
 @pytest.mark.slow
 @pytest.mark.parametrize("a", [3])
 def test_enclosure_against_line_bound(a):

@@ -95,6 +95,15 @@ def test_checkpoint_of_another_street_or_options_is_refused(tmp_path, tfunnel):
     assert e.stats["resumed_pieces"] == 16 and e.hi - e.lo <= Fraction(1, 10**9)
 
 
+@pytest.fixture(scope="module")
+def tfunnel_checkpoint(tmp_path_factory, tfunnel):
+    """The text of a finished checkpoint of ``tfunnel`` at tol 1/100 (written once a module: each
+    damage below is applied to a fresh copy)."""
+    cp = tmp_path_factory.mktemp("checkpoint") / "run.json"
+    expected_ratio(tfunnel, tol=Fraction(1, 100), checkpoint=cp)
+    return cp.read_text()
+
+
 @pytest.mark.parametrize("damage, field", [
     (lambda text: text[: len(text) // 2], "checkpoint"),           # cut short: not JSON
     (lambda text: "[]", "format"),
@@ -106,10 +115,10 @@ def test_checkpoint_of_another_street_or_options_is_refused(tmp_path, tfunnel):
     # a repeated key: the reader must not pick one of the two values silently
     (lambda text: text.replace('"version":1', '"version":1,"version":1', 1), "checkpoint"),
 ])
-def test_corrupt_checkpoint_is_an_input_error_naming_the_key(tmp_path, tfunnel, damage, field):
+def test_corrupt_checkpoint_is_an_input_error_naming_the_key(tmp_path, tfunnel, tfunnel_checkpoint,
+                                                           damage, field):
     cp = tmp_path / "run.json"
-    expected_ratio(tfunnel, tol=Fraction(1, 100), checkpoint=cp)
-    cp.write_text(damage(cp.read_text()))
+    cp.write_text(damage(tfunnel_checkpoint))
     with pytest.raises(InputError) as info:
         expected_ratio(tfunnel, tol=Fraction(1, 100), checkpoint=cp)
     assert info.value.field == field

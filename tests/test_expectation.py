@@ -6,7 +6,6 @@ exact-walk cross-checks are ``test_funnel_enclosure_contains_monte_carlo`` (mark
 run when ``EXACTSTREET_SLOW=1`` (minutes each).
 """
 
-import os
 from fractions import Fraction
 
 import flint
@@ -587,7 +586,6 @@ FUNNELS = ["funnel", "wide-funnel", "narrow-funnel", "funnel-split", "lopsided-f
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not os.environ.get("EXACTSTREET_SLOW"), reason="minutes: EXACTSTREET_SLOW=1")
 @pytest.mark.parametrize("name", FUNNELS)
 def test_funnel_enclosure_contains_monte_carlo(name):
     street = _street(name)

@@ -169,7 +169,7 @@ def broken_polygons(draw):
     return _transform(pts, scale, Q(0))
 
 
-@settings(max_examples=n_examples(150))
+@settings(max_examples=n_examples(75, full=150))
 @given(broken_polygons())
 @example([(0, 0), (4, 0), (4, 4), (2, 0), (0, 4)])  # vertex 3 on edge 0
 @example([(0, 0), (4, 0), (4, 4), (3, 0), (1, 0), (0, 4)])  # edges 0 and 3 overlap
@@ -476,7 +476,7 @@ def test_alternatives_tree_rays_on_stars(oriented, pts):
 
 
 @TREES
-@settings(max_examples=n_examples(40), suppress_health_check=_FIXED)
+@settings(max_examples=n_examples(20, full=40), suppress_health_check=_FIXED)
 @given(pts=degenerate_polygons(max_size=30), i=st.integers(-3, 3), j=st.integers(-3, 3))
 def test_alternatives_tree_rays_on_degenerate_polygons(oriented, pts, i, j):
     """Collinear runs, huge and tiny scales (outside range (R): the scan's fallback)."""
@@ -507,7 +507,7 @@ def _spiky_star(n, seed, side=60, den=1):
 
 
 @TREES
-@settings(max_examples=n_examples(12), deadline=None, suppress_health_check=_FIXED)
+@settings(max_examples=n_examples(5, full=12), deadline=None, suppress_health_check=_FIXED)
 @given(n=st.integers(70, 240), seed=st.integers(0, 2**16), den=st.sampled_from([1, 3]))
 def test_alternatives_tree_rays_on_star_spikes(oriented, n, seed, den):
     """Star spikes (the issue-18 family), integer and non-dyadic: the street rays of every

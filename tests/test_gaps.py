@@ -22,8 +22,8 @@ L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 SPIKES = [(0, 0), (3, 0), (4, 2), (5, 0), (5, 4), (4, 4), (3, 2), (2, 4), (0, 4)]
 # CGAL's test_simple_polygon_3 shape: reflex vertices (4,2), (7,2), (11,2) on the line y = 2
 SAW = [(0, 0), (13, 0), (13, 4), (11, 2), (9, 4), (7, 2), (4, 2), (0, 5)]
-SETTINGS = settings(max_examples=n_examples(80), suppress_health_check=[HealthCheck.filter_too_much,
-                                                            HealthCheck.too_slow])
+SETTINGS = settings(max_examples=n_examples(25, full=80),
+                    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 
 
 def reading(pts, p, **kw):

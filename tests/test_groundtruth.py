@@ -81,7 +81,7 @@ def _check_at(street, p):
     return G
 
 
-@settings(max_examples=n_examples(30))
+@settings(max_examples=n_examples(8, full=30))
 @given(st.one_of(streets(), degenerate_streets()))
 def test_theorem_1_geometric_form(inst):
     street = inst.street()
@@ -154,7 +154,7 @@ def _facts_agree(street, p):
     return lean
 
 
-@settings(max_examples=n_examples(20), deadline=None)
+@settings(max_examples=n_examples(8, full=20), deadline=None)
 @given(st.one_of(streets(), degenerate_streets()))
 def test_alternatives_stop_facts(inst):
     """stop_facts_at (the holder of t found among the fewest pockets, v_l and v_r first) agrees

@@ -139,7 +139,7 @@ def test_zigzag_groups_lines_through_the_target(monkeypatch):
 
 
 # small streets and short walks: every move also pays for the old sort (zero tests included)
-_SETTINGS = settings(max_examples=n_examples(10), deadline=None,
+_SETTINGS = settings(max_examples=n_examples(5, full=10), deadline=None,
                      suppress_health_check=[HealthCheck.too_slow,
                                             HealthCheck.function_scoped_fixture])
 

@@ -5,9 +5,11 @@ reported (exactstreet.search)."""
 import errno
 import json
 import os
+import shutil
 from dataclasses import replace
 
 import pytest
+from profiles import full_or
 
 from exactstreet.checker import check
 from exactstreet.claims import WalkParams
@@ -380,12 +382,26 @@ def test_results_not_matching_their_indices_are_refused(tmp_path):
         RunStore(tmp_path).load()
 
 
+_CX_CFG = SearchConfig("det-ratio-9", seed=0, budget=CX_INDEX + 1, **FAST)
+
+
+@pytest.fixture(scope="module")
+def finished_cx_run(tmp_path_factory):
+    """A finished search that wrote one counterexample (run once a module; each test damages a
+    copy of its directory)."""
+    out = tmp_path_factory.mktemp("cx-run")
+    s = run_search(_CX_CFG, InlineExecutor(), out)
+    assert s.written == 1 and s.refuted >= 1
+    return out
+
+
 @pytest.mark.parametrize("damage", ["delete instance", "delete certificate", "garble instance",
                                     "repeat a key in the certificate"])
-def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, damage):
-    cfg = SearchConfig("det-ratio-9", seed=0, budget=CX_INDEX + 1, **FAST)
-    s = run_search(cfg, InlineExecutor(), tmp_path)
-    assert s.written == 1 and s.refuted >= 1
+def test_missing_counterexample_file_is_withdrawn_and_written_again(tmp_path, finished_cx_run,
+                                                                    damage):
+    cfg = _CX_CFG
+    tmp_path = tmp_path / "run"
+    shutil.copytree(finished_cx_run, tmp_path)
     cx = tmp_path / "counterexamples"
     files = {p.name: p.read_bytes() for p in cx.iterdir()}
     inst = next(n for n in files if not n.endswith(".cert.json"))
@@ -524,7 +540,8 @@ def test_the_climb_never_lowers_the_margin_and_moves_the_genes():
              if draw_candidate(claim, 0, i).origin == "staircase")
     decide_it = OBJECTIVES[claim].decide
     d0 = decide_it(build_street(c.instance), c.params)
-    best, d1, n = climb(claim, c, d0, rng_for(0, 0, "climb"), steps=6)
+    best, d1, n = climb(claim, c, d0, rng_for(0, 0, "climb"),
+                        steps=full_or(3, 6))  # ~1.4 s a step
     assert n >= 1
     m0, m1 = (OBJECTIVES[claim].margin(x, y.params) for x, y in ((d0, c), (d1, best)))
     assert not better(m0, m1)  # the best is never worse than the start

@@ -18,6 +18,7 @@ import threading
 import time
 
 import pytest
+from profiles import full_or
 
 from exactstreet.cli import main
 from exactstreet.search import LocalExecutor, RunStore, SearchConfig, run_search
@@ -134,13 +135,13 @@ def test_the_results_do_not_depend_on_the_number_of_workers(tmp_path):
     cfg = SearchConfig("det-ratio-9", seed=0, budget=5, climb_steps=3, minimise_budget=20,
                        candidate_budget=1.5)
     got = {}
-    for k in (1, 2, 3):
+    for k in full_or((1, 3), (1, 2, 3)):  # ~1.5 s of spinning each
         run_search(cfg, LocalExecutor(k, fn=spin_on_index_1), tmp_path / str(k))
         got[k] = (_results(tmp_path / str(k)),
                   {p.name: p.read_text()
                    for p in sorted((tmp_path / str(k) / "counterexamples").iterdir())})
     assert got[1][0][1]["budget"] == "1.5"  # the planted one, budgeted with any worker count
-    assert got[1] == got[2] == got[3]
+    assert all(g == got[1] for g in got.values())
     assert sorted(got[1][0]) == list(range(5))
 
 

@@ -27,7 +27,7 @@ from typing import Any
 import pytest
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
-from profiles import n_examples
+from profiles import full_or, n_examples
 
 from exactstreet.errors import InvalidPolygonError
 from exactstreet.geometry.kernel import Point, SegmentsRelation, cross, segments_relation
@@ -414,8 +414,8 @@ def _degenerate(P: Polygon) -> bool:
 # (b) method A against method B
 
 
-@settings(max_examples=n_examples(70), deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                  HealthCheck.filter_too_much])
+@settings(max_examples=n_examples(35, full=70), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(_POLYGONS)
 @example(F1_MIN)
 @example(F1_SPIKE)
@@ -621,7 +621,10 @@ def test_alternatives_components_on_degenerate_streets(name: str) -> None:
     P = Polygon.from_points(_DEGENERATE[name])
     ref = _components_equal(P)
     n = P.n
-    _decisions_equal(P, ref, [(s, t) for s in range(0, n, 7) for t in range(3, n, 11) if s != t])
+    # every component is compared above; the default run decides a tenth of the (s, t) spread
+    # (about 35 pairs: 23 ms a pair, twice), the full run all ~350 of it
+    ds, dt = full_or((23, 29), (7, 11))
+    _decisions_equal(P, ref, [(s, t) for s in range(0, n, ds) for t in range(3, n, dt) if s != t])
 
 
 def test_grazing_comb_shoots_each_graze_once() -> None:
@@ -658,8 +661,8 @@ def test_street_pairs_equal_single_decisions(pts: list[tuple[int, int]]) -> None
                                if s != t and decide_street(Street(P, s, t)).street]
 
 
-@settings(max_examples=n_examples(15), deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                  HealthCheck.filter_too_much])
+@settings(max_examples=n_examples(6, full=15), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(_POLYGONS)
 def test_reversal(pts: list[tuple[int, int]]) -> None:
     """Clockwise input of the same polygon gives the same street pairs (input indices)."""

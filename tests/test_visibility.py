@@ -27,8 +27,9 @@ from exactstreet.numbers.rational import Q
 L_SHAPE = [(0, 0), (4, 0), (4, 2), (2, 2), (2, 4), (0, 4)]
 # CGAL's test_simple_polygon_6 shape: two spikes whose tips (3, 2), (4, 2) lie on one line
 SPIKES = [(0, 0), (3, 0), (4, 2), (5, 0), (5, 4), (4, 4), (3, 2), (2, 4), (0, 4)]
-SLOW = settings(max_examples=n_examples(80), suppress_health_check=[HealthCheck.filter_too_much,
-                                                        HealthCheck.too_slow])
+# the reference comparisons: 25 instances in the default run, 80 with EXACTSTREET_SLOW=1
+MANY = settings(max_examples=n_examples(25, full=80),
+                suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 
 
 def ints(points):
@@ -134,7 +135,7 @@ def _rays_as_tuples(V):
     return [(r.direction, r.vertices, r.before, r.after, r.exit) for r in V.rays]
 
 
-@SLOW
+@MANY
 @given(instances())
 @example((Polygon.from_points(SPIKES), (1, 2)))
 @example((Polygon.from_points(SPIKES), (4, 2)))  # at a reflex spike tip
@@ -152,7 +153,7 @@ def spike_instances(draw):
     return P, draw(query_points(P, kinds=("bitangent", "collinear")))
 
 
-@SLOW
+@MANY
 @given(st.one_of(instances(), spike_instances()))
 def test_alternatives_region(inst):
     P, q = inst
@@ -162,8 +163,8 @@ def test_alternatives_region(inst):
     assert list(V.needles) == needles
 
 
-@settings(max_examples=n_examples(15), suppress_health_check=[HealthCheck.filter_too_much,
-                                                  HealthCheck.too_slow])
+@settings(max_examples=n_examples(6, full=15),
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(instances(), st.data())
 def test_alternatives_region_contains(inst, data):
     """A point is in the region plus needles iff the segment to it lies in P (brute force)."""
@@ -178,7 +179,7 @@ def test_alternatives_region_contains(inst, data):
             P.vertices, q, x), x
 
 
-@SLOW
+@MANY
 @given(st.data())
 def test_alternatives_is_visible(data):
     P = data.draw(any_polygon())
@@ -266,7 +267,7 @@ class _Forced:
         vis_module.FAST_VISIBILITY_THRESHOLD = self.old
 
 
-@SLOW
+@MANY
 @given(st.one_of(instances(), spike_instances()))
 @example((Polygon.from_points(SPIKES), (1, 2)))
 @example((Polygon.from_points(SPIKES), (F(7, 2), 3)))  # on the line of the two spike tips
@@ -397,7 +398,7 @@ def _same_records(P, q) -> None:
                                                             ref.needles)
 
 
-@SLOW
+@MANY
 @given(st.one_of(instances(), spike_instances()))
 @example((Polygon.from_points(SPIKES), (1, 2)))  # on the line of two spike tips: needles
 @example((Polygon.from_points(SPIKES), (F(7, 2), 3)))

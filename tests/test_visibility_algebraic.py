@@ -66,7 +66,7 @@ def _interior(P, q) -> bool:
         return False
 
 
-@settings(max_examples=n_examples(25), deadline=None,
+@settings(max_examples=n_examples(12, full=25), deadline=None,
           suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(any_polygon() | spike_polygons())
 def test_alternatives_algebraic_expansion_on_vertex_lines(P):

@@ -12,7 +12,6 @@ locality).  ``EXACTSTREET_SLOW=1`` adds ``eps = 1/20`` and ``1/1000`` and more l
 
 from __future__ import annotations
 
-import os
 from fractions import Fraction
 
 import pytest
@@ -38,7 +37,6 @@ from proofs.derivations.competitive import (
 )
 
 pytestmark = pytest.mark.claims
-SLOW = os.environ.get("EXACTSTREET_SLOW") == "1"
 E = Fraction(1, 100)
 
 
@@ -114,7 +112,7 @@ def test_every_level_adds_the_same_exact_length_restart(verdicts):
     _check_levels(E, 3, "restart", verdicts)
 
 
-@pytest.mark.skipif(not SLOW, reason="about a minute; EXACTSTREET_SLOW=1")
+@pytest.mark.slow  # about a minute
 @pytest.mark.parametrize("e", [Fraction(1, 20), Fraction(1, 100), Fraction(1, 1000)])
 def test_every_level_adds_the_same_exact_length_slow(verdicts, e):
     for arrival in ("rules", "restart"):
