@@ -202,9 +202,19 @@ def segment_inside(P: Poly, p: Pt, q: Pt, where: str) -> None:
         return
     what = f"a sign on {where}"
     verts = P.pts
+    sides: dict[int, int] = {}
+
+    def side(w: int) -> int:
+        # the side of line pq that vertex w is on, decided once: each vertex ends two edges and
+        # is looked at again for contacts, and at an algebraic end one decision is a ball
+        # evaluation (the same calls as without the memo, in the same order, minus repeats)
+        if w not in sides:
+            sides[w] = orient(p, q, verts[w], what)
+        return sides[w]
+
     for (ia, ib) in P.edges():
         A, B = verts[ia], verts[ib]
-        s1, s2 = orient(p, q, A, what), orient(p, q, B, what)
+        s1, s2 = side(ia), side(ib)
         if s1 * s2 < 0:
             s3, s4 = orient(A, B, p, what), orient(A, B, q, what)
             if s3 * s4 < 0:
@@ -220,7 +230,7 @@ def segment_inside(P: Poly, p: Pt, q: Pt, where: str) -> None:
             continue
         if q.rational and q.q() == W.q():
             continue
-        if orient(p, q, W, what) != 0:
+        if side(w) != 0:
             continue
         t = dot_pt(p, q, W)
         if sign(t, what) > 0 and sign(t - d2, what) < 0:
