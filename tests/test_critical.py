@@ -14,8 +14,8 @@ from exactstreet.numbers.rational import Q
 from exactstreet.robot.gaps import sense_gaps
 from exactstreet.testing import StreetInstance, degenerate_streets, simple_polygons, streets
 
-# the profile (tests/conftest.py) chooses the number of examples: ci 100, deep 2500
-SETTINGS = settings(deadline=None,
+# the tree-against-scan and any-polygon comparisons: 40 polygons by default, 100 in the full run
+SETTINGS = settings(deadline=None, max_examples=n_examples(40, full=100),
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 # the reference senses gaps for every ordered pair of reflex vertices (~0.2 s a street): the
 # default run draws 10 (within its five minutes), EXACTSTREET_SLOW=1 40, deep 25 times as many

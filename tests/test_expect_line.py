@@ -49,7 +49,9 @@ def test_expectation_closed_form_r2():
     assert e["limit_D_to_0"] == sp.oo
 
 
-@pytest.mark.parametrize("x", [sp.Rational(1, 5), sp.Integer(5)])
+@pytest.mark.parametrize("x", [sp.Rational(1, 5),
+                               # ~4 s of sympy; 1/5 and test_expectation_closed_form_r2 stay
+                               pytest.param(sp.Integer(5), marks=pytest.mark.slow)])
 def test_brute_force_matches_closed_form(x):
     # independent: breakpoints at the given D/u, no symbolic M
     assert sp.simplify(L.brute_force(x) - L.expected_ratio_at(x)) == 0
