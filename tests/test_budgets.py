@@ -53,3 +53,19 @@ def test_the_switch_is_exactly_one(tmp_path):
         out = subprocess.run([sys.executable, "-c", code], cwd=TESTS, env=env,
                              capture_output=True, text=True, check=True).stdout.strip()
         assert out == want, (value, out)
+
+
+def readers_of_the_switch(root: Path) -> list[str]:
+    """The test files that read EXACTSTREET_SLOW themselves instead of ``profiles.SLOW``."""
+    reads = re.compile(r"environ(\.get)?\W+EXACTSTREET_SLOW")
+    return [f"{p.relative_to(root)}:{i}" for p in sorted(root.rglob("*.py"))
+            if p.name not in ("profiles.py", "test_budgets.py")
+            for i, line in enumerate(p.read_text().splitlines(), 1) if reads.search(line)]
+
+
+def test_only_profiles_reads_the_slow_switch(tmp_path):
+    # one reading of the variable: three files once read it each in its own way (one as
+    # truthy), so EXACTSTREET_SLOW=0 ran minutes of enclosures
+    assert readers_of_the_switch(TESTS) == []
+    (tmp_path / "test_x.py").write_text('import os\nSLOW = os.environ.get("EXACTSTREET_SLOW")\n')
+    assert readers_of_the_switch(tmp_path) == ["test_x.py:2"]

@@ -2,8 +2,6 @@
 Theorems R1 and R2; proofs/derivations/rand_corrected.py).  Theorem R1's walks are audited in
 ``test_det_additive.py::test_audit_randomized_draws``."""
 
-import os
-
 import pytest
 import sympy as sp
 
@@ -13,8 +11,7 @@ from proofs.derivations.rand_corrected import closed_forms_agree, excess_slack
 pytestmark = pytest.mark.claims
 
 
-@pytest.mark.skipif(os.environ.get("EXACTSTREET_SLOW") != "1",
-                    reason="re-derives the line closed forms, about 15 s; EXACTSTREET_SLOW=1")
+@pytest.mark.slow  # re-derives the line closed forms, about 15 s
 def test_line_closed_forms_are_the_derived_ones():
     assert closed_forms_agree()
 
