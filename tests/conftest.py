@@ -7,9 +7,10 @@ Profiles, chosen by ``HYPOTHESIS_PROFILE`` (``docs/testing.md``):
   first drawn (the same example every run, with the blob to reproduce it), not after minutes of
   shrinking (hypothesis 6.177 once spent over five minutes shrinking one street).  Re-run the
   test under ``dev`` to get it shrunk.
-* ``deep``: random, shrinks, and every budget is 25 times the ``ci`` one (the default
-  ``max_examples`` 2500 instead of 100, and each test's stated count scaled by
-  ``tests/profiles.py::n_examples``).
+* ``deep``: random, shrinks, and every budget is 25 times the full run's (the default
+  ``max_examples`` 2500, and each test's stated count scaled by
+  ``tests/profiles.py::n_examples``).  ``ci`` draws half of each stated count (50 where none is
+  stated), and the stated count with ``EXACTSTREET_SLOW=1``.
 * ``dev``: the ``ci`` counts, random, shrinks: for reproducing and shrinking a failure.
 * ``large``: the ``ci`` settings, and the claims on streets of 200-1,000 vertices
   (``tests/claims/test_large_streets.py``, skipped otherwise; minutes).
@@ -43,13 +44,13 @@ from collections import Counter, defaultdict
 
 import pytest
 from hypothesis import HealthCheck, Phase, settings
-from profiles import BASE, PROFILE, SCALE, SLOW
+from profiles import BASE, PROFILE, SCALE, SLOW, n_examples
 
 _QUIET = [HealthCheck.too_slow, HealthCheck.data_too_large]
 
 settings.register_profile(
     "ci",
-    max_examples=BASE * SCALE["ci"],
+    max_examples=n_examples(BASE),
     derandomize=True,
     database=None,
     print_blob=True,
@@ -65,7 +66,7 @@ settings.register_profile(
     print_blob=True,
     suppress_health_check=_QUIET,
 )
-settings.register_profile("dev", max_examples=BASE * SCALE["dev"], deadline=None,
+settings.register_profile("dev", max_examples=n_examples(BASE), deadline=None,
                           print_blob=True, suppress_health_check=_QUIET)
 # the ci settings, plus the tests that walk streets of 200-1,000 vertices
 # (tests/claims/test_large_streets.py, skipped under every other profile)

@@ -1,12 +1,14 @@
 """Example budgets by hypothesis profile: the one place a test's ``max_examples`` comes from.
 
-A test states the count it needs in the default run (the ``ci`` profile); :func:`n_examples`
-scales it by the profile chosen with ``HYPOTHESIS_PROFILE``, so ``deep`` is deeper everywhere,
-not only for tests that leave ``max_examples`` to the profile (``ci`` 100, ``deep`` 2500: the
-same factor).  The profiles themselves are registered in ``tests/conftest.py``; their meaning
-is documented there and in ``docs/claims.md``.
+A test states the count of the full run (``EXACTSTREET_SLOW=1``); the default run (the ``ci``
+or ``dev`` profile without the switch) draws half of it, and :func:`n_examples` scales it by the
+profile chosen with ``HYPOTHESIS_PROFILE``, so ``deep`` is deeper everywhere, not only for tests
+that leave ``max_examples`` to the profile (``ci`` 50 by default and 100 in the full run,
+``deep`` 2500).  A test whose default run needs a smaller share states both counts,
+``n_examples(n, full=m)``.  The profiles themselves are registered in ``tests/conftest.py``;
+their meaning is documented there and in ``docs/testing.md``.
 
->>> n_examples(40) == 40 * SCALE[PROFILE]
+>>> n_examples(40) == (40 if SLOW or PROFILE not in ("ci", "dev") else 20) * SCALE[PROFILE]
 True
 """
 
@@ -38,14 +40,17 @@ def full_or(default, full):
 
 
 def n_examples(n: int, /, env: str | None = None, *, full: int | None = None) -> int:
-    """``n`` examples scaled by the profile; ``full``, when given, is the count of the full run
-    (``EXACTSTREET_SLOW=1``), ``n`` being the default run's sample of it; ``env`` names a
-    variable that, when set, gives the count directly (a knob for one family, e.g.
-    ``WORLD_EXAMPLES=400``)."""
+    """Examples for a test, scaled by the profile.  Alone, ``n`` is the full run's count
+    (``EXACTSTREET_SLOW=1``) and the default run draws half of it, rounded up; with ``full``,
+    ``n`` is the default run's count and ``full`` the full run's (for the tests whose default
+    is a smaller share).  ``deep`` scales the full count by 25.  ``env`` names a variable that,
+    when set, gives the count directly (a knob for one family, e.g. ``WORLD_EXAMPLES=400``)."""
     if env is not None and os.environ.get(env):
         return int(os.environ[env])
     if full is not None:
         n = full_or(n, full)
+    elif not SLOW and PROFILE in ("ci", "dev"):
+        n = -(-n // 2)  # the default run draws half of a count stated for the full run
     return n * SCALE.get(PROFILE, 1)
 
 

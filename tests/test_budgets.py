@@ -35,7 +35,12 @@ def test_the_slow_switch_gives_the_full_sizes(monkeypatch):
     monkeypatch.setattr(profiles, "SLOW", True)
     assert profiles.full_or((1, 3), (1, 2, 3)) == (1, 2, 3)
     assert profiles.n_examples(5, full=12) == 12 * profiles.SCALE[profiles.PROFILE]
-    assert profiles.n_examples(5) == 5 * profiles.SCALE[profiles.PROFILE]  # no full size stated
+    assert profiles.n_examples(5) == 5 * profiles.SCALE[profiles.PROFILE]  # the stated count
+    monkeypatch.setattr(profiles, "SLOW", False)
+    monkeypatch.setattr(profiles, "PROFILE", "ci")
+    assert profiles.n_examples(5) == 3  # the default run draws half of it, rounded up
+    monkeypatch.setattr(profiles, "PROFILE", "deep")
+    assert profiles.n_examples(5) == 125  # deep is 25 times the full run, switch or not
 
 
 def test_the_switch_is_exactly_one(tmp_path):
