@@ -46,6 +46,7 @@ from exactstreet.geometry.kernel import Orientation, orientation  # noqa: E402
 from exactstreet.geometry.polygon import Polygon  # noqa: E402
 from exactstreet.geometry.visibility import visibility_polygon  # noqa: E402
 from exactstreet.numbers.rational import Q  # noqa: E402
+from exactstreet.streets.builders import square_star  # noqa: E402
 
 # -- polygons ---------------------------------------------------------------------------------
 
@@ -55,18 +56,7 @@ def star(n: int, rng: random.Random, side: int = 10_000) -> tuple[list, tuple]:
     (integers), each scaled by an integer radius factor 45..100 (the direction is kept
     exactly).  The origin sees every vertex.  Above ``8 * side`` vertices the square grows (the
     polygons of smaller sizes are unchanged)."""
-    side = max(side, -(-n // 8))
-    per = 8 * side
-    pos = sorted(rng.sample(range(per), n))
-    pts = []
-    for p in pos:
-        # walk the square's perimeter counter-clockwise from (side, -side)
-        s, k = divmod(p, 2 * side)
-        t = k - side
-        x, y = [(side, t), (-t, side), (-side, -t), (t, -side)][s]
-        r = rng.randint(45, 100)
-        pts.append((r * x, r * y))
-    return pts, (0, 0)
+    return square_star(n, rng, side), (0, 0)
 
 
 def comb(n: int) -> tuple[list, tuple]:

@@ -494,16 +494,9 @@ def _spiky_star(n, seed, side=60, den=1):
     side by side, the family whose axis boxes every ray crosses."""
     import random
 
-    rng = random.Random(seed)
-    pos = sorted(rng.sample(range(8 * side), n))
-    pts = []
-    for p in pos:
-        s, k = divmod(p, 2 * side)
-        t = k - side
-        x, y = [(side, t), (-t, side), (-side, -t), (t, -side)][s]
-        r = rng.randint(45, 100)
-        pts.append((Q(r * x, den), Q(r * y, den)))
-    return pts
+    from exactstreet.streets.builders import square_star
+
+    return [(Q(x, den), Q(y, den)) for x, y in square_star(n, random.Random(seed), side)]
 
 
 @TREES

@@ -38,6 +38,7 @@ __all__ = [
     "instance_to_json",
     "monotone_polygon",
     "spiral_street",
+    "square_star",
     "star_polygon",
     "thicken_monotone",
     "zigzag_street",
@@ -302,6 +303,26 @@ def star_polygon(dirs: Sequence[Point], radii: Sequence[Any]) -> list[Point]:
     unique = sorted({_primitive(d) for d in dirs if d != (0, 0)} | set(_DIRS), key=_angle_key)
     radii = [*radii, *[Q(1)] * len(unique)][:len(unique)]
     return [(Q(r) * dx, Q(r) * dy) for (dx, dy), r in zip(unique, radii, strict=True)]
+
+
+def square_star(n: int, rng: Any, side: int = 10_000) -> list[tuple[int, int]]:
+    """``n`` integer vertices in distinct directions from the origin, which sees them all: points
+    of the perimeter of the square of half-side ``side``, drawn with ``rng`` (a
+    ``random.Random``), each scaled by a radius factor 45..100 (the direction kept exactly), so
+    neighbouring vertices make long oblique spikes.  Above ``8 * side`` vertices the square
+    grows (smaller sizes are unchanged).  The star family of the benchmarks and of the ray
+    tree's tests."""
+    side = max(side, -(-n // 8))
+    pos = sorted(rng.sample(range(8 * side), n))
+    pts = []
+    for p in pos:
+        # walk the square's perimeter counter-clockwise from (side, -side)
+        s, k = divmod(p, 2 * side)
+        t = k - side
+        x, y = [(side, t), (-t, side), (-side, -t), (t, -side)][s]
+        r = rng.randint(45, 100)
+        pts.append((r * x, r * y))
+    return pts
 
 
 def monotone_polygon(xs_gaps: Sequence[int], heights: Sequence[tuple[bool, int]]) -> list[Point]:
