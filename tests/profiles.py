@@ -47,10 +47,9 @@ def n_examples(n: int, /, env: str | None = None, *, full: int | None = None) ->
     when set, gives the count directly (a knob for one family, e.g. ``WORLD_EXAMPLES=400``)."""
     if env is not None and os.environ.get(env):
         return int(os.environ[env])
-    if full is not None:
-        n = full_or(n, full)
-    elif not SLOW and PROFILE in ("ci", "dev"):
-        n = -(-n // 2)  # the default run draws half of a count stated for the full run
+    whole = n if full is None else full
+    default = -(-n // 2) if full is None else n  # half of the full count, unless stated
+    n = default if not SLOW and PROFILE in ("ci", "dev") else whole
     return n * SCALE.get(PROFILE, 1)
 
 

@@ -41,6 +41,7 @@ def test_the_slow_switch_gives_the_full_sizes(monkeypatch):
     assert profiles.n_examples(5) == 3  # the default run draws half of it, rounded up
     monkeypatch.setattr(profiles, "PROFILE", "deep")
     assert profiles.n_examples(5) == 125  # deep is 25 times the full run, switch or not
+    assert profiles.n_examples(2, full=5) == 125  # a stated default share included
 
 
 def test_the_switch_is_exactly_one(tmp_path):
