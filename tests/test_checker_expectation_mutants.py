@@ -923,20 +923,26 @@ def test_lturn_walk_that_stops_short_of_t():
     assert _fails(_lt(edit)) == f"{W0}.pieces[0].walk.path: the piece's walk does not end at t"
 
 
+def _splitting_piece_over(undecided, message, seen):
+    """A stand-in for ``_piece_over``: undecided (``SplitBox(message)``) on every box
+    ``[(a, b)]`` where ``undecided(a, b)``, else a piece ``("R", a, b)``; records each call's
+    low end and ``where`` in ``seen``."""
+    def piece_over(P, s, t, walk, stages, box, unit, S, where):
+        seen.append((box[0], where))
+        (a, b), = box
+        if undecided(a, b):
+            raise cn.SplitBox(message)
+        return "W", ("R", a, b)
+    return piece_over
+
+
 def test_piece_leaves_depth_and_order(monkeypatch):
     # _piece_leaves 47-49 (the low half's recursion without its `where`, without `depth + 1`,
     # or with `depth - 1`): a stand-in for _piece_over undecided on every box that starts at 1
     # and is wider than 1/8 (only the low side needs halving)
     seen = []
-
-    def piece_over(P, s, t, walk, stages, box, unit, S, where):
-        seen.append((box[0], where))
-        (a, b), = box
-        if a == 1 and b - a > F(1, 8):
-            raise cn.SplitBox("a sign on X")
-        return "W", ("R", a, b)
-
-    monkeypatch.setattr(cx, "_piece_over", piece_over)
+    monkeypatch.setattr(cx, "_piece_over", _splitting_piece_over(
+        lambda a, b: a == 1 and b - a > F(1, 8), "a sign on X", seen))
     monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 3)
     got = cx._piece_leaves(None, 0, 1, None, [], [(F(1), F(2))], F(1), None, "W")
     assert [b for b, _, _ in got] == [[(F(1), F(9, 8))], [(F(9, 8), F(5, 4))],
@@ -954,20 +960,13 @@ def test_piece_leaves_depth_on_the_high_side(monkeypatch):
     # _piece_leaves 69-71 (the high half's recursion without `where`, without `depth + 1`, or
     # with `depth - 1`): undecided on every box that ends at 2 and is wider than 1/8
     seen = []
-
-    def piece_over(P, s, t, walk, stages, box, unit, S, where):
-        seen.append(where)
-        (a, b), = box
-        if b == 2 and b - a > F(1, 8):
-            raise cn.SplitBox("a sign on Y")
-        return "W", ("R", a, b)
-
-    monkeypatch.setattr(cx, "_piece_over", piece_over)
+    monkeypatch.setattr(cx, "_piece_over", _splitting_piece_over(
+        lambda a, b: b == 2 and b - a > F(1, 8), "a sign on Y", seen))
     monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 3)
     got = cx._piece_leaves(None, 0, 1, None, [], [(F(1), F(2))], F(1), None, "W")
     assert [b for b, _, _ in got] == [[(F(1), F(3, 2))], [(F(3, 2), F(7, 4))],
                                       [(F(7, 4), F(15, 8))], [(F(15, 8), F(2))]]
-    assert set(seen) == {"W"} and len(seen) == 7
+    assert {w for _, w in seen} == {"W"} and len(seen) == 7
     monkeypatch.setattr(cx, "MAX_BOX_SPLITS", 2)
     with pytest.raises(Fail) as e:
         cx._piece_leaves(None, 0, 1, None, [], [(F(1), F(2))], F(1), None, "W")
