@@ -9,18 +9,19 @@ their minimal polynomials by exact root isolation.
 from __future__ import annotations
 
 import re
-import time
 
 import flint
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
+from profiles import n_examples
 
 from exactstreet.cli.common import load_input
 from exactstreet.cli.walk import WalkOptions, walk_street
 from exactstreet.errors import UndecidedError
 from exactstreet.numbers.algebraic import decide_sign, enclosure, is_real, pow2, sqrt
 from exactstreet.numbers.exact_text import (
+    _factor,
     _minimal_polynomial,
     _to_tower,
     _Tower,
@@ -85,7 +86,7 @@ def test_planted_radicals_simplify_to_the_same_number(x, text, form):
 
 def test_the_minimal_polynomial_and_its_isolating_interval_are_exact():
     x = sqrt(2) + sqrt(3)
-    tower = _Tower(time.process_time() + 60)
+    tower = _Tower(10**9)
     poly, lo, hi = _minimal_polynomial(tower, _to_tower(x, tower), x)
     assert poly == (1, 0, -10, 0, 1)
     assert (lo, hi) == (Q(3), Q(4))  # decimal ends, the widest that isolate the root
@@ -121,9 +122,31 @@ def _walk(name: str, strategy: str = "deterministic"):
 
 def test_out_of_budget_falls_back_to_the_construction_with_a_note():
     x = _walk("wide-funnel").ratio
-    got = canonical(x, budget=0.0)
-    assert got.form == "construction" and "time budget" in got.note
+    got = canonical(x, work=0)
+    assert got.form == "construction" and "work budget" in got.note
     assert got.text == construction_text(x).text
+
+
+def test_forms_are_remembered_by_identity_and_limits():
+    x = _walk("wide-funnel").ratio
+    starved = canonical(x, work=0)
+    full = canonical(x)
+    assert starved.form == "construction" and full.form == "radicals"  # not the starved one
+    assert canonical(x) is full and canonical(x, work=0) is starved
+    y = _walk("wide-funnel").ratio  # the same number built again: a new object, the same form
+    assert y is not x and canonical(y) == full
+
+
+def test_the_budget_is_counted_not_timed(monkeypatch):
+    # the form of a number must not depend on the machine: no clock is read
+    import time
+
+    def no_clock():
+        raise AssertionError("canonical read a clock")
+
+    for name in ("process_time", "perf_counter", "time", "monotonic"):
+        monkeypatch.setattr(time, name, no_clock)
+    assert canonical(_walk("funnel").ratio, work=10**6).form == "radicals"
 
 
 @pytest.mark.parametrize("name", examples.STREETS)
@@ -132,7 +155,7 @@ def test_bundled_ratios_have_a_short_canonical_form_denoting_the_same_number(nam
     if walk is None or walk.ratio is None:
         pytest.skip("not a street, or t not reached")
     x = walk.ratio
-    got = canonical(x, budget=30.0)
+    got = canonical(x, work=10**8)
     assert got.form in ("rational", "radicals") and got.note is None, got.note
     assert len(got.text) <= len(construction_text(x).text)
     assert same_by_enclosure(got.text, x)
@@ -141,11 +164,11 @@ def test_bundled_ratios_have_a_short_canonical_form_denoting_the_same_number(nam
 def test_wide_funnel_ratio_is_short_and_its_polynomial_is_exact():
     x = _walk("wide-funnel").ratio
     built = construction_text(x)
-    got = canonical(x, budget=30.0)
+    got = canonical(x, work=10**8)
     assert len(built.text) > 40_000 and len(got.text) < 2_000  # 48,806 -> 1,424 today
     assert "sqrt(260) * (1 / sqrt(260))" in built.text and "sqrt(260)" not in got.text
     # the minimal polynomial of the same number: x in its interval, which holds one root only
-    tower = _Tower(time.process_time() + 60)
+    tower = _Tower(10**9)
     poly, lo, hi = _minimal_polynomial(tower, _to_tower(x, tower), x)
     assert len(poly) - 1 == 64 and lo < x < hi
     assert len(isolate(flint.fmpq_poly(list(reversed(poly))), lo, hi)) == 1
@@ -178,7 +201,7 @@ def _expressions(draw):
 
 @given(_expressions())
 def test_random_small_towers_simplify_to_the_same_number(x):
-    got = canonical(x, budget=30.0)
+    got = canonical(x, work=10**8)
     assert got.form in ("rational", "radicals")
     assert same_by_enclosure(got.text, x, 500)
     if len(got.text) < 60:
@@ -194,3 +217,44 @@ def test_no_polynomial_past_degree_64_keeps_the_radical_form_with_a_note():
     assert got.form == "radicals"
     assert got.text == "sqrt(2) + sqrt(3) + sqrt(5) + sqrt(7) + sqrt(11) + sqrt(13) + sqrt(17)"
     assert "degree would pass 64" in got.note
+
+
+# -- the factoring of radicands --------------------------------------------------------------------
+
+
+def _factor_by_trial_division(n: int) -> list[tuple[int, int]]:
+    """The reference: trial division by 2 and the odd numbers while ``p^2 <= n`` and
+    ``p < 10^5``, the cofactor kept whole (split as a square when it is one)."""
+    from math import isqrt
+
+    out = []
+    p = 2
+    while p * p <= n and p < 100_000:
+        if n % p == 0:
+            e = 0
+            while n % p == 0:
+                n //= p
+                e += 1
+            out.append((p, e))
+        p += 1 if p == 2 else 2
+    if n > 1:
+        r = isqrt(n)
+        out.append((r, 2) if r * r == n else (n, 1))
+    return out
+
+
+_EDGE_PRIMES = [2, 3, 5, 99_989, 99_991, 100_003, 100_019, 2**61 - 1]
+
+
+@given(st.lists(st.sampled_from(_EDGE_PRIMES) | st.integers(2, 400), max_size=6),
+       st.integers(0, 2**80))
+@settings(max_examples=n_examples(40))
+def test_alternatives_factor_by_gcd_with_the_primorial(primes, extra):
+    # products of primes on both sides of the 10^5 bound, their squares, 2^64 denominators
+    for n in (1, extra + 1, 2**64 * (extra + 1)):
+        for k in primes:
+            n *= k
+        assert _factor(n) == _factor_by_trial_division(n), n
+    for q in (100_003, 2**61 - 1):
+        assert _factor(q * q * 12) == _factor_by_trial_division(q * q * 12) == [
+            (2, 2), (3, 1), (q, 2)]

@@ -18,7 +18,7 @@ the ratio of one walk).  :func:`canonical` rewrites it, exactly, in one of these
     number over the integers and an interval with rational ends holding exactly one root of
     ``P``, that root being the number.
 ``construction``
-    the expression tree itself, when the above ran out of time, met a root other than a square
+    the expression tree itself, when the above ran out of work, met a root other than a square
     root, or the tower was degenerate (a norm that vanishes on a non-zero element); ``note``
     says which.
 
@@ -34,13 +34,15 @@ Not a unique normal form: two towers of independent-looking radicals can denote 
 (``sqrt(2 + sqrt(3)) * sqrt(2 - sqrt(3)) = 1`` is found, a relation hidden deeper may not be).
 The minimal polynomial and its isolating interval are unique.
 
-Time: exponential in the number of nested radicals in the worst case, hence the time budget;
-a run out of budget returns the construction with a note.
+Time: exponential in the number of nested radicals in the worst case, hence the work budget
+(counted in the tower's coefficient products, not in seconds, so that every machine, loaded or
+not, prints the same form of the same number); a run out of budget returns the construction
+with a note.
 """
 
 from __future__ import annotations
 
-import time
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
@@ -50,11 +52,16 @@ from .algebraic.real import sign as _sign
 from .algebraic.real import sqrt as _real_sqrt
 from .rational import Q, rational_to_str
 
-__all__ = ["DEFAULT_BUDGET", "DEFAULT_MAX_CHARS", "ExactText", "canonical", "construction_text"]
+__all__ = ["DEFAULT_WORK", "DEFAULT_MAX_CHARS", "ExactText", "canonical", "construction_text"]
 
-#: CPU seconds spent on a canonical form before falling back to the construction (CPU time, so
-#: that a loaded machine gives the same forms).
-DEFAULT_BUDGET = 2.0
+#: Work units spent on a canonical form before falling back to the construction.  A unit is one
+#: product of two tower coefficients, plus one per 2^20 of the product of their sizes in bits
+#: (the cost of a big-number product grows with it): counted, not timed, so the form of a number
+#: does not depend on the machine or its load (a CPU-second budget printed the randomized
+#: ``wide-funnel`` walk's ratio with or without its minimal polynomial depending on the load).
+#: About 100,000 units a second on the 2-core machine of docs/testing.md, for small and for
+#: 2^64-denominator coefficients alike.
+DEFAULT_WORK = 100_000
 #: Characters above which the radical form gives way to the minimal polynomial (and that, in
 #: turn, to the construction).
 DEFAULT_MAX_CHARS = 2000
@@ -124,19 +131,19 @@ _ONE: frozenset[int] = frozenset()
 
 
 class _Tower:
-    def __init__(self, deadline: float) -> None:
-        self.deadline = deadline
+    def __init__(self, work: int) -> None:
+        self.cap = work
+        self.work = 0
         self.radicand: list[dict] = []
         self.label: list[str] = []     # how an atom prints
         self.prime: list[int | None] = []  # the integer, for the square root of an integer
         self.by_key: dict[Any, int] = {}
         self.reals: list[Any] = []
-        self.ops = 0
 
-    def _tick(self) -> None:
-        self.ops += 1
-        if self.ops & 255 == 0 and time.process_time() > self.deadline:
-            raise _GiveUp("the time budget ran out")
+    def charge(self, units: int) -> None:
+        self.work += units
+        if self.work > self.cap:
+            raise _GiveUp("the work budget ran out")
 
     # -- ring operations ----------------------------------------------------------------------
 
@@ -161,8 +168,9 @@ class _Tower:
     def mul(self, a: dict, b: dict) -> dict:
         out: dict = {}
         for m1, c1 in a.items():
+            b1 = _bits(c1)
             for m2, c2 in b.items():
-                self._tick()
+                self.charge(1 + ((b1 * _bits(c2)) >> 20))
                 common = m1 & m2
                 term = {m1 ^ m2: c1 * c2}
                 for i in sorted(common, reverse=True):
@@ -385,6 +393,10 @@ class _Tower:
         return "*".join(parts)
 
 
+def _bits(c: Any) -> int:
+    return c.numerator.bit_length() + c.denominator.bit_length()
+
+
 def _isqrt_exact(n: int) -> int | None:
     from math import isqrt
 
@@ -395,22 +407,55 @@ def _isqrt_exact(n: int) -> int | None:
 
 
 def _factor(n: int) -> list[tuple[int, int]]:
-    """Prime powers of ``n >= 1`` by trial division up to 10^5; a cofactor left over is kept
-    whole (a square cofactor is split as such), which keeps the radical correct if not minimal."""
+    """Prime powers of ``n >= 1`` for the primes below 10^5, in increasing order; a cofactor left
+    over is kept whole (a square cofactor is split as such), which keeps the radical correct if
+    not minimal.  The primes dividing ``n`` are those of ``gcd(n, primorial)``, so a large ``n``
+    (the 2^64 denominators of the randomized draws) costs one gcd, not 9,592 trial divisions;
+    ``tests/test_exact_text.py`` compares it with plain trial division."""
+    from math import gcd
+
     out = []
-    p = 2
-    while p * p <= n and p < 100_000:
-        if n % p == 0:
-            e = 0
-            while n % p == 0:
-                n //= p
-                e += 1
-            out.append((p, e))
-        p += 1 if p == 2 else 2
+    g = gcd(n, _primorial())
+    if g > 1:
+        for p in _small_primes():
+            if g % p == 0:
+                e = 0
+                while n % p == 0:
+                    n //= p
+                    e += 1
+                out.append((p, e))
+                g //= p
+                if g == 1:
+                    break
     if n > 1:
         r = _isqrt_exact(n)
         out.append((r, 2) if r is not None else (n, 1))
     return out
+
+
+_PRIMES: list[Any] = []
+
+
+def _small_primes() -> list[int]:
+    """The primes below 10^5 (a sieve, once)."""
+    if not _PRIMES:
+        limit = 100_000
+        sieve = bytearray([1]) * limit
+        sieve[0:2] = b"\x00\x00"
+        for p in range(2, 317):
+            if sieve[p]:
+                sieve[p * p::p] = bytearray(len(range(p * p, limit, p)))
+        primes = [p for p in range(limit) if sieve[p]]
+        product = 1
+        for p in primes:
+            product *= p
+        _PRIMES.extend([primes, product])
+    return _PRIMES[0]
+
+
+def _primorial() -> int:
+    _small_primes()
+    return _PRIMES[1]
 
 
 def _content(a: dict) -> Any:
@@ -491,8 +536,7 @@ def _minimal_polynomial(tower: _Tower, a: dict, x: Any) -> tuple[tuple[int, ...]
     factors = [f for f, _ in ipoly.factor()[1]]
     prec = 32
     while True:
-        if time.process_time() > tower.deadline:
-            raise _GiveUp("the time budget ran out")
+        tower.charge(prec)  # one enclosure of the construction, at rising precision
         lo, hi = _enclosure(x, prec)
         hits = [(f, iv) for f in factors for iv in isolate(flint.fmpq_poly(f), lo, hi)]
         if len(hits) == 1:
@@ -564,10 +608,10 @@ def _poly_text(c: tuple[int, ...]) -> str:
     return "".join(out)
 
 
-def canonical(x: Any, /, *, budget: float = DEFAULT_BUDGET,
+def canonical(x: Any, /, *, work: int = DEFAULT_WORK,
               max_chars: int = DEFAULT_MAX_CHARS) -> ExactText:
-    """The simplest exact text of ``x`` found within ``budget`` seconds (see the module
-    docstring for the forms).
+    """The simplest exact text of ``x`` found within ``work`` units (:data:`DEFAULT_WORK`; the
+    module docstring gives the forms).
 
     >>> from exactstreet.numbers.algebraic import sqrt
     >>> canonical(sqrt(260) * (1 / sqrt(260))).text
@@ -579,7 +623,28 @@ def canonical(x: Any, /, *, budget: float = DEFAULT_BUDGET,
     """
     if not is_real(x):
         return ExactText(rational_to_str(Q(x)), "rational")
-    tower = _Tower(time.process_time() + budget)
+    # the same number object is printed many times (a stop is in the path, its move and its
+    # events); the form is a function of the construction and the two limits (work is counted,
+    # not timed), so the last forms are kept by identity, the object held so its id stays its own
+    key = (id(x), work, max_chars)
+    hit = _RECENT.get(key)
+    if hit is not None and hit[0] is x:
+        _RECENT.move_to_end(key)
+        return hit[1]
+    got = _canonical(x, work, max_chars)
+    _RECENT[key] = (x, got)
+    if len(_RECENT) > _RECENT_SIZE:
+        _RECENT.popitem(last=False)
+    return got
+
+
+#: The last forms computed, by the identity of the number (see :func:`canonical`).
+_RECENT: OrderedDict[tuple[int, int, int], tuple[Any, ExactText]] = OrderedDict()
+_RECENT_SIZE = 512
+
+
+def _canonical(x: Any, work: int, max_chars: int) -> ExactText:
+    tower = _Tower(work)
     try:
         a = _to_tower(x, tower)
         # a certified cross-check of the identities used (never a decision: it can only
