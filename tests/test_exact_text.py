@@ -141,12 +141,14 @@ def test_the_budget_is_counted_not_timed(monkeypatch):
     # the form of a number must not depend on the machine: no clock is read
     import time
 
+    x = _walk("funnel").ratio  # the walk may time itself; the canonical form must not
+
     def no_clock():
         raise AssertionError("canonical read a clock")
 
     for name in ("process_time", "perf_counter", "time", "monotonic"):
         monkeypatch.setattr(time, name, no_clock)
-    assert canonical(_walk("funnel").ratio, work=10**6).form == "radicals"
+    assert canonical(x, work=10**6).form == "radicals"
 
 
 @pytest.mark.parametrize("name", examples.STREETS)
