@@ -9,9 +9,11 @@ from time import perf_counter
 
 from ...errors import UndecidedError
 from ..rational import Q
+from . import real
 from .norm import norm_sign
 from .piece_sign import decide_piece
 from .real import (
+    DECIDED,
     MAX_PRECISION,
     ROUTES,
     SIGN_DECISION,
@@ -19,9 +21,11 @@ from .real import (
     Real,
     SignDecision,
     ball_interval,
+    bound_bits,
     bound_info,
     collapse_to_zero,
     eval_ball,
+    structure_key,
 )
 from .routes import FORMAL_MIN_BITS, formal_tower_zero, formal_zero, linear_zero, sympy_sign
 
@@ -57,6 +61,22 @@ class DecisionCost:
 #: Module-wide; reset with ``DECISION_COST.reset()``.
 DECISION_COST = DecisionCost()
 
+#: Whether a constant the first ball does not settle is looked up by structure key first
+#: (``real.DECIDED``: every sign decided so far, by any route).  Equal structure, equal value:
+#: a zero (or a sign) proved for one copy of an expression is proved for every copy, and a
+#: walk rebuilds the same zero tests at every step (218 decisions, 70 distinct structures on
+#: the draw of docs/scale.md section 8).  The answer is the decision the copy got, its route
+#: and precision included; the cost is recorded under ``"structure"``.  ``False``: the
+#: reference, every copy decided afresh by the routes.
+BY_STRUCTURE = True
+#: With :data:`BY_STRUCTURE` (and ``real.KEEP_KEYS``), the separation bound comes from
+#: ``real.bound_bits`` (the same recurrence, kept per structure key: only new structures are
+#: computed) and the linear route is skipped where ``bound_bits`` shows a radical that is not
+#: a square root of a rational leaf (the linear form is None there: the reference computes
+#: it over the whole DAG to find that out).
+#: Decisions kept at most (memory only: the table starts again beyond).
+DECIDED_MAX = 1 << 14
+
 
 def decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
     if x._sign is not None:
@@ -71,11 +91,26 @@ def decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
             x._sign = s
             return SignDecision(s, "ball", START_PRECISION)
         t0 = perf_counter()
+        key = -1
+        if BY_STRUCTURE:
+            key = structure_key(x)
+            known = DECIDED.get(key)
+            if known is not None:
+                if known.sign == 0:
+                    collapse_to_zero(x)
+                else:
+                    x._sign = known.sign
+                DECISION_COST.record("structure", perf_counter() - t0)
+                return known
         try:
             got = _decide_routes(x, routes)
         except UndecidedError:
             DECISION_COST.record("undecided", perf_counter() - t0)
             raise
+        if key >= 0:
+            if len(DECIDED) >= DECIDED_MAX:
+                DECIDED.clear()
+            DECIDED[key] = got
         DECISION_COST.record(got.route, perf_counter() - t0)
         return got
     return _decide_routes(x, routes)
@@ -96,6 +131,7 @@ def _decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
     norm_tried = "norm" not in routes
     tower_tried = formal_tried
     prec = START_PRECISION
+    fast = BY_STRUCTURE and real.KEEP_KEYS
     if routes != ("sympy",):
         while prec <= MAX_PRECISION:
             ball = eval_ball(x, prec)
@@ -105,6 +141,8 @@ def _decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
                 return SignDecision(s, "ball" if not nonzero else "linear", prec)
             # the exact routes are consulted only when a ball failed: easy decisions never
             # pay for them
+            if not linear_tried and fast and bound_bits(x)[1]:
+                linear_tried = True  # linear_zero(x) is None: nothing to learn
             if not linear_tried:
                 linear_tried = True
                 zero = linear_zero(x)
@@ -114,7 +152,7 @@ def _decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
                 nonzero = zero is False
             if bits is None and ("bound" in routes or not formal_tried) and not nonzero:
                 # a ball of radius below 2**-B needs about B bits beyond the magnitude of x
-                bits = bound_info(x).bits
+                bits = bound_bits(x)[0] if fast else bound_info(x).bits
                 if bits >= MAX_PRECISION:
                     bits = -1
             # the formal route's first, cheap step (the tower: values reduced in the ring of

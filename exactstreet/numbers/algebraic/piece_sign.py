@@ -25,13 +25,13 @@ from .pieces import (
 from .radical import rational_sign, side_sign_radical
 from .real import (
     PIECE_PRECISIONS,
-    STRUCTURE,
     ZERO_CACHE,
     ZERO_TEST_MAX_POINTS,
     ForkNeeded,
     Real,
     SignDecision,
     SplitNeeded,
+    clear_structure,
     collapse_to_zero,
     eval_ball,
     parameters,
@@ -205,7 +205,7 @@ def _identically_zero(x: Real, ctx: PieceContext | None, cached: bool = True) ->
 def clear_zero_cache() -> None:
     """Forget the identically-zero proofs kept across walks (memory only: they stay true)."""
     ZERO_CACHE.clear()
-    STRUCTURE.clear()
+    clear_structure()  # and the sign decisions by structure key
     FORMAL_CACHE.clear()
     TOWER_CACHE.clear()
     clear_tower()

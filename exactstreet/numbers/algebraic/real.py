@@ -98,7 +98,8 @@ class Real:
     (True, True)
     """
 
-    __slots__ = ("_op", "_args", "_k", "_q", "_sign", "_ball", "_prec", "_bits", "_dep")
+    __slots__ = ("_op", "_args", "_k", "_q", "_sign", "_ball", "_prec", "_bits", "_dep",
+                 "_skey", "_sgen")
     __hash__ = None  # type: ignore[assignment]  # == is value equality; see the module docstring
 
     def __new__(cls, value: Any = 0, /) -> Real:
@@ -371,13 +372,14 @@ def _leaf(q: Any) -> Real:
     n._op, n._args, n._k, n._q = LEAF, (), 0, q
     n._sign = (q > 0) - (q < 0)
     n._ball, n._prec, n._bits, n._dep = None, 0, None, 0
+    n._sgen = -1  # no structure key kept (structure_key)
     return n
 
 
 def _node(op: int, args: tuple[Real, ...], k: int = 0) -> Real:
     n = object.__new__(Real)
     n._op, n._args, n._k, n._q = op, args, k, None
-    n._ball, n._prec, n._bits = None, 0, None
+    n._ball, n._prec, n._bits, n._sgen = None, 0, None, -1
     # the parameters (bit mask of their ids) the value depends on; 0 for a constant
     n._dep = args[0]._dep | args[1]._dep if len(args) == 2 else args[0]._dep
     if _EAGER[0] and not n._dep and (op != ROOT or k == 2):
@@ -751,6 +753,7 @@ def collapse_to_zero(x: Real) -> None:
     # value preserving: x is exactly 0, and every cached ball of an ancestor still holds
     x._op, x._args, x._k, x._q = LEAF, (), 0, Q(0)
     x._sign, x._ball, x._prec, x._bits, x._dep = 0, flint.arb(0), _EXACT, None, 0
+    x._sgen = -1  # its structure is now the leaf 0's
 
 
 #: The sign decision, :func:`decide_routes`, tries routes that are built on this core, so it
@@ -1032,6 +1035,7 @@ def param(name: str, lo: Any, hi: Any, /) -> Real:
     n._op, n._args, n._k, n._q = PARAM, (), ident, ParamInfo(str(name), a, b, ident)
     n._sign = 1 if a > 0 else (-1 if b < 0 else None)
     n._ball, n._prec, n._bits, n._dep = None, 0, None, 1 << ident
+    n._sgen = -1
     return n
 
 
@@ -1106,21 +1110,153 @@ class ForkNeeded(Exception):  # noqa: N818 - a request to the caller
 #: Expressions proved identically zero: structure key -> boxes ``((name, lo, hi), ...)``.
 ZERO_CACHE: dict[int, list[tuple[Any, ...]]] = {}
 STRUCTURE: dict[Any, int] = {}
+#: Sign decisions of constants by structure key (``decision.decide_routes``): equal structure,
+#: equal value, so a sign proved once is the sign of every copy.  Cleared with ``STRUCTURE``.
+DECIDED: dict[int, SignDecision] = {}
+#: Whether every node keeps its structure key (``_skey``, valid while ``_sgen`` is the
+#: generation of ``STRUCTURE``): :func:`structure_key` then walks only the nodes not keyed
+#: yet.  The keys are the very numbers the full walk gives (the same tuples looked up in the
+#: same dict: a kept key is the one the walk would find there).  ``False``: the reference,
+#: every node's key from scratch.
+KEEP_KEYS = True
+_GEN = [0]
+
+
+def clear_structure() -> None:
+    """Forget the structure keys (the numbers are re-used from 0 on: every kept key and every
+    cache keyed by them goes too)."""
+    STRUCTURE.clear()
+    DECIDED.clear()
+    _BOUND.clear()
+    _GEN[0] += 1
+
+
+#: Per structure key of a constant node: ``(lu, ll, radicals, nested)``, the recurrence of
+#: :func:`bound_info` (``radicals``: the structure keys and indices of the distinct radicals
+#: below it) and whether a radical below it is not a square root of a rational leaf (then
+#: the linear route has no form for it).  Cleared with ``STRUCTURE``.
+_BOUND: dict[int, tuple[int, int, frozenset[tuple[int, int]], bool]] = {}
+_NO_RADICALS: frozenset[tuple[int, int]] = frozenset()
+
+
+def bound_bits(x: Real) -> tuple[int, bool]:
+    """``(B, nested)`` for a constant ``x``: :func:`bound_info`'s ``bits`` (``B`` such that
+    ``x != 0`` implies ``|x| >= 2**-B``), and whether ``x`` holds a radical that is not a
+    square root of a rational leaf (then ``routes.linear_zero(x)`` is None: the linear form
+    stops at it).  The same recurrence as :func:`bound_info`, node by node, kept per
+    structure key (:data:`KEEP_KEYS` must hold), so only the nodes whose structure is new are
+    computed.  Distinct radicals are distinct structure keys: :func:`bound_info`'s own
+    structural ids name the same classes.  (A node keyed before a node below it was proved
+    zero keeps its key and so the bound of the expression it was: a valid bound of the same
+    value, possibly larger than :func:`bound_info` would now give.)"""
+    structure_key(x)
+    table = _BOUND
+    got = table.get(x._skey)
+    if got is None:
+        stack: list[tuple[Real, bool]] = [(x, False)]
+        while stack:
+            n, done = stack.pop()
+            key = n._skey
+            if not done:
+                if key not in table:
+                    stack.append((n, True))
+                    stack.extend((c, False) for c in n._args if c._skey not in table)
+                continue
+            if key in table:
+                continue
+            op = n._op
+            assert op != PARAM, "bound_bits: a constant"
+            if op == LEAF:
+                q = n._q
+                entry = (_log2_ceil(abs(int(q.numerator))), _log2_ceil(int(q.denominator)),
+                         _NO_RADICALS, False)
+            else:
+                a = n._args[0]
+                u1, l1, r1, d1 = table[a._skey]
+                if op == NEG:
+                    entry = (u1, l1, r1, d1)
+                elif op == ROOT:
+                    k = n._k
+                    if u1 >= l1:
+                        lu, ll = -(-(u1 + (k - 1) * l1) // k), l1
+                    else:
+                        lu, ll = u1, -(-((k - 1) * u1 + l1) // k)
+                    entry = (lu, ll, r1 | {(key, k)}, d1 or k != 2 or a._op != LEAF)
+                else:
+                    u2, l2, r2, d2 = table[n._args[1]._skey]
+                    if op in (ADD, SUB):
+                        lu, ll = max(u1 + l2, l1 + u2) + 1, l1 + l2
+                    elif op == MUL:
+                        lu, ll = u1 + u2, l1 + l2
+                    else:
+                        lu, ll = u1 + l2, l1 + u2
+                    rad = r1 if r2 <= r1 else r2 if r1 <= r2 else r1 | r2
+                    entry = (lu, ll, rad, d1 or d2)
+            table[key] = entry
+        got = table[x._skey]
+    lu, ll, rad, nested = got
+    degree = math.prod(k for _, k in rad)
+    return (degree - 1) * max(lu, 0) + ll, nested
 
 
 def structure_key(x: Real) -> int:
     """An integer naming ``x``'s expression structurally (rational leaves by value, parameters
     by name, operations with their operands' keys): equal keys, equal functions of the
-    parameters' names.  Time: O(nodes)."""
+    parameters' names.  Time: O(nodes), O(nodes not keyed yet) with :data:`KEEP_KEYS`."""
+    if not KEEP_KEYS:
+        return structure_key_reference(x)
+    gen = _GEN[0]
+    if x._sgen == gen:
+        return x._skey
+    # the nodes not keyed yet, operands first (a keyed node's operands are keyed)
+    stack: list[tuple[Real, bool]] = [(x, False)]
+    while stack:
+        n, done = stack.pop()
+        if done:
+            if n._sgen != gen:
+                _key_of(n, gen)
+            continue
+        if n._sgen == gen:
+            continue
+        stack.append((n, True))
+        stack.extend((c, False) for c in n._args if c._sgen != gen)
+    return x._skey
+
+
+def _key_of(n: Real, gen: int) -> int:
+    op = n._op
+    if op == LEAF:
+        t: Any = (op, n._q)
+    elif op == PARAM:
+        t = (op, n._q.name)
+    elif op in (ROOT, NEG):
+        t = (op, n._k, n._args[0]._skey)
+    else:
+        t = (op, n._args[0]._skey, n._args[1]._skey)
+    k = n._skey = STRUCTURE.setdefault(t, len(STRUCTURE))
+    n._sgen = gen
+    return k
+
+
+def structure_key_reference(x: Real) -> int:
+    """:func:`structure_key` from scratch, every node (the reference of :data:`KEEP_KEYS`)."""
     keys: dict[int, int] = {}
     for n in postorder(x):
-        node_key(n, keys)
+        _node_key_reference(n, keys)
     return keys[id(x)]
 
 
 def node_key(n: Real, keys: dict[int, int]) -> int:
     """The structure key of node ``n``, given those of its operands in ``keys`` (by ``id``);
     it is recorded there too."""
+    if KEEP_KEYS:
+        gen = _GEN[0]
+        k = keys[id(n)] = n._skey if n._sgen == gen else _key_of(n, gen)
+        return k
+    return _node_key_reference(n, keys)
+
+
+def _node_key_reference(n: Real, keys: dict[int, int]) -> int:
     op = n._op
     if op == LEAF:
         t: Any = (op, n._q)

@@ -11,7 +11,21 @@ from typing import Any
 import flint
 
 from ..rational import Q
-from .real import ADD, DIV, LEAF, MUL, NEG, PARAM, ROOT, SUB, Real, node_key, postorder
+from . import real
+from .real import (
+    ADD,
+    DIV,
+    LEAF,
+    MUL,
+    NEG,
+    PARAM,
+    ROOT,
+    SUB,
+    Real,
+    node_key,
+    postorder,
+    structure_key,
+)
 
 __all__ = ["TOWER_MAX_ELEMENTS", "TOWER_MAX_TERMS", "TOWER_MAX_WORK", "TOWER_VARS",
            "clear_tower", "square_free_small", "tower_zero"]
@@ -184,19 +198,52 @@ def _node_keys(order: list[Real]) -> list[int]:
     return [node_key(n, keys) for n in order]
 
 
+#: Whether :func:`tower_zero` walks only the nodes whose structure is new to the shared tower
+#: (a known node's operands are known: it was reduced after them, or gave up, and elements
+#: are forgotten only all at once), instead of the whole DAG.  The nodes new to the tower are
+#: the same, in the same order (the walk differs only inside subgraphs of known nodes), so
+#: the same elements are computed with the same budget; the one difference: the restart
+#: test counts the nodes walked, fewer (memory only).  Needs ``real.KEEP_KEYS`` (else the
+#: whole DAG, as ``False``, the reference).
+PRUNED = True
+
+
+def _pruned_order(x: Real, elements: dict[int, Any]) -> list[Real]:
+    """The postorder of the nodes below ``x`` down to those whose key is in ``elements``."""
+    structure_key(x)
+    seen: set[int] = set()
+    order: list[Real] = []
+    stack: list[tuple[Real, bool]] = [(x, False)]
+    while stack:
+        n, done = stack.pop()
+        if done:
+            order.append(n)
+            continue
+        if id(n) in seen:
+            continue
+        seen.add(id(n))
+        stack.append((n, True))
+        if n._skey not in elements:
+            stack.extend((c, False) for c in n._args if id(c) not in seen)
+    return order
+
+
 def tower_zero(x: Real) -> bool:
     """Whether ``x``'s reduced element in the ring of its radicals is 0 (section comment): a
     proof that ``x == 0``.  ``False`` proves nothing (a non-zero element, a parameter, a zero
     divisor, a root of index above 2 to invert, or beyond :data:`TOWER_MAX_WORK` /
     :data:`TOWER_MAX_TERMS` for the nodes new to the shared tower)."""
-    order = postorder(x)
-    keys = _node_keys(order)
     elements = _ELEMENTS
+    order = _pruned_order(x, elements) if PRUNED and real.KEEP_KEYS else postorder(x)
+    keys = _node_keys(order)
     new_roots = sum(1 for n, k in zip(order, keys, strict=True)
                     if n._op == ROOT and k not in elements)
     tower = _SHARED[0]
     if tower is None or len(tower.index) + new_roots > tower.nvars or \
             len(elements) + len(order) > TOWER_MAX_ELEMENTS:
+        if len(elements) and PRUNED and real.KEEP_KEYS:
+            order = postorder(x)  # every node is new to the new tower
+            keys = _node_keys(order)
         clear_tower()
         tower = _SHARED[0] = _Tower(max(TOWER_VARS, new_roots if tower is None else
                                         sum(1 for n in order if n._op == ROOT)))
