@@ -176,14 +176,20 @@ def _sequence():
     return xs
 
 
-def test_alternatives_tower_pruned_constructed(monkeypatch):
+@pytest.mark.parametrize("tower_vars", [64, 3])
+def test_alternatives_tower_pruned_constructed(tower_vars, monkeypatch):
+    # with 3 variables the shared tower starts again mid-way (the pruned walk then takes the
+    # whole DAG: every node is new to the new tower)
+    monkeypatch.setattr(tower, "TOWER_VARS", tower_vars)
     algebraic.clear_zero_cache()
     xs = _sequence()
     for x in xs:
         structure_key(x)
     ref = _tower_run(xs, False, monkeypatch)
     new = _tower_run(xs, True, monkeypatch)
-    assert new == ref
+    assert new[0] == ref[0]
+    if tower_vars == 64:
+        assert new == ref  # no restart: the very same elements
     assert any(ref[0]) and not all(ref[0])
     algebraic.clear_zero_cache()
 
