@@ -230,3 +230,22 @@ def test_alternatives_by_structure_on_the_draw(monkeypatch):
     ref, new = costs
     assert sum(ref.values()) == sum(new.values())  # the same decisions asked
     assert new.get("structure", 0) > 0 and new.get("formal", 0) < ref["formal"]
+
+
+@pytest.mark.slow
+def test_the_tower_budget_decides_a_deep_zero():
+    # a randomized draw that ended undecided while the tower's budget was 2**18 (its one deep
+    # zero needs 424,812): reached now, and undecided again with the old budget
+    from exactstreet.claims import WalkParams, walk_for
+    from exactstreet.testing import instance_from_json
+
+    path = DRAW.parent / "randomized-draw-tower-budget.json"
+    street = instance_from_json(json.loads(path.read_text())).street()
+    params = WalkParams(strategy="randomized", eps=Q(0), first="right")
+    algebraic.clear_zero_cache()
+    assert walk_for(street, params).reached
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(tower, "TOWER_MAX_WORK", 1 << 18)
+        algebraic.clear_zero_cache()
+        assert walk_for(street, params).outcome.startswith("undecided")
+    algebraic.clear_zero_cache()

@@ -54,7 +54,11 @@ __all__ = ["TOWER_MAX_ELEMENTS", "TOWER_MAX_TERMS", "TOWER_MAX_WORK", "TOWER_VAR
 
 #: Work (monomial products) of one tower expansion and the largest term count of one of its
 #: elements; beyond either the tower gives up (the formal route's quotient ring still runs).
-TOWER_MAX_WORK = 1 << 18
+#: The work was 2**18 until docs/scale.md section 10: a randomized draw on a 24-vertex zig-zag
+#: funnel (``benchmarks/bench_zeros.py --teeth 3,6 --seed 18``, draw 2, eps 0, right) asks a
+#: zero of 412 nodes and 8 radicals that the tower proves with work 424,812 (about 3 s from an
+#: empty tower); at 2**18 every route failed and the walk ended undecided after 7 s.
+TOWER_MAX_WORK = 1 << 20
 TOWER_MAX_TERMS = 1 << 12
 
 
