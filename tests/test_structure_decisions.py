@@ -121,6 +121,10 @@ def test_alternatives_bound_bits_constructed():
         _check_bound(x)
 
 
+def _balls(x):
+    return [(n._prec, str(n._ball)) for n in postorder(x)]
+
+
 def _decide(x, by_structure, monkeypatch):
     monkeypatch.setattr(decision, "BY_STRUCTURE", by_structure)
     return decision.decide_routes(x)
@@ -131,11 +135,15 @@ def _check_decisions(xs, monkeypatch):
     new path on a first copy and on a second (answered by structure): the same signs, and the
     second copy gets the first copy's decision."""
     for x in xs:
-        ref = _decide(_copy(x), False, monkeypatch)
+        r0 = _copy(x)
+        ref = _decide(r0, False, monkeypatch)
         c1, c2 = _copy(x), _copy(x)
         first = _decide(c1, True, monkeypatch)
         second = _decide(c2, True, monkeypatch)
         assert first.sign == second.sign == ref.sign, (x.summary(), ref, first, second)
+        # the balls left behind are the reference's (later enclosures, a certificate's
+        # intervals, are computed from them)
+        assert _balls(c2) == _balls(r0) == _balls(c1), x.summary()
         if first.route not in ("ball", "cached"):
             assert second == first
         for c in (c1, c2):

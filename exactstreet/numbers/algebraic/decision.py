@@ -74,6 +74,12 @@ BY_STRUCTURE = True
 #: computed) and the linear route is skipped where ``bound_bits`` shows a radical that is not
 #: a square root of a rational leaf (the linear form is None there: the reference computes
 #: it over the whole DAG to find that out).
+#: A decision by structure leaves the balls the routes would have left: the one at the
+#: decision's precision (the routes' loop refines balls and nothing else, every node at that
+#: precision, computed from its operands' at that precision: the same balls), so later
+#: enclosures (a certificate's intervals) are the reference's to the digit.  The norm and
+#: sympy routes evaluate balls of their own: their decisions are not kept.
+_UNKEPT = ("norm", "sympy")
 #: Decisions kept at most (memory only: the table starts again beyond).
 DECIDED_MAX = 1 << 14
 
@@ -96,6 +102,9 @@ def decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
             key = structure_key(x)
             known = DECIDED.get(key)
             if known is not None:
+                if known.precision > START_PRECISION:
+                    # the balls the routes left behind, for the same enclosures afterwards
+                    eval_ball(x, known.precision)
                 if known.sign == 0:
                     collapse_to_zero(x)
                 else:
@@ -107,7 +116,7 @@ def decide_routes(x: Real, routes: tuple[str, ...] = ROUTES) -> SignDecision:
         except UndecidedError:
             DECISION_COST.record("undecided", perf_counter() - t0)
             raise
-        if key >= 0:
+        if key >= 0 and got.route not in _UNKEPT:
             if len(DECIDED) >= DECIDED_MAX:
                 DECIDED.clear()
             DECIDED[key] = got
