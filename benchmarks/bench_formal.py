@@ -99,6 +99,7 @@ def _clone(x):
         c = object.__new__(Real)
         c._op, c._k, c._q, c._args = n._op, n._k, n._q, tuple(new[id(a)] for a in n._args)
         c._sign, c._ball, c._prec, c._bits, c._dep = n._sign, n._ball, n._prec, None, n._dep
+        c._sgen = -1  # no structure key kept (docs/scale.md section 10)
         new[id(n)] = c
     return new[id(x)]
 
