@@ -445,10 +445,12 @@ def _agree_tree(P, o, d) -> None:
     assert ray_first_hit_tree(P, o, d) == want
 
 
-#: Both trees of rayshoot: the oriented boxes (the default) and the baseline axis-box tree;
-#: the parameter is the value of ``rayshoot.ORIENTED_TREE`` for the test (set by the fixture).
-TREES = pytest.mark.parametrize("oriented", [True, False], ids=["oriented", "axis-boxes"],
-                                indirect=True)
+#: Both trees of rayshoot: the oriented boxes (the default, with the entry key of Lemma T4 and
+#: without it, ``rayshoot.ENTRY_KEY``) and the baseline axis-box tree; the parameter is the pair
+#: ``(rayshoot.ORIENTED_TREE, rayshoot.ENTRY_KEY)`` for the test (set by the fixture, which gives
+#: the test ``ORIENTED_TREE``).
+TREES = pytest.mark.parametrize("oriented", [(True, True), (True, False), (False, False)],
+                                ids=["oriented-entry", "oriented", "axis-boxes"], indirect=True)
 
 
 _FIXED = [HealthCheck.function_scoped_fixture]  # the fixture below is the same for every example
@@ -457,10 +459,10 @@ _FIXED = [HealthCheck.function_scoped_fixture]  # the fixture below is the same 
 @pytest.fixture
 def oriented(request):
     # set once around the whole test, the same for all of a hypothesis test's examples
-    old = rayshoot.ORIENTED_TREE
-    rayshoot.ORIENTED_TREE = request.param
-    yield request.param
-    rayshoot.ORIENTED_TREE = old
+    old = rayshoot.ORIENTED_TREE, rayshoot.ENTRY_KEY
+    rayshoot.ORIENTED_TREE, rayshoot.ENTRY_KEY = request.param
+    yield request.param[0]
+    rayshoot.ORIENTED_TREE, rayshoot.ENTRY_KEY = old
 
 
 @TREES

@@ -54,7 +54,7 @@ from .kernel import Point, exact_div, ray_segment_hit
 from .polygon import Hit, Polygon
 from .simplicity import format_point
 
-__all__ = ["LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "ORIENTED_TREE", "RAY_TREE_THRESHOLD",
+__all__ = ["ENTRY_KEY", "LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "ORIENTED_TREE", "RAY_TREE_THRESHOLD",
            "SCAN_N", "TREE_STATS", "OrientedTree", "RayTree",
            "ray_first_hit_tree", "ray_hits_iter", "ray_tree"]
 
@@ -94,6 +94,13 @@ _UP = 1.0 + 2.0**-40
 _WD_FACTOR = 2.0**-48
 #: ``256 u``: the node bound is ``_NODE_FACTOR * D * M`` (docs/scale.md, Lemma T1).
 _NODE_FACTOR = 2.0**-45
+#: Lemma T4 (``docs/scale.md`` §1d): the entry bound is rounded down by the factor ``1 - 2^-40``.
+_DOWN = 1.0 - 2.0**-40
+#: The oriented tree's heap key and pruning (``docs/scale.md`` §1d): ``True`` Lemma T4 (the ray's
+#: entry into each node's slabs, and the nodes it has left behind skipped before any hit),
+#: ``False`` Lemmas T2 and T3 only (the reference).  The answers are the same either way
+#: (``tests/test_filters.py::test_alternatives_entry_key_*``).
+ENTRY_KEY = True
 
 
 class RayTree:
@@ -397,8 +404,95 @@ class OrientedTree(RayTree):
 
     def _bounder(self, ox: float, oy: float, dx: float, dy: float, D: float,
                  mo: float):  # type: ignore[no-untyped-def]
+        """The node bound: with :data:`ENTRY_KEY` (the default) :meth:`_bounder_entry`, else
+        :meth:`_bounder_corners` (Lemmas T2 and T3 only, the reference)."""
+        if ENTRY_KEY:
+            return self._bounder_entry(ox, oy, dx, dy, D, mo)
+        return self._bounder_corners(ox, oy, dx, dy, D, mo)
+
+    def _bounder_entry(self, ox: float, oy: float, dx: float, dy: float, D: float,
+                       mo: float):  # type: ignore[no-untyped-def]
+        """Lemma T4 (``docs/scale.md`` §1d) on top of Lemmas T2 and T3: along each axis of the
+        node's frame, a node that the ray leaves behind (its origin beyond the node's slab, moving
+        away) is skipped even before a hit is known, and the ray's entry into the slab bounds
+        the projection of every hit in the node from below; the heap key is the largest of
+        these bounds and Lemma T2's, so the shot opens the nodes in about the order the ray
+        enters them."""
+        (ax, bx, cx, ex), (ay, by, cy, ey) = self.cx, self.cy
+        bm, fa, fb = self.bm, self.fa, self.fb
+        s0s, s1s, t0s, t1s = self.s0, self.s1, self.t0, self.t1
+        F = _NODE_FACTOR * D
+        G = _SAT_FACTOR
+        dd = dx * dx + dy * dy
+        wide = _WD_FACTOR * D
+        down = _DOWN
+
+        def bound(i: int, limit: float = math.inf) -> float | None:
+            m = bm[i]
+            M = m if m > mo else mo
+            E = F * M
+            x0, y0 = ax[i] - ox, ay[i] - oy
+            x1, y1 = bx[i] - ox, by[i] - oy
+            x2, y2 = cx[i] - ox, cy[i] - oy
+            x3, y3 = ex[i] - ox, ey[i] - oy
+            s0 = dx * y0 - dy * x0
+            if s0 > E:
+                if dx * y1 - dy * x1 > E and dx * y2 - dy * x2 > E and dx * y3 - dy * x3 > E:
+                    return None
+            elif s0 < -E:
+                if dx * y1 - dy * x1 < -E and dx * y2 - dy * x2 < -E and (
+                        dx * y3 - dy * x3 < -E):
+                    return None
+            p0, p1 = dx * x0 + dy * y0, dx * x1 + dy * y1
+            p2, p3 = dx * x2 + dy * y2, dx * x3 + dy * y3
+            lo = p0 if p0 < p1 else p1
+            hi = p1 if p0 < p1 else p0
+            if p2 < p3:
+                lo = p2 if p2 < lo else lo
+                hi = p3 if p3 > hi else hi
+            else:
+                lo = p3 if p3 < lo else lo
+                hi = p2 if p2 > hi else hi
+            if hi < -E:
+                return None
+            key = lo - E
+            a, b = fa[i], fb[i]
+            g = G * M
+            # the two axes of the node's frame: w = (a, b) with the extremes s0s, s1s of its
+            # corners, then w = (-b, a) with t0s, t1s (Lemma T4)
+            for w, wd, w0, w1 in ((a * ox + b * oy, a * dx + b * dy, s0s[i], s1s[i]),
+                                  (a * oy - b * ox, a * dy - b * dx, t0s[i], t1s[i])):
+                if wd >= wide:  # <w, d> > 0: the ray moves up the slab
+                    if w - g > w1:
+                        return None  # the origin is beyond the slab, moving away
+                    num = w0 - (w + g)
+                    if num > 0.0:
+                        k = num / (wd + wide) * dd * down
+                        if k > key:
+                            key = k
+                elif wd <= -wide:  # <w, d> < 0: down the slab
+                    if w + g < w0:
+                        return None
+                    num = (w - g) - w1
+                    if num > 0.0:
+                        k = num / (wide - wd) * dd * down
+                        if k > key:
+                            key = k
+                elif limit < math.inf:
+                    # nearly parallel to the axis: Lemma T3, the ray's piece up to the best hit
+                    r = limit / dd * _UP * ((wd if wd > 0 else -wd) + wide)
+                    if w + r + g < w0 or w - r - g > w1:
+                        return None
+            if key > limit:
+                return None
+            return key
+
+        return bound
+
+    def _bounder_corners(self, ox: float, oy: float, dx: float, dy: float, D: float,
+                         mo: float):  # type: ignore[no-untyped-def]
         """The node bound of Lemma T2 (``docs/scale.md`` §1b): as Lemma T1's, at the four
-        corners of the node's certified quadrilateral."""
+        corners of the node's certified quadrilateral; Lemma T3 once a hit is known."""
         (ax, bx, cx, ex), (ay, by, cy, ey) = self.cx, self.cy
         bm, fa, fb = self.bm, self.fa, self.fb
         s0s, s1s, t0s, t1s = self.s0, self.s1, self.t0, self.t1
