@@ -4,7 +4,8 @@ Run: ``python benchmarks/bench_street.py [--sizes 10 100 1000 10000] [--quick]``
 or ``python benchmarks/bench_street.py --trees --sizes 100 1000 10000 100000`` for the ray
 tree's two structures (the oriented boxes, the default, against the axis-box baseline of
 ``rayshoot.ORIENTED_TREE = False``, ``docs/scale.md`` §1b) on the same polygons, interleaved,
-with medians, same-run ratios and fitted exponents; or
+with medians, same-run ratios and fitted exponents (``--trees --entry``: the oriented tree with
+and without its entry key, ``rayshoot.ENTRY_KEY``, §1d); or
 ``python benchmarks/bench_street.py --compare --sizes 100 1000 10000 [--cgal]`` for the
 old path (one O(n) scan per ray and per graze, ``tests/reference/components_reference.py``)
 against the new one (ray tree and shared trails, ``docs/scale.md``) on the comb, zig-zag and
@@ -179,9 +180,13 @@ def trees(args: argparse.Namespace) -> int:
     from exactstreet.geometry.polygon import Polygon
     from exactstreet.streets.street import Street
 
+    # (rayshoot.ORIENTED_TREE, rayshoot.ENTRY_KEY) of the new and the old path
+    modes = {True: (True, True), False: (True, False) if args.entry else (False, False)}
     print(f"load average at start: {os.getloadavg()}")
-    print("decide_street on a fresh Polygon per run; new = oriented boxes, old = axis boxes; "
-          "shots: answered by the tree / handed to the scan")
+    old_name = ("oriented boxes with the corner key (ENTRY_KEY = False)" if args.entry
+                else "axis boxes")
+    print("decide_street on a fresh Polygon per run; new = oriented boxes with the entry key, "
+          f"old = {old_name}; shots: answered by the tree / handed to the scan")
     print(f"{'family':>7} {'n':>7} {'rep':>3} {'new s':>8} {'old s':>8} {'old/new':>7} "
           f"{'new cpu':>8} {'old cpu':>8} {'cpu o/n':>7}  {'new shots':>13} {'old shots':>13}")
     for fam in args.families.split(","):
@@ -195,7 +200,7 @@ def trees(args: argparse.Namespace) -> int:
             verdicts = set()
             for _ in range(rep):
                 for flag in (True, False):  # interleaved: new then old
-                    rayshoot.ORIENTED_TREE = flag
+                    rayshoot.ORIENTED_TREE, rayshoot.ENTRY_KEY = modes[flag]
                     P = Polygon.from_points(pts)
                     rayshoot.TREE_STATS.reset()
                     c0, w0 = time.process_time(), time.perf_counter()
@@ -204,7 +209,7 @@ def trees(args: argparse.Namespace) -> int:
                     cpu[flag].append(time.process_time() - c0)
                     verdicts.add((d.street, d.reason))
                     shots[flag] = (rayshoot.TREE_STATS.answered, rayshoot.TREE_STATS.gave_up)
-            rayshoot.ORIENTED_TREE = True
+            rayshoot.ORIENTED_TREE, rayshoot.ENTRY_KEY = True, True
             if len(verdicts) != 1:
                 print(f"DISAGREEMENT: {fam} n = {len(pts)}: {verdicts}")
                 return 1
@@ -236,6 +241,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="old path against new on --families (see compare())")
     ap.add_argument("--trees", action="store_true",
                     help="oriented-box ray tree against the axis-box baseline (see trees())")
+    ap.add_argument("--entry", action="store_true",
+                    help="with --trees: the old path is the oriented tree without the entry key "
+                         "(rayshoot.ENTRY_KEY = False, docs/scale.md §1d), not the axis boxes")
     ap.add_argument("--repeat-up-to", type=int, default=10**9,
                     help="with --trees: sizes above this run once")
     ap.add_argument("--families", default="comb,zigzag,star")

@@ -412,12 +412,13 @@ class OrientedTree(RayTree):
 
     def _bounder_entry(self, ox: float, oy: float, dx: float, dy: float, D: float,
                        mo: float):  # type: ignore[no-untyped-def]
-        """Lemma T4 (``docs/scale.md`` §1d) on top of Lemmas T2 and T3: along each axis of the
-        node's frame, a node that the ray leaves behind (its origin beyond the node's slab, moving
-        away) is skipped even before a hit is known, and the ray's entry into the slab bounds
-        the projection of every hit in the node from below; the heap key is the largest of
-        these bounds and Lemma T2's, so the shot opens the nodes in about the order the ray
-        enters them."""
+        """Lemma T4 (``docs/scale.md`` §1d) with the side test of Lemma T2: along each axis of
+        the node's frame, a node that the ray leaves behind (its origin beyond the node's slab,
+        moving away) is skipped even before a hit is known, and the ray's entry into the slab
+        bounds the projection of every hit in the node from below; the heap key is the larger
+        of the two entries (or 0), so the shot opens the nodes in about the order the ray
+        enters them.  Once a hit is known, a key above it skips the node (Lemma T3's test for
+        the axes not nearly parallel to the ray; for those, Lemma T3 itself)."""
         (ax, bx, cx, ex), (ay, by, cy, ey) = self.cx, self.cy
         bm, fa, fb = self.bm, self.fa, self.fb
         s0s, s1s, t0s, t1s = self.s0, self.s1, self.t0, self.t1
@@ -443,46 +444,58 @@ class OrientedTree(RayTree):
                 if dx * y1 - dy * x1 < -E and dx * y2 - dy * x2 < -E and (
                         dx * y3 - dy * x3 < -E):
                     return None
-            p0, p1 = dx * x0 + dy * y0, dx * x1 + dy * y1
-            p2, p3 = dx * x2 + dy * y2, dx * x3 + dy * y3
-            lo = p0 if p0 < p1 else p1
-            hi = p1 if p0 < p1 else p0
-            if p2 < p3:
-                lo = p2 if p2 < lo else lo
-                hi = p3 if p3 > hi else hi
-            else:
-                lo = p3 if p3 < lo else lo
-                hi = p2 if p2 > hi else hi
-            if hi < -E:
-                return None
-            key = lo - E
+            # every hit lies on the open ray (projection > 0); the nodes behind the origin are
+            # those that one of the two axes below leaves behind
+            key = 0.0
             a, b = fa[i], fb[i]
             g = G * M
-            # the two axes of the node's frame: w = (a, b) with the extremes s0s, s1s of its
-            # corners, then w = (-b, a) with t0s, t1s (Lemma T4)
-            for w, wd, w0, w1 in ((a * ox + b * oy, a * dx + b * dy, s0s[i], s1s[i]),
-                                  (a * oy - b * ox, a * dy - b * dx, t0s[i], t1s[i])):
-                if wd >= wide:  # <w, d> > 0: the ray moves up the slab
-                    if w - g > w1:
-                        return None  # the origin is beyond the slab, moving away
-                    num = w0 - (w + g)
-                    if num > 0.0:
-                        k = num / (wd + wide) * dd * down
-                        if k > key:
-                            key = k
-                elif wd <= -wide:  # <w, d> < 0: down the slab
-                    if w + g < w0:
-                        return None
-                    num = (w - g) - w1
-                    if num > 0.0:
-                        k = num / (wide - wd) * dd * down
-                        if k > key:
-                            key = k
-                elif limit < math.inf:
-                    # nearly parallel to the axis: Lemma T3, the ray's piece up to the best hit
-                    r = limit / dd * _UP * ((wd if wd > 0 else -wd) + wide)
-                    if w + r + g < w0 or w - r - g > w1:
-                        return None
+            # the two axes of the node's frame (Lemma T4): w = (a, b), with the extremes
+            # s0s, s1s of its corners, then w = (-b, a) with t0s, t1s
+            w = a * ox + b * oy
+            wd = a * dx + b * dy
+            if wd >= wide:  # <w, d> > 0: the ray moves up the slab
+                if w - g > s1s[i]:
+                    return None  # the origin is beyond the slab, moving away
+                num = s0s[i] - (w + g)
+                if num > 0.0:
+                    k = num / (wd + wide) * dd * down
+                    if k > key:
+                        key = k
+            elif wd <= -wide:  # <w, d> < 0: down the slab
+                if w + g < s0s[i]:
+                    return None
+                num = (w - g) - s1s[i]
+                if num > 0.0:
+                    k = num / (wide - wd) * dd * down
+                    if k > key:
+                        key = k
+            elif limit < math.inf:
+                # nearly parallel to the axis: Lemma T3, the ray's piece up to the best hit
+                r = limit / dd * _UP * ((wd if wd > 0 else -wd) + wide)
+                if w + r + g < s0s[i] or w - r - g > s1s[i]:
+                    return None
+            w = a * oy - b * ox
+            wd = a * dy - b * dx
+            if wd >= wide:
+                if w - g > t1s[i]:
+                    return None
+                num = t0s[i] - (w + g)
+                if num > 0.0:
+                    k = num / (wd + wide) * dd * down
+                    if k > key:
+                        key = k
+            elif wd <= -wide:
+                if w + g < t0s[i]:
+                    return None
+                num = (w - g) - t1s[i]
+                if num > 0.0:
+                    k = num / (wide - wd) * dd * down
+                    if k > key:
+                        key = k
+            elif limit < math.inf:
+                r = limit / dd * _UP * ((wd if wd > 0 else -wd) + wide)
+                if w + r + g < t0s[i] or w - r - g > t1s[i]:
+                    return None
             if key > limit:
                 return None
             return key
