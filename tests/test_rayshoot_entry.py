@@ -19,7 +19,7 @@ from fractions import Fraction
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from profiles import n_examples
+from profiles import full_or, n_examples
 from test_filters import _comb_teeth, _rays_for, _spiky_star, degenerate_polygons, star_polygons
 
 from exactstreet.geometry import filters, rayshoot
@@ -179,11 +179,11 @@ def _check_lemma(P, rays):
 
 @pytest.mark.parametrize("den", [1, 3])
 def test_entry_key_bounds_every_node_on_spikes_and_combs(den):
-    P = Polygon.from_points(_spiky_star(90, 11, den=den))
+    P = Polygon.from_points(_spiky_star(full_or(70, 120), 11, den=den))
     rays = _rays_for(P) + _more_rays(P)
-    assert _check_lemma(P, rays[::3]) > 1000
-    C = Polygon.from_points(_comb_teeth(20, den))
-    assert _check_lemma(C, _rays_for(C) + _more_rays(C)[:40]) > 1000
+    assert _check_lemma(P, rays[::full_or(8, 2)]) > 1000
+    C = Polygon.from_points(_comb_teeth(full_or(12, 24), den))
+    assert _check_lemma(C, (_rays_for(C) + _more_rays(C)[:40])[::full_or(3, 1)]) > 1000
 
 
 @settings(max_examples=n_examples(20), deadline=None)
