@@ -28,7 +28,10 @@ The default tree is :class:`OrientedTree` (:data:`ORIENTED_TREE`): the same sear
 bounded by an oriented box certified to contain its vertices (Lemma T2, ``docs/scale.md`` §1c),
 split in boundary order or spatially, whichever gives smaller boxes; on a star's spikes its
 boxes are thin where the axis boxes above are squares that every nearby ray crosses.  The
-axis-box :class:`RayTree` stays as the baseline (``ORIENTED_TREE = False``).
+axis-box :class:`RayTree` stays as the baseline (``ORIENTED_TREE = False``).  The oriented
+tree's heap key is the ray's certified entry into each node's two slabs (Lemma T4,
+``docs/scale.md`` §1d; :data:`ENTRY_KEY`), which also skips the nodes the ray has left behind
+before any hit is known; ``ENTRY_KEY = False`` keeps the corner key of Lemmas T2 and T3.
 
 Cost: O(log n) node visits for a ray whose neighbourhood is not crowded with boxes it passes
 near, O(n) in the worst case (a ray grazing the boxes of every edge); the exact work is the
