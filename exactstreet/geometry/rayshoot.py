@@ -28,7 +28,10 @@ The default tree is :class:`OrientedTree` (:data:`ORIENTED_TREE`): the same sear
 bounded by an oriented box certified to contain its vertices (Lemma T2, ``docs/scale.md`` §1c),
 split in boundary order or spatially, whichever gives smaller boxes; on a star's spikes its
 boxes are thin where the axis boxes above are squares that every nearby ray crosses.  The
-axis-box :class:`RayTree` stays as the baseline (``ORIENTED_TREE = False``).
+axis-box :class:`RayTree` stays as the baseline (``ORIENTED_TREE = False``).  The oriented
+tree's heap key is the ray's certified entry into each node's two slabs (Lemma T4,
+``docs/scale.md`` §1d; :data:`ENTRY_KEY`), which also skips the nodes the ray has left behind
+before any hit is known; ``ENTRY_KEY = False`` keeps the corner key of Lemmas T2 and T3.
 
 Cost: O(log n) node visits for a ray whose neighbourhood is not crowded with boxes it passes
 near, O(n) in the worst case (a ray grazing the boxes of every edge); the exact work is the
@@ -54,7 +57,7 @@ from .kernel import Point, exact_div, ray_segment_hit
 from .polygon import Hit, Polygon
 from .simplicity import format_point
 
-__all__ = ["LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "ORIENTED_TREE", "RAY_TREE_THRESHOLD",
+__all__ = ["ENTRY_KEY", "LEAF", "LEAF_BUDGET", "MEAN_LEAVES", "ORIENTED_TREE", "RAY_TREE_THRESHOLD",
            "SCAN_N", "TREE_STATS", "OrientedTree", "RayTree",
            "ray_first_hit_tree", "ray_hits_iter", "ray_tree"]
 
@@ -94,6 +97,13 @@ _UP = 1.0 + 2.0**-40
 _WD_FACTOR = 2.0**-48
 #: ``256 u``: the node bound is ``_NODE_FACTOR * D * M`` (docs/scale.md, Lemma T1).
 _NODE_FACTOR = 2.0**-45
+#: Lemma T4 (``docs/scale.md`` §1d): the entry bound is rounded down by the factor ``1 - 2^-40``.
+_DOWN = 1.0 - 2.0**-40
+#: The oriented tree's heap key and pruning (``docs/scale.md`` §1d): ``True`` Lemma T4 (the ray's
+#: entry into each node's slabs, and the nodes it has left behind skipped before any hit),
+#: ``False`` Lemmas T2 and T3 only (the reference).  The answers are the same either way
+#: (``tests/test_filters.py::test_alternatives_entry_key_*``).
+ENTRY_KEY = True
 
 
 class RayTree:
@@ -397,8 +407,108 @@ class OrientedTree(RayTree):
 
     def _bounder(self, ox: float, oy: float, dx: float, dy: float, D: float,
                  mo: float):  # type: ignore[no-untyped-def]
+        """The node bound: with :data:`ENTRY_KEY` (the default) :meth:`_bounder_entry`, else
+        :meth:`_bounder_corners` (Lemmas T2 and T3 only, the reference)."""
+        if ENTRY_KEY:
+            return self._bounder_entry(ox, oy, dx, dy, D, mo)
+        return self._bounder_corners(ox, oy, dx, dy, D, mo)
+
+    def _bounder_entry(self, ox: float, oy: float, dx: float, dy: float, D: float,
+                       mo: float):  # type: ignore[no-untyped-def]
+        """Lemma T4 (``docs/scale.md`` §1d) with the side test of Lemma T2: along each axis of
+        the node's frame, a node that the ray leaves behind (its origin beyond the node's slab,
+        moving away) is skipped even before a hit is known, and the ray's entry into the slab
+        bounds the projection of every hit in the node from below; the heap key is the larger
+        of the two entries (or 0), so the shot opens the nodes in about the order the ray
+        enters them.  Once a hit is known, a key above it skips the node (Lemma T3's test for
+        the axes not nearly parallel to the ray; for those, Lemma T3 itself)."""
+        (ax, bx, cx, ex), (ay, by, cy, ey) = self.cx, self.cy
+        bm, fa, fb = self.bm, self.fa, self.fb
+        s0s, s1s, t0s, t1s = self.s0, self.s1, self.t0, self.t1
+        F = _NODE_FACTOR * D
+        G = _SAT_FACTOR
+        dd = dx * dx + dy * dy
+        wide = _WD_FACTOR * D
+        down = _DOWN
+
+        def bound(i: int, limit: float = math.inf) -> float | None:
+            m = bm[i]
+            M = m if m > mo else mo
+            E = F * M
+            x0, y0 = ax[i] - ox, ay[i] - oy
+            x1, y1 = bx[i] - ox, by[i] - oy
+            x2, y2 = cx[i] - ox, cy[i] - oy
+            x3, y3 = ex[i] - ox, ey[i] - oy
+            s0 = dx * y0 - dy * x0
+            if s0 > E:
+                if dx * y1 - dy * x1 > E and dx * y2 - dy * x2 > E and dx * y3 - dy * x3 > E:
+                    return None
+            elif s0 < -E:
+                if dx * y1 - dy * x1 < -E and dx * y2 - dy * x2 < -E and (
+                        dx * y3 - dy * x3 < -E):
+                    return None
+            # every hit lies on the open ray (projection > 0); the nodes behind the origin are
+            # those that one of the two axes below leaves behind
+            key = 0.0
+            a, b = fa[i], fb[i]
+            g = G * M
+            # the two axes of the node's frame (Lemma T4): w = (a, b), with the extremes
+            # s0s, s1s of its corners, then w = (-b, a) with t0s, t1s
+            w = a * ox + b * oy
+            wd = a * dx + b * dy
+            if wd >= wide:  # <w, d> > 0: the ray moves up the slab
+                if w - g > s1s[i]:
+                    return None  # the origin is beyond the slab, moving away
+                num = s0s[i] - (w + g)
+                if num > 0.0:
+                    k = num / (wd + wide) * dd * down
+                    if k > key:
+                        key = k
+            elif wd <= -wide:  # <w, d> < 0: down the slab
+                if w + g < s0s[i]:
+                    return None
+                num = (w - g) - s1s[i]
+                if num > 0.0:
+                    k = num / (wide - wd) * dd * down
+                    if k > key:
+                        key = k
+            elif limit < math.inf:
+                # nearly parallel to the axis: Lemma T3, the ray's piece up to the best hit
+                r = limit / dd * _UP * ((wd if wd > 0 else -wd) + wide)
+                if w + r + g < s0s[i] or w - r - g > s1s[i]:
+                    return None
+            w = a * oy - b * ox
+            wd = a * dy - b * dx
+            if wd >= wide:
+                if w - g > t1s[i]:
+                    return None
+                num = t0s[i] - (w + g)
+                if num > 0.0:
+                    k = num / (wd + wide) * dd * down
+                    if k > key:
+                        key = k
+            elif wd <= -wide:
+                if w + g < t0s[i]:
+                    return None
+                num = (w - g) - t1s[i]
+                if num > 0.0:
+                    k = num / (wide - wd) * dd * down
+                    if k > key:
+                        key = k
+            elif limit < math.inf:
+                r = limit / dd * _UP * ((wd if wd > 0 else -wd) + wide)
+                if w + r + g < t0s[i] or w - r - g > t1s[i]:
+                    return None
+            if key > limit:
+                return None
+            return key
+
+        return bound
+
+    def _bounder_corners(self, ox: float, oy: float, dx: float, dy: float, D: float,
+                         mo: float):  # type: ignore[no-untyped-def]
         """The node bound of Lemma T2 (``docs/scale.md`` §1b): as Lemma T1's, at the four
-        corners of the node's certified quadrilateral."""
+        corners of the node's certified quadrilateral; Lemma T3 once a hit is known."""
         (ax, bx, cx, ex), (ay, by, cy, ey) = self.cx, self.cy
         bm, fa, fb = self.bm, self.fa, self.fb
         s0s, s1s, t0s, t1s = self.s0, self.s1, self.t0, self.t1
