@@ -56,19 +56,23 @@ def main() -> None:
     ap.add_argument("--family", choices=["tower", "chain"], default="tower")
     ap.add_argument("--reference", action="store_true",
                     help="renewal=False: the old subdivision (docs/expect.md section 10)")
+    ap.add_argument("--no-range-split", dest="range_split", action="store_false",
+                    help="range_split=False: split at every sign the mean value form does not "
+                         "show constant (the reference of docs/expect.md section 11)")
     args = ap.parse_args()
     tol = Fraction(args.tol)
     prev = None
     for k in args.k:
         street = t_tower(k) if args.family == "tower" else funnel_chain(k)
         base = _walk_time(street)
-        times, e = [], None
+        times, cpus, e = [], [], None
         for _ in range(args.runs):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             e = expected_ratio(street, tol=tol, max_pieces=args.max_pieces,
                                deadline_seconds=args.time_limit,
-                               renewal=not args.reference)
+                               renewal=not args.reference, range_split=args.range_split)
             times.append(time.perf_counter() - t)
+            cpus.append(time.process_time() - c)
         dt = statistics.median(times)
         kinds: dict[str, int] = {}
         for p in e.pieces:
@@ -78,9 +82,12 @@ def main() -> None:
         density = len(e.pieces) / done if done > 0 else float("inf")
         grow = "" if prev is None else (f"  growth: pieces per probability"
                                         f" x{density / prev[0]:.2f}, time x{dt / prev[1]:.2f}")
-        print(f"k={k}: {dt:8.2f} s median of {args.runs} ({dt / base:8.0f} walks of "
+        width = "inf" if e.hi is None else f"{float(e.hi - e.lo):.3g}"
+        print(f"k={k}: {dt:8.2f} s median of {args.runs} (CPU {statistics.median(cpus):.1f} s; "
+              f"{dt / base:8.0f} walks of "
               f"{base:.4f} s)  pieces {len(e.pieces)} {kinds}  funnel levels {e.funnels}"
-              f"  [{decimal_down(e.lo, 9)}, {hi}]  walks {e.walks}  evaluated {done:.3f}"
+              f"  [{decimal_down(e.lo, 9)}, {hi}] width {width}  walks {e.walks}"
+              f"  evaluated {done:.3f}  range-split signs {e.stats.get('range_split', 0)}"
               f" ({density:.0f} pieces per unit probability)"
               + f"  renewal: {e.stats.get('renewals', 0)} pieces, "
               f"{e.stats.get('sub_expectations', 0)} sub-expectations of "

@@ -320,7 +320,7 @@ def _expectation_for(street: Any, params: WalkParams, decision: Decision) -> Any
                                       tol=Q(1, 10**9), max_moves=params.max_moves,
                                       stop=decided, arrival=params.arrival,
                                       # the checker re-derives no renewal piece
-                                      renewal=False)
+                                      renewal=False, range_split=False)
 
 
 def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,

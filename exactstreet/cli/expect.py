@@ -86,6 +86,10 @@ def register(sub: Any) -> None:
     p.add_argument("--no-renewal", dest="renewal", action="store_false",
                    help="re-subdivide every later funnel in every box (the reference; "
                         "default: the renewal at a funnel's entry, docs/expect.md section 10)")
+    p.add_argument("--no-range-split", dest="range_split", action="store_false",
+                   help="split the box at every sign the ball and the mean value form do not "
+                        "show constant (the reference; default: try sub-boxes first, "
+                        "docs/expect.md section 11)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -164,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
         e = expected_ratio(street, reading=args.reading, unit=unit, tol=tol,
                            max_pieces=args.max_pieces, checkpoint=args.checkpoint,
                            deadline_seconds=seconds, jobs=args.jobs, arrival=args.arrival,
-                           renewal=args.renewal)
+                           renewal=args.renewal, range_split=args.range_split)
     except KeyboardInterrupt as exc:
         how = ("" if args.checkpoint is None else
                f"; resume with the same command (it reads --checkpoint {args.checkpoint})")

@@ -14,7 +14,7 @@ import flint
 from ..errors import InputError
 from ..files import strict_json_loads
 from ..geometry.shortest_path import shortest_path, shortest_path_length
-from ..numbers.algebraic.piece_sign import clear_zero_cache
+from ..numbers.algebraic.piece_sign import RANGE_SPLIT_BUDGET, clear_zero_cache
 from ..numbers.rational import Q
 from ..streets.street import Street, decide_street
 from .boxes import INITIAL_LEVEL, Box, Expectation, Piece, refinable
@@ -378,7 +378,7 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
                    max_fork_runs: int = 128, max_moves: int = 200,
                    stop: Any = None, checkpoint: Any = None, deadline_seconds: Any = None,
                    jobs: int = 1, progress: Any = None, arrival: str = "rules",
-                   renewal: bool = True) -> Expectation:
+                   renewal: bool = True, range_split: bool = True) -> Expectation:
     """The proved enclosure of ``E[R]``, ``R = path length / shortest path``, for the randomized
     strategy with ``reading`` on ``street`` (step unit ``unit``; ``arrival``: the strategy's rule
     at a reached gap vertex, docs/policies.md "Arrival").
@@ -413,6 +413,9 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
       a later walk a grid test; a box whose decision depended on that could in principle
       split differently, never with a different proof status (the enclosure is proved in
       every case).  The same holds for a resumed run, which starts with an empty cache.
+    * ``range_split``: a sign the ball and the mean value form do not show constant over a
+      box is tried on up to ``RANGE_SPLIT_BUDGET`` sub-boxes (the mean value form on each)
+      before the box is split (docs/expect.md section 11); ``False``: the reference.
     * ``progress(evaluated, pieces)``: called after each box evaluation (at a point where the
       state is consistent: a ``KeyboardInterrupt`` raised there is an ordinary interrupt).
 
@@ -446,7 +449,11 @@ def expected_ratio(street: Street, /, *, reading: str = "oracle", unit: Any = 1,
            # the renewal's sub-expectations (docs/expect.md section 10): their rests sum to at
            # most tol/4 whatever the weights (probabilities summing to 1); memo per process
            "renewal_tol": tol / 4, "renewal_max_pieces": max_pieces, "memo": {},
-           "deadline": deadline}
+           "deadline": deadline,
+           # signs proved constant on sub-boxes of the walk's box (docs/expect.md section 11);
+           # not in the identity: like the renewal it changes the subdivision, never what a
+           # piece proves, so a journal of either mode resumes in the other
+           "range_split": RANGE_SPLIT_BUDGET if range_split else 0}
     stats = _new_stats()
     identity = {"street": _street_hash(street), "reading": str(reading), "unit": q_text(unit),
                 "initial": int(initial), "fork_width": q_text(fork_width),

@@ -26,7 +26,17 @@ from .walk import Inconsistent, NeedFunnel, Run, walk_box
 def evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
                  ) -> Piece | list[Any]:
     """The piece of ``box``, or what to evaluate instead: boxes (a split, the next funnel, the
-    two sides of a transition) and pieces."""
+    two sides of a transition) and pieces.  ``cfg["range_split"]``: the budget of sub-boxes
+    on which a sign may be proved constant before the box is split (docs/expect.md section
+    11; 0 or absent: the reference, every such sign splits the box)."""
+    from ..numbers.algebraic.piece_sign import range_splitting
+
+    with range_splitting(cfg.get("range_split", 0)):
+        return _evaluate_box(street, box, cfg, stats)
+
+
+def _evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str, int]
+                  ) -> Piece | list[Any]:
     stats["walks"] += 1
     try:
         with PieceContext(fork=False) as ctx:
@@ -35,6 +45,8 @@ def evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str,
         stats["zero_proofs"] += ctx.stats["zero"]
         stats["monotone"] += ctx.stats["monotone"]
         stats["side_rule"] += ctx.stats["side"]
+        if ctx.stats["range_split"]:
+            stats["range_split"] = stats.get("range_split", 0) + ctx.stats["range_split"]
     except (SideUndecided, Inconsistent) as exc:
         if _side_forkable(box, cfg):
             return _forked(street, box, cfg, stats)

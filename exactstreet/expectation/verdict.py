@@ -31,9 +31,10 @@ def rand_ratio_decider(street: Street, params: WalkParams, /) -> Decision:
         # an unbounded box cannot be narrowed by refining the others: stop there too
         return hi is None or compare_enclosure(lo, hi) != "undecided"
 
-    # the old subdivision (renewal=False): the decision's expectation goes into certificates,
-    # whose checker re-derives taylor, exact and forked pieces only (docs/expect.md section 10)
+    # the old subdivision (renewal=False, range_split=False): the decision's expectation goes
+    # into certificates, whose checker re-derives taylor, exact and forked pieces only
+    # (docs/expect.md sections 10, 11)
     e = expected_ratio(street, reading=params.reading, unit=params.unit, tol=Q(1, 10**9),
                        max_moves=params.max_moves, stop=decided, arrival=params.arrival,
-                       renewal=False)
+                       renewal=False, range_split=False)
     return Decision(e.verdict(), expectation=e)

@@ -8,6 +8,7 @@ from fractions import Fraction
 from typing import Any, Literal
 
 from ..errors import InputError, UndecidedError
+from ..numbers.algebraic.piece_sign import _RANGE_SPLIT, range_split_sign
 from ..numbers.algebraic.pieces import (
     PieceContext,
     Side,
@@ -57,6 +58,9 @@ class ParamWorld(World):
                 o = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
                 # a sign proved constant over the box by balls alone (no split, no fork)
                 if sign_if_constant(o):
+                    continue
+                # the same, proved on sub-boxes of the box (docs/expect.md section 11)
+                if _RANGE_SPLIT[0] > 0 and range_split_sign(o, _RANGE_SPLIT[0]):
                     continue
                 # on a side of a transition the point crosses a line through two vertices
                 # at m*, not on the side: the side rule proves the sign on the open side

@@ -43,8 +43,127 @@ from .sides import exact_sign_at, monotone_sign, side_sign_cleared, side_sign_ra
 from .tower import clear_tower
 
 __all__ = [
+    "RANGE_SPLIT_BUDGET",
     "clear_zero_cache",
+    "cleared_range_sign",
+    "range_split_sign",
+    "range_splitting",
 ]
+
+#: The budget of :func:`range_split_sign` (sub-boxes evaluated per sign) in force, 0: off (the
+#: reference).  Set by :func:`range_splitting` (the expectation sets it per box evaluation).
+_RANGE_SPLIT = [0]
+#: The default budget of the expectation (docs/expect.md section 11).
+RANGE_SPLIT_BUDGET = 16
+
+
+class range_splitting:  # noqa: N801 - a context manager named like a function
+    """``with range_splitting(n):`` decide_piece may prove a sign constant by the mean value
+    form on up to ``n`` sub-boxes of the box (:func:`range_split_sign`); ``n = 0``: not (the
+    reference).  Restores the previous budget on exit."""
+
+    def __init__(self, budget: int) -> None:
+        self.budget = int(budget)
+        self.old = 0
+
+    def __enter__(self) -> range_splitting:
+        self.old = _RANGE_SPLIT[0]
+        _RANGE_SPLIT[0] = self.budget
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        _RANGE_SPLIT[0] = self.old
+
+
+def range_split_sign(x: Real, budget: int, prec: int | None = None) -> int | None:
+    """The sign of ``x`` on its whole box, proved by the mean value form on the sub-boxes of an
+    adaptive bisection (widest parameter first), or ``None``.
+
+    The walk's box is split only when a sign is not shown constant on it; a box is split
+    because its combinatorics change, or because the ball and the mean value form overestimate
+    the range (nested radicals of the entry point of a later funnel, docs/expect.md section
+    11).  The second is decided here at the cost of a few ball evaluations instead of two more
+    walks.  Sound: the sub-boxes cover the box; on each, the mean value form ``x(c') +
+    sum_i d_i x(B') [-h'_i, h'_i]`` (:func:`~.pieces.mean_value_ball` with the sub-box's
+    centre ``c'``, half widths ``h'`` and derivative balls over ``B'``) encloses the range of
+    ``x`` on ``B'``; every operation is an arb ball operation on balls containing its
+    operands' ranges, and a radicand or divisor whose ball is not positive (non-zero) there
+    gives a non-finite ball, never a decision.  All sub-boxes of one non-zero sign give that
+    sign on the box.  ``None`` when a sub-box's enclosure has the other sign (the sign is not
+    constant: the box must be split as before), or holds 0 when the budget is spent."""
+    import flint as _fl
+
+    from .pieces import taylor_series
+    from .real import to_arb
+
+    params = parameters(x)
+    if not params:
+        return None
+    prec = PIECE_PRECISIONS[0] if prec is None else prec
+    todo = [tuple((p._q.lo, p._q.hi) for p in params)]
+    found = 0
+    spent = 0
+    while todo:
+        sub = todo.pop()
+        spent += 1
+        if spent > budget:
+            return None
+        with _fl.ctx.workprec(prec):
+            balls = {p._q.ident: to_arb(a).union(to_arb(b))
+                     for p, (a, b) in zip(params, sub, strict=True)}
+            centre = {p._q.ident: to_arb((a + b) / 2)
+                      for p, (a, b) in zip(params, sub, strict=True)}
+            # the plain ball over the sub-box first (one pass), then the mean value form
+            got = taylor_series(x, balls, None, None, 1, prec).coeffs()
+            out = got[0] if got else _fl.arb(0)
+            if not (out > 0 or out < 0):
+                got = taylor_series(x, centre, None, None, 1, prec).coeffs()
+                out = got[0] if got else _fl.arb(0)
+                for p, (a, b) in zip(params, sub, strict=True):
+                    others = {k: v for k, v in balls.items() if k != p._q.ident}
+                    d = taylor_series(x, others, p, balls[p._q.ident], 2, prec).coeffs()
+                    if len(d) >= 2:
+                        out += d[1] * _fl.arb(0, 1) * to_arb((b - a) / 2)
+        if out > 0 or out < 0:
+            s = 1 if out > 0 else -1
+            if found and s != found:
+                return None
+            found = s
+            continue
+        k = max(range(len(sub)), key=lambda i: (sub[i][1] - sub[i][0], -i))
+        a, b = sub[k]
+        mid = (a + b) / 2
+        todo.append(sub[:k] + ((mid, b),) + sub[k + 1:])
+        todo.append(sub[:k] + ((a, mid),) + sub[k + 1:])
+    return found or None
+
+
+def cleared_range_sign(x: Real, budget: int) -> int | None:
+    """The sign of ``x = N/D`` on its box with the quotients of every parameter cleared
+    (:func:`~.sides._cleared`): ``sign N`` by :func:`range_split_sign` times ``sign D``.
+
+    For a value near a pole just outside the box (a crossing parameter of two nearly parallel
+    lines: on ``t_tower(2)`` an abscissa near 70 compared with 9), the quotient's ball blows up
+    on every sub-box while ``N`` has no quotient of the parameters and stays tame.  ``D`` is a
+    product of cleared numerators of ``x``'s divisors, each decided non-zero on the whole box
+    when its node was built (only outside forks and one-sided walks: the caller checks), so
+    ``D`` is non-zero on the connected box and its sign is its exact sign at the box's centre.
+    ``None`` when not proved."""
+    from .sides import _cleared
+
+    try:
+        n, d = _cleared(x, None, mask=x._dep)
+        if type(n) is not Real or not n._dep:
+            return None
+        sn = range_split_sign(n, budget)
+        if sn is None:
+            return None
+        centre = [(p, (p._q.lo + p._q.hi) / 2) for p in parameters(x)]
+        sd = sign(substitute(d, centre)) if type(d) is Real and d._dep else sign(d)
+    except (UndecidedError, ZeroDivisionError, ValueError):
+        return None
+    return sn * sd if sd else None
+
 
 def decide_piece(x: Real) -> SignDecision:
     """The sign of a parameter-dependent ``x``, constant over its box (section comment)."""
@@ -66,6 +185,16 @@ def decide_piece(x: Real) -> SignDecision:
         if ctx is not None:
             ctx.stats["ball"] += 1
         return SignDecision(x._sign, "mean-value", PIECE_PRECISIONS[0])
+    if _RANGE_SPLIT[0] > 0:
+        got = range_split_sign(x, _RANGE_SPLIT[0])
+        if got is None and ctx is not None and not ctx.forked and ctx.side is None:
+            got = cleared_range_sign(x, 4 * _RANGE_SPLIT[0])
+        if got is not None:
+            x._sign = got
+            if ctx is not None:
+                ctx.stats["ball"] += 1
+                ctx.stats["range_split"] += 1
+            return SignDecision(got, "range-split", PIECE_PRECISIONS[0])
     zero: bool | None = None
     grid_tried = False
     side = ctx.side if ctx is not None else None

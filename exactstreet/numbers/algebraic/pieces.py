@@ -75,7 +75,7 @@ class PieceContext:
         self.intern: dict[Any, int] = {}
         #: Counters for reports: ball decisions, identically-zero proofs, exact grid points.
         self.stats = {"ball": 0, "zero": 0, "grid_points": 0, "split": 0, "monotone": 0,
-                      "side": 0}
+                      "side": 0, "range_split": 0}
 
     def __enter__(self) -> PieceContext:
         if PieceContext._active is not None:

@@ -259,13 +259,15 @@ def side_sign_denominator(d: Any, side: Side) -> int:
     return v
 
 
-def _cleared(x: Real, p: Real) -> tuple[Any, Any]:
+def _cleared(x: Real, p: Real | None, mask: int | None = None) -> tuple[Any, Any]:
     """``(N, D)``, expressions with ``x = N/D`` wherever ``x`` is defined: quotients of ``p``
-    cleared (``a/b -> N_a D_b / (D_a N_b)``, sums over the common denominator), radicals kept
-    as atoms.  Only ``+ - *`` are built, so nothing is decided.  ``D`` is a product of the
-    cleared numerators of ``x``'s divisors: each divisor was decided non-zero where ``x`` is
-    defined, and by induction so are ``N_b = b D_b`` and ``D``."""
-    bit = 1 << p._q.ident
+    (of every parameter in the bit set ``mask`` when given) cleared (``a/b -> N_a D_b / (D_a
+    N_b)``, sums over the common denominator), radicals kept as atoms.  Only ``+ - *`` are
+    built, so nothing is decided.  ``D`` is a product of the cleared numerators of ``x``'s
+    divisors: each divisor was decided non-zero where ``x`` is defined, and by induction so
+    are ``N_b = b D_b`` and ``D``."""
+    assert p is not None or mask is not None
+    bit = mask if mask is not None else 1 << p._q.ident
     memo: dict[int, tuple[Any, Any]] = {}
     for n in postorder(x):
         op = n._op
