@@ -60,7 +60,8 @@ class ParamWorld(World):
                 if sign_if_constant(o):
                     continue
                 # the same, proved on sub-boxes of the box (docs/expect.md section 11)
-                if _RANGE_SPLIT[0] > 0 and range_split_sign(o, _RANGE_SPLIT[0]):
+                if (_RANGE_SPLIT[0] > 0 and len(parameters(o)) >= 2
+                        and range_split_sign(o, _RANGE_SPLIT[0])):
                     continue
                 # on a side of a transition the point crosses a line through two vertices
                 # at m*, not on the side: the side rule proves the sign on the open side

@@ -185,7 +185,10 @@ def decide_piece(x: Real) -> SignDecision:
         if ctx is not None:
             ctx.stats["ball"] += 1
         return SignDecision(x._sign, "mean-value", PIECE_PRECISIONS[0])
-    if _RANGE_SPLIT[0] > 0:
+    if _RANGE_SPLIT[0] > 0 and len(parameters(x)) >= 2:
+        # signs of two or more factors only (the entry point of a later funnel and its own
+        # factor): a sign of one factor has the monotone and side rules below, and trying
+        # sub-boxes first made those walks slower (docs/expect.md section 11)
         got = range_split_sign(x, _RANGE_SPLIT[0])
         if got is None and ctx is not None and not ctx.forked and ctx.side is None:
             got = cleared_range_sign(x, 4 * _RANGE_SPLIT[0])
