@@ -24,6 +24,7 @@ from exactstreet.geometry.shortest_path import shortest_path, shortest_path_leng
 from exactstreet.numbers.algebraic import piece_sign
 from exactstreet.numbers.algebraic.piece_sign import (
     cleared_range_sign,
+    range_split_budget,
     range_split_sign,
     range_splitting,
 )
@@ -133,13 +134,13 @@ def test_range_split_degenerate_inputs():
 
 
 def test_range_splitting_is_off_outside_its_context():
-    assert piece_sign._RANGE_SPLIT[0] == 0
+    assert range_split_budget() == 0
     with range_splitting(16):
-        assert piece_sign._RANGE_SPLIT[0] == 16
+        assert range_split_budget() == 16
         with range_splitting(0):
-            assert piece_sign._RANGE_SPLIT[0] == 0
-        assert piece_sign._RANGE_SPLIT[0] == 16
-    assert piece_sign._RANGE_SPLIT[0] == 0
+            assert range_split_budget() == 0
+        assert range_split_budget() == 16
+    assert range_split_budget() == 0
 
 
 #: A box of t_tower(2) in the part where the second funnel starts inside the first junction at

@@ -40,13 +40,17 @@ def _evaluate_box(street: Street, box: Box, cfg: dict[str, Any], stats: dict[str
     stats["walks"] += 1
     try:
         with PieceContext(fork=False) as ctx:
-            run = walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
-                           cfg["max_moves"], arrival=cfg.get("arrival", "rules"))
+            try:
+                run = walk_box(street, box, cfg["reading"], cfg["unit"], cfg["sp"],
+                               cfg["max_moves"], arrival=cfg.get("arrival", "rules"))
+            finally:
+                # counted for every walk, also one that splits or asks for the next funnel
+                if ctx.stats["range_split"]:
+                    stats["range_split"] = stats.get("range_split", 0) + ctx.stats[
+                        "range_split"]
         stats["zero_proofs"] += ctx.stats["zero"]
         stats["monotone"] += ctx.stats["monotone"]
         stats["side_rule"] += ctx.stats["side"]
-        if ctx.stats["range_split"]:
-            stats["range_split"] = stats.get("range_split", 0) + ctx.stats["range_split"]
     except (SideUndecided, Inconsistent) as exc:
         if _side_forkable(box, cfg):
             return _forked(street, box, cfg, stats)

@@ -8,7 +8,7 @@ from fractions import Fraction
 from typing import Any, Literal
 
 from ..errors import InputError, UndecidedError
-from ..numbers.algebraic.piece_sign import _RANGE_SPLIT, range_split_sign
+from ..numbers.algebraic.piece_sign import range_split_budget, range_split_sign
 from ..numbers.algebraic.pieces import (
     PieceContext,
     Side,
@@ -60,8 +60,8 @@ class ParamWorld(World):
                 if sign_if_constant(o):
                     continue
                 # the same, proved on sub-boxes of the box (docs/expect.md section 11)
-                if (_RANGE_SPLIT[0] > 0 and len(parameters(o)) >= 2
-                        and range_split_sign(o, _RANGE_SPLIT[0])):
+                if (range_split_budget() > 0 and len(parameters(o)) >= 2
+                        and range_split_sign(o, range_split_budget())):
                     continue
                 # on a side of a transition the point crosses a line through two vertices
                 # at m*, not on the side: the side rule proves the sign on the open side

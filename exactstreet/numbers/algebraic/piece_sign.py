@@ -46,6 +46,7 @@ __all__ = [
     "RANGE_SPLIT_BUDGET",
     "clear_zero_cache",
     "cleared_range_sign",
+    "range_split_budget",
     "range_split_sign",
     "range_splitting",
 ]
@@ -55,6 +56,8 @@ __all__ = [
 _RANGE_SPLIT = [0]
 #: The default budget of the expectation (docs/expect.md section 11).
 RANGE_SPLIT_BUDGET = 16
+#: The cleared rule (:func:`cleared_range_sign`) gets this many times the budget; 0: not tried.
+CLEARED_BUDGET_FACTOR = 4
 
 
 class range_splitting:  # noqa: N801 - a context manager named like a function
@@ -73,6 +76,11 @@ class range_splitting:  # noqa: N801 - a context manager named like a function
 
     def __exit__(self, *exc: object) -> None:
         _RANGE_SPLIT[0] = self.old
+
+
+def range_split_budget() -> int:
+    """The budget of :func:`range_split_sign` in force (0: off)."""
+    return _RANGE_SPLIT[0]
 
 
 def range_split_sign(x: Real, budget: int, prec: int | None = None) -> int | None:
@@ -149,10 +157,10 @@ def cleared_range_sign(x: Real, budget: int) -> int | None:
     when its node was built (only outside forks and one-sided walks: the caller checks), so
     ``D`` is non-zero on the connected box and its sign is its exact sign at the box's centre.
     ``None`` when not proved."""
-    from .sides import _cleared
+    from .sides import cleared_all
 
     try:
-        n, d = _cleared(x, None, mask=x._dep)
+        n, d = cleared_all(x)
         if type(n) is not Real or not n._dep:
             return None
         sn = range_split_sign(n, budget)
@@ -190,8 +198,9 @@ def decide_piece(x: Real) -> SignDecision:
         # factor): a sign of one factor has the monotone and side rules below, and trying
         # sub-boxes first made those walks slower (docs/expect.md section 11)
         got = range_split_sign(x, _RANGE_SPLIT[0])
-        if got is None and ctx is not None and not ctx.forked and ctx.side is None:
-            got = cleared_range_sign(x, 4 * _RANGE_SPLIT[0])
+        if (got is None and CLEARED_BUDGET_FACTOR and ctx is not None and not ctx.forked
+                and ctx.side is None):
+            got = cleared_range_sign(x, CLEARED_BUDGET_FACTOR * _RANGE_SPLIT[0])
         if got is not None:
             x._sign = got
             if ctx is not None:

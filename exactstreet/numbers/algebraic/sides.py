@@ -290,6 +290,11 @@ def _cleared(x: Real, p: Real | None, mask: int | None = None) -> tuple[Any, Any
     return memo[id(x)]
 
 
+def cleared_all(x: Real) -> tuple[Any, Any]:
+    """``(N, D)`` of :func:`_cleared` with the quotients of every parameter of ``x`` cleared."""
+    return _cleared(x, None, mask=x._dep)
+
+
 def side_sign_cleared(x: Real, side: Side) -> int | None:
     """The *cleared rule*: ``x = N/D`` (:func:`_cleared`) on the open side, any number of
     radicals.  ``D != 0`` there (a product of divisors' cleared numerators, each non-zero on
