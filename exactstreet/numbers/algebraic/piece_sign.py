@@ -57,7 +57,9 @@ _RANGE_SPLIT = [0]
 #: The default budget of the expectation (docs/expect.md section 11).
 RANGE_SPLIT_BUDGET = 16
 #: The cleared rule (:func:`cleared_range_sign`) gets this many times the budget; 0: not tried.
-CLEARED_BUDGET_FACTOR = 4
+#: Off by default: on the declined box of t_tower(2) it halved the probability covered per CPU
+#: second (docs/expect.md section 11); kept, tested, for the near-pole signs it does decide.
+CLEARED_BUDGET_FACTOR = 0
 
 
 class range_splitting:  # noqa: N801 - a context manager named like a function
