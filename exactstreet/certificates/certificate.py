@@ -220,7 +220,7 @@ def _walk_json(street: Any, params: WalkParams, walk: Any) -> dict[str, Any]:
     unit = walk.unit
     if is_real(unit):
         raise InputError("a certificate needs a rational step unit", field="unit")
-    world = World(street, unit=unit, record_truth=False)
+    world = World(street, unit=unit, record_truth=False, lazy_lines=False)
     path: list[dict[str, Any]] = [{"at": "vertex", "vertex": inp(street.s)}]
     moves: list[dict[str, Any]] = []
     #: the running funnel stage (funnel, index, side) and the number of funnels started
@@ -346,7 +346,7 @@ def _box_trace(street: Any, box: Any, reading: str, unit: Any, max_moves: int,
     policy = FunnelStrategy(reading, randomized=True, schedule=schedule,
                             arrival=arrival)  # type: ignore[arg-type]
     world = world_cls(street, unit=unit, oracle=reading == "oracle",
-                      record_truth=reading == "oracle")
+                      record_truth=reading == "oracle", lazy_lines=False)
     world.factors = {e: m for (e, _), m in zip(schedule, ms, strict=True)}
     centre = [(m, (a + b) / 2) for m, a, b in zip(ms, box.lo, box.hi, strict=True)]
     P = street.polygon

@@ -26,14 +26,22 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
-from .filters import ray_first_exit_fast, ray_first_hit_fast
+import numpy as np
+
+from .filters import (
+    lines_maybe_meeting,
+    ray_first_exit_fast,
+    ray_first_hit_fast,
+    subset_arrays,
+    vertex_pair_arrays,
+)
 from .kernel import Point, cross, exact_div
 from .polygon import Hit, Polygon
 from .rayshoot import ray_first_hit_tree
 from .simplicity import format_point
 
-__all__ = ["CRITICAL_TREE_THRESHOLD", "CriticalLine", "bitangent_lines", "critical_lines",
-           "inflection_rays"]
+__all__ = ["CRITICAL_TREE_THRESHOLD", "CriticalLine", "LazyCriticalLines", "bitangent_lines",
+           "critical_lines", "inflection_rays"]
 
 #: From this many vertices on, the critical rays are shot through the polygon's ray tree
 #: (:mod:`exactstreet.geometry.rayshoot`, O(log n) typical per shot) instead of the O(n)
@@ -183,14 +191,17 @@ def inflection_rays(polygon: Polygon, *, tree: bool | None = None) -> list[Criti
     [((1, 2), (mpq(3,1), mpq(3,1))), ((1, 0), (mpq(5,1), mpq(0,1)))]
     """
     ray, _ = _shots(polygon, tree)
-    out = []
-    V, n = polygon.vertices, polygon.n
-    for r in polygon.reflex_vertices():
-        for q in ((r + 1) % n, (r - 1) % n):
-            d = (V[r][0] - V[q][0], V[r][1] - V[q][1])
-            end, exit_ = ray(polygon, r, d)
-            out.append(CriticalLine("inflection", (r, q), V[r], d, end, exit_))
-    return out
+    n = polygon.n
+    return [_inflection_line(polygon, ray, r, q) for r in polygon.reflex_vertices()
+            for q in ((r + 1) % n, (r - 1) % n)]
+
+
+def _inflection_line(polygon: Polygon, ray: Callable[[Polygon, int, Point], tuple[Hit, Hit]],
+                     r: int, q: int) -> CriticalLine:
+    V = polygon.vertices
+    d = (V[r][0] - V[q][0], V[r][1] - V[q][1])
+    end, exit_ = ray(polygon, r, d)
+    return CriticalLine("inflection", (r, q), V[r], d, end, exit_)
 
 
 def _tangent_side(polygon: Polygon, u: int, w: int) -> tuple[int, bool] | None:
@@ -246,35 +257,44 @@ def bitangent_lines(polygon: Polygon, *, tree: bool | None = None) -> list[Criti
     enumeration can be much better in the worst case.
     """
     ray, sees = _shots(polygon, tree)
-    out = []
-    V = polygon.vertices
+    out: list[CriticalLine] = []
     reflex = polygon.reflex_vertices()
     for i, u in enumerate(reflex):
         for w in reflex[i + 1:]:
-            if _joined_by_straight_chain(polygon, u, w):
-                # joined by an edge, possibly split by straight-angle vertices (u, flat, w on
-                # x = 3 in tests/test_critical.py::FLAT_STEP): a degenerate same-side bitangent
-                # by the letter of the definition, but its complements are that edge's
-                # inflection rays, listed once as those; a flat vertex changes neither the
-                # region nor the sensor, so it must not change the lines (docs/semantics.md §4)
-                continue
-            tu = _tangent_side(polygon, u, w)
-            if tu is None:
-                continue
-            tw = _tangent_side(polygon, w, u)
-            if tw is None:
-                continue
-            if not sees(polygon, u, w):
-                continue
-            # the side at w was measured on the line w -> u: flip it to the line u -> w
-            kind: Literal["same-side", "separating"] = (
-                "same-side" if tu[0] == -tw[0] else "separating")
-            degenerate = tu[1] or tw[1]
-            for a, b in ((u, w), (w, u)):
-                d = (V[a][0] - V[b][0], V[a][1] - V[b][1])
-                end, exit_ = ray(polygon, a, d)
-                out.append(CriticalLine("bitangent", (a, b), V[a], d, end, exit_, kind,
-                                        degenerate))
+            out += _pair_lines(polygon, ray, sees, u, w)
+    return out
+
+
+def _pair_lines(polygon: Polygon, ray: Callable[[Polygon, int, Point], tuple[Hit, Hit]],
+                sees: Callable[[Polygon, int, int], bool], u: int, w: int
+                ) -> list[CriticalLine]:
+    """Both complements of the bitangent ``u w`` (``u`` before ``w`` in the reflex order), or
+    none when the pair is not a bitangent."""
+    V = polygon.vertices
+    if _joined_by_straight_chain(polygon, u, w):
+        # joined by an edge, possibly split by straight-angle vertices (u, flat, w on
+        # x = 3 in tests/test_critical.py::FLAT_STEP): a degenerate same-side bitangent
+        # by the letter of the definition, but its complements are that edge's
+        # inflection rays, listed once as those; a flat vertex changes neither the
+        # region nor the sensor, so it must not change the lines (docs/semantics.md §4)
+        return []
+    tu = _tangent_side(polygon, u, w)
+    if tu is None:
+        return []
+    tw = _tangent_side(polygon, w, u)
+    if tw is None:
+        return []
+    if not sees(polygon, u, w):
+        return []
+    # the side at w was measured on the line w -> u: flip it to the line u -> w
+    kind: Literal["same-side", "separating"] = (
+        "same-side" if tu[0] == -tw[0] else "separating")
+    degenerate = tu[1] or tw[1]
+    out = []
+    for a, b in ((u, w), (w, u)):
+        d = (V[a][0] - V[b][0], V[a][1] - V[b][1])
+        end, exit_ = ray(polygon, a, d)
+        out.append(CriticalLine("bitangent", (a, b), V[a], d, end, exit_, kind, degenerate))
     return out
 
 
@@ -282,3 +302,108 @@ def critical_lines(polygon: Polygon, *, tree: bool | None = None) -> list[Critic
     """Every inflection ray, then every bitangent complement (``tree``: shoot through the ray
     tree, or scan; ``None`` chooses by size, the same lines either way)."""
     return inflection_rays(polygon, tree=tree) + bitangent_lines(polygon, tree=tree)
+
+
+class LazyCriticalLines:
+    """The lines of :func:`critical_lines`, each computed only when a query segment may meet
+    its supporting line (the walk's lazy events: a move needs the lines it can cross, not
+    every line of the street).
+
+    **Slots.**  Every line :func:`critical_lines` can return has a *slot*, an integer, in the
+    order of that list: the inflection ray ``(r, q)`` of the ``i``-th reflex vertex (``q`` its
+    next, then its previous vertex) is slot ``2 i + j``; the complements ``(u, w)`` and ``(w,
+    u)`` of the ``p``-th pair ``u < w`` of reflex vertices (lexicographic, as
+    :func:`bitangent_lines` enumerates them) are slots ``2 r + 2 p`` and ``2 r + 2 p + 1``
+    (``r`` reflex vertices).  A slot holds a line or nothing (a pair that is not a bitangent),
+    so ``[line for slot, line in sorted(L.lines.items())]`` after every slot is evaluated is
+    ``critical_lines(polygon)`` — the same lines, each computed by the same code
+    (:func:`_inflection_line`, :func:`_pair_lines`) and the same shots.
+
+    **Which slots a query evaluates.**  A line of a slot lies on the line through its two
+    vertices (an inflection ray on the line of its edge, a complement on the bitangent's
+    line).  :meth:`meeting` evaluates every pending slot whose supporting line is not proven
+    (certified float orientations, :func:`~exactstreet.geometry.filters.lines_maybe_meeting`)
+    to leave the closed query segment on one side; so after ``meeting(a, b)`` every line of
+    :func:`critical_lines` that meets the closed segment ``ab`` has been computed.  Both
+    complements of a pair are evaluated together (one visibility test).
+
+    Time: O(#pending slots) numpy work per query, plus the slots it evaluates (the shots of
+    :func:`critical_lines`); the slot arrays shrink as slots are evaluated.
+    """
+
+    def __init__(self, polygon: Polygon, *, tree: bool | None = None) -> None:
+        self.polygon = polygon
+        self._ray, self._sees = _shots(polygon, tree)
+        n = polygon.n
+        reflex = polygon.reflex_vertices()
+        self.reflex = reflex
+        r = len(reflex)
+        self.inflection_slots = 2 * r
+        pi, pk = np.triu_indices(r, 1)  # row-major: the pairs i < k in lexicographic order
+        self._pi, self._pk = pi, pk
+        self.slots = 2 * r + 2 * len(pi)
+        #: slot -> line, for the slots evaluated so far that hold one
+        self.lines: dict[int, CriticalLine] = {}
+        ra = np.asarray(reflex, dtype=np.int64)
+        qa = np.empty(2 * r, dtype=np.int64)
+        qa[0::2] = (ra + 1) % n
+        qa[1::2] = (ra - 1) % n
+        # one row per inflection slot, then one per pair: its line's two vertices
+        row_a = np.concatenate([np.repeat(ra, 2), ra[pi]])
+        row_b = np.concatenate([qa, ra[pk]])
+        self._row = np.arange(len(row_a), dtype=np.int64)  # the pending rows
+        self._arrs = vertex_pair_arrays(polygon, row_a, row_b) if len(row_a) else None
+        self.evaluated = 0  # rows evaluated (a measure, for benchmarks)
+
+    @property
+    def pending(self) -> int:
+        return len(self._row)
+
+    def _evaluate(self, row: int) -> list[tuple[int, CriticalLine]]:
+        P, n, r2 = self.polygon, self.polygon.n, self.inflection_slots
+        self.evaluated += 1
+        if row < r2:
+            rv = self.reflex[row // 2]
+            q = (rv + 1) % n if row % 2 == 0 else (rv - 1) % n
+            return [(row, _inflection_line(P, self._ray, rv, q))]
+        p = row - r2
+        u, w = self.reflex[int(self._pi[p])], self.reflex[int(self._pk[p])]
+        found = _pair_lines(P, self._ray, self._sees, u, w)
+        return [(r2 + 2 * p + j, c) for j, c in enumerate(found)]
+
+    def meeting(self, a: Point, b: Point) -> list[tuple[int, CriticalLine]]:
+        """Evaluate every pending slot whose supporting line may meet the closed segment
+        ``ab`` (``a == b``: a point; exact coordinates, rational or Real); the new
+        ``(slot, line)`` pairs, by slot.  Afterwards every line of :func:`critical_lines`
+        meeting ``ab`` is in :attr:`lines`."""
+        if not len(self._row):
+            return []
+        if self._arrs is None:
+            hit = np.arange(len(self._row))
+        else:
+            hit = lines_maybe_meeting(self._arrs, a, b)
+        if not len(hit):
+            return []
+        rows = self._row[hit].tolist()
+        keep = np.ones(len(self._row), dtype=bool)
+        keep[hit] = False
+        self._row = self._row[keep]
+        if self._arrs is not None:
+            self._arrs = subset_arrays(self._arrs, keep)
+        new: list[tuple[int, CriticalLine]] = []
+        for row in rows:
+            new += self._evaluate(row)
+        for slot, c in new:
+            self.lines[slot] = c
+        return new
+
+    def all(self) -> list[CriticalLine]:
+        """Evaluate every pending slot: :func:`critical_lines` (the same list)."""
+        rows = self._row.tolist()
+        self._row = self._row[:0]
+        if self._arrs is not None:
+            self._arrs = subset_arrays(self._arrs, np.zeros(len(rows), dtype=bool))
+        for row in rows:
+            for slot, c in self._evaluate(row):
+                self.lines[slot] = c
+        return [c for _, c in sorted(self.lines.items())]

@@ -815,3 +815,48 @@ def real_interval(x: Any, /, bits: int = 64) -> tuple[float, float] | None:
                 float(np.nextafter(to_float(Q(hi)), np.inf)))
     except Exception:  # noqa: BLE001 - parameters, undecided, overflow: the exact path
         return None
+
+
+def vertex_pair_arrays(polygon: Polygon, ia: np.ndarray, ib: np.ndarray, /
+                       ) -> SegmentArrays | None:
+    """The :class:`SegmentArrays` of the segments ``V[ia[j]] V[ib[j]]`` (vertex index arrays),
+    from the polygon's cached doubles: O(len(ia)) numpy work, no conversion.  ``None`` when
+    the polygon is outside range (R)."""
+    arr = polygon_arrays(polygon)
+    if arr is None:
+        return None
+    return SegmentArrays(arr.xs[ia], arr.ys[ia], arr.xs[ib], arr.ys[ib],
+                         np.maximum(arr.mv[ia], arr.mv[ib]), np.ones(len(ia), dtype=bool))
+
+
+def subset_arrays(arrs: SegmentArrays, keep: np.ndarray, /) -> SegmentArrays:
+    """The rows ``keep`` (a boolean mask or indices) of ``arrs``, in order."""
+    return SegmentArrays(arrs.ax[keep], arrs.ay[keep], arrs.bx[keep], arrs.by[keep],
+                         arrs.m[keep], arrs.ok[keep])
+
+
+def lines_maybe_meeting(arrs: SegmentArrays, a: Point, b: Point, /) -> np.ndarray:
+    """Indices (increasing) of the rows of ``arrs`` whose *line* (through the row's two end
+    points, which must differ) may meet the closed segment ``ab`` (exact end points, rational
+    or Real; ``a == b`` allowed: a point): every row left out is proven to have ``a`` and
+    ``b`` strictly on one side of its line, so no part of the line (no ray on it either)
+    meets ``ab``.  The test is the one of :func:`segments_maybe_meeting` that puts the query
+    points against the row's line (Lemma 4: certified orientation signs; a sign not
+    certified keeps the row).  All indices when ``a`` or ``b`` has no ball.
+
+    Time: O(k) numpy work for k rows, plus two enclosures.
+    """
+    k = len(arrs.ok)
+    if not FAST_PATHS:
+        return np.arange(k)
+    ba, bb = point_ball(a), point_ball(b)
+    if ba is None or bb is None:
+        return np.arange(k)
+    Ax, Ay, ra = ba
+    Bx, By, rb = bb
+    r = max(ra, rb)
+    mm = max(abs(Ax), abs(Ay), abs(Bx), abs(By))
+    m = np.maximum(arrs.m, mm)
+    s3 = _ball_orientation(arrs.ax, arrs.ay, arrs.bx, arrs.by, Ax, Ay, m, r)
+    s4 = _ball_orientation(arrs.ax, arrs.ay, arrs.bx, arrs.by, Bx, By, m, r)
+    return np.flatnonzero(~(arrs.ok & ((s3 * s4) > 0)))

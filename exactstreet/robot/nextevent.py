@@ -56,12 +56,17 @@ from ..numbers.rational import Q
 
 Q1 = Q(1)
 
-__all__ = ["USE_REFERENCE", "ends_at_vertex", "group_candidates", "group_reference", "line_key",
+__all__ = ["RATIONAL_SORT", "USE_REFERENCE", "ends_at_vertex", "group_candidates",
+           "group_rational", "group_reference", "line_key",
            "restoring_first", "restoring_first_reference"]
 
 #: Tests and benchmarks set this to run :func:`group_reference` in place of
 #: :func:`group_candidates` (the old path, kept as the reference).
 USE_REFERENCE = False
+#: With every parameter rational, sort by the rationals themselves (:func:`group_rational`)
+#: instead of :func:`group_reference`'s intervals and comparison function (``False``: the
+#: reference; a comb of 300 vertices spent half its walk there, 2,800 candidates a move).
+RATIONAL_SORT = True
 
 
 @functools.lru_cache(maxsize=1 << 16)
@@ -125,6 +130,23 @@ def group_reference(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any
     return [(lam, frozenset(ix)) for lam, ix in groups]
 
 
+def group_rational(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any
+                   ) -> list[tuple[Any, frozenset[int]]]:
+    """:func:`group_reference` when ``lo``, ``max_param`` and every ``lam`` are rationals:
+    the same filter, the same stable sort (by the exact order of the rationals, which is the
+    order :func:`group_reference`'s intervals and exact signs decide) and the same groups,
+    each represented by its first found ``lam``.  Time: one native sort, no interval."""
+    kept = [(lam, i) for lam, i in found if lo < lam <= max_param]
+    kept.sort(key=lambda x: x[0])  # stable: equal parameters keep the order found
+    groups: list[tuple[Any, set[int]]] = []
+    for lam, i in kept:
+        if groups and groups[-1][0] == lam:
+            groups[-1][1].add(i)
+        else:
+            groups.append((lam, {i}))
+    return [(lam, frozenset(ix)) for lam, ix in groups]
+
+
 def group_candidates(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any,
                      segs: Sequence[tuple[str, Any, Any, Any]], v: Any,
                      on: frozenset[int]) -> list[tuple[Any, frozenset[int]]]:
@@ -137,6 +159,8 @@ def group_candidates(found: Sequence[tuple[Any, int]], lo: Any, max_param: Any,
             is_real(lam) for lam, _ in found)):
         # rational parameters: every comparison is a cheap exact one (no zero test of an
         # expression), and the classes would only cost their rational tests
+        if RATIONAL_SORT and not USE_REFERENCE:
+            return group_rational(found, lo, max_param)
         return group_reference(found, lo, max_param)
 
     # 1. classes: a key per candidate (None: a class of its own)

@@ -40,10 +40,11 @@ import numpy as np
 
 from ..errors import InputError
 from ..geometry import filters as _filters
-from ..geometry.critical import CriticalLine, critical_lines
+from ..geometry.critical import CriticalLine, LazyCriticalLines, critical_lines
 from ..geometry.filters import (
     point_floats,
     ray_first_exit_fast,
+    SegmentArrays,
     segment_arrays,
     segments_maybe_meeting,
 )
@@ -105,6 +106,9 @@ class MoveRecord:
     truth: StopTruth | None
 
 
+_MPQ = type(Q(1))
+
+
 def _point_at(p: Point, v: Point, lam: Scalar) -> Point:
     if not is_real(lam) and lam == 1:  # a rational 1: exactly the vertex
         return v
@@ -139,8 +143,12 @@ class World:
     anchor_vertex: int | None = None
     anchor_param: Scalar | None = None
     #: Every segment a move can meet: ``("line", CriticalLine)``, ``("target", (a, b))`` and
-    #: ``("vertex", w)``, with its rational end points.
-    segs: list[tuple[str, Any, Point, Point]] = field(default_factory=list)
+    #: ``("vertex", w)``, with its rational end points.  A list (index = position) when the
+    #: critical lines are built up front; with :attr:`LAZY_LINES` a dict from a key to the
+    #: segment holding the lines computed so far (the keys in the order of the list's
+    #: indices: a line's slot of :class:`~exactstreet.geometry.critical.LazyCriticalLines`,
+    #: then the target lines, then the vertices), so every use by index is the same.
+    segs: Any = field(default_factory=list)
     #: Indices into ``segs`` of the segments the robot stands on (provenance: known from the
     #: candidate that stopped it, so no exact zero test of a constructed point is ever needed).
     on: frozenset[int] = frozenset()
@@ -181,14 +189,36 @@ class World:
     #: The ground truth of the last :meth:`truth`: ``(point, StopFacts)`` (the start is
     #: asked twice: by the simulator and by the oracle reading of the first observation).
     _truth_memo: Any = field(default=None, repr=False, compare=False)
+    #: Build the critical lines lazily (``None``: :attr:`LAZY_LINES`); a caller that passes
+    #: :attr:`lines` gets them all, and so does ``False`` (the certificates name lines
+    #: from the whole list).
+    lazy_lines: bool | None = None
+    #: Compute a critical line only when a move's closed piece (or a stop) may meet its
+    #: supporting line (:class:`~exactstreet.geometry.critical.LazyCriticalLines`): every
+    #: line a move can meet is computed before the move looks for its candidates, and the
+    #: segments keep the order of the full list, so the walk is the same, stop by stop
+    #: (``tests/test_world.py::test_alternatives_lazy_lines_*``).  ``False``: every line
+    #: up front (the reference).
+    LAZY_LINES: ClassVar[bool] = True
+    #: A motion between rational points meets each segment at a parameter computed on the
+    #: rationals directly (``False``: through ``crossing_parameter`` and the algebraic
+    #: layer's signs, the reference; the same values and decisions).
+    RATIONAL_CANDIDATES: ClassVar[bool] = True
+    _lazy: Any = field(default=None, repr=False, compare=False)
+    #: The key of each row of :attr:`_seg_arrays` (lazy lines only).
+    _seg_keys: Any = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         P = self.street.polygon
         V = P.vertices
         self.unit = self.unit if is_real(self.unit) else Q(self.unit)
         self.position = self._start_point(self.start)
+        lazy = self.LAZY_LINES if self.lazy_lines is None else self.lazy_lines
         if not self.lines:  # a caller with many worlds in one street passes them once
-            self.lines = critical_lines(P)
+            if lazy:
+                self._lazy = LazyCriticalLines(P)
+            else:
+                self.lines = critical_lines(P)
         t = V[self.street.t]
         for w in P.reflex_vertices():
             if w == self.street.t:
@@ -197,9 +227,17 @@ class World:
             if P.cone_contains(w, d):
                 # the same exact Hit as P.ray_exit (filters' test_alternatives_rays_*)
                 self.target_lines.append((V[w], ray_first_exit_fast(P, V[w], d).point))
-        self.segs = [("line", c, c.origin, c.exit.point) for c in self.lines]
-        self.segs += [("target", tl, tl[0], tl[1]) for tl in self.target_lines]
-        self.segs += [("vertex", w, V[w], V[w]) for w in range(P.n)]
+        if self._lazy is not None:
+            base, nt = self._lazy.slots, len(self.target_lines)
+            self.segs = {base + j: ("target", tl, tl[0], tl[1])
+                         for j, tl in enumerate(self.target_lines)}
+            self.segs.update({base + nt + w: ("vertex", w, V[w], V[w]) for w in range(P.n)})
+            self._seg_keys = np.fromiter(self.segs, dtype=np.int64, count=len(self.segs))
+            self._seg_arrays = segment_arrays([(a, b) for _, _, a, b in self.segs.values()])
+        else:
+            self.segs = [("line", c, c.origin, c.exit.point) for c in self.lines]
+            self.segs += [("target", tl, tl[0], tl[1]) for tl in self.target_lines]
+            self.segs += [("vertex", w, V[w], V[w]) for w in range(P.n)]
         self.on = self._segs_through_rational(self.position)
         self.reading = self._read(self.position)
         self.state_point = self.position
@@ -231,6 +269,7 @@ class World:
         a segment or a point outside the range is always tested).  Same answer as
         :meth:`_segs_through_reference`, O(#segs) numpy work and exact work on the few
         boxes that hold ``q``."""
+        self._ensure_lines(q, q)
         if self._seg_arrays is None:
             self._seg_arrays = segment_arrays([(a, b) for _, _, a, b in self.segs])
         arrs, qf = self._seg_arrays, point_floats(q)
@@ -239,13 +278,34 @@ class World:
         x, y = qf
         box = ((np.minimum(arrs.ax, arrs.bx) <= x) & (x <= np.maximum(arrs.ax, arrs.bx))
                & (np.minimum(arrs.ay, arrs.by) <= y) & (y <= np.maximum(arrs.ay, arrs.by)))
-        keep = np.flatnonzero(box | ~arrs.ok).tolist()
+        keep = np.flatnonzero(box | ~arrs.ok)
+        if self._seg_keys is not None:
+            keep = self._seg_keys[keep]
         segs = self.segs
-        return frozenset(i for i in keep if on_segment(q, segs[i][2], segs[i][3]))
+        return frozenset(i for i in keep.tolist() if on_segment(q, segs[i][2], segs[i][3]))
 
     def _segs_through_reference(self, q: Point) -> frozenset[int]:
         """:meth:`_segs_through_rational` by testing every segment exactly (the reference)."""
-        return frozenset(i for i, (_, _, a, b) in enumerate(self.segs) if on_segment(q, a, b))
+        items = self.segs.items() if isinstance(self.segs, dict) else enumerate(self.segs)
+        return frozenset(i for i, (_, _, a, b) in items if on_segment(q, a, b))
+
+    def _ensure_lines(self, a: Point, b: Point) -> None:
+        """With lazy lines: compute every critical line that may meet the closed segment
+        ``ab`` (a point when ``a == b``) and add it to :attr:`segs` and the float arrays."""
+        if self._lazy is None:
+            return
+        new = self._lazy.meeting(a, b)
+        if not new:
+            return
+        for slot, c in new:
+            self.segs[slot] = ("line", c, c.origin, c.exit.point)
+        add = segment_arrays([(c.origin, c.exit.point) for _, c in new])
+        old = self._seg_arrays
+        self._seg_arrays = SegmentArrays(*(np.concatenate([getattr(old, f), getattr(add, f)])
+                                           for f in ("ax", "ay", "bx", "by", "m", "ok")))
+        self._seg_keys = np.concatenate([self._seg_keys,
+                                         np.fromiter((k for k, _ in new), dtype=np.int64,
+                                                     count=len(new))])
 
     # -- sensing --------------------------------------------------------------------------------
 
@@ -389,6 +449,7 @@ class World:
         w = (v[0] - o[0], v[1] - o[1])
         dd = w[0] * w[0] + w[1] * w[1]
         found: list[tuple[Any, int]] = []
+        rational = self.RATIONAL_CANDIDATES and all(type(c) is _MPQ for c in (*o, *v))
 
         def along(a: Point, b: Point) -> bool:
             # for a segment through the start: does the motion run along its line?  (the start
@@ -398,13 +459,18 @@ class World:
         def proj(q: Point) -> Scalar:
             return ((q[0] - o[0]) * w[0] + (q[1] - o[1]) * w[1]) / dd
 
+        m_lo, m_hi = _point_at(o, v, lo), _point_at(o, v, max_param)
+        # lazy lines: every critical line that can meet the closed piece is computed now
+        self._ensure_lines(m_lo, m_hi)
         if self._seg_arrays is None:
             self._seg_arrays = segment_arrays([(a, b) for _, _, a, b in self.segs])
         # only segments that may meet the closed piece m(lo)..m(max_param) of the motion: the
         # others are proven disjoint from it (float filter with a proven bound), so the exact
         # tests below would drop them too; the segments through the start are always tested
-        near = set(segments_maybe_meeting(self._seg_arrays, _point_at(o, v, lo),
-                                          _point_at(o, v, max_param)).tolist())
+        near_ix = segments_maybe_meeting(self._seg_arrays, m_lo, m_hi)
+        if self._seg_keys is not None:
+            near_ix = self._seg_keys[near_ix]
+        near = set(near_ix.tolist())
         for i in sorted(near | on):
             kind, payload, a, b = self.segs[i]
             if i in on:
@@ -424,6 +490,20 @@ class World:
                 continue
             if a == v or b == v:
                 found.append((Q(1), i))  # the start is not on it: met where the move ends
+                continue
+            if rational and type(a[0]) is _MPQ and type(a[1]) is _MPQ and (
+                    type(b[0]) is _MPQ and type(b[1]) is _MPQ):
+                # crossing_parameter and the tests below on rationals, without the
+                # algebraic layer's coercions and signs (the same values: rationals are
+                # canonical)
+                ex, ey = b[0] - a[0], b[1] - a[1]
+                den = ex * w[1] - ey * w[0]
+                if den == 0:
+                    continue
+                mu_num = (o[0] - a[0]) * w[1] - (o[1] - a[1]) * w[0]
+                if (mu_num > 0 > den) or (mu_num < 0 < den) or abs(mu_num) > abs(den):
+                    continue
+                found.append(((ex * (a[1] - o[1]) - ey * (a[0] - o[0])) / den, i))
                 continue
             lam = crossing_parameter(o, v, a, b)
             if lam is None:
