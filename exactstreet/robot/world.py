@@ -42,9 +42,9 @@ from ..errors import InputError
 from ..geometry import filters as _filters
 from ..geometry.critical import CriticalLine, LazyCriticalLines, critical_lines
 from ..geometry.filters import (
+    SegmentArrays,
     point_floats,
     ray_first_exit_fast,
-    SegmentArrays,
     segment_arrays,
     segments_maybe_meeting,
 )
