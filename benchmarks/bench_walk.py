@@ -15,7 +15,10 @@ not settle: :data:`exactstreet.numbers.algebraic.decision.DECISION_COST`), and t
 exponent fitted (least squares on log t against log n) over the full walks so far.  With
 ``--baseline`` each walk is also timed with the filtered fast paths off
 (``filters.FAST_PATHS = False``: the exact scans they replace), interleaved with the fast runs,
-and the ratio is printed.  When the predicted time of a full walk exceeds ``--budget``
+and the ratio is printed; with ``--reference`` the walk is timed with the lazy critical lines
+and the rational candidate paths off (``World.LAZY_LINES``, ``World.RATIONAL_CANDIDATES``,
+``nextevent.RATIONAL_SORT``: the engine before them, docs/scale.md §9), interleaved, and its
+CPU time and the CPU ratio are printed.  When the predicted time of a full walk exceeds ``--budget``
 seconds, only the first ``--moves`` moves are timed (printed as ``partial``, with moves per
 second; the walk's outcome is then ``max-moves``).  The shortest path: the median time of
 ``shortest_path`` + ``shortest_path_length``, and of the reference while its predicted time (it
@@ -23,7 +26,7 @@ is O(n^3)) stays within the budget; the ratio reference / fast.  Timings are flo
 measurements, not geometry.
 
 Usage: python benchmarks/bench_walk.py [--sizes 10,100,1000] [--repeat 3] [--budget 30]
-       [--families spiral,comb,zigzag] [--baseline] [--no-shortest]
+       [--families spiral,comb,zigzag] [--baseline] [--reference] [--no-shortest]
 """
 
 from __future__ import annotations
@@ -43,7 +46,9 @@ from exactstreet.geometry import filters  # noqa: E402
 from exactstreet.geometry.shortest_path import shortest_path, shortest_path_length  # noqa: E402
 from exactstreet.numbers.algebraic.decision import DECISION_COST  # noqa: E402
 from exactstreet.policies import FunnelStrategy  # noqa: E402
+from exactstreet.robot import nextevent  # noqa: E402
 from exactstreet.robot.simulate import simulate  # noqa: E402
+from exactstreet.robot.world import World  # noqa: E402
 from exactstreet.streets.builders import comb_street, spiral_street, zigzag_street  # noqa: E402
 
 
@@ -75,27 +80,32 @@ def _walk(street, max_moves: int):
     return simulate(street, FunnelStrategy("oracle"), oracle=True, max_moves=max_moves)
 
 
-def _timed_walk(street, max_moves: int, fast: bool) -> tuple[float, float, object, float]:
+def _timed_walk(street, max_moves: int, fast: bool, lazy: bool = True
+                ) -> tuple[float, float, object, float]:
     """One walk: wall time, seconds in zero tests, the walk, CPU seconds of the process (on a
-    shared machine the wall time is the CPU time times the load)."""
-    old = filters.FAST_PATHS
+    shared machine the wall time is the CPU time times the load).  ``lazy=False``: the lazy
+    lines and the rational candidate paths off (the reference engine)."""
+    old = filters.FAST_PATHS, World.LAZY_LINES, World.RATIONAL_CANDIDATES, nextevent.RATIONAL_SORT
     filters.FAST_PATHS = fast
+    World.LAZY_LINES = World.RATIONAL_CANDIDATES = nextevent.RATIONAL_SORT = lazy
     DECISION_COST.reset()
     try:
         t0, c0 = time.perf_counter(), time.process_time()
         w = _walk(street, max_moves)
         t, c = time.perf_counter() - t0, time.process_time() - c0
     finally:
-        filters.FAST_PATHS = old
+        (filters.FAST_PATHS, World.LAZY_LINES, World.RATIONAL_CANDIDATES,
+         nextevent.RATIONAL_SORT) = old
     return t, DECISION_COST.seconds, w, c
 
 
 def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
-                families: list[str], baseline: bool) -> None:
+                families: list[str], baseline: bool, reference: bool = False) -> None:
     print("walks (deterministic strategy, oracle reading)")
     print(f"{'family':8} {'n':>5} {'moves':>6} {'median s':>10} {'cpu s':>8} {'walks/s':>9}"
           f" {'moves/s':>9} {'zero %':>7} {'exp':>5}"
-          + (f" {'base s':>9} {'ratio':>6}" if baseline else "") + "  outcome")
+          + (f" {'base s':>9} {'ratio':>6}" if baseline else "")
+          + (f" {'ref cpu':>8} {'ratio':>6}" if reference else "") + "  outcome")
     for fam in families:
         build = FAMILIES[fam]
         prev_t = None  # the full-walk time measured (or predicted) at the previous size
@@ -114,11 +124,16 @@ def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
             predicted = None if prev_t is None else prev_t * (inst.n / prev_n) ** 2
             partial = predicted is not None and predicted > budget
             limit = moves if partial else 5000
-            runs, base_runs = [], []
+            runs, base_runs, ref_runs = [], [], []
             for _ in range(1 if partial else repeat):  # interleaved: fast, then baseline
                 runs.append(_timed_walk(street, limit, True))
                 if baseline:
                     base_runs.append(_timed_walk(street, limit, False)[0])
+                if reference:
+                    rr = _timed_walk(street, limit, True, lazy=False)
+                    assert len(rr[2].steps) == len(runs[-1][2].steps)
+                    assert rr[2].outcome == runs[-1][2].outcome
+                    ref_runs.append(rr[3])
             t = statistics.median(r[0] for r in runs)
             cpu = statistics.median(r[3] for r in runs)
             zero = statistics.median(r[1] / r[0] for r in runs)
@@ -135,6 +150,9 @@ def bench_walks(sizes: list[int], repeat: int, budget: float, moves: int,
             if baseline:
                 b = statistics.median(base_runs)
                 base = f" {b:>9.3f} {b / t:>6.2f}"
+            if reference:
+                rc = statistics.median(ref_runs)
+                base += f" {rc:>8.3f} {rc / cpu:>6.2f}"
             print(f"{fam:8} {inst.n:>5} {len(w.steps):>6} {t:>10.3f} {cpu:>8.3f} {wps:>9}"
                   f" {k / t:>9.2f}"
                   f" {100 * zero:>6.1f}% {exs:>5}{base}  {tag}{w.outcome[:60]}", flush=True)
@@ -180,6 +198,9 @@ def main() -> None:
     ap.add_argument("--families", default=",".join(FAMILIES))
     ap.add_argument("--baseline", action="store_true",
                     help="also time each walk with the filtered fast paths off, interleaved")
+    ap.add_argument("--reference", action="store_true",
+                    help="also time each walk with the lazy lines and rational candidate paths "
+                         "off (CPU), interleaved")
     ap.add_argument("--no-shortest", action="store_true", help="skip the shortest-path table")
     args = ap.parse_args()
     sizes = [int(x) for x in args.sizes.split(",")]
@@ -187,7 +208,8 @@ def main() -> None:
     unknown = [f for f in families if f not in FAMILIES]
     if unknown:
         ap.error(f"unknown families {unknown}; choose from {sorted(FAMILIES)}")
-    bench_walks(sizes, args.repeat, args.budget, args.moves, families, args.baseline)
+    bench_walks(sizes, args.repeat, args.budget, args.moves, families, args.baseline,
+                args.reference)
     if not args.no_shortest:
         bench_shortest(sizes, args.repeat, args.budget)
 
