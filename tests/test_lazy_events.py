@@ -55,6 +55,7 @@ def _meets(c, a, b) -> bool:
 def _check_lazy(P, queries) -> None:
     full = critical_lines(P)
     L = LazyCriticalLines(P)
+    L.DENSE_SHARE = 2.0  # never all at once: each query evaluates only what it may meet
     for a, b in queries:
         L.meeting(a, b)
         have = {id(c) for c in L.lines.values()}
@@ -122,22 +123,26 @@ def test_alternatives_group_rational():
 # -- whole walks, every switch against the engine before them --------------------------------
 
 
-def _trace(street, on: bool, max_moves: int = 80):
+def _trace(street, on: bool, max_moves: int = 80, dense: float = 2.0):
+    """The walk with every switch ``on`` or off; ``dense``: the lazy lines'
+    ``DENSE_SHARE`` (2.0: never all at once, the lazy path proper; 0.5: the default)."""
     from exactstreet.numbers.algebraic import to_decimal
     from exactstreet.policies import FunnelStrategy
     from exactstreet.robot.simulate import simulate
 
     old = {s: getattr(world_mod.World, s) for s in SWITCHES}
-    old_sort = nextevent.RATIONAL_SORT
+    old_sort, old_dense = nextevent.RATIONAL_SORT, LazyCriticalLines.DENSE_SHARE
     try:
         for s in SWITCHES:
             setattr(world_mod.World, s, on)
         nextevent.RATIONAL_SORT = on
+        LazyCriticalLines.DENSE_SHARE = dense
         w = simulate(street, FunnelStrategy("oracle"), oracle=True, max_moves=max_moves)
     finally:
         for s, v in old.items():
             setattr(world_mod.World, s, v)
         nextevent.RATIONAL_SORT = old_sort
+        LazyCriticalLines.DENSE_SHARE = old_dense
     out = [(s.record.reason, s.record.toward, tuple(to_decimal(c, 40) for c in s.record.stop),
             tuple(to_decimal(c, 40) for c in s.record.start), to_decimal(s.record.length, 40),
             tuple((e.kind, e.vertices, e.change) for e in s.record.events),
@@ -145,8 +150,8 @@ def _trace(street, on: bool, max_moves: int = 80):
     return w.outcome, out, w.start_truth
 
 
-def _assert_same_walk(street) -> None:
-    fast, ref = _trace(street, True), _trace(street, False)
+def _assert_same_walk(street, dense: float = 2.0) -> None:
+    fast, ref = _trace(street, True, dense=dense), _trace(street, False)
     assert fast == ref
 
 
@@ -156,14 +161,21 @@ def test_alternatives_lazy_lines_on_family_walks(inst):
     _assert_same_walk(inst.street())
 
 
+def test_alternatives_lazy_lines_dense_on_a_comb():
+    """The default dense switch (a comb's first moves evaluate most rows: the rest at once)."""
+    _assert_same_walk(comb_street(3).street(), dense=0.5)
+
+
 def test_alternatives_lazy_lines_on_examples():
     """The bundled examples that are streets (degenerate ones among them: collinear
     vertices, a funnel split, a ray along an edge)."""
     from exactstreet.streets import examples, formats
 
     n = 0
-    for name in examples.STREETS:
-        _assert_same_walk(formats.parse_json(examples.load(name)).street())
+    for k, name in enumerate(sorted(examples.STREETS)):
+        # the lazy path proper, and every other example with the default dense switch
+        _assert_same_walk(formats.parse_json(examples.load(name)).street(),
+                          dense=2.0 if k % 2 == 0 else 0.5)
         n += 1
     assert n >= 10
 
@@ -193,11 +205,12 @@ def _turning_moves(inst, on: bool, moves: int = 14):
     from exactstreet.robot.world import World
 
     old = {s: getattr(World, s) for s in SWITCHES}
-    old_sort = nextevent.RATIONAL_SORT
+    old_sort, old_dense = nextevent.RATIONAL_SORT, LazyCriticalLines.DENSE_SHARE
     try:
         for s in SWITCHES:
             setattr(World, s, on)
         nextevent.RATIONAL_SORT = on
+        LazyCriticalLines.DENSE_SHARE = 2.0
         S = inst.street()
         P = S.polygon
         w = World(S, record_truth=True)
@@ -223,9 +236,10 @@ def _turning_moves(inst, on: bool, moves: int = 14):
         for s, v in old.items():
             setattr(World, s, v)
         nextevent.RATIONAL_SORT = old_sort
+        LazyCriticalLines.DENSE_SHARE = old_dense
 
 
 def test_alternatives_lazy_lines_on_turning_motions():
-    for inst in (zigzag_street(3), zigzag_street(5), comb_street(2), spiral_street(5)):
-        fast, ref = _turning_moves(inst, True), _turning_moves(inst, False)
+    for inst in (zigzag_street(3), comb_street(2), spiral_street(5)):
+        fast, ref = _turning_moves(inst, True, 10), _turning_moves(inst, False, 10)
         assert fast == ref

@@ -328,8 +328,14 @@ class LazyCriticalLines:
     complements of a pair are evaluated together (one visibility test).
 
     Time: O(#pending slots) numpy work per query, plus the slots it evaluates (the shots of
-    :func:`critical_lines`); the slot arrays shrink as slots are evaluated.
+    :func:`critical_lines`); the slot arrays shrink as slots are evaluated.  Once more than
+    :attr:`DENSE_SHARE` of the rows are evaluated (a street whose motions cross nearly every
+    line, a comb), the rest is evaluated at once: a cost choice, since computing a line that
+    meets no query changes nothing (the world only uses the lines a motion meets).
     """
+
+    #: The share of rows evaluated after which :meth:`meeting` evaluates all the others.
+    DENSE_SHARE = 0.5
 
     def __init__(self, polygon: Polygon, *, tree: bool | None = None) -> None:
         self.polygon = polygon
@@ -352,6 +358,7 @@ class LazyCriticalLines:
         row_a = np.concatenate([np.repeat(ra, 2), ra[pi]])
         row_b = np.concatenate([qa, ra[pk]])
         self._row = np.arange(len(row_a), dtype=np.int64)  # the pending rows
+        self._rows_total = len(row_a)
         self._arrs = vertex_pair_arrays(polygon, row_a, row_b) if len(row_a) else None
         self.evaluated = 0  # rows evaluated (a measure, for benchmarks)
 
@@ -390,6 +397,13 @@ class LazyCriticalLines:
         self._row = self._row[keep]
         if self._arrs is not None:
             self._arrs = subset_arrays(self._arrs, keep)
+        if self.evaluated + len(rows) > self.DENSE_SHARE * self._rows_total:
+            rows += self._row.tolist()  # dense: every row now (still in slot order below)
+            rows.sort()
+            self._row = self._row[:0]
+            if self._arrs is not None:
+                self._arrs = subset_arrays(self._arrs, np.zeros(len(keep) - len(hit),
+                                                                dtype=bool))
         new: list[tuple[int, CriticalLine]] = []
         for row in rows:
             new += self._evaluate(row)
