@@ -243,3 +243,33 @@ def test_alternatives_lazy_lines_on_turning_motions():
     for inst in (zigzag_street(3), comb_street(2), spiral_street(5)):
         fast, ref = _turning_moves(inst, True, 10), _turning_moves(inst, False, 10)
         assert fast == ref
+
+
+@pytest.mark.parametrize("inst", [zigzag_street(3), comb_street(2), spiral_street(5)],
+                         ids=["zigzag", "comb", "spiral"])
+def test_alternatives_lazy_lines_through_a_point(inst):
+    """The segments through a rational point (the robot's stops) with lazy lines: the same
+    segments as the exact scan of the whole list, at every vertex and at the ends and
+    midpoints of segments (points where many critical lines meet)."""
+    from exactstreet.robot.world import World
+
+    old = LazyCriticalLines.DENSE_SHARE
+    LazyCriticalLines.DENSE_SHARE = 2.0
+    try:
+        street = inst.street()
+        ref = World(street, record_truth=False, lazy_lines=False)
+        lazy = World(street, record_truth=False, lazy_lines=True)
+        assert lazy._lazy.pending > 0  # at the start only the lines through s are built
+        pts = list(street.polygon.vertices)
+        for _, _, a, b in ref.segs[::3]:
+            mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+            pts += [a, b, mid]
+        hits = 0
+        for q in pts:
+            want = [_ident(ref.segs[i]) for i in sorted(ref._segs_through_reference(q))]
+            got = [_ident(lazy.segs[i]) for i in sorted(lazy._segs_through_rational(q))]
+            assert got == want, q
+            hits += len(want)
+        assert hits > len(pts)
+    finally:
+        LazyCriticalLines.DENSE_SHARE = old

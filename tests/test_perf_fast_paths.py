@@ -83,7 +83,7 @@ def test_alternatives_segments_through_a_rational_point(inst):
     """World._segs_through_rational (float boxes, then exact) against the exact scan of every
     segment, at every vertex, at the ends and midpoints of every segment (points where many
     critical lines meet: the degenerate case) and at points just off them."""
-    world = World(inst.street(), record_truth=False)
+    world = World(inst.street(), record_truth=False, lazy_lines=False)  # every line, a list
     pts = list(world.street.polygon.vertices)
     for _, _, a, b in world.segs[::2]:
         mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
