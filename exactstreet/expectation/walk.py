@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from fractions import Fraction
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from ..errors import InputError, UndecidedError
 from ..numbers.algebraic.pieces import (
@@ -34,6 +34,11 @@ class ParamWorld(World):
     factors: dict[Fraction, Any]
     #: Readings and truths taken at a point moved to its box centre (a count for reports).
     centred: int = 0
+    #: Every critical line up front: a box's positions depend on the parameters, so no
+    #: query has a ball and the lazy lines would build them all anyway; and the funnel
+    #: entry's key (``_entry``) names the segments the robot stands on by their index in
+    #: the whole list, as before.
+    LAZY_LINES: ClassVar[bool] = False
 
     def _cell_point(self, p: Any) -> Any:
         """``p`` at the box centre when ``p(m)`` lies, for every ``m`` of the box, off every
