@@ -257,3 +257,17 @@ def test_the_tower_budget_decides_a_deep_zero():
         algebraic.clear_zero_cache()
         assert walk_for(street, params).outcome.startswith("undecided")
     algebraic.clear_zero_cache()
+
+
+def test_the_pruned_order_stops_at_known_nodes():
+    # the walk goes no deeper than a node the tower already holds (its operands are not
+    # listed unless reachable another way); the full postorder lists them
+    from exactstreet.numbers.algebraic import sqrt
+    from exactstreet.numbers.algebraic.real import postorder, structure_key
+
+    a = sqrt(2) + sqrt(3)
+    x = a * a + 1
+    below = {id(c) for c in a._args}
+    order = tower._pruned_order(x, {structure_key(a): None})
+    assert any(n is a for n in order) and not any(id(n) in below for n in order)
+    assert below <= {id(n) for n in postorder(x)}

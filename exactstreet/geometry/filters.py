@@ -663,6 +663,21 @@ def _ball_orientation(px: Any, py: Any, qx: Any, qy: Any, sx: Any, sy: Any, m: A
     return certified_sign(det, bound)
 
 
+def _query_balls(arrs: SegmentArrays, a: Point, b: Point) -> Any:
+    """``(Ax, Ay, Bx, By, m, r)`` for the two query points against the rows of ``arrs``: ball
+    centres, the magnitude bound per row and the larger radius; ``None`` when the fast paths
+    are off or a point has no ball (the caller then keeps every row)."""
+    if not FAST_PATHS:
+        return None
+    ba, bb = point_ball(a), point_ball(b)
+    if ba is None or bb is None:
+        return None
+    Ax, Ay, ra = ba
+    Bx, By, rb = bb
+    mm = max(abs(Ax), abs(Ay), abs(Bx), abs(By))
+    return Ax, Ay, Bx, By, np.maximum(arrs.m, mm), max(ra, rb)
+
+
 def segments_maybe_meeting(arrs: SegmentArrays, a: Point, b: Point, /) -> np.ndarray:
     """Indices (increasing) of the segments of ``arrs`` that may meet the closed segment
     ``ab`` (exact end points, rational or Real; ``a != b``): every segment left out is proven
@@ -673,17 +688,10 @@ def segments_maybe_meeting(arrs: SegmentArrays, a: Point, b: Point, /) -> np.nda
 
     Time: O(k) numpy work for k segments, plus two enclosures.
     """
-    k = len(arrs.ok)
-    if not FAST_PATHS:
-        return np.arange(k)
-    ba, bb = point_ball(a), point_ball(b)
-    if ba is None or bb is None:
-        return np.arange(k)
-    Ax, Ay, ra = ba
-    Bx, By, rb = bb
-    r = max(ra, rb)
-    mm = max(abs(Ax), abs(Ay), abs(Bx), abs(By))
-    m = np.maximum(arrs.m, mm)
+    q = _query_balls(arrs, a, b)
+    if q is None:
+        return np.arange(len(arrs.ok))
+    Ax, Ay, Bx, By, m, r = q
     s1 = _ball_orientation(Ax, Ay, Bx, By, arrs.ax, arrs.ay, m, r)
     s2 = _ball_orientation(Ax, Ay, Bx, By, arrs.bx, arrs.by, m, r)
     s3 = _ball_orientation(arrs.ax, arrs.ay, arrs.bx, arrs.by, Ax, Ay, m, r)
@@ -846,17 +854,10 @@ def lines_maybe_meeting(arrs: SegmentArrays, a: Point, b: Point, /) -> np.ndarra
 
     Time: O(k) numpy work for k rows, plus two enclosures.
     """
-    k = len(arrs.ok)
-    if not FAST_PATHS:
-        return np.arange(k)
-    ba, bb = point_ball(a), point_ball(b)
-    if ba is None or bb is None:
-        return np.arange(k)
-    Ax, Ay, ra = ba
-    Bx, By, rb = bb
-    r = max(ra, rb)
-    mm = max(abs(Ax), abs(Ay), abs(Bx), abs(By))
-    m = np.maximum(arrs.m, mm)
+    q = _query_balls(arrs, a, b)
+    if q is None:
+        return np.arange(len(arrs.ok))
+    Ax, Ay, Bx, By, m, r = q
     s3 = _ball_orientation(arrs.ax, arrs.ay, arrs.bx, arrs.by, Ax, Ay, m, r)
     s4 = _ball_orientation(arrs.ax, arrs.ay, arrs.bx, arrs.by, Bx, By, m, r)
     return np.flatnonzero(~(arrs.ok & ((s3 * s4) > 0)))

@@ -9,7 +9,7 @@ The sign decision itself (:mod:`.sign`) sits above the routes it tries (:mod:`.r
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from fractions import Fraction
 from typing import Any, NamedTuple
@@ -659,8 +659,9 @@ class _BoundInfo(NamedTuple):
     radicals: int
 
 
-def postorder(x: Real) -> list[Real]:
-    """The distinct nodes of the DAG below ``x``, children before parents (no recursion)."""
+def postorder(x: Real, stop: Callable[[Real], bool] | None = None) -> list[Real]:
+    """The distinct nodes of the DAG below ``x``, children before parents (no recursion);
+    ``stop(n)``: ``n`` is listed but the walk does not go below it."""
     seen: set[int] = set()
     order: list[Real] = []
     stack: list[tuple[Real, bool]] = [(x, False)]
@@ -673,7 +674,8 @@ def postorder(x: Real) -> list[Real]:
             continue
         seen.add(id(n))
         stack.append((n, True))
-        stack.extend((c, False) for c in n._args if id(c) not in seen)
+        if stop is None or not stop(n):
+            stack.extend((c, False) for c in n._args if id(c) not in seen)
     return order
 
 

@@ -215,21 +215,7 @@ PRUNED = True
 def _pruned_order(x: Real, elements: dict[int, Any]) -> list[Real]:
     """The postorder of the nodes below ``x`` down to those whose key is in ``elements``."""
     structure_key(x)
-    seen: set[int] = set()
-    order: list[Real] = []
-    stack: list[tuple[Real, bool]] = [(x, False)]
-    while stack:
-        n, done = stack.pop()
-        if done:
-            order.append(n)
-            continue
-        if id(n) in seen:
-            continue
-        seen.add(id(n))
-        stack.append((n, True))
-        if n._skey not in elements:
-            stack.extend((c, False) for c in n._args if id(c) not in seen)
-    return order
+    return postorder(x, stop=lambda n: n._skey in elements)
 
 
 def tower_zero(x: Real) -> bool:
