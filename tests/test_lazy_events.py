@@ -18,6 +18,7 @@ import random
 
 import pytest
 from hypothesis import given, settings
+from motions import turning_length, turning_target
 from profiles import n_examples
 
 from exactstreet.geometry.critical import LazyCriticalLines, critical_lines
@@ -200,7 +201,6 @@ def _ident(seg):
 def _turning_moves(inst, on: bool, moves: int = 14):
     """Motion primitives that stop inside pieces and turn on lines (not a strategy's walk),
     with the lazy lines and rational paths on or off."""
-    from exactstreet.geometry.visibility import is_visible
     from exactstreet.numbers.algebraic import to_decimal
     from exactstreet.robot.world import World
 
@@ -212,17 +212,13 @@ def _turning_moves(inst, on: bool, moves: int = 14):
         nextevent.RATIONAL_SORT = on
         LazyCriticalLines.DENSE_SHARE = 2.0
         S = inst.street()
-        P = S.polygon
         w = World(S, record_truth=True)
         out = []
         for i in range(moves):
-            ks = [k for k in P.reflex_vertices() + [S.t] if P.vertices[k] != w.position
-                  and is_visible(P, w.position, P.vertices[k])]
-            if not ks:
+            k = turning_target(w, i)
+            if k is None:
                 break
-            ks.sort(key=lambda k: (k - S.s) % P.n if k != S.t else P.n)
-            k = ks[-1 - (i // 3) % min(2, len(ks))]
-            w._move(None, k, Q(1, 2) if i % 3 else Q(5, 4))
+            w._move(None, k, turning_length(i))
             r = w.trace[-1]
             out.append((r.toward, r.reason, tuple(to_decimal(c, 30) for c in r.stop),
                         tuple((e.kind, e.vertices, e.change) for e in r.events), r.truth,

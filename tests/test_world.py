@@ -26,6 +26,7 @@ from fractions import Fraction
 from hypothesis import note, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
+from motions import turning_length, turning_target
 from profiles import n_examples
 
 from exactstreet.errors import UndecidedError
@@ -612,18 +613,15 @@ def _zigzag_moves(inst, reuse: bool, moves: int = 12):
         w = World(S, record_truth=False)
         out = []
         for i in range(moves):
-            ks = [k for k in P.reflex_vertices() + [S.t] if P.vertices[k] != w.position
-                  and is_visible(P, w.position, P.vertices[k])]
-            if not ks:
+            k = turning_target(w, i)  # three moves one way, then the other
+            if k is None:
                 break
-            ks.sort(key=lambda k: (k - S.s) % P.n if k != S.t else P.n)
-            k = ks[-1 - (i // 3) % min(2, len(ks))]  # three moves one way, then the other
             if w.trace and w.trace[-1].reason == "event" and P.vertices[S.s] != w.position and (
                     is_visible(P, w.position, P.vertices[S.s])):
                 k = S.s  # back toward s: across the line just crossed, into the piece before
             # one motion primitive (walk_toward would go on past the event stops): the next
             # command may head for another vertex from the line the robot stopped on
-            w._move(None, k, Q(1, 2) if i % 3 else Q(5, 4))
+            w._move(None, k, turning_length(i))
             r = w.trace[-1]
             out.append((r.toward, r.reason, tuple(to_decimal(c, 30) for c in r.stop),
                         tuple((e.kind, e.vertices) for e in r.events)))
